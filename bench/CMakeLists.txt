@@ -1,0 +1,1 @@
+# Benchmarks: built, never run by the tests (they report figures, they assert nothing).

@@ -1,0 +1,46 @@
+# libdeckland: the ROS-free core. Nothing here may include ROS, Bullet or OpenGL.
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(apriltag REQUIRED)
+find_package(VISP REQUIRED COMPONENTS visp_core visp_vision visp_detection visp_visual_features visp_vs)
+
+# One source list per component, so that parallel work touches separate lines.
+set(DECKLAND_CORE_SOURCES
+  src/input_error.cpp
+  src/yaml_fields.cpp
+  src/tag_family.cpp
+  src/pad_layout.cpp
+  src/camera_model.cpp
+)
+set(DECKLAND_PERCEPTION_SOURCES
+)
+set(DECKLAND_ESTIMATION_SOURCES
+)
+set(DECKLAND_GUIDANCE_SOURCES
+)
+
+add_library(deckland SHARED
+  ${DECKLAND_CORE_SOURCES}
+  ${DECKLAND_PERCEPTION_SOURCES}
+  ${DECKLAND_ESTIMATION_SOURCES}
+  ${DECKLAND_GUIDANCE_SOURCES}
+)
+add_library(deckland::deckland ALIAS deckland)
+set_target_properties(deckland PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+                                          EXPORT_NAME deckland)
+target_include_directories(deckland
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE src)
+target_compile_options(deckland PRIVATE -Wall -Wextra)
+# Public headers use Eigen only; ViSP, AprilTag and yaml-cpp stay behind the library's ABI.
+target_link_libraries(deckland
+  PUBLIC Eigen3::Eigen
+  PRIVATE ${VISP_LIBRARIES} yaml-cpp apriltag::apriltag)
+target_include_directories(deckland SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+
+install(TARGETS deckland EXPORT decklandTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/deckland DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

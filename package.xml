@@ -1,0 +1,41 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>deckland</name>
+  <version>0.1.0</version>
+  <description>
+    Autonomous landing of a multirotor on the moving, wave-driven deck of a surface vessel with
+    on-board sensing only (downward camera with AprilTag pad, ultrasonic rangefinder, autopilot
+    state): a ROS-free C++ library, ROS 1 nodes, and a Bullet/OSMesa simulator.
+  </description>
+  <maintainer email="deckland@example.org">deckland developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>roscpp</depend>
+  <depend>std_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_geometry_msgs</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>nodelet</depend>
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+
+  <depend>visp</depend>
+  <depend>apriltag</depend>
+  <depend>eigen</depend>
+  <depend>yaml-cpp</depend>
+  <build_depend>libbullet-dev</build_depend>
+  <build_depend>libosmesa6-dev</build_depend>
+  <build_depend>cli11</build_depend>
+  <build_depend>nlohmann-json3-dev</build_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+
+  <test_depend>gtest</test_depend>
+  <test_depend>rostest</test_depend>
+
+</package>

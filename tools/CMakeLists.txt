@@ -1,0 +1,3 @@
+# Command-line programs of ARCHITECTURE.md.
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)

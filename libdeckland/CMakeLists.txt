@@ -11,6 +11,7 @@ set(DECKLAND_CORE_SOURCES
   src/tag_family.cpp
   src/pad_layout.cpp
   src/camera_model.cpp
+  src/types.cpp
 )
 set(DECKLAND_PERCEPTION_SOURCES
 )

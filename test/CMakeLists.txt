@@ -14,3 +14,19 @@ function(deckland_add_gtest name)
 endfunction()
 
 deckland_add_gtest(test_core PadLayoutTest.cpp CameraModelTest.cpp TagFamilyTest.cpp)
+
+find_package(PNG REQUIRED)
+deckland_add_gtest(test_pad_tool PadToolTest.cpp LIBS PNG::PNG)
+add_dependencies(test_pad_tool deckland_pad)
+
+# A separate C++ program finds the library with find_package(deckland), from the build tree and
+# from an install (examples/).
+add_test(NAME find_package_consumer
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
+
+# After `source build/devel/setup.bash` ROS tools find the package and its messages.
+if(DECKLAND_WITH_ROS)
+  add_test(NAME ros_package_found
+           COMMAND bash -c "source '${CMAKE_BINARY_DIR}/devel/setup.bash' && test \"$(rospack find deckland)\" = '${PROJECT_SOURCE_DIR}' && rosmsg show deckland/RelativeHeight | grep -q height_m")
+endif()

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Builds examples/ as a separate project against deckland: from the build tree (deckland_DIR) and
+# from a `cmake --install` prefix (CMAKE_PREFIX_PATH), and runs the program each time.
+set -euo pipefail
+src="$1"; build="$2"
+work="$build/consumer_test"
+rm -rf "$work"; mkdir -p "$work"
+
+check_output() {
+  local out="$1"
+  grep -q "pad: 5 tags" <<<"$out" || { echo "unexpected output: $out"; exit 1; }
+  grep -q "tag 4: 0.10 m" <<<"$out" || { echo "unexpected output: $out"; exit 1; }
+}
+
+echo "== against the build tree"
+cmake -S "$src/examples" -B "$work/from_build" -Ddeckland_DIR="$build" >/dev/null
+cmake --build "$work/from_build" -j2 >/dev/null
+out=$("$work/from_build/pad_summary" "$src/config/pad.yaml" "$src/config/camera.yaml")
+echo "$out"; check_output "$out"
+
+echo "== against an install"
+cmake --install "$build" --prefix "$work/prefix" >/dev/null
+test -f "$work/prefix/lib/cmake/deckland/decklandConfig.cmake"
+test -f "$work/prefix/include/deckland/pad_layout.h"
+cmake -S "$src/examples" -B "$work/from_install" -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
+cmake --build "$work/from_install" -j2 >/dev/null
+grep -q "$work/prefix" "$work/from_install/CMakeCache.txt"
+out=$("$work/from_install/pad_summary" "$work/prefix/share/deckland/config/pad.yaml" \
+                                       "$work/prefix/share/deckland/config/camera.yaml")
+echo "$out"; check_output "$out"
+echo "find_package(deckland) works from the build tree and from an install"

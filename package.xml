@@ -20,6 +20,7 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
+  <depend>tf2_eigen</depend>
   <depend>diagnostic_updater</depend>
   <depend>nodelet</depend>
   <build_depend>message_generation</build_depend>

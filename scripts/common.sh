@@ -13,7 +13,7 @@ DECKLAND_PACKAGES=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev
   libvisp-dev libapriltag-dev
   libbullet-dev libosmesa6-dev
-  ros-base-dev libroscpp-dev libtf2-ros-dev libtf2-geometry-msgs-dev ros-tf2-msgs
+  ros-base-dev libroscpp-dev libtf2-ros-dev libtf2-geometry-msgs-dev libtf2-eigen-dev ros-tf2-msgs libpng-dev
   libdiagnostic-updater-dev libnodeletlib-dev
   ros-message-generation ros-message-runtime ros-std-msgs ros-sensor-msgs ros-geometry-msgs
   ros-nav-msgs ros-diagnostic-msgs

@@ -30,3 +30,7 @@ if(DECKLAND_WITH_ROS)
   add_test(NAME ros_package_found
            COMMAND bash -c "source '${CMAKE_BINARY_DIR}/devel/setup.bash' && test \"$(rospack find deckland)\" = '${PROJECT_SOURCE_DIR}' && rosmsg show deckland/RelativeHeight | grep -q height_m")
 endif()
+
+if(DECKLAND_WITH_ROS)
+  deckland_add_gtest(test_ros_conversions RosConversionsTest.cpp LIBS deckland_ros)
+endif()

@@ -1,0 +1,55 @@
+#pragma once
+/// \file
+/// \brief The one place where ROS messages become libdeckland types and back (free functions).
+///
+/// Conventions (REP-103/105): poses in the header's frame; nav_msgs/Odometry's twist is in its
+/// child_frame_id (the body), as MAVROS publishes it, so it is rotated into the world here; times
+/// become seconds (`toSeconds`), the one clock of the library.
+
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <geometry_msgs/TwistStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/time.h>
+#include <sensor_msgs/Range.h>
+
+#include <string>
+
+#include "deckland/RelativeHeight.h"
+#include "deckland/types.h"
+
+namespace deckland_ros {
+
+double toSeconds(const ros::Time& t);
+ros::Time toRosTime(double seconds);
+
+/// A rangefinder reading as it came on the wire (before any validity check).
+struct RangeReading {
+  double stamp_s = 0.0;
+  double range_m = 0.0;
+  double min_range_m = 0.0;
+  double max_range_m = 0.0;
+};
+RangeReading fromMsg(const sensor_msgs::Range& msg);
+
+/// The autopilot's local pose and velocity. The twist is in `child_frame_id` (body) per the
+/// nav_msgs/Odometry convention and is rotated into the world frame.
+deckland::VehicleState fromMsg(const nav_msgs::Odometry& msg);
+
+/// cMp with its covariance, in the camera optical frame `camera_frame`. The covariance order is
+/// ROS's (x, y, z, rotation about x, y, z), which for small errors is deckland's [t; theta-u].
+geometry_msgs::PoseWithCovarianceStamped toMsg(const deckland::PadEstimate& est,
+                                               const std::string& camera_frame);
+/// Inverse of toMsg(PadEstimate) for the pose, stamp and covariance (found = true, reliable as
+/// given, since the message does not carry it).
+deckland::PadEstimate fromMsg(const geometry_msgs::PoseWithCovarianceStamped& msg, bool reliable);
+
+deckland::RelativeHeight toMsg(const deckland::RangeEstimate& est, const std::string& frame);
+deckland::RangeEstimate fromMsg(const deckland::RelativeHeight& msg);
+
+/// The position/yaw setpoint for MAVROS's setpoint_position/local, in `world_frame`.
+geometry_msgs::PoseStamped toPoseMsg(const deckland::Setpoint& sp, const std::string& world_frame);
+/// The setpoint's velocity feed-forward (zero when it has none), in `world_frame`.
+geometry_msgs::TwistStamped toTwistMsg(const deckland::Setpoint& sp, const std::string& world_frame);
+
+}  // namespace deckland_ros

@@ -87,3 +87,71 @@ TEST(RosConversions, SetpointBecomesPoseAndTwist) {
   sp.velocity_ff_w = {0.5, 0, -0.1};
   EXPECT_DOUBLE_EQ(deckland_ros::toTwistMsg(sp, "map").twist.linear.z, -0.1);
 }
+
+namespace {
+sensor_msgs::Image image(const std::string& encoding, int channels) {
+  sensor_msgs::Image img;
+  img.width = 4;
+  img.height = 2;
+  img.encoding = encoding;
+  img.step = 4 * channels + 3;  // padded rows
+  img.data.assign(img.step * img.height, 0);
+  for (int c = 0; c < channels; ++c) img.data[img.step + 2 * channels + c] = (c == 0 ? 200 : 10);
+  return img;
+}
+}  // namespace
+
+TEST(RosConversions, Mono8IsUsedInPlace) {
+  const auto img = image("mono8", 1);
+  std::vector<std::uint8_t> storage;
+  deckland_ros::GrayView view;
+  std::string error;
+  ASSERT_TRUE(deckland_ros::toGray(img, storage, &view, &error)) << error;
+  EXPECT_EQ(view.data, img.data.data());
+  EXPECT_EQ(view.stride, 7);  // the padded step, kept
+  EXPECT_EQ(view.data[view.stride + 2], 200);
+}
+
+TEST(RosConversions, ColourBecomesLumaWithTheRightChannelOrder) {
+  std::vector<std::uint8_t> storage;
+  deckland_ros::GrayView view;
+  std::string error;
+  ASSERT_TRUE(deckland_ros::toGray(image("rgb8", 3), storage, &view, &error)) << error;
+  EXPECT_EQ(view.stride, 4);
+  EXPECT_EQ(view.data[4 + 2], (77 * 200 + 150 * 10 + 29 * 10) >> 8);  // red pixel
+  ASSERT_TRUE(deckland_ros::toGray(image("bgr8", 3), storage, &view, &error)) << error;
+  EXPECT_EQ(view.data[4 + 2], (77 * 10 + 150 * 10 + 29 * 200) >> 8);  // first byte is blue
+}
+
+TEST(RosConversions, RefusesOtherEncodingsAndMalformedImages) {
+  std::vector<std::uint8_t> storage;
+  deckland_ros::GrayView view;
+  std::string error;
+  EXPECT_FALSE(deckland_ros::toGray(image("16UC1", 2), storage, &view, &error));
+  EXPECT_NE(error.find("16UC1"), std::string::npos);
+  auto img = image("mono8", 1);
+  img.data.resize(5);
+  EXPECT_FALSE(deckland_ros::toGray(img, storage, &view, &error));
+  EXPECT_NE(error.find("malformed"), std::string::npos);
+}
+
+TEST(RosConversions, CameraInfo) {
+  sensor_msgs::CameraInfo info;
+  deckland::CameraModel cam;
+  std::string error;
+  EXPECT_FALSE(deckland_ros::fromMsg(info, &cam, &error));  // all zero
+  EXPECT_NE(error.find("all-zero"), std::string::npos);
+  info.width = 640;
+  info.height = 480;
+  info.K = {530, 0, 319.5, 0, 531, 239.5, 0, 0, 1};
+  info.distortion_model = "plumb_bob";
+  info.D = {0.1, -0.1, 0, 0, 0};
+  ASSERT_TRUE(deckland_ros::fromMsg(info, &cam, &error)) << error;
+  EXPECT_DOUBLE_EQ(cam.fy, 531);
+  EXPECT_DOUBLE_EQ(cam.distortion[1], -0.1);
+  info.distortion_model = "equidistant";
+  EXPECT_FALSE(deckland_ros::fromMsg(info, &cam, &error));
+  info.distortion_model = "plumb_bob";
+  info.width = 0;
+  EXPECT_FALSE(deckland_ros::fromMsg(info, &cam, &error));
+}

@@ -10,6 +10,87 @@ double toSeconds(const ros::Time& t) { return t.toSec(); }
 
 ros::Time toRosTime(double seconds) { return ros::Time(std::max(0.0, seconds)); }
 
+bool toGray(const sensor_msgs::Image& msg, std::vector<std::uint8_t>& storage, GrayView* view,
+            std::string* error) {
+  int channels = 0;
+  int r = 0, g = 1, b = 2;
+  if (msg.encoding == "mono8") {
+    channels = 1;
+  } else if (msg.encoding == "rgb8") {
+    channels = 3;
+  } else if (msg.encoding == "bgr8") {
+    channels = 3;
+    std::swap(r, b);
+  } else if (msg.encoding == "rgba8") {
+    channels = 4;
+  } else if (msg.encoding == "bgra8") {
+    channels = 4;
+    std::swap(r, b);
+  } else {
+    *error = "unsupported image encoding '" + msg.encoding + "' (expected mono8, rgb8 or bgr8)";
+    return false;
+  }
+  if (msg.width == 0 || msg.height == 0 || msg.step < msg.width * static_cast<unsigned>(channels) ||
+      msg.data.size() < static_cast<std::size_t>(msg.step) * msg.height) {
+    *error = "malformed image: " + std::to_string(msg.width) + "x" + std::to_string(msg.height) +
+             " " + msg.encoding + " with step " + std::to_string(msg.step) + " and " +
+             std::to_string(msg.data.size()) + " bytes";
+    return false;
+  }
+  view->width = static_cast<int>(msg.width);
+  view->height = static_cast<int>(msg.height);
+  if (channels == 1) {
+    view->data = msg.data.data();
+    view->stride = static_cast<int>(msg.step);
+    return true;
+  }
+  storage.resize(static_cast<std::size_t>(msg.width) * msg.height);
+  for (unsigned y = 0; y < msg.height; ++y) {
+    const std::uint8_t* row = msg.data.data() + static_cast<std::size_t>(y) * msg.step;
+    std::uint8_t* out = storage.data() + static_cast<std::size_t>(y) * msg.width;
+    for (unsigned x = 0; x < msg.width; ++x) {
+      const std::uint8_t* p = row + x * channels;
+      // ITU-R BT.601 luma, in integers: (77 R + 150 G + 29 B) / 256
+      out[x] = static_cast<std::uint8_t>((77 * p[r] + 150 * p[g] + 29 * p[b]) >> 8);
+    }
+  }
+  view->data = storage.data();
+  view->stride = static_cast<int>(msg.width);
+  return true;
+}
+
+bool fromMsg(const sensor_msgs::CameraInfo& msg, deckland::CameraModel* camera, std::string* error) {
+  deckland::CameraModel cam;
+  cam.name = msg.header.frame_id;
+  cam.width_px = static_cast<int>(msg.width);
+  cam.height_px = static_cast<int>(msg.height);
+  cam.fx = msg.K[0];
+  cam.cx = msg.K[2];
+  cam.fy = msg.K[4];
+  cam.cy = msg.K[5];
+  if (cam.fx == 0.0 && cam.fy == 0.0) {
+    *error = "camera_info has an all-zero camera matrix K (uncalibrated camera)";
+    return false;
+  }
+  if (!msg.distortion_model.empty() && msg.distortion_model != "plumb_bob") {
+    *error = "camera_info distortion model '" + msg.distortion_model + "' is not supported (plumb_bob)";
+    return false;
+  }
+  if (!msg.D.empty() && msg.D.size() != 5) {
+    *error = "camera_info plumb_bob needs 5 coefficients, got " + std::to_string(msg.D.size());
+    return false;
+  }
+  for (std::size_t i = 0; i < msg.D.size(); ++i) cam.distortion[i] = msg.D[i];
+  try {
+    cam.validate();
+  } catch (const std::exception& e) {
+    *error = std::string("camera_info: ") + e.what();
+    return false;
+  }
+  *camera = cam;
+  return true;
+}
+
 RangeReading fromMsg(const sensor_msgs::Range& msg) {
   RangeReading r;
   r.stamp_s = toSeconds(msg.header.stamp);

@@ -14,6 +14,11 @@ set(DECKLAND_CORE_SOURCES
   src/types.cpp
 )
 set(DECKLAND_PERCEPTION_SOURCES
+  src/planar_pose.cpp
+  src/tag_detector.cpp
+  src/pad_estimator.cpp
+  src/pad_in_world.cpp
+  src/synthetic_view.cpp
 )
 set(DECKLAND_ESTIMATION_SOURCES
 )

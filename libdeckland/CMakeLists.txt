@@ -16,8 +16,14 @@ set(DECKLAND_CORE_SOURCES
 set(DECKLAND_PERCEPTION_SOURCES
 )
 set(DECKLAND_ESTIMATION_SOURCES
+  src/range_filter.cpp
 )
 set(DECKLAND_GUIDANCE_SOURCES
+  src/guidance/params.cpp
+  src/guidance/laws.cpp
+  src/guidance/pbvs.cpp
+  src/guidance/state_machine.cpp
+  src/guidance/mission.cpp
 )
 
 add_library(deckland SHARED

@@ -1,0 +1,10 @@
+#pragma once
+/// \file
+/// \brief Everything guidance: parameters, laws, the landing state machine, missions.
+/// See docs/guidance.md.
+
+#include "deckland/guidance/laws.h"
+#include "deckland/guidance/mission.h"
+#include "deckland/guidance/params.h"
+#include "deckland/guidance/state_machine.h"
+#include "deckland/range_filter.h"

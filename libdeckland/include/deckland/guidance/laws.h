@@ -1,0 +1,141 @@
+#pragma once
+/// \file
+/// \brief The guidance laws of the paper (Sec. II-D), each a small testable object:
+/// horizontal PI tracking (eq. (3)-(4)), vertical compensation (eq. (5)-(6)), the inspection's
+/// growing circles, and the PBVS look-and-move alternative to the PI law (Fig. 3).
+///
+/// All positions are in the world frame (ENU, m); all laws produce position setpoints for the
+/// autopilot, as the paper's guidance does.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <memory>
+
+#include "deckland/guidance/params.h"
+
+namespace deckland {
+
+/// Horizontal platform tracking, eq. (3)-(4):
+///
+///     e   = p_plat,xy - p_d,xy                                   // eq. (3)
+///     p*  = p_plat,xy + Kp e + Ki int(e) dt                      // eq. (4)
+///
+/// The first term is the integrator's starting condition (the measured pad position), the others
+/// the proportional and integral corrections. For a position-controlled vehicle with time constant
+/// tau, p_dot = (p* - p)/tau = ((1 + Kp) e + Ki int e)/tau: a PI loop on e whose integral removes
+/// the steady lag behind a pad moving at constant velocity.
+///
+/// Limits: the correction |Kp e + Ki int e| <= max_correction_m (output limit), the integral part
+/// |Ki int e| <= max_integral_m (clamp), and the whole setpoint within max_setpoint_offset_m of the
+/// vehicle. Anti-windup: conditional integration, the integral does not grow while an output limit
+/// is active and e points further into it, and it is clamped.
+class HorizontalPi {
+ public:
+  explicit HorizontalPi(const HorizontalPiParams& params);
+
+  /// One step. pad_xy_w: measured pad centre; vehicle_xy_w: vehicle now; dt_s >= 0.
+  Eigen::Vector2d step(const Eigen::Vector2d& pad_xy_w, const Eigen::Vector2d& vehicle_xy_w,
+                       double dt_s);
+  void reset();
+
+  const Eigen::Vector2d& integral() const { return integral_m_s_; }  ///< int(e) dt, m s
+  bool saturated() const { return saturated_; }  ///< an output limit was active at the last step
+  const HorizontalPiParams& params() const { return params_; }
+
+ private:
+  HorizontalPiParams params_;
+  Eigen::Vector2d integral_m_s_ = Eigen::Vector2d::Zero();
+  bool saturated_ = false;
+};
+
+/// Result of the vertical compensation law for one step.
+struct VerticalCommand {
+  double descent_rate_mps = 0.0;  ///< v_desc(h), negative: down, m/s
+  double velocity_mps = 0.0;      ///< v*_z after the speed limits (eq. (5)), m/s
+  double position_z_m = 0.0;      ///< p*_z (eq. (6)), world, m
+};
+
+/// The linear descent-rate law: v_desc(h) = -clamp(descent_gain * h, min_descent, max_descent).
+double descentRate(const VerticalParams& params, double height_m);
+
+/// Vertical platform compensation, eq. (5)-(6), with the relative height h and relative vertical
+/// velocity v_rel from the range filter and the vehicle's world height p_z:
+///
+///     e_vz  = v_desc(h) - v_rel
+///     v*_z  = v_desc(h) + Kp e_vz,  clamped to [-max_down_speed, max_up_speed]   // eq. (5)
+///     p*_z  = p_z + v*_z * lead_time                                              // eq. (6)
+///
+/// The paper writes eq. (6) as p*_z = p_z + v*_z (a unit lead time); lead_time_s makes the unit
+/// explicit: with a first-order position loop of time constant tau, lead_time = tau makes the
+/// vehicle's vertical velocity equal v*_z.
+VerticalCommand verticalCompensation(const VerticalParams& params, double height_m,
+                                     double rel_velocity_mps, double vehicle_z_m);
+
+/// Inspection's circles of growing radius around a centre: an Archimedean spiral
+/// r(theta) = start_radius + radius_step * theta / (2 pi), run at a constant ground speed
+/// (d theta = speed dt / r), restarting at start_radius beyond max_radius.
+class InspectionPattern {
+ public:
+  explicit InspectionPattern(const InspectionParams& params);
+  /// Start again at the first circle, at the angle `theta0_rad` (world, from +x).
+  void reset(double theta0_rad = 0.0);
+  /// Advance by dt_s and return the setpoint offset from the centre (world, m).
+  Eigen::Vector2d step(double dt_s);
+  Eigen::Vector2d offset() const;
+  double radius_m() const;
+  double theta_rad() const { return theta_rad_; }  ///< accumulated angle since reset, rad
+  int revolutions() const;
+
+ private:
+  InspectionParams params_;
+  double theta0_rad_ = 0.0;
+  double theta_rad_ = 0.0;
+};
+
+/// PBVS look-and-move with ViSP's vpServo (eye-in-hand; features vpFeatureTranslation(cdMc) and
+/// vpFeatureThetaU(cdRc), desired s* = 0). The desired camera pose cd is above the pad centre,
+/// its optical axis along -z of the pad (looking straight down at it), its x axis the current
+/// camera x axis projected on the pad plane (no yaw motion asked), at the current camera-pad
+/// distance (no vertical motion asked: the state machine owns the height). The task's camera
+/// velocity v_c = -lambda L^+ (s - s*) is turned into the world frame, its horizontal part limited
+/// to max_speed_mps and integrated over the lead time into a position setpoint:
+///
+///     p*_xy = p_d,xy + lead_time * (wRc v_c)_xy
+///
+/// With these features the translation law is decoupled from the rotation one: v_c's linear part
+/// points straight at the desired position, so (wRc v_c)_xy = lambda e_xy with e_xy the
+/// horizontal error of the camera (eq. (3) measured at the camera), and the law is eq. (4)'s
+/// proportional part with 1 + Kp = lambda * lead_time and Ki = 0: a P law, no integral. The
+/// rotation part (deck and vehicle tilt) is computed by the task but not commanded (a quad
+/// cannot hold a tilt). The camera, not the body origin, is brought above the pad centre.
+class PbvsTracker {
+ public:
+  explicit PbvsTracker(const PbvsParams& params);
+  ~PbvsTracker();
+  PbvsTracker(const PbvsTracker&) = delete;
+  PbvsTracker& operator=(const PbvsTracker&) = delete;
+
+  /// cMp: pad in the camera (from PadEstimate), bMc: camera in the body, q_wb: body attitude,
+  /// vehicle_xy_w: vehicle position now. Returns the position setpoint (world xy, m).
+  Eigen::Vector2d step(const Eigen::Isometry3d& cMp, const Eigen::Isometry3d& bMc,
+                       const Eigen::Quaterniond& q_wb, const Eigen::Vector2d& vehicle_xy_w);
+
+  /// Camera velocity of the last step [v (m/s); omega (rad/s)] in the camera frame.
+  const Eigen::Matrix<double, 6, 1>& cameraVelocity() const { return v_c_; }
+  /// Horizontal velocity of the last step in the world, after the limit, m/s.
+  const Eigen::Vector2d& worldVelocity() const { return v_w_; }
+  /// Squared norm of the task error of the last step.
+  double errorSquared() const { return error_sq_; }
+
+  /// The desired camera pose cdMp for a current cMp (see the class comment).
+  static Eigen::Isometry3d desiredPose(const Eigen::Isometry3d& cMp);
+
+ private:
+  PbvsParams params_;
+  Eigen::Matrix<double, 6, 1> v_c_ = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Vector2d v_w_ = Eigen::Vector2d::Zero();
+  double error_sq_ = 0.0;
+};
+
+}  // namespace deckland

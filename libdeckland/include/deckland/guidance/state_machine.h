@@ -1,0 +1,228 @@
+#pragma once
+/// \file
+/// \brief The landing state machine of the paper (Sec. II-E, Fig. 7): seven states, one function
+/// per state, every transition a named predicate, every switch logged with time, from, to, reason.
+///
+/// Called at a fixed control rate with the latest data and their ages (GuidanceInput); returns a
+/// position setpoint for the autopilot, or a motor-cut request when, and only when, every landing
+/// condition holds (GuidanceOutput). See docs/guidance.md for the diagram.
+///
+/// "Altitude" is the height of the vehicle above the deck: vehicle z minus the deck height, the
+/// latter low-passed from the pad observations (deck_height_tau_s) and, before the pad was ever
+/// seen, `approx_deck_height_m`. The relative height in compensation and landing comes from the
+/// range filter only (the paper: the ultrasonic sensor, at a higher rate than vision).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "deckland/guidance/laws.h"
+#include "deckland/guidance/params.h"
+#include "deckland/types.h"
+
+namespace deckland {
+
+/// The seven states of the paper.
+enum class LandingState {
+  kInitialization,
+  kInspection,
+  kHolding,
+  kDescending,
+  kAscending,
+  kCompensation,
+  kLanding,
+};
+constexpr std::size_t kLandingStateCount = 7;
+
+/// Lower-case name: initialization, inspection, holding, descending, ascending, compensation,
+/// landing (the keys of outcome.json's `states`).
+const char* toString(LandingState state);
+/// Inverse of toString(); nullopt for any other text.
+std::optional<LandingState> landingStateFromString(const std::string& name);
+/// All states, in declaration order.
+const std::array<LandingState, kLandingStateCount>& allLandingStates();
+
+/// Everything guidance reads at one control step. Fill it from the latest data, with their own
+/// capture stamps: guidance judges their age against `stamp_s` itself.
+struct GuidanceInput {
+  double stamp_s = 0.0;     ///< control time now (same clock as every stamp below), s
+  VehicleState vehicle;     ///< autopilot state estimate
+  PadObservation pad;       ///< latest pad observation (valid=false when none)
+  /// PBVS only: the camera-frame estimate the observation came from, and the camera mounting.
+  std::optional<PadEstimate> pad_camera;
+  Eigen::Isometry3d bMc = Eigen::Isometry3d::Identity();
+  RangeEstimate range;      ///< range filter's estimate (RangeFilter::estimate(stamp_s))
+};
+
+/// One logged switch.
+struct Transition {
+  double stamp_s = 0.0;
+  LandingState from = LandingState::kInitialization;
+  LandingState to = LandingState::kInitialization;
+  std::string reason;
+};
+
+/// What guidance asks of the autopilot at one step, and why.
+struct GuidanceOutput {
+  Setpoint setpoint;        ///< position + yaw (+ velocity feed-forward); motor_cut when landing
+  LandingState state = LandingState::kInitialization;
+  std::string reason;       ///< reason of the last transition (or of starting)
+  double since_s = 0.0;     ///< time in the current state, s
+  int aborts = 0;           ///< landing attempts aborted so far
+  bool gave_up = false;     ///< max_aborts reached: holding at the safe altitude for good
+  bool landed = false;      ///< the motor cut has been requested (latched)
+  bool input_ok = true;     ///< false: the vehicle state was unusable, the last setpoint is held
+};
+
+/// Quantities derived from one GuidanceInput that the transition predicates read.
+struct Situation {
+  double now_s = 0.0;
+  bool pad_seen = false;             ///< valid, finite, age <= pad_timeout_s
+  double pad_age_s = 0.0;
+  Eigen::Vector2d horizontal_error_m = Eigen::Vector2d::Zero();  ///< pad - vehicle, eq. (3)
+  double altitude_m = 0.0;           ///< vehicle above the deck (low-passed deck height), m
+  bool range_ok = false;             ///< range valid, not stale, finite
+  double rel_height_m = 0.0;         ///< range filter height, m
+  double rel_velocity_mps = 0.0;     ///< range filter velocity, m/s
+  double deck_roll_rad = 0.0;
+  double deck_pitch_rad = 0.0;
+  double time_in_state_s = 0.0;
+  double distance_to_target_m = 0.0; ///< initialization: horizontal distance to its target, m
+};
+
+/// The transition conditions, each named after the arc it guards (docs/guidance.md lists the
+/// parameter each reads). Pure functions of the situation and the parameters.
+namespace transitions {
+/// The pad is seen: a valid observation no older than pad_timeout_s.
+bool padSeen(const Situation& s, const StateMachineParams& p);
+/// The pad is lost: not padSeen.
+bool padLost(const Situation& s, const StateMachineParams& p);
+/// Aligned: pad seen and |e_xy| <= align_enter_m.
+bool aligned(const Situation& s, const StateMachineParams& p);
+/// Misaligned: pad seen and |e_xy| > align_exit_m (hysteresis with aligned).
+bool misaligned(const Situation& s, const StateMachineParams& p);
+/// Above the minimum tracking altitude: altitude > min_tracking_altitude_m + altitude_tolerance_m.
+bool aboveMinTrackingAltitude(const Situation& s, const StateMachineParams& p);
+/// At (or below) the minimum tracking altitude: not aboveMinTrackingAltitude.
+bool atMinTrackingAltitude(const Situation& s, const StateMachineParams& p);
+/// At the maximum tracking altitude: |altitude - max_tracking_altitude_m| <= altitude_tolerance_m.
+bool atMaxTrackingAltitude(const Situation& s, const StateMachineParams& p);
+/// The range estimate is usable: valid, not stale and finite.
+bool rangeUsable(const Situation& s, const StateMachineParams& p);
+/// Initialization's point reached: within position_tolerance_m horizontally and at the maximum
+/// tracking altitude.
+bool reachedInitialPoint(const Situation& s, const StateMachineParams& p);
+/// Ascending has not seen the pad for ascend_timeout_s.
+bool ascendTimedOut(const Situation& s, const StateMachineParams& p);
+/// Deck level: |roll| <= max_deck_roll_rad and |pitch| <= max_deck_pitch_rad (from vision).
+bool deckLevel(const Situation& s, const StateMachineParams& p);
+/// Close to the deck: range usable and relative height <= landing_height_m.
+bool closeToDeck(const Situation& s, const StateMachineParams& p);
+
+/// Holding -> descending: aligned and above the minimum tracking altitude.
+bool holdingToDescending(const Situation& s, const StateMachineParams& p);
+/// Holding -> compensation: aligned, at the minimum tracking altitude, range usable.
+bool holdingToCompensation(const Situation& s, const StateMachineParams& p);
+/// Compensation -> landing: close to the deck, deck level, and aligned.
+bool compensationToLanding(const Situation& s, const StateMachineParams& p);
+
+/// The motor-cut conditions, each on its own, so that a refusal can name what failed.
+struct TouchdownCheck {
+  bool below_cut_height = false;  ///< range usable and relative height < cut_height_m
+  bool aligned = false;           ///< pad seen and |e_xy| <= touchdown_align_m
+  bool deck_level = false;        ///< deckLevel
+  bool slow = false;              ///< |relative vertical velocity| <= max_touchdown_speed_mps
+  bool all() const { return below_cut_height && aligned && deck_level && slow; }
+  /// Names of the failed conditions, comma separated ("" when all hold).
+  std::string failed() const;
+};
+TouchdownCheck touchdownCheck(const Situation& s, const StateMachineParams& p);
+}  // namespace transitions
+
+/// The landing procedure. Construct, start(), then step() at the control rate.
+class LandingStateMachine {
+ public:
+  /// Throws InputError when the config does not validate.
+  explicit LandingStateMachine(const LandingConfig& config);
+
+  /// Enter initialization at stamp_s: climb to the maximum tracking altitude above the
+  /// approximate pad position (or above the vehicle's own position when none is given).
+  void start(double stamp_s, const VehicleState& vehicle,
+             const std::optional<Eigen::Vector2d>& approx_pad_xy_w = std::nullopt);
+  /// Update the approximate pad position (e.g. the vessel's GPS, for a vessel under way): the
+  /// initialization target and the inspection's centre follow it.
+  void setApproximatePad(const Eigen::Vector2d& xy_w);
+
+  /// One control step. Must follow start(); stamps must not go backwards.
+  GuidanceOutput step(const GuidanceInput& input);
+
+  LandingState state() const { return state_; }
+  bool started() const { return started_; }
+  int aborts() const { return aborts_; }
+  bool gaveUp() const { return gave_up_; }
+  bool landed() const { return landed_; }
+  const std::vector<Transition>& log() const { return log_; }
+  /// Seconds spent in each state, indexed by static_cast<size_t>(LandingState).
+  const std::array<double, kLandingStateCount>& timeInStates() const { return time_in_; }
+  /// The situation of the last step (what the predicates saw).
+  const Situation& situation() const { return sit_; }
+  const std::optional<Eigen::Vector2d>& approximatePad() const { return approx_pad_xy_w_; }
+  double deckHeight() const { return deck_z_w_; }
+  const LandingConfig& config() const { return config_; }
+
+ private:
+  // One function per state: sets the setpoint and takes at most one transition.
+  void runInitialization(const GuidanceInput& in);
+  void runInspection(const GuidanceInput& in);
+  void runHolding(const GuidanceInput& in);
+  void runDescending(const GuidanceInput& in);
+  void runAscending(const GuidanceInput& in);
+  void runCompensation(const GuidanceInput& in);
+  void runLanding(const GuidanceInput& in);
+  void runGaveUp(const GuidanceInput& in);
+
+  void switchTo(LandingState to, const std::string& reason);
+  void abort(LandingState to, const std::string& reason);
+  void situate(const GuidanceInput& in);
+  void track(const GuidanceInput& in);       // horizontal law into sp_xy_
+  void rampZ(double target_z_w);             // altitude waypoints at vertical_speed_mps
+  double deckZ() const { return deck_z_w_; }
+
+  LandingConfig config_;
+  HorizontalPi pi_;
+  PbvsTracker pbvs_;
+  InspectionPattern inspection_;
+
+  bool started_ = false;
+  LandingState state_ = LandingState::kInitialization;
+  double state_since_s_ = 0.0;
+  double last_stamp_s_ = 0.0;
+  double dt_s_ = 0.0;
+  std::string reason_;
+  int aborts_ = 0;
+  bool gave_up_ = false;
+  bool landed_ = false;
+  std::vector<Transition> log_;
+  std::array<double, kLandingStateCount> time_in_{};
+  Situation sit_;
+
+  std::optional<Eigen::Vector2d> approx_pad_xy_w_;
+  Eigen::Vector2d init_xy_w_ = Eigen::Vector2d::Zero();  ///< initialization target
+  double deck_z_w_ = 0.0;
+  bool deck_seen_ = false;
+  double last_pad_stamp_s_ = -1e300;
+  double hold_altitude_m_ = 0.0;     ///< holding: altitude target above the deck
+  Eigen::Vector2d sp_xy_ = Eigen::Vector2d::Zero();
+  double sp_z_ = 0.0;
+  double sp_yaw_ = 0.0;
+  Eigen::Vector3d ff_w_ = Eigen::Vector3d::Zero();
+  bool has_ff_ = false;
+  bool motor_cut_ = false;
+  bool tracking_fresh_ = true;       ///< reset the integrators at the next tracking step
+};
+
+}  // namespace deckland

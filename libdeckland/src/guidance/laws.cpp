@@ -1,0 +1,111 @@
+#include "deckland/guidance/laws.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace deckland {
+
+namespace {
+// Scale v so that |v| <= limit; returns true when it had to.
+bool limitNorm(Eigen::Vector2d& v, double limit) {
+  const double n = v.norm();
+  if (n > limit && n > 0.0) {
+    v *= limit / n;
+    return true;
+  }
+  return false;
+}
+}  // namespace
+
+HorizontalPi::HorizontalPi(const HorizontalPiParams& params) : params_(params) {
+  params_.validate();
+}
+
+void HorizontalPi::reset() {
+  integral_m_s_.setZero();
+  saturated_ = false;
+}
+
+Eigen::Vector2d HorizontalPi::step(const Eigen::Vector2d& pad_xy_w,
+                                   const Eigen::Vector2d& vehicle_xy_w, double dt_s) {
+  const Eigen::Vector2d e = pad_xy_w - vehicle_xy_w;  // eq. (3)
+  const double dt = std::max(0.0, dt_s);
+  auto correction = [&](const Eigen::Vector2d& integral, bool& limited) {
+    Eigen::Vector2d i_part = params_.ki_per_s * integral;
+    limitNorm(i_part, params_.max_integral_m);
+    Eigen::Vector2d c = params_.kp * e + i_part;  // eq. (4), the two correction terms
+    limited = limitNorm(c, params_.max_correction_m);
+    return c;
+  };
+  // Tentative integration, then the integral clamp.
+  Eigen::Vector2d integral = integral_m_s_ + e * dt;
+  if (params_.ki_per_s > 0.0) {
+    const double max_int = params_.max_integral_m / params_.ki_per_s;
+    limitNorm(integral, max_int);
+  }
+  bool limited = false;
+  Eigen::Vector2d c = correction(integral, limited);
+  // Conditional integration: while the output limit is active and the error pushes further into
+  // it, keep the previous integral.
+  if (limited && e.dot(c) > 0.0) {
+    integral = integral_m_s_;
+    c = correction(integral, limited);
+  }
+  integral_m_s_ = integral;
+  Eigen::Vector2d sp = pad_xy_w + c;  // eq. (4)
+  Eigen::Vector2d offset = sp - vehicle_xy_w;
+  const bool offset_limited = limitNorm(offset, params_.max_setpoint_offset_m);
+  saturated_ = limited || offset_limited;
+  return vehicle_xy_w + offset;
+}
+
+double descentRate(const VerticalParams& params, double height_m) {
+  return -std::clamp(params.descent_gain_per_s * height_m, params.min_descent_mps,
+                     params.max_descent_mps);
+}
+
+VerticalCommand verticalCompensation(const VerticalParams& params, double height_m,
+                                     double rel_velocity_mps, double vehicle_z_m) {
+  VerticalCommand cmd;
+  cmd.descent_rate_mps = descentRate(params, height_m);
+  const double e_vz = cmd.descent_rate_mps - rel_velocity_mps;
+  const double v = cmd.descent_rate_mps + params.kp_velocity * e_vz;  // eq. (5)
+  cmd.velocity_mps = std::clamp(v, -params.max_down_speed_mps, params.max_up_speed_mps);
+  cmd.position_z_m = vehicle_z_m + cmd.velocity_mps * params.lead_time_s;  // eq. (6)
+  return cmd;
+}
+
+InspectionPattern::InspectionPattern(const InspectionParams& params) : params_(params) {
+  params_.validate();
+}
+
+void InspectionPattern::reset(double theta0_rad) {
+  theta0_rad_ = theta0_rad;
+  theta_rad_ = 0.0;
+}
+
+double InspectionPattern::radius_m() const {
+  return params_.start_radius_m + params_.radius_step_m * theta_rad_ / (2.0 * M_PI);
+}
+
+int InspectionPattern::revolutions() const {
+  return static_cast<int>(std::floor(theta_rad_ / (2.0 * M_PI)));
+}
+
+Eigen::Vector2d InspectionPattern::offset() const {
+  const double a = theta0_rad_ + theta_rad_;
+  return radius_m() * Eigen::Vector2d(std::cos(a), std::sin(a));
+}
+
+Eigen::Vector2d InspectionPattern::step(double dt_s) {
+  const double dt = std::max(0.0, dt_s);
+  // Arc length speed * dt along the spiral; near r = 0 the spiral's own growth dominates:
+  // ds^2 = (r^2 + (dr/dtheta)^2) dtheta^2.
+  const double drdtheta = params_.radius_step_m / (2.0 * M_PI);
+  const double r = radius_m();
+  theta_rad_ += params_.speed_mps * dt / std::sqrt(r * r + drdtheta * drdtheta);
+  if (radius_m() > params_.max_radius_m) theta_rad_ = 0.0;
+  return offset();
+}
+
+}  // namespace deckland

@@ -1,0 +1,269 @@
+#include "deckland/guidance/params.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "deckland/detail/yaml_fields.h"
+#include "deckland/input_error.h"
+
+namespace deckland {
+
+namespace {
+void check(bool ok, const std::string& section, const char* field, const std::string& expected) {
+  if (!ok) throw InputError("", 0, section + "." + field, "expected " + expected);
+}
+bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+bool inOpen(double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; }
+}  // namespace
+
+std::string toString(HorizontalLaw law) {
+  switch (law) {
+    case HorizontalLaw::kPi: return "pi";
+    case HorizontalLaw::kPbvs: return "pbvs";
+  }
+  return "unknown";
+}
+
+void HorizontalPiParams::validate() const {
+  const std::string s = "horizontal";
+  check(in(kp, 0, 5), s, "kp", "a value in [0, 5]");
+  check(in(ki_per_s, 0, 5), s, "ki_per_s", "a value in [0, 5] 1/s");
+  check(inOpen(max_correction_m, 0, 10), s, "max_correction_m", "a value in (0, 10] m");
+  check(in(max_integral_m, 0, 10), s, "max_integral_m", "a value in [0, 10] m");
+  check(inOpen(max_setpoint_offset_m, 0, 20), s, "max_setpoint_offset_m", "a value in (0, 20] m");
+}
+
+void PbvsParams::validate() const {
+  const std::string s = "pbvs";
+  check(inOpen(lambda_per_s, 0, 10), s, "lambda_per_s", "a value in (0, 10] 1/s");
+  check(inOpen(lead_time_s, 0, 10), s, "lead_time_s", "a value in (0, 10] s");
+  check(inOpen(max_speed_mps, 0, 10), s, "max_speed_mps", "a value in (0, 10] m/s");
+}
+
+void VerticalParams::validate() const {
+  const std::string s = "vertical";
+  check(inOpen(descent_gain_per_s, 0, 5), s, "descent_gain_per_s", "a value in (0, 5] 1/s");
+  check(inOpen(max_descent_mps, 0, 3), s, "max_descent_mps", "a value in (0, 3] m/s");
+  check(inOpen(min_descent_mps, 0, max_descent_mps), s, "min_descent_mps",
+        "a value in (0, max_descent_mps] m/s");
+  check(in(kp_velocity, 0, 10), s, "kp_velocity", "a value in [0, 10]");
+  check(inOpen(lead_time_s, 0, 10), s, "lead_time_s", "a value in (0, 10] s");
+  check(inOpen(max_down_speed_mps, 0, 5), s, "max_down_speed_mps", "a value in (0, 5] m/s");
+  check(inOpen(max_up_speed_mps, 0, 5), s, "max_up_speed_mps", "a value in (0, 5] m/s");
+}
+
+void InspectionParams::validate() const {
+  const std::string s = "inspection";
+  check(in(start_radius_m, 0, 50), s, "start_radius_m", "a value in [0, 50] m");
+  check(inOpen(radius_step_m, 0, 20), s, "radius_step_m", "a value in (0, 20] m");
+  check(inOpen(max_radius_m, start_radius_m, 200), s, "max_radius_m",
+        "a value in (start_radius_m, 200] m");
+  check(inOpen(speed_mps, 0, 10), s, "speed_mps", "a value in (0, 10] m/s");
+}
+
+void StateMachineParams::validate() const {
+  const std::string s = "landing";
+  check(inOpen(max_tracking_altitude_m, min_tracking_altitude_m, 20), s, "max_tracking_altitude_m",
+        "a value in (min_tracking_altitude_m, 20] m");
+  check(in(min_tracking_altitude_m, 0.3, max_tracking_altitude_m) &&
+            min_tracking_altitude_m < max_tracking_altitude_m,
+        s, "min_tracking_altitude_m", "a value in [0.3, max_tracking_altitude_m) m");
+  check(inOpen(altitude_tolerance_m, 0, 2), s, "altitude_tolerance_m", "a value in (0, 2] m");
+  check(in(approx_deck_height_m, -1000, 1000), s, "approx_deck_height_m",
+        "a value in [-1000, 1000] m");
+  check(inOpen(deck_height_tau_s, 0, 60), s, "deck_height_tau_s", "a value in (0, 60] s");
+  check(inOpen(vertical_speed_mps, 0, 5), s, "vertical_speed_mps", "a value in (0, 5] m/s");
+  check(inOpen(transit_speed_mps, 0, 10), s, "transit_speed_mps", "a value in (0, 10] m/s");
+  check(inOpen(position_tolerance_m, 0, 10), s, "position_tolerance_m", "a value in (0, 10] m");
+  check(inOpen(align_exit_m, 0, 5), s, "align_exit_m", "a value in (0, 5] m");
+  check(inOpen(align_enter_m, 0, align_exit_m), s, "align_enter_m",
+        "a value in (0, align_exit_m] m");
+  check(inOpen(pad_timeout_s, 0, 10), s, "pad_timeout_s", "a value in (0, 10] s");
+  check(inOpen(ascend_timeout_s, 0, 600), s, "ascend_timeout_s", "a value in (0, 600] s");
+  check(inOpen(cut_height_m, 0, 0.5), s, "cut_height_m", "a value in (0, 0.5] m");
+  check(inOpen(landing_height_m, cut_height_m, 2), s, "landing_height_m",
+        "a value in (cut_height_m, 2] m");
+  check(inOpen(max_deck_roll_rad, 0, 0.8), s, "max_deck_roll_rad", "a value in (0, 0.8] rad");
+  check(inOpen(max_deck_pitch_rad, 0, 0.8), s, "max_deck_pitch_rad", "a value in (0, 0.8] rad");
+  check(inOpen(touchdown_align_m, 0, 1), s, "touchdown_align_m", "a value in (0, 1] m");
+  check(inOpen(max_touchdown_speed_mps, 0, 3), s, "max_touchdown_speed_mps",
+        "a value in (0, 3] m/s");
+  check(in(abort_backoff_m, 0, 5), s, "abort_backoff_m", "a value in [0, 5] m");
+  check(max_aborts >= 1 && max_aborts <= 100, s, "max_aborts", "an integer in [1, 100]");
+  check(inOpen(control_period_max_s, 0, 5), s, "control_period_max_s", "a value in (0, 5] s");
+}
+
+void MissionParams::validate() const {
+  const std::string s = "mission";
+  check(inOpen(vertical_speed_mps, 0, 5), s, "vertical_speed_mps", "a value in (0, 5] m/s");
+  check(inOpen(altitude_tolerance_m, 0, 2), s, "altitude_tolerance_m", "a value in (0, 2] m");
+  check(inOpen(position_tolerance_m, 0, 10), s, "position_tolerance_m", "a value in (0, 10] m");
+  check(inOpen(settle_speed_mps, 0, 5), s, "settle_speed_mps", "a value in (0, 5] m/s");
+}
+
+void LandingConfig::validate() const {
+  range_filter.validate();
+  horizontal.validate();
+  pbvs.validate();
+  vertical.validate();
+  inspection.validate();
+  landing.validate();
+  mission.validate();
+}
+
+namespace {
+
+using detail::FieldReader;
+
+// Reads `key` into `value` (which holds the default), validated afterwards as a whole.
+void num(FieldReader& r, const char* key, double& value, const char* expected) {
+  value = r.number(key, value, expected);
+}
+void integer(FieldReader& r, const char* key, int& value, const char* expected) {
+  value = r.integer(key, value, expected);
+}
+
+// validate() of a section, re-thrown at the file and line of the offending key.
+template <typename Section>
+void validateAt(const Section& section, const FieldReader& r) {
+  try {
+    section.validate();
+  } catch (const InputError& e) {
+    const std::string& field = e.field();
+    const std::string key = field.substr(field.find('.') + 1);
+    const int line = r.has(key) ? detail::lineOf(r.node()[key]) : detail::lineOf(r.node());
+    throw InputError(r.file(), line, field, e.message());
+  }
+}
+
+LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
+  LandingConfig c;
+  FieldReader top(root, file, "");
+  {
+    FieldReader r = top.map("range_filter");
+    RangeFilterConfig& f = c.range_filter;
+    num(r, "measurement_std_m", f.measurement_std_m, "metres");
+    num(r, "accel_std_mps2", f.accel_std_mps2, "m/s^2");
+    num(r, "initial_velocity_std_mps", f.initial_velocity_std_mps, "m/s");
+    num(r, "min_range_m", f.min_range_m, "metres");
+    num(r, "max_range_m", f.max_range_m, "metres");
+    num(r, "gate_sigma", f.gate_sigma, "a Mahalanobis distance");
+    num(r, "stale_timeout_s", f.stale_timeout_s, "seconds");
+    num(r, "reinit_gap_s", f.reinit_gap_s, "seconds");
+    integer(r, "reinit_after_rejections", f.reinit_after_rejections, "a count");
+    num(r, "reinit_spread_m", f.reinit_spread_m, "metres");
+    integer(r, "min_updates_for_valid", f.min_updates_for_valid, "a count");
+    f.tilt_correction = r.boolean("tilt_correction", f.tilt_correction, "true or false");
+    num(r, "max_tilt_rad", f.max_tilt_rad, "radians");
+    r.finish();
+    validateAt(f, r);
+  }
+  {
+    FieldReader r = top.map("horizontal");
+    HorizontalPiParams& h = c.horizontal;
+    num(r, "kp", h.kp, "a gain");
+    num(r, "ki_per_s", h.ki_per_s, "a gain in 1/s");
+    num(r, "max_correction_m", h.max_correction_m, "metres");
+    num(r, "max_integral_m", h.max_integral_m, "metres");
+    num(r, "max_setpoint_offset_m", h.max_setpoint_offset_m, "metres");
+    r.finish();
+    validateAt(h, r);
+  }
+  {
+    FieldReader r = top.map("pbvs");
+    PbvsParams& p = c.pbvs;
+    num(r, "lambda_per_s", p.lambda_per_s, "a gain in 1/s");
+    num(r, "lead_time_s", p.lead_time_s, "seconds");
+    num(r, "max_speed_mps", p.max_speed_mps, "m/s");
+    r.finish();
+    validateAt(p, r);
+  }
+  {
+    FieldReader r = top.map("vertical");
+    VerticalParams& v = c.vertical;
+    num(r, "descent_gain_per_s", v.descent_gain_per_s, "a gain in 1/s");
+    num(r, "min_descent_mps", v.min_descent_mps, "m/s");
+    num(r, "max_descent_mps", v.max_descent_mps, "m/s");
+    num(r, "kp_velocity", v.kp_velocity, "a gain");
+    num(r, "lead_time_s", v.lead_time_s, "seconds");
+    num(r, "max_down_speed_mps", v.max_down_speed_mps, "m/s");
+    num(r, "max_up_speed_mps", v.max_up_speed_mps, "m/s");
+    r.finish();
+    validateAt(v, r);
+  }
+  {
+    FieldReader r = top.map("inspection");
+    InspectionParams& i = c.inspection;
+    num(r, "start_radius_m", i.start_radius_m, "metres");
+    num(r, "radius_step_m", i.radius_step_m, "metres");
+    num(r, "max_radius_m", i.max_radius_m, "metres");
+    num(r, "speed_mps", i.speed_mps, "m/s");
+    r.finish();
+    validateAt(i, r);
+  }
+  {
+    FieldReader r = top.map("landing");
+    StateMachineParams& s = c.landing;
+    const std::string law = r.string("horizontal_law", toString(s.horizontal_law), "pi or pbvs");
+    if (law == "pi") {
+      s.horizontal_law = HorizontalLaw::kPi;
+    } else if (law == "pbvs") {
+      s.horizontal_law = HorizontalLaw::kPbvs;
+    } else {
+      r.fail("horizontal_law", "expected pi or pbvs, got '" + law + "'");
+    }
+    num(r, "max_tracking_altitude_m", s.max_tracking_altitude_m, "metres");
+    num(r, "min_tracking_altitude_m", s.min_tracking_altitude_m, "metres");
+    num(r, "altitude_tolerance_m", s.altitude_tolerance_m, "metres");
+    num(r, "approx_deck_height_m", s.approx_deck_height_m, "metres");
+    num(r, "deck_height_tau_s", s.deck_height_tau_s, "seconds");
+    num(r, "vertical_speed_mps", s.vertical_speed_mps, "m/s");
+    num(r, "transit_speed_mps", s.transit_speed_mps, "m/s");
+    num(r, "position_tolerance_m", s.position_tolerance_m, "metres");
+    num(r, "align_enter_m", s.align_enter_m, "metres");
+    num(r, "align_exit_m", s.align_exit_m, "metres");
+    num(r, "pad_timeout_s", s.pad_timeout_s, "seconds");
+    num(r, "ascend_timeout_s", s.ascend_timeout_s, "seconds");
+    num(r, "landing_height_m", s.landing_height_m, "metres");
+    num(r, "cut_height_m", s.cut_height_m, "metres");
+    num(r, "max_deck_roll_rad", s.max_deck_roll_rad, "radians");
+    num(r, "max_deck_pitch_rad", s.max_deck_pitch_rad, "radians");
+    num(r, "touchdown_align_m", s.touchdown_align_m, "metres");
+    num(r, "max_touchdown_speed_mps", s.max_touchdown_speed_mps, "m/s");
+    num(r, "abort_backoff_m", s.abort_backoff_m, "metres");
+    integer(r, "max_aborts", s.max_aborts, "a count");
+    num(r, "control_period_max_s", s.control_period_max_s, "seconds");
+    r.finish();
+    validateAt(s, r);
+  }
+  {
+    FieldReader r = top.map("mission");
+    MissionParams& m = c.mission;
+    num(r, "vertical_speed_mps", m.vertical_speed_mps, "m/s");
+    num(r, "altitude_tolerance_m", m.altitude_tolerance_m, "metres");
+    num(r, "position_tolerance_m", m.position_tolerance_m, "metres");
+    num(r, "settle_speed_mps", m.settle_speed_mps, "m/s");
+    r.finish();
+    validateAt(m, r);
+  }
+  top.finish();
+  return c;
+}
+
+}  // namespace
+
+LandingConfig loadLandingConfig(const std::string& path) {
+  return readLanding(detail::loadYamlFile(path), path);
+}
+
+LandingConfig parseLandingConfig(const std::string& yaml_text, const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "not valid YAML: " + e.msg);
+  }
+  return readLanding(root, name);
+}
+
+}  // namespace deckland

@@ -1,0 +1,477 @@
+#include "deckland/guidance/state_machine.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace deckland {
+
+namespace {
+constexpr std::array<LandingState, kLandingStateCount> kAllStates = {
+    LandingState::kInitialization, LandingState::kInspection,   LandingState::kHolding,
+    LandingState::kDescending,     LandingState::kAscending,    LandingState::kCompensation,
+    LandingState::kLanding};
+
+bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+double yawOf(const Eigen::Quaterniond& q) {
+  const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
+  return std::atan2(R(1, 0), R(0, 0));
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(3);
+  s << v;
+  return s.str();
+}
+}  // namespace
+
+const char* toString(LandingState state) {
+  switch (state) {
+    case LandingState::kInitialization: return "initialization";
+    case LandingState::kInspection: return "inspection";
+    case LandingState::kHolding: return "holding";
+    case LandingState::kDescending: return "descending";
+    case LandingState::kAscending: return "ascending";
+    case LandingState::kCompensation: return "compensation";
+    case LandingState::kLanding: return "landing";
+  }
+  return "unknown";
+}
+
+std::optional<LandingState> landingStateFromString(const std::string& name) {
+  for (LandingState s : kAllStates) {
+    if (name == toString(s)) return s;
+  }
+  return std::nullopt;
+}
+
+const std::array<LandingState, kLandingStateCount>& allLandingStates() { return kAllStates; }
+
+// --- transition predicates -----------------------------------------------------------------------
+namespace transitions {
+
+bool padSeen(const Situation& s, const StateMachineParams&) { return s.pad_seen; }
+bool padLost(const Situation& s, const StateMachineParams& p) { return !padSeen(s, p); }
+bool aligned(const Situation& s, const StateMachineParams& p) {
+  return s.pad_seen && s.horizontal_error_m.norm() <= p.align_enter_m;
+}
+bool misaligned(const Situation& s, const StateMachineParams& p) {
+  return s.pad_seen && s.horizontal_error_m.norm() > p.align_exit_m;
+}
+bool aboveMinTrackingAltitude(const Situation& s, const StateMachineParams& p) {
+  return s.altitude_m > p.min_tracking_altitude_m + p.altitude_tolerance_m;
+}
+bool atMinTrackingAltitude(const Situation& s, const StateMachineParams& p) {
+  return !aboveMinTrackingAltitude(s, p);
+}
+bool atMaxTrackingAltitude(const Situation& s, const StateMachineParams& p) {
+  return std::abs(s.altitude_m - p.max_tracking_altitude_m) <= p.altitude_tolerance_m;
+}
+bool rangeUsable(const Situation& s, const StateMachineParams&) { return s.range_ok; }
+bool reachedInitialPoint(const Situation& s, const StateMachineParams& p) {
+  return s.distance_to_target_m <= p.position_tolerance_m && atMaxTrackingAltitude(s, p);
+}
+bool ascendTimedOut(const Situation& s, const StateMachineParams& p) {
+  return padLost(s, p) && s.time_in_state_s >= p.ascend_timeout_s;
+}
+bool deckLevel(const Situation& s, const StateMachineParams& p) {
+  return std::abs(s.deck_roll_rad) <= p.max_deck_roll_rad &&
+         std::abs(s.deck_pitch_rad) <= p.max_deck_pitch_rad;
+}
+bool closeToDeck(const Situation& s, const StateMachineParams& p) {
+  return rangeUsable(s, p) && s.rel_height_m <= p.landing_height_m;
+}
+bool holdingToDescending(const Situation& s, const StateMachineParams& p) {
+  return aligned(s, p) && aboveMinTrackingAltitude(s, p);
+}
+bool holdingToCompensation(const Situation& s, const StateMachineParams& p) {
+  return aligned(s, p) && atMinTrackingAltitude(s, p) && rangeUsable(s, p);
+}
+bool compensationToLanding(const Situation& s, const StateMachineParams& p) {
+  return closeToDeck(s, p) && deckLevel(s, p) && aligned(s, p);
+}
+
+std::string TouchdownCheck::failed() const {
+  std::string out;
+  auto add = [&](bool ok, const char* what) {
+    if (ok) return;
+    if (!out.empty()) out += ", ";
+    out += what;
+  };
+  add(below_cut_height, "not below the cut height");
+  add(aligned, "not aligned");
+  add(deck_level, "deck not level");
+  add(slow, "too fast");
+  return out;
+}
+
+TouchdownCheck touchdownCheck(const Situation& s, const StateMachineParams& p) {
+  TouchdownCheck c;
+  c.below_cut_height = rangeUsable(s, p) && s.rel_height_m < p.cut_height_m;
+  c.aligned = s.pad_seen && s.horizontal_error_m.norm() <= p.touchdown_align_m;
+  c.deck_level = s.pad_seen && deckLevel(s, p);
+  c.slow = rangeUsable(s, p) && std::abs(s.rel_velocity_mps) <= p.max_touchdown_speed_mps;
+  return c;
+}
+
+}  // namespace transitions
+
+// --- the machine -------------------------------------------------------------------------------
+namespace tr = transitions;
+
+LandingStateMachine::LandingStateMachine(const LandingConfig& config)
+    : config_(config),
+      pi_(config.horizontal),
+      pbvs_(config.pbvs),
+      inspection_(config.inspection) {
+  config_.validate();
+}
+
+void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
+                                const std::optional<Eigen::Vector2d>& approx_pad_xy_w) {
+  if (!std::isfinite(stamp_s) || !finite(vehicle.position_w)) {
+    throw std::invalid_argument("LandingStateMachine::start: non-finite time or vehicle position");
+  }
+  started_ = true;
+  state_ = LandingState::kInitialization;
+  state_since_s_ = stamp_s;
+  last_stamp_s_ = stamp_s;
+  dt_s_ = 0.0;
+  aborts_ = 0;
+  gave_up_ = false;
+  landed_ = false;
+  motor_cut_ = false;
+  log_.clear();
+  time_in_.fill(0.0);
+  if (approx_pad_xy_w && approx_pad_xy_w->allFinite()) approx_pad_xy_w_ = approx_pad_xy_w;
+  init_xy_w_ = vehicle.position_w.head<2>();
+  deck_z_w_ = config_.landing.approx_deck_height_m;
+  deck_seen_ = false;
+  last_pad_stamp_s_ = -1e300;
+  sp_xy_ = vehicle.position_w.head<2>();
+  sp_z_ = vehicle.position_w.z();
+  sp_yaw_ = yawOf(vehicle.q_wb);
+  ff_w_.setZero();
+  has_ff_ = false;
+  tracking_fresh_ = true;
+  reason_ = approx_pad_xy_w_ ? "start above the approximate pad position" : "start where the quad is";
+  log_.push_back({stamp_s, state_, state_, reason_});
+}
+
+void LandingStateMachine::setApproximatePad(const Eigen::Vector2d& xy_w) {
+  if (xy_w.allFinite()) approx_pad_xy_w_ = xy_w;
+}
+
+void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
+  const LandingState from = state_;
+  log_.push_back({sit_.now_s, from, to, reason});
+  state_ = to;
+  state_since_s_ = sit_.now_s;
+  sit_.time_in_state_s = 0.0;
+  reason_ = reason;
+  // Entry actions.
+  switch (to) {
+    case LandingState::kHolding: {
+      const StateMachineParams& p = config_.landing;
+      hold_altitude_m_ = std::clamp(sit_.altitude_m, p.min_tracking_altitude_m,
+                                    p.max_tracking_altitude_m);
+      if (from == LandingState::kInitialization || from == LandingState::kInspection ||
+          from == LandingState::kAscending) {
+        tracking_fresh_ = true;
+      }
+      break;
+    }
+    case LandingState::kInspection: {
+      const Eigen::Vector2d centre = approx_pad_xy_w_.value_or(init_xy_w_);
+      const Eigen::Vector2d d = sp_xy_ - centre;
+      inspection_.reset(d.norm() > 1e-6 ? std::atan2(d.y(), d.x()) : 0.0);
+      break;
+    }
+    default:
+      break;
+  }
+}
+
+void LandingStateMachine::abort(LandingState to, const std::string& reason) {
+  ++aborts_;
+  const StateMachineParams& p = config_.landing;
+  if (aborts_ >= p.max_aborts) {
+    gave_up_ = true;
+    switchTo(LandingState::kHolding, "abort " + std::to_string(aborts_) + ": " + reason +
+                                         "; gave up after " + std::to_string(aborts_) +
+                                         " aborts, holding at the safe altitude");
+    hold_altitude_m_ = p.max_tracking_altitude_m;
+    return;
+  }
+  switchTo(to, "abort " + std::to_string(aborts_) + ": " + reason);
+  if (to == LandingState::kHolding) {
+    hold_altitude_m_ = std::min(p.min_tracking_altitude_m + p.abort_backoff_m,
+                                p.max_tracking_altitude_m);
+  }
+}
+
+void LandingStateMachine::situate(const GuidanceInput& in) {
+  const StateMachineParams& p = config_.landing;
+  Situation s;
+  s.now_s = in.stamp_s;
+  const PadObservation& pad = in.pad;
+  s.pad_age_s = in.stamp_s - pad.stamp_s;
+  s.pad_seen = pad.valid && std::isfinite(pad.stamp_s) && finite(pad.position_w) &&
+               std::isfinite(pad.deck_roll_rad) && std::isfinite(pad.deck_pitch_rad) &&
+               s.pad_age_s >= -1e-3 && s.pad_age_s <= p.pad_timeout_s;
+  if (s.pad_seen && pad.stamp_s != last_pad_stamp_s_) {
+    if (!deck_seen_) {
+      deck_z_w_ = pad.position_w.z();
+      deck_seen_ = true;
+    } else {
+      const double dt = std::max(0.0, pad.stamp_s - last_pad_stamp_s_);
+      const double a = 1.0 - std::exp(-dt / p.deck_height_tau_s);
+      deck_z_w_ += a * (pad.position_w.z() - deck_z_w_);
+    }
+    last_pad_stamp_s_ = pad.stamp_s;
+  }
+  if (s.pad_seen) {
+    s.horizontal_error_m = pad.position_w.head<2>() - in.vehicle.position_w.head<2>();  // eq. (3)
+    s.deck_roll_rad = pad.deck_roll_rad;
+    s.deck_pitch_rad = pad.deck_pitch_rad;
+  } else {
+    s.deck_roll_rad = std::numeric_limits<double>::quiet_NaN();  // unknown: never level
+    s.deck_pitch_rad = std::numeric_limits<double>::quiet_NaN();
+  }
+  s.altitude_m = in.vehicle.position_w.z() - deck_z_w_;
+  const RangeEstimate& r = in.range;
+  const double range_age = in.stamp_s - r.stamp_s;
+  s.range_ok = r.valid && !r.stale && std::isfinite(r.height_m) && std::isfinite(r.velocity_mps) &&
+               range_age >= -1e-3 && range_age <= config_.range_filter.stale_timeout_s;
+  s.rel_height_m = r.height_m;
+  s.rel_velocity_mps = r.velocity_mps;
+  s.time_in_state_s = in.stamp_s - state_since_s_;
+  const Eigen::Vector2d target = approx_pad_xy_w_.value_or(init_xy_w_);
+  s.distance_to_target_m = (target - in.vehicle.position_w.head<2>()).norm();
+  sit_ = s;
+}
+
+void LandingStateMachine::rampZ(double target_z_w) {
+  const double max_step = config_.landing.vertical_speed_mps * dt_s_;
+  const double step = std::clamp(target_z_w - sp_z_, -max_step, max_step);
+  sp_z_ += step;
+  has_ff_ = true;
+  ff_w_ = Eigen::Vector3d(0.0, 0.0, dt_s_ > 0.0 ? step / dt_s_ : 0.0);
+}
+
+void LandingStateMachine::track(const GuidanceInput& in) {
+  if (tracking_fresh_) {
+    pi_.reset();
+    tracking_fresh_ = false;
+  }
+  const Eigen::Vector2d vehicle_xy = in.vehicle.position_w.head<2>();
+  if (config_.landing.horizontal_law == HorizontalLaw::kPi) {
+    if (sit_.pad_seen) sp_xy_ = pi_.step(in.pad.position_w.head<2>(), vehicle_xy, dt_s_);
+    return;
+  }
+  // PBVS: needs the camera-frame estimate, fresh and reliable; otherwise the setpoint is held.
+  if (!in.pad_camera) return;
+  const PadEstimate& e = *in.pad_camera;
+  const double age = in.stamp_s - e.stamp_s;
+  if (!e.found || !e.reliable || !e.cMp.matrix().allFinite() || !in.bMc.matrix().allFinite() ||
+      age < -1e-3 || age > config_.landing.pad_timeout_s) {
+    return;
+  }
+  sp_xy_ = pbvs_.step(e.cMp, in.bMc, in.vehicle.q_wb, vehicle_xy);
+}
+
+// --- one function per state --------------------------------------------------------------------
+
+void LandingStateMachine::runInitialization(const GuidanceInput&) {
+  const StateMachineParams& p = config_.landing;
+  if (tr::padSeen(sit_, p)) return switchTo(LandingState::kHolding, "pad seen");
+  if (tr::reachedInitialPoint(sit_, p)) {
+    return switchTo(LandingState::kInspection,
+                    "at the maximum tracking altitude above the approximate pad, pad not seen");
+  }
+  const Eigen::Vector2d target = approx_pad_xy_w_.value_or(init_xy_w_);
+  Eigen::Vector2d d = target - sp_xy_;
+  const double max_step = p.transit_speed_mps * dt_s_;
+  if (d.norm() > max_step) d *= max_step / d.norm();
+  sp_xy_ += d;
+  rampZ(deckZ() + p.max_tracking_altitude_m);
+}
+
+void LandingStateMachine::runInspection(const GuidanceInput&) {
+  const StateMachineParams& p = config_.landing;
+  if (tr::padSeen(sit_, p)) return switchTo(LandingState::kHolding, "pad seen");
+  const Eigen::Vector2d centre = approx_pad_xy_w_.value_or(init_xy_w_);
+  sp_xy_ = centre + inspection_.step(dt_s_);
+  rampZ(deckZ() + p.max_tracking_altitude_m);
+}
+
+void LandingStateMachine::runHolding(const GuidanceInput& in) {
+  const StateMachineParams& p = config_.landing;
+  if (tr::padLost(sit_, p)) return switchTo(LandingState::kAscending, "pad lost");
+  if (tr::holdingToDescending(sit_, p)) {
+    return switchTo(LandingState::kDescending, "aligned above the minimum tracking altitude");
+  }
+  if (tr::holdingToCompensation(sit_, p)) {
+    return switchTo(LandingState::kCompensation,
+                    "aligned at the minimum tracking altitude with a usable range");
+  }
+  track(in);
+  rampZ(deckZ() + hold_altitude_m_);
+}
+
+void LandingStateMachine::runDescending(const GuidanceInput& in) {
+  const StateMachineParams& p = config_.landing;
+  if (tr::padLost(sit_, p)) return switchTo(LandingState::kAscending, "pad lost");
+  if (tr::misaligned(sit_, p)) {
+    return switchTo(LandingState::kHolding,
+                    "misaligned: horizontal error " + fmt(sit_.horizontal_error_m.norm()) + " m");
+  }
+  if (tr::atMinTrackingAltitude(sit_, p)) {
+    switchTo(LandingState::kHolding, "reached the minimum tracking altitude");
+    hold_altitude_m_ = p.min_tracking_altitude_m;
+    return;
+  }
+  track(in);
+  rampZ(deckZ() + p.min_tracking_altitude_m);
+}
+
+void LandingStateMachine::runAscending(const GuidanceInput&) {
+  const StateMachineParams& p = config_.landing;
+  if (tr::padSeen(sit_, p)) return switchTo(LandingState::kHolding, "pad seen again");
+  if (tr::ascendTimedOut(sit_, p)) {
+    return switchTo(LandingState::kInspection,
+                    "pad still lost after " + fmt(p.ascend_timeout_s) + " s");
+  }
+  rampZ(deckZ() + p.max_tracking_altitude_m);  // xy held
+}
+
+void LandingStateMachine::runCompensation(const GuidanceInput& in) {
+  const StateMachineParams& p = config_.landing;
+  if (tr::padLost(sit_, p)) return abort(LandingState::kAscending, "pad lost in compensation");
+  if (tr::misaligned(sit_, p)) {
+    return abort(LandingState::kHolding, "misaligned in compensation: horizontal error " +
+                                             fmt(sit_.horizontal_error_m.norm()) + " m");
+  }
+  if (!tr::rangeUsable(sit_, p)) {
+    return abort(LandingState::kHolding, "range stale or invalid in compensation");
+  }
+  if (tr::compensationToLanding(sit_, p)) {
+    return switchTo(LandingState::kLanding, "close to the deck, deck level, aligned");
+  }
+  track(in);
+  // eq. (5)-(6); close to the deck but not allowed to land: wait at landing_height_m.
+  VerticalCommand cmd;
+  if (sit_.rel_height_m <= p.landing_height_m) {
+    VerticalParams hold = config_.vertical;
+    const double up = config_.vertical.descent_gain_per_s * (p.landing_height_m - sit_.rel_height_m);
+    const double e_vz = up - sit_.rel_velocity_mps;
+    cmd.descent_rate_mps = up;
+    cmd.velocity_mps = std::clamp(up + hold.kp_velocity * e_vz, -hold.max_down_speed_mps,
+                                  hold.max_up_speed_mps);
+    cmd.position_z_m = in.vehicle.position_w.z() + cmd.velocity_mps * hold.lead_time_s;
+  } else {
+    cmd = verticalCompensation(config_.vertical, sit_.rel_height_m, sit_.rel_velocity_mps,
+                               in.vehicle.position_w.z());
+  }
+  sp_z_ = cmd.position_z_m;
+  has_ff_ = true;
+  ff_w_ = Eigen::Vector3d(0.0, 0.0, cmd.velocity_mps);
+}
+
+void LandingStateMachine::runLanding(const GuidanceInput& in) {
+  const StateMachineParams& p = config_.landing;
+  const tr::TouchdownCheck check = tr::touchdownCheck(sit_, p);
+  if (check.below_cut_height) {
+    if (check.all()) {
+      landed_ = true;
+      motor_cut_ = true;
+      reason_ = "motor cut: relative height " + fmt(sit_.rel_height_m) + " m, error " +
+                fmt(sit_.horizontal_error_m.norm()) + " m, relative speed " +
+                fmt(sit_.rel_velocity_mps) + " m/s";
+      log_.push_back({sit_.now_s, state_, state_, reason_});
+      return;
+    }
+    return abort(LandingState::kHolding, "touchdown refused: " + check.failed());
+  }
+  if (tr::padLost(sit_, p)) return abort(LandingState::kAscending, "pad lost in landing");
+  if (tr::misaligned(sit_, p)) {
+    return abort(LandingState::kHolding, "misaligned in landing: horizontal error " +
+                                             fmt(sit_.horizontal_error_m.norm()) + " m");
+  }
+  if (!tr::rangeUsable(sit_, p)) {
+    return abort(LandingState::kHolding, "range stale or invalid in landing");
+  }
+  if (!tr::deckLevel(sit_, p)) {
+    return abort(LandingState::kHolding, "deck roll or pitch over the limit in landing");
+  }
+  track(in);
+  const VerticalCommand cmd = verticalCompensation(config_.vertical, sit_.rel_height_m,
+                                                   sit_.rel_velocity_mps, in.vehicle.position_w.z());
+  sp_z_ = cmd.position_z_m;
+  has_ff_ = true;
+  ff_w_ = Eigen::Vector3d(0.0, 0.0, cmd.velocity_mps);
+}
+
+void LandingStateMachine::runGaveUp(const GuidanceInput&) {
+  rampZ(deckZ() + config_.landing.max_tracking_altitude_m);  // xy held where it gave up
+}
+
+GuidanceOutput LandingStateMachine::step(const GuidanceInput& in) {
+  if (!started_) throw std::logic_error("LandingStateMachine::step before start()");
+  GuidanceOutput out;
+  const bool vehicle_ok = std::isfinite(in.stamp_s) && finite(in.vehicle.position_w) &&
+                          finite(in.vehicle.velocity_w) && in.vehicle.q_wb.coeffs().allFinite() &&
+                          in.vehicle.q_wb.norm() > 0.5 && in.stamp_s >= last_stamp_s_;
+  if (vehicle_ok && !landed_) {
+    dt_s_ = in.stamp_s - last_stamp_s_;
+    if (dt_s_ > config_.landing.control_period_max_s) {
+      dt_s_ = 0.0;  // a gap: do not integrate over it
+      tracking_fresh_ = true;
+    }
+    last_stamp_s_ = in.stamp_s;
+    const LandingState before = state_;
+    situate(in);
+    if (gave_up_) {
+      runGaveUp(in);
+    } else {
+      for (int i = 0; i < 4; ++i) {
+        const LandingState s = state_;
+        const std::size_t n = log_.size();
+        switch (s) {
+          case LandingState::kInitialization: runInitialization(in); break;
+          case LandingState::kInspection: runInspection(in); break;
+          case LandingState::kHolding: runHolding(in); break;
+          case LandingState::kDescending: runDescending(in); break;
+          case LandingState::kAscending: runAscending(in); break;
+          case LandingState::kCompensation: runCompensation(in); break;
+          case LandingState::kLanding: runLanding(in); break;
+        }
+        if (log_.size() == n || landed_ || gave_up_) break;  // no transition: setpoint is set
+      }
+      if (gave_up_) runGaveUp(in);
+    }
+    time_in_[static_cast<std::size_t>(before)] += dt_s_;
+  } else if (vehicle_ok && landed_) {
+    last_stamp_s_ = in.stamp_s;
+  }
+  out.input_ok = vehicle_ok;
+  out.setpoint.stamp_s = in.stamp_s;
+  out.setpoint.position_w = Eigen::Vector3d(sp_xy_.x(), sp_xy_.y(), sp_z_);
+  out.setpoint.yaw_rad = sp_yaw_;
+  out.setpoint.has_velocity_ff = has_ff_ && !motor_cut_;
+  out.setpoint.velocity_ff_w = motor_cut_ ? Eigen::Vector3d::Zero() : ff_w_;
+  out.setpoint.motor_cut = motor_cut_;
+  out.state = state_;
+  out.reason = reason_;
+  out.since_s = std::max(0.0, last_stamp_s_ - state_since_s_);
+  out.aborts = aborts_;
+  out.gave_up = gave_up_;
+  out.landed = landed_;
+  return out;
+}
+
+}  // namespace deckland

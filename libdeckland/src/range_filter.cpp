@@ -1,0 +1,191 @@
+#include "deckland/range_filter.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "deckland/input_error.h"
+
+namespace deckland {
+
+namespace {
+void check(bool ok, const char* field, const std::string& expected) {
+  if (!ok) throw InputError("", 0, std::string("range_filter.") + field, "expected " + expected);
+}
+}  // namespace
+
+void RangeFilterConfig::validate() const {
+  check(measurement_std_m > 0 && measurement_std_m <= 1, "measurement_std_m", "a value in (0, 1] m");
+  check(accel_std_mps2 > 0 && accel_std_mps2 <= 50, "accel_std_mps2", "a value in (0, 50] m/s^2");
+  check(initial_velocity_std_mps > 0 && initial_velocity_std_mps <= 20, "initial_velocity_std_mps",
+        "a value in (0, 20] m/s");
+  check(min_range_m >= 0 && min_range_m < max_range_m, "min_range_m",
+        "a value in [0, max_range_m) m");
+  check(max_range_m > min_range_m && max_range_m <= 20, "max_range_m",
+        "a value in (min_range_m, 20] m");
+  check(gate_sigma >= 1 && gate_sigma <= 100, "gate_sigma", "a value in [1, 100]");
+  check(stale_timeout_s > 0 && stale_timeout_s <= 10, "stale_timeout_s", "a value in (0, 10] s");
+  check(reinit_gap_s > 0 && reinit_gap_s <= 60, "reinit_gap_s", "a value in (0, 60] s");
+  check(reinit_after_rejections >= 2 && reinit_after_rejections <= 100, "reinit_after_rejections",
+        "an integer in [2, 100]");
+  check(reinit_spread_m > 0 && reinit_spread_m <= 5, "reinit_spread_m", "a value in (0, 5] m");
+  check(min_updates_for_valid >= 1 && min_updates_for_valid <= 100, "min_updates_for_valid",
+        "an integer in [1, 100]");
+  check(max_tilt_rad > 0 && max_tilt_rad <= 1.4, "max_tilt_rad", "a value in (0, 1.4] rad");
+}
+
+std::string toString(RangeReject reason) {
+  switch (reason) {
+    case RangeReject::kNone: return "accepted";
+    case RangeReject::kOutOfOrder: return "out_of_order";
+    case RangeReject::kNotFinite: return "not_finite";
+    case RangeReject::kBelowMin: return "below_min";
+    case RangeReject::kAboveMax: return "above_max";
+    case RangeReject::kTilted: return "tilted";
+    case RangeReject::kGate: return "gate";
+  }
+  return "unknown";
+}
+
+double tiltCorrectedRange(double range_m, const Eigen::Quaterniond& q_wb) {
+  const double cos_tilt = q_wb.normalized().toRotationMatrix()(2, 2);  // z_w . z_b
+  return range_m * cos_tilt;
+}
+
+RangeFilter::RangeFilter(const RangeFilterConfig& config) : config_(config) { config_.validate(); }
+
+void RangeFilter::reset() {
+  started_ = false;
+  have_reading_ = false;
+  updates_since_start_ = 0;
+  gated_.clear();
+  x_.setZero();
+  P_.setIdentity();
+}
+
+void RangeFilter::restart(double stamp_s, double height_m) {
+  started_ = true;
+  x_ << height_m, 0.0;
+  const double r = config_.measurement_std_m * config_.measurement_std_m;
+  const double v = config_.initial_velocity_std_mps * config_.initial_velocity_std_mps;
+  P_ << r, 0.0, 0.0, v;
+  state_stamp_s_ = stamp_s;
+  last_accept_s_ = stamp_s;
+  updates_since_start_ = 1;
+  gated_.clear();
+}
+
+void RangeFilter::predictTo(double stamp_s, Eigen::Vector2d& x, Eigen::Matrix2d& P) const {
+  const double dt = std::max(0.0, stamp_s - state_stamp_s_);
+  if (dt == 0.0) return;
+  Eigen::Matrix2d F;
+  F << 1.0, dt, 0.0, 1.0;  // eq. (2): constant velocity over dt
+  const double q = config_.accel_std_mps2 * config_.accel_std_mps2;
+  const double dt2 = dt * dt;
+  Eigen::Matrix2d Q;
+  Q << q * dt2 * dt2 / 4.0, q * dt2 * dt / 2.0, q * dt2 * dt / 2.0, q * dt2;
+  x = F * x;
+  P = F * P * F.transpose() + Q;
+}
+
+RangeReject RangeFilter::update(double stamp_s, double range_m) {
+  return process(stamp_s, range_m, 1.0, false);
+}
+
+RangeReject RangeFilter::update(double stamp_s, double range_m, const Eigen::Quaterniond& q_wb) {
+  const Eigen::Quaterniond q = q_wb.normalized();
+  const double cos_tilt = q.toRotationMatrix()(2, 2);
+  return process(stamp_s, range_m, std::isfinite(cos_tilt) ? cos_tilt : -1.0, true);
+}
+
+RangeReject RangeFilter::process(double stamp_s, double range_m, double cos_tilt, bool have_tilt) {
+  ++counters_.readings;
+  if (!std::isfinite(stamp_s) || (have_reading_ && stamp_s <= last_stamp_s_)) {
+    ++counters_.out_of_order;
+    return RangeReject::kOutOfOrder;
+  }
+  have_reading_ = true;
+  last_stamp_s_ = stamp_s;
+  if (!std::isfinite(range_m)) {
+    ++counters_.not_finite;
+    return RangeReject::kNotFinite;
+  }
+  if (range_m <= config_.min_range_m) {
+    ++counters_.below_min;
+    return RangeReject::kBelowMin;
+  }
+  if (range_m >= config_.max_range_m) {
+    ++counters_.above_max;
+    return RangeReject::kAboveMax;
+  }
+  if (have_tilt && cos_tilt < std::cos(config_.max_tilt_rad)) {
+    ++counters_.tilted;
+    return RangeReject::kTilted;
+  }
+  const double z = (have_tilt && config_.tilt_correction) ? range_m * cos_tilt : range_m;
+
+  if (!started_ || stamp_s - last_accept_s_ > config_.reinit_gap_s) {
+    restart(stamp_s, z);
+    ++counters_.reinit_start;
+    ++counters_.accepted;
+    return RangeReject::kNone;
+  }
+
+  Eigen::Vector2d x = x_;
+  Eigen::Matrix2d P = P_;
+  predictTo(stamp_s, x, P);
+  const double R = config_.measurement_std_m * config_.measurement_std_m;
+  const double nu = z - x(0);  // innovation, H = [1 0]
+  const double S = P(0, 0) + R;
+  if (nu * nu > config_.gate_sigma * config_.gate_sigma * S) {
+    ++counters_.gated;
+    gated_.push_back(z);
+    while (static_cast<int>(gated_.size()) > config_.reinit_after_rejections) gated_.pop_front();
+    if (static_cast<int>(gated_.size()) == config_.reinit_after_rejections) {
+      const auto [lo, hi] = std::minmax_element(gated_.begin(), gated_.end());
+      if (*hi - *lo <= config_.reinit_spread_m) {
+        restart(stamp_s, z);
+        ++counters_.reinit_step;
+        ++counters_.accepted;
+        return RangeReject::kNone;
+      }
+    }
+    return RangeReject::kGate;
+  }
+  gated_.clear();
+  const Eigen::Vector2d K = P.col(0) / S;
+  x += K * nu;
+  // Joseph form keeps P symmetric positive definite.
+  Eigen::Matrix2d IKH = Eigen::Matrix2d::Identity();
+  IKH.col(0) -= K;
+  P = IKH * P * IKH.transpose() + K * R * K.transpose();
+  x_ = x;
+  P_ = P;
+  state_stamp_s_ = stamp_s;
+  last_accept_s_ = stamp_s;
+  ++updates_since_start_;
+  ++counters_.accepted;
+  return RangeReject::kNone;
+}
+
+RangeEstimate RangeFilter::estimate(double now_s) const {
+  RangeEstimate e;
+  e.stamp_s = now_s;
+  if (!started_ || !std::isfinite(now_s)) {
+    e.valid = false;
+    e.stale = true;
+    return e;
+  }
+  Eigen::Vector2d x = x_;
+  Eigen::Matrix2d P = P_;
+  predictTo(now_s, x, P);
+  e.height_m = x(0);
+  e.velocity_mps = x(1);
+  e.height_var_m2 = P(0, 0);
+  e.velocity_var_m2ps2 = P(1, 1);
+  e.stale = now_s - last_accept_s_ > config_.stale_timeout_s;
+  e.valid = !e.stale && updates_since_start_ >= config_.min_updates_for_valid &&
+            std::isfinite(e.height_m) && std::isfinite(e.velocity_mps);
+  return e;
+}
+
+}  // namespace deckland

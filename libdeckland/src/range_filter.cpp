@@ -137,7 +137,6 @@ RangeReject RangeFilter::process(double stamp_s, double range_m, double cos_tilt
   const double nu = z - x(0);  // innovation, H = [1 0]
   const double S = P(0, 0) + R;
   if (nu * nu > config_.gate_sigma * config_.gate_sigma * S) {
-    ++counters_.gated;
     gated_.push_back(z);
     while (static_cast<int>(gated_.size()) > config_.reinit_after_rejections) gated_.pop_front();
     if (static_cast<int>(gated_.size()) == config_.reinit_after_rejections) {
@@ -149,6 +148,7 @@ RangeReject RangeFilter::process(double stamp_s, double range_m, double cos_tilt
         return RangeReject::kNone;
       }
     }
+    ++counters_.gated;
     return RangeReject::kGate;
   }
   gated_.clear();

@@ -1,0 +1,78 @@
+# deckland guidance, landing state machine, missions and range filter parameters.
+# Every key is optional (its default is the value written here); an unknown key is an error.
+# Format of each comment: meaning, unit, accepted range. Defaults fit the paper's scenario:
+# tags found from a 4 m maximum tracking altitude, a 70 cm pad, the motor cut under 0.10 m of
+# relative height, 0.5 m peak-to-peak heave at 0.4-1.3 rad/s, an HC-SR04 at 30 Hz.
+# "Altitude" below is the height of the quad's body origin above the deck.
+
+range_filter:                    # eq. (2): constant-velocity Kalman filter on the ultrasonic range
+  measurement_std_m: 0.02        # sqrt(R), 1-sigma noise of one reading; m; (0, 1]
+  accel_std_mps2: 1.5            # sqrt(q), white relative acceleration of Q; m/s^2; (0, 50]
+  initial_velocity_std_mps: 1.0  # velocity sigma at a (re)start; m/s; (0, 20]
+  min_range_m: 0.02              # readings at or below are refused (HC-SR04 reads 0: no echo); m; [0, max_range_m)
+  max_range_m: 4.0               # readings at or above are refused (HC-SR04 reads its max); m; (min_range_m, 20]
+  gate_sigma: 4.0                # innovation gate, Mahalanobis distance; spikes beyond it refused; [1, 100]
+  stale_timeout_s: 0.3           # no accepted reading for longer: stale (and not valid); s; (0, 10]
+  reinit_gap_s: 1.0              # a reading after a longer gap restarts the filter at it; s; (0, 60]
+  reinit_after_rejections: 5     # this many consecutive gate refusals that agree restart the filter (a real step); [2, 100]
+  reinit_spread_m: 0.25          # "agree": their max - min is under this; m; (0, 5]
+  min_updates_for_valid: 3       # accepted readings after a restart before the estimate is valid; [1, 100]
+  tilt_correction: true          # with the attitude given, use range * cos(tilt) (the sensor looks along body z)
+  max_tilt_rad: 0.6              # readings at a larger body tilt are refused (34 deg); rad; (0, 1.4]
+
+horizontal:                      # eq. (3)-(4): p* = p_plat + Kp e + Ki int(e)
+  kp: 0.3                        # proportional gain; dimensionless; [0, 5]
+  ki_per_s: 0.15                 # integral gain; 1/s; [0, 5]
+  max_correction_m: 1.0          # output limit on |Kp e + Ki int e|; m; (0, 10]
+  max_integral_m: 0.5            # anti-windup clamp on |Ki int e|; m; [0, 10]
+  max_setpoint_offset_m: 2.0     # limit on |p* - p_vehicle|; m; (0, 20]
+
+pbvs:                            # PBVS look-and-move (landing.horizontal_law: pbvs)
+  lambda_per_s: 1.0              # vpServo gain lambda; 1/s; (0, 10]
+  lead_time_s: 1.3               # p* = p + v * lead_time (lambda * lead_time plays 1 + kp); s; (0, 10]
+  max_speed_mps: 1.5             # limit of the horizontal task velocity; m/s; (0, 10]
+
+vertical:                        # eq. (5)-(6), in compensation and landing
+  descent_gain_per_s: 0.5        # v_desc(h) = -clamp(gain * h, min_descent, max_descent); 1/s; (0, 5]
+  min_descent_mps: 0.15          # slowest commanded relative descent; m/s; (0, max_descent_mps]
+  max_descent_mps: 0.5           # fastest commanded relative descent; m/s; (0, 3]
+  kp_velocity: 1.0               # Kp of eq. (5) on e_vz = v_desc - v_rel; dimensionless; [0, 10]
+  lead_time_s: 1.0               # eq. (6): p*_z = p_z + v*_z * lead_time (the paper's unit lead); s; (0, 10]
+  max_down_speed_mps: 1.0        # limit of v*_z downwards; m/s; (0, 5]
+  max_up_speed_mps: 1.5          # limit of v*_z upwards; m/s; (0, 5]
+
+inspection:                      # circles of growing radius around the approximate pad position
+  start_radius_m: 1.0            # radius of the first circle; m; [0, 50]
+  radius_step_m: 1.5             # growth per revolution (keep under the camera footprint at max altitude); m; (0, 20]
+  max_radius_m: 12.0             # beyond it the search starts again at start_radius_m; m; (start_radius_m, 200]
+  speed_mps: 1.0                 # ground speed along the circles; m/s; (0, 10]
+
+landing:                         # the state machine
+  horizontal_law: pi             # pi (eq. (3)-(4), the paper's) or pbvs (vpServo look-and-move)
+  max_tracking_altitude_m: 4.0   # initialization, ascending, inspection and give-up altitude; m; (min_tracking_altitude_m, 20]
+  min_tracking_altitude_m: 1.0   # descending ends, compensation starts here; m; [0.3, max_tracking_altitude_m)
+  altitude_tolerance_m: 0.15     # "at an altitude" within this; m; (0, 2]
+  approx_deck_height_m: 0.5      # deck height in the world frame until the pad is seen; m; [-1000, 1000]
+  deck_height_tau_s: 3.0         # low-pass time constant of the seen deck height (filters the heave out of altitudes); s; (0, 60]
+  vertical_speed_mps: 0.5        # speed of the altitude waypoints (descending, ascending, holding); m/s; (0, 5]
+  transit_speed_mps: 1.5         # initialization's flight to the approximate pad position; m/s; (0, 10]
+  position_tolerance_m: 0.5      # initialization point reached within this horizontally; m; (0, 10]
+  align_enter_m: 0.15            # aligned when the horizontal error is under this; m; (0, align_exit_m]
+  align_exit_m: 0.30             # misaligned when over this (hysteresis); m; (0, 5]
+  pad_timeout_s: 0.5             # a pad observation older than this is lost; s; (0, 10]
+  ascend_timeout_s: 6.0          # ascending still without the pad after this: inspection; s; (0, 600]
+  landing_height_m: 0.35         # compensation -> landing under this relative height (range); m; (cut_height_m, 2]
+  cut_height_m: 0.10             # motor cut under this relative height (range); m; (0, 0.5]
+  max_deck_roll_rad: 0.087       # deck roll limit for landing and touchdown (5 deg); rad; (0, 0.8]
+  max_deck_pitch_rad: 0.087      # deck pitch limit for landing and touchdown (5 deg); rad; (0, 0.8]
+  touchdown_align_m: 0.12        # horizontal error limit at the motor cut (70 cm pad); m; (0, 1]
+  max_touchdown_speed_mps: 0.6   # |relative vertical speed| limit at the motor cut; m/s; (0, 3]
+  abort_backoff_m: 0.5           # after an abort, hold at min_tracking_altitude_m + this; m; [0, 5]
+  max_aborts: 3                  # aborts before giving up (hold at max_tracking_altitude_m for good); [1, 100]
+  control_period_max_s: 0.5      # a longer step is a gap: integrators reset, nothing integrated; s; (0, 5]
+
+mission:                         # takeoff, climb, cruise, descend tasks
+  vertical_speed_mps: 1.0        # takeoff/climb/descend setpoint speed; m/s; (0, 5]
+  altitude_tolerance_m: 0.2      # takeoff/climb/descend done within this of the height; m; (0, 2]
+  position_tolerance_m: 0.3      # cruise done within this of the target; m; (0, 10]
+  settle_speed_mps: 0.3          # and with the vehicle slower than this; m/s; (0, 5]

@@ -1,0 +1,294 @@
+// Guidance laws: PI tracking eq. (3)-(4), vertical compensation eq. (5)-(6), growing circles,
+// and the parameters' YAML.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "deckland/guidance/laws.h"
+#include "deckland/guidance/params.h"
+#include "deckland/input_error.h"
+
+using deckland::HorizontalPi;
+using deckland::HorizontalPiParams;
+using deckland::InspectionParams;
+using deckland::InspectionPattern;
+using deckland::VerticalParams;
+using Eigen::Vector2d;
+
+namespace {
+HorizontalPiParams piParams(double kp, double ki, double max_corr = 10, double max_int = 10,
+                            double max_offset = 20) {
+  HorizontalPiParams p;
+  p.kp = kp;
+  p.ki_per_s = ki;
+  p.max_correction_m = max_corr;
+  p.max_integral_m = max_int;
+  p.max_setpoint_offset_m = max_offset;
+  return p;
+}
+}  // namespace
+
+// --- eq. (3)-(4) ---------------------------------------------------------------------------------
+
+TEST(GuidancePi, ProportionalTermOfEq4) {
+  HorizontalPi pi(piParams(0.5, 0.0));
+  const Vector2d pad(1.0, -2.0), vehicle(0.0, 0.0);
+  const Vector2d sp = pi.step(pad, vehicle, 0.02);
+  // p* = p_plat + Kp (p_plat - p_d)
+  EXPECT_NEAR(sp.x(), 1.0 + 0.5 * 1.0, 1e-12);
+  EXPECT_NEAR(sp.y(), -2.0 + 0.5 * -2.0, 1e-12);
+  EXPECT_FALSE(pi.saturated());
+}
+
+TEST(GuidancePi, IntegralTermOfEq4) {
+  HorizontalPi pi(piParams(0.0, 0.2));
+  const Vector2d pad(0.5, 0.0), vehicle(0.0, 0.0);
+  Vector2d sp;
+  for (int k = 0; k < 10; ++k) sp = pi.step(pad, vehicle, 0.1);
+  // int(e) = 0.5 m * 1 s; Ki int(e) = 0.1 m
+  EXPECT_NEAR(pi.integral().x(), 0.5, 1e-12);
+  EXPECT_NEAR(sp.x(), 0.5 + 0.1, 1e-12);
+  EXPECT_NEAR(sp.y(), 0.0, 1e-12);
+}
+
+TEST(GuidancePi, OutputLimit) {
+  HorizontalPi pi(piParams(1.0, 0.0, 0.3));
+  const Vector2d sp = pi.step(Vector2d(2.0, 0.0), Vector2d::Zero(), 0.02);
+  EXPECT_NEAR(sp.x(), 2.3, 1e-12);  // correction limited to 0.3 m
+  EXPECT_TRUE(pi.saturated());
+}
+
+TEST(GuidancePi, SetpointOffsetLimit) {
+  HorizontalPi pi(piParams(0.5, 0.0, 10, 10, 1.0));
+  const Vector2d vehicle(1.0, 1.0);
+  const Vector2d sp = pi.step(Vector2d(4.0, 5.0), vehicle, 0.02);
+  EXPECT_NEAR((sp - vehicle).norm(), 1.0, 1e-12);
+  EXPECT_NEAR((sp - vehicle).normalized().dot(Vector2d(3, 4).normalized()), 1.0, 1e-12);
+  EXPECT_TRUE(pi.saturated());
+}
+
+TEST(GuidancePi, AntiWindupWhileSaturated) {
+  // 10 s with the output limit active: the integral must not grow...
+  HorizontalPi pi(piParams(1.0, 0.5, 0.4, 2.0));
+  for (int k = 0; k < 500; ++k) pi.step(Vector2d(2.0, 0.0), Vector2d::Zero(), 0.02);
+  EXPECT_TRUE(pi.saturated());
+  EXPECT_NEAR(pi.integral().norm(), 0.0, 1e-12);
+  // ...so that when the error reverses the correction follows at once.
+  const Vector2d pad(0.0, 0.0);
+  const Vector2d sp = pi.step(pad, Vector2d(0.1, 0.0), 0.02);
+  EXPECT_LT((sp - pad).x(), 0.0);
+}
+
+TEST(GuidancePi, IntegralClamp) {
+  HorizontalPi pi(piParams(0.0, 1.0, 10, 0.25));
+  for (int k = 0; k < 1000; ++k) pi.step(Vector2d(0.2, 0.0), Vector2d::Zero(), 0.02);
+  EXPECT_NEAR(pi.params().ki_per_s * pi.integral().norm(), 0.25, 1e-9);
+  pi.reset();
+  EXPECT_EQ(pi.integral().norm(), 0.0);
+}
+
+class GuidancePiMovingPad : public ::testing::TestWithParam<double> {};
+
+TEST_P(GuidancePiMovingPad, IntegralRemovesTheLag) {
+  // A pad moving at constant velocity, a first-order vehicle (tau = 0.5 s): the P law lags by a
+  // constant offset, the PI law's integral drives it to zero.
+  const double speed = GetParam();
+  auto lag = [&](double ki) {
+    HorizontalPi pi(piParams(0.3, ki, 2.0, 2.0, 5.0));
+    Vector2d p(0, 0);
+    const double dt = 0.02, tau = 0.5;
+    Vector2d pad;
+    for (int k = 0; k < 3000; ++k) {
+      pad = Vector2d(speed * k * dt, 0.0);
+      const Vector2d sp = pi.step(pad, p, dt);
+      p += (sp - p) * (dt / tau);
+    }
+    return (pad - p).norm();
+  };
+  const double p_only = lag(0.0), with_i = lag(0.3);
+  // P only: the lag tau v / (1 + Kp) of the first-order loop.
+  EXPECT_NEAR(p_only, 0.5 * speed / 1.3, 0.03 * speed);
+  // PI: what is left is the pad's travel in one control step (the measurement precedes the move).
+  EXPECT_LT(with_i, 1.5 * 0.02 * speed);
+}
+
+INSTANTIATE_TEST_SUITE_P(Speeds, GuidancePiMovingPad, ::testing::Values(0.5, 1.0, 2.0));
+
+// --- eq. (5)-(6), hand-computed -----------------------------------------------------------------
+
+namespace {
+VerticalParams vparams() {
+  VerticalParams v;
+  v.descent_gain_per_s = 0.5;
+  v.min_descent_mps = 0.15;
+  v.max_descent_mps = 0.5;
+  v.kp_velocity = 1.0;
+  v.lead_time_s = 1.0;
+  v.max_down_speed_mps = 1.0;
+  v.max_up_speed_mps = 1.5;
+  return v;
+}
+}  // namespace
+
+TEST(GuidanceVertical, DescentRateIsLinearInHeightWithinLimits) {
+  const VerticalParams v = vparams();
+  EXPECT_DOUBLE_EQ(deckland::descentRate(v, 0.8), -0.4);
+  EXPECT_DOUBLE_EQ(deckland::descentRate(v, 0.1), -0.15);  // slowest
+  EXPECT_DOUBLE_EQ(deckland::descentRate(v, 3.0), -0.5);   // fastest
+}
+
+TEST(GuidanceVertical, HandComputedEq5Eq6) {
+  const VerticalParams v = vparams();
+  // h = 0.8: v_desc = -0.4; v_rel = -0.2: e = -0.2; v* = -0.4 - 0.2 = -0.6; p* = 1.3 - 0.6 = 0.7
+  auto c = deckland::verticalCompensation(v, 0.8, -0.2, 1.3);
+  EXPECT_NEAR(c.descent_rate_mps, -0.4, 1e-12);
+  EXPECT_NEAR(c.velocity_mps, -0.6, 1e-12);
+  EXPECT_NEAR(c.position_z_m, 0.7, 1e-12);
+  // h = 0.1, deck rising: v_rel = -0.5: e = -0.15 + 0.5 = 0.35; v* = 0.2; p* = 0.9 + 0.2 = 1.1
+  c = deckland::verticalCompensation(v, 0.1, -0.5, 0.9);
+  EXPECT_NEAR(c.velocity_mps, 0.2, 1e-12);
+  EXPECT_NEAR(c.position_z_m, 1.1, 1e-12);
+  // Deck at rest, vehicle already descending at the desired rate: v* = v_desc.
+  c = deckland::verticalCompensation(v, 0.6, -0.3, 2.0);
+  EXPECT_NEAR(c.velocity_mps, -0.3, 1e-12);
+}
+
+TEST(GuidanceVertical, SpeedLimitsAndLeadTime) {
+  VerticalParams v = vparams();
+  // h = 2: v_desc = -0.5; v_rel = +0.3: v* = -0.5 - 0.8 = -1.3 -> limited to -1.0
+  auto c = deckland::verticalCompensation(v, 2.0, 0.3, 3.0);
+  EXPECT_NEAR(c.velocity_mps, -1.0, 1e-12);
+  EXPECT_NEAR(c.position_z_m, 2.0, 1e-12);
+  // v_rel = -2: v* = -0.15 + 1.85 = 1.7 -> limited to 1.5
+  c = deckland::verticalCompensation(v, 0.1, -2.0, 1.0);
+  EXPECT_NEAR(c.velocity_mps, 1.5, 1e-12);
+  // lead time 0.5 s: p* = p + 0.5 v*; Kp = 2: v* = -0.4 + 2 * (-0.2) = -0.8
+  v.lead_time_s = 0.5;
+  v.kp_velocity = 2.0;
+  c = deckland::verticalCompensation(v, 0.8, -0.2, 1.3);
+  EXPECT_NEAR(c.velocity_mps, -0.8, 1e-12);
+  EXPECT_NEAR(c.position_z_m, 1.3 - 0.4, 1e-12);
+}
+
+// --- inspection: circles of growing radius -------------------------------------------------------
+
+TEST(GuidanceInspection, GrowingCircleGeometry) {
+  InspectionParams p;
+  p.start_radius_m = 1.0;
+  p.radius_step_m = 1.5;
+  p.max_radius_m = 8.0;
+  p.speed_mps = 1.0;
+  InspectionPattern pattern(p);
+  pattern.reset(M_PI / 2);
+  EXPECT_NEAR((pattern.offset() - Vector2d(0.0, 1.0)).norm(), 0.0, 1e-12);  // starts at theta0
+  const double dt = 0.01;
+  Vector2d prev = pattern.offset();
+  double prev_r = pattern.radius_m();
+  int rev = 0;
+  for (int k = 0; k < 20000 && pattern.radius_m() < 7.5; ++k) {
+    const Vector2d o = pattern.step(dt);
+    // Constant ground speed along the spiral.
+    EXPECT_NEAR((o - prev).norm() / dt, p.speed_mps, 0.01 * p.speed_mps);
+    // The radius grows monotonically, as r0 + step * theta / 2pi.
+    EXPECT_GT(pattern.radius_m(), prev_r);
+    EXPECT_NEAR(o.norm(), p.start_radius_m + p.radius_step_m * pattern.theta_rad() / (2 * M_PI),
+                1e-9);
+    if (pattern.revolutions() > rev) {
+      rev = pattern.revolutions();
+      // One revolution more: the radius grew by radius_step_m, back at the start angle.
+      EXPECT_NEAR(o.norm(), p.start_radius_m + rev * p.radius_step_m, 0.01);
+      EXPECT_NEAR(std::atan2(o.y(), o.x()), M_PI / 2, 0.02);
+    }
+    prev = o;
+    prev_r = pattern.radius_m();
+  }
+  EXPECT_EQ(rev, 4);
+  // Beyond max_radius_m the spiral starts again.
+  for (int k = 0; k < 2000; ++k) pattern.step(dt);
+  EXPECT_LT(pattern.radius_m(), p.max_radius_m);
+  EXPECT_LT(pattern.radius_m(), 3.0);
+}
+
+// --- parameters -----------------------------------------------------------------------------------
+
+TEST(GuidanceParams, DefaultsValidate) { EXPECT_NO_THROW(deckland::LandingConfig{}.validate()); }
+
+TEST(GuidanceParams, ShippedFileHoldsTheDefaults) {
+  const deckland::LandingConfig f =
+      deckland::loadLandingConfig(DECKLAND_SOURCE_DIR "/config/landing.yaml");
+  const deckland::LandingConfig d;
+#define SAME(x) EXPECT_EQ(f.x, d.x) << #x
+  SAME(range_filter.measurement_std_m); SAME(range_filter.accel_std_mps2);
+  SAME(range_filter.initial_velocity_std_mps); SAME(range_filter.min_range_m);
+  SAME(range_filter.max_range_m); SAME(range_filter.gate_sigma); SAME(range_filter.stale_timeout_s);
+  SAME(range_filter.reinit_gap_s); SAME(range_filter.reinit_after_rejections);
+  SAME(range_filter.reinit_spread_m); SAME(range_filter.min_updates_for_valid);
+  SAME(range_filter.tilt_correction); SAME(range_filter.max_tilt_rad);
+  SAME(horizontal.kp); SAME(horizontal.ki_per_s); SAME(horizontal.max_correction_m);
+  SAME(horizontal.max_integral_m); SAME(horizontal.max_setpoint_offset_m);
+  SAME(pbvs.lambda_per_s); SAME(pbvs.lead_time_s); SAME(pbvs.max_speed_mps);
+  SAME(vertical.descent_gain_per_s); SAME(vertical.min_descent_mps); SAME(vertical.max_descent_mps);
+  SAME(vertical.kp_velocity); SAME(vertical.lead_time_s); SAME(vertical.max_down_speed_mps);
+  SAME(vertical.max_up_speed_mps);
+  SAME(inspection.start_radius_m); SAME(inspection.radius_step_m); SAME(inspection.max_radius_m);
+  SAME(inspection.speed_mps);
+  SAME(landing.horizontal_law); SAME(landing.max_tracking_altitude_m);
+  SAME(landing.min_tracking_altitude_m); SAME(landing.altitude_tolerance_m);
+  SAME(landing.approx_deck_height_m); SAME(landing.deck_height_tau_s);
+  SAME(landing.vertical_speed_mps); SAME(landing.transit_speed_mps);
+  SAME(landing.position_tolerance_m); SAME(landing.align_enter_m); SAME(landing.align_exit_m);
+  SAME(landing.pad_timeout_s); SAME(landing.ascend_timeout_s); SAME(landing.landing_height_m);
+  SAME(landing.cut_height_m); SAME(landing.max_deck_roll_rad); SAME(landing.max_deck_pitch_rad);
+  SAME(landing.touchdown_align_m); SAME(landing.max_touchdown_speed_mps);
+  SAME(landing.abort_backoff_m); SAME(landing.max_aborts); SAME(landing.control_period_max_s);
+  SAME(mission.vertical_speed_mps); SAME(mission.altitude_tolerance_m);
+  SAME(mission.position_tolerance_m); SAME(mission.settle_speed_mps);
+#undef SAME
+}
+
+TEST(GuidanceParams, ReadsValuesAndDefaultsTheRest) {
+  const auto c = deckland::parseLandingConfig(
+      "landing:\n  horizontal_law: pbvs\n  max_aborts: 5\nvertical:\n  kp_velocity: 2.5\n");
+  EXPECT_EQ(c.landing.horizontal_law, deckland::HorizontalLaw::kPbvs);
+  EXPECT_EQ(c.landing.max_aborts, 5);
+  EXPECT_DOUBLE_EQ(c.vertical.kp_velocity, 2.5);
+  EXPECT_DOUBLE_EQ(c.landing.cut_height_m, deckland::StateMachineParams{}.cut_height_m);
+  EXPECT_NO_THROW(deckland::parseLandingConfig(""));  // an empty file is the defaults
+}
+
+namespace {
+std::string refusal(const std::string& text) {
+  try {
+    deckland::parseLandingConfig(text, "landing.yaml");
+  } catch (const deckland::InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted:\n" << text;
+  return "";
+}
+}  // namespace
+
+TEST(GuidanceParams, RefusesBadFiles) {
+  EXPECT_EQ(refusal("landing:\n  cut_height_m: 0.1\n  bogus: 1\n").rfind(
+                "landing.yaml:3: landing.bogus: unknown key", 0),
+            0u);
+  EXPECT_EQ(refusal("vertical:\n  kp_velocity: 1\nsurprise: {}\n").rfind(
+                "landing.yaml:3: surprise: unknown key", 0),
+            0u);
+  EXPECT_EQ(refusal("landing:\n  cut_height_m: low\n").rfind("landing.yaml:2: landing.cut_height_m",
+                                                              0),
+            0u);
+  // Out of range: file, line and field, and what was expected.
+  const std::string r = refusal("range_filter:\n  max_range_m: 4\n  min_range_m: 5\n");
+  EXPECT_EQ(r.rfind("landing.yaml:3: range_filter.min_range_m: expected", 0), 0u) << r;
+  const std::string l = refusal("landing:\n  horizontal_law: mpc\n");
+  EXPECT_NE(l.find("landing.yaml:2: landing.horizontal_law: expected pi or pbvs"),
+            std::string::npos)
+      << l;
+  EXPECT_NE(refusal("landing:\n  max_aborts: 2.5\n").find("landing.max_aborts"), std::string::npos);
+  EXPECT_NE(refusal("landing:\n  landing_height_m: 0.05\n").find("landing.landing_height_m"),
+            std::string::npos);
+  EXPECT_NE(refusal("landing: [1, 2]\n").find("landing.yaml:1"), std::string::npos);
+  EXPECT_THROW(deckland::loadLandingConfig("/nonexistent/landing.yaml"), deckland::InputError);
+}

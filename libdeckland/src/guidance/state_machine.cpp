@@ -89,7 +89,8 @@ bool holdingToDescending(const Situation& s, const StateMachineParams& p) {
   return aligned(s, p) && aboveMinTrackingAltitude(s, p);
 }
 bool holdingToCompensation(const Situation& s, const StateMachineParams& p) {
-  return aligned(s, p) && atMinTrackingAltitude(s, p) && rangeUsable(s, p);
+  return aligned(s, p) && atMinTrackingAltitude(s, p) && rangeUsable(s, p) &&
+         s.hold_altitude_m <= p.min_tracking_altitude_m + p.altitude_tolerance_m;
 }
 bool compensationToLanding(const Situation& s, const StateMachineParams& p) {
   return closeToDeck(s, p) && deckLevel(s, p) && aligned(s, p);
@@ -173,7 +174,12 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
   state_since_s_ = sit_.now_s;
   sit_.time_in_state_s = 0.0;
   reason_ = reason;
-  // Entry actions.
+  // Entry actions. Into a state that does not descend, the height setpoint starts no lower than
+  // the vehicle: a setpoint that led a descent must not keep it going.
+  if (to == LandingState::kHolding || to == LandingState::kAscending ||
+      to == LandingState::kInspection) {
+    sp_z_ = std::max(sp_z_, vehicle_z_m_);
+  }
   switch (to) {
     case LandingState::kHolding: {
       const StateMachineParams& p = config_.landing;
@@ -243,6 +249,7 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
     s.deck_pitch_rad = std::numeric_limits<double>::quiet_NaN();
   }
   s.altitude_m = in.vehicle.position_w.z() - deck_z_w_;
+  vehicle_z_m_ = in.vehicle.position_w.z();
   const RangeEstimate& r = in.range;
   const double range_age = in.stamp_s - r.stamp_s;
   s.range_ok = r.valid && !r.stale && std::isfinite(r.height_m) && std::isfinite(r.velocity_mps) &&
@@ -250,6 +257,7 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
   s.rel_height_m = r.height_m;
   s.rel_velocity_mps = r.velocity_mps;
   s.time_in_state_s = in.stamp_s - state_since_s_;
+  s.hold_altitude_m = hold_altitude_m_;
   const Eigen::Vector2d target = approx_pad_xy_w_.value_or(init_xy_w_);
   s.distance_to_target_m = (target - in.vehicle.position_w.head<2>()).norm();
   sit_ = s;
@@ -311,6 +319,7 @@ void LandingStateMachine::runInspection(const GuidanceInput&) {
 
 void LandingStateMachine::runHolding(const GuidanceInput& in) {
   const StateMachineParams& p = config_.landing;
+  sit_.hold_altitude_m = hold_altitude_m_;
   if (tr::padLost(sit_, p)) return switchTo(LandingState::kAscending, "pad lost");
   if (tr::holdingToDescending(sit_, p)) {
     return switchTo(LandingState::kDescending, "aligned above the minimum tracking altitude");

@@ -92,6 +92,7 @@ struct Situation {
   double deck_pitch_rad = 0.0;
   double time_in_state_s = 0.0;
   double distance_to_target_m = 0.0; ///< initialization: horizontal distance to its target, m
+  double hold_altitude_m = 0.0;      ///< holding's altitude target (above the minimum after an abort), m
 };
 
 /// The transition conditions, each named after the arc it guards (docs/guidance.md lists the
@@ -125,7 +126,8 @@ bool closeToDeck(const Situation& s, const StateMachineParams& p);
 
 /// Holding -> descending: aligned and above the minimum tracking altitude.
 bool holdingToDescending(const Situation& s, const StateMachineParams& p);
-/// Holding -> compensation: aligned, at the minimum tracking altitude, range usable.
+/// Holding -> compensation: aligned, at the minimum tracking altitude, range usable, and holding
+/// there (not backing off after an abort: hold_altitude_m <= min + altitude_tolerance_m).
 bool holdingToCompensation(const Situation& s, const StateMachineParams& p);
 /// Compensation -> landing: close to the deck, deck level, and aligned.
 bool compensationToLanding(const Situation& s, const StateMachineParams& p);
@@ -218,6 +220,7 @@ class LandingStateMachine {
   double hold_altitude_m_ = 0.0;     ///< holding: altitude target above the deck
   Eigen::Vector2d sp_xy_ = Eigen::Vector2d::Zero();
   double sp_z_ = 0.0;
+  double vehicle_z_m_ = 0.0;         ///< vehicle height at the current step, world, m
   double sp_yaw_ = 0.0;
   Eigen::Vector3d ff_w_ = Eigen::Vector3d::Zero();
   bool has_ff_ = false;

@@ -1,0 +1,679 @@
+// The landing state machine: names, predicates, every transition (both ways where there are two),
+// stale data in each state, the motor-cut conditions, aborts and giving up, the log.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <numeric>
+
+#include "deckland/guidance/state_machine.h"
+
+using deckland::GuidanceInput;
+using deckland::GuidanceOutput;
+using deckland::LandingConfig;
+using deckland::LandingState;
+using deckland::LandingStateMachine;
+using deckland::Situation;
+using deckland::StateMachineParams;
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+namespace tr = deckland::transitions;
+
+namespace {
+
+constexpr double kDeckZ = 0.5;
+constexpr double kDt = 0.02;
+
+// A scripted world: the vehicle follows the setpoint perfectly (or is placed by the test), the
+// pad and the range are what the test says they are.
+struct Rig {
+  LandingConfig cfg;
+  std::unique_ptr<LandingStateMachine> sm;
+  double t = 0.0;
+  GuidanceInput in;
+  bool seeing = false;
+  Vector2d pad_xy = Vector2d::Zero();
+  bool ranging = false;
+  double range_h = 0.0, range_v = 0.0;
+  bool follow = true;
+  GuidanceOutput out;
+
+  explicit Rig(const LandingConfig& c = LandingConfig{}) : cfg(c) {}
+
+  // Start at vehicle position p with the approximate pad at the origin.
+  void start(const Vector3d& p, bool approx = true) {
+    sm = std::make_unique<LandingStateMachine>(cfg);
+    in.vehicle.position_w = p;
+    in.vehicle.stamp_s = t;
+    sm->start(t, in.vehicle, approx ? std::optional<Vector2d>(Vector2d::Zero()) : std::nullopt);
+  }
+  // The pad seen with a horizontal error `err` from the vehicle (pad - vehicle).
+  void seeWithError(const Vector2d& err) {
+    seeing = true;
+    pad_xy = in.vehicle.position_w.head<2>() + err;
+  }
+  void see(const Vector2d& xy) {
+    seeing = true;
+    pad_xy = xy;
+  }
+  void blind() { seeing = false; }
+  void range(double h, double v = 0.0) {
+    ranging = true;
+    range_h = h;
+    range_v = v;
+  }
+  void noRange() { ranging = false; }
+  double altitude() const { return in.vehicle.position_w.z() - kDeckZ; }
+
+  const GuidanceOutput& step() {
+    t += kDt;
+    in.stamp_s = t;
+    in.vehicle.stamp_s = t;
+    if (seeing) {
+      in.pad.valid = true;
+      in.pad.stamp_s = t;
+      in.pad.position_w = Vector3d(pad_xy.x(), pad_xy.y(), kDeckZ);
+    }  // else: the last observation just ages
+    if (ranging) {
+      in.range.valid = true;
+      in.range.stale = false;
+      in.range.stamp_s = t;
+      in.range.height_m = range_h;
+      in.range.velocity_mps = range_v;
+    } else {
+      in.range.valid = false;
+      in.range.stale = true;
+    }
+    out = sm->step(in);
+    if (follow && !out.setpoint.motor_cut) in.vehicle.position_w = out.setpoint.position_w;
+    return out;
+  }
+  // Step until `pred` or max_s; returns whether pred became true.
+  bool runUntil(const std::function<bool()>& pred, double max_s) {
+    for (double s = 0; s < max_s; s += kDt) {
+      step();
+      if (pred()) return true;
+    }
+    return false;
+  }
+  bool runUntilState(LandingState s, double max_s) {
+    return runUntil([&] { return sm->state() == s; }, max_s);
+  }
+  LandingState state() const { return sm->state(); }
+  const deckland::Transition& last() const { return sm->log().back(); }
+};
+
+// Put a rig in each state, pad aligned, vehicle following.
+void toHolding(Rig& r, double altitude = 3.0) {
+  r.start(Vector3d(0.0, 0.0, kDeckZ + altitude));
+  r.seeWithError(Vector2d(0.5, 0.0));  // misaligned: stays in holding
+  r.step();
+  ASSERT_EQ(r.state(), LandingState::kHolding);
+}
+void toDescending(Rig& r) {
+  toHolding(r, 3.0);
+  r.see(r.in.vehicle.position_w.head<2>());
+  ASSERT_TRUE(r.runUntilState(LandingState::kDescending, 1.0));
+}
+void toAscending(Rig& r) {
+  toHolding(r, 2.0);
+  r.blind();
+  r.in.pad.stamp_s = r.t - r.cfg.landing.pad_timeout_s;  // the last observation expires now
+  ASSERT_TRUE(r.runUntilState(LandingState::kAscending, 2.0));
+}
+void toInspection(Rig& r) {
+  r.start(Vector3d(0.0, 0.0, kDeckZ + r.cfg.landing.max_tracking_altitude_m));
+  r.step();
+  ASSERT_EQ(r.state(), LandingState::kInspection);
+}
+void toCompensation(Rig& r) {
+  toHolding(r, r.cfg.landing.min_tracking_altitude_m);
+  r.range(r.cfg.landing.min_tracking_altitude_m);
+  r.see(r.in.vehicle.position_w.head<2>());
+  ASSERT_TRUE(r.runUntilState(LandingState::kCompensation, 1.0));
+}
+void toLanding(Rig& r) {
+  toCompensation(r);
+  r.follow = false;
+  r.range(0.3, -0.2);
+  r.step();
+  ASSERT_EQ(r.state(), LandingState::kLanding);
+}
+
+Situation seenAt(double err, double altitude) {
+  Situation s;
+  s.pad_seen = true;
+  s.horizontal_error_m = Vector2d(err, 0.0);
+  s.altitude_m = altitude;
+  s.range_ok = true;
+  s.rel_height_m = altitude;
+  return s;
+}
+
+}  // namespace
+
+// --- names ----------------------------------------------------------------------------------------
+
+TEST(StateMachineNames, LowerCaseAndRoundTrip) {
+  const char* expected[] = {"initialization", "inspection",   "holding", "descending",
+                            "ascending",      "compensation", "landing"};
+  ASSERT_EQ(deckland::allLandingStates().size(), 7u);
+  for (std::size_t i = 0; i < 7; ++i) {
+    const LandingState s = deckland::allLandingStates()[i];
+    EXPECT_STREQ(deckland::toString(s), expected[i]);
+    EXPECT_EQ(deckland::landingStateFromString(expected[i]), s);
+  }
+  EXPECT_FALSE(deckland::landingStateFromString("Holding").has_value());
+  EXPECT_FALSE(deckland::landingStateFromString("").has_value());
+}
+
+// --- predicates -----------------------------------------------------------------------------------
+
+TEST(StateMachinePredicates, AlignmentHasHysteresis) {
+  const StateMachineParams p;
+  EXPECT_TRUE(tr::aligned(seenAt(p.align_enter_m - 0.01, 2), p));
+  EXPECT_FALSE(tr::aligned(seenAt(p.align_enter_m + 0.01, 2), p));
+  EXPECT_FALSE(tr::misaligned(seenAt(p.align_exit_m - 0.01, 2), p));  // between: neither
+  EXPECT_TRUE(tr::misaligned(seenAt(p.align_exit_m + 0.01, 2), p));
+  Situation lost = seenAt(0.0, 2);
+  lost.pad_seen = false;
+  EXPECT_FALSE(tr::aligned(lost, p));
+  EXPECT_FALSE(tr::misaligned(lost, p));
+  EXPECT_TRUE(tr::padLost(lost, p));
+  EXPECT_FALSE(tr::padSeen(lost, p));
+}
+
+TEST(StateMachinePredicates, Altitudes) {
+  const StateMachineParams p;
+  const double lo = p.min_tracking_altitude_m, tol = p.altitude_tolerance_m;
+  EXPECT_TRUE(tr::aboveMinTrackingAltitude(seenAt(0, lo + tol + 0.01), p));
+  EXPECT_TRUE(tr::atMinTrackingAltitude(seenAt(0, lo + tol - 0.01), p));
+  EXPECT_TRUE(tr::atMaxTrackingAltitude(seenAt(0, p.max_tracking_altitude_m - tol + 0.01), p));
+  EXPECT_FALSE(tr::atMaxTrackingAltitude(seenAt(0, p.max_tracking_altitude_m - tol - 0.01), p));
+  EXPECT_TRUE(tr::holdingToDescending(seenAt(0.05, 3.0), p));
+  EXPECT_FALSE(tr::holdingToDescending(seenAt(0.05, lo), p));
+  EXPECT_FALSE(tr::holdingToDescending(seenAt(0.2, 3.0), p));
+  EXPECT_TRUE(tr::holdingToCompensation(seenAt(0.05, lo), p));
+  Situation backing_off = seenAt(0.05, lo);
+  backing_off.hold_altitude_m = lo + p.abort_backoff_m;  // after an abort: climb first
+  EXPECT_FALSE(tr::holdingToCompensation(backing_off, p));
+  Situation no_range = seenAt(0.05, lo);
+  no_range.range_ok = false;
+  EXPECT_FALSE(tr::holdingToCompensation(no_range, p));
+  EXPECT_FALSE(tr::rangeUsable(no_range, p));
+}
+
+TEST(StateMachinePredicates, InitialPointAndAscendTimeout) {
+  const StateMachineParams p;
+  Situation s = seenAt(0, p.max_tracking_altitude_m);
+  s.distance_to_target_m = p.position_tolerance_m - 0.01;
+  EXPECT_TRUE(tr::reachedInitialPoint(s, p));
+  s.distance_to_target_m = p.position_tolerance_m + 0.01;
+  EXPECT_FALSE(tr::reachedInitialPoint(s, p));
+  s.distance_to_target_m = 0;
+  s.altitude_m = 2.0;
+  EXPECT_FALSE(tr::reachedInitialPoint(s, p));
+  s.pad_seen = false;
+  s.time_in_state_s = p.ascend_timeout_s - 0.01;
+  EXPECT_FALSE(tr::ascendTimedOut(s, p));
+  s.time_in_state_s = p.ascend_timeout_s;
+  EXPECT_TRUE(tr::ascendTimedOut(s, p));
+}
+
+TEST(StateMachinePredicates, LandingAndTouchdown) {
+  const StateMachineParams p;
+  Situation s = seenAt(0.05, 0.3);
+  s.rel_height_m = p.landing_height_m - 0.01;
+  EXPECT_TRUE(tr::closeToDeck(s, p));
+  EXPECT_TRUE(tr::deckLevel(s, p));
+  EXPECT_TRUE(tr::compensationToLanding(s, p));
+  s.deck_roll_rad = p.max_deck_roll_rad + 0.01;
+  EXPECT_FALSE(tr::deckLevel(s, p));
+  EXPECT_FALSE(tr::compensationToLanding(s, p));
+  s.deck_roll_rad = 0;
+  s.deck_pitch_rad = -p.max_deck_pitch_rad - 0.01;
+  EXPECT_FALSE(tr::compensationToLanding(s, p));
+  s.deck_pitch_rad = std::nan("");  // unknown tilt is never level
+  EXPECT_FALSE(tr::deckLevel(s, p));
+  s.deck_pitch_rad = 0;
+  s.rel_height_m = p.landing_height_m + 0.01;
+  EXPECT_FALSE(tr::compensationToLanding(s, p));
+
+  s.rel_height_m = p.cut_height_m - 0.01;
+  s.rel_velocity_mps = -0.2;
+  EXPECT_TRUE(tr::touchdownCheck(s, p).all());
+  EXPECT_EQ(tr::touchdownCheck(s, p).failed(), "");
+  s.rel_velocity_mps = -p.max_touchdown_speed_mps - 0.01;
+  EXPECT_FALSE(tr::touchdownCheck(s, p).all());
+  EXPECT_EQ(tr::touchdownCheck(s, p).failed(), "too fast");
+}
+
+// --- transitions, through the machine -------------------------------------------------------------
+
+TEST(StateMachineTransitions, InitializationClimbsThenInspectsWhenPadUnseen) {
+  Rig r;
+  r.start(Vector3d(-3.0, 2.0, 1.0));
+  // Climbing and flying to the approximate pad: stays in initialization until there.
+  r.step();
+  EXPECT_EQ(r.state(), LandingState::kInitialization);
+  EXPECT_GT(r.out.setpoint.position_w.z(), 1.0);
+  ASSERT_TRUE(r.runUntilState(LandingState::kInspection, 30.0));
+  EXPECT_EQ(r.last().from, LandingState::kInitialization);
+  EXPECT_NEAR(r.altitude(), r.cfg.landing.max_tracking_altitude_m,
+              r.cfg.landing.altitude_tolerance_m);
+  EXPECT_LE(r.sm->situation().distance_to_target_m, r.cfg.landing.position_tolerance_m);
+}
+
+TEST(StateMachineTransitions, InitializationToHoldingWhenPadSeen) {
+  Rig r;
+  r.start(Vector3d(-3.0, 2.0, 1.0));
+  r.step();
+  r.see(Vector2d(-2.5, 2.0));
+  r.step();
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_EQ(r.sm->log()[1].from, LandingState::kInitialization);
+  EXPECT_EQ(r.sm->log()[1].reason, "pad seen");
+}
+
+TEST(StateMachineTransitions, InspectionCirclesAtFixedHeightUntilSeen) {
+  Rig r;
+  toInspection(r);
+  double prev_r = 0;
+  for (int k = 0; k < 1500; ++k) {
+    r.step();
+    ASSERT_EQ(r.state(), LandingState::kInspection);
+    EXPECT_NEAR(r.out.setpoint.position_w.z(), kDeckZ + r.cfg.landing.max_tracking_altitude_m,
+                1e-9);
+    const double radius = r.out.setpoint.position_w.head<2>().norm();
+    EXPECT_GE(radius, prev_r - 1e-9);  // circles of growing radius around the approximate pad
+    prev_r = radius;
+  }
+  EXPECT_GT(prev_r, r.cfg.inspection.start_radius_m + r.cfg.inspection.radius_step_m);
+  r.see(Vector2d(3.0, 1.0));
+  r.step();
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_EQ(r.last().from, LandingState::kInspection);
+}
+
+TEST(StateMachineTransitions, HoldingToDescendingAndBack) {
+  Rig r;
+  toHolding(r, 3.0);
+  // Misaligned (0.5 m): holding tracks, does not descend.
+  for (int k = 0; k < 5; ++k) {
+    r.seeWithError(Vector2d(0.5, 0.0));
+    r.step();
+    EXPECT_EQ(r.state(), LandingState::kHolding);
+  }
+  r.seeWithError(Vector2d(0.05, 0.0));
+  r.step();
+  EXPECT_EQ(r.state(), LandingState::kDescending);
+  EXPECT_EQ(r.last().reason, "aligned above the minimum tracking altitude");
+  // Descending moves the altitude waypoint down while tracking...
+  const double z0 = r.in.vehicle.position_w.z();
+  for (int k = 0; k < 10; ++k) {
+    r.seeWithError(Vector2d(0.05, 0.0));
+    r.step();
+  }
+  EXPECT_LT(r.in.vehicle.position_w.z(), z0);
+  // ...and misaligned goes back to holding.
+  r.seeWithError(Vector2d(0.0, r.cfg.landing.align_exit_m + 0.05));
+  r.step();
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_EQ(r.last().from, LandingState::kDescending);
+  EXPECT_NE(r.last().reason.find("misaligned"), std::string::npos);
+  EXPECT_EQ(r.sm->aborts(), 0);  // not an abort: the landing attempt had not started
+}
+
+TEST(StateMachineTransitions, DescendingEndsInHoldingAtMinimumAltitude) {
+  Rig r;
+  toDescending(r);
+  ASSERT_TRUE(r.runUntilState(LandingState::kHolding, 20.0));
+  EXPECT_EQ(r.last().reason, "reached the minimum tracking altitude");
+  EXPECT_NEAR(r.altitude(), r.cfg.landing.min_tracking_altitude_m,
+              r.cfg.landing.altitude_tolerance_m + 1e-9);
+  // Without a usable range it holds there, tracking.
+  for (int k = 0; k < 100; ++k) r.step();
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_NEAR(r.altitude(), r.cfg.landing.min_tracking_altitude_m, 1e-6);
+}
+
+TEST(StateMachineTransitions, DescendingToAscendingWhenLost) {
+  Rig r;
+  toDescending(r);
+  r.blind();
+  ASSERT_TRUE(r.runUntil([&] { return r.state() != LandingState::kDescending; }, 2.0));
+  EXPECT_EQ(r.state(), LandingState::kAscending);
+  EXPECT_EQ(r.last().reason, "pad lost");
+  EXPECT_GT(r.sm->situation().pad_age_s, r.cfg.landing.pad_timeout_s);
+}
+
+TEST(StateMachineTransitions, HoldingToAscendingAndBack) {
+  Rig r;
+  toAscending(r);
+  EXPECT_EQ(r.last().from, LandingState::kHolding);
+  const double z0 = r.in.vehicle.position_w.z();
+  for (int k = 0; k < 50; ++k) r.step();
+  EXPECT_GT(r.in.vehicle.position_w.z(), z0);  // back up towards the maximum tracking altitude
+  r.seeWithError(Vector2d(0.4, 0.0));
+  r.step();
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_EQ(r.last().reason, "pad seen again");
+}
+
+TEST(StateMachineTransitions, AscendingToInspectionAfterTimeout) {
+  Rig r;
+  toAscending(r);
+  const double entered = r.last().stamp_s;
+  ASSERT_TRUE(r.runUntilState(LandingState::kInspection, 30.0));
+  EXPECT_NEAR(r.last().stamp_s - entered, r.cfg.landing.ascend_timeout_s, 2 * kDt);
+  EXPECT_EQ(r.last().from, LandingState::kAscending);
+}
+
+TEST(StateMachineTransitions, HoldingToCompensationAndBack) {
+  Rig r;
+  toHolding(r, r.cfg.landing.min_tracking_altitude_m);
+  r.seeWithError(Vector2d(0.02, 0.0));
+  // Aligned at the minimum altitude but no range: holding.
+  for (int k = 0; k < 10; ++k) r.step();
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  r.range(1.0);
+  r.step();
+  EXPECT_EQ(r.state(), LandingState::kCompensation);
+  EXPECT_EQ(r.last().reason, "aligned at the minimum tracking altitude with a usable range");
+  // Misaligned in compensation: back up to holding, an abort.
+  r.seeWithError(Vector2d(r.cfg.landing.align_exit_m + 0.1, 0.0));
+  r.step();
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_EQ(r.last().from, LandingState::kCompensation);
+  EXPECT_EQ(r.sm->aborts(), 1);
+  EXPECT_EQ(r.last().reason.rfind("abort 1: misaligned in compensation", 0), 0u);
+  // The hold altitude is above the minimum by the back-off: it climbs (the pad kept between
+  // aligned and misaligned, so that it holds).
+  const double z0 = r.in.vehicle.position_w.z();
+  for (int k = 0; k < 200; ++k) {
+    r.seeWithError(Vector2d(0.5 * (r.cfg.landing.align_enter_m + r.cfg.landing.align_exit_m), 0));
+    r.step();
+    ASSERT_EQ(r.state(), LandingState::kHolding);
+  }
+  EXPECT_NEAR(r.altitude(), r.cfg.landing.min_tracking_altitude_m + r.cfg.landing.abort_backoff_m,
+              1e-6);
+  EXPECT_GT(r.in.vehicle.position_w.z(), z0);
+}
+
+TEST(StateMachineTransitions, CompensationToAscendingWhenLost) {
+  Rig r;
+  toCompensation(r);
+  r.blind();
+  ASSERT_TRUE(r.runUntil([&] { return r.state() != LandingState::kCompensation; }, 2.0));
+  EXPECT_EQ(r.state(), LandingState::kAscending);
+  EXPECT_EQ(r.sm->aborts(), 1);
+}
+
+TEST(StateMachineTransitions, CompensationDescendsWithEq5AndLands) {
+  Rig r;
+  toCompensation(r);
+  r.follow = false;
+  r.range(0.8, -0.2);
+  r.step();
+  ASSERT_EQ(r.state(), LandingState::kCompensation);
+  const auto cmd = deckland::verticalCompensation(r.cfg.vertical, 0.8, -0.2,
+                                                  r.in.vehicle.position_w.z());
+  EXPECT_NEAR(r.out.setpoint.position_w.z(), cmd.position_z_m, 1e-12);
+  EXPECT_NEAR(r.out.setpoint.velocity_ff_w.z(), cmd.velocity_mps, 1e-12);
+  EXPECT_LT(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z());
+  // Deck tilted: close to the deck it waits at landing_height_m instead of landing.
+  r.in.pad.deck_roll_rad = r.cfg.landing.max_deck_roll_rad + 0.05;
+  r.range(0.25, 0.0);
+  r.step();
+  EXPECT_EQ(r.state(), LandingState::kCompensation);
+  EXPECT_GT(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z());  // back up to 0.35 m
+  // Level again: landing.
+  r.in.pad.deck_roll_rad = 0.0;
+  r.step();
+  EXPECT_EQ(r.state(), LandingState::kLanding);
+  EXPECT_EQ(r.last().reason, "close to the deck, deck level, aligned");
+  // Below the cut height with everything in order: motor cut.
+  r.range(0.08, -0.25);
+  r.step();
+  EXPECT_TRUE(r.out.setpoint.motor_cut);
+  EXPECT_TRUE(r.out.landed);
+  EXPECT_EQ(r.last().reason.rfind("motor cut", 0), 0u);
+  // Latched, whatever comes next.
+  r.blind();
+  r.noRange();
+  for (int k = 0; k < 50; ++k) EXPECT_TRUE(r.step().setpoint.motor_cut);
+}
+
+TEST(StateMachineTransitions, CompensationAbortsWhenRangeGoesStale) {
+  Rig r;
+  toCompensation(r);
+  r.noRange();
+  r.step();
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_EQ(r.last().reason, "abort 1: range stale or invalid in compensation");
+}
+
+// --- the motor cut and its conditions -------------------------------------------------------------
+
+struct CutCase {
+  const char* name;
+  std::function<void(Rig&)> spoil;
+  LandingState to;
+};
+
+class StateMachineNoCut : public ::testing::TestWithParam<CutCase> {};
+
+TEST_P(StateMachineNoCut, WhenAnyLandingConditionFails) {
+  Rig r;
+  toLanding(r);
+  r.range(0.07, -0.2);  // below the cut height
+  GetParam().spoil(r);
+  r.step();
+  EXPECT_FALSE(r.out.setpoint.motor_cut);
+  EXPECT_FALSE(r.out.landed);
+  EXPECT_EQ(r.state(), GetParam().to);
+  EXPECT_EQ(r.sm->aborts(), 1);
+  // Aborted upward.
+  for (int k = 0; k < 20; ++k) {
+    r.step();
+    EXPECT_FALSE(r.out.setpoint.motor_cut);
+  }
+  EXPECT_GE(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Conditions, StateMachineNoCut,
+    ::testing::Values(
+        CutCase{"not_aligned",
+                [](Rig& r) { r.seeWithError(Vector2d(r.cfg.landing.touchdown_align_m + 0.03, 0)); },
+                LandingState::kHolding},
+        CutCase{"deck_roll",
+                [](Rig& r) { r.in.pad.deck_roll_rad = r.cfg.landing.max_deck_roll_rad + 0.01; },
+                LandingState::kHolding},
+        CutCase{"deck_pitch",
+                [](Rig& r) { r.in.pad.deck_pitch_rad = -r.cfg.landing.max_deck_pitch_rad - 0.01; },
+                LandingState::kHolding},
+        CutCase{"too_fast",
+                [](Rig& r) { r.range(0.07, -r.cfg.landing.max_touchdown_speed_mps - 0.1); },
+                LandingState::kHolding},
+        CutCase{"range_stale", [](Rig& r) { r.noRange(); }, LandingState::kHolding},
+        CutCase{"pad_lost",
+                [](Rig& r) {
+                  r.blind();
+                  r.in.pad.stamp_s = r.t - r.cfg.landing.pad_timeout_s;
+                },
+                LandingState::kAscending},
+        CutCase{"pad_invalid",
+                [](Rig& r) {
+                  r.blind();
+                  r.in.pad.valid = false;
+                },
+                LandingState::kAscending},
+        CutCase{"pad_nan",
+                [](Rig& r) {
+                  r.blind();
+                  r.in.pad.position_w.x() = std::nan("");
+                },
+                LandingState::kAscending}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(StateMachineLanding, AbortsWhenDeckTiltsAboveTheCutHeight) {
+  Rig r;
+  toLanding(r);
+  r.in.pad.deck_pitch_rad = r.cfg.landing.max_deck_pitch_rad + 0.02;
+  r.step();
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_EQ(r.last().reason, "abort 1: deck roll or pitch over the limit in landing");
+}
+
+// --- stale data in each state: a safe action, never a blind descent -------------------------------
+
+class StateMachineStale : public ::testing::TestWithParam<LandingState> {};
+
+TEST_P(StateMachineStale, DataGoingStaleNeverDescends) {
+  Rig r;
+  switch (GetParam()) {
+    case LandingState::kInitialization:
+      r.start(Vector3d(-2.0, 1.0, 1.0));
+      r.step();
+      break;
+    case LandingState::kInspection: toInspection(r); break;
+    case LandingState::kHolding: toHolding(r, 2.0); break;
+    case LandingState::kDescending: toDescending(r); break;
+    case LandingState::kAscending: toAscending(r); break;
+    case LandingState::kCompensation: toCompensation(r); break;
+    case LandingState::kLanding: toLanding(r); break;
+  }
+  ASSERT_EQ(r.state(), GetParam());
+  r.follow = true;
+  r.blind();
+  r.noRange();
+  // The last pad observation is usable until pad_timeout_s; from then on the data is stale.
+  const double stale_at = r.in.pad.stamp_s + r.cfg.landing.pad_timeout_s;
+  while (r.t + kDt <= stale_at) r.step();
+  const double z_start = r.in.vehicle.position_w.z();
+  for (int k = 0; k < 400; ++k) {
+    const double z = r.in.vehicle.position_w.z();
+    r.step();
+    EXPECT_GE(r.out.setpoint.position_w.z(), z - 1e-9)
+        << "descent with stale data in " << deckland::toString(r.state()) << " at k=" << k;
+    EXPECT_FALSE(r.out.setpoint.motor_cut);
+  }
+  EXPECT_GE(r.in.vehicle.position_w.z(), z_start);
+  // Ends climbing or searching at the maximum tracking altitude.
+  const LandingState s = r.state();
+  EXPECT_TRUE(s == LandingState::kAscending || s == LandingState::kInspection ||
+              s == LandingState::kInitialization)
+      << deckland::toString(s);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllStates, StateMachineStale,
+                         ::testing::ValuesIn(deckland::allLandingStates()),
+                         [](const auto& info) { return std::string(deckland::toString(info.param)); });
+
+TEST(StateMachineStale, RangeStaleAtMinimumAltitudeHolds) {
+  Rig r;
+  toCompensation(r);
+  r.noRange();
+  for (int k = 0; k < 100; ++k) {
+    const double z = r.in.vehicle.position_w.z();
+    r.step();
+    EXPECT_GE(r.out.setpoint.position_w.z(), z - 1e-9);
+    EXPECT_NE(r.state(), LandingState::kCompensation);
+  }
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+}
+
+TEST(StateMachineStale, InvalidVehicleStateHoldsTheSetpoint) {
+  Rig r;
+  toDescending(r);
+  const Vector3d sp = r.out.setpoint.position_w;
+  const auto n = r.sm->log().size();
+  r.in.vehicle.position_w.z() = std::nan("");
+  r.follow = false;
+  r.step();
+  EXPECT_FALSE(r.out.input_ok);
+  EXPECT_EQ(r.out.setpoint.position_w, sp);
+  EXPECT_EQ(r.sm->log().size(), n);
+  EXPECT_FALSE(r.out.setpoint.motor_cut);
+}
+
+// --- aborts and giving up -------------------------------------------------------------------------
+
+TEST(StateMachineAborts, GivesUpAfterMaxAborts) {
+  LandingConfig c;
+  c.landing.max_aborts = 3;
+  Rig r(c);
+  toCompensation(r);
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    // Misaligned: abort.
+    r.seeWithError(Vector2d(1.0, 0.0));
+    r.step();
+    EXPECT_EQ(r.sm->aborts(), attempt);
+    if (attempt < 3) {
+      EXPECT_FALSE(r.sm->gaveUp());
+      // Realign: holding -> descending -> holding -> compensation again.
+      r.follow = true;
+      r.see(r.in.vehicle.position_w.head<2>());
+      ASSERT_TRUE(r.runUntilState(LandingState::kCompensation, 30.0)) << attempt;
+    }
+  }
+  EXPECT_TRUE(r.sm->gaveUp());
+  EXPECT_TRUE(r.out.gave_up);
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_NE(r.last().reason.find("gave up after 3 aborts"), std::string::npos);
+  // Perfect conditions from now on: it stays at the safe altitude, no transition, no cut.
+  const auto n = r.sm->log().size();
+  r.see(r.in.vehicle.position_w.head<2>());
+  r.range(0.05, 0.0);
+  for (int k = 0; k < 1000; ++k) {
+    r.step();
+    EXPECT_FALSE(r.out.setpoint.motor_cut);
+  }
+  EXPECT_EQ(r.sm->log().size(), n);
+  EXPECT_NEAR(r.altitude(), c.landing.max_tracking_altitude_m, 1e-6);
+}
+
+// --- the log, the time in each state, the live approximate pad -------------------------------------
+
+TEST(StateMachineLog, EveryTransitionLoggedAndTimeAccounted) {
+  Rig r;
+  r.start(Vector3d(-2.0, 1.0, 1.0));
+  r.runUntilState(LandingState::kInspection, 30);
+  r.see(Vector2d(1.0, 1.0));
+  r.runUntilState(LandingState::kDescending, 5);
+  r.blind();
+  r.runUntilState(LandingState::kAscending, 5);
+  const auto& log = r.sm->log();
+  ASSERT_GE(log.size(), 5u);
+  EXPECT_EQ(log[0].from, LandingState::kInitialization);  // the start
+  EXPECT_EQ(log[0].to, LandingState::kInitialization);
+  LandingState at = LandingState::kInitialization;
+  for (std::size_t i = 1; i < log.size(); ++i) {
+    EXPECT_EQ(log[i].from, at) << i;
+    EXPECT_FALSE(log[i].reason.empty()) << i;
+    EXPECT_GE(log[i].stamp_s, log[i - 1].stamp_s) << i;
+    at = log[i].to;
+  }
+  EXPECT_EQ(at, r.state());
+  const auto& times = r.sm->timeInStates();
+  EXPECT_NEAR(std::accumulate(times.begin(), times.end(), 0.0), r.t, 1e-9);
+  EXPECT_GT(times[static_cast<std::size_t>(LandingState::kInspection)], 0.0);
+  EXPECT_GT(times[static_cast<std::size_t>(LandingState::kInitialization)], 0.0);
+}
+
+TEST(StateMachineApproxPad, InitializationAndInspectionFollowTheLiveEstimate) {
+  Rig r;
+  r.start(Vector3d(0.0, 0.0, 1.0));
+  for (int k = 0; k < 20; ++k) r.step();
+  r.sm->setApproximatePad(Vector2d(5.0, -3.0));
+  ASSERT_TRUE(r.runUntilState(LandingState::kInspection, 30.0));
+  EXPECT_LE(r.sm->situation().distance_to_target_m, r.cfg.landing.position_tolerance_m);
+  for (int k = 0; k < 100; ++k) r.step();
+  r.sm->setApproximatePad(Vector2d(6.0, -3.0));  // the vessel moved
+  r.step();
+  const double radius = (r.out.setpoint.position_w.head<2>() - Vector2d(6.0, -3.0)).norm();
+  // Still on the first circles, now around the new centre.
+  EXPECT_GE(radius, r.cfg.inspection.start_radius_m - 1e-9);
+  EXPECT_LE(radius, r.cfg.inspection.start_radius_m + r.cfg.inspection.radius_step_m);
+}

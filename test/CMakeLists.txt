@@ -34,3 +34,6 @@ endif()
 if(DECKLAND_WITH_ROS)
   deckland_add_gtest(test_ros_conversions RosConversionsTest.cpp LIBS deckland_ros)
 endif()
+
+# Range filter, guidance, state machine, missions (issue 3 and issue 2 item 7).
+deckland_add_gtest(test_guidance RangeFilterTest.cpp GuidanceLawsTest.cpp PbvsTest.cpp StateMachineTest.cpp)

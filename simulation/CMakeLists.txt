@@ -1,1 +1,29 @@
 # The simulator: a user of libdeckland exactly like the robot (Bullet, OSMesa, sea and sensors).
+find_package(PkgConfig REQUIRED)
+# Debian's BulletConfig.cmake has relative paths: use its pkg-config file.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+find_package(yaml-cpp REQUIRED)
+find_package(PNG REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
+find_library(OSMESA_LIBRARY OSMesa REQUIRED)
+
+# deckland_sim_core: sea, Bullet world, autopilot model, sensors, renderer, runs and campaigns.
+add_library(deckland_sim_core STATIC
+  src/scenario.cpp
+  src/sea.cpp
+  src/autopilot.cpp
+  src/world.cpp
+  src/sensors.cpp
+  src/renderer.cpp
+)
+target_include_directories(deckland_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(deckland_sim_core SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR})
+target_compile_options(deckland_sim_core PRIVATE -Wall -Wextra)
+target_compile_definitions(deckland_sim_core PRIVATE
+  DECKLAND_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+  DECKLAND_SIM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
+target_link_libraries(deckland_sim_core
+  PUBLIC deckland::deckland
+  PRIVATE yaml-cpp PkgConfig::BULLET ${OSMESA_LIBRARY} PNG::PNG nlohmann_json::nlohmann_json)

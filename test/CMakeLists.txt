@@ -14,3 +14,12 @@ function(deckland_add_gtest name)
 endfunction()
 
 deckland_add_gtest(test_core PadLayoutTest.cpp CameraModelTest.cpp TagFamilyTest.cpp)
+
+# The simulator (simulation/): scenario, sea, Bullet world, sensors, renderer, runs, campaigns.
+if(DECKLAND_WITH_SIM)
+  if(NOT TARGET apriltag::apriltag)
+    find_package(apriltag REQUIRED)
+  endif()
+  deckland_add_gtest(test_sim ScenarioTest.cpp SeaMotionTest.cpp BulletWorldTest.cpp
+                     RangefinderTest.cpp RenderTest.cpp LIBS deckland_sim_core apriltag::apriltag)
+endif()

@@ -1,0 +1,64 @@
+#pragma once
+/// \file
+/// \brief Offscreen camera (OSMesa, fixed-function OpenGL): 8-bit grey frames of the pad on its deck
+/// on the sea, with the intrinsics and plumb_bob distortion of the camera YAML.
+///
+/// The scene is rendered through an ideal pinhole camera with the same K (glFrustum from fx, fy, cx,
+/// cy, on a canvas large enough to hold every distorted pixel), then remapped through
+/// CameraModel::undistortToIdealPixel() with bilinear sampling: pixel (u, v) of the output is what
+/// the real, distorting lens shows. Tags are textured with deckland::tagBitmap() (nearest
+/// neighbour), so the detector sees the real codes. One OSMesa context a renderer; create
+/// renderers after fork(), never share one across processes.
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "deckland/camera_model.h"
+#include "deckland/pad_layout.h"
+
+namespace deckland::sim {
+
+/// An 8-bit grey image, row-major, row 0 on top.
+struct GrayImage {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> data;
+  std::uint8_t at(int u, int v) const { return data[static_cast<std::size_t>(v) * width + u]; }
+};
+
+struct RenderOptions {
+  Eigen::Vector2d deck_size_m{4.0, 3.0};  ///< grey deck around the pad
+  double noise_std = 0.0;                 ///< Gaussian pixel noise, grey levels
+  double blur_sigma_px = 0.0;             ///< Gaussian blur, pixels
+  std::uint64_t seed = 1;                 ///< noise stream
+};
+
+class Renderer {
+ public:
+  Renderer(const CameraModel& camera, const PadLayout& pad, const RenderOptions& options);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// The frame seen by a camera at wMc (camera_optical in the world) with the deck at wMd.
+  GrayImage render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d& wMd);
+
+  const CameraModel& camera() const { return camera_; }
+
+ private:
+  struct Gl;
+  CameraModel camera_;
+  PadLayout pad_;
+  RenderOptions opt_;
+  std::unique_ptr<Gl> gl_;
+  std::mt19937_64 rng_;
+};
+
+/// Write a grey image as an 8-bit PNG. Throws std::runtime_error when the file cannot be written.
+void writePng(const std::string& path, const GrayImage& image);
+
+}  // namespace deckland::sim

@@ -1,0 +1,134 @@
+#pragma once
+/// \file
+/// \brief The simulated world of one landing: the scenario YAML of ARCHITECTURE.md, typed.
+///
+/// Every key has a default (given here, in docs/simulation.md and below), so an empty file is the
+/// default scenario: the paper's sea (Pierson-Moskowitz, 7 m/s wind, 0.4-1.3 rad/s, 0.5 m peak to
+/// peak), its 70 cm pad, a vessel at rest. Unknown keys, wrong types, values out of range and paths
+/// that do not exist are refused with an InputError naming the file, line and key.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace deckland::sim {
+
+/// Sea state driving the deck (Pierson-Moskowitz spectrum, band-limited).
+struct SeaConfig {
+  double wind_speed_mps = 7.0;              ///< wind at 19.5 m, m/s, (0, 40]
+  std::array<double, 2> band_radps{{0.4, 1.3}};  ///< frequencies kept, rad/s, 0 < lo < hi <= 10
+  double heave_peak_to_peak_m = 0.5;        ///< highest minus lowest heave over the run, m, [0, 10]
+  double roll_amplitude_deg = 3.0;          ///< peak roll over the run, deg, [0, 30]
+  double pitch_amplitude_deg = 3.0;         ///< peak pitch over the run, deg, [0, 30]
+  int components = 64;                      ///< sinusoids in the sum, [1, 4096]
+};
+
+/// The vessel carrying the pad.
+struct VesselConfig {
+  double speed_mps = 0.0;        ///< forward speed along its heading, m/s, [0, 20]
+  double heading_deg = 0.0;      ///< heading of the bow (pad x axis), deg from map x (ENU), counter-clockwise
+  Eigen::Vector2d pad_start{0.0, 0.0};  ///< pad centre in the map frame at t = 0, m
+  double deck_height_m = 0.5;    ///< mean height of the pad surface above the map origin, m, [0.05, 20]
+  Eigen::Vector2d deck_size_m{4.0, 3.0};  ///< deck extent around the pad (x bow, y port), m
+  double gps_noise_m = 1.0;      ///< 1-sigma of the announced pad position (vessel GPS), m, [0, 20]
+  double gps_rate_hz = 5.0;      ///< rate of the announced pad position, Hz, (0, 100]
+  /// Constant error of the announced position (e.g. the GPS antenna is not at the pad), m.
+  Eigen::Vector2d pad_offset_m{0.0, 0.0};
+};
+
+/// Ultrasonic rangefinder (HC-SR04-like), looking down along the body's -z.
+struct RangefinderConfig {
+  double rate_hz = 30.0;       ///< (0, 1000]
+  double noise_m = 0.01;       ///< 1-sigma Gaussian noise, m, [0, 1]
+  double min_m = 0.02;         ///< readings below are reported as min_m, m
+  double max_m = 4.0;          ///< farthest echo, m; no echo reads `no_echo_m`
+  double spike_prob = 0.0;     ///< probability that a reading is a spike (uniform in [min, max]), [0, 1]
+  double dropout_prob = 0.0;   ///< probability that a reading has no echo, [0, 1]
+  double cone_deg = 15.0;      ///< full opening angle of the beam, deg, [0, 60]
+  /// The reading when there is no echo: "max" (max_m, HC-SR04 timeout) or "zero".
+  std::string no_echo = "max";
+  Eigen::Vector3d position_b{0.0, 0.0, -0.05};  ///< sensor in base_link, m
+};
+
+/// The downward camera: intrinsics from the camera YAML, mounting and image effects here.
+struct CameraSimConfig {
+  double rate_hz = 30.0;       ///< camera_rate_hz, (0, 240]
+  Eigen::Vector3d position_b{0.05, 0.0, -0.06};  ///< camera_optical origin in base_link, m
+  /// Camera x (image right) is the body's -y and image down the body's -x (top of image forward).
+  double noise_std = 0.0;      ///< Gaussian pixel noise, grey levels, [0, 100]
+  double blur_sigma_px = 0.0;  ///< Gaussian blur, pixels, [0, 10]
+  int save_frames = 4;         ///< camera frames saved as PNG per run (single runs), [0, 1000]
+};
+
+/// The autopilot's state estimate as the pilot receives it.
+struct StateEstimateConfig {
+  std::string model = "mocap";  ///< "mocap" (indoor) or "gps" (outdoor)
+  double rate_hz = 50.0;        ///< (0, 1000]
+  /// mocap: white noise 1-sigma (m, m/s). gps: white noise plus a random walk bias (m, m/s)
+  /// of 1-sigma `bias_m` with correlation time `bias_tau_s`.
+  double position_noise_m = 0.002;
+  double velocity_noise_mps = 0.01;
+  double bias_m = 0.0;
+  double bias_tau_s = 30.0;
+  double attitude_noise_deg = 0.1;
+};
+
+/// The quadrotor (3DR IRIS-class) and its autopilot model.
+struct QuadConfig {
+  Eigen::Vector3d start{-6.0, 4.0, 0.0};  ///< base of the landing gear at t = 0, map frame, m
+  double start_yaw_deg = 0.0;
+  double mass_kg = 1.5;          ///< [0.1, 20]
+  double max_thrust_n = 30.0;    ///< all motors together, N (thrust to weight ~2), > m g
+  double motor_tau_s = 0.03;     ///< first-order motor lag, s, [0, 1]
+  double drag_coeff = 0.25;      ///< linear drag, N per m/s of air speed, [0, 10]
+  double max_speed_mps = 3.0;    ///< horizontal speed limit of the position controller, m/s
+  double max_tilt_deg = 30.0;    ///< attitude limit of the position controller, deg
+};
+
+/// Failures of the sensors and the weather.
+struct FaultsConfig {
+  double camera_drop_prob = 0.0;                   ///< probability a frame is lost, [0, 1]
+  std::vector<std::array<double, 2>> occlusions_s;  ///< [[t0, t1], ...], s: no image reaches the pilot
+  double latency_s = 0.0;                          ///< delay of camera and rangefinder data, s, [0, 2]
+  double gust_mps = 0.0;                           ///< 1-sigma of gusts around the wind, m/s, [0, 20]
+  Eigen::Vector2d wind_mps{0.0, 0.0};              ///< steady wind at the quad, m/s (map x, y)
+};
+
+/// One scenario file, resolved: paths are absolute, every value validated.
+struct Scenario {
+  std::uint64_t seed = 1;       ///< every random draw of the run derives from it
+  double time_limit_s = 240.0;  ///< (0, 36000]
+  double physics_rate_hz = 400.0;  ///< fixed Bullet step, Hz, [100, 5000]
+  double control_rate_hz = 30.0;   ///< pilot steps (setpoints), Hz, (0, 1000]
+  SeaConfig sea;
+  VesselConfig vessel;
+  std::string pad;      ///< absolute path of the pad YAML (default: <repo>/config/pad.yaml)
+  std::string camera;   ///< absolute path of the camera YAML (default: config/camera.yaml)
+  std::string mission;  ///< absolute path of the mission (default: config/land.mission)
+  CameraSimConfig camera_sim;
+  bool render = true;   ///< false: no images at all (faster, for pilots that do not need them)
+  RangefinderConfig rangefinder;
+  StateEstimateConfig state_estimate;
+  QuadConfig quad;
+  FaultsConfig faults;
+  std::string source;   ///< the scenario file ("" when built in code)
+
+  /// Ranges and consistency (also run by the loaders). Throws InputError naming the key.
+  void validate() const;
+};
+
+/// The folder holding deckland's config/ (the source tree at build time).
+std::string defaultConfigDir();
+
+/// Read a scenario file; relative paths resolve against its folder; the pad, camera and mission
+/// default to pad.yaml, camera.yaml and land.mission in `config_dir`. Throws InputError.
+Scenario loadScenario(const std::string& path, const std::string& config_dir = defaultConfigDir());
+/// The same from text; `dir` resolves relative paths, `name` stands for the file in messages.
+Scenario parseScenario(const std::string& yaml_text, const std::string& dir,
+                       const std::string& name = "<scenario>",
+                       const std::string& config_dir = defaultConfigDir());
+
+}  // namespace deckland::sim

@@ -1,0 +1,277 @@
+#include "deckland_sim/renderer.h"
+
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <png.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "deckland/tag_family.h"
+
+namespace deckland::sim {
+
+struct Renderer::Gl {
+  OSMesaContext ctx = nullptr;
+  int width = 0, height = 0;       // the ideal canvas
+  int u0 = 0, v0 = 0;              // pixel of the camera image at the canvas' top-left
+  std::vector<std::uint8_t> rgba;  // canvas, OSMesa's buffer (row 0 at the bottom)
+  std::vector<std::uint8_t> ideal; // grey canvas, row 0 on top
+  std::vector<float> map_u, map_v; // per output pixel: where in the canvas to sample
+  std::vector<GLuint> tag_tex;
+  GLuint sea_tex = 0;
+};
+
+namespace {
+
+void drawQuad(double x0, double y0, double x1, double y1, double z, double s_rep = 1.0,
+              double t_rep = 1.0) {
+  glBegin(GL_QUADS);
+  glNormal3d(0, 0, 1);
+  glTexCoord2d(0, 0);
+  glVertex3d(x0, y0, z);
+  glTexCoord2d(s_rep, 0);
+  glVertex3d(x1, y0, z);
+  glTexCoord2d(s_rep, t_rep);
+  glVertex3d(x1, y1, z);
+  glTexCoord2d(0, t_rep);
+  glVertex3d(x0, y1, z);
+  glEnd();
+}
+
+void loadMatrix(const Eigen::Matrix4d& m) { glLoadMatrixd(m.data()); }  // Eigen: column-major
+
+}  // namespace
+
+Renderer::Renderer(const CameraModel& camera, const PadLayout& pad, const RenderOptions& options)
+    : camera_(camera), pad_(pad), opt_(options), gl_(std::make_unique<Gl>()), rng_(options.seed) {
+  camera_.validate();
+  const int W = camera_.width_px, H = camera_.height_px;
+  // Where each distorted output pixel lies in the ideal image; the canvas covers all of them.
+  gl_->map_u.resize(static_cast<std::size_t>(W) * H);
+  gl_->map_v.resize(gl_->map_u.size());
+  double umin = 0, vmin = 0, umax = W - 1, vmax = H - 1;
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      const Eigen::Vector2d p = camera_.undistortToIdealPixel(Eigen::Vector2d(u, v));
+      gl_->map_u[static_cast<std::size_t>(v) * W + u] = static_cast<float>(p.x());
+      gl_->map_v[static_cast<std::size_t>(v) * W + u] = static_cast<float>(p.y());
+      umin = std::min(umin, p.x());
+      umax = std::max(umax, p.x());
+      vmin = std::min(vmin, p.y());
+      vmax = std::max(vmax, p.y());
+    }
+  umin = std::max(umin, -0.5 * W);
+  vmin = std::max(vmin, -0.5 * H);
+  umax = std::min(umax, 1.5 * W);
+  vmax = std::min(vmax, 1.5 * H);
+  gl_->u0 = static_cast<int>(std::floor(umin)) - 1;
+  gl_->v0 = static_cast<int>(std::floor(vmin)) - 1;
+  gl_->width = static_cast<int>(std::ceil(umax)) + 2 - gl_->u0;
+  gl_->height = static_cast<int>(std::ceil(vmax)) + 2 - gl_->v0;
+  for (std::size_t i = 0; i < gl_->map_u.size(); ++i) {
+    gl_->map_u[i] -= static_cast<float>(gl_->u0);
+    gl_->map_v[i] -= static_cast<float>(gl_->v0);
+  }
+  gl_->rgba.resize(static_cast<std::size_t>(gl_->width) * gl_->height * 4);
+  gl_->ideal.resize(static_cast<std::size_t>(gl_->width) * gl_->height);
+
+  gl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+  if (!gl_->ctx) throw std::runtime_error("OSMesa: cannot create a context");
+  if (!OSMesaMakeCurrent(gl_->ctx, gl_->rgba.data(), GL_UNSIGNED_BYTE, gl_->width, gl_->height))
+    throw std::runtime_error("OSMesa: cannot make the context current");
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  for (const TagSpec& t : pad_.tags) {
+    int n = 0;
+    const std::vector<std::uint8_t> bits = tagBitmap(pad_.family, t.id, &n);
+    GLuint tex = 0;
+    glGenTextures(1, &tex);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    // Row 0 of the bitmap is the top of the printed tag: texture t grows upwards, so flip rows.
+    std::vector<std::uint8_t> flipped(bits.size());
+    for (int r = 0; r < n; ++r)
+      std::copy_n(bits.begin() + static_cast<long>(r) * n, n, flipped.begin() + static_cast<long>(n - 1 - r) * n);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, n, n, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, flipped.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl_->tag_tex.push_back(tex);
+  }
+  {  // Sea: a fixed random ripple texture, repeated.
+    std::mt19937 r(7);
+    std::uniform_int_distribution<int> d(40, 110);
+    std::vector<std::uint8_t> sea(64 * 64);
+    for (auto& p : sea) p = static_cast<std::uint8_t>(d(r));
+    glGenTextures(1, &gl_->sea_tex);
+    glBindTexture(GL_TEXTURE_2D, gl_->sea_tex);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, 64, 64, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, sea.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  }
+}
+
+Renderer::~Renderer() {
+  if (gl_ && gl_->ctx) OSMesaDestroyContext(gl_->ctx);
+}
+
+GrayImage Renderer::render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d& wMd) {
+  Gl& g = *gl_;
+  OSMesaMakeCurrent(g.ctx, g.rgba.data(), GL_UNSIGNED_BYTE, g.width, g.height);
+  glViewport(0, 0, g.width, g.height);
+  glClearColor(0.5f, 0.5f, 0.5f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  // Projection: the ideal pinhole of K over the canvas' pixel edges.
+  const double n = 0.01, f = 1000.0;
+  const double fx = camera_.fx, fy = camera_.fy, cx = camera_.cx, cy = camera_.cy;
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  glFrustum((g.u0 - 0.5 - cx) / fx * n, (g.u0 + g.width - 0.5 - cx) / fx * n,
+            (cy - (g.v0 + g.height - 0.5)) / fy * n, (cy - (g.v0 - 0.5)) / fy * n, n, f);
+  // View: camera_optical (x right, y down, z forward) to GL eye (x right, y up, z backward).
+  glMatrixMode(GL_MODELVIEW);
+  Eigen::Matrix4d flip = Eigen::Matrix4d::Identity();
+  flip(1, 1) = -1;
+  flip(2, 2) = -1;
+  const Eigen::Matrix4d eMw = flip * wMc.inverse().matrix();
+  // Light: directional, from high above and a little to the side, fixed in the world.
+  loadMatrix(eMw);
+  glEnable(GL_LIGHTING);
+  glEnable(GL_LIGHT0);
+  const GLfloat light_dir[4] = {0.2f, 0.1f, 1.0f, 0.0f};
+  const GLfloat ambient[4] = {0.35f, 0.35f, 0.35f, 1.0f};
+  const GLfloat diffuse[4] = {0.7f, 0.7f, 0.7f, 1.0f};
+  glLightfv(GL_LIGHT0, GL_POSITION, light_dir);
+  glLightfv(GL_LIGHT0, GL_AMBIENT, ambient);
+  glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
+  glEnable(GL_COLOR_MATERIAL);
+  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  glEnable(GL_NORMALIZE);
+  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+  // Sea: a plane at z = 0 around the camera.
+  const Eigen::Vector3d cw = wMc.translation();
+  const double R = 300.0, rep = 2.0;  // texture repeats every 2 m
+  const double x0 = std::floor((cw.x() - R) / rep) * rep, y0 = std::floor((cw.y() - R) / rep) * rep;
+  glEnable(GL_TEXTURE_2D);
+  glBindTexture(GL_TEXTURE_2D, g.sea_tex);
+  glColor3f(1.0f, 1.0f, 1.0f);
+  drawQuad(x0, y0, x0 + 2 * R, y0 + 2 * R, 0.0, 2 * R / rep, 2 * R / rep);
+  glDisable(GL_TEXTURE_2D);
+  // Deck: a grey box whose top face is the pad surface (deck frame z = 0).
+  loadMatrix(eMw * wMd.matrix());
+  const double dx = opt_.deck_size_m.x() / 2, dy = opt_.deck_size_m.y() / 2, dz = 0.2;
+  glColor3f(0.45f, 0.45f, 0.45f);
+  drawQuad(-dx, -dy, dx, dy, -0.002);
+  glBegin(GL_QUADS);
+  glColor3f(0.3f, 0.3f, 0.3f);
+  const double xs[5] = {-dx, dx, dx, -dx, -dx}, ys[5] = {-dy, -dy, dy, dy, -dy};
+  for (int i = 0; i < 4; ++i) {
+    const double nx = (ys[i + 1] - ys[i]), ny = -(xs[i + 1] - xs[i]);
+    glNormal3d(nx, ny, 0);
+    glVertex3d(xs[i], ys[i], -0.002);
+    glVertex3d(xs[i], ys[i], -dz);
+    glVertex3d(xs[i + 1], ys[i + 1], -dz);
+    glVertex3d(xs[i + 1], ys[i + 1], -0.002);
+  }
+  glEnd();
+  // Pad: a white board, then each tag with its printed bitmap (quiet border included).
+  Eigen::Vector2d half = pad_.size_m / 2;
+  if (half.minCoeff() <= 0) {
+    half = Eigen::Vector2d::Zero();
+    for (const TagSpec& t : pad_.tags)
+      for (const Eigen::Vector3d& c : t.cornersInPad()) half = half.cwiseMax(c.head<2>().cwiseAbs() * 1.3);
+  }
+  glColor3f(0.95f, 0.95f, 0.95f);
+  drawQuad(-half.x(), -half.y(), half.x(), half.y(), -0.001);
+  const TagFamilyInfo info = *tagFamilyInfo(pad_.family);
+  glEnable(GL_TEXTURE_2D);
+  glColor3f(1.0f, 1.0f, 1.0f);
+  for (std::size_t i = 0; i < pad_.tags.size(); ++i) {
+    const TagSpec& t = pad_.tags[i];
+    const double h = 0.5 * t.size_m * info.printedOverBlack();
+    loadMatrix(eMw * wMd.matrix() * t.pMt().matrix());
+    glBindTexture(GL_TEXTURE_2D, g.tag_tex[i]);
+    drawQuad(-h, -h, h, h, 0.0);
+  }
+  glDisable(GL_TEXTURE_2D);
+  glDisable(GL_LIGHTING);
+  glFinish();
+  // Canvas to grey, row 0 on top.
+  for (int r = 0; r < g.height; ++r) {
+    const std::uint8_t* src = g.rgba.data() + static_cast<std::size_t>(g.height - 1 - r) * g.width * 4;
+    std::uint8_t* dst = g.ideal.data() + static_cast<std::size_t>(r) * g.width;
+    for (int c = 0; c < g.width; ++c) dst[c] = src[4 * c];  // grey scene: R = G = B
+  }
+  // Distortion: sample the ideal canvas where each real pixel looks.
+  GrayImage out;
+  out.width = camera_.width_px;
+  out.height = camera_.height_px;
+  out.data.resize(static_cast<std::size_t>(out.width) * out.height);
+  std::vector<float> fimg(out.data.size());
+  for (std::size_t i = 0; i < out.data.size(); ++i) {
+    const float u = std::clamp(g.map_u[i], 0.0f, static_cast<float>(g.width - 1.001));
+    const float v = std::clamp(g.map_v[i], 0.0f, static_cast<float>(g.height - 1.001));
+    const int iu = static_cast<int>(u), iv = static_cast<int>(v);
+    const float a = u - iu, b = v - iv;
+    const std::uint8_t* p = g.ideal.data() + static_cast<std::size_t>(iv) * g.width + iu;
+    fimg[i] = (1 - a) * (1 - b) * p[0] + a * (1 - b) * p[1] + (1 - a) * b * p[g.width] + a * b * p[g.width + 1];
+  }
+  if (opt_.blur_sigma_px > 0) {  // separable Gaussian
+    const int rad = static_cast<int>(std::ceil(3 * opt_.blur_sigma_px));
+    std::vector<float> k(2 * rad + 1);
+    float ks = 0;
+    for (int i = -rad; i <= rad; ++i) ks += k[i + rad] = std::exp(-0.5f * i * i / float(opt_.blur_sigma_px * opt_.blur_sigma_px));
+    for (float& x : k) x /= ks;
+    std::vector<float> tmp(fimg.size());
+    const int W = out.width, H = out.height;
+    for (int v = 0; v < H; ++v)
+      for (int u = 0; u < W; ++u) {
+        float s = 0;
+        for (int i = -rad; i <= rad; ++i) s += k[i + rad] * fimg[v * W + std::clamp(u + i, 0, W - 1)];
+        tmp[v * W + u] = s;
+      }
+    for (int v = 0; v < H; ++v)
+      for (int u = 0; u < W; ++u) {
+        float s = 0;
+        for (int i = -rad; i <= rad; ++i) s += k[i + rad] * tmp[std::clamp(v + i, 0, H - 1) * W + u];
+        fimg[v * W + u] = s;
+      }
+  }
+  std::normal_distribution<float> n01(0.0f, 1.0f);
+  const float ns = static_cast<float>(opt_.noise_std);
+  for (std::size_t i = 0; i < fimg.size(); ++i) {
+    const float x = fimg[i] + (ns > 0 ? ns * n01(rng_) : 0.0f);
+    out.data[i] = static_cast<std::uint8_t>(std::clamp(x + 0.5f, 0.0f, 255.0f));
+  }
+  return out;
+}
+
+void writePng(const std::string& path, const GrayImage& img) {
+  FILE* fp = std::fopen(path.c_str(), "wb");
+  if (!fp) throw std::runtime_error("cannot write " + path);
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    std::fclose(fp);
+    throw std::runtime_error("libpng failed on " + path);
+  }
+  png_init_io(png, fp);
+  png_set_IHDR(png, info, img.width, img.height, 8, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int r = 0; r < img.height; ++r)
+    png_write_row(png, const_cast<png_bytep>(img.data.data() + static_cast<std::size_t>(r) * img.width));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  std::fclose(fp);
+}
+
+}  // namespace deckland::sim

@@ -1,0 +1,83 @@
+#include "deckland_sim/sea.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace deckland::sim {
+
+namespace {
+constexpr double kG = 9.81;
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
+
+double piersonMoskowitz(double omega, double wind) {
+  const double alpha = 8.1e-3, beta = 0.74;
+  const double w0 = kG / wind;
+  return alpha * kG * kG / std::pow(omega, 5) * std::exp(-beta * std::pow(w0 / omega, 4));
+}
+
+SeaMotion::SeaMotion(const SeaConfig& sea, const VesselConfig& vessel, double duration_s,
+                     std::uint64_t seed)
+    : vessel_(vessel) {
+  std::mt19937_64 rng(seed ^ 0x5EA5EA5EA5EAULL);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const int n = sea.components;
+  const double lo = sea.band_radps[0], hi = sea.band_radps[1];
+  const double dw = (hi - lo) / n;
+  for (int i = 0; i < n; ++i) {
+    const double w = lo + (i + u01(rng)) * dw;  // jittered inside its bin: no exact period
+    omega_.push_back(w);
+    amp_.push_back(std::sqrt(2.0 * piersonMoskowitz(w, sea.wind_speed_mps) * dw));
+    phase_heave_.push_back(2 * kPi * u01(rng));
+    phase_roll_.push_back(2 * kPi * u01(rng));
+    phase_pitch_.push_back(2 * kPi * u01(rng));
+  }
+  // Scale on a 20 ms grid over the run.
+  double hmin = 1e300, hmax = -1e300, rmax = 0, pmax = 0;
+  const double T = std::max(duration_s, 1.0);
+  for (double t = 0; t <= T; t += 0.02) {
+    const double h = sum(phase_heave_, 1.0, t, nullptr);
+    hmin = std::min(hmin, h);
+    hmax = std::max(hmax, h);
+    rmax = std::max(rmax, std::abs(sum(phase_roll_, 1.0, t, nullptr)));
+    pmax = std::max(pmax, std::abs(sum(phase_pitch_, 1.0, t, nullptr)));
+  }
+  heave_scale_ = hmax > hmin ? sea.heave_peak_to_peak_m / (hmax - hmin) : 0.0;
+  roll_scale_ = rmax > 0 ? sea.roll_amplitude_deg * kPi / 180 / rmax : 0.0;
+  pitch_scale_ = pmax > 0 ? sea.pitch_amplitude_deg * kPi / 180 / pmax : 0.0;
+}
+
+double SeaMotion::sum(const std::vector<double>& phase, double scale, double t,
+                      double* rate) const {
+  double v = 0, dv = 0;
+  for (std::size_t i = 0; i < omega_.size(); ++i) {
+    const double arg = omega_[i] * t + phase[i];
+    v += amp_[i] * std::cos(arg);
+    dv -= amp_[i] * omega_[i] * std::sin(arg);
+  }
+  if (rate) *rate = scale * dv;
+  return scale * v;
+}
+
+DeckState SeaMotion::at(double t) const {
+  DeckState s;
+  double dh, droll, dpitch;
+  s.heave_m = sum(phase_heave_, heave_scale_, t, &dh);
+  s.roll_rad = sum(phase_roll_, roll_scale_, t, &droll);
+  s.pitch_rad = sum(phase_pitch_, pitch_scale_, t, &dpitch);
+  const double psi = vessel_.heading_deg * kPi / 180;
+  const Eigen::Vector2d dir(std::cos(psi), std::sin(psi));
+  const Eigen::Vector2d xy = vessel_.pad_start + vessel_.speed_mps * t * dir;
+  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d Rx = Eigen::AngleAxisd(s.roll_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d Ry = Eigen::AngleAxisd(s.pitch_rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  s.wMd.linear() = Rz * Rx * Ry;
+  s.wMd.translation() = Eigen::Vector3d(xy.x(), xy.y(), vessel_.deck_height_m + s.heave_m);
+  s.velocity_w = Eigen::Vector3d(vessel_.speed_mps * dir.x(), vessel_.speed_mps * dir.y(), dh);
+  // R = Rz Rx(phi) Ry(theta), heading constant: w = Rz (phi' ex + Rx(phi) theta' ey).
+  s.angular_velocity_w = Rz * (droll * Eigen::Vector3d::UnitX() + Rx * (dpitch * Eigen::Vector3d::UnitY()));
+  return s;
+}
+
+}  // namespace deckland::sim

@@ -1,0 +1,115 @@
+#include <gtest/gtest.h>
+
+#include "SimTestUtil.h"
+#include "deckland/input_error.h"
+#include "deckland_sim/scenario.h"
+
+using namespace deckland::sim;
+using deckland::InputError;
+
+namespace {
+const std::string& cfg() {
+  static const std::string dir = test::makeConfigDir("scenario");
+  return dir;
+}
+
+// The error of parsing `text`, or "" when it parsed.
+InputError errorOf(const std::string& text) {
+  try {
+    test::scenarioFromText(text, cfg());
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "accepted: " << text;
+  return InputError("", 0, "", "");
+}
+}  // namespace
+
+TEST(ScenarioTest, EmptyFileIsThePapersDefaultScenario) {
+  const Scenario s = test::scenarioFromText("", cfg());
+  EXPECT_EQ(s.seed, 1u);
+  EXPECT_DOUBLE_EQ(s.time_limit_s, 240);
+  EXPECT_DOUBLE_EQ(s.sea.wind_speed_mps, 7.0);
+  EXPECT_DOUBLE_EQ(s.sea.band_radps[0], 0.4);
+  EXPECT_DOUBLE_EQ(s.sea.band_radps[1], 1.3);
+  EXPECT_DOUBLE_EQ(s.sea.heave_peak_to_peak_m, 0.5);
+  EXPECT_DOUBLE_EQ(s.vessel.deck_height_m, 0.5);
+  EXPECT_DOUBLE_EQ(s.camera_sim.rate_hz, 30);
+  EXPECT_DOUBLE_EQ(s.rangefinder.max_m, 4.0);
+  EXPECT_EQ(s.quad.start, Eigen::Vector3d(-6, 4, 0));
+  EXPECT_EQ(s.pad, cfg() + "/pad.yaml");
+  EXPECT_EQ(s.mission, cfg() + "/land.mission");
+  EXPECT_TRUE(s.faults.occlusions_s.empty());
+}
+
+TEST(ScenarioTest, ShippedScenariosLoadWithTheirFeatures) {
+  for (const char* name : {"paper", "calm", "rough", "moving", "faults"}) {
+    SCOPED_TRACE(name);
+    EXPECT_NO_THROW(loadScenario(cfg() + "/scenarios/" + name + ".yaml", cfg()));
+  }
+  EXPECT_DOUBLE_EQ(loadScenario(cfg() + "/scenarios/rough.yaml", cfg()).sea.heave_peak_to_peak_m, 1.0);
+  EXPECT_DOUBLE_EQ(loadScenario(cfg() + "/scenarios/moving.yaml", cfg()).vessel.speed_mps, 1.5);
+  const Scenario f = loadScenario(cfg() + "/scenarios/faults.yaml", cfg());
+  EXPECT_GT(f.rangefinder.spike_prob, 0);
+  EXPECT_GT(f.rangefinder.dropout_prob, 0);
+  EXPECT_GT(f.faults.camera_drop_prob, 0);
+  EXPECT_EQ(f.faults.occlusions_s.size(), 1u);
+  EXPECT_GT(f.faults.latency_s, 0);
+  EXPECT_GT(f.faults.gust_mps, 0);
+  // Relative paths resolved against the scenario's folder.
+  EXPECT_EQ(f.pad, cfg() + "/pad.yaml");
+}
+
+TEST(ScenarioTest, ReadsEveryContractKey) {
+  const Scenario s = test::scenarioFromText(
+      "seed: 7\ntime_limit_s: 100\nsea: {wind_speed_mps: 9, band_radps: [0.5, 1.2],"
+      " heave_peak_to_peak_m: 0.8, roll_amplitude_deg: 4, pitch_amplitude_deg: 2}\n"
+      "vessel: {speed_mps: 1.0, heading_deg: 45, pad_start: [1, 2], deck_height_m: 0.7}\n"
+      "camera_rate_hz: 20\n"
+      "rangefinder: {rate_hz: 25, noise_m: 0.02, min_m: 0.03, max_m: 3.5, spike_prob: 0.1,"
+      " dropout_prob: 0.2}\nquad: {start: [1, 2, 0]}\n"
+      "faults: {camera_drop_prob: 0.3, occlusions_s: [[1, 2], [5, 6]], latency_s: 0.1, gust_mps: 2}\n",
+      cfg());
+  EXPECT_EQ(s.seed, 7u);
+  EXPECT_DOUBLE_EQ(s.sea.band_radps[1], 1.2);
+  EXPECT_DOUBLE_EQ(s.vessel.heading_deg, 45);
+  EXPECT_EQ(s.vessel.pad_start, Eigen::Vector2d(1, 2));
+  EXPECT_DOUBLE_EQ(s.camera_sim.rate_hz, 20);
+  EXPECT_DOUBLE_EQ(s.rangefinder.dropout_prob, 0.2);
+  ASSERT_EQ(s.faults.occlusions_s.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.faults.occlusions_s[1][0], 5);
+}
+
+TEST(ScenarioTest, UnknownKeyIsRefusedWithKeyAndLine) {
+  const InputError e = errorOf("seed: 2\nsea:\n  heave_pp: 0.5\n");
+  EXPECT_EQ(e.field(), "sea.heave_pp");
+  EXPECT_EQ(e.line(), 3);
+}
+
+TEST(ScenarioTest, WrongTypeIsRefused) {
+  const InputError e = errorOf("time_limit_s: 10\nsea: {wind_speed_mps: fast}\n");
+  EXPECT_EQ(e.field(), "sea.wind_speed_mps");
+  EXPECT_EQ(e.line(), 2);
+  EXPECT_EQ(errorOf("vessel: {pad_start: [1, 2, 3]}\n").field(), "vessel.pad_start");
+}
+
+TEST(ScenarioTest, OutOfRangeIsRefused) {
+  EXPECT_EQ(errorOf("rangefinder: {spike_prob: 1.5}\n").field(), "rangefinder.spike_prob");
+  EXPECT_EQ(errorOf("sea: {band_radps: [1.3, 0.4]}\n").field(), "sea.band_radps");
+  EXPECT_EQ(errorOf("\n\ntime_limit_s: -1\n").line(), 3);
+  EXPECT_EQ(errorOf("faults: {occlusions_s: [[5, 1]]}\n").field(), "faults.occlusions_s[0]");
+  EXPECT_EQ(errorOf("state_estimate: {model: sonar}\n").field(), "state_estimate.model");
+}
+
+TEST(ScenarioTest, MissingFileIsRefused) {
+  const InputError e = errorOf("seed: 1\npad: no_such_pad.yaml\n");
+  EXPECT_EQ(e.field(), "pad");
+  EXPECT_EQ(e.line(), 2);
+  EXPECT_NE(e.message().find("no_such_pad.yaml"), std::string::npos);
+  EXPECT_THROW(loadScenario(cfg() + "/scenarios/none.yaml", cfg()), InputError);
+}
+
+TEST(ScenarioTest, SyntaxErrorNamesTheLine) {
+  const InputError e = errorOf("seed: 1\nsea: [1, 2\n");
+  EXPECT_GT(e.line(), 0);
+}

@@ -37,3 +37,12 @@ endif()
 
 # Range filter, guidance, state machine, missions (issue 3 and issue 2 item 7).
 deckland_add_gtest(test_guidance RangeFilterTest.cpp GuidanceLawsTest.cpp PbvsTest.cpp StateMachineTest.cpp)
+
+# The simulator (simulation/): scenario, sea, Bullet world, sensors, renderer, runs, campaigns.
+if(DECKLAND_WITH_SIM)
+  if(NOT TARGET apriltag::apriltag)
+    find_package(apriltag REQUIRED)
+  endif()
+  deckland_add_gtest(test_sim ScenarioTest.cpp SeaMotionTest.cpp BulletWorldTest.cpp
+                     RangefinderTest.cpp RenderTest.cpp LIBS deckland_sim_core apriltag::apriltag)
+endif()

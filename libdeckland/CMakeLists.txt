@@ -12,6 +12,7 @@ set(DECKLAND_CORE_SOURCES
   src/pad_layout.cpp
   src/camera_model.cpp
   src/types.cpp
+  src/landing_pipeline.cpp
 )
 set(DECKLAND_PERCEPTION_SOURCES
   src/planar_pose.cpp

@@ -46,3 +46,24 @@ if(DECKLAND_WITH_SIM)
   deckland_add_gtest(test_sim ScenarioTest.cpp SeaMotionTest.cpp BulletWorldTest.cpp
                      RangefinderTest.cpp RenderTest.cpp LIBS deckland_sim_core apriltag::apriltag)
 endif()
+
+# ROS nodes: rostests (each on its own master), run by ctest.
+if(DECKLAND_WITH_ROS)
+  # deckland_add_rostest(name test_file source): the test node goes to devel/lib/deckland, where
+  # rostest finds it by package and type.
+  function(deckland_add_rostest name test_file source)
+    add_executable(test_${name}_node ${source})
+    target_link_libraries(test_${name}_node PRIVATE deckland_ros GTest::gtest)
+    add_test(NAME rostest_${name}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_rostest.sh ${CMAKE_BINARY_DIR}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/ros/${test_file})
+    set_tests_properties(rostest_${name} PROPERTIES TIMEOUT 300 RESOURCE_LOCK ros_master)
+  endfunction()
+  deckland_add_rostest(pad_detector pad_detector.test ros/PadDetectorNodeTest.cpp)
+  deckland_add_rostest(range_filter range_filter.test ros/RangeFilterNodeTest.cpp)
+  deckland_add_rostest(landing landing.test ros/LandingNodeTest.cpp)
+  add_test(NAME ros_nodes_refuse_bad_parameters
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/refuses_bad_parameters.sh ${CMAKE_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(ros_nodes_refuse_bad_parameters PROPERTIES TIMEOUT 300)
+endif()

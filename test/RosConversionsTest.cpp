@@ -104,7 +104,7 @@ sensor_msgs::Image image(const std::string& encoding, int channels) {
 TEST(RosConversions, Mono8IsUsedInPlace) {
   const auto img = image("mono8", 1);
   std::vector<std::uint8_t> storage;
-  deckland_ros::GrayView view;
+  deckland::GrayImageView view;
   std::string error;
   ASSERT_TRUE(deckland_ros::toGray(img, storage, &view, &error)) << error;
   EXPECT_EQ(view.data, img.data.data());
@@ -114,7 +114,7 @@ TEST(RosConversions, Mono8IsUsedInPlace) {
 
 TEST(RosConversions, ColourBecomesLumaWithTheRightChannelOrder) {
   std::vector<std::uint8_t> storage;
-  deckland_ros::GrayView view;
+  deckland::GrayImageView view;
   std::string error;
   ASSERT_TRUE(deckland_ros::toGray(image("rgb8", 3), storage, &view, &error)) << error;
   EXPECT_EQ(view.stride, 4);
@@ -125,7 +125,7 @@ TEST(RosConversions, ColourBecomesLumaWithTheRightChannelOrder) {
 
 TEST(RosConversions, RefusesOtherEncodingsAndMalformedImages) {
   std::vector<std::uint8_t> storage;
-  deckland_ros::GrayView view;
+  deckland::GrayImageView view;
   std::string error;
   EXPECT_FALSE(deckland_ros::toGray(image("16UC1", 2), storage, &view, &error));
   EXPECT_NE(error.find("16UC1"), std::string::npos);
@@ -149,6 +149,10 @@ TEST(RosConversions, CameraInfo) {
   ASSERT_TRUE(deckland_ros::fromMsg(info, &cam, &error)) << error;
   EXPECT_DOUBLE_EQ(cam.fy, 531);
   EXPECT_DOUBLE_EQ(cam.distortion[1], -0.1);
+  const auto back = deckland_ros::toMsg(cam, "camera_optical");  // and back again
+  EXPECT_EQ(back.K, info.K);
+  EXPECT_EQ(back.D, info.D);
+  EXPECT_EQ(back.header.frame_id, "camera_optical");
   info.distortion_model = "equidistant";
   EXPECT_FALSE(deckland_ros::fromMsg(info, &cam, &error));
   info.distortion_model = "plumb_bob";

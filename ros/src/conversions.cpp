@@ -10,7 +10,8 @@ double toSeconds(const ros::Time& t) { return t.toSec(); }
 
 ros::Time toRosTime(double seconds) { return ros::Time(std::max(0.0, seconds)); }
 
-bool toGray(const sensor_msgs::Image& msg, std::vector<std::uint8_t>& storage, GrayView* view,
+bool toGray(const sensor_msgs::Image& msg, std::vector<std::uint8_t>& storage,
+            deckland::GrayImageView* view,
             std::string* error) {
   int channels = 0;
   int r = 0, g = 1, b = 2;
@@ -89,6 +90,19 @@ bool fromMsg(const sensor_msgs::CameraInfo& msg, deckland::CameraModel* camera, 
   }
   *camera = cam;
   return true;
+}
+
+sensor_msgs::CameraInfo toMsg(const deckland::CameraModel& camera, const std::string& frame) {
+  sensor_msgs::CameraInfo msg;
+  msg.header.frame_id = frame;
+  msg.width = static_cast<unsigned>(camera.width_px);
+  msg.height = static_cast<unsigned>(camera.height_px);
+  msg.distortion_model = "plumb_bob";
+  msg.D.assign(camera.distortion.begin(), camera.distortion.end());
+  msg.K = {camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1};
+  msg.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  msg.P = {camera.fx, 0, camera.cx, 0, 0, camera.fy, camera.cy, 0, 0, 0, 1, 0};
+  return msg;
 }
 
 RangeReading fromMsg(const sensor_msgs::Range& msg) {

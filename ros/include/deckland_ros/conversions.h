@@ -21,6 +21,7 @@
 #include <string>
 
 #include "deckland/camera_model.h"
+#include "deckland/image.h"
 #include "deckland/RelativeHeight.h"
 #include "deckland/types.h"
 
@@ -29,23 +30,19 @@ namespace deckland_ros {
 double toSeconds(const ros::Time& t);
 ros::Time toRosTime(double seconds);
 
-/// A grayscale view of an image message: mono8 is used in place (no copy), rgb8/bgr8 are
-/// converted into `storage`. Valid while the message and `storage` live.
-struct GrayView {
-  const std::uint8_t* data = nullptr;
-  int width = 0;
-  int height = 0;
-  int stride = 0;  ///< bytes from one row to the next
-};
-
-/// The image as 8-bit gray. Encodings mono8, rgb8, bgr8 (and rgba8/bgra8); anything else, or a
+/// The image as an 8-bit gray view: mono8 is used in place (no copy), rgb8/bgr8 are converted
+/// into `storage`; the view is valid while the message and `storage` live. Encodings mono8, rgb8, bgr8 (and rgba8/bgra8); anything else, or a
 /// message whose size does not match its step and encoding, returns false with `error` naming it.
-bool toGray(const sensor_msgs::Image& msg, std::vector<std::uint8_t>& storage, GrayView* view,
+bool toGray(const sensor_msgs::Image& msg, std::vector<std::uint8_t>& storage,
+            deckland::GrayImageView* view,
             std::string* error);
 
 /// CameraInfo to the library's camera model (K and plumb_bob D). An all-zero or missing K, an
 /// empty image size or another distortion model returns false with `error` saying which.
 bool fromMsg(const sensor_msgs::CameraInfo& msg, deckland::CameraModel* camera, std::string* error);
+
+/// The camera model as a CameraInfo (K, plumb_bob D, R = I, P = [K | 0]) in `frame`.
+sensor_msgs::CameraInfo toMsg(const deckland::CameraModel& camera, const std::string& frame);
 
 /// A rangefinder reading as it came on the wire (before any validity check).
 struct RangeReading {

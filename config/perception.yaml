@@ -1,0 +1,19 @@
+# Perception settings (deckland::PerceptionConfig): AprilTag detection and the pad-centre estimate.
+# Every key is optional; the values below are the defaults. Unknown keys are refused.
+detector:
+  decimation: 2.0            # AprilTag quad_decimate, [1, 8]: finds the 0.20 m tags from 4 m at 640x480
+  threads: 1                 # AprilTag worker threads, [1, 64]
+  quad_sigma: 0.0            # Gaussian blur before quad detection, px, >= 0
+  refine_edges: true         # AprilTag refine_edges
+  decode_sharpening: 0.25    # AprilTag decode_sharpening, >= 0
+  min_decision_margin: 20.0  # detections below this decision margin are dropped, grey levels
+  ambiguity_ratio: 2.0       # a tag's flipped pose is a rival unless its error is this many times worse, >= 1
+  ambiguity_margin_px: 0.3   # ... and this many pixels worse, px
+estimator:
+  method: joint              # joint (one pose from all corners) or area_weighted (the paper's eq. (1) average)
+  max_reprojection_error_px: 2.0  # a reliable estimate's RMS reprojection error is below this, px
+  ambiguity_ratio: 2.0       # joint: the rival solution's error ratio that settles the ambiguity, >= 1
+  ambiguity_margin_px: 0.3   # joint: ... and its margin, px
+  max_disagreement_rad: 0.1745    # area_weighted: a tag further than this from the mean is dropped, rad
+  prior_max_age_s: 0.5       # the previous estimate resolves the ambiguity when at most this old, s
+  prior_max_angle_rad: 0.1745     # ... and a solution agrees with it within this angle, rad

@@ -1,0 +1,38 @@
+<?xml version="1.0"?>
+<!-- The on-board nodes of deckland, shared by robot.launch and sim.launch:
+     pad_detector (camera -> pad_pose, tf camera_optical -> pad), range_filter (range ->
+     relative_height), landing (mission + state machine -> setpoint, motor_cut, state), and the
+     sensors' static mounting on base_link. Topics are relative: remap them in the including file. -->
+<launch>
+  <arg name="pad" default="$(find deckland)/config/pad.yaml"/>
+  <arg name="mission" default="$(find deckland)/config/land.mission"/>
+  <arg name="landing_config" default="$(find deckland)/config/landing.yaml"/>
+  <arg name="perception_config" default="$(find deckland)/config/perception.yaml"/>
+  <arg name="mounts" default="$(find deckland)/config/mounts.yaml"/>
+  <arg name="world_frame" default="map"/>
+  <arg name="base_frame" default="base_link"/>
+  <arg name="required" default="false"/>
+
+  <node pkg="deckland" type="sensor_mounts" name="sensor_mounts" required="$(arg required)">
+    <rosparam command="load" file="$(arg mounts)"/>
+    <param name="base_frame" value="$(arg base_frame)"/>
+  </node>
+
+  <node pkg="deckland" type="pad_detector" name="pad_detector" required="$(arg required)">
+    <param name="pad" value="$(arg pad)"/>
+    <param name="perception_config" value="$(arg perception_config)"/>
+  </node>
+
+  <node pkg="deckland" type="range_filter" name="range_filter" required="$(arg required)">
+    <param name="landing_config" value="$(arg landing_config)"/>
+    <param name="world_frame" value="$(arg world_frame)"/>
+    <param name="base_frame" value="$(arg base_frame)"/>
+  </node>
+
+  <node pkg="deckland" type="landing" name="landing" required="$(arg required)">
+    <param name="landing_config" value="$(arg landing_config)"/>
+    <param name="mission" value="$(arg mission)"/>
+    <param name="world_frame" value="$(arg world_frame)"/>
+    <param name="base_frame" value="$(arg base_frame)"/>
+  </node>
+</launch>

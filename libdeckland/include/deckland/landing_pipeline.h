@@ -1,0 +1,124 @@
+#pragma once
+/// \file
+/// \brief The whole on-board chain in one object: images, ranges and state estimates in,
+/// setpoints out. What the simulator runs in one process, and what a C++ application on the robot
+/// can run instead of the ROS nodes (which call the same pieces one per node).
+///
+///     image --TagDetector/PadEstimator--> PadEstimate (cMp) --padInWorld(bMc, wMb at capture)--> PadObservation
+///     range --RangeFilter (eq. (2))--> RangeEstimate
+///     vehicle state, PadObservation, RangeEstimate --MissionSequencer/LandingStateMachine--> Setpoint
+///
+/// Each measurement is applied with its own capture stamp: the vehicle state used to put a pad
+/// estimate into the world (and the attitude used to tilt-correct a range) is the one at the
+/// capture time, interpolated in a short history of state estimates, not the latest one.
+///
+/// \code
+///   deckland::LandingPipeline pipeline(deckland::loadPadLayout("pad.yaml"),
+///                                      deckland::loadCameraModel("camera.yaml"),
+///                                      deckland::loadMission("land.mission"), config);
+///   pipeline.addVehicleState(state);            // at the autopilot's rate
+///   pipeline.addRange(stamp_s, range_m);        // at the rangefinder's rate
+///   pipeline.addImage(view, capture_stamp_s);   // at the camera's rate
+///   if (auto out = pipeline.step(now_s))        // at the control rate
+///     send(out->setpoint);                      // motor_cut only when every landing condition holds
+/// \endcode
+
+#include <Eigen/Geometry>
+
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "deckland/camera_model.h"
+#include "deckland/guidance/mission.h"
+#include "deckland/guidance/params.h"
+#include "deckland/image.h"
+#include "deckland/pad_estimator.h"
+#include "deckland/pad_layout.h"
+#include "deckland/range_filter.h"
+#include "deckland/tag_detector.h"
+#include "deckland/types.h"
+
+namespace deckland {
+
+/// The camera optical frame of a downward camera in base_link: optical axis along the body's -z,
+/// image right along the body's -y, image down along the body's -x (the top of the image looks
+/// forward). `position_b` is the optical centre in base_link, m.
+Eigen::Isometry3d downwardCameraMount(const Eigen::Vector3d& position_b);
+
+/// Perception settings of `config/perception.yaml`.
+struct PerceptionConfig {
+  DetectorConfig detector;
+  PadEstimatorConfig estimator;
+  void validate() const;
+};
+
+/// Read `config/perception.yaml` (every key optional; unknown keys refused). Throws InputError.
+PerceptionConfig loadPerceptionConfig(const std::string& path);
+/// The same from YAML text; `name` stands for the file in messages.
+PerceptionConfig parsePerceptionConfig(const std::string& yaml_text,
+                                       const std::string& name = "<perception>");
+
+/// Everything the pipeline needs besides the pad, the camera and the mission.
+struct LandingPipelineConfig {
+  PerceptionConfig perception;
+  LandingConfig landing;
+  /// Camera optical frame in base_link (the mounting, from calibration or the URDF).
+  Eigen::Isometry3d bMc = downwardCameraMount(Eigen::Vector3d(0.05, 0.0, -0.06));
+  /// How long state estimates are kept to look up the state at a measurement's capture time, s.
+  double state_history_s = 2.0;
+  /// A vehicle state estimate older than this at a control step is stale: no setpoint, s.
+  double vehicle_timeout_s = 0.5;
+  void validate() const;
+};
+
+/// The on-board chain. Not thread-safe: call it from one thread (or guard it).
+class LandingPipeline {
+ public:
+  /// Validates everything (InputError).
+  LandingPipeline(PadLayout layout, CameraModel camera, Mission mission,
+                  LandingPipelineConfig config);
+
+  /// An autopilot state estimate (stamps must not go backwards; an older one is ignored and
+  /// false returned; a non-finite one too).
+  bool addVehicleState(const VehicleState& state);
+
+  /// A camera frame captured at `capture_stamp_s`: detection, pad estimate, and the observation in
+  /// the world with the vehicle state at the capture time. InputError on a malformed image.
+  const PadEstimate& addImage(const GrayImageView& image, double capture_stamp_s);
+
+  /// A rangefinder reading taken at `capture_stamp_s`, m along the sensor's axis; tilt-corrected
+  /// with the attitude at that time when a state is known. Returns why it was refused, if it was.
+  RangeReject addRange(double capture_stamp_s, double range_m);
+
+  /// The approximate pad position (e.g. the vessel's GPS), a live input for a vessel under way.
+  void setApproximatePad(const Eigen::Vector2d& xy_w);
+
+  /// One control step at `now_s` with the latest data and their ages. Nothing (no setpoint) when
+  /// there is no vehicle state estimate no older than `vehicle_timeout_s`: without knowing where
+  /// it is the vehicle must not be steered; the caller stops streaming setpoints, so that the
+  /// autopilot falls back to its own hold (PX4's offboard-loss failsafe).
+  std::optional<MissionOutput> step(double now_s);
+
+  /// The vehicle state at time t from the history (interpolated; the nearest end outside it).
+  std::optional<VehicleState> stateAt(double t) const;
+
+  const PadEstimate& lastEstimate() const { return estimate_; }
+  const PadObservation& lastObservation() const { return observation_; }
+  const RangeFilter& rangeFilter() const { return range_filter_; }
+  const MissionSequencer& sequencer() const { return sequencer_; }
+  PadPerception& perception() { return perception_; }
+  const LandingPipelineConfig& config() const { return config_; }
+
+ private:
+  LandingPipelineConfig config_;
+  PadPerception perception_;
+  RangeFilter range_filter_;
+  MissionSequencer sequencer_;
+  std::deque<VehicleState> history_;
+  PadEstimate estimate_;
+  PadObservation observation_;
+};
+
+}  // namespace deckland

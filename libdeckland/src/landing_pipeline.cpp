@@ -1,0 +1,211 @@
+#include "deckland/landing_pipeline.h"
+
+#include <cmath>
+
+#include "deckland/detail/yaml_fields.h"
+#include "deckland/input_error.h"
+#include "deckland/pad_in_world.h"
+
+namespace deckland {
+
+Eigen::Isometry3d downwardCameraMount(const Eigen::Vector3d& position_b) {
+  Eigen::Matrix3d bRc;
+  bRc.col(0) = Eigen::Vector3d(0, -1, 0);  // image right: body right (-y)
+  bRc.col(1) = Eigen::Vector3d(-1, 0, 0);  // image down: body backwards (-x)
+  bRc.col(2) = Eigen::Vector3d(0, 0, -1);  // optical axis: body down (-z)
+  Eigen::Isometry3d bMc = Eigen::Isometry3d::Identity();
+  bMc.linear() = bRc;
+  bMc.translation() = position_b;
+  return bMc;
+}
+
+// --- perception.yaml -----------------------------------------------------------------------------
+
+void PerceptionConfig::validate() const {
+  detector.validate();
+  estimator.validate();
+}
+
+namespace {
+
+PerceptionConfig readPerception(const YAML::Node& root, const std::string& file) {
+  detail::FieldReader r(root, file, "");
+  PerceptionConfig c;
+  {
+    detail::FieldReader d = r.map("detector");
+    DetectorConfig& x = c.detector;
+    x.decimation = d.number("decimation", x.decimation, "AprilTag quad_decimate, [1, 8]");
+    x.threads = d.integer("threads", x.threads, "AprilTag worker threads, [1, 64]");
+    x.quad_sigma = d.number("quad_sigma", x.quad_sigma, "Gaussian blur before quad detection, px");
+    x.refine_edges = d.boolean("refine_edges", x.refine_edges, "AprilTag refine_edges");
+    x.decode_sharpening =
+        d.number("decode_sharpening", x.decode_sharpening, "AprilTag decode_sharpening");
+    x.min_decision_margin = d.number("min_decision_margin", x.min_decision_margin,
+                                     "smallest decision margin kept, grey levels");
+    x.ambiguity_ratio = d.number("ambiguity_ratio", x.ambiguity_ratio,
+                                 "error ratio of the rival pose that settles a tag's ambiguity, >= 1");
+    x.ambiguity_margin_px = d.number("ambiguity_margin_px", x.ambiguity_margin_px,
+                                     "error margin of the rival pose, px");
+    d.finish();
+  }
+  {
+    detail::FieldReader e = r.map("estimator");
+    PadEstimatorConfig& x = c.estimator;
+    const std::string method = e.string("method", toString(x.method), "joint or area_weighted");
+    if (method == "joint") {
+      x.method = PadMethod::kJoint;
+    } else if (method == "area_weighted") {
+      x.method = PadMethod::kAreaWeighted;
+    } else {
+      e.fail("method", "expected joint or area_weighted, got '" + method + "'");
+    }
+    x.max_reprojection_error_px = e.number("max_reprojection_error_px", x.max_reprojection_error_px,
+                                           "largest RMS reprojection error of a reliable estimate, px");
+    x.ambiguity_ratio = e.number("ambiguity_ratio", x.ambiguity_ratio, "rival error ratio, >= 1");
+    x.ambiguity_margin_px = e.number("ambiguity_margin_px", x.ambiguity_margin_px, "rival margin, px");
+    x.max_disagreement_rad = e.number("max_disagreement_rad", x.max_disagreement_rad,
+                                      "largest disagreement of a tag with the mean, rad");
+    x.prior_max_age_s = e.number("prior_max_age_s", x.prior_max_age_s,
+                                 "oldest previous estimate used against the ambiguity, s");
+    x.prior_max_angle_rad = e.number("prior_max_angle_rad", x.prior_max_angle_rad,
+                                     "agreement with the previous estimate, rad");
+    e.finish();
+  }
+  r.finish();
+  try {
+    c.validate();
+  } catch (const InputError& err) {
+    throw InputError(file, 0, err.field(), err.message());
+  }
+  return c;
+}
+
+}  // namespace
+
+PerceptionConfig loadPerceptionConfig(const std::string& path) {
+  return readPerception(detail::loadYamlFile(path), path);
+}
+
+PerceptionConfig parsePerceptionConfig(const std::string& yaml_text, const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "not valid YAML: " + e.msg);
+  }
+  return readPerception(root, name);
+}
+
+// --- the pipeline --------------------------------------------------------------------------------
+
+void LandingPipelineConfig::validate() const {
+  perception.validate();
+  landing.validate();
+  if (!bMc.matrix().allFinite() ||
+      !bMc.linear().isApprox(bMc.linear().normalized(), 1e-6) ||
+      std::abs(bMc.linear().determinant() - 1.0) > 1e-6) {
+    throw InputError("", 0, "bMc", "expected a rigid transform (rotation with determinant 1)");
+  }
+  if (!(state_history_s > 0.0 && state_history_s <= 60.0)) {
+    throw InputError("", 0, "state_history_s", "expected a duration in (0, 60] s");
+  }
+  if (!(vehicle_timeout_s > 0.0 && vehicle_timeout_s <= 10.0)) {
+    throw InputError("", 0, "vehicle_timeout_s", "expected a duration in (0, 10] s");
+  }
+}
+
+namespace {
+const LandingPipelineConfig& validated(const LandingPipelineConfig& c) {
+  c.validate();
+  return c;
+}
+}  // namespace
+
+LandingPipeline::LandingPipeline(PadLayout layout, CameraModel camera, Mission mission,
+                                 LandingPipelineConfig config)
+    : config_(validated(config)),
+      perception_(layout, camera, config_.perception.detector, config_.perception.estimator),
+      range_filter_(config_.landing.range_filter),
+      sequencer_(std::move(mission), config_.landing) {}
+
+bool LandingPipeline::addVehicleState(const VehicleState& state) {
+  if (!std::isfinite(state.stamp_s) || !state.position_w.allFinite() ||
+      !state.velocity_w.allFinite() || !state.q_wb.coeffs().allFinite()) {
+    return false;
+  }
+  if (!history_.empty() && state.stamp_s < history_.back().stamp_s) return false;
+  history_.push_back(state);
+  history_.back().q_wb.normalize();
+  while (history_.size() > 2 && history_.front().stamp_s < state.stamp_s - config_.state_history_s) {
+    history_.pop_front();
+  }
+  return true;
+}
+
+std::optional<VehicleState> LandingPipeline::stateAt(double t) const {
+  if (history_.empty()) return std::nullopt;
+  if (t <= history_.front().stamp_s) return history_.front();
+  if (t >= history_.back().stamp_s) {
+    // Beyond the newest state: extrapolate its position with its velocity for a short while.
+    VehicleState s = history_.back();
+    const double dt = std::min(t - s.stamp_s, 0.1);
+    s.position_w += s.velocity_w * dt;
+    s.stamp_s = t;
+    return s;
+  }
+  // Binary search for the pair around t, then interpolate (position linear, attitude slerp).
+  std::size_t lo = 0, hi = history_.size() - 1;
+  while (hi - lo > 1) {
+    const std::size_t mid = (lo + hi) / 2;
+    (history_[mid].stamp_s <= t ? lo : hi) = mid;
+  }
+  const VehicleState& a = history_[lo];
+  const VehicleState& b = history_[hi];
+  const double span = b.stamp_s - a.stamp_s;
+  const double u = span > 0 ? (t - a.stamp_s) / span : 0.0;
+  VehicleState s;
+  s.stamp_s = t;
+  s.position_w = (1 - u) * a.position_w + u * b.position_w;
+  s.velocity_w = (1 - u) * a.velocity_w + u * b.velocity_w;
+  s.q_wb = a.q_wb.slerp(u, b.q_wb);
+  return s;
+}
+
+const PadEstimate& LandingPipeline::addImage(const GrayImageView& image, double capture_stamp_s) {
+  estimate_ = perception_.process(image, capture_stamp_s);
+  const auto state = stateAt(capture_stamp_s);
+  if (state) {
+    observation_ = padInWorld(estimate_, config_.bMc, *state);
+  } else {
+    observation_ = PadObservation{};  // no pose of the vehicle yet: the pad cannot be placed
+    observation_.stamp_s = capture_stamp_s;
+  }
+  return estimate_;
+}
+
+RangeReject LandingPipeline::addRange(double capture_stamp_s, double range_m) {
+  const auto state = stateAt(capture_stamp_s);
+  if (state) return range_filter_.update(capture_stamp_s, range_m, state->q_wb);
+  return range_filter_.update(capture_stamp_s, range_m);
+}
+
+void LandingPipeline::setApproximatePad(const Eigen::Vector2d& xy_w) {
+  sequencer_.setApproximatePad(xy_w);
+}
+
+std::optional<MissionOutput> LandingPipeline::step(double now_s) {
+  if (history_.empty() || !std::isfinite(now_s) ||
+      now_s - history_.back().stamp_s > config_.vehicle_timeout_s) {
+    return std::nullopt;
+  }
+  GuidanceInput in;
+  in.stamp_s = now_s;
+  in.vehicle = history_.back();
+  in.pad = observation_;
+  if (estimate_.found) in.pad_camera = estimate_;
+  in.bMc = config_.bMc;
+  in.range = range_filter_.estimate(now_s);
+  return sequencer_.step(in);
+}
+
+}  // namespace deckland

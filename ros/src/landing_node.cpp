@@ -1,0 +1,202 @@
+// landing: missions and the landing state machine as a node, at a fixed control rate.
+//   sub  pad_pose (PoseWithCovarianceStamped, camera frame), relative_height (deckland/RelativeHeight),
+//        odometry (nav_msgs/Odometry: the autopilot's local pose), approximate_pad
+//        (geometry_msgs/PointStamped, optional: the vessel's GPS position in the world frame)
+//   pub  setpoint (PoseStamped), setpoint_velocity (TwistStamped, feed-forward), state
+//        (deckland/LandingState), motor_cut (std_msgs/Bool, true only when the landing conditions hold)
+// tf2 gives the camera mounting (base_link -> camera) and the vehicle's pose at each image's
+// capture time (world -> base_link), so the pad is put into the world where it was seen.
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <geometry_msgs/PointStamped.h>
+#include <ros/ros.h>
+#include <std_msgs/Bool.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <memory>
+#include <optional>
+
+#include "deckland/LandingState.h"
+#include "deckland/guidance/mission.h"
+#include "deckland/guidance/params.h"
+#include "deckland/pad_in_world.h"
+#include "deckland_ros/conversions.h"
+#include "deckland_ros/node_util.h"
+
+namespace deckland_ros {
+
+class LandingNode {
+ public:
+  LandingNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+      : nh_(nh), pnh_(pnh), pad_gate_(1.0, 0.2), range_gate_(1.0, 0.2), tf_listener_(tf_) {
+    readParameters();
+    sequencer_ = std::make_unique<deckland::MissionSequencer>(mission_, config_);
+    setpoint_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("setpoint", 10);
+    velocity_pub_ = nh_.advertise<geometry_msgs::TwistStamped>("setpoint_velocity", 10);
+    state_pub_ = nh_.advertise<deckland::LandingState>("state", 10, true);
+    cut_pub_ = nh_.advertise<std_msgs::Bool>("motor_cut", 1, true);
+    pad_sub_ = nh_.subscribe("pad_pose", 5, &LandingNode::onPad, this);
+    range_sub_ = nh_.subscribe("relative_height", 10, &LandingNode::onRange, this);
+    odom_sub_ = nh_.subscribe("odometry", 20, &LandingNode::onOdometry, this);
+    approx_sub_ = nh_.subscribe("approximate_pad", 2, &LandingNode::onApproximatePad, this);
+    timer_ = nh_.createTimer(ros::Duration(1.0 / rate_hz_), &LandingNode::onTimer, this);
+    diagnostics_.setHardwareID("guidance");
+    diagnostics_.add("landing", this, &LandingNode::diagnose);
+    std_msgs::Bool cut;
+    cut.data = false;
+    cut_pub_.publish(cut);
+  }
+
+ private:
+  void readParameters() {
+    const std::string config_file = optionalString(pnh_, "landing_config", "");
+    if (!config_file.empty()) config_ = deckland::loadLandingConfig(config_file);
+    mission_ = deckland::loadMission(requiredFile(pnh_, "mission", "a mission file (ARCHITECTURE.md format)"));
+    rate_hz_ = optionalDouble(pnh_, "rate_hz", 30.0, 1.0, 500.0);
+    vehicle_timeout_s_ = optionalDouble(pnh_, "vehicle_timeout_s", 0.5, 0.01, 10.0);
+    world_frame_ = optionalString(pnh_, "world_frame", "map");
+    base_frame_ = optionalString(pnh_, "base_frame", "base_link");
+    config_.validate();
+  }
+
+  void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
+    const deckland::VehicleState s = fromMsg(*msg);
+    if (!s.position_w.allFinite() || !s.velocity_w.allFinite() || !s.q_wb.coeffs().allFinite()) {
+      ++bad_odometry_;
+      return;
+    }
+    vehicle_ = s;
+  }
+
+  void onPad(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
+    std::string why;
+    if (!pad_gate_.accept(msg->header.stamp, ros::Time::now(), &why)) {
+      ROS_WARN_THROTTLE(2.0, "landing: dropped a pad pose: %s", why.c_str());
+      return;
+    }
+    // pad_detector publishes reliable estimates only.
+    const deckland::PadEstimate est = fromMsg(*msg, true);
+    try {
+      const Eigen::Isometry3d bMc =
+          tf2::transformToEigen(tf_.lookupTransform(base_frame_, msg->header.frame_id, ros::Time(0)));
+      const Eigen::Isometry3d wMb = tf2::transformToEigen(
+          tf_.lookupTransform(world_frame_, base_frame_, msg->header.stamp, ros::Duration(0.05)));
+      deckland::VehicleState at_capture;
+      at_capture.stamp_s = est.stamp_s;
+      at_capture.position_w = wMb.translation();
+      at_capture.q_wb = Eigen::Quaterniond(wMb.linear());
+      pad_ = deckland::padInWorld(est, bMc, at_capture);
+      pad_camera_ = est;
+      bMc_ = bMc;
+    } catch (const tf2::TransformException& e) {
+      ++tf_failures_;
+      ROS_WARN_THROTTLE(2.0, "landing: cannot place the pad in %s: %s", world_frame_.c_str(), e.what());
+    }
+  }
+
+  void onRange(const deckland::RelativeHeight::ConstPtr& msg) {
+    std::string why;
+    if (!range_gate_.accept(msg->header.stamp, ros::Time::now(), &why)) {
+      ROS_WARN_THROTTLE(2.0, "landing: dropped a relative height: %s", why.c_str());
+      return;
+    }
+    range_ = fromMsg(*msg);
+  }
+
+  void onApproximatePad(const geometry_msgs::PointStamped::ConstPtr& msg) {
+    if (!std::isfinite(msg->point.x) || !std::isfinite(msg->point.y)) return;
+    sequencer_->setApproximatePad(Eigen::Vector2d(msg->point.x, msg->point.y));
+  }
+
+  void onTimer(const ros::TimerEvent&) {
+    const double now = toSeconds(ros::Time::now());
+    diagnostics_.update();
+    deckland::LandingState state_msg;
+    state_msg.header.stamp = ros::Time::now();
+    if (!vehicle_ || now - vehicle_->stamp_s > vehicle_timeout_s_) {
+      // Without a fresh state estimate the vehicle must not be steered: no setpoint goes out, so
+      // the autopilot falls back to its own hold (PX4's offboard-loss failsafe).
+      ++no_vehicle_steps_;
+      ROS_WARN_THROTTLE(2.0, "landing: no fresh odometry: not sending setpoints");
+      state_msg.state = last_state_.empty() ? "waiting" : last_state_;
+      state_msg.reason = "no fresh odometry";
+      state_pub_.publish(state_msg);
+      return;
+    }
+    deckland::GuidanceInput in;
+    in.stamp_s = now;
+    in.vehicle = *vehicle_;
+    in.pad = pad_;
+    in.pad_camera = pad_camera_;
+    in.bMc = bMc_;
+    in.range = range_;
+    if (now - range_.stamp_s > config_.range_filter.stale_timeout_s) {
+      in.range.stale = true;  // the range filter's last word is too old to vouch for
+      in.range.valid = false;
+    }
+    const deckland::MissionOutput out = sequencer_->step(in);
+    setpoint_pub_.publish(toPoseMsg(out.setpoint, world_frame_));
+    velocity_pub_.publish(toTwistMsg(out.setpoint, world_frame_));
+    if (out.setpoint.motor_cut && !cut_sent_) {
+      std_msgs::Bool cut;
+      cut.data = true;
+      cut_pub_.publish(cut);
+      cut_sent_ = true;
+      ROS_INFO("landing: motor cut requested");
+    }
+    state_msg.state = out.phase;
+    state_msg.reason = out.landing ? out.guidance.reason : "mission task " + out.phase;
+    state_msg.since_s = out.landing ? out.guidance.since_s : 0.0;
+    state_msg.aborts = out.landing ? out.guidance.aborts : 0;
+    state_msg.gave_up = out.landing && out.guidance.gave_up;
+    last_state_ = out.phase;
+    state_pub_.publish(state_msg);
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    stat.summary(no_vehicle_steps_ > 0 ? diagnostic_msgs::DiagnosticStatus::WARN
+                                       : diagnostic_msgs::DiagnosticStatus::OK,
+                 last_state_.empty() ? "waiting" : last_state_);
+    stat.add("steps without fresh odometry", no_vehicle_steps_);
+    stat.add("bad odometry messages", bad_odometry_);
+    stat.add("pad poses that could not be placed (tf)", tf_failures_);
+    stat.add("pad poses dropped (stamps)", pad_gate_.rejected());
+    stat.add("relative heights dropped (stamps)", range_gate_.rejected());
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  deckland::LandingConfig config_;
+  deckland::Mission mission_;
+  std::unique_ptr<deckland::MissionSequencer> sequencer_;
+  double rate_hz_ = 30.0, vehicle_timeout_s_ = 0.5;
+  std::string world_frame_, base_frame_, last_state_;
+  std::optional<deckland::VehicleState> vehicle_;
+  deckland::PadObservation pad_;
+  std::optional<deckland::PadEstimate> pad_camera_;
+  Eigen::Isometry3d bMc_ = Eigen::Isometry3d::Identity();
+  deckland::RangeEstimate range_;
+  bool cut_sent_ = false;
+  StampGate pad_gate_, range_gate_;
+  std::uint64_t no_vehicle_steps_ = 0, bad_odometry_ = 0, tf_failures_ = 0;
+  tf2_ros::Buffer tf_;
+  tf2_ros::TransformListener tf_listener_;
+  ros::Publisher setpoint_pub_, velocity_pub_, state_pub_, cut_pub_;
+  ros::Subscriber pad_sub_, range_sub_, odom_sub_, approx_sub_;
+  ros::Timer timer_;
+  diagnostic_updater::Updater diagnostics_;
+};
+
+}  // namespace deckland_ros
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "landing");
+  try {
+    deckland_ros::LandingNode node(ros::NodeHandle(), ros::NodeHandle("~"));
+    ros::spin();
+  } catch (const std::exception& e) {
+    ROS_FATAL("landing: %s", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,92 @@
+#include "deckland_ros/node_util.h"
+
+#include <fstream>
+
+namespace deckland_ros {
+namespace {
+std::string full(const ros::NodeHandle& nh, const std::string& name) {
+  return nh.resolveName(name);
+}
+}  // namespace
+
+std::string requiredString(const ros::NodeHandle& nh, const std::string& name,
+                           const std::string& expected) {
+  std::string v;
+  if (!nh.hasParam(name)) {
+    throw ParameterError("missing parameter " + full(nh, name) + " (expected " + expected + ")");
+  }
+  if (!nh.getParam(name, v) || v.empty()) {
+    throw ParameterError("parameter " + full(nh, name) + ": expected " + expected);
+  }
+  return v;
+}
+
+std::string optionalString(const ros::NodeHandle& nh, const std::string& name,
+                           const std::string& default_value) {
+  if (!nh.hasParam(name)) return default_value;
+  std::string v;
+  if (!nh.getParam(name, v)) throw ParameterError("parameter " + full(nh, name) + ": expected a string");
+  return v;
+}
+
+double optionalDouble(const ros::NodeHandle& nh, const std::string& name, double default_value,
+                      double min_value, double max_value) {
+  if (!nh.hasParam(name)) return default_value;
+  double v = 0.0;
+  if (!nh.getParam(name, v)) {
+    int i = 0;
+    if (!nh.getParam(name, i)) throw ParameterError("parameter " + full(nh, name) + ": expected a number");
+    v = i;
+  }
+  if (!(v >= min_value && v <= max_value)) {
+    throw ParameterError("parameter " + full(nh, name) + " = " + std::to_string(v) +
+                         ": expected a value in [" + std::to_string(min_value) + ", " +
+                         std::to_string(max_value) + "]");
+  }
+  return v;
+}
+
+bool optionalBool(const ros::NodeHandle& nh, const std::string& name, bool default_value) {
+  if (!nh.hasParam(name)) return default_value;
+  bool v = false;
+  if (!nh.getParam(name, v)) throw ParameterError("parameter " + full(nh, name) + ": expected true or false");
+  return v;
+}
+
+std::string requiredFile(const ros::NodeHandle& nh, const std::string& name,
+                         const std::string& expected) {
+  const std::string path = requiredString(nh, name, expected);
+  if (!std::ifstream(path)) {
+    throw ParameterError("parameter " + full(nh, name) + ": cannot open '" + path + "'");
+  }
+  return path;
+}
+
+bool StampGate::accept(const ros::Time& stamp, const ros::Time& now, std::string* reason) {
+  if (stamp.isZero()) {
+    ++out_of_order_;
+    *reason = "zero time stamp";
+    return false;
+  }
+  if (!last_.isZero() && stamp < last_) {
+    ++out_of_order_;
+    *reason = "out of order (" + std::to_string((last_ - stamp).toSec()) + " s older than the last)";
+    return false;
+  }
+  const double age = (now - stamp).toSec();
+  if (age > max_age_s_) {
+    ++too_old_;
+    *reason = "from the past (" + std::to_string(age) + " s old)";
+    return false;
+  }
+  if (-age > max_future_s_) {
+    ++in_future_;
+    *reason = "from the future (" + std::to_string(-age) + " s ahead)";
+    return false;
+  }
+  last_ = stamp;
+  ++accepted_;
+  return true;
+}
+
+}  // namespace deckland_ros

@@ -1,0 +1,134 @@
+// range_filter: the paper's range Kalman filter (eq. (2)) as a node.
+//   sub  range (sensor_msgs/Range)       pub  relative_height (deckland/RelativeHeight)
+// Bad readings (NaN, out of range, spikes, stale or out-of-order stamps) are dropped and counted;
+// when readings stop, the published estimate turns stale (the landing node's safe action).
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/update_functions.h>
+#include <ros/ros.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <memory>
+
+#include "deckland/guidance/params.h"
+#include "deckland/input_error.h"
+#include "deckland/range_filter.h"
+#include "deckland_ros/conversions.h"
+#include "deckland_ros/node_util.h"
+
+namespace deckland_ros {
+
+class RangeFilterNode {
+ public:
+  RangeFilterNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+      : nh_(nh), pnh_(pnh), gate_(1.0, 0.2), tf_listener_(tf_) {
+    readParameters();
+    filter_ = std::make_unique<deckland::RangeFilter>(config_);
+    pub_ = nh_.advertise<deckland::RelativeHeight>("relative_height", 10);
+    sub_ = nh_.subscribe("range", 50, &RangeFilterNode::onRange, this);
+    timer_ = nh_.createTimer(ros::Duration(1.0 / publish_rate_hz_), &RangeFilterNode::onTimer, this);
+    diagnostics_.setHardwareID("rangefinder");
+    diagnostics_.add(range_freq_);
+    diagnostics_.add("range filter", this, &RangeFilterNode::diagnose);
+  }
+
+ private:
+  void readParameters() {
+    const std::string config_file = optionalString(pnh_, "landing_config", "");
+    if (!config_file.empty()) config_ = deckland::loadLandingConfig(config_file).range_filter;
+    world_frame_ = optionalString(pnh_, "world_frame", "map");
+    base_frame_ = optionalString(pnh_, "base_frame", "base_link");
+    publish_rate_hz_ = optionalDouble(pnh_, "stale_publish_rate_hz", 10.0, 0.1, 1000.0);
+    gate_ = StampGate(optionalDouble(pnh_, "max_age_s", 1.0, 0.0, 60.0),
+                      optionalDouble(pnh_, "max_future_s", 0.2, 0.0, 60.0));
+    config_.validate();
+  }
+
+  void onRange(const sensor_msgs::Range::ConstPtr& msg) {
+    range_freq_.tick();
+    std::string why;
+    if (!gate_.accept(msg->header.stamp, ros::Time::now(), &why)) {
+      ROS_WARN_THROTTLE(2.0, "range_filter: dropped a range: %s", why.c_str());
+      return;
+    }
+    const RangeReading r = fromMsg(*msg);
+    deckland::RangeReject reject;
+    geometry_msgs::TransformStamped wTb;
+    try {
+      wTb = tf_.lookupTransform(world_frame_, base_frame_, msg->header.stamp);
+      Eigen::Quaterniond q_wb;
+      tf2::fromMsg(wTb.transform.rotation, q_wb);
+      reject = filter_->update(r.stamp_s, r.range_m, q_wb);
+    } catch (const tf2::TransformException&) {
+      reject = filter_->update(r.stamp_s, r.range_m);  // no attitude: no tilt correction
+    }
+    if (reject != deckland::RangeReject::kNone) {
+      ROS_DEBUG("range_filter: reading %.3f m refused: %s", r.range_m, deckland::toString(reject).c_str());
+    }
+    publish(r.stamp_s, msg->header.frame_id);
+  }
+
+  void onTimer(const ros::TimerEvent&) {
+    const double now = toSeconds(ros::Time::now());
+    if (now - last_publish_s_ >= 1.0 / publish_rate_hz_) publish(now, frame_);
+    diagnostics_.update();
+  }
+
+  void publish(double stamp_s, const std::string& frame) {
+    if (!frame.empty()) frame_ = frame;
+    pub_.publish(toMsg(filter_->estimate(stamp_s), frame_));
+    last_publish_s_ = stamp_s;
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    const auto& c = filter_->counters();
+    const auto e = filter_->estimate(toSeconds(ros::Time::now()));
+    if (e.stale) {
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "stale: no good range reading");
+    } else {
+      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "tracking");
+    }
+    stat.add("readings", c.readings);
+    stat.add("accepted", c.accepted);
+    stat.add("rejected not finite", c.not_finite);
+    stat.add("rejected below min", c.below_min);
+    stat.add("rejected above max", c.above_max);
+    stat.add("rejected by the gate (spikes)", c.gated);
+    stat.add("rejected tilted", c.tilted);
+    stat.add("rejected out of order", c.out_of_order + gate_.outOfOrder());
+    stat.add("dropped stamps too old", gate_.tooOld());
+    stat.add("dropped stamps in the future", gate_.inFuture());
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  deckland::RangeFilterConfig config_;
+  std::unique_ptr<deckland::RangeFilter> filter_;
+  StampGate gate_;
+  std::string world_frame_, base_frame_, frame_;
+  double publish_rate_hz_ = 10.0;
+  double last_publish_s_ = 0.0;
+  tf2_ros::Buffer tf_;
+  tf2_ros::TransformListener tf_listener_;
+  ros::Publisher pub_;
+  ros::Subscriber sub_;
+  ros::Timer timer_;
+  diagnostic_updater::Updater diagnostics_;
+  double min_freq_ = 5.0, max_freq_ = 100.0;
+  diagnostic_updater::FrequencyStatus range_freq_{
+      diagnostic_updater::FrequencyStatusParam(&min_freq_, &max_freq_, 0.1, 10)};
+};
+
+}  // namespace deckland_ros
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "range_filter");
+  try {
+    deckland_ros::RangeFilterNode node(ros::NodeHandle(), ros::NodeHandle("~"));
+    ros::spin();
+  } catch (const std::exception& e) {
+    ROS_FATAL("range_filter: %s", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Each node refuses to start on a missing or bad parameter, and names it.
+set -uo pipefail
+build="$1"; src="$2"
+source "$build/devel/setup.bash"
+export ROS_HOME="$build/test_results/ros_home"; mkdir -p "$ROS_HOME"
+port=$((20000 + RANDOM % 20000))
+export ROS_MASTER_URI="http://127.0.0.1:$port"
+rosmaster --core -p "$port" >/dev/null 2>&1 &
+master=$!
+trap 'kill $master 2>/dev/null; wait $master 2>/dev/null' EXIT
+for _ in $(seq 50); do rosparam list >/dev/null 2>&1 && break; sleep 0.1; done
+
+fail=0
+expect_refusal() {  # expect_refusal "what it must say" node [args...]
+  local want="$1"; shift
+  local out rc
+  out=$(timeout 20 "$@" 2>&1); rc=$?
+  if [ "$rc" -eq 0 ] || [ "$rc" -eq 124 ] || ! grep -qF -- "$want" <<<"$out"; then
+    echo "FAIL: '$*' exited $rc without saying '$want':"; echo "$out" | tail -5; fail=1
+  else
+    echo "ok: $* -> $(grep -F -- "$want" <<<"$out" | head -1)"
+  fi
+}
+bin="$build/devel/lib/deckland"
+expect_refusal "missing parameter /pad_detector/pad" "$bin/pad_detector"
+expect_refusal "cannot open '/nonexistent.yaml'" "$bin/pad_detector" _pad:=/nonexistent.yaml
+printf 'tags:\n  - {id: 0, size: -1, position: [0, 0, 0]}\n' > "$ROS_HOME/bad_pad.yaml"
+expect_refusal "tags[0].size" "$bin/pad_detector" _pad:="$ROS_HOME/bad_pad.yaml"
+expect_refusal "missing parameter /landing/mission" "$bin/landing"
+printf 'takeoff 3\nfly 1 2\n' > "$ROS_HOME/bad.mission"
+expect_refusal "bad.mission:2" "$bin/landing" _mission:="$ROS_HOME/bad.mission"
+expect_refusal "/landing/rate_hz" "$bin/landing" _mission:="$src/config/land.mission" _rate_hz:=-3.0
+expect_refusal "/range_filter/max_age_s" "$bin/range_filter" _max_age_s:=abc
+expect_refusal "/sensor_mounts/mounts" "$bin/sensor_mounts"
+exit $fail

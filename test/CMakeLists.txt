@@ -14,3 +14,7 @@ function(deckland_add_gtest name)
 endfunction()
 
 deckland_add_gtest(test_core PadLayoutTest.cpp CameraModelTest.cpp TagFamilyTest.cpp)
+
+# Perception: detection, pad-centre estimators, synthetic views.
+deckland_add_gtest(test_perception SyntheticViewTest.cpp TagDetectorTest.cpp PadEstimatorTest.cpp
+                   PadInWorldTest.cpp)

@@ -131,8 +131,9 @@ GrayImage renderPadView(const PadLayout& layout, const CameraModel& camera,
       }
       return config.white_level;
     }
-    return config.sea_level +
-           config.sea_texture * std::sin(7.0 * hit.x() + 1.3) * std::cos(5.0 * hit.y() + 0.4);
+    // A smooth, cheap pattern on the sea: the product of two triangle waves (periods ~0.9, 1.3 m).
+    auto tri = [](double a) { return 2.0 * std::abs(a - std::floor(a) - 0.5) * 2.0 - 1.0; };
+    return config.sea_level + config.sea_texture * tri(1.1 * hit.x() + 0.2) * tri(0.8 * hit.y() + 0.1);
   };
 
   // Undistort the pixel-corner lattice once (corners at half-integer pixel coordinates) and
@@ -190,6 +191,14 @@ Eigen::Isometry3d lookDownPose(double height_m, double x_m, double y_m, double o
                  Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   pMc.translation() = Eigen::Vector3d(x_m, y_m, height_m);
   return pMc.inverse();
+}
+
+Eigen::Isometry3d aimedPose(double height_m, double aim_x_m, double aim_y_m, double off_nadir_rad,
+                            double tilt_azimuth_rad, double yaw_rad) {
+  const double reach = height_m * std::tan(off_nadir_rad);
+  return lookDownPose(height_m, aim_x_m - reach * std::cos(tilt_azimuth_rad),
+                      aim_y_m - reach * std::sin(tilt_azimuth_rad), off_nadir_rad, tilt_azimuth_rad,
+                      yaw_rad);
 }
 
 }  // namespace deckland

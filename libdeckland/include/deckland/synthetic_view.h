@@ -48,4 +48,10 @@ GrayImage renderPadView(const PadLayout& layout, const CameraModel& camera,
 Eigen::Isometry3d lookDownPose(double height_m, double x_m, double y_m, double off_nadir_rad,
                                double tilt_azimuth_rad, double yaw_rad);
 
+/// The same tilt and turn, with the camera placed so that its optical axis meets the pad plane at
+/// pad point (`aim_x_m`, `aim_y_m`) (the image centre shows that point); `height_m` is still the
+/// optical centre's height above the pad plane.
+Eigen::Isometry3d aimedPose(double height_m, double aim_x_m, double aim_y_m, double off_nadir_rad,
+                            double tilt_azimuth_rad, double yaw_rad);
+
 }  // namespace deckland

@@ -67,3 +67,7 @@ if(DECKLAND_WITH_ROS)
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(ros_nodes_refuse_bad_parameters PROPERTIES TIMEOUT 300)
 endif()
+
+# Perception: detection, pad-centre estimators, synthetic views.
+deckland_add_gtest(test_perception SyntheticViewTest.cpp TagDetectorTest.cpp PadEstimatorTest.cpp
+                   PadInWorldTest.cpp)

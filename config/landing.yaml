@@ -69,6 +69,7 @@ landing:                         # the state machine
   max_touchdown_speed_mps: 0.6   # |relative vertical speed| limit at the motor cut; m/s; (0, 3]
   abort_backoff_m: 0.5           # after an abort, hold at min_tracking_altitude_m + this; m; [0, 5]
   max_aborts: 3                  # aborts before giving up (hold at max_tracking_altitude_m for good); [1, 100]
+  max_attempt_s: 45.0            # an attempt (compensation + landing, e.g. waiting for a level deck) longer than this aborts; s; (0, 600]
   control_period_max_s: 0.5      # a longer step is a gap: integrators reset, nothing integrated; s; (0, 5]
 
 mission:                         # takeoff, climb, cruise, descend tasks

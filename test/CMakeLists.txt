@@ -16,4 +16,4 @@ endfunction()
 deckland_add_gtest(test_core PadLayoutTest.cpp CameraModelTest.cpp TagFamilyTest.cpp)
 
 # Range filter, guidance, state machine, missions (issue 3 and issue 2 item 7).
-deckland_add_gtest(test_guidance RangeFilterTest.cpp GuidanceLawsTest.cpp PbvsTest.cpp StateMachineTest.cpp MissionTest.cpp)
+deckland_add_gtest(test_guidance RangeFilterTest.cpp GuidanceLawsTest.cpp PbvsTest.cpp StateMachineTest.cpp MissionTest.cpp ClosedLoopTest.cpp)

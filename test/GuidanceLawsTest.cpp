@@ -241,7 +241,7 @@ TEST(GuidanceParams, ShippedFileHoldsTheDefaults) {
   SAME(landing.pad_timeout_s); SAME(landing.ascend_timeout_s); SAME(landing.landing_height_m);
   SAME(landing.cut_height_m); SAME(landing.max_deck_roll_rad); SAME(landing.max_deck_pitch_rad);
   SAME(landing.touchdown_align_m); SAME(landing.max_touchdown_speed_mps);
-  SAME(landing.abort_backoff_m); SAME(landing.max_aborts); SAME(landing.control_period_max_s);
+  SAME(landing.abort_backoff_m); SAME(landing.max_aborts); SAME(landing.max_attempt_s); SAME(landing.control_period_max_s);
   SAME(mission.vertical_speed_mps); SAME(mission.altitude_tolerance_m);
   SAME(mission.position_tolerance_m); SAME(mission.settle_speed_mps);
 #undef SAME

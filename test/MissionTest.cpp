@@ -60,6 +60,7 @@ struct BadMission {
   const char* text;
   const char* message;  // the whole what()
 };
+void PrintTo(const BadMission& c, std::ostream* os) { *os << c.name; }
 
 class MissionRefuses : public ::testing::TestWithParam<BadMission> {};
 

@@ -33,6 +33,9 @@ struct Case {
   Vector3d start;
   double yaw, roll, deck_roll, lambda;
 };
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << "start " << c.start.transpose() << ", yaw " << c.yaw << ", lambda " << c.lambda;
+}
 
 }  // namespace
 

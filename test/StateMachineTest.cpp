@@ -460,6 +460,7 @@ struct CutCase {
   std::function<void(Rig&)> spoil;
   LandingState to;
 };
+void PrintTo(const CutCase& c, std::ostream* os) { *os << c.name; }
 
 class StateMachineNoCut : public ::testing::TestWithParam<CutCase> {};
 
@@ -517,13 +518,34 @@ INSTANTIATE_TEST_SUITE_P(
                 LandingState::kAscending}),
     [](const auto& info) { return std::string(info.param.name); });
 
-TEST(StateMachineLanding, AbortsWhenDeckTiltsAboveTheCutHeight) {
+TEST(StateMachineLanding, WaitsForALevelDeckAboveTheCutHeight) {
   Rig r;
   toLanding(r);
+  r.range(0.2, 0.0);
   r.in.pad.deck_pitch_rad = r.cfg.landing.max_deck_pitch_rad + 0.02;
   r.step();
+  EXPECT_EQ(r.state(), LandingState::kLanding);  // no abort above the cut height...
+  EXPECT_GT(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z());  // ...it backs up
+  r.in.pad.deck_pitch_rad = 0.0;
+  r.step();
+  EXPECT_LT(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z());  // level: descends
+  EXPECT_EQ(r.sm->aborts(), 0);
+}
+
+TEST(StateMachineLanding, AttemptTimesOut) {
+  Rig r;
+  toLanding(r);
+  r.range(0.3, 0.0);
+  r.in.pad.deck_roll_rad = r.cfg.landing.max_deck_roll_rad + 0.1;  // never level
+  ASSERT_TRUE(r.runUntil([&] { return r.state() != LandingState::kLanding; },
+                         r.cfg.landing.max_attempt_s + 1));
   EXPECT_EQ(r.state(), LandingState::kHolding);
-  EXPECT_EQ(r.last().reason, "abort 1: deck roll or pitch over the limit in landing");
+  EXPECT_NE(r.last().reason.find("no landing within"), std::string::npos);
+  Situation s;
+  s.attempt_s = r.cfg.landing.max_attempt_s + 0.01;
+  EXPECT_TRUE(tr::attemptTimedOut(s, r.cfg.landing));
+  s.attempt_s = r.cfg.landing.max_attempt_s - 0.01;
+  EXPECT_FALSE(tr::attemptTimedOut(s, r.cfg.landing));
 }
 
 // --- stale data in each state: a safe action, never a blind descent -------------------------------

@@ -90,6 +90,7 @@ void StateMachineParams::validate() const {
         "a value in (0, 3] m/s");
   check(in(abort_backoff_m, 0, 5), s, "abort_backoff_m", "a value in [0, 5] m");
   check(max_aborts >= 1 && max_aborts <= 100, s, "max_aborts", "an integer in [1, 100]");
+  check(inOpen(max_attempt_s, 0, 600), s, "max_attempt_s", "a value in (0, 600] s");
   check(inOpen(control_period_max_s, 0, 5), s, "control_period_max_s", "a value in (0, 5] s");
 }
 
@@ -232,6 +233,7 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "max_touchdown_speed_mps", s.max_touchdown_speed_mps, "m/s");
     num(r, "abort_backoff_m", s.abort_backoff_m, "metres");
     integer(r, "max_aborts", s.max_aborts, "a count");
+    num(r, "max_attempt_s", s.max_attempt_s, "seconds");
     num(r, "control_period_max_s", s.control_period_max_s, "seconds");
     r.finish();
     validateAt(s, r);

@@ -85,6 +85,9 @@ bool deckLevel(const Situation& s, const StateMachineParams& p) {
 bool closeToDeck(const Situation& s, const StateMachineParams& p) {
   return rangeUsable(s, p) && s.rel_height_m <= p.landing_height_m;
 }
+bool attemptTimedOut(const Situation& s, const StateMachineParams& p) {
+  return s.attempt_s > p.max_attempt_s;
+}
 bool holdingToDescending(const Situation& s, const StateMachineParams& p) {
   return aligned(s, p) && aboveMinTrackingAltitude(s, p);
 }
@@ -191,6 +194,10 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
       }
       break;
     }
+    case LandingState::kCompensation:
+      attempt_since_s_ = sit_.now_s;
+      sit_.attempt_s = 0.0;
+      break;
     case LandingState::kInspection: {
       const Eigen::Vector2d centre = approx_pad_xy_w_.value_or(init_xy_w_);
       const Eigen::Vector2d d = sp_xy_ - centre;
@@ -258,6 +265,7 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
   s.rel_velocity_mps = r.velocity_mps;
   s.time_in_state_s = in.stamp_s - state_since_s_;
   s.hold_altitude_m = hold_altitude_m_;
+  s.attempt_s = in.stamp_s - attempt_since_s_;
   const Eigen::Vector2d target = approx_pad_xy_w_.value_or(init_xy_w_);
   s.distance_to_target_m = (target - in.vehicle.position_w.head<2>()).norm();
   sit_ = s;
@@ -358,6 +366,28 @@ void LandingStateMachine::runAscending(const GuidanceInput&) {
   rampZ(deckZ() + p.max_tracking_altitude_m);  // xy held
 }
 
+void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend) {
+  const StateMachineParams& p = config_.landing;
+  const VerticalParams& vp = config_.vertical;
+  VerticalCommand cmd;
+  if (may_descend) {
+    cmd = verticalCompensation(vp, sit_.rel_height_m, sit_.rel_velocity_mps,
+                               in.vehicle.position_w.z());  // eq. (5)-(6)
+  } else {
+    // Not allowed lower: eq. (5) with the desired relative velocity pulling back up to
+    // landing_height_m (or holding the relative height above it).
+    const double v_des = vp.descent_gain_per_s * std::max(0.0, p.landing_height_m - sit_.rel_height_m);
+    const double e_vz = v_des - sit_.rel_velocity_mps;
+    cmd.descent_rate_mps = v_des;
+    cmd.velocity_mps = std::clamp(v_des + vp.kp_velocity * e_vz, -vp.max_down_speed_mps,
+                                  vp.max_up_speed_mps);
+    cmd.position_z_m = in.vehicle.position_w.z() + cmd.velocity_mps * vp.lead_time_s;
+  }
+  sp_z_ = cmd.position_z_m;
+  has_ff_ = true;
+  ff_w_ = Eigen::Vector3d(0.0, 0.0, cmd.velocity_mps);
+}
+
 void LandingStateMachine::runCompensation(const GuidanceInput& in) {
   const StateMachineParams& p = config_.landing;
   if (tr::padLost(sit_, p)) return abort(LandingState::kAscending, "pad lost in compensation");
@@ -368,27 +398,16 @@ void LandingStateMachine::runCompensation(const GuidanceInput& in) {
   if (!tr::rangeUsable(sit_, p)) {
     return abort(LandingState::kHolding, "range stale or invalid in compensation");
   }
+  if (tr::attemptTimedOut(sit_, p)) {
+    return abort(LandingState::kHolding,
+                 "no landing within " + fmt(p.max_attempt_s) + " s in compensation");
+  }
   if (tr::compensationToLanding(sit_, p)) {
     return switchTo(LandingState::kLanding, "close to the deck, deck level, aligned");
   }
   track(in);
-  // eq. (5)-(6); close to the deck but not allowed to land: wait at landing_height_m.
-  VerticalCommand cmd;
-  if (sit_.rel_height_m <= p.landing_height_m) {
-    VerticalParams hold = config_.vertical;
-    const double up = config_.vertical.descent_gain_per_s * (p.landing_height_m - sit_.rel_height_m);
-    const double e_vz = up - sit_.rel_velocity_mps;
-    cmd.descent_rate_mps = up;
-    cmd.velocity_mps = std::clamp(up + hold.kp_velocity * e_vz, -hold.max_down_speed_mps,
-                                  hold.max_up_speed_mps);
-    cmd.position_z_m = in.vehicle.position_w.z() + cmd.velocity_mps * hold.lead_time_s;
-  } else {
-    cmd = verticalCompensation(config_.vertical, sit_.rel_height_m, sit_.rel_velocity_mps,
-                               in.vehicle.position_w.z());
-  }
-  sp_z_ = cmd.position_z_m;
-  has_ff_ = true;
-  ff_w_ = Eigen::Vector3d(0.0, 0.0, cmd.velocity_mps);
+  // Close to the deck but not allowed to land (deck tilted, not aligned): wait at landing_height_m.
+  compensate(in, sit_.rel_height_m > p.landing_height_m);
 }
 
 void LandingStateMachine::runLanding(const GuidanceInput& in) {
@@ -414,15 +433,13 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
   if (!tr::rangeUsable(sit_, p)) {
     return abort(LandingState::kHolding, "range stale or invalid in landing");
   }
-  if (!tr::deckLevel(sit_, p)) {
-    return abort(LandingState::kHolding, "deck roll or pitch over the limit in landing");
+  if (tr::attemptTimedOut(sit_, p)) {
+    return abort(LandingState::kHolding, "no landing within " + fmt(p.max_attempt_s) + " s");
   }
   track(in);
-  const VerticalCommand cmd = verticalCompensation(config_.vertical, sit_.rel_height_m,
-                                                   sit_.rel_velocity_mps, in.vehicle.position_w.z());
-  sp_z_ = cmd.position_z_m;
-  has_ff_ = true;
-  ff_w_ = Eigen::Vector3d(0.0, 0.0, cmd.velocity_mps);
+  // Above the cut height the final descent goes on while the deck is level and the vehicle
+  // aligned for touchdown; otherwise it waits (back at landing_height_m) for both.
+  compensate(in, tr::deckLevel(sit_, p) && tr::aligned(sit_, p));
 }
 
 void LandingStateMachine::runGaveUp(const GuidanceInput&) {

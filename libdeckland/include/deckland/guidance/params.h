@@ -83,6 +83,7 @@ struct StateMachineParams {
   double max_touchdown_speed_mps = 0.6;  ///< |relative vertical speed| limit at the cut, m/s, (0, 3]
   double abort_backoff_m = 0.5;          ///< after an abort, hold at min_tracking + this, m, [0, 5]
   int max_aborts = 3;                    ///< aborts before giving up, [1, 100]
+  double max_attempt_s = 45.0;           ///< compensation + landing longer than this: abort, s, (0, 600]
   double control_period_max_s = 0.5;     ///< larger steps reset the integrators, s, (0, 5]
   void validate() const;
 };

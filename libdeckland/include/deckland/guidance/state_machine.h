@@ -93,6 +93,7 @@ struct Situation {
   double time_in_state_s = 0.0;
   double distance_to_target_m = 0.0; ///< initialization: horizontal distance to its target, m
   double hold_altitude_m = 0.0;      ///< holding's altitude target (above the minimum after an abort), m
+  double attempt_s = 0.0;            ///< time since compensation was entered (the attempt), s
 };
 
 /// The transition conditions, each named after the arc it guards (docs/guidance.md lists the
@@ -123,6 +124,8 @@ bool ascendTimedOut(const Situation& s, const StateMachineParams& p);
 bool deckLevel(const Situation& s, const StateMachineParams& p);
 /// Close to the deck: range usable and relative height <= landing_height_m.
 bool closeToDeck(const Situation& s, const StateMachineParams& p);
+/// The attempt (compensation then landing) has lasted longer than max_attempt_s.
+bool attemptTimedOut(const Situation& s, const StateMachineParams& p);
 
 /// Holding -> descending: aligned and above the minimum tracking altitude.
 bool holdingToDescending(const Situation& s, const StateMachineParams& p);
@@ -191,6 +194,7 @@ class LandingStateMachine {
   void abort(LandingState to, const std::string& reason);
   void situate(const GuidanceInput& in);
   void track(const GuidanceInput& in);       // horizontal law into sp_xy_
+  void compensate(const GuidanceInput& in, bool may_descend);  // eq. (5)-(6) into sp_z_
   void rampZ(double target_z_w);             // altitude waypoints at vertical_speed_mps
   double deckZ() const { return deck_z_w_; }
 
@@ -220,7 +224,8 @@ class LandingStateMachine {
   double hold_altitude_m_ = 0.0;     ///< holding: altitude target above the deck
   Eigen::Vector2d sp_xy_ = Eigen::Vector2d::Zero();
   double sp_z_ = 0.0;
-  double vehicle_z_m_ = 0.0;         ///< vehicle height at the current step, world, m
+  double vehicle_z_m_ = 0.0;
+  double attempt_since_s_ = 0.0;     ///< when compensation was entered         ///< vehicle height at the current step, world, m
   double sp_yaw_ = 0.0;
   Eigen::Vector3d ff_w_ = Eigen::Vector3d::Zero();
   bool has_ff_ = false;

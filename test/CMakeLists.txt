@@ -71,3 +71,5 @@ endif()
 # Perception: detection, pad-centre estimators, synthetic views.
 deckland_add_gtest(test_perception SyntheticViewTest.cpp TagDetectorTest.cpp PadEstimatorTest.cpp
                    PadInWorldTest.cpp)
+
+deckland_add_gtest(test_guidance RangeFilterTest.cpp GuidanceLawsTest.cpp PbvsTest.cpp StateMachineTest.cpp MissionTest.cpp ClosedLoopTest.cpp)

@@ -5,6 +5,7 @@
 #include <png.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -18,8 +19,11 @@ struct Renderer::Gl {
   int width = 0, height = 0;       // the ideal canvas
   int u0 = 0, v0 = 0;              // pixel of the camera image at the canvas' top-left
   std::vector<std::uint8_t> rgba;  // canvas, OSMesa's buffer (row 0 at the bottom)
-  std::vector<std::uint8_t> ideal; // grey canvas, row 0 on top
   std::vector<float> map_u, map_v; // per output pixel: where in the canvas to sample
+  // The same, precomputed for bilinear sampling of OSMesa's buffer: byte offset of the top-left
+  // neighbour's red channel and four 8-bit weights (summing to 256).
+  std::vector<std::int32_t> offset;
+  std::vector<std::array<std::uint16_t, 4>> weight;
   std::vector<GLuint> tag_tex;
   GLuint sea_tex = 0;
 };
@@ -76,7 +80,23 @@ Renderer::Renderer(const CameraModel& camera, const PadLayout& pad, const Render
     gl_->map_v[i] -= static_cast<float>(gl_->v0);
   }
   gl_->rgba.resize(static_cast<std::size_t>(gl_->width) * gl_->height * 4);
-  gl_->ideal.resize(static_cast<std::size_t>(gl_->width) * gl_->height);
+  gl_->offset.resize(gl_->map_u.size());
+  gl_->weight.resize(gl_->map_u.size());
+  for (std::size_t i = 0; i < gl_->map_u.size(); ++i) {
+    const double u = std::clamp<double>(gl_->map_u[i], 0.0, gl_->width - 1.001);
+    const double v = std::clamp<double>(gl_->map_v[i], 0.0, gl_->height - 1.001);
+    const int iu = static_cast<int>(u), iv = static_cast<int>(v);
+    const double a = u - iu, b = v - iv;
+    // OSMesa's row 0 is the bottom of the image.
+    gl_->offset[i] = ((gl_->height - 1 - iv) * gl_->width + iu) * 4;
+    const int w10 = static_cast<int>(std::lround(256 * a * (1 - b)));
+    const int w01 = static_cast<int>(std::lround(256 * (1 - a) * b));
+    const int w11 = static_cast<int>(std::lround(256 * a * b));
+    gl_->weight[i] = {static_cast<std::uint16_t>(256 - w10 - w01 - w11), static_cast<std::uint16_t>(w10),
+                      static_cast<std::uint16_t>(w01), static_cast<std::uint16_t>(w11)};
+  }
+  std::vector<float>().swap(gl_->map_u);
+  std::vector<float>().swap(gl_->map_v);
 
   gl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   if (!gl_->ctx) throw std::runtime_error("OSMesa: cannot create a context");
@@ -109,8 +129,8 @@ Renderer::Renderer(const CameraModel& camera, const PadLayout& pad, const Render
     glGenTextures(1, &gl_->sea_tex);
     glBindTexture(GL_TEXTURE_2D, gl_->sea_tex);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, 64, 64, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, sea.data());
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // cheaper in llvmpipe
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
   }
@@ -203,26 +223,20 @@ GrayImage Renderer::render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d
   glDisable(GL_TEXTURE_2D);
   glDisable(GL_LIGHTING);
   glFinish();
-  // Canvas to grey, row 0 on top.
-  for (int r = 0; r < g.height; ++r) {
-    const std::uint8_t* src = g.rgba.data() + static_cast<std::size_t>(g.height - 1 - r) * g.width * 4;
-    std::uint8_t* dst = g.ideal.data() + static_cast<std::size_t>(r) * g.width;
-    for (int c = 0; c < g.width; ++c) dst[c] = src[4 * c];  // grey scene: R = G = B
-  }
-  // Distortion: sample the ideal canvas where each real pixel looks.
+  // Distortion: sample the ideal canvas (grey scene: R = G = B) where each real pixel looks.
   GrayImage out;
   out.width = camera_.width_px;
   out.height = camera_.height_px;
   out.data.resize(static_cast<std::size_t>(out.width) * out.height);
-  std::vector<float> fimg(out.data.size());
+  const std::uint8_t* src = g.rgba.data();
+  const std::int32_t down = -4 * g.width;  // one image row down in OSMesa's bottom-up buffer
   for (std::size_t i = 0; i < out.data.size(); ++i) {
-    const float u = std::clamp(g.map_u[i], 0.0f, static_cast<float>(g.width - 1.001));
-    const float v = std::clamp(g.map_v[i], 0.0f, static_cast<float>(g.height - 1.001));
-    const int iu = static_cast<int>(u), iv = static_cast<int>(v);
-    const float a = u - iu, b = v - iv;
-    const std::uint8_t* p = g.ideal.data() + static_cast<std::size_t>(iv) * g.width + iu;
-    fimg[i] = (1 - a) * (1 - b) * p[0] + a * (1 - b) * p[1] + (1 - a) * b * p[g.width] + a * b * p[g.width + 1];
+    const std::uint8_t* p = src + g.offset[i];
+    const auto& w = g.weight[i];
+    out.data[i] = static_cast<std::uint8_t>((w[0] * p[0] + w[1] * p[4] + w[2] * p[down] + w[3] * p[down + 4] + 128) >> 8);
   }
+  if (opt_.blur_sigma_px <= 0 && opt_.noise_std <= 0) return out;
+  std::vector<float> fimg(out.data.begin(), out.data.end());
   if (opt_.blur_sigma_px > 0) {  // separable Gaussian
     const int rad = static_cast<int>(std::ceil(3 * opt_.blur_sigma_px));
     std::vector<float> k(2 * rad + 1);

@@ -1,0 +1,97 @@
+// deckland_sim: one closed-loop landing, or a campaign over seeds (ARCHITECTURE.md's contract).
+//
+//   deckland_sim --scenario S.yaml [--seed N] [--out DIR]
+//   deckland_sim --scenario S.yaml --seeds A-B [--jobs J] [--shard i/n] [--resume] --out DIR
+//
+// The pilot is the simulation layer's ScriptedPilot placeholder until the library's landing
+// system is plugged in (see simulation/include/deckland_sim/pilot.h).
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <regex>
+
+#include "deckland/input_error.h"
+#include "deckland_sim/campaign.h"
+#include "deckland_sim/run.h"
+#include "deckland_sim/scenario.h"
+
+using namespace deckland::sim;
+
+int main(int argc, char** argv) {
+  // llvmpipe's worker threads cost more than they give on a 640x480 frame (ARCHITECTURE.md).
+  setenv("LP_NUM_THREADS", "0", 0);
+  CLI::App app{"deckland_sim: closed-loop landings on a simulated moving deck"};
+  std::string scenario_path, out_dir, seeds, shard = "1/1";
+  long long seed = -1;
+  int jobs = 1, frames = -1;
+  bool resume = false, no_plots = false, plots = false, no_render = false;
+  app.add_option("--scenario", scenario_path, "scenario YAML")->required()->check(CLI::ExistingFile);
+  app.add_option("--seed", seed, "seed of a single run (default: the scenario's)");
+  app.add_option("--out", out_dir, "output folder (default: current folder for one run)");
+  app.add_option("--seeds", seeds, "campaign over seeds A-B (inclusive)");
+  app.add_option("--jobs", jobs, "campaign: worker processes")->check(CLI::PositiveNumber);
+  app.add_option("--shard", shard, "campaign: run shard i of n (1 <= i <= n), e.g. 2/4");
+  app.add_flag("--resume", resume, "campaign: keep the runs already done in --out");
+  app.add_flag("--no-plots", no_plots, "single run: no matplotlib plots");
+  app.add_flag("--plots", plots, "campaign: plots for every run (slow)");
+  app.add_option("--frames", frames, "camera frames saved as PNG per run (default: 4 single, 0 campaign)");
+  app.add_flag("--no-render", no_render, "no camera images at all (faster; the pilot gets none)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    Scenario sc = loadScenario(scenario_path);
+    if (no_render) sc.render = false;
+    const PilotFactory pilot = scriptedPilotFactory();
+    if (seeds.empty()) {
+      if (seed >= 0) sc.seed = static_cast<std::uint64_t>(seed);
+      RunOptions ro;
+      ro.out_dir = out_dir.empty() ? "." : out_dir;
+      ro.plots = !no_plots;
+      ro.save_frames = frames;
+      const Outcome o = runLanding(sc, pilot, ro);
+      std::printf("seed %llu: %s  landed=%d unsafe=%d  sim %.1f s  wall %.2f s  (%.1fx real time)  -> %s/outcome.json\n",
+                  static_cast<unsigned long long>(o.seed), o.end_reason.c_str(), o.landed, o.unsafe,
+                  o.sim_time_s, o.wall_time_s, o.sim_time_s / std::max(o.wall_time_s, 1e-9),
+                  ro.out_dir.c_str());
+      return 0;
+    }
+    std::smatch m;
+    const std::regex range_re(R"(^(\d+)-(\d+)$)"), shard_re(R"(^(\d+)/(\d+)$)");
+    if (!std::regex_match(seeds, m, range_re) || std::stoull(m[1]) > std::stoull(m[2])) {
+      std::cerr << "deckland_sim: --seeds expects A-B with A <= B, got '" << seeds << "'\n";
+      return 2;
+    }
+    CampaignOptions co;
+    co.first_seed = std::stoull(m[1]);
+    co.last_seed = std::stoull(m[2]);
+    if (!std::regex_match(shard, m, shard_re) || std::stoi(m[1]) < 1 || std::stoi(m[1]) > std::stoi(m[2])) {
+      std::cerr << "deckland_sim: --shard expects i/n with 1 <= i <= n, got '" << shard << "'\n";
+      return 2;
+    }
+    co.shard_index = std::stoi(m[1]);
+    co.shard_count = std::stoi(m[2]);
+    if (out_dir.empty()) {
+      std::cerr << "deckland_sim: a campaign needs --out DIR\n";
+      return 2;
+    }
+    co.out_dir = out_dir;
+    co.jobs = jobs;
+    co.resume = resume;
+    co.plots = plots;
+    co.save_frames = frames < 0 ? 0 : frames;
+    co.progress = isatty(STDERR_FILENO);
+    const CampaignResult r = runCampaign(sc, pilot, co);
+    writeSummary(out_dir, co.first_seed, co.last_seed, sc.source);
+    std::printf("campaign: %d run, %d kept from before, %d failed -> %s/summary.json\n", r.ran,
+                r.skipped, r.failed, out_dir.c_str());
+    return r.failed > 0 ? 1 : 0;
+  } catch (const deckland::InputError& e) {
+    std::cerr << "deckland_sim: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "deckland_sim: " << e.what() << "\n";
+    return 1;
+  }
+}

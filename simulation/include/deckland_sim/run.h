@@ -1,0 +1,63 @@
+#pragma once
+/// \file
+/// \brief One closed-loop landing: the world, the sensors at their rates and the pilot at the
+/// control rate, on one fixed-step clock; its outcome (ARCHITECTURE.md's outcome.json), trajectory
+/// CSV, camera frames and plots.
+
+#include <map>
+#include <optional>
+#include <string>
+
+#include "deckland_sim/pilot.h"
+#include "deckland_sim/scenario.h"
+
+namespace deckland::sim {
+
+/// The state names of the outcome's `states` map (ARCHITECTURE.md), always all present.
+const std::vector<std::string>& outcomeStateNames();
+
+/// How a landing ended, from ground truth.
+struct Outcome {
+  std::uint64_t seed = 0;
+  bool landed = false;  ///< motors cut, resting on the pad, nothing unsafe happened
+  bool unsafe = false;  ///< too fast, off the pad, tipped over, hit the sea or a non-gear contact
+  std::optional<double> touchdown_error_m, touchdown_rel_vz_mps, touchdown_deck_tilt_deg,
+      time_to_land_s, touchdown_time_s;
+  int aborts = 0;
+  std::map<std::string, double> states;  ///< seconds in each state
+  double sim_time_s = 0, wall_time_s = 0;
+  std::string end_reason;  ///< landed, unsafe, time_limit
+  std::vector<std::string> problems;  ///< why it is unsafe
+  // First contact with the deck, whether or not the landing succeeded.
+  bool touched_deck = false;
+  double contact_error_m = 0, contact_rel_vz_mps = 0, contact_deck_tilt_deg = 0;
+  double landing_start_s = -1;  ///< first control step in a state other than initialization
+  int frames_rendered = 0, frames_delivered = 0, ranges_delivered = 0;
+  std::string scenario;
+};
+
+/// Limits that make a touchdown unsafe.
+struct SafetyLimits {
+  double max_touchdown_speed_mps = 1.0;  ///< |relative vertical velocity| at first contact
+};
+
+struct RunOptions {
+  std::string out_dir;        ///< "" writes nothing
+  bool write_trajectory = true;
+  bool plots = true;          ///< run the matplotlib script (Debian's /usr/bin/python3)
+  int save_frames = -1;       ///< camera frames saved as PNG (-1: the scenario's camera_sim.save_frames)
+  SafetyLimits limits;
+};
+
+/// Fly one landing of `scenario` (its seed) with the pilot `make_pilot` builds.
+Outcome runLanding(const Scenario& scenario, const PilotFactory& make_pilot, const RunOptions& options);
+
+/// The outcome as the JSON text of outcome.json.
+std::string outcomeJson(const Outcome& o);
+/// Write text to path atomically (a temporary file renamed over it).
+void writeFileAtomic(const std::string& path, const std::string& text);
+
+/// A PilotFactory making the ScriptedPilot placeholder.
+PilotFactory scriptedPilotFactory();
+
+}  // namespace deckland::sim

@@ -22,4 +22,8 @@ if(DECKLAND_WITH_SIM)
   endif()
   deckland_add_gtest(test_sim ScenarioTest.cpp SeaMotionTest.cpp BulletWorldTest.cpp
                      RangefinderTest.cpp RenderTest.cpp LIBS deckland_sim_core apriltag::apriltag)
+  find_package(nlohmann_json REQUIRED)
+  deckland_add_gtest(test_sim_run SimRunTest.cpp CampaignTest.cpp
+                     LIBS deckland_sim_core nlohmann_json::nlohmann_json)
+  add_dependencies(test_sim_run deckland_sim)
 endif()

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "deckland/tag_family.h"
@@ -98,6 +99,9 @@ Renderer::Renderer(const CameraModel& camera, const PadLayout& pad, const Render
   std::vector<float>().swap(gl_->map_u);
   std::vector<float>().swap(gl_->map_v);
 
+  // llvmpipe's worker threads cost more than they give on frames this small (ARCHITECTURE.md):
+  // render on the calling thread unless the user chose otherwise.
+  setenv("LP_NUM_THREADS", "0", 0);
   gl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   if (!gl_->ctx) throw std::runtime_error("OSMesa: cannot create a context");
   if (!OSMesaMakeCurrent(gl_->ctx, gl_->rgba.data(), GL_UNSIGNED_BYTE, gl_->width, gl_->height))

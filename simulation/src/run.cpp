@@ -183,7 +183,7 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
   double last_range = -1;
   std::optional<AnnouncedPad> last_gps;
   double cut_time = -1;
-  const double control_dt = 1.0 / sc.control_rate_hz;
+  std::string state = "initialization";
   auto cast = [&world](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return world.rayDistance(a, b); };
   const long steps = static_cast<long>(std::ceil(sc.time_limit_s / dt));
   std::string end = "time_limit";
@@ -236,8 +236,7 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
       out.frames_delivered += static_cast<int>(in.images.size());
       out.ranges_delivered += static_cast<int>(in.ranges.size());
       sp = pilot->step(in);
-      const std::string state = pilot->stateName();
-      out.states[state] += control_dt;
+      state = pilot->stateName();
       if (out.landing_start_s < 0 && state != "initialization") out.landing_start_s = t;
       if (sp.motor_cut && cut_time < 0) cut_time = t;
       if (csv.is_open()) {
@@ -260,6 +259,7 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
       }
     }
     world.step(sp);
+    out.states[state] += dt;  // time in the state the pilot reported last
     const ContactReport& c = world.contacts();
     if (c.first_problem_time_s >= 0 && world.time() > c.first_problem_time_s + 1.0) {
       end = "unsafe";

@@ -8,7 +8,8 @@
 /// CameraModel::undistortToIdealPixel() with bilinear sampling: pixel (u, v) of the output is what
 /// the real, distorting lens shows. Tags are textured with deckland::tagBitmap() (nearest
 /// neighbour), so the detector sees the real codes. One OSMesa context a renderer; create
-/// renderers after fork(), never share one across processes.
+/// renderers after fork(), never share one across processes. The first renderer sets
+/// LP_NUM_THREADS=0 (single-threaded llvmpipe, faster here) unless the environment already has it.
 
 #include <Eigen/Geometry>
 

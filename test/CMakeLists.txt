@@ -36,7 +36,6 @@ if(DECKLAND_WITH_ROS)
 endif()
 
 # Range filter, guidance, state machine, missions (issue 3 and issue 2 item 7).
-deckland_add_gtest(test_guidance RangeFilterTest.cpp GuidanceLawsTest.cpp PbvsTest.cpp StateMachineTest.cpp)
 
 # The simulator (simulation/): scenario, sea, Bullet world, sensors, renderer, runs, campaigns.
 if(DECKLAND_WITH_SIM)

@@ -57,6 +57,7 @@ if(DECKLAND_WITH_ROS)
   function(deckland_add_rostest name test_file source)
     add_executable(test_${name}_node ${source})
     target_link_libraries(test_${name}_node PRIVATE deckland_ros GTest::gtest)
+    target_compile_definitions(test_${name}_node PRIVATE DECKLAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_test(NAME rostest_${name}
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_rostest.sh ${CMAKE_BINARY_DIR}
                      ${CMAKE_CURRENT_SOURCE_DIR}/ros/${test_file})

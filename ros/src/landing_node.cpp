@@ -3,7 +3,7 @@
 //        odometry (nav_msgs/Odometry: the autopilot's local pose), approximate_pad
 //        (geometry_msgs/PointStamped, optional: the vessel's GPS position in the world frame)
 //   pub  setpoint (PoseStamped), setpoint_velocity (TwistStamped, feed-forward), state
-//        (deckland/LandingState), motor_cut (std_msgs/Bool, true only when the landing conditions hold)
+//        (deckland/LandingStatus), motor_cut (std_msgs/Bool, true only when the landing conditions hold)
 // tf2 gives the camera mounting (base_link -> camera) and the vehicle's pose at each image's
 // capture time (world -> base_link), so the pad is put into the world where it was seen.
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -14,10 +14,11 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <iostream>
 #include <memory>
 #include <optional>
 
-#include "deckland/LandingState.h"
+#include "deckland/LandingStatus.h"
 #include "deckland/guidance/mission.h"
 #include "deckland/guidance/params.h"
 #include "deckland/pad_in_world.h"
@@ -34,7 +35,7 @@ class LandingNode {
     sequencer_ = std::make_unique<deckland::MissionSequencer>(mission_, config_);
     setpoint_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("setpoint", 10);
     velocity_pub_ = nh_.advertise<geometry_msgs::TwistStamped>("setpoint_velocity", 10);
-    state_pub_ = nh_.advertise<deckland::LandingState>("state", 10, true);
+    state_pub_ = nh_.advertise<deckland::LandingStatus>("state", 10, true);
     cut_pub_ = nh_.advertise<std_msgs::Bool>("motor_cut", 1, true);
     pad_sub_ = nh_.subscribe("pad_pose", 5, &LandingNode::onPad, this);
     range_sub_ = nh_.subscribe("relative_height", 10, &LandingNode::onRange, this);
@@ -112,7 +113,7 @@ class LandingNode {
   void onTimer(const ros::TimerEvent&) {
     const double now = toSeconds(ros::Time::now());
     diagnostics_.update();
-    deckland::LandingState state_msg;
+    deckland::LandingStatus state_msg;
     state_msg.header.stamp = ros::Time::now();
     if (!vehicle_ || now - vehicle_->stamp_s > vehicle_timeout_s_) {
       // Without a fresh state estimate the vehicle must not be steered: no setpoint goes out, so
@@ -195,7 +196,8 @@ int main(int argc, char** argv) {
     deckland_ros::LandingNode node(ros::NodeHandle(), ros::NodeHandle("~"));
     ros::spin();
   } catch (const std::exception& e) {
-    ROS_FATAL("landing: %s", e.what());
+    // A node that cannot start says why on stderr (rosconsole may not be up yet) and exits 1.
+    std::cerr << "landing: " << e.what() << std::endl;
     return 1;
   }
   return 0;

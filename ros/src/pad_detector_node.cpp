@@ -9,6 +9,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <cmath>
+#include <iostream>
 #include <memory>
 #include <optional>
 
@@ -189,7 +190,8 @@ int main(int argc, char** argv) {
     deckland_ros::PadDetectorNode node(ros::NodeHandle(), ros::NodeHandle("~"));
     ros::spin();
   } catch (const std::exception& e) {
-    ROS_FATAL("pad_detector: %s", e.what());
+    // A node that cannot start says why on stderr (rosconsole may not be up yet) and exits 1.
+    std::cerr << "pad_detector: " << e.what() << std::endl;
     return 1;
   }
   return 0;

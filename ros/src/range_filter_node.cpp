@@ -9,6 +9,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <iostream>
 #include <memory>
 
 #include "deckland/guidance/params.h"
@@ -127,7 +128,8 @@ int main(int argc, char** argv) {
     deckland_ros::RangeFilterNode node(ros::NodeHandle(), ros::NodeHandle("~"));
     ros::spin();
   } catch (const std::exception& e) {
-    ROS_FATAL("range_filter: %s", e.what());
+    // A node that cannot start says why on stderr (rosconsole may not be up yet) and exits 1.
+    std::cerr << "range_filter: " << e.what() << std::endl;
     return 1;
   }
   return 0;

@@ -8,6 +8,7 @@
 #include <xmlrpcpp/XmlRpcValue.h>
 
 #include <Eigen/Geometry>
+#include <iostream>
 
 #include "deckland_ros/node_util.h"
 
@@ -75,7 +76,8 @@ int main(int argc, char** argv) {
     deckland_ros::SensorMountsNode node(ros::NodeHandle("~"));
     ros::spin();
   } catch (const std::exception& e) {
-    ROS_FATAL("sensor_mounts: %s", e.what());
+    // A node that cannot start says why on stderr (rosconsole may not be up yet) and exits 1.
+    std::cerr << "sensor_mounts: " << e.what() << std::endl;
     return 1;
   }
   return 0;

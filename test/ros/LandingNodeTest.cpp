@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include "deckland/LandingState.h"
+#include "deckland/LandingStatus.h"
 #include "deckland_ros/conversions.h"
 
 namespace {
@@ -39,7 +39,7 @@ class LandingNode : public ::testing::Test {
     }
   }
 
-  void onState(const deckland::LandingState::ConstPtr& m) { state_ = m->state; }
+  void onState(const deckland::LandingStatus::ConstPtr& m) { state_ = m->state; }
   void onSetpoint(const geometry_msgs::PoseStamped::ConstPtr&) { ++setpoints_; }
 
   // Run for `seconds`: odometry and tf of a quad hovering at wMb_, pad poses when `pad`.

@@ -1,7 +1,6 @@
 // rostest: pad_detector fed rendered views of config/pad.yaml gives the right pad_pose and tf,
 // and survives bad input (all-zero camera_info, unsupported encodings).
 #include <gtest/gtest.h>
-#include <ros/package.h>
 #include <ros/ros.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
@@ -19,7 +18,7 @@ namespace {
 class PadDetectorNode : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string dir = ros::package::getPath("deckland") + "/config/";
+    const std::string dir = DECKLAND_SOURCE_DIR "/config/";
     pad_ = deckland::loadPadLayout(dir + "pad.yaml");
     camera_ = deckland::loadCameraModel(dir + "camera.yaml");
     image_pub_ = nh_.advertise<sensor_msgs::Image>("image", 2);

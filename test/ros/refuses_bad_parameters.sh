@@ -2,7 +2,7 @@
 # Each node refuses to start on a missing or bad parameter, and names it.
 set -uo pipefail
 build="$1"; src="$2"
-source "$build/devel/setup.bash"
+set +u; source "$build/devel/setup.bash"; set -u
 export ROS_HOME="$build/test_results/ros_home"; mkdir -p "$ROS_HOME"
 port=$((20000 + RANDOM % 20000))
 export ROS_MASTER_URI="http://127.0.0.1:$port"

@@ -3,7 +3,7 @@
 # port so that it never meets a roscore of the user's.
 set -euo pipefail
 build="$1"; test_file="$2"
-source "$build/devel/setup.bash"
+set +u; source "$build/devel/setup.bash"; set -u
 export ROS_HOME="$build/test_results/ros_home"
 export ROS_LOG_DIR="$ROS_HOME/log"
 mkdir -p "$ROS_LOG_DIR"

@@ -1,3 +1,4 @@
+# (Named LandingStatus, not LandingState: deckland::LandingState is the library's enum.)
 # State of deckland's landing state machine (the seven states of the paper, lower case).
 Header header
 string state                     # initialization, inspection, holding, descending, ascending,

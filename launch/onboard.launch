@@ -12,6 +12,9 @@
   <arg name="world_frame" default="map"/>
   <arg name="base_frame" default="base_link"/>
   <arg name="required" default="false"/>
+  <!-- landing's control step: "timer" at its rate (robot), or one per odometry message (lockstep
+       with deck_sim) -->
+  <arg name="trigger" default="timer"/>
 
   <node pkg="deckland" type="sensor_mounts" name="sensor_mounts" required="$(arg required)">
     <rosparam command="load" file="$(arg mounts)"/>
@@ -32,6 +35,7 @@
   <node pkg="deckland" type="landing" name="landing" required="$(arg required)">
     <param name="landing_config" value="$(arg landing_config)"/>
     <param name="mission" value="$(arg mission)"/>
+    <param name="trigger" value="$(arg trigger)"/>
     <param name="world_frame" value="$(arg world_frame)"/>
     <param name="base_frame" value="$(arg base_frame)"/>
   </node>

@@ -20,3 +20,8 @@ deckland_add_node(pad_detector src/pad_detector_node.cpp)
 deckland_add_node(range_filter src/range_filter_node.cpp)
 deckland_add_node(landing src/landing_node.cpp)
 deckland_add_node(sensor_mounts src/sensor_mounts_node.cpp)
+
+if(DECKLAND_WITH_SIM)
+  deckland_add_node(deck_sim src/deck_sim_node.cpp)
+  target_link_libraries(deck_sim PRIVATE deckland_sim_core)
+endif()

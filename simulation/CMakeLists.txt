@@ -27,7 +27,8 @@ target_compile_definitions(deckland_sim_core PRIVATE
 target_link_libraries(deckland_sim_core
   PUBLIC deckland::deckland
   PRIVATE yaml-cpp PkgConfig::BULLET ${OSMESA_LIBRARY} PNG::PNG nlohmann_json::nlohmann_json)
-target_sources(deckland_sim_core PRIVATE src/scripted_pilot.cpp src/run.cpp src/campaign.cpp)
+target_sources(deckland_sim_core PRIVATE src/scripted_pilot.cpp src/run.cpp src/campaign.cpp
+                                         src/library_pilot.cpp)
 
 # deckland_sim: the command of ARCHITECTURE.md, beside the other tools.
 add_executable(deckland_sim deckland_sim_main.cpp)

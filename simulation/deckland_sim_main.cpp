@@ -15,6 +15,7 @@
 
 #include "deckland/input_error.h"
 #include "deckland_sim/campaign.h"
+#include "deckland_sim/library_pilot.h"
 #include "deckland_sim/run.h"
 #include "deckland_sim/scenario.h"
 
@@ -39,11 +40,24 @@ int main(int argc, char** argv) {
   app.add_flag("--plots", plots, "campaign: plots for every run (slow)");
   app.add_option("--frames", frames, "camera frames saved as PNG per run (default: 4 single, 0 campaign)");
   app.add_flag("--no-render", no_render, "no camera images at all (faster; the pilot gets none)");
+  std::string pilot_name = "deckland";
+  std::string landing_config = deckland::sim::defaultConfigDir() + "/landing.yaml";
+  std::string perception_config = deckland::sim::defaultConfigDir() + "/perception.yaml";
+  app.add_option("--pilot", pilot_name,
+                 "deckland (the library's landing system, default) or scripted (the simulation's "
+                 "placeholder that flies on GPS and range only)")
+      ->check(CLI::IsMember({"deckland", "scripted"}));
+  app.add_option("--landing-config", landing_config, "guidance parameters (config/landing.yaml)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--perception-config", perception_config, "perception parameters (config/perception.yaml)")
+      ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   try {
     Scenario sc = loadScenario(scenario_path);
     if (no_render) sc.render = false;
-    const PilotFactory pilot = scriptedPilotFactory();
+    const PilotFactory pilot = pilot_name == "scripted"
+                                   ? scriptedPilotFactory()
+                                   : deckland::sim::libraryPilotFactory(landing_config, perception_config);
     if (seeds.empty()) {
       if (seed >= 0) sc.seed = static_cast<std::uint64_t>(seed);
       RunOptions ro;

@@ -102,7 +102,7 @@ void LandingPipelineConfig::validate() const {
   perception.validate();
   landing.validate();
   if (!bMc.matrix().allFinite() ||
-      !bMc.linear().isApprox(bMc.linear().normalized(), 1e-6) ||
+      !(bMc.linear().transpose() * bMc.linear()).isIdentity(1e-6) ||
       std::abs(bMc.linear().determinant() - 1.0) > 1e-6) {
     throw InputError("", 0, "bMc", "expected a rigid transform (rotation with determinant 1)");
   }

@@ -41,7 +41,9 @@ class LandingNode {
     range_sub_ = nh_.subscribe("relative_height", 10, &LandingNode::onRange, this);
     odom_sub_ = nh_.subscribe("odometry", 20, &LandingNode::onOdometry, this);
     approx_sub_ = nh_.subscribe("approximate_pad", 2, &LandingNode::onApproximatePad, this);
-    timer_ = nh_.createTimer(ros::Duration(1.0 / rate_hz_), &LandingNode::onTimer, this);
+    if (trigger_ == "timer") {
+      timer_ = nh_.createTimer(ros::Duration(1.0 / rate_hz_), &LandingNode::onTimer, this);
+    }
     diagnostics_.setHardwareID("guidance");
     diagnostics_.add("landing", this, &LandingNode::diagnose);
     std_msgs::Bool cut;
@@ -56,6 +58,13 @@ class LandingNode {
     mission_ = deckland::loadMission(requiredFile(pnh_, "mission", "a mission file (ARCHITECTURE.md format)"));
     rate_hz_ = optionalDouble(pnh_, "rate_hz", 30.0, 1.0, 500.0);
     vehicle_timeout_s_ = optionalDouble(pnh_, "vehicle_timeout_s", 0.5, 0.01, 10.0);
+    // "timer": a control step every 1/rate_hz (the robot). "odometry": one step per odometry
+    // message (lockstep with a simulator that publishes one odometry per control step).
+    trigger_ = optionalString(pnh_, "trigger", "timer");
+    if (trigger_ != "timer" && trigger_ != "odometry") {
+      throw ParameterError("parameter " + pnh_.resolveName("trigger") + " = '" + trigger_ +
+                           "': expected timer or odometry");
+    }
     world_frame_ = optionalString(pnh_, "world_frame", "map");
     base_frame_ = optionalString(pnh_, "base_frame", "base_link");
     config_.validate();
@@ -68,6 +77,7 @@ class LandingNode {
       return;
     }
     vehicle_ = s;
+    if (trigger_ == "odometry") control();
   }
 
   void onPad(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
@@ -110,7 +120,9 @@ class LandingNode {
     sequencer_->setApproximatePad(Eigen::Vector2d(msg->point.x, msg->point.y));
   }
 
-  void onTimer(const ros::TimerEvent&) {
+  void onTimer(const ros::TimerEvent&) { control(); }
+
+  void control() {
     const double now = toSeconds(ros::Time::now());
     diagnostics_.update();
     deckland::LandingStatus state_msg;
@@ -171,7 +183,7 @@ class LandingNode {
   deckland::Mission mission_;
   std::unique_ptr<deckland::MissionSequencer> sequencer_;
   double rate_hz_ = 30.0, vehicle_timeout_s_ = 0.5;
-  std::string world_frame_, base_frame_, last_state_;
+  std::string trigger_ = "timer", world_frame_, base_frame_, last_state_;
   std::optional<deckland::VehicleState> vehicle_;
   deckland::PadObservation pad_;
   std::optional<deckland::PadEstimate> pad_camera_;

@@ -1,0 +1,241 @@
+// deck_sim: the simulator of simulation/ as a node, flying the on-board nodes in closed loop.
+//   pub  /clock (all nodes run on sim time), image + camera_info, range, odometry, tf
+//        map -> base_link (the autopilot's estimate), approximate_pad (the vessel's GPS)
+//   sub  setpoint (PoseStamped), setpoint_velocity (TwistStamped), motor_cut (Bool), state
+// When the episode ends (landed, crashed, time limit) it prints and writes the outcome and shuts
+// down; launch it with required="true" so that the whole launch ends with it.
+//
+// Lockstep: at each control step the simulator publishes what its sensors delivered and the
+// clock, then waits (up to ~step_timeout_s of wall time) for the landing node's setpoint of that
+// step. `~speed` 0 runs as fast as the nodes keep up; s > 0 runs at most s times real time.
+#include <geometry_msgs/PointStamped.h>
+#include <ros/ros.h>
+#include <ros/callback_queue.h>
+#include <rosgraph_msgs/Clock.h>
+#include <std_msgs/Bool.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "deckland/LandingStatus.h"
+#include "deckland/input_error.h"
+#include "deckland_ros/conversions.h"
+#include "deckland_ros/node_util.h"
+#include "deckland_sim/pilot.h"
+#include "deckland_sim/run.h"
+#include "deckland_sim/scenario.h"
+
+namespace deckland_ros {
+
+/// ROS time of simulation time 0. ROS reads a zero time as "not set" (nodes on sim time wait for
+/// a non-zero clock), so the simulated episode starts a little after it.
+constexpr double kEpoch_s = 100.0;
+
+ros::Time rosTime(double sim_s) { return toRosTime(kEpoch_s + sim_s); }
+
+/// The simulator's pilot is the ROS graph: sensors out, setpoints in.
+class RosBridgePilot : public deckland::sim::Pilot {
+ public:
+  struct Options {
+    std::string world_frame = "map", base_frame = "base_link", camera_frame = "camera_optical",
+                range_frame = "rangefinder";
+    double speed = 0.0;            ///< 0: as fast as the nodes keep up; s: at most s x real time
+    double step_timeout_s = 1.0;   ///< wall time to wait for a setpoint before reusing the last
+  };
+
+  RosBridgePilot(ros::NodeHandle nh, const deckland::sim::PilotContext& ctx, Options opt)
+      : nh_(nh), opt_(opt), ctx_(ctx) {
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    image_pub_ = nh_.advertise<sensor_msgs::Image>("image", 5);
+    info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("camera_info", 5);
+    range_pub_ = nh_.advertise<sensor_msgs::Range>("range", 20);
+    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odometry", 20);
+    gps_pub_ = nh_.advertise<geometry_msgs::PointStamped>("approximate_pad", 5);
+    sp_sub_ = nh_.subscribe("setpoint", 10, &RosBridgePilot::onSetpoint, this);
+    ff_sub_ = nh_.subscribe("setpoint_velocity", 10, &RosBridgePilot::onVelocity, this);
+    cut_sub_ = nh_.subscribe("motor_cut", 2, &RosBridgePilot::onCut, this);
+    state_sub_ = nh_.subscribe("state", 10, &RosBridgePilot::onState, this);
+    camera_info_ = toMsg(ctx.camera, opt_.camera_frame);
+    setpoint_.position_w = Eigen::Vector3d::Constant(std::nan(""));
+    wall_start_ = ros::WallTime::now();
+  }
+
+  deckland::Setpoint step(const deckland::sim::SensorFrame& in) override {
+    const ros::Time now = rosTime(in.t_s);
+    rosgraph_msgs::Clock clock;
+    clock.clock = now;
+    clock_pub_.publish(clock);
+
+    for (const auto& r : in.ranges) {
+      sensor_msgs::Range m;
+      m.header.stamp = rosTime(r.stamp_s);
+      m.header.frame_id = opt_.range_frame;
+      m.radiation_type = sensor_msgs::Range::ULTRASOUND;
+      m.field_of_view = static_cast<float>(15.0 * M_PI / 180.0);
+      m.min_range = static_cast<float>(r.min_m);
+      m.max_range = static_cast<float>(r.max_m);
+      m.range = static_cast<float>(r.range_m);
+      range_pub_.publish(m);
+    }
+    for (const auto& f : in.images) {
+      sensor_msgs::Image m;
+      m.header.stamp = rosTime(f.stamp_s);
+      m.header.frame_id = opt_.camera_frame;
+      m.width = f.image.width;
+      m.height = f.image.height;
+      m.step = f.image.width;
+      m.encoding = "mono8";
+      m.data = f.image.data;
+      camera_info_.header = m.header;
+      info_pub_.publish(camera_info_);
+      image_pub_.publish(m);
+    }
+    if (in.announced_pad) {
+      geometry_msgs::PointStamped p;
+      p.header.stamp = rosTime(in.announced_pad->stamp_s);
+      p.header.frame_id = opt_.world_frame;
+      p.point.x = in.announced_pad->position_w.x();
+      p.point.y = in.announced_pad->position_w.y();
+      gps_pub_.publish(p);
+    }
+
+    // The odometry goes last: in lockstep it triggers the landing node's control step.
+    nav_msgs::Odometry odom;
+    odom.header.stamp = rosTime(in.state.stamp_s);
+    odom.header.frame_id = opt_.world_frame;
+    odom.child_frame_id = opt_.base_frame;
+    Eigen::Isometry3d wMb = Eigen::Isometry3d::Identity();
+    wMb.linear() = in.state.q_wb.toRotationMatrix();
+    wMb.translation() = in.state.position_w;
+    odom.pose.pose = tf2::toMsg(wMb);
+    tf2::toMsg(in.state.q_wb.conjugate() * in.state.velocity_w, odom.twist.twist.linear);  // body frame
+    odom_pub_.publish(odom);
+    geometry_msgs::TransformStamped t = tf2::eigenToTransform(wMb);
+    t.header = odom.header;
+    t.child_frame_id = opt_.base_frame;
+    tf_.sendTransform(t);
+
+    // Wait for the setpoint of this step (the landing node runs on /clock).
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(opt_.step_timeout_s);
+    const double wanted_s = now.toSec() - 1e-4;
+    while (ros::ok() && last_setpoint_s_ < wanted_s && ros::WallTime::now() < deadline) {
+      ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.001));
+    }
+    ros::getGlobalCallbackQueue()->callAvailable();
+    if (last_setpoint_s_ < wanted_s) ++late_steps_;
+    if (opt_.speed > 0) {
+      const ros::WallTime due = wall_start_ + ros::WallDuration(in.t_s / opt_.speed);
+      if (ros::WallTime::now() < due) (due - ros::WallTime::now()).sleep();
+    }
+    deckland::Setpoint sp = setpoint_;
+    if (!sp.position_w.allFinite()) sp.position_w = in.state.position_w;  // nothing yet: hold
+    sp.motor_cut = cut_;
+    return sp;
+  }
+
+  std::string stateName() const override { return state_; }
+  int aborts() const override { return aborts_; }
+  long lateSteps() const { return late_steps_; }
+
+ private:
+  void onSetpoint(const geometry_msgs::PoseStamped::ConstPtr& m) {
+    Eigen::Quaterniond q;
+    tf2::fromMsg(m->pose.orientation, q);
+    tf2::fromMsg(m->pose.position, setpoint_.position_w);
+    setpoint_.yaw_rad = std::atan2(2 * (q.w() * q.z() + q.x() * q.y()), 1 - 2 * (q.y() * q.y() + q.z() * q.z()));
+    setpoint_.stamp_s = toSeconds(m->header.stamp) - kEpoch_s;
+    last_setpoint_s_ = toSeconds(m->header.stamp);
+  }
+  void onVelocity(const geometry_msgs::TwistStamped::ConstPtr& m) {
+    tf2::fromMsg(m->twist.linear, setpoint_.velocity_ff_w);
+    setpoint_.has_velocity_ff = setpoint_.velocity_ff_w.squaredNorm() > 0;
+  }
+  void onCut(const std_msgs::Bool::ConstPtr& m) { cut_ = cut_ || m->data; }
+  void onState(const deckland::LandingStatus::ConstPtr& m) {
+    if (!m->state.empty() && m->state != "waiting") state_ = m->state;
+    aborts_ = static_cast<int>(m->aborts);
+  }
+
+  ros::NodeHandle nh_;
+  Options opt_;
+  deckland::sim::PilotContext ctx_;
+  ros::Publisher clock_pub_, image_pub_, info_pub_, range_pub_, odom_pub_, gps_pub_;
+  ros::Subscriber sp_sub_, ff_sub_, cut_sub_, state_sub_;
+  tf2_ros::TransformBroadcaster tf_;
+  sensor_msgs::CameraInfo camera_info_;
+  deckland::Setpoint setpoint_;
+  double last_setpoint_s_ = 0.0;  ///< ROS time of the last setpoint, s
+  bool cut_ = false;
+  std::string state_ = "initialization";
+  int aborts_ = 0;
+  long late_steps_ = 0;
+  ros::WallTime wall_start_;
+};
+
+}  // namespace deckland_ros
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "deck_sim");
+  ros::NodeHandle nh, pnh("~");
+  try {
+    using namespace deckland_ros;
+    deckland::sim::Scenario sc =
+        deckland::sim::loadScenario(requiredFile(pnh, "scenario", "a scenario YAML"));
+    const double seed = optionalDouble(pnh, "seed", -1, -1, 4e9);
+    if (seed >= 0) sc.seed = static_cast<std::uint64_t>(seed);
+    RosBridgePilot::Options opt;
+    opt.speed = optionalDouble(pnh, "speed", 0.0, 0.0, 1000.0);
+    opt.step_timeout_s = optionalDouble(pnh, "step_timeout_s", 1.0, 0.01, 60.0);
+    opt.world_frame = optionalString(pnh, "world_frame", "map");
+    opt.base_frame = optionalString(pnh, "base_frame", "base_link");
+    deckland::sim::RunOptions ro;
+    ro.out_dir = optionalString(pnh, "out_dir", "");
+    ro.plots = optionalBool(pnh, "plots", true);
+    const double warmup_s = optionalDouble(pnh, "wait_for_nodes_s", 30.0, 0.0, 600.0);
+
+    RosBridgePilot* bridge = nullptr;
+    const auto factory = [&](const deckland::sim::PilotContext& ctx) -> std::unique_ptr<deckland::sim::Pilot> {
+      auto p = std::make_unique<RosBridgePilot>(nh, ctx, opt);
+      bridge = p.get();
+      // Publish the clock until the landing node listens, so that nobody starts on time 0 alone.
+      ros::Publisher clock = nh.advertise<rosgraph_msgs::Clock>("/clock", 1);
+      const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(warmup_s);
+      ros::Subscriber probe;
+      while (ros::ok() && ros::WallTime::now() < end) {
+        rosgraph_msgs::Clock c;
+        c.clock = rosTime(0.0);
+        clock.publish(c);
+        ros::master::V_TopicInfo topics;
+        ros::master::getTopics(topics);
+        bool ready = false;
+        for (const auto& t : topics) ready = ready || t.name == nh.resolveName("setpoint");
+        if (ready) break;
+        ros::WallDuration(0.1).sleep();
+      }
+      return p;
+    };
+    ROS_INFO("deck_sim: scenario %s, seed %llu", sc.source.c_str(), static_cast<unsigned long long>(sc.seed));
+    const deckland::sim::Outcome o = deckland::sim::runLanding(sc, factory, ro);
+    std::printf("deck_sim: seed %llu: %s  landed=%s unsafe=%s  touchdown error %s m, |rel vz| %s m/s, "
+                "sim %.1f s in %.1f s wall%s%s\n",
+                static_cast<unsigned long long>(o.seed), o.end_reason.c_str(), o.landed ? "yes" : "no",
+                o.unsafe ? "yes" : "no",
+                o.touchdown_error_m ? std::to_string(*o.touchdown_error_m).c_str() : "-",
+                o.touchdown_rel_vz_mps ? std::to_string(std::abs(*o.touchdown_rel_vz_mps)).c_str() : "-",
+                o.sim_time_s, o.wall_time_s, ro.out_dir.empty() ? "" : ", outcome in ",
+                ro.out_dir.empty() ? "" : (ro.out_dir + "/outcome.json").c_str());
+    if (bridge && bridge->lateSteps() > 0) {
+      ROS_WARN("deck_sim: %ld control steps went without a fresh setpoint", bridge->lateSteps());
+    }
+    std::fflush(stdout);
+    ros::shutdown();
+    return o.unsafe ? 3 : 0;
+  } catch (const std::exception& e) {
+    std::cerr << "deck_sim: " << e.what() << std::endl;
+    return 1;
+  }
+}

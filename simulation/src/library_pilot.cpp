@@ -1,0 +1,50 @@
+#include "deckland_sim/library_pilot.h"
+
+#include "deckland/guidance/mission.h"
+#include "deckland/guidance/params.h"
+#include "deckland_sim/scenario.h"
+
+namespace deckland::sim {
+
+LibraryPilot::LibraryPilot(const PilotContext& ctx, const std::string& landing_config,
+                           const std::string& perception_config) {
+  LandingPipelineConfig config;
+  if (!landing_config.empty()) config.landing = loadLandingConfig(landing_config);
+  if (!perception_config.empty()) config.perception = loadPerceptionConfig(perception_config);
+  config.bMc = ctx.bMc;
+  pipeline_ = std::make_unique<LandingPipeline>(ctx.pad, ctx.camera,
+                                                loadMission(ctx.scenario->mission), config);
+}
+
+Setpoint LibraryPilot::step(const SensorFrame& in) {
+  pipeline_->addVehicleState(in.state);
+  for (const RangeReading& r : in.ranges) pipeline_->addRange(r.stamp_s, r.range_m);
+  for (const CameraFrame& f : in.images) {
+    const GrayImageView view{f.image.data.data(), f.image.width, f.image.height, f.image.width};
+    pipeline_->addImage(view, f.stamp_s);
+  }
+  if (in.announced_pad && in.announced_pad->stamp_s > last_gps_stamp_s_) {
+    pipeline_->setApproximatePad(in.announced_pad->position_w);
+    last_gps_stamp_s_ = in.announced_pad->stamp_s;
+  }
+  if (const auto out = pipeline_->step(in.t_s)) {
+    last_ = out->setpoint;
+    have_setpoint_ = true;
+    state_ = out->phase;
+    if (out->landing) aborts_ = out->guidance.aborts;
+  } else if (!have_setpoint_) {
+    // No state estimate yet: hold where the vehicle is said to be (the autopilot's own hold).
+    last_.stamp_s = in.t_s;
+    last_.position_w = in.state.position_w;
+  }
+  return last_;
+}
+
+PilotFactory libraryPilotFactory(const std::string& landing_config,
+                                 const std::string& perception_config) {
+  return [landing_config, perception_config](const PilotContext& ctx) -> std::unique_ptr<Pilot> {
+    return std::make_unique<LibraryPilot>(ctx, landing_config, perception_config);
+  };
+}
+
+}  // namespace deckland::sim

@@ -17,3 +17,15 @@ deckland_add_gtest(test_core PadLayoutTest.cpp CameraModelTest.cpp TagFamilyTest
 
 # Range filter, guidance, state machine, missions (issue 3 and issue 2 item 7).
 deckland_add_gtest(test_guidance RangeFilterTest.cpp GuidanceLawsTest.cpp PbvsTest.cpp StateMachineTest.cpp MissionTest.cpp ClosedLoopTest.cpp)
+# The C++ example of docs/guidance.md, extracted so that the test compiles exactly the doc's code.
+set(_deckland_guidance_doc_path ${PROJECT_SOURCE_DIR}/docs/guidance.md)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_deckland_guidance_doc_path})
+file(READ ${_deckland_guidance_doc_path} _deckland_guidance_doc)
+if(NOT _deckland_guidance_doc MATCHES "<!-- example:begin -->\n```cpp\n(.*)```\n<!-- example:end -->")
+  message(FATAL_ERROR "docs/guidance.md: expected a ```cpp block between <!-- example:begin --> and <!-- example:end -->")
+endif()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/guidance_example.inc.tmp "${CMAKE_MATCH_1}")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/guidance_example.inc.tmp
+               ${CMAKE_CURRENT_BINARY_DIR}/guidance_example.inc COPYONLY)  # touched only on change
+deckland_add_gtest(test_guidance_example GuidanceExampleTest.cpp)
+target_include_directories(test_guidance_example PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

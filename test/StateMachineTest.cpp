@@ -532,6 +532,31 @@ TEST(StateMachineLanding, WaitsForALevelDeckAboveTheCutHeight) {
   EXPECT_EQ(r.sm->aborts(), 0);
 }
 
+TEST(StateMachineLanding, MisalignedAboveTheCutHeightAborts) {
+  Rig r;
+  toLanding(r);
+  r.range(0.2, -0.1);
+  r.seeWithError(Vector2d(0.0, r.cfg.landing.align_exit_m + 0.05));
+  r.step();
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_EQ(r.last().reason.rfind("abort 1: misaligned in landing", 0), 0u);
+  EXPECT_FALSE(r.out.setpoint.motor_cut);
+}
+
+TEST(StateMachineTransitions, CompensationTimesOut) {
+  Rig r;
+  toCompensation(r);
+  r.follow = false;
+  r.range(0.3, 0.0);
+  r.in.pad.deck_roll_rad = r.cfg.landing.max_deck_roll_rad + 0.1;  // waits for a level deck
+  ASSERT_TRUE(r.runUntil([&] { return r.state() != LandingState::kCompensation; },
+                         r.cfg.landing.max_attempt_s + 1));
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_EQ(r.last().reason.rfind("abort 1: no landing within", 0), 0u);
+  EXPECT_NEAR(r.last().stamp_s - r.sm->log()[r.sm->log().size() - 2].stamp_s,
+              r.cfg.landing.max_attempt_s, 2 * kDt);
+}
+
 TEST(StateMachineLanding, AttemptTimesOut) {
   Rig r;
   toLanding(r);

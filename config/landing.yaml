@@ -22,7 +22,7 @@ range_filter:                    # eq. (2): constant-velocity Kalman filter on t
 
 horizontal:                      # eq. (3)-(4): p* = p_plat + Kp e + Ki int(e)
   kp: 0.3                        # proportional gain; dimensionless; [0, 5]
-  ki_per_s: 0.15                 # integral gain; 1/s; [0, 5]
+  ki_per_s: 0.5                  # integral gain; 1/s; [0, 5]
   max_correction_m: 1.0          # output limit on |Kp e + Ki int e|; m; (0, 10]
   max_integral_m: 0.5            # anti-windup clamp on |Ki int e|; m; [0, 10]
   max_setpoint_offset_m: 2.0     # limit on |p* - p_vehicle|; m; (0, 20]

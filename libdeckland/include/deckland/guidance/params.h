@@ -23,7 +23,7 @@ std::string toString(HorizontalLaw law);
 /// Horizontal platform tracking, eq. (3)-(4): p* = p_plat + Kp e + Ki int(e).
 struct HorizontalPiParams {
   double kp = 0.3;                  ///< proportional gain, dimensionless, [0, 5]
-  double ki_per_s = 0.15;           ///< integral gain, 1/s, [0, 5]
+  double ki_per_s = 0.5;            ///< integral gain, 1/s, [0, 5]
   double max_correction_m = 1.0;    ///< |Kp e + Ki int e| limit (output limit), m, (0, 10]
   double max_integral_m = 0.5;      ///< |Ki int e| limit (anti-windup clamp), m, [0, 10]
   double max_setpoint_offset_m = 2.0;  ///< |p* - p_d| limit, m, (0, 20]

@@ -37,9 +37,10 @@ vertical:                        # eq. (5)-(6), in compensation and landing
   min_descent_mps: 0.15          # slowest commanded relative descent; m/s; (0, max_descent_mps]
   max_descent_mps: 0.5           # fastest commanded relative descent; m/s; (0, 3]
   kp_velocity: 1.0               # Kp of eq. (5) on e_vz = v_desc - v_rel; dimensionless; [0, 10]
-  lead_time_s: 1.0               # eq. (6): p*_z = p_z + v*_z * lead_time (the paper's unit lead); s; (0, 10]
+  max_lead_m: 0.6                # eq. (6) integrated, p*_z += v*_z dt: the setpoint stays within this of the vehicle (anti-windup); m; (0, 5]
   max_down_speed_mps: 1.0        # limit of v*_z downwards; m/s; (0, 5]
   max_up_speed_mps: 1.5          # limit of v*_z upwards; m/s; (0, 5]
+  max_accel_mps2: 2.0            # limit of the change of v*_z between steps (smooth entry, no jerks); m/s^2; (0, 20]
 
 inspection:                      # circles of growing radius around the approximate pad position
   start_radius_m: 1.0            # radius of the first circle; m; [0, 50]

@@ -124,7 +124,7 @@ VerticalParams vparams() {
   v.min_descent_mps = 0.15;
   v.max_descent_mps = 0.5;
   v.kp_velocity = 1.0;
-  v.lead_time_s = 1.0;
+  v.max_lead_m = 1.0;
   v.max_down_speed_mps = 1.0;
   v.max_up_speed_mps = 1.5;
   return v;
@@ -140,35 +140,51 @@ TEST(GuidanceVertical, DescentRateIsLinearInHeightWithinLimits) {
 
 TEST(GuidanceVertical, HandComputedEq5Eq6) {
   const VerticalParams v = vparams();
-  // h = 0.8: v_desc = -0.4; v_rel = -0.2: e = -0.2; v* = -0.4 - 0.2 = -0.6; p* = 1.3 - 0.6 = 0.7
-  auto c = deckland::verticalCompensation(v, 0.8, -0.2, 1.3);
+  // h = 0.8: v_desc = -0.4; v_rel = -0.2: e = -0.2; v* = -0.4 - 0.2 = -0.6
+  auto c = deckland::verticalVelocity(v, 0.8, -0.2);
   EXPECT_NEAR(c.descent_rate_mps, -0.4, 1e-12);
   EXPECT_NEAR(c.velocity_mps, -0.6, 1e-12);
-  EXPECT_NEAR(c.position_z_m, 0.7, 1e-12);
+  // eq. (6) in the paper's form (from the vehicle's height, unit time): p* = 1.3 - 0.6 = 0.7
+  EXPECT_NEAR(deckland::verticalSetpoint(v, 1.3, 1.3, c.velocity_mps, 1.0), 0.7, 1e-12);
   // h = 0.1, deck rising: v_rel = -0.5: e = -0.15 + 0.5 = 0.35; v* = 0.2; p* = 0.9 + 0.2 = 1.1
-  c = deckland::verticalCompensation(v, 0.1, -0.5, 0.9);
+  c = deckland::verticalVelocity(v, 0.1, -0.5);
   EXPECT_NEAR(c.velocity_mps, 0.2, 1e-12);
-  EXPECT_NEAR(c.position_z_m, 1.1, 1e-12);
+  EXPECT_NEAR(deckland::verticalSetpoint(v, 0.9, 0.9, c.velocity_mps, 1.0), 1.1, 1e-12);
   // Deck at rest, vehicle already descending at the desired rate: v* = v_desc.
-  c = deckland::verticalCompensation(v, 0.6, -0.3, 2.0);
+  c = deckland::verticalVelocity(v, 0.6, -0.3);
   EXPECT_NEAR(c.velocity_mps, -0.3, 1e-12);
+  // Kp = 2: v* = -0.4 + 2 * (-0.2) = -0.8
+  VerticalParams k2 = v;
+  k2.kp_velocity = 2.0;
+  EXPECT_NEAR(deckland::verticalVelocity(k2, 0.8, -0.2).velocity_mps, -0.8, 1e-12);
 }
 
-TEST(GuidanceVertical, SpeedLimitsAndLeadTime) {
-  VerticalParams v = vparams();
+TEST(GuidanceVertical, SpeedLimits) {
+  const VerticalParams v = vparams();
   // h = 2: v_desc = -0.5; v_rel = +0.3: v* = -0.5 - 0.8 = -1.3 -> limited to -1.0
-  auto c = deckland::verticalCompensation(v, 2.0, 0.3, 3.0);
-  EXPECT_NEAR(c.velocity_mps, -1.0, 1e-12);
-  EXPECT_NEAR(c.position_z_m, 2.0, 1e-12);
+  EXPECT_NEAR(deckland::verticalVelocity(v, 2.0, 0.3).velocity_mps, -1.0, 1e-12);
   // v_rel = -2: v* = -0.15 + 1.85 = 1.7 -> limited to 1.5
-  c = deckland::verticalCompensation(v, 0.1, -2.0, 1.0);
-  EXPECT_NEAR(c.velocity_mps, 1.5, 1e-12);
-  // lead time 0.5 s: p* = p + 0.5 v*; Kp = 2: v* = -0.4 + 2 * (-0.2) = -0.8
-  v.lead_time_s = 0.5;
-  v.kp_velocity = 2.0;
-  c = deckland::verticalCompensation(v, 0.8, -0.2, 1.3);
-  EXPECT_NEAR(c.velocity_mps, -0.8, 1e-12);
-  EXPECT_NEAR(c.position_z_m, 1.3 - 0.4, 1e-12);
+  EXPECT_NEAR(deckland::verticalVelocity(v, 0.1, -2.0).velocity_mps, 1.5, 1e-12);
+}
+
+TEST(GuidanceVertical, Eq6IntegratedAtTheControlRateWithinTheLead) {
+  const VerticalParams v = vparams();
+  // One 20 ms step: the setpoint moves by v* dt from where it was.
+  EXPECT_NEAR(deckland::verticalSetpoint(v, 1.25, 1.3, -0.6, 0.02), 1.25 - 0.012, 1e-12);
+  // Never further than max_lead_m from the vehicle (anti-windup), both ways.
+  EXPECT_NEAR(deckland::verticalSetpoint(v, 0.2, 1.3, -0.6, 0.02), 1.3 - v.max_lead_m, 1e-12);
+  EXPECT_NEAR(deckland::verticalSetpoint(v, 2.5, 1.3, 0.6, 0.02), 1.3 + v.max_lead_m, 1e-12);
+  // A first-order vehicle of any time constant ends up moving at v*: the setpoint leads it by
+  // v* tau, not by v* T.
+  for (double tau : {0.25, 0.5, 1.0}) {
+    double z = 2.0, sp = 2.0, vz = 0.0;
+    for (int k = 0; k < 500; ++k) {
+      sp = deckland::verticalSetpoint(v, sp, z, -0.3, 0.02);
+      vz = (sp - z) / tau;
+      z += vz * 0.02;
+    }
+    EXPECT_NEAR(vz, -0.3, 1e-3) << tau;
+  }
 }
 
 // --- inspection: circles of growing radius -------------------------------------------------------
@@ -229,8 +245,8 @@ TEST(GuidanceParams, ShippedFileHoldsTheDefaults) {
   SAME(horizontal.max_integral_m); SAME(horizontal.max_setpoint_offset_m);
   SAME(pbvs.lambda_per_s); SAME(pbvs.lead_time_s); SAME(pbvs.max_speed_mps);
   SAME(vertical.descent_gain_per_s); SAME(vertical.min_descent_mps); SAME(vertical.max_descent_mps);
-  SAME(vertical.kp_velocity); SAME(vertical.lead_time_s); SAME(vertical.max_down_speed_mps);
-  SAME(vertical.max_up_speed_mps);
+  SAME(vertical.kp_velocity); SAME(vertical.max_lead_m); SAME(vertical.max_down_speed_mps);
+  SAME(vertical.max_up_speed_mps); SAME(vertical.max_accel_mps2);
   SAME(inspection.start_radius_m); SAME(inspection.radius_step_m); SAME(inspection.max_radius_m);
   SAME(inspection.speed_mps);
   SAME(landing.horizontal_law); SAME(landing.max_tracking_altitude_m);

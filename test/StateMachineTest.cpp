@@ -145,6 +145,7 @@ Situation seenAt(double err, double altitude) {
   s.pad_seen = true;
   s.horizontal_error_m = Vector2d(err, 0.0);
   s.altitude_m = altitude;
+  s.hold_altitude_m = altitude;
   s.range_ok = true;
   s.rel_height_m = altitude;
   return s;
@@ -191,6 +192,12 @@ TEST(StateMachinePredicates, Altitudes) {
   EXPECT_TRUE(tr::atMaxTrackingAltitude(seenAt(0, p.max_tracking_altitude_m - tol + 0.01), p));
   EXPECT_FALSE(tr::atMaxTrackingAltitude(seenAt(0, p.max_tracking_altitude_m - tol - 0.01), p));
   EXPECT_TRUE(tr::holdingToDescending(seenAt(0.05, 3.0), p));
+  Situation climbing = seenAt(0.05, 1.2);
+  climbing.hold_altitude_m = lo + p.abort_backoff_m;  // backing off after an abort
+  EXPECT_FALSE(tr::atHoldAltitude(climbing, p));
+  EXPECT_FALSE(tr::holdingToDescending(climbing, p));
+  climbing.altitude_m = climbing.hold_altitude_m;
+  EXPECT_TRUE(tr::holdingToDescending(climbing, p));
   EXPECT_FALSE(tr::holdingToDescending(seenAt(0.05, lo), p));
   EXPECT_FALSE(tr::holdingToDescending(seenAt(0.2, 3.0), p));
   EXPECT_TRUE(tr::holdingToCompensation(seenAt(0.05, lo), p));
@@ -414,19 +421,34 @@ TEST(StateMachineTransitions, CompensationDescendsWithEq5AndLands) {
   toCompensation(r);
   r.follow = false;
   r.range(0.8, -0.2);
-  r.step();
-  ASSERT_EQ(r.state(), LandingState::kCompensation);
-  const auto cmd = deckland::verticalCompensation(r.cfg.vertical, 0.8, -0.2,
-                                                  r.in.vehicle.position_w.z());
-  EXPECT_NEAR(r.out.setpoint.position_w.z(), cmd.position_z_m, 1e-12);
-  EXPECT_NEAR(r.out.setpoint.velocity_ff_w.z(), cmd.velocity_mps, 1e-12);
-  EXPECT_LT(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z());
+  const double v_eq5 = deckland::verticalVelocity(r.cfg.vertical, 0.8, -0.2).velocity_mps;
+  // v*_z moves from the vehicle's own vertical speed at most max_accel_mps2 to eq. (5)'s value,
+  // and eq. (6) integrates it into the setpoint.
+  const double dv = r.cfg.vertical.max_accel_mps2 * kDt;
+  double prev_v = r.out.setpoint.velocity_ff_w.z();
+  double prev_sp = r.out.setpoint.position_w.z();
+  for (int k = 0; k < 100; ++k) {
+    r.step();
+    ASSERT_EQ(r.state(), LandingState::kCompensation);
+    const double v = r.out.setpoint.velocity_ff_w.z();
+    EXPECT_LE(std::abs(v - prev_v), dv + 1e-12);
+    EXPECT_NEAR(r.out.setpoint.position_w.z(),
+                deckland::verticalSetpoint(r.cfg.vertical, prev_sp, r.in.vehicle.position_w.z(), v,
+                                           kDt),
+                1e-12);
+    prev_v = v;
+    prev_sp = r.out.setpoint.position_w.z();
+  }
+  EXPECT_NEAR(r.out.setpoint.velocity_ff_w.z(), v_eq5, 1e-12);
+  // The vehicle does not move here: the setpoint ran ahead down to the lead bound.
+  EXPECT_NEAR(r.out.setpoint.position_w.z(),
+              r.in.vehicle.position_w.z() - r.cfg.vertical.max_lead_m, 1e-12);
   // Deck tilted: close to the deck it waits at landing_height_m instead of landing.
   r.in.pad.deck_roll_rad = r.cfg.landing.max_deck_roll_rad + 0.05;
   r.range(0.25, 0.0);
-  r.step();
+  for (int k = 0; k < 100; ++k) r.step();
   EXPECT_EQ(r.state(), LandingState::kCompensation);
-  EXPECT_GT(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z());  // back up to 0.35 m
+  EXPECT_GT(r.out.setpoint.velocity_ff_w.z(), 0.0);  // back up to 0.35 m
   // Level again: landing.
   r.in.pad.deck_roll_rad = 0.0;
   r.step();
@@ -523,12 +545,14 @@ TEST(StateMachineLanding, WaitsForALevelDeckAboveTheCutHeight) {
   toLanding(r);
   r.range(0.2, 0.0);
   r.in.pad.deck_pitch_rad = r.cfg.landing.max_deck_pitch_rad + 0.02;
-  r.step();
-  EXPECT_EQ(r.state(), LandingState::kLanding);  // no abort above the cut height...
-  EXPECT_GT(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z());  // ...it backs up
+  for (int k = 0; k < 100; ++k) {
+    r.step();
+    ASSERT_EQ(r.state(), LandingState::kLanding);  // no abort above the cut height...
+  }
+  EXPECT_GT(r.out.setpoint.velocity_ff_w.z(), 0.0);  // ...it backs up
   r.in.pad.deck_pitch_rad = 0.0;
-  r.step();
-  EXPECT_LT(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z());  // level: descends
+  for (int k = 0; k < 100; ++k) r.step();
+  EXPECT_LT(r.out.setpoint.velocity_ff_w.z(), 0.0);  // level: descends
   EXPECT_EQ(r.sm->aborts(), 0);
 }
 
@@ -619,16 +643,25 @@ INSTANTIATE_TEST_SUITE_P(AllStates, StateMachineStale,
                          [](const auto& info) { return std::string(deckland::toString(info.param)); });
 
 TEST(StateMachineStale, RangeStaleAtMinimumAltitudeHolds) {
+  // The range goes stale in compensation, vision stays: abort, back off, descend again with
+  // vision to the minimum tracking altitude, and hold there; never lower, never compensation.
   Rig r;
   toCompensation(r);
   r.noRange();
-  for (int k = 0; k < 100; ++k) {
-    const double z = r.in.vehicle.position_w.z();
+  const double floor_z = kDeckZ + r.cfg.landing.min_tracking_altitude_m;
+  double top = 0;
+  for (int k = 0; k < 1000; ++k) {
     r.step();
-    EXPECT_GE(r.out.setpoint.position_w.z(), z - 1e-9);
+    EXPECT_GE(r.out.setpoint.position_w.z(), floor_z - 1e-9);
     EXPECT_NE(r.state(), LandingState::kCompensation);
+    EXPECT_NE(r.state(), LandingState::kLanding);
+    top = std::max(top, r.altitude());
   }
+  EXPECT_GE(top, r.cfg.landing.min_tracking_altitude_m + r.cfg.landing.abort_backoff_m -
+                     r.cfg.landing.altitude_tolerance_m);
   EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_NEAR(r.altitude(), r.cfg.landing.min_tracking_altitude_m, 1e-6);
+  EXPECT_EQ(r.sm->aborts(), 1);
 }
 
 TEST(StateMachineStale, InvalidVehicleStateHoldsTheSetpoint) {

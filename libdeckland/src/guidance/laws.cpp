@@ -64,15 +64,20 @@ double descentRate(const VerticalParams& params, double height_m) {
                      params.max_descent_mps);
 }
 
-VerticalCommand verticalCompensation(const VerticalParams& params, double height_m,
-                                     double rel_velocity_mps, double vehicle_z_m) {
+VerticalCommand verticalVelocity(const VerticalParams& params, double height_m,
+                                 double rel_velocity_mps) {
   VerticalCommand cmd;
   cmd.descent_rate_mps = descentRate(params, height_m);
   const double e_vz = cmd.descent_rate_mps - rel_velocity_mps;
   const double v = cmd.descent_rate_mps + params.kp_velocity * e_vz;  // eq. (5)
   cmd.velocity_mps = std::clamp(v, -params.max_down_speed_mps, params.max_up_speed_mps);
-  cmd.position_z_m = vehicle_z_m + cmd.velocity_mps * params.lead_time_s;  // eq. (6)
   return cmd;
+}
+
+double verticalSetpoint(const VerticalParams& params, double previous_setpoint_z_m,
+                        double vehicle_z_m, double velocity_mps, double dt_s) {
+  const double p = previous_setpoint_z_m + velocity_mps * std::max(0.0, dt_s);  // eq. (6)
+  return std::clamp(p, vehicle_z_m - params.max_lead_m, vehicle_z_m + params.max_lead_m);
 }
 
 InspectionPattern::InspectionPattern(const InspectionParams& params) : params_(params) {

@@ -47,9 +47,10 @@ void VerticalParams::validate() const {
   check(inOpen(min_descent_mps, 0, max_descent_mps), s, "min_descent_mps",
         "a value in (0, max_descent_mps] m/s");
   check(in(kp_velocity, 0, 10), s, "kp_velocity", "a value in [0, 10]");
-  check(inOpen(lead_time_s, 0, 10), s, "lead_time_s", "a value in (0, 10] s");
+  check(inOpen(max_lead_m, 0, 5), s, "max_lead_m", "a value in (0, 5] m");
   check(inOpen(max_down_speed_mps, 0, 5), s, "max_down_speed_mps", "a value in (0, 5] m/s");
   check(inOpen(max_up_speed_mps, 0, 5), s, "max_up_speed_mps", "a value in (0, 5] m/s");
+  check(inOpen(max_accel_mps2, 0, 20), s, "max_accel_mps2", "a value in (0, 20] m/s^2");
 }
 
 void InspectionParams::validate() const {
@@ -186,9 +187,10 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "min_descent_mps", v.min_descent_mps, "m/s");
     num(r, "max_descent_mps", v.max_descent_mps, "m/s");
     num(r, "kp_velocity", v.kp_velocity, "a gain");
-    num(r, "lead_time_s", v.lead_time_s, "seconds");
+    num(r, "max_lead_m", v.max_lead_m, "metres");
     num(r, "max_down_speed_mps", v.max_down_speed_mps, "m/s");
     num(r, "max_up_speed_mps", v.max_up_speed_mps, "m/s");
+    num(r, "max_accel_mps2", v.max_accel_mps2, "m/s^2");
     r.finish();
     validateAt(v, r);
   }

@@ -88,8 +88,11 @@ bool closeToDeck(const Situation& s, const StateMachineParams& p) {
 bool attemptTimedOut(const Situation& s, const StateMachineParams& p) {
   return s.attempt_s > p.max_attempt_s;
 }
+bool atHoldAltitude(const Situation& s, const StateMachineParams& p) {
+  return std::abs(s.altitude_m - s.hold_altitude_m) <= p.altitude_tolerance_m;
+}
 bool holdingToDescending(const Situation& s, const StateMachineParams& p) {
-  return aligned(s, p) && aboveMinTrackingAltitude(s, p);
+  return aligned(s, p) && aboveMinTrackingAltitude(s, p) && atHoldAltitude(s, p);
 }
 bool holdingToCompensation(const Situation& s, const StateMachineParams& p) {
   return aligned(s, p) && atMinTrackingAltitude(s, p) && rangeUsable(s, p) &&
@@ -197,6 +200,8 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
     case LandingState::kCompensation:
       attempt_since_s_ = sit_.now_s;
       sit_.attempt_s = 0.0;
+      vz_cmd_mps_ = vehicle_vz_mps_;  // v*_z starts from the vehicle's own vertical speed...
+      sp_z_ = vehicle_z_m_;           // ...and the integrated setpoint from its height
       break;
     case LandingState::kInspection: {
       const Eigen::Vector2d centre = approx_pad_xy_w_.value_or(init_xy_w_);
@@ -257,6 +262,7 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
   }
   s.altitude_m = in.vehicle.position_w.z() - deck_z_w_;
   vehicle_z_m_ = in.vehicle.position_w.z();
+  vehicle_vz_mps_ = in.vehicle.velocity_w.z();
   const RangeEstimate& r = in.range;
   const double range_age = in.stamp_s - r.stamp_s;
   s.range_ok = r.valid && !r.stale && std::isfinite(r.height_m) && std::isfinite(r.velocity_mps) &&
@@ -369,23 +375,24 @@ void LandingStateMachine::runAscending(const GuidanceInput&) {
 void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend) {
   const StateMachineParams& p = config_.landing;
   const VerticalParams& vp = config_.vertical;
-  VerticalCommand cmd;
+  double v = 0.0;
   if (may_descend) {
-    cmd = verticalCompensation(vp, sit_.rel_height_m, sit_.rel_velocity_mps,
-                               in.vehicle.position_w.z());  // eq. (5)-(6)
+    v = verticalVelocity(vp, sit_.rel_height_m, sit_.rel_velocity_mps).velocity_mps;  // eq. (5)
   } else {
     // Not allowed lower: eq. (5) with the desired relative velocity pulling back up to
     // landing_height_m (or holding the relative height above it).
-    const double v_des = vp.descent_gain_per_s * std::max(0.0, p.landing_height_m - sit_.rel_height_m);
-    const double e_vz = v_des - sit_.rel_velocity_mps;
-    cmd.descent_rate_mps = v_des;
-    cmd.velocity_mps = std::clamp(v_des + vp.kp_velocity * e_vz, -vp.max_down_speed_mps,
-                                  vp.max_up_speed_mps);
-    cmd.position_z_m = in.vehicle.position_w.z() + cmd.velocity_mps * vp.lead_time_s;
+    const double v_des =
+        vp.descent_gain_per_s * std::max(0.0, p.landing_height_m - sit_.rel_height_m);
+    v = std::clamp(v_des + vp.kp_velocity * (v_des - sit_.rel_velocity_mps),
+                   -vp.max_down_speed_mps, vp.max_up_speed_mps);
   }
-  sp_z_ = cmd.position_z_m;
+  // The change of v*_z is limited (max_accel_mps2): a smooth entry, no jerk on the autopilot.
+  const double dv = vp.max_accel_mps2 * dt_s_;
+  v = std::clamp(v, vz_cmd_mps_ - dv, vz_cmd_mps_ + dv);
+  vz_cmd_mps_ = v;
+  sp_z_ = verticalSetpoint(vp, sp_z_, in.vehicle.position_w.z(), v, dt_s_);  // eq. (6)
   has_ff_ = true;
-  ff_w_ = Eigen::Vector3d(0.0, 0.0, cmd.velocity_mps);
+  ff_w_ = Eigen::Vector3d(0.0, 0.0, v);
 }
 
 void LandingStateMachine::runCompensation(const GuidanceInput& in) {

@@ -49,28 +49,33 @@ class HorizontalPi {
   bool saturated_ = false;
 };
 
-/// Result of the vertical compensation law for one step.
+/// Eq. (5) for one step.
 struct VerticalCommand {
   double descent_rate_mps = 0.0;  ///< v_desc(h), negative: down, m/s
-  double velocity_mps = 0.0;      ///< v*_z after the speed limits (eq. (5)), m/s
-  double position_z_m = 0.0;      ///< p*_z (eq. (6)), world, m
+  double velocity_mps = 0.0;      ///< v*_z after the speed limits, m/s
 };
 
 /// The linear descent-rate law: v_desc(h) = -clamp(descent_gain * h, min_descent, max_descent).
 double descentRate(const VerticalParams& params, double height_m);
 
-/// Vertical platform compensation, eq. (5)-(6), with the relative height h and relative vertical
-/// velocity v_rel from the range filter and the vehicle's world height p_z:
+/// Vertical platform compensation, eq. (5), with the relative height h and the relative vertical
+/// velocity v_rel from the range filter:
 ///
 ///     e_vz  = v_desc(h) - v_rel
 ///     v*_z  = v_desc(h) + Kp e_vz,  clamped to [-max_down_speed, max_up_speed]   // eq. (5)
-///     p*_z  = p_z + v*_z * lead_time                                              // eq. (6)
+VerticalCommand verticalVelocity(const VerticalParams& params, double height_m,
+                                 double rel_velocity_mps);
+
+/// Eq. (6), the desired velocity turned into a position setpoint, integrated at the control rate:
 ///
-/// The paper writes eq. (6) as p*_z = p_z + v*_z (a unit lead time); lead_time_s makes the unit
-/// explicit: with a first-order position loop of time constant tau, lead_time = tau makes the
-/// vehicle's vertical velocity equal v*_z.
-VerticalCommand verticalCompensation(const VerticalParams& params, double height_m,
-                                     double rel_velocity_mps, double vehicle_z_m);
+///     p*_z(k) = p*_z(k-1) + v*_z dt,  kept within max_lead_m of the vehicle's p_z   // eq. (6)
+///
+/// The paper writes p*_z = p_z + v*_z: the same step taken from the vehicle's height over a unit
+/// time (previous_setpoint_z = vehicle_z, dt = 1 s gives it exactly). Integrating the setpoint
+/// instead makes the vehicle's vertical speed converge to v*_z whatever the autopilot's position
+/// time constant (adding v*_z T to p_z would scale it by T / tau); the bound is the anti-windup.
+double verticalSetpoint(const VerticalParams& params, double previous_setpoint_z_m,
+                        double vehicle_z_m, double velocity_mps, double dt_s);
 
 /// Inspection's circles of growing radius around a centre: an Archimedean spiral
 /// r(theta) = start_radius + radius_step * theta / (2 pi), run at a constant ground speed

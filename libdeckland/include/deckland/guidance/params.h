@@ -45,9 +45,10 @@ struct VerticalParams {
   double min_descent_mps = 0.15;    ///< slowest commanded relative descent, m/s, (0, max_descent]
   double max_descent_mps = 0.5;     ///< fastest commanded relative descent, m/s, (0, 3]
   double kp_velocity = 1.0;         ///< Kp on e_vz = v_desc - v_rel, dimensionless, [0, 10] eq. (5)
-  double lead_time_s = 1.0;         ///< p*_z = p_z + v*_z * lead_time (eq. (6)), s, (0, 10]
+  double max_lead_m = 0.6;          ///< |p*_z - p_z| limit of the integrated setpoint (eq. (6)), m, (0, 5]
   double max_down_speed_mps = 1.0;  ///< limit of v*_z downwards, m/s, (0, 5]
   double max_up_speed_mps = 1.5;    ///< limit of v*_z upwards, m/s, (0, 5]
+  double max_accel_mps2 = 2.0;      ///< limit of the change of v*_z, m/s^2, (0, 20]
   void validate() const;
 };
 

@@ -127,7 +127,10 @@ bool closeToDeck(const Situation& s, const StateMachineParams& p);
 /// The attempt (compensation then landing) has lasted longer than max_attempt_s.
 bool attemptTimedOut(const Situation& s, const StateMachineParams& p);
 
-/// Holding -> descending: aligned and above the minimum tracking altitude.
+/// Holding has reached its altitude target: |altitude - hold_altitude_m| <= altitude_tolerance_m
+/// (after an abort it first climbs to the back-off altitude).
+bool atHoldAltitude(const Situation& s, const StateMachineParams& p);
+/// Holding -> descending: aligned, above the minimum tracking altitude, at the hold altitude.
 bool holdingToDescending(const Situation& s, const StateMachineParams& p);
 /// Holding -> compensation: aligned, at the minimum tracking altitude, range usable, and holding
 /// there (not backing off after an abort: hold_altitude_m <= min + altitude_tolerance_m).
@@ -224,8 +227,10 @@ class LandingStateMachine {
   double hold_altitude_m_ = 0.0;     ///< holding: altitude target above the deck
   Eigen::Vector2d sp_xy_ = Eigen::Vector2d::Zero();
   double sp_z_ = 0.0;
-  double vehicle_z_m_ = 0.0;
-  double attempt_since_s_ = 0.0;     ///< when compensation was entered         ///< vehicle height at the current step, world, m
+  double vehicle_z_m_ = 0.0;         ///< vehicle height at the current step, world, m
+  double vehicle_vz_mps_ = 0.0;      ///< vehicle vertical speed at the current step, m/s
+  double attempt_since_s_ = 0.0;     ///< when compensation was entered
+  double vz_cmd_mps_ = 0.0;          ///< last v*_z of compensation/landing (rate-limited)
   double sp_yaw_ = 0.0;
   Eigen::Vector3d ff_w_ = Eigen::Vector3d::Zero();
   bool has_ff_ = false;

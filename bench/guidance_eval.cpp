@@ -79,8 +79,9 @@ int main(int argc, char** argv) {
   };
   std::printf("idealised closed loop, %d seeds each (seeds 1..%d), mission %s\n\n", seeds, seeds,
               mission.c_str());
-  std::printf("| case | landed | unsafe | aborts/run | err p50 | err p95 | err max | |vz| p50 | "
-              "|vz| p95 | |vz| max | time p50 | min clearance |\n");
+  std::printf(
+      "| case | landed | unsafe | aborts/run | err p50 | err p95 | err max | |vz| p50 | "
+      "|vz| p95 | |vz| max | time p50 | min clearance |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Config& c : configs) {
     deckland::LandingConfig cfg = base;
@@ -109,12 +110,12 @@ int main(int argc, char** argv) {
       vz.push_back(std::abs(o.touchdown_rel_vz_mps));
       tl.push_back(o.time_s);
     }
-    std::printf("| %s | %d/%d | %d | %.2f | %.3f m | %.3f m | %.3f m | %.2f m/s | %.2f m/s | "
-                "%.2f m/s | %.1f s | %.3f m |\n",
-                c.name, landed, seeds, unsafe, static_cast<double>(aborts) / seeds,
-                percentile(err, 0.5), percentile(err, 0.95), percentile(err, 1.0),
-                percentile(vz, 0.5), percentile(vz, 0.95), percentile(vz, 1.0),
-                percentile(tl, 0.5), min_clear);
+    std::printf(
+        "| %s | %d/%d | %d | %.2f | %.3f m | %.3f m | %.3f m | %.2f m/s | %.2f m/s | "
+        "%.2f m/s | %.1f s | %.3f m |\n",
+        c.name, landed, seeds, unsafe, static_cast<double>(aborts) / seeds, percentile(err, 0.5),
+        percentile(err, 0.95), percentile(err, 1.0), percentile(vz, 0.5), percentile(vz, 0.95),
+        percentile(vz, 1.0), percentile(tl, 0.5), min_clear);
   }
   return 0;
 }

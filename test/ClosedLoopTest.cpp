@@ -84,18 +84,18 @@ TEST_P(ClosedLoop, LandsFromTheDefaultMission) {
   EXPECT_LT(o.time_s, 200.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    SeaStates, ClosedLoop,
-    ::testing::Values(LoopCase{1, 0.4, 3, 0.0, deckland::HorizontalLaw::kPi},
-                      LoopCase{2, 0.8, 3, 0.0, deckland::HorizontalLaw::kPi},
-                      LoopCase{3, 1.3, 3, 0.0, deckland::HorizontalLaw::kPi},
-                      LoopCase{4, 1.3, 6, 0.0, deckland::HorizontalLaw::kPi},
-                      LoopCase{5, 0.8, 3, 0.5, deckland::HorizontalLaw::kPi},
-                      LoopCase{6, 1.0, 3, 0.0, deckland::HorizontalLaw::kPi},
-                      LoopCase{7, 0.6, 4, 0.3, deckland::HorizontalLaw::kPi},
-                      LoopCase{8, 0.8, 3, 0.0, deckland::HorizontalLaw::kPbvs},
-                      LoopCase{9, 1.3, 3, 0.0, deckland::HorizontalLaw::kPbvs},
-                      LoopCase{10, 0.6, 3, 0.3, deckland::HorizontalLaw::kPbvs}));
+INSTANTIATE_TEST_SUITE_P(SeaStates, ClosedLoop,
+                         ::testing::Values(LoopCase{1, 0.4, 3, 0.0, deckland::HorizontalLaw::kPi},
+                                           LoopCase{2, 0.8, 3, 0.0, deckland::HorizontalLaw::kPi},
+                                           LoopCase{3, 1.3, 3, 0.0, deckland::HorizontalLaw::kPi},
+                                           LoopCase{4, 1.3, 6, 0.0, deckland::HorizontalLaw::kPi},
+                                           LoopCase{5, 0.8, 3, 0.5, deckland::HorizontalLaw::kPi},
+                                           LoopCase{6, 1.0, 3, 0.0, deckland::HorizontalLaw::kPi},
+                                           LoopCase{7, 0.6, 4, 0.3, deckland::HorizontalLaw::kPi},
+                                           LoopCase{8, 0.8, 3, 0.0, deckland::HorizontalLaw::kPbvs},
+                                           LoopCase{9, 1.3, 3, 0.0, deckland::HorizontalLaw::kPbvs},
+                                           LoopCase{10, 0.6, 3, 0.3,
+                                                    deckland::HorizontalLaw::kPbvs}));
 
 TEST(ClosedLoopSearch, FindsAPadAwayFromItsApproximatePosition) {
   // The mission's guess is 6 m off: initialization sees nothing, inspection finds the pad.

@@ -8,7 +8,6 @@
 // logic end to end, it does not replace the simulator.
 
 #include <Eigen/Geometry>
-
 #include <array>
 #include <cmath>
 #include <deque>
@@ -27,8 +26,8 @@ using Eigen::Vector3d;
 
 /// The sea state of the idealised deck.
 struct Sea {
-  double omega_radps = 0.8;     // main heave frequency
-  double heave_pp_m = 0.5;      // peak to peak (two components summing to it)
+  double omega_radps = 0.8;  // main heave frequency
+  double heave_pp_m = 0.5;   // peak to peak (two components summing to it)
   double tilt_amp_rad = 3.0 * M_PI / 180;
   double vessel_speed_mps = 0.0;  // along +x
   double vehicle_tau_s = 0.5;     // the vehicle's first-order position time constant
@@ -46,7 +45,8 @@ struct Deck {
   }
   double vz(double t) const {
     const double a = sea.heave_pp_m, w = sea.omega_radps;
-    return 0.3 * a * w * std::cos(w * t + phase) + 0.2 * a * 1.6 * w * std::cos(1.6 * w * t + 2 * phase);
+    return 0.3 * a * w * std::cos(w * t + phase) +
+           0.2 * a * 1.6 * w * std::cos(1.6 * w * t + 2 * phase);
   }
   double roll(double t) const { return sea.tilt_amp_rad * std::sin(0.9 * sea.omega_radps * t + 1); }
   double pitch(double t) const { return sea.tilt_amp_rad * std::sin(1.1 * sea.omega_radps * t); }
@@ -84,7 +84,7 @@ inline Outcome fly(const std::string& mission_path, const Vector3d& start, const
   deckland::MissionSequencer seq(deckland::loadMission(mission_path), cfg);
   deckland::RangeFilter filter(cfg.range_filter);
 
-  const double dt = 0.005, tau = sea.vehicle_tau_s;          // integration step, vehicle time constant
+  const double dt = 0.005, tau = sea.vehicle_tau_s;  // integration step, vehicle time constant
   const double control_period = 0.02, camera_period = 1.0 / 30, range_period = 1.0 / 30;
   const double camera_latency = 0.03;
   double next_control = 0, next_camera = 0, next_range = 0, next_gps = 0;
@@ -145,7 +145,8 @@ inline Outcome fly(const std::string& mission_path, const Vector3d& start, const
     if (t >= next_range) {
       next_range += range_period;
       double r = h_true + 0.01 * n01(rng);
-      if (r >= cfg.range_filter.max_range_m || r <= 0) r = r <= 0 ? 0.0 : cfg.range_filter.max_range_m;
+      if (r >= cfg.range_filter.max_range_m || r <= 0)
+        r = r <= 0 ? 0.0 : cfg.range_filter.max_range_m;
       const double draw = u01(rng);
       if (draw < 0.02) r += 0.5 + u01(rng);
       if (draw > 0.98) r = 0.0;  // no echo

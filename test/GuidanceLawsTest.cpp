@@ -226,7 +226,8 @@ TEST(GuidanceInspection, GrowingCircleGeometry) {
   EXPECT_LT(pattern.radius_m(), 3.0);
 }
 
-// --- parameters -----------------------------------------------------------------------------------
+// --- parameters
+// -----------------------------------------------------------------------------------
 
 TEST(GuidanceParams, DefaultsValidate) { EXPECT_NO_THROW(deckland::LandingConfig{}.validate()); }
 
@@ -235,31 +236,66 @@ TEST(GuidanceParams, ShippedFileHoldsTheDefaults) {
       deckland::loadLandingConfig(DECKLAND_SOURCE_DIR "/config/landing.yaml");
   const deckland::LandingConfig d;
 #define SAME(x) EXPECT_EQ(f.x, d.x) << #x
-  SAME(range_filter.measurement_std_m); SAME(range_filter.accel_std_mps2);
-  SAME(range_filter.initial_velocity_std_mps); SAME(range_filter.min_range_m);
-  SAME(range_filter.max_range_m); SAME(range_filter.gate_sigma); SAME(range_filter.stale_timeout_s);
-  SAME(range_filter.reinit_gap_s); SAME(range_filter.reinit_after_rejections);
-  SAME(range_filter.reinit_spread_m); SAME(range_filter.min_updates_for_valid);
-  SAME(range_filter.tilt_correction); SAME(range_filter.max_tilt_rad);
-  SAME(horizontal.kp); SAME(horizontal.ki_per_s); SAME(horizontal.max_correction_m);
-  SAME(horizontal.max_integral_m); SAME(horizontal.max_setpoint_offset_m);
-  SAME(pbvs.lambda_per_s); SAME(pbvs.lead_time_s); SAME(pbvs.max_speed_mps);
-  SAME(vertical.descent_gain_per_s); SAME(vertical.min_descent_mps); SAME(vertical.max_descent_mps);
-  SAME(vertical.kp_velocity); SAME(vertical.max_lead_m); SAME(vertical.max_down_speed_mps);
-  SAME(vertical.max_up_speed_mps); SAME(vertical.max_accel_mps2);
-  SAME(inspection.start_radius_m); SAME(inspection.radius_step_m); SAME(inspection.max_radius_m);
+  SAME(range_filter.measurement_std_m);
+  SAME(range_filter.accel_std_mps2);
+  SAME(range_filter.initial_velocity_std_mps);
+  SAME(range_filter.min_range_m);
+  SAME(range_filter.max_range_m);
+  SAME(range_filter.gate_sigma);
+  SAME(range_filter.stale_timeout_s);
+  SAME(range_filter.reinit_gap_s);
+  SAME(range_filter.reinit_after_rejections);
+  SAME(range_filter.reinit_spread_m);
+  SAME(range_filter.min_updates_for_valid);
+  SAME(range_filter.tilt_correction);
+  SAME(range_filter.max_tilt_rad);
+  SAME(horizontal.kp);
+  SAME(horizontal.ki_per_s);
+  SAME(horizontal.max_correction_m);
+  SAME(horizontal.max_integral_m);
+  SAME(horizontal.max_setpoint_offset_m);
+  SAME(pbvs.lambda_per_s);
+  SAME(pbvs.lead_time_s);
+  SAME(pbvs.max_speed_mps);
+  SAME(vertical.descent_gain_per_s);
+  SAME(vertical.min_descent_mps);
+  SAME(vertical.max_descent_mps);
+  SAME(vertical.kp_velocity);
+  SAME(vertical.max_lead_m);
+  SAME(vertical.max_down_speed_mps);
+  SAME(vertical.max_up_speed_mps);
+  SAME(vertical.max_accel_mps2);
+  SAME(inspection.start_radius_m);
+  SAME(inspection.radius_step_m);
+  SAME(inspection.max_radius_m);
   SAME(inspection.speed_mps);
-  SAME(landing.horizontal_law); SAME(landing.max_tracking_altitude_m);
-  SAME(landing.min_tracking_altitude_m); SAME(landing.altitude_tolerance_m);
-  SAME(landing.approx_deck_height_m); SAME(landing.deck_height_tau_s);
-  SAME(landing.vertical_speed_mps); SAME(landing.transit_speed_mps);
-  SAME(landing.position_tolerance_m); SAME(landing.align_enter_m); SAME(landing.align_exit_m);
-  SAME(landing.pad_timeout_s); SAME(landing.ascend_timeout_s); SAME(landing.landing_height_m);
-  SAME(landing.cut_height_m); SAME(landing.max_deck_roll_rad); SAME(landing.max_deck_pitch_rad);
-  SAME(landing.touchdown_align_m); SAME(landing.max_touchdown_speed_mps);
-  SAME(landing.abort_backoff_m); SAME(landing.max_aborts); SAME(landing.max_attempt_s); SAME(landing.control_period_max_s);
-  SAME(mission.vertical_speed_mps); SAME(mission.altitude_tolerance_m);
-  SAME(mission.position_tolerance_m); SAME(mission.settle_speed_mps);
+  SAME(landing.horizontal_law);
+  SAME(landing.max_tracking_altitude_m);
+  SAME(landing.min_tracking_altitude_m);
+  SAME(landing.altitude_tolerance_m);
+  SAME(landing.approx_deck_height_m);
+  SAME(landing.deck_height_tau_s);
+  SAME(landing.vertical_speed_mps);
+  SAME(landing.transit_speed_mps);
+  SAME(landing.position_tolerance_m);
+  SAME(landing.align_enter_m);
+  SAME(landing.align_exit_m);
+  SAME(landing.pad_timeout_s);
+  SAME(landing.ascend_timeout_s);
+  SAME(landing.landing_height_m);
+  SAME(landing.cut_height_m);
+  SAME(landing.max_deck_roll_rad);
+  SAME(landing.max_deck_pitch_rad);
+  SAME(landing.touchdown_align_m);
+  SAME(landing.max_touchdown_speed_mps);
+  SAME(landing.abort_backoff_m);
+  SAME(landing.max_aborts);
+  SAME(landing.max_attempt_s);
+  SAME(landing.control_period_max_s);
+  SAME(mission.vertical_speed_mps);
+  SAME(mission.altitude_tolerance_m);
+  SAME(mission.position_tolerance_m);
+  SAME(mission.settle_speed_mps);
 #undef SAME
 }
 
@@ -286,15 +322,15 @@ std::string refusal(const std::string& text) {
 }  // namespace
 
 TEST(GuidanceParams, RefusesBadFiles) {
-  EXPECT_EQ(refusal("landing:\n  cut_height_m: 0.1\n  bogus: 1\n").rfind(
-                "landing.yaml:3: landing.bogus: unknown key", 0),
+  EXPECT_EQ(refusal("landing:\n  cut_height_m: 0.1\n  bogus: 1\n")
+                .rfind("landing.yaml:3: landing.bogus: unknown key", 0),
             0u);
-  EXPECT_EQ(refusal("vertical:\n  kp_velocity: 1\nsurprise: {}\n").rfind(
-                "landing.yaml:3: surprise: unknown key", 0),
+  EXPECT_EQ(refusal("vertical:\n  kp_velocity: 1\nsurprise: {}\n")
+                .rfind("landing.yaml:3: surprise: unknown key", 0),
             0u);
-  EXPECT_EQ(refusal("landing:\n  cut_height_m: low\n").rfind("landing.yaml:2: landing.cut_height_m",
-                                                              0),
-            0u);
+  EXPECT_EQ(
+      refusal("landing:\n  cut_height_m: low\n").rfind("landing.yaml:2: landing.cut_height_m", 0),
+      0u);
   // Out of range: file, line and field, and what was expected.
   const std::string r = refusal("range_filter:\n  max_range_m: 4\n  min_range_m: 5\n");
   EXPECT_EQ(r.rfind("landing.yaml:3: range_filter.min_range_m: expected", 0), 0u) << r;

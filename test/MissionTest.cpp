@@ -76,8 +76,9 @@ TEST_P(MissionRefuses, WithFileLineAndWhatWasExpected) {
 INSTANTIATE_TEST_SUITE_P(
     EachKind, MissionRefuses,
     ::testing::Values(
-        BadMission{"unknown_task", "takeoff 2\nfly 1 2\n",
-                   "m.mission:2: expected a task (takeoff, climb, cruise, descend, land), got 'fly'"},
+        BadMission{
+            "unknown_task", "takeoff 2\nfly 1 2\n",
+            "m.mission:2: expected a task (takeoff, climb, cruise, descend, land), got 'fly'"},
         BadMission{"missing_height", "takeoff\n",
                    "m.mission:1: expected 'takeoff Z' (one height in metres), got 0 values"},
         BadMission{"extra_value", "# c\nclimb 3 4\n",
@@ -97,8 +98,9 @@ INSTANTIATE_TEST_SUITE_P(
                    "m.mission:1: expected a number in metres for X of 'cruise X Y Z V', got 'x'"},
         BadMission{"cruise_zero_speed", "cruise 1 2 3 0\n",
                    "m.mission:1: expected a speed in (0, 20] m/s for V of 'cruise X Y Z V', got 0"},
-        BadMission{"cruise_low", "cruise 1 2 0 1\n",
-                   "m.mission:1: expected a height in (0, 1000] m for Z of 'cruise X Y Z V', got 0"},
+        BadMission{
+            "cruise_low", "cruise 1 2 0 1\n",
+            "m.mission:1: expected a height in (0, 1000] m for Z of 'cruise X Y Z V', got 0"},
         BadMission{"land_one_value", "land 3\n",
                    "m.mission:1: expected 'land' or 'land X Y' (approximate pad position in "
                    "metres), got 1 values"},
@@ -130,7 +132,8 @@ TEST(MissionParse, MissingFile) {
   }
 }
 
-// --- sequencer -------------------------------------------------------------------------------------
+// --- sequencer
+// -------------------------------------------------------------------------------------
 
 namespace {
 // First-order vehicle (tau 0.5 s) stepped at 50 Hz.

@@ -81,12 +81,12 @@ TEST_P(PbvsConverges, CameraEndsAbovePadCentre) {
   EXPECT_LT(prev, 1e-3);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    StartsAndAttitudes, PbvsConverges,
-    ::testing::Values(Case{Vector3d(1.5, -1.0, 3.0), 0.0, 0.0, 0.0, 1.0},
-                      Case{Vector3d(-2.0, 1.2, 4.5), 0.7, 0.0, 0.0, 1.0},
-                      Case{Vector3d(0.9, 0.9, 1.5), -1.2, 0.04, 0.05, 0.6},
-                      Case{Vector3d(-0.6, -1.4, 2.0), 2.5, -0.03, -0.05, 2.0}));
+INSTANTIATE_TEST_SUITE_P(StartsAndAttitudes, PbvsConverges,
+                         ::testing::Values(Case{Vector3d(1.5, -1.0, 3.0), 0.0, 0.0, 0.0, 1.0},
+                                           Case{Vector3d(-2.0, 1.2, 4.5), 0.7, 0.0, 0.0, 1.0},
+                                           Case{Vector3d(0.9, 0.9, 1.5), -1.2, 0.04, 0.05, 0.6},
+                                           Case{Vector3d(-0.6, -1.4, 2.0), 2.5, -0.03, -0.05,
+                                                2.0}));
 
 TEST(Pbvs, HorizontalVelocityIsLambdaTimesTheError) {
   // Camera looking straight down at a level pad: (wRc v)_xy = lambda e_xy, the documented

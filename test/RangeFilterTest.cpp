@@ -119,14 +119,14 @@ TEST(RangeFilter, RefusesOutOfRangeAndInvalidReadings) {
   const RangeEstimate before = f.estimate(1.0);
   double t = 1.0;
   auto next = [&] { return t += 1.0 / kRateHz; };
-  EXPECT_EQ(f.update(next(), 0.0), RangeReject::kBelowMin);           // HC-SR04: no echo
+  EXPECT_EQ(f.update(next(), 0.0), RangeReject::kBelowMin);            // HC-SR04: no echo
   EXPECT_EQ(f.update(next(), c.min_range_m), RangeReject::kBelowMin);  // at the minimum
   EXPECT_EQ(f.update(next(), -0.5), RangeReject::kBelowMin);
   EXPECT_EQ(f.update(next(), c.max_range_m), RangeReject::kAboveMax);  // HC-SR04: its maximum
   EXPECT_EQ(f.update(next(), 7.0), RangeReject::kAboveMax);
   EXPECT_EQ(f.update(next(), std::numeric_limits<double>::quiet_NaN()), RangeReject::kNotFinite);
   EXPECT_EQ(f.update(next(), std::numeric_limits<double>::infinity()), RangeReject::kNotFinite);
-  EXPECT_EQ(f.update(t, 1.0), RangeReject::kOutOfOrder);      // same stamp again
+  EXPECT_EQ(f.update(t, 1.0), RangeReject::kOutOfOrder);        // same stamp again
   EXPECT_EQ(f.update(t - 0.5, 1.0), RangeReject::kOutOfOrder);  // backwards
   EXPECT_EQ(f.update(std::numeric_limits<double>::quiet_NaN(), 1.0), RangeReject::kOutOfOrder);
   const auto& n = f.counters();
@@ -258,8 +258,9 @@ TEST(RangeFilter, ConfigIsValidated) {
     return std::string("accepted");
   };
   EXPECT_NO_THROW(RangeFilterConfig{}.validate());
-  EXPECT_NE(refusal([](auto& c) { c.measurement_std_m = 0; }).find("range_filter.measurement_std_m"),
-            std::string::npos);
+  EXPECT_NE(
+      refusal([](auto& c) { c.measurement_std_m = 0; }).find("range_filter.measurement_std_m"),
+      std::string::npos);
   EXPECT_NE(refusal([](auto& c) { c.min_range_m = 5; }).find("range_filter.min_range_m"),
             std::string::npos);
   EXPECT_NE(refusal([](auto& c) { c.gate_sigma = std::nan(""); }).find("gate_sigma"),

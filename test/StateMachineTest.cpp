@@ -153,7 +153,8 @@ Situation seenAt(double err, double altitude) {
 
 }  // namespace
 
-// --- names ----------------------------------------------------------------------------------------
+// --- names
+// ----------------------------------------------------------------------------------------
 
 TEST(StateMachineNames, LowerCaseAndRoundTrip) {
   const char* expected[] = {"initialization", "inspection",   "holding", "descending",
@@ -168,7 +169,8 @@ TEST(StateMachineNames, LowerCaseAndRoundTrip) {
   EXPECT_FALSE(deckland::landingStateFromString("").has_value());
 }
 
-// --- predicates -----------------------------------------------------------------------------------
+// --- predicates
+// -----------------------------------------------------------------------------------
 
 TEST(StateMachinePredicates, AlignmentHasHysteresis) {
   const StateMachineParams p;
@@ -255,7 +257,8 @@ TEST(StateMachinePredicates, LandingAndTouchdown) {
   EXPECT_EQ(tr::touchdownCheck(s, p).failed(), "too fast");
 }
 
-// --- transitions, through the machine -------------------------------------------------------------
+// --- transitions, through the machine
+// -------------------------------------------------------------
 
 TEST(StateMachineTransitions, InitializationClimbsThenInspectsWhenPadUnseen) {
   Rig r;
@@ -432,10 +435,10 @@ TEST(StateMachineTransitions, CompensationDescendsWithEq5AndLands) {
     ASSERT_EQ(r.state(), LandingState::kCompensation);
     const double v = r.out.setpoint.velocity_ff_w.z();
     EXPECT_LE(std::abs(v - prev_v), dv + 1e-12);
-    EXPECT_NEAR(r.out.setpoint.position_w.z(),
-                deckland::verticalSetpoint(r.cfg.vertical, prev_sp, r.in.vehicle.position_w.z(), v,
-                                           kDt),
-                1e-12);
+    EXPECT_NEAR(
+        r.out.setpoint.position_w.z(),
+        deckland::verticalSetpoint(r.cfg.vertical, prev_sp, r.in.vehicle.position_w.z(), v, kDt),
+        1e-12);
     prev_v = v;
     prev_sp = r.out.setpoint.position_w.z();
   }
@@ -475,7 +478,8 @@ TEST(StateMachineTransitions, CompensationAbortsWhenRangeGoesStale) {
   EXPECT_EQ(r.last().reason, "abort 1: range stale or invalid in compensation");
 }
 
-// --- the motor cut and its conditions -------------------------------------------------------------
+// --- the motor cut and its conditions
+// -------------------------------------------------------------
 
 struct CutCase {
   const char* name;
@@ -597,7 +601,8 @@ TEST(StateMachineLanding, AttemptTimesOut) {
   EXPECT_FALSE(tr::attemptTimedOut(s, r.cfg.landing));
 }
 
-// --- stale data in each state: a safe action, never a blind descent -------------------------------
+// --- stale data in each state: a safe action, never a blind descent
+// -------------------------------
 
 class StateMachineStale : public ::testing::TestWithParam<LandingState> {};
 
@@ -608,12 +613,24 @@ TEST_P(StateMachineStale, DataGoingStaleNeverDescends) {
       r.start(Vector3d(-2.0, 1.0, 1.0));
       r.step();
       break;
-    case LandingState::kInspection: toInspection(r); break;
-    case LandingState::kHolding: toHolding(r, 2.0); break;
-    case LandingState::kDescending: toDescending(r); break;
-    case LandingState::kAscending: toAscending(r); break;
-    case LandingState::kCompensation: toCompensation(r); break;
-    case LandingState::kLanding: toLanding(r); break;
+    case LandingState::kInspection:
+      toInspection(r);
+      break;
+    case LandingState::kHolding:
+      toHolding(r, 2.0);
+      break;
+    case LandingState::kDescending:
+      toDescending(r);
+      break;
+    case LandingState::kAscending:
+      toAscending(r);
+      break;
+    case LandingState::kCompensation:
+      toCompensation(r);
+      break;
+    case LandingState::kLanding:
+      toLanding(r);
+      break;
   }
   ASSERT_EQ(r.state(), GetParam());
   r.follow = true;
@@ -639,8 +656,9 @@ TEST_P(StateMachineStale, DataGoingStaleNeverDescends) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllStates, StateMachineStale,
-                         ::testing::ValuesIn(deckland::allLandingStates()),
-                         [](const auto& info) { return std::string(deckland::toString(info.param)); });
+                         ::testing::ValuesIn(deckland::allLandingStates()), [](const auto& info) {
+                           return std::string(deckland::toString(info.param));
+                         });
 
 TEST(StateMachineStale, RangeStaleAtMinimumAltitudeHolds) {
   // The range goes stale in compensation, vision stays: abort, back off, descend again with
@@ -678,7 +696,8 @@ TEST(StateMachineStale, InvalidVehicleStateHoldsTheSetpoint) {
   EXPECT_FALSE(r.out.setpoint.motor_cut);
 }
 
-// --- aborts and giving up -------------------------------------------------------------------------
+// --- aborts and giving up
+// -------------------------------------------------------------------------
 
 TEST(StateMachineAborts, GivesUpAfterMaxAborts) {
   LandingConfig c;
@@ -714,7 +733,8 @@ TEST(StateMachineAborts, GivesUpAfterMaxAborts) {
   EXPECT_NEAR(r.altitude(), c.landing.max_tracking_altitude_m, 1e-6);
 }
 
-// --- the log, the time in each state, the live approximate pad -------------------------------------
+// --- the log, the time in each state, the live approximate pad
+// -------------------------------------
 
 TEST(StateMachineLog, EveryTransitionLoggedAndTimeAccounted) {
   Rig r;

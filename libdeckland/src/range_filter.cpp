@@ -14,7 +14,8 @@ void check(bool ok, const char* field, const std::string& expected) {
 }  // namespace
 
 void RangeFilterConfig::validate() const {
-  check(measurement_std_m > 0 && measurement_std_m <= 1, "measurement_std_m", "a value in (0, 1] m");
+  check(measurement_std_m > 0 && measurement_std_m <= 1, "measurement_std_m",
+        "a value in (0, 1] m");
   check(accel_std_mps2 > 0 && accel_std_mps2 <= 50, "accel_std_mps2", "a value in (0, 50] m/s^2");
   check(initial_velocity_std_mps > 0 && initial_velocity_std_mps <= 20, "initial_velocity_std_mps",
         "a value in (0, 20] m/s");
@@ -35,13 +36,20 @@ void RangeFilterConfig::validate() const {
 
 std::string toString(RangeReject reason) {
   switch (reason) {
-    case RangeReject::kNone: return "accepted";
-    case RangeReject::kOutOfOrder: return "out_of_order";
-    case RangeReject::kNotFinite: return "not_finite";
-    case RangeReject::kBelowMin: return "below_min";
-    case RangeReject::kAboveMax: return "above_max";
-    case RangeReject::kTilted: return "tilted";
-    case RangeReject::kGate: return "gate";
+    case RangeReject::kNone:
+      return "accepted";
+    case RangeReject::kOutOfOrder:
+      return "out_of_order";
+    case RangeReject::kNotFinite:
+      return "not_finite";
+    case RangeReject::kBelowMin:
+      return "below_min";
+    case RangeReject::kAboveMax:
+      return "above_max";
+    case RangeReject::kTilted:
+      return "tilted";
+    case RangeReject::kGate:
+      return "gate";
   }
   return "unknown";
 }

@@ -44,7 +44,6 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-
 #include <cstdint>
 #include <deque>
 #include <string>
@@ -55,19 +54,20 @@ namespace deckland {
 
 /// Parameters of the range filter. Units in the names; defaults fit an HC-SR04 at 30 Hz.
 struct RangeFilterConfig {
-  double measurement_std_m = 0.02;   ///< sqrt(R): 1-sigma noise of one reading, m, (0, 1]
-  double accel_std_mps2 = 1.5;       ///< sqrt(q): white relative acceleration, m/s^2, (0, 50]
+  double measurement_std_m = 0.02;        ///< sqrt(R): 1-sigma noise of one reading, m, (0, 1]
+  double accel_std_mps2 = 1.5;            ///< sqrt(q): white relative acceleration, m/s^2, (0, 50]
   double initial_velocity_std_mps = 1.0;  ///< velocity sigma at (re)initialisation, m/s, (0, 20]
-  double min_range_m = 0.02;         ///< readings <= this are refused, m, [0, max_range_m)
-  double max_range_m = 4.0;          ///< readings >= this are refused, m, (min_range_m, 20]
-  double gate_sigma = 4.0;           ///< innovation gate, Mahalanobis distance, [1, 100]
-  double stale_timeout_s = 0.3;      ///< no accepted reading for longer: stale, s, (0, 10]
-  double reinit_gap_s = 1.0;         ///< gap after which a reading restarts the filter, s, (0, 60]
-  int reinit_after_rejections = 5;   ///< consecutive consistent gate refusals before restart, [2, 100]
-  double reinit_spread_m = 0.25;     ///< max spread of those refused readings, m, (0, 5]
-  int min_updates_for_valid = 3;     ///< accepted readings after a restart before valid, [1, 100]
-  bool tilt_correction = true;       ///< update(.., q_wb): use range * cos(tilt)
-  double max_tilt_rad = 0.6;         ///< readings at a larger body tilt are refused, rad, (0, 1.4]
+  double min_range_m = 0.02;              ///< readings <= this are refused, m, [0, max_range_m)
+  double max_range_m = 4.0;               ///< readings >= this are refused, m, (min_range_m, 20]
+  double gate_sigma = 4.0;                ///< innovation gate, Mahalanobis distance, [1, 100]
+  double stale_timeout_s = 0.3;           ///< no accepted reading for longer: stale, s, (0, 10]
+  double reinit_gap_s = 1.0;  ///< gap after which a reading restarts the filter, s, (0, 60]
+  int reinit_after_rejections =
+      5;                          ///< consecutive consistent gate refusals before restart, [2, 100]
+  double reinit_spread_m = 0.25;  ///< max spread of those refused readings, m, (0, 5]
+  int min_updates_for_valid = 3;  ///< accepted readings after a restart before valid, [1, 100]
+  bool tilt_correction = true;    ///< update(.., q_wb): use range * cos(tilt)
+  double max_tilt_rad = 0.6;      ///< readings at a larger body tilt are refused, rad, (0, 1.4]
 
   /// Throws InputError naming the first field out of its range.
   void validate() const;
@@ -139,13 +139,13 @@ class RangeFilter {
   RangeFilterCounters counters_;
   bool started_ = false;
   bool have_reading_ = false;
-  double last_stamp_s_ = 0.0;    ///< last reading of any kind (for dt ordering)
-  double state_stamp_s_ = 0.0;   ///< time x_ and P_ refer to
-  double last_accept_s_ = 0.0;   ///< last accepted reading
+  double last_stamp_s_ = 0.0;   ///< last reading of any kind (for dt ordering)
+  double state_stamp_s_ = 0.0;  ///< time x_ and P_ refer to
+  double last_accept_s_ = 0.0;  ///< last accepted reading
   int updates_since_start_ = 0;
   Eigen::Vector2d x_ = Eigen::Vector2d::Zero();
   Eigen::Matrix2d P_ = Eigen::Matrix2d::Identity();
-  std::deque<double> gated_;     ///< consecutive refused-by-gate readings (heights, m)
+  std::deque<double> gated_;  ///< consecutive refused-by-gate readings (heights, m)
 };
 
 }  // namespace deckland

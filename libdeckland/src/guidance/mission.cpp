@@ -12,11 +12,16 @@ namespace deckland {
 
 const char* toString(TaskType type) {
   switch (type) {
-    case TaskType::kTakeoff: return "takeoff";
-    case TaskType::kClimb: return "climb";
-    case TaskType::kCruise: return "cruise";
-    case TaskType::kDescend: return "descend";
-    case TaskType::kLand: return "land";
+    case TaskType::kTakeoff:
+      return "takeoff";
+    case TaskType::kClimb:
+      return "climb";
+    case TaskType::kCruise:
+      return "cruise";
+    case TaskType::kDescend:
+      return "descend";
+    case TaskType::kLand:
+      return "land";
   }
   return "unknown";
 }
@@ -31,7 +36,8 @@ constexpr double kMaxCoordinateM = 1e6;
   throw InputError(file, line, "", "expected " + expected);
 }
 
-double number(const std::string& file, int line, const std::string& token, const std::string& what) {
+double number(const std::string& file, int line, const std::string& token,
+              const std::string& what) {
   const char* begin = token.c_str();
   char* end = nullptr;
   errno = 0;
@@ -61,8 +67,9 @@ Mission parseMission(const std::string& text, const std::string& name) {
     for (std::string t; words >> t;) w.push_back(t);
     if (w.empty()) continue;
     if (land_line) {
-      refuse(name, line, "no task after 'land' (line " + std::to_string(land_line) +
-                             " ends the mission), got '" + w[0] + "'");
+      refuse(name, line,
+             "no task after 'land' (line " + std::to_string(land_line) +
+                 " ends the mission), got '" + w[0] + "'");
     }
     const std::string& kw = w[0];
     const std::size_t nargs = w.size() - 1;
@@ -70,8 +77,8 @@ Mission parseMission(const std::string& text, const std::string& name) {
     t.line = line;
     auto height_arg = [&](const std::string& usage) {
       if (nargs != 1) {
-        refuse(name, line, "'" + usage + "' (one height in metres), got " +
-                               std::to_string(nargs) + " values");
+        refuse(name, line,
+               "'" + usage + "' (one height in metres), got " + std::to_string(nargs) + " values");
       }
       const double z = number(name, line, w[1], "a height in metres for Z of '" + usage + "'");
       if (!(z > 0.0 && z <= kMaxHeightM)) {
@@ -107,8 +114,9 @@ Mission parseMission(const std::string& text, const std::string& name) {
     } else if (kw == "cruise") {
       t.type = TaskType::kCruise;
       if (nargs != 4) {
-        refuse(name, line, "'cruise X Y Z V' (target in metres, speed in m/s), got " +
-                               std::to_string(nargs) + " values");
+        refuse(name, line,
+               "'cruise X Y Z V' (target in metres, speed in m/s), got " + std::to_string(nargs) +
+                   " values");
       }
       const double x = number(name, line, w[1], "a number in metres for X of 'cruise X Y Z V'");
       const double y = number(name, line, w[2], "a number in metres for Y of 'cruise X Y Z V'");
@@ -130,8 +138,9 @@ Mission parseMission(const std::string& text, const std::string& name) {
     } else if (kw == "land") {
       t.type = TaskType::kLand;
       if (nargs != 0 && nargs != 2) {
-        refuse(name, line, "'land' or 'land X Y' (approximate pad position in metres), got " +
-                               std::to_string(nargs) + " values");
+        refuse(name, line,
+               "'land' or 'land X Y' (approximate pad position in metres), got " +
+                   std::to_string(nargs) + " values");
       }
       if (nargs == 2) {
         const double x = number(name, line, w[1], "a number in metres for X of 'land X Y'");
@@ -165,7 +174,8 @@ Mission loadMission(const std::string& path) {
 MissionSequencer::MissionSequencer(Mission mission, const LandingConfig& config)
     : mission_(std::move(mission)), config_(config), landing_(config) {
   config_.validate();
-  if (mission_.tasks.empty()) throw InputError(mission_.source, 0, "", "expected at least one task");
+  if (mission_.tasks.empty())
+    throw InputError(mission_.source, 0, "", "expected at least one task");
 }
 
 void MissionSequencer::setApproximatePad(const Eigen::Vector2d& xy_w) {

@@ -18,8 +18,10 @@ bool inOpen(double v, double lo, double hi) { return std::isfinite(v) && v > lo 
 
 std::string toString(HorizontalLaw law) {
   switch (law) {
-    case HorizontalLaw::kPi: return "pi";
-    case HorizontalLaw::kPbvs: return "pbvs";
+    case HorizontalLaw::kPi:
+      return "pi";
+    case HorizontalLaw::kPbvs:
+      return "pbvs";
   }
   return "unknown";
 }

@@ -10,8 +10,8 @@ namespace deckland {
 
 namespace {
 constexpr std::array<LandingState, kLandingStateCount> kAllStates = {
-    LandingState::kInitialization, LandingState::kInspection,   LandingState::kHolding,
-    LandingState::kDescending,     LandingState::kAscending,    LandingState::kCompensation,
+    LandingState::kInitialization, LandingState::kInspection, LandingState::kHolding,
+    LandingState::kDescending,     LandingState::kAscending,  LandingState::kCompensation,
     LandingState::kLanding};
 
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
@@ -31,13 +31,20 @@ std::string fmt(double v) {
 
 const char* toString(LandingState state) {
   switch (state) {
-    case LandingState::kInitialization: return "initialization";
-    case LandingState::kInspection: return "inspection";
-    case LandingState::kHolding: return "holding";
-    case LandingState::kDescending: return "descending";
-    case LandingState::kAscending: return "ascending";
-    case LandingState::kCompensation: return "compensation";
-    case LandingState::kLanding: return "landing";
+    case LandingState::kInitialization:
+      return "initialization";
+    case LandingState::kInspection:
+      return "inspection";
+    case LandingState::kHolding:
+      return "holding";
+    case LandingState::kDescending:
+      return "descending";
+    case LandingState::kAscending:
+      return "ascending";
+    case LandingState::kCompensation:
+      return "compensation";
+    case LandingState::kLanding:
+      return "landing";
   }
   return "unknown";
 }
@@ -131,10 +138,7 @@ TouchdownCheck touchdownCheck(const Situation& s, const StateMachineParams& p) {
 namespace tr = transitions;
 
 LandingStateMachine::LandingStateMachine(const LandingConfig& config)
-    : config_(config),
-      pi_(config.horizontal),
-      pbvs_(config.pbvs),
-      inspection_(config.inspection) {
+    : config_(config), pi_(config.horizontal), pbvs_(config.pbvs), inspection_(config.inspection) {
   config_.validate();
 }
 
@@ -165,7 +169,8 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   ff_w_.setZero();
   has_ff_ = false;
   tracking_fresh_ = true;
-  reason_ = approx_pad_xy_w_ ? "start above the approximate pad position" : "start where the quad is";
+  reason_ =
+      approx_pad_xy_w_ ? "start above the approximate pad position" : "start where the quad is";
   log_.push_back({stamp_s, state_, state_, reason_});
 }
 
@@ -189,8 +194,8 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
   switch (to) {
     case LandingState::kHolding: {
       const StateMachineParams& p = config_.landing;
-      hold_altitude_m_ = std::clamp(sit_.altitude_m, p.min_tracking_altitude_m,
-                                    p.max_tracking_altitude_m);
+      hold_altitude_m_ =
+          std::clamp(sit_.altitude_m, p.min_tracking_altitude_m, p.max_tracking_altitude_m);
       if (from == LandingState::kInitialization || from == LandingState::kInspection ||
           from == LandingState::kAscending) {
         tracking_fresh_ = true;
@@ -227,8 +232,8 @@ void LandingStateMachine::abort(LandingState to, const std::string& reason) {
   }
   switchTo(to, "abort " + std::to_string(aborts_) + ": " + reason);
   if (to == LandingState::kHolding) {
-    hold_altitude_m_ = std::min(p.min_tracking_altitude_m + p.abort_backoff_m,
-                                p.max_tracking_altitude_m);
+    hold_altitude_m_ =
+        std::min(p.min_tracking_altitude_m + p.abort_backoff_m, p.max_tracking_altitude_m);
   }
 }
 
@@ -383,8 +388,8 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend) 
     // landing_height_m (or holding the relative height above it).
     const double v_des =
         vp.descent_gain_per_s * std::max(0.0, p.landing_height_m - sit_.rel_height_m);
-    v = std::clamp(v_des + vp.kp_velocity * (v_des - sit_.rel_velocity_mps),
-                   -vp.max_down_speed_mps, vp.max_up_speed_mps);
+    v = std::clamp(v_des + vp.kp_velocity * (v_des - sit_.rel_velocity_mps), -vp.max_down_speed_mps,
+                   vp.max_up_speed_mps);
   }
   // The change of v*_z is limited (max_accel_mps2): a smooth entry, no jerk on the autopilot.
   const double dv = vp.max_accel_mps2 * dt_s_;
@@ -475,13 +480,27 @@ GuidanceOutput LandingStateMachine::step(const GuidanceInput& in) {
         const LandingState s = state_;
         const std::size_t n = log_.size();
         switch (s) {
-          case LandingState::kInitialization: runInitialization(in); break;
-          case LandingState::kInspection: runInspection(in); break;
-          case LandingState::kHolding: runHolding(in); break;
-          case LandingState::kDescending: runDescending(in); break;
-          case LandingState::kAscending: runAscending(in); break;
-          case LandingState::kCompensation: runCompensation(in); break;
-          case LandingState::kLanding: runLanding(in); break;
+          case LandingState::kInitialization:
+            runInitialization(in);
+            break;
+          case LandingState::kInspection:
+            runInspection(in);
+            break;
+          case LandingState::kHolding:
+            runHolding(in);
+            break;
+          case LandingState::kDescending:
+            runDescending(in);
+            break;
+          case LandingState::kAscending:
+            runAscending(in);
+            break;
+          case LandingState::kCompensation:
+            runCompensation(in);
+            break;
+          case LandingState::kLanding:
+            runLanding(in);
+            break;
         }
         if (log_.size() == n || landed_ || gave_up_) break;  // no transition: setpoint is set
       }

@@ -9,7 +9,6 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-
 #include <memory>
 
 #include "deckland/guidance/params.h"

@@ -16,7 +16,6 @@
 /// A malformed file is refused before anything flies, with `file:line: expected ...`.
 
 #include <Eigen/Core>
-
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,15 +32,15 @@ const char* toString(TaskType type);
 /// One task of a mission.
 struct MissionTask {
   TaskType type = TaskType::kTakeoff;
-  double z_m = 0.0;                    ///< takeoff/climb/descend/cruise: target height, world, m
+  double z_m = 0.0;  ///< takeoff/climb/descend/cruise: target height, world, m
   Eigen::Vector2d xy_w = Eigen::Vector2d::Zero();  ///< cruise target; land approximate pad, m
-  bool has_xy = false;                 ///< land: whether X Y were given
-  double speed_mps = 0.0;              ///< cruise speed, m/s
-  int line = 0;                        ///< 1-based line in the file
+  bool has_xy = false;                             ///< land: whether X Y were given
+  double speed_mps = 0.0;                          ///< cruise speed, m/s
+  int line = 0;                                    ///< 1-based line in the file
 };
 
 struct Mission {
-  std::string source;                  ///< file name (for messages)
+  std::string source;  ///< file name (for messages)
   std::vector<MissionTask> tasks;
 };
 
@@ -53,11 +52,11 @@ Mission loadMission(const std::string& path);
 /// What the sequencer asks of the autopilot at one step.
 struct MissionOutput {
   Setpoint setpoint;
-  std::size_t task_index = 0;   ///< index of the running task (tasks.size() when finished)
-  std::string phase;            ///< the task's keyword, or the landing state's name during land
-  bool landing = false;         ///< the land task runs: `guidance` holds the state machine's output
+  std::size_t task_index = 0;  ///< index of the running task (tasks.size() when finished)
+  std::string phase;           ///< the task's keyword, or the landing state's name during land
+  bool landing = false;        ///< the land task runs: `guidance` holds the state machine's output
   GuidanceOutput guidance;
-  bool finished = false;        ///< every task done (landed, or the last non-land task completed)
+  bool finished = false;  ///< every task done (landed, or the last non-land task completed)
 };
 
 /// Runs a mission's tasks in order, each with its completion condition; `land` hands over to the

@@ -22,19 +22,19 @@ std::string toString(HorizontalLaw law);
 
 /// Horizontal platform tracking, eq. (3)-(4): p* = p_plat + Kp e + Ki int(e).
 struct HorizontalPiParams {
-  double kp = 0.3;                  ///< proportional gain, dimensionless, [0, 5]
-  double ki_per_s = 0.5;            ///< integral gain, 1/s, [0, 5]
-  double max_correction_m = 1.0;    ///< |Kp e + Ki int e| limit (output limit), m, (0, 10]
-  double max_integral_m = 0.5;      ///< |Ki int e| limit (anti-windup clamp), m, [0, 10]
+  double kp = 0.3;                     ///< proportional gain, dimensionless, [0, 5]
+  double ki_per_s = 0.5;               ///< integral gain, 1/s, [0, 5]
+  double max_correction_m = 1.0;       ///< |Kp e + Ki int e| limit (output limit), m, (0, 10]
+  double max_integral_m = 0.5;         ///< |Ki int e| limit (anti-windup clamp), m, [0, 10]
   double max_setpoint_offset_m = 2.0;  ///< |p* - p_d| limit, m, (0, 20]
   void validate() const;
 };
 
 /// PBVS look-and-move (Fig. 3 of the paper) with vpServo, eye-in-hand.
 struct PbvsParams {
-  double lambda_per_s = 1.0;        ///< vpServo gain, 1/s, (0, 10]
-  double lead_time_s = 1.3;         ///< p* = p_d + v_xy * lead_time, s, (0, 10]
-  double max_speed_mps = 1.5;       ///< limit of the horizontal task velocity, m/s, (0, 10]
+  double lambda_per_s = 1.0;   ///< vpServo gain, 1/s, (0, 10]
+  double lead_time_s = 1.3;    ///< p* = p_d + v_xy * lead_time, s, (0, 10]
+  double max_speed_mps = 1.5;  ///< limit of the horizontal task velocity, m/s, (0, 10]
   void validate() const;
 };
 
@@ -45,7 +45,7 @@ struct VerticalParams {
   double min_descent_mps = 0.15;    ///< slowest commanded relative descent, m/s, (0, max_descent]
   double max_descent_mps = 0.5;     ///< fastest commanded relative descent, m/s, (0, 3]
   double kp_velocity = 1.0;         ///< Kp on e_vz = v_desc - v_rel, dimensionless, [0, 10] eq. (5)
-  double max_lead_m = 0.6;          ///< |p*_z - p_z| limit of the integrated setpoint (eq. (6)), m, (0, 5]
+  double max_lead_m = 0.6;  ///< |p*_z - p_z| limit of the integrated setpoint (eq. (6)), m, (0, 5]
   double max_down_speed_mps = 1.0;  ///< limit of v*_z downwards, m/s, (0, 5]
   double max_up_speed_mps = 1.5;    ///< limit of v*_z upwards, m/s, (0, 5]
   double max_accel_mps2 = 2.0;      ///< limit of the change of v*_z, m/s^2, (0, 20]
@@ -54,47 +54,53 @@ struct VerticalParams {
 
 /// Inspection: circles of growing radius (an Archimedean spiral) around the approximate pad.
 struct InspectionParams {
-  double start_radius_m = 1.0;      ///< radius of the first circle, m, [0, 50]
-  double radius_step_m = 1.5;       ///< radius growth per revolution, m, (0, 20]
-  double max_radius_m = 12.0;       ///< beyond it the spiral restarts at start_radius, m, (start, 200]
-  double speed_mps = 1.0;           ///< ground speed of the setpoint along the circles, m/s, (0, 10]
+  double start_radius_m = 1.0;  ///< radius of the first circle, m, [0, 50]
+  double radius_step_m = 1.5;   ///< radius growth per revolution, m, (0, 20]
+  double max_radius_m = 12.0;   ///< beyond it the spiral restarts at start_radius, m, (start, 200]
+  double speed_mps = 1.0;       ///< ground speed of the setpoint along the circles, m/s, (0, 10]
   void validate() const;
 };
 
 /// The landing state machine's thresholds and timeouts.
 struct StateMachineParams {
   HorizontalLaw horizontal_law = HorizontalLaw::kPi;
-  double max_tracking_altitude_m = 4.0;  ///< initialization/ascending/inspection height, m, (min, 20]
-  double min_tracking_altitude_m = 1.0;  ///< end of descending, start of compensation, m, [0.3, max)
-  double altitude_tolerance_m = 0.15;    ///< "at an altitude" when within it, m, (0, 2]
-  double approx_deck_height_m = 0.5;     ///< deck height in the world before the pad is seen, m
-  double deck_height_tau_s = 3.0;        ///< low-pass time constant of the seen deck height, s, (0, 60]
-  double vertical_speed_mps = 0.5;       ///< speed of the altitude waypoints (climb/descend), m/s, (0, 5]
-  double transit_speed_mps = 1.5;        ///< initialization's flight to the approx pad, m/s, (0, 10]
-  double position_tolerance_m = 0.5;     ///< "reached" the initialization point, m, (0, 10]
-  double align_enter_m = 0.15;           ///< aligned when the horizontal error is under it, m, (0, align_exit]
-  double align_exit_m = 0.30;            ///< misaligned when over it (hysteresis), m, (0, 5]
-  double pad_timeout_s = 0.5;            ///< pad observation older than this: lost, s, (0, 10]
-  double ascend_timeout_s = 6.0;         ///< ascending still lost after it: inspection, s, (0, 600]
-  double landing_height_m = 0.35;        ///< compensation -> landing under this relative height, m, (cut, 2]
-  double cut_height_m = 0.10;            ///< motor cut under this relative height, m, (0, 0.5]
-  double max_deck_roll_rad = 0.087;      ///< deck roll limit for landing (5 deg), rad, (0, 0.8]
-  double max_deck_pitch_rad = 0.087;     ///< deck pitch limit for landing (5 deg), rad, (0, 0.8]
-  double touchdown_align_m = 0.12;       ///< horizontal error limit at the motor cut, m, (0, 1]
-  double max_touchdown_speed_mps = 0.6;  ///< |relative vertical speed| limit at the cut, m/s, (0, 3]
-  double abort_backoff_m = 0.5;          ///< after an abort, hold at min_tracking + this, m, [0, 5]
-  int max_aborts = 3;                    ///< aborts before giving up, [1, 100]
-  double max_attempt_s = 45.0;           ///< compensation + landing longer than this: abort, s, (0, 600]
-  double control_period_max_s = 0.5;     ///< larger steps reset the integrators, s, (0, 5]
+  double max_tracking_altitude_m =
+      4.0;  ///< initialization/ascending/inspection height, m, (min, 20]
+  double min_tracking_altitude_m =
+      1.0;                             ///< end of descending, start of compensation, m, [0.3, max)
+  double altitude_tolerance_m = 0.15;  ///< "at an altitude" when within it, m, (0, 2]
+  double approx_deck_height_m = 0.5;   ///< deck height in the world before the pad is seen, m
+  double deck_height_tau_s = 3.0;  ///< low-pass time constant of the seen deck height, s, (0, 60]
+  double vertical_speed_mps =
+      0.5;                         ///< speed of the altitude waypoints (climb/descend), m/s, (0, 5]
+  double transit_speed_mps = 1.5;  ///< initialization's flight to the approx pad, m/s, (0, 10]
+  double position_tolerance_m = 0.5;  ///< "reached" the initialization point, m, (0, 10]
+  double align_enter_m =
+      0.15;  ///< aligned when the horizontal error is under it, m, (0, align_exit]
+  double align_exit_m = 0.30;     ///< misaligned when over it (hysteresis), m, (0, 5]
+  double pad_timeout_s = 0.5;     ///< pad observation older than this: lost, s, (0, 10]
+  double ascend_timeout_s = 6.0;  ///< ascending still lost after it: inspection, s, (0, 600]
+  double landing_height_m =
+      0.35;                    ///< compensation -> landing under this relative height, m, (cut, 2]
+  double cut_height_m = 0.10;  ///< motor cut under this relative height, m, (0, 0.5]
+  double max_deck_roll_rad = 0.087;   ///< deck roll limit for landing (5 deg), rad, (0, 0.8]
+  double max_deck_pitch_rad = 0.087;  ///< deck pitch limit for landing (5 deg), rad, (0, 0.8]
+  double touchdown_align_m = 0.12;    ///< horizontal error limit at the motor cut, m, (0, 1]
+  double max_touchdown_speed_mps =
+      0.6;                       ///< |relative vertical speed| limit at the cut, m/s, (0, 3]
+  double abort_backoff_m = 0.5;  ///< after an abort, hold at min_tracking + this, m, [0, 5]
+  int max_aborts = 3;            ///< aborts before giving up, [1, 100]
+  double max_attempt_s = 45.0;   ///< compensation + landing longer than this: abort, s, (0, 600]
+  double control_period_max_s = 0.5;  ///< larger steps reset the integrators, s, (0, 5]
   void validate() const;
 };
 
 /// Mission tasks other than land (ARCHITECTURE.md mission format).
 struct MissionParams {
-  double vertical_speed_mps = 1.0;       ///< takeoff/climb/descend setpoint speed, m/s, (0, 5]
-  double altitude_tolerance_m = 0.2;     ///< takeoff/climb/descend done within it, m, (0, 2]
-  double position_tolerance_m = 0.3;     ///< cruise done within it of the target, m, (0, 10]
-  double settle_speed_mps = 0.3;         ///< and with the vehicle slower than this, m/s, (0, 5]
+  double vertical_speed_mps = 1.0;    ///< takeoff/climb/descend setpoint speed, m/s, (0, 5]
+  double altitude_tolerance_m = 0.2;  ///< takeoff/climb/descend done within it, m, (0, 2]
+  double position_tolerance_m = 0.3;  ///< cruise done within it of the target, m, (0, 10]
+  double settle_speed_mps = 0.3;      ///< and with the vehicle slower than this, m/s, (0, 5]
   void validate() const;
 };
 
@@ -113,6 +119,7 @@ struct LandingConfig {
 /// Read `config/landing.yaml` (every key optional, unknown keys refused). Throws InputError.
 LandingConfig loadLandingConfig(const std::string& path);
 /// The same from YAML text; `name` stands for the file name in messages.
-LandingConfig parseLandingConfig(const std::string& yaml_text, const std::string& name = "<landing>");
+LandingConfig parseLandingConfig(const std::string& yaml_text,
+                                 const std::string& name = "<landing>");
 
 }  // namespace deckland

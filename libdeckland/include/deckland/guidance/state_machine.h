@@ -14,7 +14,6 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-
 #include <array>
 #include <optional>
 #include <string>
@@ -49,13 +48,13 @@ const std::array<LandingState, kLandingStateCount>& allLandingStates();
 /// Everything guidance reads at one control step. Fill it from the latest data, with their own
 /// capture stamps: guidance judges their age against `stamp_s` itself.
 struct GuidanceInput {
-  double stamp_s = 0.0;     ///< control time now (same clock as every stamp below), s
-  VehicleState vehicle;     ///< autopilot state estimate
-  PadObservation pad;       ///< latest pad observation (valid=false when none)
+  double stamp_s = 0.0;  ///< control time now (same clock as every stamp below), s
+  VehicleState vehicle;  ///< autopilot state estimate
+  PadObservation pad;    ///< latest pad observation (valid=false when none)
   /// PBVS only: the camera-frame estimate the observation came from, and the camera mounting.
   std::optional<PadEstimate> pad_camera;
   Eigen::Isometry3d bMc = Eigen::Isometry3d::Identity();
-  RangeEstimate range;      ///< range filter's estimate (RangeFilter::estimate(stamp_s))
+  RangeEstimate range;  ///< range filter's estimate (RangeFilter::estimate(stamp_s))
 };
 
 /// One logged switch.
@@ -68,32 +67,33 @@ struct Transition {
 
 /// What guidance asks of the autopilot at one step, and why.
 struct GuidanceOutput {
-  Setpoint setpoint;        ///< position + yaw (+ velocity feed-forward); motor_cut when landing
+  Setpoint setpoint;  ///< position + yaw (+ velocity feed-forward); motor_cut when landing
   LandingState state = LandingState::kInitialization;
-  std::string reason;       ///< reason of the last transition (or of starting)
-  double since_s = 0.0;     ///< time in the current state, s
-  int aborts = 0;           ///< landing attempts aborted so far
-  bool gave_up = false;     ///< max_aborts reached: holding at the safe altitude for good
-  bool landed = false;      ///< the motor cut has been requested (latched)
-  bool input_ok = true;     ///< false: the vehicle state was unusable, the last setpoint is held
+  std::string reason;    ///< reason of the last transition (or of starting)
+  double since_s = 0.0;  ///< time in the current state, s
+  int aborts = 0;        ///< landing attempts aborted so far
+  bool gave_up = false;  ///< max_aborts reached: holding at the safe altitude for good
+  bool landed = false;   ///< the motor cut has been requested (latched)
+  bool input_ok = true;  ///< false: the vehicle state was unusable, the last setpoint is held
 };
 
 /// Quantities derived from one GuidanceInput that the transition predicates read.
 struct Situation {
   double now_s = 0.0;
-  bool pad_seen = false;             ///< valid, finite, age <= pad_timeout_s
+  bool pad_seen = false;  ///< valid, finite, age <= pad_timeout_s
   double pad_age_s = 0.0;
   Eigen::Vector2d horizontal_error_m = Eigen::Vector2d::Zero();  ///< pad - vehicle, eq. (3)
-  double altitude_m = 0.0;           ///< vehicle above the deck (low-passed deck height), m
-  bool range_ok = false;             ///< range valid, not stale, finite
-  double rel_height_m = 0.0;         ///< range filter height, m
-  double rel_velocity_mps = 0.0;     ///< range filter velocity, m/s
+  double altitude_m = 0.0;        ///< vehicle above the deck (low-passed deck height), m
+  bool range_ok = false;          ///< range valid, not stale, finite
+  double rel_height_m = 0.0;      ///< range filter height, m
+  double rel_velocity_mps = 0.0;  ///< range filter velocity, m/s
   double deck_roll_rad = 0.0;
   double deck_pitch_rad = 0.0;
   double time_in_state_s = 0.0;
-  double distance_to_target_m = 0.0; ///< initialization: horizontal distance to its target, m
-  double hold_altitude_m = 0.0;      ///< holding's altitude target (above the minimum after an abort), m
-  double attempt_s = 0.0;            ///< time since compensation was entered (the attempt), s
+  double distance_to_target_m = 0.0;  ///< initialization: horizontal distance to its target, m
+  double hold_altitude_m =
+      0.0;                 ///< holding's altitude target (above the minimum after an abort), m
+  double attempt_s = 0.0;  ///< time since compensation was entered (the attempt), s
 };
 
 /// The transition conditions, each named after the arc it guards (docs/guidance.md lists the
@@ -196,9 +196,9 @@ class LandingStateMachine {
   void switchTo(LandingState to, const std::string& reason);
   void abort(LandingState to, const std::string& reason);
   void situate(const GuidanceInput& in);
-  void track(const GuidanceInput& in);       // horizontal law into sp_xy_
+  void track(const GuidanceInput& in);                         // horizontal law into sp_xy_
   void compensate(const GuidanceInput& in, bool may_descend);  // eq. (5)-(6) into sp_z_
-  void rampZ(double target_z_w);             // altitude waypoints at vertical_speed_mps
+  void rampZ(double target_z_w);  // altitude waypoints at vertical_speed_mps
   double deckZ() const { return deck_z_w_; }
 
   LandingConfig config_;
@@ -224,18 +224,18 @@ class LandingStateMachine {
   double deck_z_w_ = 0.0;
   bool deck_seen_ = false;
   double last_pad_stamp_s_ = -1e300;
-  double hold_altitude_m_ = 0.0;     ///< holding: altitude target above the deck
+  double hold_altitude_m_ = 0.0;  ///< holding: altitude target above the deck
   Eigen::Vector2d sp_xy_ = Eigen::Vector2d::Zero();
   double sp_z_ = 0.0;
-  double vehicle_z_m_ = 0.0;         ///< vehicle height at the current step, world, m
-  double vehicle_vz_mps_ = 0.0;      ///< vehicle vertical speed at the current step, m/s
-  double attempt_since_s_ = 0.0;     ///< when compensation was entered
-  double vz_cmd_mps_ = 0.0;          ///< last v*_z of compensation/landing (rate-limited)
+  double vehicle_z_m_ = 0.0;      ///< vehicle height at the current step, world, m
+  double vehicle_vz_mps_ = 0.0;   ///< vehicle vertical speed at the current step, m/s
+  double attempt_since_s_ = 0.0;  ///< when compensation was entered
+  double vz_cmd_mps_ = 0.0;       ///< last v*_z of compensation/landing (rate-limited)
   double sp_yaw_ = 0.0;
   Eigen::Vector3d ff_w_ = Eigen::Vector3d::Zero();
   bool has_ff_ = false;
   bool motor_cut_ = false;
-  bool tracking_fresh_ = true;       ///< reset the integrators at the next tracking step
+  bool tracking_fresh_ = true;  ///< reset the integrators at the next tracking step
 };
 
 }  // namespace deckland

@@ -696,6 +696,74 @@ TEST(StateMachineStale, InvalidVehicleStateHoldsTheSetpoint) {
   EXPECT_FALSE(r.out.setpoint.motor_cut);
 }
 
+TEST(StateMachineStale, OldVehicleStateHoldsTheSetpoint) {
+  Rig r;
+  toDescending(r);
+  r.follow = false;
+  r.step();
+  const Vector3d sp = r.out.setpoint.position_w;
+  r.t += 1.0;  // the autopilot's state stops arriving: a second later...
+  r.in.stamp_s = r.t;
+  r.in.pad.stamp_s = r.t;
+  const GuidanceOutput out = r.sm->step(r.in);  // ...with the vehicle stamp a second old
+  EXPECT_FALSE(out.input_ok);
+  EXPECT_EQ(out.setpoint.position_w, sp);
+  EXPECT_EQ(out.state, LandingState::kDescending);
+}
+
+// --- without an approximate pad position, and the PBVS law through the machine
+// --------------------
+
+TEST(StateMachineStart, WithoutApproximatePadSearchesAroundTheStart) {
+  Rig r;
+  r.start(Vector3d(2.0, -1.0, kDeckZ + r.cfg.landing.max_tracking_altitude_m), false);
+  r.step();
+  EXPECT_EQ(r.state(), LandingState::kInspection);
+  EXPECT_FALSE(r.sm->approximatePad().has_value());
+  for (int k = 0; k < 200; ++k) {
+    r.step();
+    const double radius = (r.out.setpoint.position_w.head<2>() - Vector2d(2.0, -1.0)).norm();
+    EXPECT_GE(radius, r.cfg.inspection.start_radius_m - 1e-9);
+    EXPECT_LE(radius, r.cfg.inspection.start_radius_m + r.cfg.inspection.radius_step_m);
+  }
+}
+
+TEST(StateMachinePbvs, TracksWithTheCameraEstimateAndHoldsWithoutIt) {
+  LandingConfig c;
+  c.landing.horizontal_law = deckland::HorizontalLaw::kPbvs;
+  Rig r(c);
+  r.follow = false;
+  toHolding(r, 3.0);
+  // Camera looking straight down, pad 0.5 m ahead in x (world): without a camera estimate the
+  // horizontal setpoint is held...
+  r.in.bMc.linear() << 0, -1, 0, -1, 0, 0, 0, 0, -1;
+  const Vector2d held = r.out.setpoint.position_w.head<2>();
+  r.seeWithError(Vector2d(0.5, 0.0));
+  r.step();
+  EXPECT_EQ(r.out.setpoint.position_w.head<2>(), held);
+  // ...with one, PBVS moves it towards the pad: lambda * lead_time * e.
+  deckland::PadEstimate est;
+  est.found = true;
+  est.reliable = true;
+  est.stamp_s = r.t + kDt;
+  Eigen::Isometry3d wMb = Eigen::Isometry3d::Identity();
+  wMb.translation() = r.in.vehicle.position_w;
+  Eigen::Isometry3d wMp = Eigen::Isometry3d::Identity();
+  wMp.translation() = Vector3d(r.pad_xy.x(), r.pad_xy.y(), kDeckZ);
+  est.cMp = (wMb * r.in.bMc).inverse() * wMp;
+  r.in.pad_camera = est;
+  r.step();
+  const Vector2d expected = r.in.vehicle.position_w.head<2>() +
+                            c.pbvs.lead_time_s * c.pbvs.lambda_per_s * Vector2d(0.5, 0.0);
+  EXPECT_NEAR((r.out.setpoint.position_w.head<2>() - expected).norm(), 0.0, 1e-9);
+  // An unreliable estimate is not used.
+  r.in.pad_camera->reliable = false;
+  r.in.pad_camera->stamp_s = r.t + kDt;
+  const Vector2d before = r.out.setpoint.position_w.head<2>();
+  r.step();
+  EXPECT_EQ(r.out.setpoint.position_w.head<2>(), before);
+}
+
 // --- aborts and giving up
 // -------------------------------------------------------------------------
 

@@ -463,7 +463,9 @@ GuidanceOutput LandingStateMachine::step(const GuidanceInput& in) {
   GuidanceOutput out;
   const bool vehicle_ok = std::isfinite(in.stamp_s) && finite(in.vehicle.position_w) &&
                           finite(in.vehicle.velocity_w) && in.vehicle.q_wb.coeffs().allFinite() &&
-                          in.vehicle.q_wb.norm() > 0.5 && in.stamp_s >= last_stamp_s_;
+                          in.vehicle.q_wb.norm() > 0.5 && in.stamp_s >= last_stamp_s_ &&
+                          std::isfinite(in.vehicle.stamp_s) &&
+                          in.stamp_s - in.vehicle.stamp_s <= config_.landing.control_period_max_s;
   if (vehicle_ok && !landed_) {
     dt_s_ = in.stamp_s - last_stamp_s_;
     if (dt_s_ > config_.landing.control_period_max_s) {

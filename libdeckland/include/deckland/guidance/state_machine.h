@@ -74,7 +74,9 @@ struct GuidanceOutput {
   int aborts = 0;        ///< landing attempts aborted so far
   bool gave_up = false;  ///< max_aborts reached: holding at the safe altitude for good
   bool landed = false;   ///< the motor cut has been requested (latched)
-  bool input_ok = true;  ///< false: the vehicle state was unusable, the last setpoint is held
+  /// false: the vehicle state was unusable (NaN, zero quaternion, time going backwards, or older
+  /// than control_period_max_s): the last setpoint is held and nothing else happens.
+  bool input_ok = true;
 };
 
 /// Quantities derived from one GuidanceInput that the transition predicates read.

@@ -124,7 +124,7 @@ VerticalParams vparams() {
   v.min_descent_mps = 0.15;
   v.max_descent_mps = 0.5;
   v.kp_velocity = 1.0;
-  v.lead_time_s = 1.0;
+  v.max_lead_m = 1.0;
   v.max_down_speed_mps = 1.0;
   v.max_up_speed_mps = 1.5;
   return v;
@@ -140,35 +140,51 @@ TEST(GuidanceVertical, DescentRateIsLinearInHeightWithinLimits) {
 
 TEST(GuidanceVertical, HandComputedEq5Eq6) {
   const VerticalParams v = vparams();
-  // h = 0.8: v_desc = -0.4; v_rel = -0.2: e = -0.2; v* = -0.4 - 0.2 = -0.6; p* = 1.3 - 0.6 = 0.7
-  auto c = deckland::verticalCompensation(v, 0.8, -0.2, 1.3);
+  // h = 0.8: v_desc = -0.4; v_rel = -0.2: e = -0.2; v* = -0.4 - 0.2 = -0.6
+  auto c = deckland::verticalVelocity(v, 0.8, -0.2);
   EXPECT_NEAR(c.descent_rate_mps, -0.4, 1e-12);
   EXPECT_NEAR(c.velocity_mps, -0.6, 1e-12);
-  EXPECT_NEAR(c.position_z_m, 0.7, 1e-12);
+  // eq. (6) in the paper's form (from the vehicle's height, unit time): p* = 1.3 - 0.6 = 0.7
+  EXPECT_NEAR(deckland::verticalSetpoint(v, 1.3, 1.3, c.velocity_mps, 1.0), 0.7, 1e-12);
   // h = 0.1, deck rising: v_rel = -0.5: e = -0.15 + 0.5 = 0.35; v* = 0.2; p* = 0.9 + 0.2 = 1.1
-  c = deckland::verticalCompensation(v, 0.1, -0.5, 0.9);
+  c = deckland::verticalVelocity(v, 0.1, -0.5);
   EXPECT_NEAR(c.velocity_mps, 0.2, 1e-12);
-  EXPECT_NEAR(c.position_z_m, 1.1, 1e-12);
+  EXPECT_NEAR(deckland::verticalSetpoint(v, 0.9, 0.9, c.velocity_mps, 1.0), 1.1, 1e-12);
   // Deck at rest, vehicle already descending at the desired rate: v* = v_desc.
-  c = deckland::verticalCompensation(v, 0.6, -0.3, 2.0);
+  c = deckland::verticalVelocity(v, 0.6, -0.3);
   EXPECT_NEAR(c.velocity_mps, -0.3, 1e-12);
+  // Kp = 2: v* = -0.4 + 2 * (-0.2) = -0.8
+  VerticalParams k2 = v;
+  k2.kp_velocity = 2.0;
+  EXPECT_NEAR(deckland::verticalVelocity(k2, 0.8, -0.2).velocity_mps, -0.8, 1e-12);
 }
 
-TEST(GuidanceVertical, SpeedLimitsAndLeadTime) {
-  VerticalParams v = vparams();
+TEST(GuidanceVertical, SpeedLimits) {
+  const VerticalParams v = vparams();
   // h = 2: v_desc = -0.5; v_rel = +0.3: v* = -0.5 - 0.8 = -1.3 -> limited to -1.0
-  auto c = deckland::verticalCompensation(v, 2.0, 0.3, 3.0);
-  EXPECT_NEAR(c.velocity_mps, -1.0, 1e-12);
-  EXPECT_NEAR(c.position_z_m, 2.0, 1e-12);
+  EXPECT_NEAR(deckland::verticalVelocity(v, 2.0, 0.3).velocity_mps, -1.0, 1e-12);
   // v_rel = -2: v* = -0.15 + 1.85 = 1.7 -> limited to 1.5
-  c = deckland::verticalCompensation(v, 0.1, -2.0, 1.0);
-  EXPECT_NEAR(c.velocity_mps, 1.5, 1e-12);
-  // lead time 0.5 s: p* = p + 0.5 v*; Kp = 2: v* = -0.4 + 2 * (-0.2) = -0.8
-  v.lead_time_s = 0.5;
-  v.kp_velocity = 2.0;
-  c = deckland::verticalCompensation(v, 0.8, -0.2, 1.3);
-  EXPECT_NEAR(c.velocity_mps, -0.8, 1e-12);
-  EXPECT_NEAR(c.position_z_m, 1.3 - 0.4, 1e-12);
+  EXPECT_NEAR(deckland::verticalVelocity(v, 0.1, -2.0).velocity_mps, 1.5, 1e-12);
+}
+
+TEST(GuidanceVertical, Eq6IntegratedAtTheControlRateWithinTheLead) {
+  const VerticalParams v = vparams();
+  // One 20 ms step: the setpoint moves by v* dt from where it was.
+  EXPECT_NEAR(deckland::verticalSetpoint(v, 1.25, 1.3, -0.6, 0.02), 1.25 - 0.012, 1e-12);
+  // Never further than max_lead_m from the vehicle (anti-windup), both ways.
+  EXPECT_NEAR(deckland::verticalSetpoint(v, 0.2, 1.3, -0.6, 0.02), 1.3 - v.max_lead_m, 1e-12);
+  EXPECT_NEAR(deckland::verticalSetpoint(v, 2.5, 1.3, 0.6, 0.02), 1.3 + v.max_lead_m, 1e-12);
+  // A first-order vehicle of any time constant ends up moving at v*: the setpoint leads it by
+  // v* tau, not by v* T.
+  for (double tau : {0.25, 0.5, 1.0}) {
+    double z = 2.0, sp = 2.0, vz = 0.0;
+    for (int k = 0; k < 500; ++k) {
+      sp = deckland::verticalSetpoint(v, sp, z, -0.3, 0.02);
+      vz = (sp - z) / tau;
+      z += vz * 0.02;
+    }
+    EXPECT_NEAR(vz, -0.3, 1e-3) << tau;
+  }
 }
 
 // --- inspection: circles of growing radius -------------------------------------------------------
@@ -210,7 +226,8 @@ TEST(GuidanceInspection, GrowingCircleGeometry) {
   EXPECT_LT(pattern.radius_m(), 3.0);
 }
 
-// --- parameters -----------------------------------------------------------------------------------
+// --- parameters
+// -----------------------------------------------------------------------------------
 
 TEST(GuidanceParams, DefaultsValidate) { EXPECT_NO_THROW(deckland::LandingConfig{}.validate()); }
 
@@ -219,31 +236,66 @@ TEST(GuidanceParams, ShippedFileHoldsTheDefaults) {
       deckland::loadLandingConfig(DECKLAND_SOURCE_DIR "/config/landing.yaml");
   const deckland::LandingConfig d;
 #define SAME(x) EXPECT_EQ(f.x, d.x) << #x
-  SAME(range_filter.measurement_std_m); SAME(range_filter.accel_std_mps2);
-  SAME(range_filter.initial_velocity_std_mps); SAME(range_filter.min_range_m);
-  SAME(range_filter.max_range_m); SAME(range_filter.gate_sigma); SAME(range_filter.stale_timeout_s);
-  SAME(range_filter.reinit_gap_s); SAME(range_filter.reinit_after_rejections);
-  SAME(range_filter.reinit_spread_m); SAME(range_filter.min_updates_for_valid);
-  SAME(range_filter.tilt_correction); SAME(range_filter.max_tilt_rad);
-  SAME(horizontal.kp); SAME(horizontal.ki_per_s); SAME(horizontal.max_correction_m);
-  SAME(horizontal.max_integral_m); SAME(horizontal.max_setpoint_offset_m);
-  SAME(pbvs.lambda_per_s); SAME(pbvs.lead_time_s); SAME(pbvs.max_speed_mps);
-  SAME(vertical.descent_gain_per_s); SAME(vertical.min_descent_mps); SAME(vertical.max_descent_mps);
-  SAME(vertical.kp_velocity); SAME(vertical.lead_time_s); SAME(vertical.max_down_speed_mps);
+  SAME(range_filter.measurement_std_m);
+  SAME(range_filter.accel_std_mps2);
+  SAME(range_filter.initial_velocity_std_mps);
+  SAME(range_filter.min_range_m);
+  SAME(range_filter.max_range_m);
+  SAME(range_filter.gate_sigma);
+  SAME(range_filter.stale_timeout_s);
+  SAME(range_filter.reinit_gap_s);
+  SAME(range_filter.reinit_after_rejections);
+  SAME(range_filter.reinit_spread_m);
+  SAME(range_filter.min_updates_for_valid);
+  SAME(range_filter.tilt_correction);
+  SAME(range_filter.max_tilt_rad);
+  SAME(horizontal.kp);
+  SAME(horizontal.ki_per_s);
+  SAME(horizontal.max_correction_m);
+  SAME(horizontal.max_integral_m);
+  SAME(horizontal.max_setpoint_offset_m);
+  SAME(pbvs.lambda_per_s);
+  SAME(pbvs.lead_time_s);
+  SAME(pbvs.max_speed_mps);
+  SAME(vertical.descent_gain_per_s);
+  SAME(vertical.min_descent_mps);
+  SAME(vertical.max_descent_mps);
+  SAME(vertical.kp_velocity);
+  SAME(vertical.max_lead_m);
+  SAME(vertical.max_down_speed_mps);
   SAME(vertical.max_up_speed_mps);
-  SAME(inspection.start_radius_m); SAME(inspection.radius_step_m); SAME(inspection.max_radius_m);
+  SAME(vertical.max_accel_mps2);
+  SAME(inspection.start_radius_m);
+  SAME(inspection.radius_step_m);
+  SAME(inspection.max_radius_m);
   SAME(inspection.speed_mps);
-  SAME(landing.horizontal_law); SAME(landing.max_tracking_altitude_m);
-  SAME(landing.min_tracking_altitude_m); SAME(landing.altitude_tolerance_m);
-  SAME(landing.approx_deck_height_m); SAME(landing.deck_height_tau_s);
-  SAME(landing.vertical_speed_mps); SAME(landing.transit_speed_mps);
-  SAME(landing.position_tolerance_m); SAME(landing.align_enter_m); SAME(landing.align_exit_m);
-  SAME(landing.pad_timeout_s); SAME(landing.ascend_timeout_s); SAME(landing.landing_height_m);
-  SAME(landing.cut_height_m); SAME(landing.max_deck_roll_rad); SAME(landing.max_deck_pitch_rad);
-  SAME(landing.touchdown_align_m); SAME(landing.max_touchdown_speed_mps);
-  SAME(landing.abort_backoff_m); SAME(landing.max_aborts); SAME(landing.max_attempt_s); SAME(landing.control_period_max_s);
-  SAME(mission.vertical_speed_mps); SAME(mission.altitude_tolerance_m);
-  SAME(mission.position_tolerance_m); SAME(mission.settle_speed_mps);
+  SAME(landing.horizontal_law);
+  SAME(landing.max_tracking_altitude_m);
+  SAME(landing.min_tracking_altitude_m);
+  SAME(landing.altitude_tolerance_m);
+  SAME(landing.approx_deck_height_m);
+  SAME(landing.deck_height_tau_s);
+  SAME(landing.vertical_speed_mps);
+  SAME(landing.transit_speed_mps);
+  SAME(landing.position_tolerance_m);
+  SAME(landing.align_enter_m);
+  SAME(landing.align_exit_m);
+  SAME(landing.pad_timeout_s);
+  SAME(landing.ascend_timeout_s);
+  SAME(landing.landing_height_m);
+  SAME(landing.cut_height_m);
+  SAME(landing.max_deck_roll_rad);
+  SAME(landing.max_deck_pitch_rad);
+  SAME(landing.touchdown_align_m);
+  SAME(landing.max_touchdown_speed_mps);
+  SAME(landing.abort_backoff_m);
+  SAME(landing.max_aborts);
+  SAME(landing.max_attempt_s);
+  SAME(landing.control_period_max_s);
+  SAME(mission.vertical_speed_mps);
+  SAME(mission.altitude_tolerance_m);
+  SAME(mission.position_tolerance_m);
+  SAME(mission.settle_speed_mps);
 #undef SAME
 }
 
@@ -270,15 +322,15 @@ std::string refusal(const std::string& text) {
 }  // namespace
 
 TEST(GuidanceParams, RefusesBadFiles) {
-  EXPECT_EQ(refusal("landing:\n  cut_height_m: 0.1\n  bogus: 1\n").rfind(
-                "landing.yaml:3: landing.bogus: unknown key", 0),
+  EXPECT_EQ(refusal("landing:\n  cut_height_m: 0.1\n  bogus: 1\n")
+                .rfind("landing.yaml:3: landing.bogus: unknown key", 0),
             0u);
-  EXPECT_EQ(refusal("vertical:\n  kp_velocity: 1\nsurprise: {}\n").rfind(
-                "landing.yaml:3: surprise: unknown key", 0),
+  EXPECT_EQ(refusal("vertical:\n  kp_velocity: 1\nsurprise: {}\n")
+                .rfind("landing.yaml:3: surprise: unknown key", 0),
             0u);
-  EXPECT_EQ(refusal("landing:\n  cut_height_m: low\n").rfind("landing.yaml:2: landing.cut_height_m",
-                                                              0),
-            0u);
+  EXPECT_EQ(
+      refusal("landing:\n  cut_height_m: low\n").rfind("landing.yaml:2: landing.cut_height_m", 0),
+      0u);
   // Out of range: file, line and field, and what was expected.
   const std::string r = refusal("range_filter:\n  max_range_m: 4\n  min_range_m: 5\n");
   EXPECT_EQ(r.rfind("landing.yaml:3: range_filter.min_range_m: expected", 0), 0u) << r;

@@ -145,6 +145,7 @@ Situation seenAt(double err, double altitude) {
   s.pad_seen = true;
   s.horizontal_error_m = Vector2d(err, 0.0);
   s.altitude_m = altitude;
+  s.hold_altitude_m = altitude;
   s.range_ok = true;
   s.rel_height_m = altitude;
   return s;
@@ -152,7 +153,8 @@ Situation seenAt(double err, double altitude) {
 
 }  // namespace
 
-// --- names ----------------------------------------------------------------------------------------
+// --- names
+// ----------------------------------------------------------------------------------------
 
 TEST(StateMachineNames, LowerCaseAndRoundTrip) {
   const char* expected[] = {"initialization", "inspection",   "holding", "descending",
@@ -167,7 +169,8 @@ TEST(StateMachineNames, LowerCaseAndRoundTrip) {
   EXPECT_FALSE(deckland::landingStateFromString("").has_value());
 }
 
-// --- predicates -----------------------------------------------------------------------------------
+// --- predicates
+// -----------------------------------------------------------------------------------
 
 TEST(StateMachinePredicates, AlignmentHasHysteresis) {
   const StateMachineParams p;
@@ -191,6 +194,12 @@ TEST(StateMachinePredicates, Altitudes) {
   EXPECT_TRUE(tr::atMaxTrackingAltitude(seenAt(0, p.max_tracking_altitude_m - tol + 0.01), p));
   EXPECT_FALSE(tr::atMaxTrackingAltitude(seenAt(0, p.max_tracking_altitude_m - tol - 0.01), p));
   EXPECT_TRUE(tr::holdingToDescending(seenAt(0.05, 3.0), p));
+  Situation climbing = seenAt(0.05, 1.2);
+  climbing.hold_altitude_m = lo + p.abort_backoff_m;  // backing off after an abort
+  EXPECT_FALSE(tr::atHoldAltitude(climbing, p));
+  EXPECT_FALSE(tr::holdingToDescending(climbing, p));
+  climbing.altitude_m = climbing.hold_altitude_m;
+  EXPECT_TRUE(tr::holdingToDescending(climbing, p));
   EXPECT_FALSE(tr::holdingToDescending(seenAt(0.05, lo), p));
   EXPECT_FALSE(tr::holdingToDescending(seenAt(0.2, 3.0), p));
   EXPECT_TRUE(tr::holdingToCompensation(seenAt(0.05, lo), p));
@@ -248,7 +257,8 @@ TEST(StateMachinePredicates, LandingAndTouchdown) {
   EXPECT_EQ(tr::touchdownCheck(s, p).failed(), "too fast");
 }
 
-// --- transitions, through the machine -------------------------------------------------------------
+// --- transitions, through the machine
+// -------------------------------------------------------------
 
 TEST(StateMachineTransitions, InitializationClimbsThenInspectsWhenPadUnseen) {
   Rig r;
@@ -414,19 +424,34 @@ TEST(StateMachineTransitions, CompensationDescendsWithEq5AndLands) {
   toCompensation(r);
   r.follow = false;
   r.range(0.8, -0.2);
-  r.step();
-  ASSERT_EQ(r.state(), LandingState::kCompensation);
-  const auto cmd = deckland::verticalCompensation(r.cfg.vertical, 0.8, -0.2,
-                                                  r.in.vehicle.position_w.z());
-  EXPECT_NEAR(r.out.setpoint.position_w.z(), cmd.position_z_m, 1e-12);
-  EXPECT_NEAR(r.out.setpoint.velocity_ff_w.z(), cmd.velocity_mps, 1e-12);
-  EXPECT_LT(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z());
+  const double v_eq5 = deckland::verticalVelocity(r.cfg.vertical, 0.8, -0.2).velocity_mps;
+  // v*_z moves from the vehicle's own vertical speed at most max_accel_mps2 to eq. (5)'s value,
+  // and eq. (6) integrates it into the setpoint.
+  const double dv = r.cfg.vertical.max_accel_mps2 * kDt;
+  double prev_v = r.out.setpoint.velocity_ff_w.z();
+  double prev_sp = r.out.setpoint.position_w.z();
+  for (int k = 0; k < 100; ++k) {
+    r.step();
+    ASSERT_EQ(r.state(), LandingState::kCompensation);
+    const double v = r.out.setpoint.velocity_ff_w.z();
+    EXPECT_LE(std::abs(v - prev_v), dv + 1e-12);
+    EXPECT_NEAR(
+        r.out.setpoint.position_w.z(),
+        deckland::verticalSetpoint(r.cfg.vertical, prev_sp, r.in.vehicle.position_w.z(), v, kDt),
+        1e-12);
+    prev_v = v;
+    prev_sp = r.out.setpoint.position_w.z();
+  }
+  EXPECT_NEAR(r.out.setpoint.velocity_ff_w.z(), v_eq5, 1e-12);
+  // The vehicle does not move here: the setpoint ran ahead down to the lead bound.
+  EXPECT_NEAR(r.out.setpoint.position_w.z(),
+              r.in.vehicle.position_w.z() - r.cfg.vertical.max_lead_m, 1e-12);
   // Deck tilted: close to the deck it waits at landing_height_m instead of landing.
   r.in.pad.deck_roll_rad = r.cfg.landing.max_deck_roll_rad + 0.05;
   r.range(0.25, 0.0);
-  r.step();
+  for (int k = 0; k < 100; ++k) r.step();
   EXPECT_EQ(r.state(), LandingState::kCompensation);
-  EXPECT_GT(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z());  // back up to 0.35 m
+  EXPECT_GT(r.out.setpoint.velocity_ff_w.z(), 0.0);  // back up to 0.35 m
   // Level again: landing.
   r.in.pad.deck_roll_rad = 0.0;
   r.step();
@@ -453,7 +478,8 @@ TEST(StateMachineTransitions, CompensationAbortsWhenRangeGoesStale) {
   EXPECT_EQ(r.last().reason, "abort 1: range stale or invalid in compensation");
 }
 
-// --- the motor cut and its conditions -------------------------------------------------------------
+// --- the motor cut and its conditions
+// -------------------------------------------------------------
 
 struct CutCase {
   const char* name;
@@ -523,13 +549,40 @@ TEST(StateMachineLanding, WaitsForALevelDeckAboveTheCutHeight) {
   toLanding(r);
   r.range(0.2, 0.0);
   r.in.pad.deck_pitch_rad = r.cfg.landing.max_deck_pitch_rad + 0.02;
-  r.step();
-  EXPECT_EQ(r.state(), LandingState::kLanding);  // no abort above the cut height...
-  EXPECT_GT(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z());  // ...it backs up
+  for (int k = 0; k < 100; ++k) {
+    r.step();
+    ASSERT_EQ(r.state(), LandingState::kLanding);  // no abort above the cut height...
+  }
+  EXPECT_GT(r.out.setpoint.velocity_ff_w.z(), 0.0);  // ...it backs up
   r.in.pad.deck_pitch_rad = 0.0;
-  r.step();
-  EXPECT_LT(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z());  // level: descends
+  for (int k = 0; k < 100; ++k) r.step();
+  EXPECT_LT(r.out.setpoint.velocity_ff_w.z(), 0.0);  // level: descends
   EXPECT_EQ(r.sm->aborts(), 0);
+}
+
+TEST(StateMachineLanding, MisalignedAboveTheCutHeightAborts) {
+  Rig r;
+  toLanding(r);
+  r.range(0.2, -0.1);
+  r.seeWithError(Vector2d(0.0, r.cfg.landing.align_exit_m + 0.05));
+  r.step();
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_EQ(r.last().reason.rfind("abort 1: misaligned in landing", 0), 0u);
+  EXPECT_FALSE(r.out.setpoint.motor_cut);
+}
+
+TEST(StateMachineTransitions, CompensationTimesOut) {
+  Rig r;
+  toCompensation(r);
+  r.follow = false;
+  r.range(0.3, 0.0);
+  r.in.pad.deck_roll_rad = r.cfg.landing.max_deck_roll_rad + 0.1;  // waits for a level deck
+  ASSERT_TRUE(r.runUntil([&] { return r.state() != LandingState::kCompensation; },
+                         r.cfg.landing.max_attempt_s + 1));
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_EQ(r.last().reason.rfind("abort 1: no landing within", 0), 0u);
+  EXPECT_NEAR(r.last().stamp_s - r.sm->log()[r.sm->log().size() - 2].stamp_s,
+              r.cfg.landing.max_attempt_s, 2 * kDt);
 }
 
 TEST(StateMachineLanding, AttemptTimesOut) {
@@ -548,7 +601,8 @@ TEST(StateMachineLanding, AttemptTimesOut) {
   EXPECT_FALSE(tr::attemptTimedOut(s, r.cfg.landing));
 }
 
-// --- stale data in each state: a safe action, never a blind descent -------------------------------
+// --- stale data in each state: a safe action, never a blind descent
+// -------------------------------
 
 class StateMachineStale : public ::testing::TestWithParam<LandingState> {};
 
@@ -559,12 +613,24 @@ TEST_P(StateMachineStale, DataGoingStaleNeverDescends) {
       r.start(Vector3d(-2.0, 1.0, 1.0));
       r.step();
       break;
-    case LandingState::kInspection: toInspection(r); break;
-    case LandingState::kHolding: toHolding(r, 2.0); break;
-    case LandingState::kDescending: toDescending(r); break;
-    case LandingState::kAscending: toAscending(r); break;
-    case LandingState::kCompensation: toCompensation(r); break;
-    case LandingState::kLanding: toLanding(r); break;
+    case LandingState::kInspection:
+      toInspection(r);
+      break;
+    case LandingState::kHolding:
+      toHolding(r, 2.0);
+      break;
+    case LandingState::kDescending:
+      toDescending(r);
+      break;
+    case LandingState::kAscending:
+      toAscending(r);
+      break;
+    case LandingState::kCompensation:
+      toCompensation(r);
+      break;
+    case LandingState::kLanding:
+      toLanding(r);
+      break;
   }
   ASSERT_EQ(r.state(), GetParam());
   r.follow = true;
@@ -590,20 +656,30 @@ TEST_P(StateMachineStale, DataGoingStaleNeverDescends) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllStates, StateMachineStale,
-                         ::testing::ValuesIn(deckland::allLandingStates()),
-                         [](const auto& info) { return std::string(deckland::toString(info.param)); });
+                         ::testing::ValuesIn(deckland::allLandingStates()), [](const auto& info) {
+                           return std::string(deckland::toString(info.param));
+                         });
 
 TEST(StateMachineStale, RangeStaleAtMinimumAltitudeHolds) {
+  // The range goes stale in compensation, vision stays: abort, back off, descend again with
+  // vision to the minimum tracking altitude, and hold there; never lower, never compensation.
   Rig r;
   toCompensation(r);
   r.noRange();
-  for (int k = 0; k < 100; ++k) {
-    const double z = r.in.vehicle.position_w.z();
+  const double floor_z = kDeckZ + r.cfg.landing.min_tracking_altitude_m;
+  double top = 0;
+  for (int k = 0; k < 1000; ++k) {
     r.step();
-    EXPECT_GE(r.out.setpoint.position_w.z(), z - 1e-9);
+    EXPECT_GE(r.out.setpoint.position_w.z(), floor_z - 1e-9);
     EXPECT_NE(r.state(), LandingState::kCompensation);
+    EXPECT_NE(r.state(), LandingState::kLanding);
+    top = std::max(top, r.altitude());
   }
+  EXPECT_GE(top, r.cfg.landing.min_tracking_altitude_m + r.cfg.landing.abort_backoff_m -
+                     r.cfg.landing.altitude_tolerance_m);
   EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_NEAR(r.altitude(), r.cfg.landing.min_tracking_altitude_m, 1e-6);
+  EXPECT_EQ(r.sm->aborts(), 1);
 }
 
 TEST(StateMachineStale, InvalidVehicleStateHoldsTheSetpoint) {
@@ -620,7 +696,76 @@ TEST(StateMachineStale, InvalidVehicleStateHoldsTheSetpoint) {
   EXPECT_FALSE(r.out.setpoint.motor_cut);
 }
 
-// --- aborts and giving up -------------------------------------------------------------------------
+TEST(StateMachineStale, OldVehicleStateHoldsTheSetpoint) {
+  Rig r;
+  toDescending(r);
+  r.follow = false;
+  r.step();
+  const Vector3d sp = r.out.setpoint.position_w;
+  r.t += 1.0;  // the autopilot's state stops arriving: a second later...
+  r.in.stamp_s = r.t;
+  r.in.pad.stamp_s = r.t;
+  const GuidanceOutput out = r.sm->step(r.in);  // ...with the vehicle stamp a second old
+  EXPECT_FALSE(out.input_ok);
+  EXPECT_EQ(out.setpoint.position_w, sp);
+  EXPECT_EQ(out.state, LandingState::kDescending);
+}
+
+// --- without an approximate pad position, and the PBVS law through the machine
+// --------------------
+
+TEST(StateMachineStart, WithoutApproximatePadSearchesAroundTheStart) {
+  Rig r;
+  r.start(Vector3d(2.0, -1.0, kDeckZ + r.cfg.landing.max_tracking_altitude_m), false);
+  r.step();
+  EXPECT_EQ(r.state(), LandingState::kInspection);
+  EXPECT_FALSE(r.sm->approximatePad().has_value());
+  for (int k = 0; k < 200; ++k) {
+    r.step();
+    const double radius = (r.out.setpoint.position_w.head<2>() - Vector2d(2.0, -1.0)).norm();
+    EXPECT_GE(radius, r.cfg.inspection.start_radius_m - 1e-9);
+    EXPECT_LE(radius, r.cfg.inspection.start_radius_m + r.cfg.inspection.radius_step_m);
+  }
+}
+
+TEST(StateMachinePbvs, TracksWithTheCameraEstimateAndHoldsWithoutIt) {
+  LandingConfig c;
+  c.landing.horizontal_law = deckland::HorizontalLaw::kPbvs;
+  Rig r(c);
+  r.follow = false;
+  toHolding(r, 3.0);
+  // Camera looking straight down, pad 0.5 m ahead in x (world): without a camera estimate the
+  // horizontal setpoint is held...
+  r.in.bMc.linear() << 0, -1, 0, -1, 0, 0, 0, 0, -1;
+  const Vector2d held = r.out.setpoint.position_w.head<2>();
+  r.seeWithError(Vector2d(0.5, 0.0));
+  r.step();
+  EXPECT_EQ(r.out.setpoint.position_w.head<2>(), held);
+  // ...with one, PBVS moves it towards the pad: lambda * lead_time * e.
+  deckland::PadEstimate est;
+  est.found = true;
+  est.reliable = true;
+  est.stamp_s = r.t + kDt;
+  Eigen::Isometry3d wMb = Eigen::Isometry3d::Identity();
+  wMb.translation() = r.in.vehicle.position_w;
+  Eigen::Isometry3d wMp = Eigen::Isometry3d::Identity();
+  wMp.translation() = Vector3d(r.pad_xy.x(), r.pad_xy.y(), kDeckZ);
+  est.cMp = (wMb * r.in.bMc).inverse() * wMp;
+  r.in.pad_camera = est;
+  r.step();
+  const Vector2d expected = r.in.vehicle.position_w.head<2>() +
+                            c.pbvs.lead_time_s * c.pbvs.lambda_per_s * Vector2d(0.5, 0.0);
+  EXPECT_NEAR((r.out.setpoint.position_w.head<2>() - expected).norm(), 0.0, 1e-9);
+  // An unreliable estimate is not used.
+  r.in.pad_camera->reliable = false;
+  r.in.pad_camera->stamp_s = r.t + kDt;
+  const Vector2d before = r.out.setpoint.position_w.head<2>();
+  r.step();
+  EXPECT_EQ(r.out.setpoint.position_w.head<2>(), before);
+}
+
+// --- aborts and giving up
+// -------------------------------------------------------------------------
 
 TEST(StateMachineAborts, GivesUpAfterMaxAborts) {
   LandingConfig c;
@@ -656,7 +801,8 @@ TEST(StateMachineAborts, GivesUpAfterMaxAborts) {
   EXPECT_NEAR(r.altitude(), c.landing.max_tracking_altitude_m, 1e-6);
 }
 
-// --- the log, the time in each state, the live approximate pad -------------------------------------
+// --- the log, the time in each state, the live approximate pad
+// -------------------------------------
 
 TEST(StateMachineLog, EveryTransitionLoggedAndTimeAccounted) {
   Rig r;

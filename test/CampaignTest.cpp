@@ -24,7 +24,7 @@ Scenario quickScenario() {
                                 cfg());
 }
 std::string tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("deckland_campaign_" + name);
+  const fs::path d = test::tempPath("campaign_" + name);
   fs::remove_all(d);
   return d.string();
 }

@@ -28,7 +28,7 @@ std::string shortScenario(bool render) {
 }
 nlohmann::json readJson(const std::string& path) { return nlohmann::json::parse(std::ifstream(path)); }
 std::string tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("deckland_simrun_" + name);
+  const fs::path d = test::tempPath("simrun_" + name);
   fs::remove_all(d);
   return d.string();
 }

@@ -1,6 +1,8 @@
 #pragma once
 // Helpers of the simulator's tests: a temporary config folder (pad, camera, a mission written by
 // the test: config/land.mission belongs to the mission component), scenarios from text.
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -15,10 +17,17 @@ inline std::string writeFile(const std::string& path, const std::string& text) {
   return path;
 }
 
+/// A fresh temporary folder of this process (tests run in parallel processes under ctest).
+inline std::string tempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("deckland_simtest_" + std::to_string(getpid()) + "_" + name))
+      .string();
+}
+
 /// A fresh folder holding config/{pad.yaml, camera.yaml, land.mission, scenarios/*.yaml}.
 inline std::string makeConfigDir(const std::string& name) {
   namespace fs = std::filesystem;
-  const fs::path root = fs::temp_directory_path() / ("deckland_simtest_" + name);
+  const fs::path root = tempPath(name);
   fs::remove_all(root);
   const fs::path cfg = root / "config";
   fs::create_directories(cfg / "scenarios");

@@ -1,1 +1,13 @@
 # Benchmarks: built, never run by the tests (they report figures, they assert nothing).
+
+# The simulator's real-time factor (docs/simulation.md).
+if(DECKLAND_WITH_SIM)
+  if(NOT TARGET apriltag::apriltag)
+    find_package(apriltag REQUIRED)
+  endif()
+  find_package(CLI11 REQUIRED)
+  add_executable(sim_realtime_bench sim_realtime_bench.cpp)
+  target_link_libraries(sim_realtime_bench PRIVATE deckland_sim_core apriltag::apriltag CLI11::CLI11)
+  target_compile_options(sim_realtime_bench PRIVATE -Wall -Wextra)
+  set_target_properties(sim_realtime_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endif()

@@ -26,7 +26,6 @@ struct Renderer::Gl {
   std::vector<std::int32_t> offset;
   std::vector<std::array<std::uint16_t, 4>> weight;
   std::vector<GLuint> tag_tex;
-  GLuint sea_tex = 0;
 };
 
 namespace {
@@ -125,19 +124,6 @@ Renderer::Renderer(const CameraModel& camera, const PadLayout& pad, const Render
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     gl_->tag_tex.push_back(tex);
   }
-  {  // Sea: a fixed random ripple texture, repeated.
-    std::mt19937 r(7);
-    std::uniform_int_distribution<int> d(40, 110);
-    std::vector<std::uint8_t> sea(64 * 64);
-    for (auto& p : sea) p = static_cast<std::uint8_t>(d(r));
-    glGenTextures(1, &gl_->sea_tex);
-    glBindTexture(GL_TEXTURE_2D, gl_->sea_tex);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, 64, 64, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, sea.data());
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // cheaper in llvmpipe
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-  }
 }
 
 Renderer::~Renderer() {
@@ -179,15 +165,40 @@ GrayImage Renderer::render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d
   glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
   glEnable(GL_NORMALIZE);
   glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-  // Sea: a plane at z = 0 around the camera.
+  // Sea: a plane at z = 0, a grid of smooth grey swells fixed in the world (vertex colours,
+  // Gouraud-shaded: low-contrast gradients, no texture edges for a tag detector to chase).
   const Eigen::Vector3d cw = wMc.translation();
-  const double R = 300.0, rep = 2.0;  // texture repeats every 2 m
-  const double x0 = std::floor((cw.x() - R) / rep) * rep, y0 = std::floor((cw.y() - R) / rep) * rep;
-  glEnable(GL_TEXTURE_2D);
-  glBindTexture(GL_TEXTURE_2D, g.sea_tex);
-  glColor3f(1.0f, 1.0f, 1.0f);
-  drawQuad(x0, y0, x0 + 2 * R, y0 + 2 * R, 0.0, 2 * R / rep, 2 * R / rep);
-  glDisable(GL_TEXTURE_2D);
+  const double cell = 1.5;
+  const int n_cells = 40;
+  const long ix0 = static_cast<long>(std::floor(cw.x() / cell)) - n_cells / 2;
+  const long iy0 = static_cast<long>(std::floor(cw.y() / cell)) - n_cells / 2;
+  auto swell = [](long i, long j) {  // deterministic grey in [0.22, 0.36] per grid node
+    std::uint64_t h = static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ULL ^ static_cast<std::uint64_t>(j) * 0xC2B2AE3D27D4EB4FULL;
+    h ^= h >> 29;
+    h *= 0xBF58476D1CE4E5B9ULL;
+    h ^= h >> 32;
+    return static_cast<float>(0.22 + 0.14 * static_cast<double>(h & 0xFFFF) / 65535.0);
+  };
+  glBegin(GL_QUADS);
+  glNormal3d(0, 0, 1);
+  for (long i = ix0; i < ix0 + n_cells; ++i)
+    for (long j = iy0; j < iy0 + n_cells; ++j) {
+      const long ci[4] = {i, i + 1, i + 1, i}, cj[4] = {j, j, j + 1, j + 1};
+      for (int k = 0; k < 4; ++k) {
+        const float gr = swell(ci[k], cj[k]);
+        glColor3f(gr, gr, gr);
+        glVertex3d(ci[k] * cell, cj[k] * cell, 0.0);
+      }
+    }
+  glEnd();
+  {  // beyond the grid, out to the horizon: flat
+    const double R = 500.0, x0 = ix0 * cell, y0 = iy0 * cell, x1 = x0 + n_cells * cell, y1 = y0 + n_cells * cell;
+    glColor3f(0.29f, 0.29f, 0.29f);
+    drawQuad(cw.x() - R, cw.y() - R, cw.x() + R, y0, -0.001);
+    drawQuad(cw.x() - R, y1, cw.x() + R, cw.y() + R, -0.001);
+    drawQuad(cw.x() - R, y0, x0, y1, -0.001);
+    drawQuad(x1, y0, cw.x() + R, y1, -0.001);
+  }
   // Deck: a grey box whose top face is the pad surface (deck frame z = 0).
   loadMatrix(eMw * wMd.matrix());
   const double dx = opt_.deck_size_m.x() / 2, dy = opt_.deck_size_m.y() / 2, dz = 0.2;

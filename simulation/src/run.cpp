@@ -211,7 +211,7 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
       ++out.frames_rendered;
       const double h = (truth.deck.wMd.inverse() * truth.quad.position_w).z() - QuadGeometry::kGearDepth_m;
       if (writing && frames_to_save > 0 && next_save < save_heights.size() && h < save_heights[next_save] &&
-          (truth.quad.position_w.head<2>() - truth.deck.wMd.translation().head<2>()).norm() < 1.0) {
+          (truth.quad.position_w.head<2>() - truth.deck.wMd.translation().head<2>()).norm() < 3.0) {
         char name[64];
         std::snprintf(name, sizeof name, "/frame_%07.3fs_h%.2fm.png", t, h);
         writePng(opt.out_dir + name, f.image);

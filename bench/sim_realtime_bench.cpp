@@ -7,13 +7,15 @@
 //   render     camera frames rendered (OSMesa, 640x480 at the scenario's rate) and delivered
 //   render+det rendered and run through the bare libapriltag detector (tag36h11, decimation 2,
 //              one thread), standing in for perception until the library's pilot is plugged in
-// and prints the real-time factor (simulated over wall time) of each, its ratio to the baseline,
-// and the wall time per rendered frame. The pilot is ScriptedPilot (the placeholder).
+// and prints the real-time factor of each (simulated time over wall time, and over this process's
+// CPU time, which shared, loaded machines disturb less), the wall-time factor's ratio to the
+// baseline, and the CPU time per rendered frame beyond the baseline. The pilot is ScriptedPilot (the placeholder).
 #include <CLI/CLI.hpp>
 #include <apriltag/apriltag.h>
 #include <apriltag/tag36h11.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 
 #include "deckland_sim/run.h"
@@ -67,7 +69,7 @@ int main(int argc, char** argv) {
   struct Mode {
     const char* name;
     bool render, detect;
-    double sim = 0, wall = 0;
+    double sim = 0, wall = 0, cpu = 0;
     long frames = 0;
   } modes[] = {{"no-render", false, false}, {"render", true, false}, {"render+det", true, true}};
   for (int s = 1; s <= seeds; ++s)
@@ -78,19 +80,23 @@ int main(int argc, char** argv) {
       RunOptions ro;  // no files: the outputs are not timed
       const PilotFactory f = m.detect ? PilotFactory([](const PilotContext& c) { return std::make_unique<DetectingPilot>(c); })
                                       : scriptedPilotFactory();
+      const std::clock_t c0 = std::clock();
       const Outcome o = runLanding(sc, f, ro);
+      m.cpu += double(std::clock() - c0) / CLOCKS_PER_SEC;
       m.sim += o.sim_time_s;
       m.wall += o.wall_time_s;
       m.frames += o.frames_rendered;
     }
   std::printf("scenario %s, %d seeds, camera %.0f Hz, physics %.0f Hz, control %.0f Hz\n", scenario.c_str(),
               seeds, base.camera_sim.rate_hz, base.physics_rate_hz, base.control_rate_hz);
-  std::printf("%-11s %10s %10s %14s %12s %14s\n", "mode", "sim [s]", "wall [s]", "real-time x", "vs baseline",
-              "ms per frame");
-  for (const Mode& m : modes)
-    std::printf("%-11s %10.1f %10.2f %14.1f %12.2f %14s\n", m.name, m.sim, m.wall, m.sim / m.wall,
-                (m.sim / m.wall) / (modes[0].sim / modes[0].wall),
-                m.frames ? std::to_string((m.wall - modes[0].wall * m.sim / modes[0].sim) / m.frames * 1e3).substr(0, 5).c_str() : "-");
+  std::printf("%-11s %9s %9s %9s %11s %11s %9s %14s\n", "mode", "sim [s]", "wall [s]", "cpu [s]",
+              "RT x wall", "RT x cpu", "vs base", "cpu ms/frame");
+  for (const Mode& m : modes) {
+    char per_frame[32] = "-";
+    if (m.frames) std::snprintf(per_frame, sizeof per_frame, "%.2f", (m.cpu - modes[0].cpu * m.sim / modes[0].sim) / m.frames * 1e3);
+    std::printf("%-11s %9.1f %9.2f %9.2f %11.1f %11.1f %9.2f %14s\n", m.name, m.sim, m.wall, m.cpu,
+                m.sim / m.wall, m.sim / m.cpu, (m.sim / m.wall) / (modes[0].sim / modes[0].wall), per_frame);
+  }
   std::printf("(detections: %ld)\n", DetectingPilot::detections);
   return 0;
 }

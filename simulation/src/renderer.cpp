@@ -101,7 +101,9 @@ Renderer::Renderer(const CameraModel& camera, const PadLayout& pad, const Render
   // llvmpipe's worker threads cost more than they give on frames this small (ARCHITECTURE.md):
   // render on the calling thread unless the user chose otherwise.
   setenv("LP_NUM_THREADS", "0", 0);
-  gl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+  // No depth buffer: the scene is drawn back to front (sea, deck sides, deck top, pad, tags), which
+  // is its visibility order for a camera above the deck; it halves llvmpipe's per-pixel work.
+  gl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, nullptr);
   if (!gl_->ctx) throw std::runtime_error("OSMesa: cannot create a context");
   if (!OSMesaMakeCurrent(gl_->ctx, gl_->rgba.data(), GL_UNSIGNED_BYTE, gl_->width, gl_->height))
     throw std::runtime_error("OSMesa: cannot make the context current");
@@ -135,9 +137,8 @@ GrayImage Renderer::render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d
   OSMesaMakeCurrent(g.ctx, g.rgba.data(), GL_UNSIGNED_BYTE, g.width, g.height);
   glViewport(0, 0, g.width, g.height);
   glClearColor(0.5f, 0.5f, 0.5f, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
+  glClear(GL_COLOR_BUFFER_BIT);
+  glDisable(GL_DEPTH_TEST);
   // Projection: the ideal pinhole of K over the canvas' pixel edges.
   const double n = 0.01, f = 1000.0;
   const double fx = camera_.fx, fy = camera_.fy, cx = camera_.cx, cy = camera_.cy;
@@ -169,7 +170,7 @@ GrayImage Renderer::render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d
   // Gouraud-shaded: low-contrast gradients, no texture edges for a tag detector to chase).
   const Eigen::Vector3d cw = wMc.translation();
   const double cell = 1.5;
-  const int n_cells = 40;
+  const int n_cells = 24;  // +-18 m: beyond the view at 5 m with 30 deg of tilt
   const long ix0 = static_cast<long>(std::floor(cw.x() / cell)) - n_cells / 2;
   const long iy0 = static_cast<long>(std::floor(cw.y() / cell)) - n_cells / 2;
   auto swell = [](long i, long j) {  // deterministic grey in [0.22, 0.36] per grid node
@@ -202,8 +203,6 @@ GrayImage Renderer::render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d
   // Deck: a grey box whose top face is the pad surface (deck frame z = 0).
   loadMatrix(eMw * wMd.matrix());
   const double dx = opt_.deck_size_m.x() / 2, dy = opt_.deck_size_m.y() / 2, dz = 0.2;
-  glColor3f(0.45f, 0.45f, 0.45f);
-  drawQuad(-dx, -dy, dx, dy, -0.002);
   glBegin(GL_QUADS);
   glColor3f(0.3f, 0.3f, 0.3f);
   const double xs[5] = {-dx, dx, dx, -dx, -dx}, ys[5] = {-dy, -dy, dy, dy, -dy};
@@ -216,6 +215,8 @@ GrayImage Renderer::render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d
     glVertex3d(xs[i + 1], ys[i + 1], -0.002);
   }
   glEnd();
+  glColor3f(0.45f, 0.45f, 0.45f);
+  drawQuad(-dx, -dy, dx, dy, -0.002);
   // Pad: a white board, then each tag with its printed bitmap (quiet border included).
   Eigen::Vector2d half = pad_.size_m / 2;
   if (half.minCoeff() <= 0) {

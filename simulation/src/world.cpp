@@ -103,6 +103,7 @@ World::World(const Scenario& scenario, const SeaMotion& sea, const Eigen::Vector
     b.world.addRigidBody(b.quad.get(), kGroupQuad, kGroupWorld);
   }
   wind_ = Eigen::Vector3d(sc_.faults.wind_mps.x(), sc_.faults.wind_mps.y(), 0);
+  deck_now_ = sea_.at(0);
   autopilot_.arm();
 }
 
@@ -125,7 +126,7 @@ WorldTruth World::truth() const {
   w.quad.position_w = eig(T.getOrigin());
   w.quad.velocity_w = eig(b_->quad->getLinearVelocity());
   w.quad.omega_b = w.quad.q_wb.conjugate() * eig(b_->quad->getAngularVelocity());
-  w.deck = sea_.at(t_);
+  w.deck = deck_now_;
   return w;
 }
 
@@ -146,9 +147,11 @@ void World::step(const Setpoint& sp) {
   b.quad->applyCentralForce(bt(Eigen::Vector3d(thrust_w + drag)));
   b.quad->applyTorque(bt(Eigen::Vector3d(x.quad.q_wb * u.torque_b)));
   // The deck moves to its pose at the end of the step; Bullet derives its velocity from it.
-  b.deck_motion.setWorldTransform(bt(sea_.at(t_ + dt_).wMd));
+  const DeckState deck_next = sea_.at(t_ + dt_);
+  b.deck_motion.setWorldTransform(bt(deck_next.wMd));
   b.world.stepSimulation(dt_, 0, dt_);
   t_ += dt_;
+  deck_now_ = deck_next;
   if (x.quad.position_w.z() > sc_.quad.start.z() + QuadGeometry::kGearDepth_m + 0.3) lifted_off_ = true;
   processContacts();
 }

@@ -94,6 +94,7 @@ class World {
   ContactReport report_;
   bool lifted_off_ = false;
   WorldTruth pre_step_;
+  DeckState deck_now_;  ///< sea_.at(t_), computed once a step
   std::mt19937_64 rng_;
   Eigen::Vector3d gust_ = Eigen::Vector3d::Zero(), wind_ = Eigen::Vector3d::Zero();
 };

@@ -56,6 +56,9 @@ Eigen::Isometry3d cameraAbove(const Eigen::Vector3d& over, double height, double
 struct RenderCase {
   double height, tilt_deg, deck_roll_deg, dx, dy;
 };
+void PrintTo(const RenderCase& c, std::ostream* os) {
+  *os << "h" << c.height << "_tilt" << c.tilt_deg << "_roll" << c.deck_roll_deg;
+}
 class RenderTest : public ::testing::TestWithParam<RenderCase> {};
 }  // namespace
 

@@ -11,6 +11,9 @@ struct SeaCase {
   double wind, lo, hi, pp, roll, pitch;
   std::uint64_t seed;
 };
+void PrintTo(const SeaCase& c, std::ostream* os) {
+  *os << "wind" << c.wind << "_pp" << c.pp << "_seed" << c.seed;
+}
 class SeaMotionTest : public ::testing::TestWithParam<SeaCase> {
  protected:
   SeaConfig sea() const {

@@ -35,7 +35,13 @@ def main(d):
     fig.tight_layout(); fig.savefig(os.path.join(d, "height.png"), dpi=110); plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(6, 6))
-    ax.plot(col("deck_x_m"), col("deck_y_m"), label="pad centre")
+    dx, dy = col("deck_x_m"), col("deck_y_m")
+    ax.plot(dx, dy, label="pad centre")
+    ax.plot([dx[0]], [dy[0]], "o", color="C0")
+    # the pad's outline at the end of the run (axis-aligned: heading not drawn)
+    hx, hy = o.get("pad_half_size_m", [0.35, 0.35])
+    ax.plot([dx[-1] - hx, dx[-1] + hx, dx[-1] + hx, dx[-1] - hx, dx[-1] - hx],
+            [dy[-1] - hy, dy[-1] - hy, dy[-1] + hy, dy[-1] + hy, dy[-1] - hy], color="C0", lw=1)
     ax.plot(col("x_m"), col("y_m"), label="quad")
     ax.plot(col("sp_x_m"), col("sp_y_m"), lw=0.7, alpha=0.6, label="setpoint")
     gx = [float(r["pad_gps_x_m"]) for r in rows if r["pad_gps_x_m"] not in ("nan", "-nan")]

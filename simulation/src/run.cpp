@@ -109,6 +109,7 @@ std::string outcomeJson(const Outcome& o) {
   j["frames_rendered"] = o.frames_rendered;
   j["frames_delivered"] = o.frames_delivered;
   j["ranges_delivered"] = o.ranges_delivered;
+  j["pad_half_size_m"] = {o.pad_half_size_m.x(), o.pad_half_size_m.y()};
   return j.dump(2) + "\n";
 }
 
@@ -125,6 +126,7 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
     for (const TagSpec& t : pad.tags)
       for (const Eigen::Vector3d& c : t.cornersInPad()) pad_half = pad_half.cwiseMax(c.head<2>().cwiseAbs());
   }
+  out.pad_half_size_m = pad_half;
   SeaMotion sea(sc.sea, sc.vessel, sc.time_limit_s + 10, streamSeed(sc.seed, 1));
   World world(sc, sea, pad_half);
   Rangefinder rangefinder(sc.rangefinder, streamSeed(sc.seed, 2));

@@ -34,6 +34,7 @@ struct Outcome {
   double landing_start_s = -1;  ///< first control step in a state other than initialization
   int frames_rendered = 0, frames_delivered = 0, ranges_delivered = 0;
   std::string scenario;
+  Eigen::Vector2d pad_half_size_m = Eigen::Vector2d::Zero();  ///< the pad's extent / 2 (off-pad test)
 };
 
 /// Limits that make a touchdown unsafe.

@@ -109,6 +109,7 @@ std::string outcomeJson(const Outcome& o) {
   j["frames_rendered"] = o.frames_rendered;
   j["frames_delivered"] = o.frames_delivered;
   j["ranges_delivered"] = o.ranges_delivered;
+  j["pad_half_size_m"] = {o.pad_half_size_m.x(), o.pad_half_size_m.y()};
   return j.dump(2) + "\n";
 }
 
@@ -125,6 +126,7 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
     for (const TagSpec& t : pad.tags)
       for (const Eigen::Vector3d& c : t.cornersInPad()) pad_half = pad_half.cwiseMax(c.head<2>().cwiseAbs());
   }
+  out.pad_half_size_m = pad_half;
   SeaMotion sea(sc.sea, sc.vessel, sc.time_limit_s + 10, streamSeed(sc.seed, 1));
   World world(sc, sea, pad_half);
   Rangefinder rangefinder(sc.rangefinder, streamSeed(sc.seed, 2));
@@ -211,7 +213,7 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
       ++out.frames_rendered;
       const double h = (truth.deck.wMd.inverse() * truth.quad.position_w).z() - QuadGeometry::kGearDepth_m;
       if (writing && frames_to_save > 0 && next_save < save_heights.size() && h < save_heights[next_save] &&
-          (truth.quad.position_w.head<2>() - truth.deck.wMd.translation().head<2>()).norm() < 1.0) {
+          (truth.quad.position_w.head<2>() - truth.deck.wMd.translation().head<2>()).norm() < 3.0) {
         char name[64];
         std::snprintf(name, sizeof name, "/frame_%07.3fs_h%.2fm.png", t, h);
         writePng(opt.out_dir + name, f.image);

@@ -71,6 +71,7 @@ landing:                         # the state machine
   abort_backoff_m: 0.5           # after an abort, hold at min_tracking_altitude_m + this; m; [0, 5]
   max_aborts: 3                  # aborts before giving up (hold at max_tracking_altitude_m for good); [1, 100]
   max_attempt_s: 45.0            # an attempt (compensation + landing, e.g. waiting for a level deck) longer than this aborts; s; (0, 600]
+  landing_pad_timeout_s: 2.5     # in landing, the last pad observation counts this long (the camera is too close to see a tag in the last decimetres); s; [pad_timeout_s, 10]
   control_period_max_s: 0.5      # a longer step is a gap: integrators reset, nothing integrated; s; (0, 5]
 
 mission:                         # takeoff, climb, cruise, descend tasks

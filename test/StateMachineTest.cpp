@@ -143,6 +143,7 @@ void toLanding(Rig& r) {
 Situation seenAt(double err, double altitude) {
   Situation s;
   s.pad_seen = true;
+  s.pad_recent = true;
   s.horizontal_error_m = Vector2d(err, 0.0);
   s.altitude_m = altitude;
   s.hold_altitude_m = altitude;
@@ -255,6 +256,43 @@ TEST(StateMachinePredicates, LandingAndTouchdown) {
   s.rel_velocity_mps = -p.max_touchdown_speed_mps - 0.01;
   EXPECT_FALSE(tr::touchdownCheck(s, p).all());
   EXPECT_EQ(tr::touchdownCheck(s, p).failed(), "too fast");
+  // The last observation counts while recent, even when no longer seen ...
+  s.rel_velocity_mps = -0.2;
+  s.pad_seen = false;
+  EXPECT_TRUE(tr::touchdownCheck(s, p).all());
+  // ... but not once it is older than landing_pad_timeout_s.
+  s.pad_recent = false;
+  EXPECT_EQ(tr::touchdownCheck(s, p).failed(), "not aligned, deck not level");
+}
+
+TEST(StateMachineTransitions, LandingGoesOnOnTheLastObservationWhenTheCameraIsTooClose) {
+  Rig r;
+  toLanding(r);
+  // The camera stops seeing the pad (too close); within landing_pad_timeout_s the descent goes
+  // on, and the cut comes when the range says so, aligned by the last observation.
+  r.blind();
+  const double seen_at = r.in.pad.stamp_s;
+  r.range(0.2, -0.2);
+  while (r.t + kDt < seen_at + r.cfg.landing.pad_timeout_s + 0.2) r.step();
+  EXPECT_EQ(r.state(), LandingState::kLanding);  // past pad_timeout_s, still landing
+  r.range(0.08, -0.2);
+  r.step();
+  EXPECT_TRUE(r.out.setpoint.motor_cut) << r.last().reason;
+}
+
+TEST(StateMachineTransitions, LandingAbortsWhenThePadStaysLostTooLong) {
+  Rig r;
+  toLanding(r);
+  r.blind();
+  const double seen_at = r.in.pad.stamp_s;
+  r.range(0.25, -0.1);
+  while (r.t + kDt <= seen_at + r.cfg.landing.landing_pad_timeout_s) r.step();
+  EXPECT_EQ(r.state(), LandingState::kLanding);
+  r.step();
+  r.step();
+  EXPECT_EQ(r.state(), LandingState::kAscending);
+  EXPECT_NE(r.last().reason.find("pad lost in landing"), std::string::npos) << r.last().reason;
+  EXPECT_FALSE(r.out.setpoint.motor_cut);
 }
 
 // --- transitions, through the machine
@@ -526,8 +564,8 @@ INSTANTIATE_TEST_SUITE_P(
         CutCase{"range_stale", [](Rig& r) { r.noRange(); }, LandingState::kHolding},
         CutCase{"pad_lost",
                 [](Rig& r) {
-                  r.blind();
-                  r.in.pad.stamp_s = r.t - r.cfg.landing.pad_timeout_s;
+                  r.blind();  // the last observation is older than landing uses
+                  r.in.pad.stamp_s = r.t - r.cfg.landing.landing_pad_timeout_s - 0.01;
                 },
                 LandingState::kAscending},
         CutCase{"pad_invalid",

@@ -172,15 +172,15 @@ std::optional<VehicleState> LandingPipeline::stateAt(double t) const {
 }
 
 const PadEstimate& LandingPipeline::addImage(const GrayImageView& image, double capture_stamp_s) {
-  estimate_ = perception_.process(image, capture_stamp_s);
+  last_ = perception_.process(image, capture_stamp_s);
   const auto state = stateAt(capture_stamp_s);
-  if (state) {
-    observation_ = padInWorld(estimate_, config_.bMc, *state);
-  } else {
-    observation_ = PadObservation{};  // no pose of the vehicle yet: the pad cannot be placed
-    observation_.stamp_s = capture_stamp_s;
+  if (!state || !last_.found || !last_.reliable) return last_;  // keep the last valid observation
+  const PadObservation obs = padInWorld(last_, config_.bMc, *state);
+  if (obs.valid) {
+    estimate_ = last_;
+    observation_ = obs;
   }
-  return estimate_;
+  return last_;
 }
 
 RangeReject LandingPipeline::addRange(double capture_stamp_s, double range_m) {

@@ -121,7 +121,7 @@ class RosBridgePilot : public deckland::sim::Pilot {
 
     // Wait for the setpoint of this step (the landing node runs on /clock).
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(opt_.step_timeout_s);
-    const double wanted_s = now.toSec() - 1e-4;
+    const double wanted_s = odom.header.stamp.toSec() - 1e-6;  // the step this odometry triggers
     while (ros::ok() && last_setpoint_s_ < wanted_s && ros::WallTime::now() < deadline) {
       ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.001));
     }

@@ -77,7 +77,7 @@ class LandingNode {
       return;
     }
     vehicle_ = s;
-    if (trigger_ == "odometry") control();
+    if (trigger_ == "odometry") control(msg->header.stamp);
   }
 
   void onPad(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
@@ -120,13 +120,16 @@ class LandingNode {
     sequencer_->setApproximatePad(Eigen::Vector2d(msg->point.x, msg->point.y));
   }
 
-  void onTimer(const ros::TimerEvent&) { control(); }
+  void onTimer(const ros::TimerEvent&) { control(ros::Time::now()); }
 
-  void control() {
-    const double now = toSeconds(ros::Time::now());
+  // One control step. `trigger` is the time of what triggered it (the timer, or the odometry
+  // message in lockstep, which may be ahead of this node's view of /clock).
+  void control(const ros::Time& trigger) {
+    const ros::Time now_ros = std::max(ros::Time::now(), trigger);
+    const double now = toSeconds(now_ros);
     diagnostics_.update();
     deckland::LandingStatus state_msg;
-    state_msg.header.stamp = ros::Time::now();
+    state_msg.header.stamp = now_ros;
     if (!vehicle_ || now - vehicle_->stamp_s > vehicle_timeout_s_) {
       // Without a fresh state estimate the vehicle must not be steered: no setpoint goes out, so
       // the autopilot falls back to its own hold (PX4's offboard-loss failsafe).

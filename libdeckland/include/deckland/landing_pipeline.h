@@ -85,7 +85,9 @@ class LandingPipeline {
   bool addVehicleState(const VehicleState& state);
 
   /// A camera frame captured at `capture_stamp_s`: detection, pad estimate, and the observation in
-  /// the world with the vehicle state at the capture time. InputError on a malformed image.
+  /// the world with the vehicle state at the capture time. Returns this frame's estimate; guidance
+  /// gets the last valid (found, reliable) one with its capture stamp, so that it judges its age.
+  /// InputError on a malformed image.
   const PadEstimate& addImage(const GrayImageView& image, double capture_stamp_s);
 
   /// A rangefinder reading taken at `capture_stamp_s`, m along the sensor's axis; tilt-corrected
@@ -104,8 +106,11 @@ class LandingPipeline {
   /// The vehicle state at time t from the history (interpolated; the nearest end outside it).
   std::optional<VehicleState> stateAt(double t) const;
 
+  /// The last valid estimate and its observation in the world (what guidance gets).
   const PadEstimate& lastEstimate() const { return estimate_; }
   const PadObservation& lastObservation() const { return observation_; }
+  /// The estimate of the last frame, valid or not.
+  const PadEstimate& lastFrameEstimate() const { return last_; }
   const RangeFilter& rangeFilter() const { return range_filter_; }
   const MissionSequencer& sequencer() const { return sequencer_; }
   PadPerception& perception() { return perception_; }
@@ -117,8 +122,9 @@ class LandingPipeline {
   RangeFilter range_filter_;
   MissionSequencer sequencer_;
   std::deque<VehicleState> history_;
-  PadEstimate estimate_;
-  PadObservation observation_;
+  PadEstimate estimate_;       ///< last valid
+  PadObservation observation_;  ///< last valid
+  PadEstimate last_;           ///< last frame
 };
 
 }  // namespace deckland

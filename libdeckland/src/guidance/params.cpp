@@ -94,6 +94,8 @@ void StateMachineParams::validate() const {
   check(in(abort_backoff_m, 0, 5), s, "abort_backoff_m", "a value in [0, 5] m");
   check(max_aborts >= 1 && max_aborts <= 100, s, "max_aborts", "an integer in [1, 100]");
   check(inOpen(max_attempt_s, 0, 600), s, "max_attempt_s", "a value in (0, 600] s");
+  check(landing_pad_timeout_s >= pad_timeout_s && landing_pad_timeout_s <= 10, s,
+        "landing_pad_timeout_s", "a value in [pad_timeout_s, 10] s");
   check(inOpen(control_period_max_s, 0, 5), s, "control_period_max_s", "a value in (0, 5] s");
 }
 
@@ -238,6 +240,7 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "abort_backoff_m", s.abort_backoff_m, "metres");
     integer(r, "max_aborts", s.max_aborts, "a count");
     num(r, "max_attempt_s", s.max_attempt_s, "seconds");
+    num(r, "landing_pad_timeout_s", s.landing_pad_timeout_s, "seconds");
     num(r, "control_period_max_s", s.control_period_max_s, "seconds");
     r.finish();
     validateAt(s, r);

@@ -63,6 +63,7 @@ namespace transitions {
 
 bool padSeen(const Situation& s, const StateMachineParams&) { return s.pad_seen; }
 bool padLost(const Situation& s, const StateMachineParams& p) { return !padSeen(s, p); }
+bool padRecent(const Situation& s, const StateMachineParams&) { return s.pad_recent; }
 bool aligned(const Situation& s, const StateMachineParams& p) {
   return s.pad_seen && s.horizontal_error_m.norm() <= p.align_enter_m;
 }
@@ -126,8 +127,9 @@ std::string TouchdownCheck::failed() const {
 TouchdownCheck touchdownCheck(const Situation& s, const StateMachineParams& p) {
   TouchdownCheck c;
   c.below_cut_height = rangeUsable(s, p) && s.rel_height_m < p.cut_height_m;
-  c.aligned = s.pad_seen && s.horizontal_error_m.norm() <= p.touchdown_align_m;
-  c.deck_level = s.pad_seen && deckLevel(s, p);
+  // Touchdown is checked in landing, where the last observation counts (padRecent).
+  c.aligned = s.pad_recent && s.horizontal_error_m.norm() <= p.touchdown_align_m;
+  c.deck_level = s.pad_recent && deckLevel(s, p);
   c.slow = rangeUsable(s, p) && std::abs(s.rel_velocity_mps) <= p.max_touchdown_speed_mps;
   return c;
 }
@@ -246,6 +248,9 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
   s.pad_seen = pad.valid && std::isfinite(pad.stamp_s) && finite(pad.position_w) &&
                std::isfinite(pad.deck_roll_rad) && std::isfinite(pad.deck_pitch_rad) &&
                s.pad_age_s >= -1e-3 && s.pad_age_s <= p.pad_timeout_s;
+  s.pad_recent = pad.valid && std::isfinite(pad.stamp_s) && finite(pad.position_w) &&
+                 std::isfinite(pad.deck_roll_rad) && std::isfinite(pad.deck_pitch_rad) &&
+                 s.pad_age_s >= -1e-3 && s.pad_age_s <= p.landing_pad_timeout_s;
   if (s.pad_seen && pad.stamp_s != last_pad_stamp_s_) {
     if (!deck_seen_) {
       deck_z_w_ = pad.position_w.z();
@@ -257,7 +262,7 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
     }
     last_pad_stamp_s_ = pad.stamp_s;
   }
-  if (s.pad_seen) {
+  if (s.pad_recent) {  // (pad_seen implies pad_recent)
     s.horizontal_error_m = pad.position_w.head<2>() - in.vehicle.position_w.head<2>();  // eq. (3)
     s.deck_roll_rad = pad.deck_roll_rad;
     s.deck_pitch_rad = pad.deck_pitch_rad;
@@ -437,8 +442,11 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
     }
     return abort(LandingState::kHolding, "touchdown refused: " + check.failed());
   }
-  if (tr::padLost(sit_, p)) return abort(LandingState::kAscending, "pad lost in landing");
-  if (tr::misaligned(sit_, p)) {
+  if (!tr::padRecent(sit_, p)) {
+    return abort(LandingState::kAscending, "pad lost in landing for over " +
+                                               fmt(p.landing_pad_timeout_s) + " s");
+  }
+  if (sit_.horizontal_error_m.norm() > p.align_exit_m) {
     return abort(LandingState::kHolding, "misaligned in landing: horizontal error " +
                                              fmt(sit_.horizontal_error_m.norm()) + " m");
   }
@@ -451,7 +459,7 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
   track(in);
   // Above the cut height the final descent goes on while the deck is level and the vehicle
   // aligned for touchdown; otherwise it waits (back at landing_height_m) for both.
-  compensate(in, tr::deckLevel(sit_, p) && tr::aligned(sit_, p));
+  compensate(in, tr::deckLevel(sit_, p) && sit_.horizontal_error_m.norm() <= p.align_exit_m);
 }
 
 void LandingStateMachine::runGaveUp(const GuidanceInput&) {

@@ -50,13 +50,17 @@ struct RangefinderConfig {
   double cone_deg = 15.0;      ///< full opening angle of the beam, deg, [0, 60]
   /// The reading when there is no echo: "max" (max_m, HC-SR04 timeout) or "zero".
   std::string no_echo = "max";
-  Eigen::Vector3d position_b{0.0, 0.0, -0.05};  ///< sensor in base_link, m
+  /// Sensor in base_link, m: under the body, 0.10 m above the bottom of the landing gear, so that
+  /// it reads about the paper's 10 cm motor-cut threshold when the gear touches the deck.
+  Eigen::Vector3d position_b{0.0, 0.0, -0.02};
 };
 
 /// The downward camera: intrinsics from the camera YAML, mounting and image effects here.
 struct CameraSimConfig {
   double rate_hz = 30.0;       ///< camera_rate_hz, (0, 240]
-  Eigen::Vector3d position_b{0.05, 0.0, -0.06};  ///< camera_optical origin in base_link, m
+  /// camera_optical origin in base_link, m: under the body's centre, so that the centre tag stays
+  /// in view as long as possible on the final descent.
+  Eigen::Vector3d position_b{0.0, 0.0, -0.06};
   /// Camera x (image right) is the body's -y and image down the body's -x (top of image forward).
   double noise_std = 0.0;      ///< Gaussian pixel noise, grey levels, [0, 100]
   double blur_sigma_px = 0.0;  ///< Gaussian blur, pixels, [0, 10]

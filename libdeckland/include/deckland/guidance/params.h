@@ -91,6 +91,10 @@ struct StateMachineParams {
   double abort_backoff_m = 0.5;  ///< after an abort, hold at min_tracking + this, m, [0, 5]
   int max_aborts = 3;            ///< aborts before giving up, [1, 100]
   double max_attempt_s = 45.0;   ///< compensation + landing longer than this: abort, s, (0, 600]
+  /// In landing, a pad observation this old still counts (its position and the deck's tilt):
+  /// in the last decimetres the camera is too close to see a whole tag, and the paper's final
+  /// phase relies on the ultrasonic sensor. s, [pad_timeout_s, 10]
+  double landing_pad_timeout_s = 2.5;
   double control_period_max_s = 0.5;  ///< larger steps reset the integrators, s, (0, 5]
   void validate() const;
 };

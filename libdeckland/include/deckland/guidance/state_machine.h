@@ -83,6 +83,10 @@ struct GuidanceOutput {
 struct Situation {
   double now_s = 0.0;
   bool pad_seen = false;  ///< valid, finite, age <= pad_timeout_s
+  /// valid, finite, age <= landing_pad_timeout_s: what landing goes on (the camera is too
+  /// close to see a whole tag in the last decimetres). The error and tilt below come from
+  /// this last observation when the pad is recent but not seen.
+  bool pad_recent = false;
   double pad_age_s = 0.0;
   Eigen::Vector2d horizontal_error_m = Eigen::Vector2d::Zero();  ///< pad - vehicle, eq. (3)
   double altitude_m = 0.0;        ///< vehicle above the deck (low-passed deck height), m
@@ -105,6 +109,8 @@ namespace transitions {
 bool padSeen(const Situation& s, const StateMachineParams& p);
 /// The pad is lost: not padSeen.
 bool padLost(const Situation& s, const StateMachineParams& p);
+/// Landing: the last valid observation is no older than landing_pad_timeout_s.
+bool padRecent(const Situation& s, const StateMachineParams& p);
 /// Aligned: pad seen and |e_xy| <= align_enter_m.
 bool aligned(const Situation& s, const StateMachineParams& p);
 /// Misaligned: pad seen and |e_xy| > align_exit_m (hysteresis with aligned).

@@ -1,1 +1,18 @@
 # Benchmarks: built, never run by the tests (they report figures, they assert nothing).
+
+# Perception: pipeline cost against bare libapriltag, accuracy sweep of both pad-centre methods.
+find_package(VISP REQUIRED COMPONENTS visp_core visp_vision visp_detection)
+if(NOT TARGET apriltag::apriltag)
+  find_package(apriltag REQUIRED)
+endif()
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+foreach(prog bench_perception eval_perception)
+  add_executable(${prog} ${prog}.cpp)
+  target_link_libraries(${prog} PRIVATE deckland::deckland CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_definitions(${prog} PRIVATE DECKLAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(${prog} PRIVATE -Wall -Wextra)
+  set_target_properties(${prog} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endforeach()
+target_link_libraries(bench_perception PRIVATE apriltag::apriltag ${VISP_LIBRARIES})
+target_include_directories(bench_perception SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})

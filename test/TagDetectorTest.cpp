@@ -90,8 +90,8 @@ TEST(TagDetector, DropsDetectionsUnderTheDecisionMargin) {
   const PadLayout pad = shippedPad();
   const CameraModel cam = shippedCamera();
   SyntheticViewConfig faint;
-  faint.black_level = 120;
-  faint.white_level = 146;
+  faint.black_level = 124;
+  faint.white_level = 142;
   faint.sea_level = 110;
   faint.sea_texture = 0;
   const GrayImage im = renderPadView(pad, cam, lookDownPose(1.2, 0, 0, 0, 0, 0), faint);

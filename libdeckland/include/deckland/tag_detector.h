@@ -48,7 +48,7 @@ struct DetectorConfig {
   bool refine_edges = true;         ///< AprilTag refine_edges
   double decode_sharpening = 0.25;  ///< AprilTag decode_sharpening
   /// Detections whose decision margin (see the file comment) is below this are dropped, grey levels.
-  double min_decision_margin = 20.0;
+  double min_decision_margin = 12.0;
   /// The second pose of the planar ambiguity counts as a rival (TagDetection::ambiguous) unless
   /// its RMS reprojection error exceeds both ambiguity_ratio x and ambiguity_margin_px + the best's.
   double ambiguity_ratio = 2.0;

@@ -109,16 +109,31 @@ int main(int argc, char** argv) {
       {"deckland whole pipeline, area_weighted",
        [&](const deckland::GrayImage& im) { area.estimate(detector.detect(im.view()), 0.0); }},
   };
+  // Estimation alone, on detections made beforehand (the fusion's own cost).
+  std::vector<std::vector<deckland::TagDetection>> cached;
+  for (const auto& im : images) cached.push_back(detector.detect(im.view()));
+  std::size_t frame_index = 0;
+  pipelines.push_back({"(part) joint estimate on cached detections", [&](const deckland::GrayImage&) {
+                         joint.estimate(cached[frame_index], 0.0);
+                       }});
+  pipelines.push_back({"(part) area_weighted estimate on cached dets", [&](const deckland::GrayImage&) {
+                         area.estimate(cached[frame_index], 0.0);
+                       }});
+  // Interleaved: every pipeline runs on a frame before the next frame, so that the load of a shared
+  // machine falls on all pipelines alike; per round, the total time of each over all frames.
   std::vector<std::vector<double>> per_frame_ms(pipelines.size());
   for (auto& [name, fn] : pipelines) fn(images[0]);  // warm-up
   bare_tags = deckland_tags = found_joint = 0;
   for (int r = 0; r < rounds; ++r) {
-    for (std::size_t p = 0; p < pipelines.size(); ++p) {
-      const auto t0 = Clock::now();
-      for (const auto& im : images) pipelines[p].second(im);
-      const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-      per_frame_ms[p].push_back(ms / images.size());
+    std::vector<double> total_ms(pipelines.size(), 0.0);
+    for (frame_index = 0; frame_index < images.size(); ++frame_index) {
+      for (std::size_t p = 0; p < pipelines.size(); ++p) {
+        const auto t0 = Clock::now();
+        pipelines[p].second(images[frame_index]);
+        total_ms[p] += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      }
     }
+    for (std::size_t p = 0; p < pipelines.size(); ++p) per_frame_ms[p].push_back(total_ms[p] / images.size());
   }
   // vpPose::VIRTUAL_VS on the joint problem of each frame, for reference (not in the pipeline).
   std::vector<double> vvs_us;
@@ -156,11 +171,16 @@ int main(int argc, char** argv) {
   std::printf("tags per frame: bare %.2f, deckland %.2f; pad found (joint) in %.1f %% of frames\n",
               double(bare_tags) / (double(frames) * rounds), double(deckland_tags) / (double(frames) * rounds),
               100.0 * found_joint / (double(frames) * rounds));
-  const double base = median(per_frame_ms[0]);
-  std::printf("%-44s %12s %10s\n", "pipeline", "ms/frame", "x bare");
+  // Two robust figures: the median over rounds of (pipeline / bare) within a round, and the ratio
+  // of the fastest rounds (the least disturbed by other work on the machine).
+  std::printf("%-46s %10s %10s %12s %12s\n", "pipeline", "median ms", "min ms", "x bare (med)", "x bare (min)");
   for (std::size_t p = 0; p < pipelines.size(); ++p) {
-    const double m = median(per_frame_ms[p]);
-    std::printf("%-44s %12.3f %10.3f\n", pipelines[p].first.c_str(), m, m / base);
+    std::vector<double> ratios;
+    for (int r = 0; r < rounds; ++r) ratios.push_back(per_frame_ms[p][r] / per_frame_ms[0][r]);
+    const double mn = *std::min_element(per_frame_ms[p].begin(), per_frame_ms[p].end());
+    const double mn0 = *std::min_element(per_frame_ms[0].begin(), per_frame_ms[0].end());
+    std::printf("%-46s %10.3f %10.3f %12.3f %12.3f\n", pipelines[p].first.c_str(), median(per_frame_ms[p]), mn,
+                median(ratios), mn / mn0);
   }
   if (!vvs_us.empty())
     std::printf("(reference) vpPose VIRTUAL_VS on the joint problem: %.1f us per call\n", median(vvs_us));

@@ -80,6 +80,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "seed of the sweep");
   app.add_option("--decimation", decimation, "AprilTag quad_decimate")->check(CLI::Range(1.0, 8.0));
   app.add_option("--json", json_path, "also write the figures as JSON to this file");
+  bool list_flipped = false;
+  app.add_flag("--list-flipped", list_flipped, "print every estimate more than 10 deg off, with its view");
   CLI11_PARSE(app, argc, argv);
 
   const deckland::PadLayout pad = deckland::loadPadLayout(pad_path);
@@ -96,7 +98,9 @@ int main(int argc, char** argv) {
   }
   Tally tally[2];
   int ineligible = 0;
+  int view_index = -1;
   for (const auto& v : deckland_bench::sweepViews(n, seed)) {
+    ++view_index;
     const Eigen::Isometry3d truth = v.cMp();
     if (biggestWholeTagPx(pad, cam, truth) < 25.0) {
       ++ineligible;
@@ -113,6 +117,15 @@ int main(int argc, char** argv) {
       const double pos = (e.cMp.translation() - truth.translation()).norm();
       const double ang = Eigen::AngleAxisd(e.cMp.linear().transpose() * truth.linear()).angle() * 180.0 / M_PI;
       if (ang > 10.0) ++t.flipped_any;
+      if (ang > 10.0 && list_flipped) {
+        std::printf("flipped: view %d %s h=%.2f m tilt=%.1f deg range=%.2f m: %.1f deg off, reliable=%d, tags", view_index,
+                    deckland::toString(methods[k]).c_str(), v.height_m, v.off_nadir_rad * 180 / M_PI, range, ang,
+                    int(e.reliable));
+        for (const auto& d : dets)
+          std::printf(" %d(area %.0f, rms %.2f/%.2f%s)", d.id, d.area_px2, d.reprojection_error_px,
+                      d.alt_reprojection_error_px, d.ambiguous ? ", ambiguous" : "");
+        std::printf("\n");
+      }
       (range <= 2.0 ? t.pos_near_all : t.pos_far_all).push_back(pos);
       t.ang_all.push_back(ang);
       if (!e.reliable) continue;

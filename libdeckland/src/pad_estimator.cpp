@@ -140,10 +140,18 @@ PadEstimate PadEstimator::areaWeighted(const std::vector<TagDetection>& dets,
     const Eigen::Isometry3d tMp = layout_.find(d.id)->pMt().inverse();
     cands.push_back({&d, tMp, d.cMt * tMp, d.cMt_alt * tMp});  // eq. (1)
   }
-  // The reference orientation that settles each ambiguous tag.
+  // The reference orientation that settles each ambiguous tag: the tags' common plane (the joint
+  // fit of all corners) when it is itself settled, else a recent previous estimate. Without either
+  // the estimate is not reliable (the unambiguous tags' mean, or the largest tag, stands in).
   bool anchored = true;
   Eigen::Matrix3d ref;
-  {
+  const JointResult common = jointSolve(dets, prior);
+  if (common.ok && common.settled && common.rms_px <= config_.max_reprojection_error_px) {
+    ref = common.cMp.linear();
+  } else if (prior) {
+    ref = prior->cMp.linear();
+  } else {
+    anchored = false;
     std::vector<Eigen::Quaterniond> q;
     std::vector<double> w;
     for (const Cand& c : cands) {
@@ -154,10 +162,7 @@ PadEstimate PadEstimator::areaWeighted(const std::vector<TagDetection>& dets,
     }
     if (!q.empty()) {
       ref = weightedQuaternionMean(q, w).toRotationMatrix();
-    } else if (prior) {
-      ref = prior->cMp.linear();
     } else {
-      anchored = false;
       const auto largest = std::max_element(cands.begin(), cands.end(), [](const Cand& x, const Cand& y) {
         return x.det->area_px2 < y.det->area_px2;
       });
@@ -216,8 +221,8 @@ PadEstimate PadEstimator::areaWeighted(const std::vector<TagDetection>& dets,
   return out;
 }
 
-PadEstimate PadEstimator::joint(const std::vector<TagDetection>& dets,
-                                const PadEstimate* prior) const {
+PadEstimator::JointResult PadEstimator::jointSolve(const std::vector<TagDetection>& dets,
+                                                   const PadEstimate* prior) const {
   const detail::Intrinsics k{camera_.fx, camera_.fy, camera_.cx, camera_.cy};
   std::vector<const TagDetection*> used;
   for (const TagDetection& d : dets) used.push_back(&d);
@@ -236,27 +241,27 @@ PadEstimate PadEstimator::joint(const std::vector<TagDetection>& dets,
   std::sort(ranked.begin(), ranked.end());
 
   detail::PoseFit best = detail::refinePose(pts, k, starts[ranked.front().second]);
-  PadEstimate out;
-  if (!best.ok) return out;
-  // Rival: the mirrored solution and the best start of a clearly different orientation, refined.
+  JointResult res;
+  if (!best.ok) return res;
+  // Rival: the best start of a clearly different orientation and the mirrored (or tilted)
+  // solution of the pad plane, refined.
   constexpr double kDistinctRad = 2.0 * M_PI / 180.0;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (const auto& p : pts) centre += p.object;
   centre /= static_cast<double>(pts.size());
-  std::vector<Eigen::Isometry3d> rival_starts{detail::mirroredPose(best.cMo, centre)};
+  std::optional<detail::PoseFit> rival;
   for (const auto& [err, i] : ranked) {
     if (detail::rotationAngle(starts[i].linear(), best.cMo.linear()) > 5.0 * kDistinctRad) {
-      rival_starts.push_back(starts[i]);
+      detail::PoseFit f = detail::refinePose(pts, k, starts[i]);
+      if (f.ok && detail::rotationAngle(f.cMo.linear(), best.cMo.linear()) > kDistinctRad) rival = f;
       break;
     }
   }
-  std::optional<detail::PoseFit> rival;
-  for (const Eigen::Isometry3d& s : rival_starts) {
-    detail::PoseFit f = detail::refinePose(pts, k, s);
-    if (!f.ok || detail::rotationAngle(f.cMo.linear(), best.cMo.linear()) < kDistinctRad) continue;
-    if (f.rms_px < best.rms_px) std::swap(f, best);
-    if (!rival || f.rms_px < rival->rms_px) rival = f;
+  {
+    detail::PoseFit f = detail::rivalPose(pts, k, best, centre, kDistinctRad);
+    if (f.ok && (!rival || f.rms_px < rival->rms_px)) rival = f;
   }
+  if (rival && rival->rms_px < best.rms_px) std::swap(*rival, best);
   bool settled = true;
   if (rival && !(rival->rms_px > config_.ambiguity_ratio * best.rms_px &&
                  rival->rms_px > best.rms_px + config_.ambiguity_margin_px)) {
@@ -272,12 +277,26 @@ PadEstimate PadEstimator::joint(const std::vector<TagDetection>& dets,
       }
     }
   }
+  res.ok = true;
+  res.settled = settled;
+  res.cMp = best.cMo;
+  res.covariance = best.covariance;
+  res.rms_px = best.rms_px;
+  return res;
+}
+
+PadEstimate PadEstimator::joint(const std::vector<TagDetection>& dets, const PadEstimate* prior) const {
+  PadEstimate out;
+  const JointResult res = jointSolve(dets, prior);
+  if (!res.ok) return out;
+  std::vector<const TagDetection*> used;
+  for (const TagDetection& d : dets) used.push_back(&d);
   out.found = true;
-  out.cMp = best.cMo;
-  out.covariance = best.covariance;
-  out.reprojection_error_px = best.rms_px;
+  out.cMp = res.cMp;
+  out.covariance = res.covariance;
+  out.reprojection_error_px = res.rms_px;
   out.tags_used = idsOf(used);
-  out.reliable = settled && best.rms_px <= config_.max_reprojection_error_px;
+  out.reliable = res.settled && res.rms_px <= config_.max_reprojection_error_px;
   return out;
 }
 

@@ -192,6 +192,34 @@ Eigen::Isometry3d mirroredPose(const Eigen::Isometry3d& cMo, const Eigen::Vector
   return out;
 }
 
+PoseFit rivalPose(const std::vector<Correspondence>& pts, const Intrinsics& k, const PoseFit& best,
+                  const Eigen::Vector3d& centre_o, double distinct_rad) {
+  PoseFit rival;
+  auto consider = [&](const Eigen::Isometry3d& start) {
+    const PoseFit f = refinePose(pts, k, start);
+    if (!f.ok || rotationAngle(f.cMo.linear(), best.cMo.linear()) <= distinct_rad) return false;
+    if (!rival.ok || f.rms_px < rival.rms_px) rival = f;
+    return true;
+  };
+  if (consider(mirroredPose(best.cMo, centre_o))) return rival;
+  // Turn the object about its centre point, about the two axes across the line of sight.
+  const Eigen::Vector3d c = best.cMo * centre_o;
+  const Eigen::Vector3d sight = c.normalized();
+  Eigen::Vector3d a1 = sight.cross(Eigen::Vector3d::UnitX());
+  if (a1.norm() < 1e-6) a1 = sight.cross(Eigen::Vector3d::UnitY());
+  a1.normalize();
+  const Eigen::Vector3d a2 = sight.cross(a1);
+  for (const Eigen::Vector3d& axis : {a1, a2}) {
+    for (double deg : {10.0, -10.0, 20.0, -20.0}) {
+      Eigen::Isometry3d start = best.cMo;
+      start.linear() = Eigen::AngleAxisd(deg * M_PI / 180.0, axis).toRotationMatrix() * best.cMo.linear();
+      start.translation() = c - start.linear() * centre_o;
+      consider(start);
+    }
+  }
+  return rival;
+}
+
 double rotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a.transpose() * b).angle();
 }

@@ -240,9 +240,10 @@ std::vector<TagDetection> TagDetector::detect(const GrayImageView& image) {
     if (!init.ok) continue;
     const detail::PoseFit fit = detail::refinePose(model.corners, m.k, init.cMo);
     if (!fit.ok) continue;
-    detail::PoseFit alt =
-        detail::refinePose(model.corners, m.k, detail::mirroredPose(fit.cMo, Eigen::Vector3d::Zero()));
-    if (!alt.ok) alt = fit;
+    constexpr double kDistinctRad = 1.0 * M_PI / 180.0;
+    detail::PoseFit alt = detail::rivalPose(model.corners, m.k, fit, Eigen::Vector3d::Zero(), kDistinctRad);
+    const bool has_rival = alt.ok;
+    if (!has_rival) alt = fit;
     const bool swap = alt.rms_px < fit.rms_px;
     const detail::PoseFit& first = swap ? alt : fit;
     const detail::PoseFit& second = swap ? fit : alt;
@@ -251,8 +252,8 @@ std::vector<TagDetection> TagDetector::detect(const GrayImageView& image) {
     d.covariance = first.covariance;
     d.cMt_alt = second.cMo;
     d.alt_reprojection_error_px = second.rms_px;
-    const bool distinct = detail::rotationAngle(first.cMo.linear(), second.cMo.linear()) > 1e-3;
-    d.ambiguous = distinct &&
+    // No other minimum within +-20 deg: the pose stands. Otherwise it must fit clearly better.
+    d.ambiguous = has_rival &&
                   !(second.rms_px > m.config.ambiguity_ratio * first.rms_px &&
                     second.rms_px > first.rms_px + m.config.ambiguity_margin_px);
     auto [pos, inserted] = best.emplace(d.id, d);

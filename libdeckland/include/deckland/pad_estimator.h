@@ -19,9 +19,9 @@
 /// equally well, one of them tilted the wrong way ("flipped"). An estimate is `reliable` only when
 /// the chosen solution is established: for the joint method, its rival (the mirrored solution,
 /// refined) fits clearly worse, or only the chosen one agrees with a recent previous estimate; for
-/// the area-weighted method, at least one tag is unambiguous (or a recent previous estimate
-/// exists) and fixes which solution each ambiguous tag takes, and no used tag disagrees with the
-/// mean by more than max_disagreement_rad. Besides, the RMS reprojection error must stay under
+/// the area-weighted method, the tags' common plane (the joint fit, itself settled) or a recent
+/// previous estimate fixes which solution each ambiguous tag takes, and no used tag disagrees with
+/// the mean by more than max_disagreement_rad. Besides, the RMS reprojection error must stay under
 /// max_reprojection_error_px. A found but unreliable estimate still carries its best pose; guidance
 /// must not act on it.
 
@@ -81,6 +81,14 @@ class PadEstimator {
   PadEstimate areaWeighted(const std::vector<TagDetection>& detections,
                            const PadEstimate* prior) const;
   PadEstimate joint(const std::vector<TagDetection>& detections, const PadEstimate* prior) const;
+  struct JointResult {
+    bool ok = false;
+    bool settled = false;  // the rival solution fits clearly worse, or the prior decided
+    Eigen::Isometry3d cMp = Eigen::Isometry3d::Identity();
+    Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
+    double rms_px = 0.0;
+  };
+  JointResult jointSolve(const std::vector<TagDetection>& detections, const PadEstimate* prior) const;
 
   PadLayout layout_;
   CameraModel camera_;

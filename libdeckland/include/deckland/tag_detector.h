@@ -10,7 +10,8 @@
 /// Corner order: the same as TagSpec::cornersInPad(), i.e. the printed image's bottom-left,
 /// bottom-right, top-right, top-left (tag frame (-s/2,-s/2), (+s/2,-s/2), (+s/2,+s/2),
 /// (-s/2,+s/2)). ViSP returns AprilTag's corners in this order; test/TagDetectorTest.cpp checks it
-/// on rendered views.
+/// on rendered views. Pixel coordinates follow ROS / OpenCV (the centre of the top-left pixel is
+/// (0, 0)); AprilTag's are 0.5 px larger (its top-left pixel spans [0, 1]), which is subtracted.
 ///
 /// Lens distortion: vpCameraParameters cannot model plumb_bob, so the corners are undistorted with
 /// CameraModel::undistortToIdealPixel() and the poses are computed for the distortion-free camera
@@ -48,6 +49,9 @@ struct DetectorConfig {
   bool refine_edges = true;         ///< AprilTag refine_edges
   double decode_sharpening = 0.25;  ///< AprilTag decode_sharpening
   /// Detections whose decision margin (see the file comment) is below this are dropped, grey levels.
+  /// With 12, the 26 px tags of a 4 m view (contrast 205 grey levels, blurred by 1.5 px: margin
+  /// ~30) and sharp tags of contrast >= ~30 pass; faint quads whose cells barely clear the
+  /// threshold do not.
   double min_decision_margin = 12.0;
   /// The second pose of the planar ambiguity counts as a rival (TagDetection::ambiguous) unless
   /// its RMS reprojection error exceeds both ambiguity_ratio x and ambiguity_margin_px + the best's.

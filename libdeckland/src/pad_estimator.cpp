@@ -250,16 +250,19 @@ PadEstimator::JointResult PadEstimator::jointSolve(const std::vector<TagDetectio
   for (const auto& p : pts) centre += p.object;
   centre /= static_cast<double>(pts.size());
   std::optional<detail::PoseFit> rival;
-  for (const auto& [err, i] : ranked) {
-    if (detail::rotationAngle(starts[i].linear(), best.cMo.linear()) > 5.0 * kDistinctRad) {
-      detail::PoseFit f = detail::refinePose(pts, k, starts[i]);
-      if (f.ok && detail::rotationAngle(f.cMo.linear(), best.cMo.linear()) > kDistinctRad) rival = f;
-      break;
-    }
-  }
   {
     detail::PoseFit f = detail::rivalPose(pts, k, best, centre, kDistinctRad);
-    if (f.ok && (!rival || f.rms_px < rival->rms_px)) rival = f;
+    if (f.ok) rival = f;
+  }
+  for (const auto& [err, i] : ranked) {
+    // Also the best start of a clearly different orientation (a tag's other solution).
+    if (detail::rotationAngle(starts[i].linear(), best.cMo.linear()) > 5.0 * kDistinctRad) {
+      detail::PoseFit f = detail::refinePose(pts, k, starts[i]);
+      if (f.ok && detail::rotationAngle(f.cMo.linear(), best.cMo.linear()) > kDistinctRad &&
+          (!rival || f.rms_px < rival->rms_px))
+        rival = f;
+      break;
+    }
   }
   if (rival && rival->rms_px < best.rms_px) std::swap(*rival, best);
   bool settled = true;

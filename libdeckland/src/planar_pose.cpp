@@ -81,7 +81,7 @@ PoseFit homographyPose(const std::vector<Correspondence>& pts, const Intrinsics&
 }
 
 PoseFit refinePose(const std::vector<Correspondence>& pts, const Intrinsics& k,
-                   const Eigen::Isometry3d& cMo_init, int iterations) {
+                   const Eigen::Isometry3d& cMo_init, int iterations, bool with_covariance) {
   PoseFit fit;
   fit.cMo = cMo_init;
   const int n = static_cast<int>(pts.size());
@@ -142,7 +142,7 @@ PoseFit refinePose(const std::vector<Correspondence>& pts, const Intrinsics& k,
         sse = sse2;
         lambda = std::max(lambda * 0.3, 1e-9);
         improved = true;
-        if (delta.norm() < 1e-10 || gain < 1e-12 * (1.0 + sse)) it = iterations;  // converged
+        if (delta.norm() < 1e-9 || gain < 1e-9 * sse + 1e-14) it = iterations;  // converged
       } else {
         lambda *= 10.0;
       }
@@ -156,6 +156,7 @@ PoseFit refinePose(const std::vector<Correspondence>& pts, const Intrinsics& k,
   fit.cMo.translation() = t;
   fit.rms_px = std::sqrt(sse / n);
   fit.ok = std::isfinite(sse);
+  if (!with_covariance) return fit;
   // Covariance of the left perturbation (v, w), then of (t, w): dt = v + w x t = v - [t]x w.
   JtJ.setZero();
   for (const auto& c : pts) {
@@ -194,14 +195,22 @@ Eigen::Isometry3d mirroredPose(const Eigen::Isometry3d& cMo, const Eigen::Vector
 
 PoseFit rivalPose(const std::vector<Correspondence>& pts, const Intrinsics& k, const PoseFit& best,
                   const Eigen::Vector3d& centre_o, double distinct_rad) {
+  // A few steps tell which basin a start falls in; only the winner is refined to the end.
+  constexpr int kScanIterations = 8;
   PoseFit rival;
   auto consider = [&](const Eigen::Isometry3d& start) {
-    const PoseFit f = refinePose(pts, k, start);
+    const PoseFit f = refinePose(pts, k, start, kScanIterations, false);
     if (!f.ok || rotationAngle(f.cMo.linear(), best.cMo.linear()) <= distinct_rad) return false;
     if (!rival.ok || f.rms_px < rival.rms_px) rival = f;
     return true;
   };
-  if (consider(mirroredPose(best.cMo, centre_o))) return rival;
+  auto finish = [&]() {
+    if (!rival.ok) return rival;
+    PoseFit f = refinePose(pts, k, rival.cMo);
+    if (!f.ok || rotationAngle(f.cMo.linear(), best.cMo.linear()) <= distinct_rad) return PoseFit{};
+    return f;
+  };
+  if (consider(mirroredPose(best.cMo, centre_o))) return finish();
   // Turn the object about its centre point, about the two axes across the line of sight.
   const Eigen::Vector3d c = best.cMo * centre_o;
   const Eigen::Vector3d sight = c.normalized();
@@ -217,7 +226,7 @@ PoseFit rivalPose(const std::vector<Correspondence>& pts, const Intrinsics& k, c
       consider(start);
     }
   }
-  return rival;
+  return finish();
 }
 
 double rotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {

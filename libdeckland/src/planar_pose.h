@@ -33,8 +33,9 @@ struct PoseFit {
 PoseFit homographyPose(const std::vector<Correspondence>& pts, const Intrinsics& k);
 
 /// Refine cMo by damped Gauss-Newton (at most `iterations` steps); fills rms, ok and covariance.
+/// `with_covariance` = false skips the covariance (left as identity) for trial starts.
 PoseFit refinePose(const std::vector<Correspondence>& pts, const Intrinsics& k,
-                   const Eigen::Isometry3d& cMo_init, int iterations = 30);
+                   const Eigen::Isometry3d& cMo_init, int iterations = 30, bool with_covariance = true);
 
 /// RMS reprojection error of cMo, pixels (infinity when a point is behind the camera).
 double reprojectionRms(const std::vector<Correspondence>& pts, const Intrinsics& k,

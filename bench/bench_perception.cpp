@@ -50,6 +50,8 @@ int main(int argc, char** argv) {
   app.add_option("--decimation", decimation, "AprilTag quad_decimate")->check(CLI::Range(1.0, 8.0));
   app.add_option("--threads", threads, "AprilTag threads")->check(CLI::Range(1, 64));
   app.add_option("--seed", seed, "seed of the views");
+  bool clean = false;
+  app.add_flag("--clean", clean, "noise-free, sharp frames on a uniform sea (the cheapest for AprilTag)");
   CLI11_PARSE(app, argc, argv);
 
   const deckland::PadLayout pad = deckland::loadPadLayout(pad_path);
@@ -61,7 +63,15 @@ int main(int argc, char** argv) {
   // Views the pad is in: 0.5 .. 4 m, up to 30 deg off nadir, the image centre near the pad centre.
   const auto views = deckland_bench::sweepViews(frames, seed, 0.5, 4.0, 30.0 * M_PI / 180.0, 0.15);
   std::vector<deckland::GrayImage> images;
-  for (const auto& v : views) images.push_back(deckland_bench::renderSweepView(pad, cam, v));
+  for (const auto& v : views) {
+    if (!clean) {
+      images.push_back(deckland_bench::renderSweepView(pad, cam, v));
+      continue;
+    }
+    deckland::SyntheticViewConfig cfg;
+    cfg.sea_texture = 0.0;
+    images.push_back(deckland::renderPadView(pad, cam, v.cMp(), cfg));
+  }
 
   // Bare Debian libapriltag, set up as ViSP sets up its own (bundled) copy.
   apriltag_family_t* family = tag36h11_create();
@@ -166,8 +176,8 @@ int main(int argc, char** argv) {
     vvs_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / reps);
   }
 
-  std::printf("deckland perception benchmark: %d frames %dx%d, decimation %.1f, threads %d, %d rounds\n",
-              frames, cam.width_px, cam.height_px, decimation, threads, rounds);
+  std::printf("deckland perception benchmark: %d %sframes %dx%d, decimation %.1f, threads %d, %d rounds\n",
+              frames, clean ? "clean " : "", cam.width_px, cam.height_px, decimation, threads, rounds);
   std::printf("tags per frame: bare %.2f, deckland %.2f; pad found (joint) in %.1f %% of frames\n",
               double(bare_tags) / (double(frames) * rounds), double(deckland_tags) / (double(frames) * rounds),
               100.0 * found_joint / (double(frames) * rounds));

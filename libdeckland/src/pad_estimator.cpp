@@ -249,20 +249,18 @@ PadEstimator::JointResult PadEstimator::jointSolve(const std::vector<TagDetectio
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (const auto& p : pts) centre += p.object;
   centre /= static_cast<double>(pts.size());
-  std::optional<detail::PoseFit> rival;
-  {
-    detail::PoseFit f = detail::rivalPose(pts, k, best, centre, kDistinctRad);
-    if (f.ok) rival = f;
-  }
+  // Also the best start of a clearly different orientation (a tag's other solution).
+  std::vector<Eigen::Isometry3d> extra;
   for (const auto& [err, i] : ranked) {
-    // Also the best start of a clearly different orientation (a tag's other solution).
     if (detail::rotationAngle(starts[i].linear(), best.cMo.linear()) > 5.0 * kDistinctRad) {
-      detail::PoseFit f = detail::refinePose(pts, k, starts[i]);
-      if (f.ok && detail::rotationAngle(f.cMo.linear(), best.cMo.linear()) > kDistinctRad &&
-          (!rival || f.rms_px < rival->rms_px))
-        rival = f;
+      extra.push_back(starts[i]);
       break;
     }
+  }
+  std::optional<detail::PoseFit> rival;
+  {
+    detail::PoseFit f = detail::rivalPose(pts, k, best, centre, kDistinctRad, extra);
+    if (f.ok) rival = f;
   }
   if (rival && rival->rms_px < best.rms_px) std::swap(*rival, best);
   bool settled = true;

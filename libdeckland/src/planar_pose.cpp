@@ -44,19 +44,38 @@ PoseFit homographyPose(const std::vector<Correspondence>& pts, const Intrinsics&
   for (const auto& c : pts) scale += (c.object.head<2>() - mean).norm();
   scale /= n;
   if (!(scale > 0.0)) return fit;
-  Eigen::MatrixXd A(2 * n, 9);
-  for (int i = 0; i < n; ++i) {
-    const double X = (pts[i].object.x() - mean.x()) / scale;
-    const double Y = (pts[i].object.y() - mean.y()) / scale;
-    const double x = (pts[i].ideal_px.x() - k.cx) / k.fx;
-    const double y = (pts[i].ideal_px.y() - k.cy) / k.fy;
-    A.row(2 * i) << X, Y, 1, 0, 0, 0, -x * X, -x * Y, -x;
-    A.row(2 * i + 1) << 0, 0, 0, X, Y, 1, -y * X, -y * Y, -y;
-  }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
-  const Eigen::Matrix<double, 9, 1> h = svd.matrixV().col(8);
   Eigen::Matrix3d H;
-  H << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
+  if (n == 4) {
+    // Exactly determined: H(2,2) = 1 (the object's centre is in front of the camera).
+    Eigen::Matrix<double, 8, 8> A;
+    Eigen::Matrix<double, 8, 1> b;
+    for (int i = 0; i < 4; ++i) {
+      const double X = (pts[i].object.x() - mean.x()) / scale;
+      const double Y = (pts[i].object.y() - mean.y()) / scale;
+      const double x = (pts[i].ideal_px.x() - k.cx) / k.fx;
+      const double y = (pts[i].ideal_px.y() - k.cy) / k.fy;
+      A.row(2 * i) << X, Y, 1, 0, 0, 0, -x * X, -x * Y;
+      A.row(2 * i + 1) << 0, 0, 0, X, Y, 1, -y * X, -y * Y;
+      b(2 * i) = x;
+      b(2 * i + 1) = y;
+    }
+    const Eigen::Matrix<double, 8, 1> h = A.partialPivLu().solve(b);
+    if (!h.allFinite()) return fit;
+    H << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), 1.0;
+  } else {
+    Eigen::MatrixXd A(2 * n, 9);
+    for (int i = 0; i < n; ++i) {
+      const double X = (pts[i].object.x() - mean.x()) / scale;
+      const double Y = (pts[i].object.y() - mean.y()) / scale;
+      const double x = (pts[i].ideal_px.x() - k.cx) / k.fx;
+      const double y = (pts[i].ideal_px.y() - k.cy) / k.fy;
+      A.row(2 * i) << X, Y, 1, 0, 0, 0, -x * X, -x * Y, -x;
+      A.row(2 * i + 1) << 0, 0, 0, X, Y, 1, -y * X, -y * Y, -y;
+    }
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
+    const Eigen::Matrix<double, 9, 1> h = svd.matrixV().col(8);
+    H << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
+  }
   // H ~ [r1 r2 t] of the normalised object frame.
   const double n1 = H.col(0).norm(), n2 = H.col(1).norm();
   if (!(n1 > 0 && n2 > 0)) return fit;
@@ -194,9 +213,10 @@ Eigen::Isometry3d mirroredPose(const Eigen::Isometry3d& cMo, const Eigen::Vector
 }
 
 PoseFit rivalPose(const std::vector<Correspondence>& pts, const Intrinsics& k, const PoseFit& best,
-                  const Eigen::Vector3d& centre_o, double distinct_rad) {
+                  const Eigen::Vector3d& centre_o, double distinct_rad,
+                  const std::vector<Eigen::Isometry3d>& extra_starts) {
   // A few steps tell which basin a start falls in; only the winner is refined to the end.
-  constexpr int kScanIterations = 8;
+  constexpr int kScanIterations = 6;
   PoseFit rival;
   auto consider = [&](const Eigen::Isometry3d& start) {
     const PoseFit f = refinePose(pts, k, start, kScanIterations, false);
@@ -210,6 +230,7 @@ PoseFit rivalPose(const std::vector<Correspondence>& pts, const Intrinsics& k, c
     if (!f.ok || rotationAngle(f.cMo.linear(), best.cMo.linear()) <= distinct_rad) return PoseFit{};
     return f;
   };
+  for (const Eigen::Isometry3d& s : extra_starts) consider(s);
   if (consider(mirroredPose(best.cMo, centre_o))) return finish();
   // Turn the object about its centre point, about the two axes across the line of sight.
   const Eigen::Vector3d c = best.cMo * centre_o;
@@ -219,7 +240,7 @@ PoseFit rivalPose(const std::vector<Correspondence>& pts, const Intrinsics& k, c
   a1.normalize();
   const Eigen::Vector3d a2 = sight.cross(a1);
   for (const Eigen::Vector3d& axis : {a1, a2}) {
-    for (double deg : {10.0, -10.0, 20.0, -20.0}) {
+    for (double deg : {15.0, -15.0}) {
       Eigen::Isometry3d start = best.cMo;
       start.linear() = Eigen::AngleAxisd(deg * M_PI / 180.0, axis).toRotationMatrix() * best.cMo.linear();
       start.translation() = c - start.linear() * centre_o;

@@ -46,12 +46,14 @@ double reprojectionRms(const std::vector<Correspondence>& pts, const Intrinsics&
 /// taking the normal there applied about that point.
 Eigen::Isometry3d mirroredPose(const Eigen::Isometry3d& cMo, const Eigen::Vector3d& centre_o);
 
-/// The best other local minimum of the planar pose problem near `best`: refined from the mirrored
-/// pose first and, when that falls back into `best`'s basin, from `best` with its normal tilted by
-/// +-10 and +-20 deg about the two axes across the line of sight to `centre_o`. A solution counts as
-/// other when its rotation differs from `best`'s by more than `distinct_rad`. ok = false: none.
+/// The best other local minimum of the planar pose problem near `best`: refined from
+/// `extra_starts` and the mirrored pose and, when none of these leaves `best`'s basin, from `best`
+/// with its normal tilted by +-15 deg about the two axes across the line of sight to `centre_o`.
+/// A solution counts as other when its rotation differs from `best`'s by more than `distinct_rad`.
+/// ok = false: none.
 PoseFit rivalPose(const std::vector<Correspondence>& pts, const Intrinsics& k, const PoseFit& best,
-                  const Eigen::Vector3d& centre_o, double distinct_rad);
+                  const Eigen::Vector3d& centre_o, double distinct_rad,
+                  const std::vector<Eigen::Isometry3d>& extra_starts = {});
 
 /// Angle of the rotation between two orientations, rad.
 double rotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);

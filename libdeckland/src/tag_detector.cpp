@@ -75,16 +75,20 @@ double bilinear(const GrayImageView& im, double x, double y, bool* inside) {
 // Homography from the tag plane (tag frame x, y in m) to image pixels through 4 corners.
 Eigen::Matrix3d cornerHomography(const std::array<Eigen::Vector3d, 4>& obj,
                                  const std::array<Eigen::Vector2d, 4>& px) {
-  Eigen::Matrix<double, 8, 9> A;
+  // Four correspondences fix H exactly; with H(2,2) = 1 (the tag centre is in front of the
+  // camera, so it does not map to infinity) that is an 8x8 linear system.
+  Eigen::Matrix<double, 8, 8> A;
+  Eigen::Matrix<double, 8, 1> b;
   for (int i = 0; i < 4; ++i) {
     const double X = obj[i].x(), Y = obj[i].y(), x = px[i].x(), y = px[i].y();
-    A.row(2 * i) << X, Y, 1, 0, 0, 0, -x * X, -x * Y, -x;
-    A.row(2 * i + 1) << 0, 0, 0, X, Y, 1, -y * X, -y * Y, -y;
+    A.row(2 * i) << X, Y, 1, 0, 0, 0, -x * X, -x * Y;
+    A.row(2 * i + 1) << 0, 0, 0, X, Y, 1, -y * X, -y * Y;
+    b(2 * i) = x;
+    b(2 * i + 1) = y;
   }
-  Eigen::JacobiSVD<Eigen::Matrix<double, 8, 9>> svd(A, Eigen::ComputeFullV);
-  const Eigen::Matrix<double, 9, 1> h = svd.matrixV().col(8);
+  const Eigen::Matrix<double, 8, 1> h = A.partialPivLu().solve(b);
   Eigen::Matrix3d H;
-  H << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
+  H << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), 1.0;
   return H;
 }
 

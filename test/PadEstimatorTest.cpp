@@ -162,9 +162,13 @@ TEST_P(RenderedViews, BothMethodsFindThePad) {
     SCOPED_TRACE(toString(m));
     const PadEstimate est = estimatorFor(m).estimate(dets, 0.0);
     ASSERT_TRUE(est.found);
-    if (!vc.expect_tags.empty()) EXPECT_EQ(est.tags_used, vc.expect_tags);
+    if (!vc.expect_tags.empty()) {
+      EXPECT_EQ(est.tags_used, vc.expect_tags);
+    }
     const double pos_err = positionError(est.cMp, truth), ang_err = deg(angleError(est.cMp, truth));
-    if (est.reliable) EXPECT_LT(ang_err, 10.0) << "a flipped pose reported reliable";
+    if (est.reliable) {
+      EXPECT_LT(ang_err, 10.0) << "a flipped pose reported reliable";
+    }
     if (m == PadMethod::kJoint) {
       EXPECT_TRUE(est.reliable);
       EXPECT_LT(pos_err, pos_tol);

@@ -33,8 +33,9 @@ struct PoseFit {
 PoseFit homographyPose(const std::vector<Correspondence>& pts, const Intrinsics& k);
 
 /// Refine cMo by damped Gauss-Newton (at most `iterations` steps); fills rms, ok and covariance.
+/// `with_covariance` = false skips the covariance (left as identity) for trial starts.
 PoseFit refinePose(const std::vector<Correspondence>& pts, const Intrinsics& k,
-                   const Eigen::Isometry3d& cMo_init, int iterations = 30);
+                   const Eigen::Isometry3d& cMo_init, int iterations = 30, bool with_covariance = true);
 
 /// RMS reprojection error of cMo, pixels (infinity when a point is behind the camera).
 double reprojectionRms(const std::vector<Correspondence>& pts, const Intrinsics& k,
@@ -44,6 +45,15 @@ double reprojectionRms(const std::vector<Correspondence>& pts, const Intrinsics&
 /// line of sight to `centre_o` (a point of the object plane, in the object frame), the rotation
 /// taking the normal there applied about that point.
 Eigen::Isometry3d mirroredPose(const Eigen::Isometry3d& cMo, const Eigen::Vector3d& centre_o);
+
+/// The best other local minimum of the planar pose problem near `best`: refined from
+/// `extra_starts` and the mirrored pose and, when none of these leaves `best`'s basin, from `best`
+/// with its normal tilted by +-15 deg about the two axes across the line of sight to `centre_o`.
+/// A solution counts as other when its rotation differs from `best`'s by more than `distinct_rad`.
+/// ok = false: none.
+PoseFit rivalPose(const std::vector<Correspondence>& pts, const Intrinsics& k, const PoseFit& best,
+                  const Eigen::Vector3d& centre_o, double distinct_rad,
+                  const std::vector<Eigen::Isometry3d>& extra_starts = {});
 
 /// Angle of the rotation between two orientations, rad.
 double rotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);

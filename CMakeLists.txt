@@ -36,7 +36,7 @@ deckland_choose_python()
 
 # --- catkin (ROS 1), optional --------------------------------------------------------------------
 set(DECKLAND_ROS_COMPONENTS roscpp std_msgs sensor_msgs geometry_msgs nav_msgs tf2 tf2_ros
-    tf2_geometry_msgs tf2_eigen diagnostic_updater message_generation)
+    tf2_geometry_msgs tf2_eigen diagnostic_updater message_filters message_generation)
 if(DECKLAND_WITH_ROS)
   find_package(catkin QUIET COMPONENTS ${DECKLAND_ROS_COMPONENTS})
   if(NOT catkin_FOUND)

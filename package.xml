@@ -22,6 +22,7 @@
   <depend>tf2_geometry_msgs</depend>
   <depend>tf2_eigen</depend>
   <depend>diagnostic_updater</depend>
+  <depend>message_filters</depend>
   <depend>nodelet</depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>

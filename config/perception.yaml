@@ -6,7 +6,7 @@ detector:
   quad_sigma: 0.0            # Gaussian blur before quad detection, px, >= 0
   refine_edges: true         # AprilTag refine_edges
   decode_sharpening: 0.25    # AprilTag decode_sharpening, >= 0
-  min_decision_margin: 20.0  # detections below this decision margin are dropped, grey levels
+  min_decision_margin: 12.0  # detections below this decision margin are dropped, grey levels (see tag_detector.h)
   ambiguity_ratio: 2.0       # a tag's flipped pose is a rival unless its error is this many times worse, >= 1
   ambiguity_margin_px: 0.3   # ... and this many pixels worse, px
 estimator:

@@ -18,6 +18,7 @@ DECKLAND_PACKAGES=(
   ros-message-generation ros-message-runtime ros-std-msgs ros-sensor-msgs ros-geometry-msgs
   ros-nav-msgs ros-diagnostic-msgs
   catkin python3-catkin-pkg python3-rostest librostest-dev python3-rospy python3-matplotlib
+  python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs
   python3-numpy python3-yaml
 )
 

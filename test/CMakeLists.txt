@@ -124,3 +124,29 @@ add_test(NAME tool_estimate_bad_pad
 set_tests_properties(tool_estimate_bad_pad PROPERTIES PASS_REGULAR_EXPRESSION "camera.yaml")
 add_test(NAME tool_estimate_bad_method COMMAND ${_estimate} --method average x.png)
 set_tests_properties(tool_estimate_bad_method PROPERTIES WILL_FAIL TRUE)
+
+# The whole on-board chain in one object (libdeckland's LandingPipeline).
+deckland_add_gtest(test_pipeline LandingPipelineTest.cpp)
+
+# deckland_sim with the library's pilot lands on the paper's scenario (one seed, no plots), and its
+# outcome holds to the contract.
+if(DECKLAND_WITH_SIM)
+  add_test(NAME sim_paper_landing
+           COMMAND sh -c "rm -rf sim_paper && ${DECKLAND_TOOLS_DIR}/deckland_sim --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/paper.yaml --seed 7 --out sim_paper --no-plots && /usr/bin/python3 -c \"import json,sys; o=json.load(open('sim_paper/outcome.json')); sys.exit(0 if o['landed'] and not o['unsafe'] and o['touchdown_error_m'] < 0.10 else 1)\""
+           WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test)
+  set_tests_properties(sim_paper_landing PROPERTIES TIMEOUT 300 FIXTURES_SETUP sim_paper)
+  if(EXISTS ${DECKLAND_CHECK_CONTRACTS})
+    add_test(NAME sim_paper_landing_contract
+             COMMAND ${DECKLAND_CHECK_CONTRACTS} outcome sim_paper/outcome.json
+             WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test)
+    set_tests_properties(sim_paper_landing_contract PROPERTIES FIXTURES_REQUIRED sim_paper)
+  endif()
+endif()
+
+# The main job: sim.launch lands through the ROS nodes, its topics at their rates.
+if(DECKLAND_WITH_ROS AND DECKLAND_WITH_SIM)
+  add_test(NAME rostest_sim_launch_lands
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/sim_landing.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${DECKLAND_CHECK_CONTRACTS})
+  set_tests_properties(rostest_sim_launch_lands PROPERTIES TIMEOUT 900 RESOURCE_LOCK ros_master)
+endif()

@@ -22,6 +22,8 @@
 #include <optional>
 
 #include "deckland/LandingStatus.h"
+#include "deckland/PadDetection.h"
+#include "deckland/RelativeHeight.h"
 #include "deckland/input_error.h"
 #include "deckland_ros/conversions.h"
 #include "deckland_ros/node_util.h"
@@ -59,6 +61,9 @@ class RosBridgePilot : public deckland::sim::Pilot {
     ff_sub_ = nh_.subscribe("setpoint_velocity", 10, &RosBridgePilot::onVelocity, this);
     cut_sub_ = nh_.subscribe("motor_cut", 2, &RosBridgePilot::onCut, this);
     state_sub_ = nh_.subscribe("state", 10, &RosBridgePilot::onState, this);
+    // Lockstep also waits for perception and the range filter to have taken this step's data.
+    detection_sub_ = nh_.subscribe("pad_detection", 10, &RosBridgePilot::onDetection, this);
+    height_sub_ = nh_.subscribe("relative_height", 20, &RosBridgePilot::onHeight, this);
     camera_info_ = toMsg(ctx.camera, opt_.camera_frame);
     setpoint_.position_w = Eigen::Vector3d::Constant(std::nan(""));
     wall_start_ = ros::WallTime::now();
@@ -103,6 +108,15 @@ class RosBridgePilot : public deckland::sim::Pilot {
       gps_pub_.publish(p);
     }
 
+    // Wait until pad_detector and range_filter have taken this step's image and ranges, so that
+    // the landing node's step sees them as a robot fast enough for the camera rate would.
+    const double last_image_s = in.images.empty() ? -1 : rosTime(in.images.back().stamp_s).toSec() - 1e-6;
+    const double last_range_s = in.ranges.empty() ? -1 : rosTime(in.ranges.back().stamp_s).toSec() - 1e-6;
+    const ros::WallTime sensors_deadline = ros::WallTime::now() + ros::WallDuration(opt_.step_timeout_s);
+    while (ros::ok() && (last_detection_s_ < last_image_s || last_height_s_ < last_range_s) &&
+           ros::WallTime::now() < sensors_deadline) {
+      ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.001));
+    }
     // The odometry goes last: in lockstep it triggers the landing node's control step.
     nav_msgs::Odometry odom;
     odom.header.stamp = rosTime(in.state.stamp_s);
@@ -155,6 +169,12 @@ class RosBridgePilot : public deckland::sim::Pilot {
     setpoint_.has_velocity_ff = setpoint_.velocity_ff_w.squaredNorm() > 0;
   }
   void onCut(const std_msgs::Bool::ConstPtr& m) { cut_ = cut_ || m->data; }
+  void onDetection(const deckland::PadDetection::ConstPtr& m) {
+    last_detection_s_ = std::max(last_detection_s_, m->header.stamp.toSec());
+  }
+  void onHeight(const deckland::RelativeHeight::ConstPtr& m) {
+    last_height_s_ = std::max(last_height_s_, m->header.stamp.toSec());
+  }
   void onState(const deckland::LandingStatus::ConstPtr& m) {
     if (!m->state.empty() && m->state != "waiting") state_ = m->state;
     aborts_ = static_cast<int>(m->aborts);
@@ -164,7 +184,8 @@ class RosBridgePilot : public deckland::sim::Pilot {
   Options opt_;
   deckland::sim::PilotContext ctx_;
   ros::Publisher clock_pub_, image_pub_, info_pub_, range_pub_, odom_pub_, gps_pub_;
-  ros::Subscriber sp_sub_, ff_sub_, cut_sub_, state_sub_;
+  ros::Subscriber sp_sub_, ff_sub_, cut_sub_, state_sub_, detection_sub_, height_sub_;
+  double last_detection_s_ = 0.0, last_height_s_ = 0.0;  ///< ROS time of their last output, s
   tf2_ros::TransformBroadcaster tf_;
   sensor_msgs::CameraInfo camera_info_;
   deckland::Setpoint setpoint_;

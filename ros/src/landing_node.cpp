@@ -8,10 +8,12 @@
 // capture time (world -> base_link), so the pad is put into the world where it was seen.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PointStamped.h>
+#include <message_filters/subscriber.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
+#include <tf2_ros/message_filter.h>
 #include <tf2_ros/transform_listener.h>
 
 #include <iostream>
@@ -37,7 +39,11 @@ class LandingNode {
     velocity_pub_ = nh_.advertise<geometry_msgs::TwistStamped>("setpoint_velocity", 10);
     state_pub_ = nh_.advertise<deckland::LandingStatus>("state", 10, true);
     cut_pub_ = nh_.advertise<std_msgs::Bool>("motor_cut", 1, true);
-    pad_sub_ = nh_.subscribe("pad_pose", 5, &LandingNode::onPad, this);
+    // A pad pose waits (without blocking) until tf knows the vehicle's pose at its capture time.
+    pad_sub_.subscribe(nh_, "pad_pose", 5);
+    pad_filter_ = std::make_unique<tf2_ros::MessageFilter<geometry_msgs::PoseWithCovarianceStamped>>(
+        pad_sub_, tf_, world_frame_, 10, nh_);
+    pad_filter_->registerCallback(&LandingNode::onPad, this);
     range_sub_ = nh_.subscribe("relative_height", 10, &LandingNode::onRange, this);
     odom_sub_ = nh_.subscribe("odometry", 20, &LandingNode::onOdometry, this);
     approx_sub_ = nh_.subscribe("approximate_pad", 2, &LandingNode::onApproximatePad, this);
@@ -91,8 +97,9 @@ class LandingNode {
     try {
       const Eigen::Isometry3d bMc =
           tf2::transformToEigen(tf_.lookupTransform(base_frame_, msg->header.frame_id, ros::Time(0)));
+      // No timeout: a blocking wait on sim time would stall a lockstep simulator.
       const Eigen::Isometry3d wMb = tf2::transformToEigen(
-          tf_.lookupTransform(world_frame_, base_frame_, msg->header.stamp, ros::Duration(0.05)));
+          tf_.lookupTransform(world_frame_, base_frame_, msg->header.stamp));
       deckland::VehicleState at_capture;
       at_capture.stamp_s = est.stamp_s;
       at_capture.position_w = wMb.translation();
@@ -198,7 +205,9 @@ class LandingNode {
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener tf_listener_;
   ros::Publisher setpoint_pub_, velocity_pub_, state_pub_, cut_pub_;
-  ros::Subscriber pad_sub_, range_sub_, odom_sub_, approx_sub_;
+  message_filters::Subscriber<geometry_msgs::PoseWithCovarianceStamped> pad_sub_;
+  std::unique_ptr<tf2_ros::MessageFilter<geometry_msgs::PoseWithCovarianceStamped>> pad_filter_;
+  ros::Subscriber range_sub_, odom_sub_, approx_sub_;
   ros::Timer timer_;
   diagnostic_updater::Updater diagnostics_;
 };

@@ -1,7 +1,8 @@
 // pad_detector: AprilTag pad perception as a node.
 //   sub  image (sensor_msgs/Image: mono8, rgb8, bgr8), camera_info (sensor_msgs/CameraInfo)
 //   pub  pad_pose (geometry_msgs/PoseWithCovarianceStamped, camera optical frame; reliable
-//        estimates only), tf camera_optical -> pad, debug_image (mono8 with the tags drawn)
+//        estimates only), tf camera_optical -> pad, pad_detection (deckland/PadDetection, one per
+//        image processed), debug_image (mono8 with the tags drawn)
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/update_functions.h>
 #include <ros/ros.h>
@@ -13,6 +14,7 @@
 #include <memory>
 #include <optional>
 
+#include "deckland/PadDetection.h"
 #include "deckland/input_error.h"
 #include "deckland/landing_pipeline.h"
 #include "deckland/pad_estimator.h"
@@ -28,6 +30,7 @@ class PadDetectorNode {
     readParameters();
     pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("pad_pose", 10);
     debug_pub_ = nh_.advertise<sensor_msgs::Image>("debug_image", 1);
+    detection_pub_ = nh_.advertise<deckland::PadDetection>("pad_detection", 10);
     info_sub_ = nh_.subscribe("camera_info", 1, &PadDetectorNode::onCameraInfo, this);
     image_sub_ = nh_.subscribe("image", 2, &PadDetectorNode::onImage, this);
     diagnostics_.setHardwareID("camera");
@@ -96,6 +99,13 @@ class PadDetectorNode {
     }
     ++processed_;
     const std::string frame = camera_frame_.empty() ? msg->header.frame_id : camera_frame_;
+    deckland::PadDetection detection;
+    detection.header.stamp = msg->header.stamp;
+    detection.header.frame_id = frame;
+    detection.found = est.found;
+    detection.reliable = est.found && est.reliable;
+    detection.tags.assign(est.tags_used.begin(), est.tags_used.end());
+    detection.reprojection_error_px = est.reprojection_error_px;
     if (est.found && est.reliable) {
       ++reliable_;
       pose_pub_.publish(toMsg(est, frame));
@@ -109,6 +119,7 @@ class PadDetectorNode {
     } else if (est.found) {
       ++unreliable_;
     }
+    detection_pub_.publish(detection);
     if (debug_pub_.getNumSubscribers() > 0) publishDebug(*msg, view, est);
   }
 
@@ -172,7 +183,7 @@ class PadDetectorNode {
   std::vector<std::uint8_t> gray_storage_;
   std::uint64_t processed_ = 0, reliable_ = 0, unreliable_ = 0, bad_images_ = 0, no_camera_info_ = 0,
                 bad_camera_info_ = 0;
-  ros::Publisher pose_pub_, debug_pub_;
+  ros::Publisher pose_pub_, debug_pub_, detection_pub_;
   ros::Subscriber info_sub_, image_sub_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   diagnostic_updater::Updater diagnostics_;

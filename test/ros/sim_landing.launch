@@ -1,0 +1,12 @@
+<?xml version="1.0"?>
+<!-- The main job under test: sim.launch, plus a probe of the topics' rates. -->
+<launch>
+  <arg name="out_dir"/>
+  <include file="$(find deckland)/launch/sim.launch">
+    <arg name="out_dir" value="$(arg out_dir)"/>
+    <arg name="plots" value="false"/>
+  </include>
+  <node pkg="deckland" type="rate_probe.py" name="rate_probe" launch-prefix="/usr/bin/python3">
+    <param name="out" value="$(arg out_dir)/rates.json"/>
+  </node>
+</launch>

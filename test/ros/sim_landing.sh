@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# roslaunch of the whole closed loop (sim.launch, the paper's scenario, headless): it lands within
+# its time limit, its outcome holds to the contract, and its topics run at their rates (sim time).
+set -euo pipefail
+build="$1"; src="$2"; checker="$3"
+set +u; source "$build/devel/setup.bash"; set -u
+export ROS_HOME="$build/test_results/ros_home"; mkdir -p "$ROS_HOME"
+out="$build/test/sim_launch_out"; rm -rf "$out"; mkdir -p "$out"
+port=$((20000 + RANDOM % 20000))
+timeout 600 roslaunch -p "$port" deckland sim_landing.launch out_dir:="$out" > "$out/roslaunch.log" 2>&1 || true
+grep -E "deck_sim: seed" "$out/roslaunch.log" || { tail -30 "$out/roslaunch.log"; exit 1; }
+if [ -x "$checker" ]; then "$checker" outcome "$out/outcome.json"; fi
+/usr/bin/python3 - "$out" <<'PY'
+import json, sys
+out = sys.argv[1]
+o = json.load(open(out + "/outcome.json"))
+r = json.load(open(out + "/rates.json"))["rates_hz"]
+print("outcome:", {k: o[k] for k in ("landed", "unsafe", "touchdown_error_m", "time_to_land_s")})
+print("rates (Hz, sim time):", {k: round(v, 1) for k, v in r.items()})
+ok = o["landed"] and not o["unsafe"] and o["sim_time_s"] < 240
+for topic, want in (("image", 27), ("range", 27), ("odometry", 27), ("pad_detection", 27),
+                    ("relative_height", 27), ("setpoint", 27)):
+    if r.get(topic, 0) < want:
+        print(f"{topic}: {r.get(topic, 0):.1f} Hz, expected >= {want}")
+        ok = False
+sys.exit(0 if ok else 1)
+PY

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Counts the closed loop's messages on sim time and writes their rates (Hz) as JSON at shutdown."""
+"""Counts the closed loop's messages and writes their rates (Hz of their header stamps, sim time) as JSON
+at shutdown."""
 import json
 import sys
 
@@ -19,7 +20,8 @@ def main():
     out = rospy.get_param("~out")
     stamps = {name: [] for name in TOPICS}
     for name, kind in TOPICS.items():
-        rospy.Subscriber(name, kind, lambda m, n=name: stamps[n].append(rospy.get_time()), queue_size=100)
+        # header stamps (sim time): the probe's own clock may still read 0 at the first message
+        rospy.Subscriber(name, kind, lambda m, n=name: stamps[n].append(m.header.stamp.to_sec()), queue_size=100)
 
     def write():
         rates = {}

@@ -29,6 +29,7 @@ Eigen::Isometry3d bodyAt(double z, double tilt_deg = 0) {
 
 TEST(RangefinderTest, NoiseHasTheConfiguredStatistics) {
   RangefinderConfig c;
+  c.position_b = Eigen::Vector3d(0, 0, -0.05);  // the geometry these expectations are written for
   c.noise_m = 0.01;
   Rangefinder r(c, 42);
   const double h = 1.55;  // sensor 5 cm under base_link: 1.5 m
@@ -46,6 +47,7 @@ TEST(RangefinderTest, NoiseHasTheConfiguredStatistics) {
 
 TEST(RangefinderTest, TheNearestEchoInTheConeWins) {
   RangefinderConfig c;
+  c.position_b = Eigen::Vector3d(0, 0, -0.05);  // the geometry these expectations are written for
   c.noise_m = 0;
   Rangefinder r(c, 1);
   // Tilted 5 deg: a ray of the 15 deg cone is nearer to the vertical than the axis.
@@ -61,6 +63,7 @@ TEST(RangefinderTest, TheNearestEchoInTheConeWins) {
 
 TEST(RangefinderTest, NoEchoReadsMaxOrZero) {
   RangefinderConfig c;
+  c.position_b = Eigen::Vector3d(0, 0, -0.05);  // the geometry these expectations are written for
   Rangefinder r(c, 3);
   EXPECT_EQ(r.measure(0, bodyAt(10), plane(0)).range_m, c.max_m);
   c.no_echo = "zero";
@@ -72,6 +75,7 @@ TEST(RangefinderTest, NoEchoReadsMaxOrZero) {
 
 TEST(RangefinderTest, DropoutsAndSpikesHappenAtTheirRates) {
   RangefinderConfig c;
+  c.position_b = Eigen::Vector3d(0, 0, -0.05);  // the geometry these expectations are written for
   c.noise_m = 0.005;
   c.dropout_prob = 0.2;
   c.spike_prob = 0.1;
@@ -98,6 +102,7 @@ TEST(RangefinderTest, BulletRaysSeeTheDeckAndTheSea) {
   World w(s, sea, {0.35, 0.35});
   w.step(deckland::Setpoint{});
   RangefinderConfig c;
+  c.position_b = Eigen::Vector3d(0, 0, -0.05);  // the geometry these expectations are written for
   c.noise_m = 0;
   Rangefinder r(c, 1);
   auto cast = [&w](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return w.rayDistance(a, b); };

@@ -1,6 +1,8 @@
 // deck_sim: the simulator of simulation/ as a node, flying the on-board nodes in closed loop.
 //   pub  /clock (all nodes run on sim time), image + camera_info, range, odometry, tf
 //        map -> base_link (the autopilot's estimate), approximate_pad (the vessel's GPS)
+//        ground_truth/base_link and ground_truth/pad (PoseStamped, map frame: for displays and
+//        evaluation only, no on-board node reads them)
 //   sub  setpoint (PoseStamped), setpoint_velocity (TwistStamped), motor_cut (Bool), state
 // When the episode ends (landed, crashed, time limit) it prints and writes the outcome and shuts
 // down; launch it with required="true" so that the whole launch ends with it.
@@ -30,6 +32,7 @@
 #include "deckland_sim/pilot.h"
 #include "deckland_sim/run.h"
 #include "deckland_sim/scenario.h"
+#include "deckland_sim/world.h"
 
 namespace deckland_ros {
 
@@ -217,6 +220,22 @@ int main(int argc, char** argv) {
     ro.out_dir = optionalString(pnh, "out_dir", "");
     ro.plots = optionalBool(pnh, "plots", true);
     const double warmup_s = optionalDouble(pnh, "wait_for_nodes_s", 30.0, 0.0, 600.0);
+    // Ground truth for displays and evaluation (never to the on-board nodes): the quad's and the
+    // pad's true poses in the world.
+    ros::Publisher truth_quad = nh.advertise<geometry_msgs::PoseStamped>("ground_truth/base_link", 10);
+    ros::Publisher truth_pad = nh.advertise<geometry_msgs::PoseStamped>("ground_truth/pad", 10);
+    ro.on_truth = [&](const deckland::sim::WorldTruth& truth) {
+      geometry_msgs::PoseStamped q, p;
+      q.header.stamp = p.header.stamp = rosTime(truth.t_s);
+      q.header.frame_id = p.header.frame_id = opt.world_frame;
+      Eigen::Isometry3d wMb = Eigen::Isometry3d::Identity();
+      wMb.linear() = truth.quad.q_wb.toRotationMatrix();
+      wMb.translation() = truth.quad.position_w;
+      q.pose = tf2::toMsg(wMb);
+      p.pose = tf2::toMsg(truth.deck.wMd);
+      truth_quad.publish(q);
+      truth_pad.publish(p);
+    };
 
     RosBridgePilot* bridge = nullptr;
     const auto factory = [&](const deckland::sim::PilotContext& ctx) -> std::unique_ptr<deckland::sim::Pilot> {
@@ -253,7 +272,7 @@ int main(int argc, char** argv) {
       ROS_WARN("deck_sim: %ld control steps went without a fresh setpoint", bridge->lateSteps());
     }
     std::fflush(stdout);
-    ros::shutdown();
+    ros::shutdown();  // after the outcome: sim.launch ends with this node
     return o.unsafe ? 3 : 0;
   } catch (const std::exception& e) {
     std::cerr << "deck_sim: " << e.what() << std::endl;

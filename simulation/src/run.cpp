@@ -223,6 +223,7 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
       if (!dropped && !occluded) cam_queue.emplace_back(t + sc.faults.latency_s, std::move(f));
     }
     if (control.due(i)) {
+      if (opt.on_truth) opt.on_truth(truth);
       in.t_s = t;
       in.images.clear();
       in.ranges.clear();

@@ -12,7 +12,8 @@ from sensor_msgs.msg import Image, Range
 
 TOPICS = {"image": Image, "range": Range, "odometry": Odometry, "pad_detection": PadDetection,
           "pad_pose": PoseWithCovarianceStamped, "relative_height": RelativeHeight,
-          "setpoint": PoseStamped, "state": LandingStatus}
+          "setpoint": PoseStamped, "state": LandingStatus, "ground_truth/base_link": PoseStamped,
+          "ground_truth/pad": PoseStamped}
 
 
 def main():

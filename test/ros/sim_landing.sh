@@ -19,7 +19,8 @@ print("outcome:", {k: o[k] for k in ("landed", "unsafe", "touchdown_error_m", "t
 print("rates (Hz, sim time):", {k: round(v, 1) for k, v in r.items()})
 ok = o["landed"] and not o["unsafe"] and o["sim_time_s"] < 240
 for topic, want in (("image", 27), ("range", 27), ("odometry", 27), ("pad_detection", 27),
-                    ("relative_height", 27), ("setpoint", 27)):
+                    ("relative_height", 27), ("setpoint", 27), ("ground_truth/base_link", 27),
+                    ("ground_truth/pad", 27)):
     if r.get(topic, 0) < want:
         print(f"{topic}: {r.get(topic, 0):.1f} Hz, expected >= {want}")
         ok = False

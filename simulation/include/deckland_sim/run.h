@@ -4,6 +4,7 @@
 /// control rate, on one fixed-step clock; its outcome (ARCHITECTURE.md's outcome.json), trajectory
 /// CSV, camera frames and plots.
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -42,12 +43,17 @@ struct SafetyLimits {
   double max_touchdown_speed_mps = 1.0;  ///< |relative vertical velocity| at first contact
 };
 
+struct WorldTruth;  // world.h
+
 struct RunOptions {
   std::string out_dir;        ///< "" writes nothing
   bool write_trajectory = true;
   bool plots = true;          ///< run the matplotlib script (Debian's /usr/bin/python3)
   int save_frames = -1;       ///< camera frames saved as PNG (-1: the scenario's camera_sim.save_frames)
   SafetyLimits limits;
+  /// Called with the ground truth at every control step, before the pilot's step (for displays
+  /// and the ROS node's ground-truth topics; never passed to the pilot).
+  std::function<void(const WorldTruth&)> on_truth;
 };
 
 /// Fly one landing of `scenario` (its seed) with the pilot `make_pilot` builds.

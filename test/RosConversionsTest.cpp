@@ -27,6 +27,30 @@ TEST(RosConversions, OdometryTwistIsRotatedFromBodyToWorld) {
   EXPECT_NEAR(s.velocity_w.y(), 2.0, 1e-12);
 }
 
+TEST(RosConversions, VehicleStateAndRangeRoundTrip) {
+  deckland::VehicleState s;
+  s.stamp_s = 3.5;
+  s.position_w = {1, 2, 3};
+  s.velocity_w = {0.5, -0.2, 0.1};
+  s.q_wb = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, 0.1, 1).normalized()));
+  const nav_msgs::Odometry m = deckland_ros::toMsg(s, "map", "base_link");
+  EXPECT_EQ(m.child_frame_id, "base_link");
+  const deckland::VehicleState back = fromMsg(m);
+  EXPECT_NEAR(back.stamp_s, 3.5, 1e-9);
+  EXPECT_NEAR((back.velocity_w - s.velocity_w).norm(), 0.0, 1e-12);  // twist went through the body
+  EXPECT_NEAR((back.position_w - s.position_w).norm(), 0.0, 1e-12);
+  const deckland_ros::RangeReading r{2.0, 1.25, 0.02, 4.0};
+  const sensor_msgs::Range rm = deckland_ros::toMsg(r, "rangefinder", 0.26);
+  EXPECT_EQ(rm.radiation_type, sensor_msgs::Range::ULTRASOUND);
+  const deckland_ros::RangeReading rb = fromMsg(rm);
+  EXPECT_NEAR(rb.range_m, 1.25, 1e-6);
+  EXPECT_NEAR(rb.max_range_m, 4.0, 1e-6);
+  const std::uint8_t px[6] = {1, 2, 9, 3, 4, 9};  // 2x2 image with a padded stride of 3
+  const sensor_msgs::Image im = deckland_ros::toMsg(deckland::GrayImageView{px, 2, 2, 3}, 1.0, "cam");
+  EXPECT_EQ(im.step, 2u);
+  EXPECT_EQ(im.data, (std::vector<std::uint8_t>{1, 2, 3, 4}));
+}
+
 TEST(RosConversions, PadEstimateRoundTripsWithCovariance) {
   deckland::PadEstimate est;
   est.stamp_s = 7.25;

@@ -114,6 +114,47 @@ RangeReading fromMsg(const sensor_msgs::Range& msg) {
   return r;
 }
 
+sensor_msgs::Range toMsg(const RangeReading& reading, const std::string& frame,
+                         double field_of_view_rad) {
+  sensor_msgs::Range m;
+  m.header.stamp = toRosTime(reading.stamp_s);
+  m.header.frame_id = frame;
+  m.radiation_type = sensor_msgs::Range::ULTRASOUND;
+  m.field_of_view = static_cast<float>(field_of_view_rad);
+  m.min_range = static_cast<float>(reading.min_range_m);
+  m.max_range = static_cast<float>(reading.max_range_m);
+  m.range = static_cast<float>(reading.range_m);
+  return m;
+}
+
+sensor_msgs::Image toMsg(const deckland::GrayImageView& image, double stamp_s, const std::string& frame) {
+  sensor_msgs::Image m;
+  m.header.stamp = toRosTime(stamp_s);
+  m.header.frame_id = frame;
+  m.encoding = "mono8";
+  m.width = static_cast<unsigned>(image.width);
+  m.height = static_cast<unsigned>(image.height);
+  m.step = static_cast<unsigned>(image.width);
+  m.data.resize(static_cast<std::size_t>(image.width) * image.height);
+  for (int y = 0; y < image.height; ++y) {
+    std::copy_n(image.data + static_cast<std::size_t>(y) * image.stride, image.width,
+                m.data.begin() + static_cast<std::size_t>(y) * image.width);
+  }
+  return m;
+}
+
+nav_msgs::Odometry toMsg(const deckland::VehicleState& state, const std::string& world_frame,
+                         const std::string& base_frame) {
+  nav_msgs::Odometry m;
+  m.header.stamp = toRosTime(state.stamp_s);
+  m.header.frame_id = world_frame;
+  m.child_frame_id = base_frame;
+  m.pose.pose.position = tf2::toMsg(state.position_w);
+  m.pose.pose.orientation = tf2::toMsg(state.q_wb);
+  tf2::toMsg(state.q_wb.conjugate() * state.velocity_w, m.twist.twist.linear);  // body frame
+  return m;
+}
+
 deckland::VehicleState fromMsg(const nav_msgs::Odometry& msg) {
   deckland::VehicleState s;
   s.stamp_s = toSeconds(msg.header.stamp);

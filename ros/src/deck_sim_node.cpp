@@ -68,6 +68,7 @@ class RosBridgePilot : public deckland::sim::Pilot {
     detection_sub_ = nh_.subscribe("pad_detection", 10, &RosBridgePilot::onDetection, this);
     height_sub_ = nh_.subscribe("relative_height", 20, &RosBridgePilot::onHeight, this);
     camera_info_ = toMsg(ctx.camera, opt_.camera_frame);
+    cone_rad_ = ctx.scenario ? ctx.scenario->rangefinder.cone_deg * M_PI / 180.0 : 15.0 * M_PI / 180.0;
     setpoint_.position_w = Eigen::Vector3d::Constant(std::nan(""));
     wall_start_ = ros::WallTime::now();
   }
@@ -79,25 +80,15 @@ class RosBridgePilot : public deckland::sim::Pilot {
     clock_pub_.publish(clock);
 
     for (const auto& r : in.ranges) {
-      sensor_msgs::Range m;
+      sensor_msgs::Range m = toMsg(RangeReading{r.stamp_s, r.range_m, r.min_m, r.max_m},
+                                   opt_.range_frame, cone_rad_);
       m.header.stamp = rosTime(r.stamp_s);
-      m.header.frame_id = opt_.range_frame;
-      m.radiation_type = sensor_msgs::Range::ULTRASOUND;
-      m.field_of_view = static_cast<float>(15.0 * M_PI / 180.0);
-      m.min_range = static_cast<float>(r.min_m);
-      m.max_range = static_cast<float>(r.max_m);
-      m.range = static_cast<float>(r.range_m);
       range_pub_.publish(m);
     }
     for (const auto& f : in.images) {
-      sensor_msgs::Image m;
+      const deckland::GrayImageView view{f.image.data.data(), f.image.width, f.image.height, f.image.width};
+      sensor_msgs::Image m = toMsg(view, f.stamp_s, opt_.camera_frame);
       m.header.stamp = rosTime(f.stamp_s);
-      m.header.frame_id = opt_.camera_frame;
-      m.width = f.image.width;
-      m.height = f.image.height;
-      m.step = f.image.width;
-      m.encoding = "mono8";
-      m.data = f.image.data;
       camera_info_.header = m.header;
       info_pub_.publish(camera_info_);
       image_pub_.publish(m);
@@ -121,15 +112,11 @@ class RosBridgePilot : public deckland::sim::Pilot {
       ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.001));
     }
     // The odometry goes last: in lockstep it triggers the landing node's control step.
-    nav_msgs::Odometry odom;
+    nav_msgs::Odometry odom = toMsg(in.state, opt_.world_frame, opt_.base_frame);
     odom.header.stamp = rosTime(in.state.stamp_s);
-    odom.header.frame_id = opt_.world_frame;
-    odom.child_frame_id = opt_.base_frame;
     Eigen::Isometry3d wMb = Eigen::Isometry3d::Identity();
     wMb.linear() = in.state.q_wb.toRotationMatrix();
     wMb.translation() = in.state.position_w;
-    odom.pose.pose = tf2::toMsg(wMb);
-    tf2::toMsg(in.state.q_wb.conjugate() * in.state.velocity_w, odom.twist.twist.linear);  // body frame
     odom_pub_.publish(odom);
     geometry_msgs::TransformStamped t = tf2::eigenToTransform(wMb);
     t.header = odom.header;
@@ -191,6 +178,7 @@ class RosBridgePilot : public deckland::sim::Pilot {
   double last_detection_s_ = 0.0, last_height_s_ = 0.0;  ///< ROS time of their last output, s
   tf2_ros::TransformBroadcaster tf_;
   sensor_msgs::CameraInfo camera_info_;
+  double cone_rad_ = 0.0;  ///< the rangefinder's full beam angle, rad
   deckland::Setpoint setpoint_;
   double last_setpoint_s_ = 0.0;  ///< ROS time of the last setpoint, s
   bool cut_ = false;

@@ -52,10 +52,19 @@ struct RangeReading {
   double max_range_m = 0.0;
 };
 RangeReading fromMsg(const sensor_msgs::Range& msg);
+/// Inverse of fromMsg(Range): an ultrasonic reading in `frame` (x along the beam), full cone angle
+/// `field_of_view_rad`.
+sensor_msgs::Range toMsg(const RangeReading& reading, const std::string& frame, double field_of_view_rad);
+
+/// An 8-bit gray image as a mono8 message (copied) stamped `stamp_s` in `frame`.
+sensor_msgs::Image toMsg(const deckland::GrayImageView& image, double stamp_s, const std::string& frame);
 
 /// The autopilot's local pose and velocity. The twist is in `child_frame_id` (body) per the
 /// nav_msgs/Odometry convention and is rotated into the world frame.
 deckland::VehicleState fromMsg(const nav_msgs::Odometry& msg);
+/// Inverse of fromMsg(Odometry): pose in `world_frame`, twist rotated into `base_frame`.
+nav_msgs::Odometry toMsg(const deckland::VehicleState& state, const std::string& world_frame,
+                         const std::string& base_frame);
 
 /// cMp with its covariance, in the camera optical frame `camera_frame`. The covariance order is
 /// ROS's (x, y, z, rotation about x, y, z), which for small errors is deckland's [t; theta-u].

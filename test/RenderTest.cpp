@@ -23,7 +23,7 @@ std::map<int, Detected> detect(const GrayImage& img) {
   apriltag_detector_add_family(td, tf);
   td->quad_decimate = 1.0;
   td->nthreads = 1;
-  image_u8_t im{img.width, img.height, img.width, const_cast<uint8_t*>(img.data.data())};
+  image_u8_t im{img.width, img.height, img.width, const_cast<uint8_t*>(img.pixels.data())};
   zarray_t* dets = apriltag_detector_detect(td, &im);
   std::map<int, Detected> out;
   for (int i = 0; i < zarray_size(dets); ++i) {
@@ -124,10 +124,10 @@ TEST(RenderNoise, NoiseAndBlurChangeTheImageDeterministically) {
     Renderer noisy(cam, pad, o);
     b2 = noisy.render(wMc, wMd);
   }
-  EXPECT_EQ(b.data, b2.data);
+  EXPECT_EQ(b.pixels, b2.pixels);
   double diff = 0;
-  for (std::size_t i = 0; i < a.data.size(); ++i) diff += std::abs(int(a.data[i]) - int(b.data[i]));
-  EXPECT_GT(diff / a.data.size(), 2.0);
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) diff += std::abs(int(a.pixels[i]) - int(b.pixels[i]));
+  EXPECT_GT(diff / a.pixels.size(), 2.0);
   // Still a detectable pad.
   EXPECT_GE(detect(b).size(), 4u);
 }

@@ -86,8 +86,7 @@ class RosBridgePilot : public deckland::sim::Pilot {
       range_pub_.publish(m);
     }
     for (const auto& f : in.images) {
-      const deckland::GrayImageView view{f.image.data.data(), f.image.width, f.image.height, f.image.width};
-      sensor_msgs::Image m = toMsg(view, f.stamp_s, opt_.camera_frame);
+      sensor_msgs::Image m = toMsg(f.image.view(), f.stamp_s, opt_.camera_frame);
       m.header.stamp = rosTime(f.stamp_s);
       camera_info_.header = m.header;
       info_pub_.publish(camera_info_);

@@ -20,8 +20,7 @@ Setpoint LibraryPilot::step(const SensorFrame& in) {
   pipeline_->addVehicleState(in.state);
   for (const RangeReading& r : in.ranges) pipeline_->addRange(r.stamp_s, r.range_m);
   for (const CameraFrame& f : in.images) {
-    const GrayImageView view{f.image.data.data(), f.image.width, f.image.height, f.image.width};
-    pipeline_->addImage(view, f.stamp_s);
+    pipeline_->addImage(f.image.view(), f.stamp_s);
   }
   if (in.announced_pad && in.announced_pad->stamp_s > last_gps_stamp_s_) {
     pipeline_->setApproximatePad(in.announced_pad->position_w);

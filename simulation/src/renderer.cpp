@@ -240,19 +240,22 @@ GrayImage Renderer::render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d
   glDisable(GL_LIGHTING);
   glFinish();
   // Distortion: sample the ideal canvas (grey scene: R = G = B) where each real pixel looks.
-  GrayImage out;
-  out.width = camera_.width_px;
-  out.height = camera_.height_px;
-  out.data.resize(static_cast<std::size_t>(out.width) * out.height);
-  const std::uint8_t* src = g.rgba.data();
+  GrayImage out(camera_.width_px, camera_.height_px);
+  // Raw restrict pointers: through std::vector the compiler must assume that each byte stored may
+  // alias the tables, and reloads their addresses at every pixel.
+  const std::uint8_t* __restrict src = g.rgba.data();
+  const std::int32_t* __restrict offset = g.offset.data();
+  const std::array<std::uint16_t, 4>* __restrict weight = g.weight.data();
+  std::uint8_t* __restrict dst = out.pixels.data();
   const std::int32_t down = -4 * g.width;  // one image row down in OSMesa's bottom-up buffer
-  for (std::size_t i = 0; i < out.data.size(); ++i) {
-    const std::uint8_t* p = src + g.offset[i];
-    const auto& w = g.weight[i];
-    out.data[i] = static_cast<std::uint8_t>((w[0] * p[0] + w[1] * p[4] + w[2] * p[down] + w[3] * p[down + 4] + 128) >> 8);
+  const std::size_t n_px = out.pixels.size();
+  for (std::size_t i = 0; i < n_px; ++i) {
+    const std::uint8_t* p = src + offset[i];
+    const std::array<std::uint16_t, 4>& w = weight[i];
+    dst[i] = static_cast<std::uint8_t>((w[0] * p[0] + w[1] * p[4] + w[2] * p[down] + w[3] * p[down + 4] + 128) >> 8);
   }
   if (opt_.blur_sigma_px <= 0 && opt_.noise_std <= 0) return out;
-  std::vector<float> fimg(out.data.begin(), out.data.end());
+  std::vector<float> fimg(out.pixels.begin(), out.pixels.end());
   if (opt_.blur_sigma_px > 0) {  // separable Gaussian
     const int rad = static_cast<int>(std::ceil(3 * opt_.blur_sigma_px));
     std::vector<float> k(2 * rad + 1);
@@ -278,7 +281,7 @@ GrayImage Renderer::render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d
   const float ns = static_cast<float>(opt_.noise_std);
   for (std::size_t i = 0; i < fimg.size(); ++i) {
     const float x = fimg[i] + (ns > 0 ? ns * n01(rng_) : 0.0f);
-    out.data[i] = static_cast<std::uint8_t>(std::clamp(x + 0.5f, 0.0f, 255.0f));
+    out.pixels[i] = static_cast<std::uint8_t>(std::clamp(x + 0.5f, 0.0f, 255.0f));
   }
   return out;
 }
@@ -298,7 +301,7 @@ void writePng(const std::string& path, const GrayImage& img) {
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   for (int r = 0; r < img.height; ++r)
-    png_write_row(png, const_cast<png_bytep>(img.data.data() + static_cast<std::size_t>(r) * img.width));
+    png_write_row(png, const_cast<png_bytep>(img.pixels.data() + static_cast<std::size_t>(r) * img.width));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   std::fclose(fp);

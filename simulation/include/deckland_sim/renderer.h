@@ -20,16 +20,10 @@
 #include <vector>
 
 #include "deckland/camera_model.h"
+#include "deckland/image.h"
 #include "deckland/pad_layout.h"
 
 namespace deckland::sim {
-
-/// An 8-bit grey image, row-major, row 0 on top.
-struct GrayImage {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> data;
-  std::uint8_t at(int u, int v) const { return data[static_cast<std::size_t>(v) * width + u]; }
-};
 
 struct RenderOptions {
   Eigen::Vector2d deck_size_m{4.0, 3.0};  ///< grey deck around the pad
@@ -45,7 +39,7 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  /// The frame seen by a camera at wMc (camera_optical in the world) with the deck at wMd.
+  /// The frame (deckland::GrayImage, row 0 on top) seen by a camera at wMc (camera_optical in the world) with the deck at wMd.
   GrayImage render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d& wMd);
 
   const CameraModel& camera() const { return camera_; }

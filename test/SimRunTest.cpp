@@ -92,6 +92,11 @@ TEST(SimRunTest, ShortLandingOutcomeAgreesWithTheGroundTruthTrajectory) {
   for (const auto& kv : o.states) sum += kv.second;
   EXPECT_NEAR(sum, o.sim_time_s, 0.1);
   EXPECT_GT(o.states.at("descending"), 0.0);
+  // How the run ended, from the ground truth: resting on the deck where it touched down.
+  EXPECT_FALSE(o.final_state.empty());
+  EXPECT_EQ(j["final_state"].get<std::string>(), o.final_state);
+  EXPECT_NEAR(o.final_height_above_deck_m, 0.0, 0.05);
+  EXPECT_NEAR(o.final_distance_from_pad_m, *o.touchdown_error_m, 0.05);
   // Camera frames saved on the way down.
   int pngs = 0;
   for (const auto& e : fs::directory_iterator(out)) pngs += e.path().extension() == ".png";
@@ -190,4 +195,8 @@ TEST(SimRunTest, FaultsReachThePilot) {
   EXPECT_GE(seen->max_age, 0.1 - 1e-9);
   EXPECT_LT(seen->max_age, 0.1 + 1.0 / 30 + 1e-6);
   EXPECT_GT(seen->max_echo, 0.3 * seen->ranges);
+  // It never left the hover it started in, well above the deck.
+  EXPECT_EQ(o.end_reason, "time_limit");
+  EXPECT_EQ(o.final_state, "initialization");
+  EXPECT_GT(o.final_height_above_deck_m, 0.2);
 }

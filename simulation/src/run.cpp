@@ -97,6 +97,9 @@ std::string outcomeJson(const Outcome& o) {
   j["seed"] = o.seed;
   j["scenario"] = o.scenario;
   j["end_reason"] = o.end_reason;
+  j["final_state"] = o.final_state;
+  j["final_height_above_deck_m"] = o.final_height_above_deck_m;
+  j["final_distance_from_pad_m"] = o.final_distance_from_pad_m;
   j["problems"] = o.problems;
   j["touchdown_time_s"] = optNum(o.touchdown_time_s);
   j["landing_start_s"] = o.landing_start_s;
@@ -276,6 +279,13 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
     }
   }
   out.sim_time_s = world.time();
+  out.final_state = state;
+  {
+    const WorldTruth end_truth = world.truth();
+    const Eigen::Vector3d pd = end_truth.deck.wMd.inverse() * end_truth.quad.position_w;  // body in the deck frame
+    out.final_height_above_deck_m = pd.z() - QuadGeometry::kGearDepth_m;
+    out.final_distance_from_pad_m = pd.head<2>().norm();
+  }
   const ContactReport& c = world.contacts();
   out.touched_deck = c.touched_deck;
   out.contact_error_m = c.touchdown_error_m;

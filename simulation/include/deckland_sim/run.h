@@ -28,6 +28,11 @@ struct Outcome {
   std::map<std::string, double> states;  ///< seconds in each state
   double sim_time_s = 0, wall_time_s = 0;
   std::string end_reason;  ///< landed, unsafe, time_limit
+  std::string final_state;  ///< the pilot's state at the end of the run
+  /// Ground truth at the end of the run: the landing gear's height above the deck surface (m) and
+  /// the body's horizontal distance from the pad centre (m); with final_state, how a run that did
+  /// not land ended (holding high above the deck, hovering, ...).
+  double final_height_above_deck_m = 0, final_distance_from_pad_m = 0;
   std::vector<std::string> problems;  ///< why it is unsafe
   // First contact with the deck, whether or not the landing succeeded.
   bool touched_deck = false;

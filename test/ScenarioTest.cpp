@@ -68,7 +68,8 @@ TEST(ScenarioTest, ReadsEveryContractKey) {
       "camera_rate_hz: 20\n"
       "rangefinder: {rate_hz: 25, noise_m: 0.02, min_m: 0.03, max_m: 3.5, spike_prob: 0.1,"
       " dropout_prob: 0.2}\nquad: {start: [1, 2, 0]}\n"
-      "faults: {camera_drop_prob: 0.3, occlusions_s: [[1, 2], [5, 6]], latency_s: 0.1, gust_mps: 2}\n",
+      "faults: {camera_drop_prob: 0.3, occlusions_s: [[1, 2], [5, 6]], range_dropouts_s: [[3, 4]],"
+      " latency_s: 0.1, gust_mps: 2}\n",
       cfg());
   EXPECT_EQ(s.seed, 7u);
   EXPECT_DOUBLE_EQ(s.sea.band_radps[1], 1.2);
@@ -78,6 +79,8 @@ TEST(ScenarioTest, ReadsEveryContractKey) {
   EXPECT_DOUBLE_EQ(s.rangefinder.dropout_prob, 0.2);
   ASSERT_EQ(s.faults.occlusions_s.size(), 2u);
   EXPECT_DOUBLE_EQ(s.faults.occlusions_s[1][0], 5);
+  ASSERT_EQ(s.faults.range_dropouts_s.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.faults.range_dropouts_s[0][1], 4);
 }
 
 TEST(ScenarioTest, UnknownKeyIsRefusedWithKeyAndLine) {
@@ -98,6 +101,8 @@ TEST(ScenarioTest, OutOfRangeIsRefused) {
   EXPECT_EQ(errorOf("sea: {band_radps: [1.3, 0.4]}\n").field(), "sea.band_radps");
   EXPECT_EQ(errorOf("\n\ntime_limit_s: -1\n").line(), 3);
   EXPECT_EQ(errorOf("faults: {occlusions_s: [[5, 1]]}\n").field(), "faults.occlusions_s[0]");
+  EXPECT_EQ(errorOf("faults: {range_dropouts_s: [[1, 2], [3]]}\n").field(), "faults.range_dropouts_s[1]");
+  EXPECT_EQ(errorOf("faults: {range_dropouts_s: 2}\n").field(), "faults.range_dropouts_s");
   EXPECT_EQ(errorOf("state_estimate: {model: sonar}\n").field(), "state_estimate.model");
 }
 

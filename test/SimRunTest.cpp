@@ -158,7 +158,7 @@ TEST(SimRunTest, MotorCutHighAboveTheDeckIsUnsafe) {
 
 TEST(SimRunTest, FaultsReachThePilot) {
   struct Counts {
-    int images = 0, ranges = 0, occluded_images = 0, max_echo = 0;
+    int images = 0, ranges = 0, occluded_images = 0, max_echo = 0, in_dropout = 0, echo_in_dropout = 0;
     double max_age = 0;
   };
   struct CountingPilot : Pilot {
@@ -174,6 +174,10 @@ TEST(SimRunTest, FaultsReachThePilot) {
       for (const auto& r : in.ranges) {
         ++c.ranges;
         c.max_echo += r.range_m == r.max_m;
+        if (r.stamp_s >= 3.0 && r.stamp_s < 4.0) {
+          ++c.in_dropout;
+          c.echo_in_dropout += r.range_m != r.max_m;
+        }
       }
       deckland::Setpoint sp;
       sp.position_w = in.state.position_w;
@@ -183,8 +187,8 @@ TEST(SimRunTest, FaultsReachThePilot) {
     int aborts() const override { return 0; }
   };
   const Scenario sc = test::scenarioFromText(
-      "time_limit_s: 5\nfaults: {camera_drop_prob: 0.5, occlusions_s: [[2.0, 3.0]], latency_s: 0.1}\n"
-      "rangefinder: {dropout_prob: 0.5}\nquad: {start: [0.0, 0.0, 1.0]}\n",
+      "time_limit_s: 5\nfaults:\n  camera_drop_prob: 0.5\n  occlusions_s: [[2.0, 3.0]]\n  latency_s: 0.1\n"
+      "  range_dropouts_s: [[3.0, 4.0]]\nrangefinder: {dropout_prob: 0.5}\nquad: {start: [0.0, 0.0, 1.0]}\n",
       cfg());
   auto seen = std::make_shared<Counts>();
   RunOptions ro;  // no output folder: writes nothing
@@ -195,6 +199,8 @@ TEST(SimRunTest, FaultsReachThePilot) {
   EXPECT_GE(seen->max_age, 0.1 - 1e-9);
   EXPECT_LT(seen->max_age, 0.1 + 1.0 / 30 + 1e-6);
   EXPECT_GT(seen->max_echo, 0.3 * seen->ranges);
+  EXPECT_GE(seen->in_dropout, 25);  // 30 Hz for 1 s
+  EXPECT_EQ(seen->echo_in_dropout, 0);
   // It never left the hover it started in, well above the deck.
   EXPECT_EQ(o.end_reason, "time_limit");
   EXPECT_EQ(o.final_state, "initialization");

@@ -202,7 +202,9 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
     if (state_tick.due(i)) in.state = estimator.measure(t, truth.quad);
     if (gps_tick.due(i)) last_gps = gps.measure(t, truth.deck);
     if (range_tick.due(i)) {
-      const RangeReading r = rangefinder.measure(t, wMb, cast);
+      RangeReading r = rangefinder.measure(t, wMb, cast);
+      for (const auto& w : sc.faults.range_dropouts_s)
+        if (t >= w[0] && t < w[1]) r.range_m = rangefinder.noEchoValue();
       last_range = r.range_m;
       range_queue.emplace_back(t + sc.faults.latency_s, r);
     }

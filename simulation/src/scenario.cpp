@@ -181,18 +181,21 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& dir,
     FieldReader m = r.map("faults");
     FaultsConfig& c = s.faults;
     c.camera_drop_prob = num(m, "camera_drop_prob", c.camera_drop_prob, 0, 1, "a probability");
-    YAML::Node occ = m.optional("occlusions_s");
-    if (occ && !occ.IsNull()) {
-      if (!occ.IsSequence()) m.fail("occlusions_s", "expected a list of [t0, t1] windows, s");
-      for (std::size_t i = 0; i < occ.size(); ++i) {
-        const std::string f = m.fieldPath("occlusions_s") + "[" + std::to_string(i) + "]";
-        const YAML::Node w = occ[i];
+    auto windows = [&m](const char* key, std::vector<std::array<double, 2>>* out) {
+      YAML::Node list = m.optional(key);
+      if (!list || list.IsNull()) return;
+      if (!list.IsSequence()) m.fail(key, "expected a list of [t0, t1] windows, s");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string f = m.fieldPath(key) + "[" + std::to_string(i) + "]";
+        const YAML::Node w = list[i];
         if (!w.IsSequence() || w.size() != 2) m.failAt(w, f, "expected [t0, t1], s");
         const double t0 = m.toNumber(w[0], f, "seconds"), t1 = m.toNumber(w[1], f, "seconds");
         if (!(t0 >= 0 && t1 > t0)) m.failAt(w, f, "expected 0 <= t0 < t1");
-        c.occlusions_s.push_back({t0, t1});
+        out->push_back({t0, t1});
       }
-    }
+    };
+    windows("occlusions_s", &c.occlusions_s);
+    windows("range_dropouts_s", &c.range_dropouts_s);
     c.latency_s = num(m, "latency_s", c.latency_s, 0, 2, "s");
     c.gust_mps = num(m, "gust_mps", c.gust_mps, 0, 20, "m/s");
     c.wind_mps = vec2(m, "wind_mps", c.wind_mps, "[x, y] m/s");

@@ -96,6 +96,8 @@ struct QuadConfig {
 struct FaultsConfig {
   double camera_drop_prob = 0.0;                   ///< probability a frame is lost, [0, 1]
   std::vector<std::array<double, 2>> occlusions_s;  ///< [[t0, t1], ...], s: no image reaches the pilot
+  /// [[t0, t1], ...], s: the rangefinder hears no echo (reads its `no_echo` value) in these windows
+  std::vector<std::array<double, 2>> range_dropouts_s;
   double latency_s = 0.0;                          ///< delay of camera and rangefinder data, s, [0, 2]
   double gust_mps = 0.0;                           ///< 1-sigma of gusts around the wind, m/s, [0, 20]
   Eigen::Vector2d wind_mps{0.0, 0.0};              ///< steady wind at the quad, m/s (map x, y)

@@ -17,6 +17,11 @@ if(DECKLAND_WITH_SIM)
   target_link_libraries(sim_realtime_bench PRIVATE deckland_sim_core CLI11::CLI11)
   target_compile_options(sim_realtime_bench PRIVATE -Wall -Wextra)
   set_target_properties(sim_realtime_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  # Per-stage cost of a closed-loop landing against the bare AprilTag detector (docs/perf.md).
+  add_executable(stage_bench stage_bench.cpp)
+  target_link_libraries(stage_bench PRIVATE deckland_sim_core apriltag::apriltag CLI11::CLI11)
+  target_compile_options(stage_bench PRIVATE -Wall -Wextra)
+  set_target_properties(stage_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endif()
 
 # Perception: pipeline cost against bare libapriltag, accuracy sweep of both pad-centre methods.

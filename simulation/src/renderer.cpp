@@ -26,6 +26,7 @@ struct Renderer::Gl {
   std::vector<std::int32_t> offset;
   std::vector<std::array<std::uint16_t, 4>> weight;
   std::vector<GLuint> tag_tex;
+  std::vector<float> sea_xyz, sea_rgb;  // the sea grid of the current frame (vertex arrays)
 };
 
 namespace {
@@ -180,18 +181,26 @@ GrayImage Renderer::render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d
     h ^= h >> 32;
     return static_cast<float>(0.22 + 0.14 * static_cast<double>(h & 0xFFFF) / 65535.0);
   };
-  glBegin(GL_QUADS);
-  glNormal3d(0, 0, 1);
+  // One vertex array for the whole grid (immediate mode cost about 0.1 us per call, 4600 calls).
+  g.sea_xyz.clear();
+  g.sea_rgb.clear();
   for (long i = ix0; i < ix0 + n_cells; ++i)
     for (long j = iy0; j < iy0 + n_cells; ++j) {
       const long ci[4] = {i, i + 1, i + 1, i}, cj[4] = {j, j, j + 1, j + 1};
       for (int k = 0; k < 4; ++k) {
         const float gr = swell(ci[k], cj[k]);
-        glColor3f(gr, gr, gr);
-        glVertex3d(ci[k] * cell, cj[k] * cell, 0.0);
+        g.sea_rgb.insert(g.sea_rgb.end(), {gr, gr, gr});
+        g.sea_xyz.insert(g.sea_xyz.end(), {static_cast<float>(ci[k] * cell), static_cast<float>(cj[k] * cell), 0.0f});
       }
     }
-  glEnd();
+  glNormal3d(0, 0, 1);
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_COLOR_ARRAY);
+  glVertexPointer(3, GL_FLOAT, 0, g.sea_xyz.data());
+  glColorPointer(3, GL_FLOAT, 0, g.sea_rgb.data());
+  glDrawArrays(GL_QUADS, 0, static_cast<GLsizei>(g.sea_xyz.size() / 3));
+  glDisableClientState(GL_COLOR_ARRAY);
+  glDisableClientState(GL_VERTEX_ARRAY);
   {  // beyond the grid, out to the horizon: flat
     const double R = 500.0, x0 = ix0 * cell, y0 = iy0 * cell, x1 = x0 + n_cells * cell, y1 = y0 + n_cells * cell;
     glColor3f(0.29f, 0.29f, 0.29f);

@@ -1,0 +1,192 @@
+// stage_bench: the cost of each stage of a closed-loop landing, as ratios to the bare AprilTag
+// detector on the same frames.
+//
+//   stage_bench --scenario S.yaml [--seeds N]
+//
+// Flies N landings of the scenario with the library's pipeline (as LibraryPilot does) and times,
+// with the thread's CPU clock, each call the pilot makes:
+//   perception   LandingPipeline::addImage(): ViSP AprilTag detection, per-tag poses, pad fusion
+//   range        LandingPipeline::addRange(): the range filter of eq. (2)
+//   state        LandingPipeline::addVehicleState()
+//   guidance     LandingPipeline::step(): pad in the world, the state machine, the laws, the mission
+// and, on every frame the pilot receives, the bare libapriltag detector (tag36h11, the same
+// decimation, one thread, as ViSP configures it): the baseline. Then, from the ground truth the
+// runs recorded (RunOptions::on_truth, never given to the pilot), it times the simulator's own
+// stages on the same states: rendering a frame (OSMesa + distortion remap) and one physics step
+// (Bullet world, autopilot model, contacts) with a hover setpoint.
+// Prints microseconds per call, calls per simulated second, and each stage's cost per simulated
+// second as a ratio to the bare detector's.
+#include <CLI/CLI.hpp>
+#include <apriltag/apriltag.h>
+#include <apriltag/tag36h11.h>
+
+#include <time.h>
+
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "deckland/guidance/mission.h"
+#include "deckland/landing_pipeline.h"
+#include "deckland_sim/pilot.h"
+#include "deckland_sim/renderer.h"
+#include "deckland_sim/run.h"
+#include "deckland_sim/scenario.h"
+#include "deckland_sim/sea.h"
+#include "deckland_sim/world.h"
+
+using namespace deckland;
+using namespace deckland::sim;
+
+namespace {
+
+double threadCpuS() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+struct Stage {
+  const char* name;
+  double cpu_s = 0;
+  long calls = 0;
+};
+
+struct Stages {
+  Stage perception{"perception (addImage)"}, range{"range filter (addRange)"},
+      state{"state input (addVehicleState)"}, guidance{"guidance (step)"}, bare{"bare AprilTag detector"},
+      render{"rendering a frame"}, physics{"physics step"};
+};
+
+template <class F>
+void timed(Stage& s, F&& f) {
+  const double t0 = threadCpuS();
+  f();
+  s.cpu_s += threadCpuS() - t0;
+  ++s.calls;
+}
+
+class TimingPilot : public Pilot {
+ public:
+  TimingPilot(const PilotContext& ctx, Stages* st, double decimation) : st_(st) {
+    LandingPipelineConfig config;
+    config.bMc = ctx.bMc;
+    config.perception.detector.decimation = decimation;
+    pipeline_ = std::make_unique<LandingPipeline>(ctx.pad, ctx.camera, loadMission(ctx.scenario->mission), config);
+    family_ = tag36h11_create();
+    td_ = apriltag_detector_create();
+    apriltag_detector_add_family_bits(td_, family_, 2);
+    td_->quad_decimate = static_cast<float>(decimation);
+    td_->nthreads = 1;
+    td_->refine_edges = 1;
+    td_->decode_sharpening = 0.25;
+  }
+  ~TimingPilot() override {
+    apriltag_detector_destroy(td_);
+    tag36h11_destroy(family_);
+  }
+  Setpoint step(const SensorFrame& in) override {
+    timed(st_->state, [&] { pipeline_->addVehicleState(in.state); });
+    for (const RangeReading& r : in.ranges) timed(st_->range, [&] { pipeline_->addRange(r.stamp_s, r.range_m); });
+    for (const CameraFrame& f : in.images) {
+      timed(st_->perception, [&] { pipeline_->addImage(f.image.view(), f.stamp_s); });
+      image_u8_t im{f.image.width, f.image.height, f.image.width, const_cast<std::uint8_t*>(f.image.pixels.data())};
+      timed(st_->bare, [&] { apriltag_detections_destroy(apriltag_detector_detect(td_, &im)); });
+    }
+    if (in.announced_pad) pipeline_->setApproximatePad(in.announced_pad->position_w);
+    std::optional<MissionOutput> out;
+    timed(st_->guidance, [&] { out = pipeline_->step(in.t_s); });
+    if (out) {
+      last_ = out->setpoint;
+      state_ = out->phase;
+    } else if (last_.stamp_s == 0) {
+      last_.position_w = in.state.position_w;
+    }
+    return last_;
+  }
+  std::string stateName() const override { return state_; }
+  int aborts() const override { return 0; }
+
+ private:
+  Stages* st_;
+  std::unique_ptr<LandingPipeline> pipeline_;
+  apriltag_family_t* family_;
+  apriltag_detector_t* td_;
+  Setpoint last_;
+  std::string state_ = "initialization";
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"per-stage cost of a closed-loop landing"};
+  std::string scenario;
+  int seeds = 2;
+  app.add_option("--scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
+  app.add_option("--seeds", seeds, "seeds 1..N")->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  const Scenario base = loadScenario(scenario);
+  const double decimation = PerceptionConfig{}.detector.decimation;
+  Stages st;
+  double sim_s = 0;
+  int landed = 0;
+  std::vector<WorldTruth> truths;
+  for (int s = 1; s <= seeds; ++s) {
+    Scenario sc = base;
+    sc.seed = s;
+    RunOptions ro;
+    ro.on_truth = [&](const WorldTruth& t) { truths.push_back(t); };
+    const Outcome o = runLanding(
+        sc, [&](const PilotContext& c) { return std::make_unique<TimingPilot>(c, &st, decimation); }, ro);
+    sim_s += o.sim_time_s;
+    landed += o.landed;
+  }
+  // The simulator's stages on the recorded states: one frame per control step recorded, at most 1000.
+  {
+    const PadLayout pad = loadPadLayout(base.pad);
+    const CameraModel cam = loadCameraModel(base.camera);
+    RenderOptions ro;
+    Renderer renderer(cam, pad, ro);
+    Eigen::Isometry3d bMc = Eigen::Isometry3d::Identity();
+    bMc.linear().col(0) = Eigen::Vector3d(0, -1, 0);
+    bMc.linear().col(1) = Eigen::Vector3d(-1, 0, 0);
+    bMc.linear().col(2) = Eigen::Vector3d(0, 0, -1);
+    bMc.translation() = base.camera_sim.position_b;
+    const std::size_t stride = std::max<std::size_t>(1, truths.size() / 1000);
+    long checksum = 0;
+    for (std::size_t i = 0; i < truths.size(); i += stride) {
+      Eigen::Isometry3d wMb = Eigen::Isometry3d::Identity();
+      wMb.linear() = truths[i].quad.q_wb.toRotationMatrix();
+      wMb.translation() = truths[i].quad.position_w;
+      GrayImage img;
+      timed(st.render, [&] { img = renderer.render(wMb * bMc, truths[i].deck.wMd); });
+      checksum += img.pixels[img.pixels.size() / 2];
+    }
+    SeaMotion sea(base.sea, base.vessel, base.time_limit_s + 10, 1);
+    World world(base, sea, pad.size_m / 2);
+    Setpoint hover;
+    hover.position_w = base.quad.start + Eigen::Vector3d(0, 0, 3);
+    const int steps = static_cast<int>(20.0 * base.physics_rate_hz);
+    for (int i = 0; i < steps; ++i) timed(st.physics, [&] { world.step(hover); });
+    std::printf("(render checksum %ld)\n", checksum);
+  }
+  std::printf("scenario %s, seeds 1-%d (%d landed), %.1f s simulated, camera %.0f Hz, physics %.0f Hz, control %.0f Hz\n",
+              scenario.c_str(), seeds, landed, sim_s, base.camera_sim.rate_hz, base.physics_rate_hz, base.control_rate_hz);
+  // Calls per simulated second: the pilot's stages as counted; rendering at the camera rate,
+  // physics at the physics rate.
+  const double bare_per_s = st.bare.cpu_s / sim_s;
+  std::printf("%-32s %12s %14s %16s %12s\n", "stage", "us per call", "calls per sim s", "cpu ms per sim s", "vs bare det");
+  auto print = [&](const Stage& s, double calls_per_s) {
+    const double us = s.calls ? 1e6 * s.cpu_s / s.calls : 0.0;
+    const double per_s = us * 1e-6 * calls_per_s;
+    std::printf("%-32s %12.1f %14.1f %16.3f %12.3f\n", s.name, us, calls_per_s, per_s * 1e3, per_s / bare_per_s);
+  };
+  print(st.bare, st.bare.calls / sim_s);
+  print(st.perception, st.perception.calls / sim_s);
+  print(st.range, st.range.calls / sim_s);
+  print(st.state, st.state.calls / sim_s);
+  print(st.guidance, st.guidance.calls / sim_s);
+  print(st.render, base.camera_sim.rate_hz);
+  print(st.physics, base.physics_rate_hz);
+  return 0;
+}

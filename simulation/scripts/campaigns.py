@@ -1,0 +1,286 @@
+#!/usr/bin/python3
+"""Campaign sets of deckland_sim and their report (tables for docs/results.md, plots).
+
+    campaigns.py run SET --out ROOT [--seeds A-B] [--jobs J] [--sim PATH] [--only NAME,...]
+    campaigns.py report ROOT [--figures DIR]
+
+SET is one of:
+  scenarios   every shipped scenario (config/scenarios/*.yaml) with the package's defaults
+  sea         the sea-state sweep: paper.yaml with 0.25 m to 1.5 m of peak-to-peak heave, roll and
+              pitch amplitudes growing with it up to 10 deg
+  faults      paper.yaml with each fault of issue 6 alone, and all of them together
+  compare     paper.yaml and rough.yaml flown four ways on the same seeds: joint pose or the
+              paper's area-weighted fusion, PI law or PBVS look-and-move
+
+Every campaign of a set is `deckland_sim --scenario S --seeds A-B --jobs J --out ROOT/NAME --resume`:
+an interrupted set keeps its finished runs, and running it again finishes it. The variant scenarios
+are written to ROOT/scenarios/ (a shipped scenario plus the overrides below, paths made absolute), so
+each campaign can be rerun alone with the command printed for it.
+
+`report` reads every ROOT/*/summary.json and the runs' outcome.json files and prints markdown tables
+(per campaign: landed, unsafe, aborts, time to land, touchdown distance, |relative vertical velocity|
+and deck tilt percentiles, and how the runs that did not land ended); with --figures it also writes
+histograms of the touchdown figures and, for the sea set, success against heave.
+
+Needs Debian's python3 (yaml, numpy, matplotlib).
+"""
+import argparse
+import copy
+import glob
+import json
+import os
+import subprocess
+import sys
+
+import yaml
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE = os.path.dirname(os.path.dirname(HERE))
+SCENARIOS = os.path.join(SOURCE, "config", "scenarios")
+
+# Sea-state sweep: heave peak to peak (m) and roll = pitch amplitude (deg), 10 deg at 1.5 m. The deck
+# is raised with the heave so that its lowest point stays 0.25 m above the water plane.
+SEA = [(h, round(10.0 * h / 1.5, 2)) for h in (0.25, 0.5, 0.75, 1.0, 1.25, 1.5)]
+
+# Each fault of issue 6 alone, on paper.yaml. On the paper's sea and mission, compensation runs from
+# about 20.3 s to 22.7 s and the final descent (state landing) from 22.7 s to touchdown at 27 s.
+FAULTS = {
+    "spikes_5pct": {"rangefinder": {"spike_prob": 0.05}},
+    "zero_readings_5pct": {"rangefinder": {"dropout_prob": 0.05, "no_echo": "zero"}},
+    "max_readings_5pct": {"rangefinder": {"dropout_prob": 0.05, "no_echo": "max"}},
+    "range_dropouts_1s": {"faults": {"range_dropouts_s": [[18.0, 19.0], [21.0, 22.0], [24.0, 25.0]]}},
+    "camera_drops_20pct": {"faults": {"camera_drop_prob": 0.2}},
+    "occlusion_2s_compensation": {"faults": {"occlusions_s": [[20.5, 22.5]]}},
+    "latency_150ms": {"faults": {"latency_s": 0.15}},
+    "gusts_3mps": {"faults": {"gust_mps": 3.0}},
+    "pad_5m_off": {"vessel": {"pad_offset_m": [3.0, 4.0]}},
+}
+FAULTS["all_together"] = {
+    "rangefinder": {"spike_prob": 0.05, "dropout_prob": 0.05},
+    "faults": {"range_dropouts_s": [[24.0, 25.0]], "camera_drop_prob": 0.2, "occlusions_s": [[20.5, 22.5]],
+               "latency_s": 0.15, "gust_mps": 3.0},
+    "vessel": {"pad_offset_m": [3.0, 4.0]},
+}
+
+# Side-by-side comparisons: (name suffix, perception overrides, landing overrides).
+METHODS = [
+    ("joint_pi", None, None),
+    ("area_pi", {"estimator": {"method": "area_weighted"}}, None),
+    ("joint_pbvs", None, {"landing": {"horizontal_law": "pbvs"}}),
+    ("area_pbvs", {"estimator": {"method": "area_weighted"}}, {"landing": {"horizontal_law": "pbvs"}}),
+]
+
+
+def merge(base, over):
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def load_scenario(name):
+    path = os.path.join(SCENARIOS, name + ".yaml")
+    with open(path) as f:
+        sc = yaml.safe_load(f) or {}
+    for key in ("pad", "camera", "mission"):  # absolute, so that the variant can live anywhere
+        if key in sc:
+            sc[key] = os.path.normpath(os.path.join(SCENARIOS, sc[key]))
+    return sc
+
+
+def write_yaml(path, data, header):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        f.write("# " + header + "\n")
+        yaml.safe_dump(data, f, default_flow_style=None, sort_keys=False)
+    return path
+
+
+def campaigns(kind, root):
+    """[(name, scenario path, extra deckland_sim args)] of a set; writes the variant files."""
+    out = []
+    if kind == "scenarios":
+        for path in sorted(glob.glob(os.path.join(SCENARIOS, "*.yaml"))):
+            out.append((os.path.splitext(os.path.basename(path))[0], path, []))
+    elif kind == "sea":
+        base = load_scenario("paper")
+        for h, amp in SEA:
+            sc = merge(base, {"sea": {"heave_peak_to_peak_m": h, "roll_amplitude_deg": amp,
+                                      "pitch_amplitude_deg": amp},
+                              "vessel": {"deck_height_m": max(0.5, 0.25 + h / 2)}})
+            name = "sea_h%.2f" % h
+            out.append((name, write_yaml(os.path.join(root, "scenarios", name + ".yaml"), sc,
+                                         "sea sweep: paper.yaml with %.2f m peak to peak, %.2f deg" % (h, amp)), []))
+    elif kind == "faults":
+        base = load_scenario("paper")
+        for name, over in FAULTS.items():
+            out.append(("fault_" + name, write_yaml(os.path.join(root, "scenarios", "fault_" + name + ".yaml"),
+                                                    merge(base, over), "fault sweep: paper.yaml + " + json.dumps(over)), []))
+    elif kind == "compare":
+        for scen in ("paper", "rough"):
+            for suffix, perc, land in METHODS:
+                args = []
+                if perc:
+                    args += ["--perception-config", write_config(root, "perception_" + suffix, "perception.yaml", perc)]
+                if land:
+                    args += ["--landing-config", write_config(root, "landing_" + suffix, "landing.yaml", land)]
+                out.append(("%s_%s" % (scen, suffix), os.path.join(SCENARIOS, scen + ".yaml"), args))
+    else:
+        raise SystemExit("unknown set %r (scenarios, sea, faults, compare)" % kind)
+    return out
+
+
+def write_config(root, name, shipped, over):
+    with open(os.path.join(SOURCE, "config", shipped)) as f:
+        cfg = yaml.safe_load(f)
+    return write_yaml(os.path.join(root, "configs", name + ".yaml"), merge(cfg, over),
+                      "config/%s + %s" % (shipped, json.dumps(over)))
+
+
+def cmd_run(a):
+    root = os.path.abspath(a.out)
+    todo = campaigns(a.set, root)
+    if a.only:
+        keep = set(a.only.split(","))
+        todo = [c for c in todo if c[0] in keep]
+    for name, scenario, extra in todo:
+        cmd = [a.sim, "--scenario", scenario, "--seeds", a.seeds, "--jobs", str(a.jobs),
+               "--out", os.path.join(root, name), "--resume"] + extra
+        print("$ " + " ".join(cmd), flush=True)
+        r = subprocess.run(cmd)
+        if r.returncode == 1:  # runs whose process failed: listed in summary.json (failed_seeds)
+            print("%s: some runs failed, see %s/summary.json" % (name, os.path.join(root, name)), file=sys.stderr)
+        elif r.returncode != 0:
+            raise SystemExit("%s: deckland_sim refused its input (exit code %d)" % (name, r.returncode))
+
+
+def pct(values, q):
+    import numpy as np
+    return float(np.percentile(values, q)) if values else float("nan")
+
+
+def load_campaign(d):
+    runs = []
+    for f in sorted(glob.glob(os.path.join(d, "seed_*", "outcome.json"))):
+        with open(f) as fh:
+            runs.append(json.load(fh))
+    return runs
+
+
+def not_landed_summary(runs):
+    """How the runs that did not land ended: counts by end reason, final state and height band."""
+    kinds = {}
+    for o in runs:
+        if o["landed"]:
+            continue
+        h = o.get("final_height_above_deck_m")
+        band = "" if h is None else (", >= 1 m above the deck" if h >= 1.0 else ", < 1 m above the deck")
+        key = "%s in %s%s" % (o["end_reason"], o.get("final_state", "?"), band)
+        kinds[key] = kinds.get(key, 0) + 1
+    return "; ".join("%d %s" % (n, k) for k, n in sorted(kinds.items(), key=lambda kv: -kv[1])) or "-"
+
+
+def row(name, runs):
+    landed = [o for o in runs if o["landed"]]
+    err = [o["touchdown_error_m"] * 100 for o in landed]
+    vz = [abs(o["touchdown_rel_vz_mps"]) for o in landed]
+    tilt = [o["touchdown_deck_tilt_deg"] for o in landed]
+    ttl = [o["time_to_land_s"] for o in landed]
+    n = len(runs)
+    return ("| %s | %d | %d (%.1f %%) | %d | %d | %.1f / %.1f | %.1f / %.1f / %.1f | %.2f / %.2f / %.2f | %.1f / %.1f | %s |"
+            % (name, n, len(landed), 100.0 * len(landed) / max(n, 1), sum(o["unsafe"] for o in runs),
+               sum(o["aborts"] for o in runs), pct(ttl, 50), pct(ttl, 95), pct(err, 50), pct(err, 95),
+               max(err) if err else float("nan"), pct(vz, 50), pct(vz, 95), max(vz) if vz else float("nan"),
+               pct(tilt, 50), pct(tilt, 95), not_landed_summary(runs)))
+
+
+HEADER = ("| campaign | runs | landed | unsafe | aborts | time to land p50 / p95 [s] | touchdown distance p50 / p95 / max [cm] "
+          "| \\|rel vz\\| p50 / p95 / max [m/s] | deck tilt p50 / p95 [deg] | runs that did not land |\n"
+          "|---|---|---|---|---|---|---|---|---|---|")
+
+
+def cmd_report(a):
+    root = os.path.abspath(a.root)
+    dirs = sorted(d for d in glob.glob(os.path.join(root, "*")) if os.path.isfile(os.path.join(d, "summary.json")))
+    if not dirs:
+        raise SystemExit("no campaign (DIR/summary.json) under " + root)
+    data = {os.path.basename(d): load_campaign(d) for d in dirs}
+    print(HEADER)
+    for name, runs in data.items():
+        print(row(name, runs))
+    for name in data:
+        with open(os.path.join(root, name, "summary.json")) as f:
+            s = json.load(f)
+        print("<!-- %s: %s, seeds %s-%s, campaign real-time factor %.1f -->"
+              % (name, s["scenario"], s["seeds"]["first"], s["seeds"]["last"], s.get("real_time_factor", 0)))
+    if a.figures:
+        figures(a.figures, data)
+
+
+def figures(out, data):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    os.makedirs(out, exist_ok=True)
+    prefix = os.path.basename(os.path.normpath(out))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
+    for name, runs in data.items():
+        landed = [o for o in runs if o["landed"]]
+        if not landed:
+            continue
+        for ax, key, scale in ((axes[0], "touchdown_error_m", 100.0), (axes[1], "touchdown_rel_vz_mps", 1.0),
+                               (axes[2], "touchdown_deck_tilt_deg", 1.0)):
+            ax.hist([abs(o[key]) * scale for o in landed], bins=30, histtype="step", label=name)
+    for ax, label in zip(axes, ("touchdown distance from the pad centre [cm]", "|relative vertical velocity| [m/s]",
+                                "deck tilt at touchdown [deg]")):
+        ax.set_xlabel(label)
+        ax.set_ylabel("runs")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "touchdown_histograms.png"), dpi=110)
+    plt.close(fig)
+    sea = sorted((float(n.split("sea_h")[1]), runs) for n, runs in data.items() if n.startswith("sea_h"))
+    if sea:
+        fig, ax = plt.subplots(figsize=(6, 3.6))
+        hs = [h for h, _ in sea]
+        n = [max(len(r), 1) for _, r in sea]
+        ax.plot(hs, [100.0 * sum(o["landed"] for o in r) / k for (_, r), k in zip(sea, n)], "o-", label="landed")
+        ax.plot(hs, [100.0 * sum(o["unsafe"] for o in r) / k for (_, r), k in zip(sea, n)], "s-", label="unsafe")
+        ax.plot(hs, [100.0 * sum((not o["landed"]) and not o["unsafe"] for o in r) / k for (_, r), k in zip(sea, n)],
+                "^-", label="not landed, safe")
+        ax.set_xlabel("peak-to-peak heave [m] (roll = pitch amplitude: 10 deg x heave / 1.5 m)")
+        ax.set_ylabel("% of runs")
+        ax.set_ylim(-5, 105)
+        ax.grid(alpha=0.3)
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "success_vs_heave.png"), dpi=110)
+        plt.close(fig)
+    print("figures in %s (%s)" % (out, prefix), file=sys.stderr)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = p.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run")
+    r.add_argument("set", choices=["scenarios", "sea", "faults", "compare"])
+    r.add_argument("--out", required=True)
+    r.add_argument("--seeds", default="1-200")
+    r.add_argument("--jobs", type=int, default=2)
+    r.add_argument("--sim", default=os.path.join(SOURCE, "build", "bin", "deckland_sim"))
+    r.add_argument("--only", help="comma-separated campaign names of the set")
+    r.set_defaults(func=cmd_run)
+    q = sub.add_parser("report")
+    q.add_argument("root")
+    q.add_argument("--figures", help="folder for the plots")
+    q.set_defaults(func=cmd_report)
+    a = p.parse_args()
+    a.func(a)
+
+
+if __name__ == "__main__":
+    main()

@@ -2,7 +2,7 @@
 """Campaign sets of deckland_sim and their report (tables for docs/results.md, plots).
 
     campaigns.py run SET --out ROOT [--seeds A-B] [--jobs J] [--sim PATH] [--only NAME,...]
-    campaigns.py report ROOT [--figures DIR]
+    campaigns.py report DIR... [--seeds A-B] [--figures DIR]
 
 SET is one of:
   scenarios   every shipped scenario (config/scenarios/*.yaml) with the package's defaults
@@ -17,7 +17,8 @@ an interrupted set keeps its finished runs, and running it again finishes it. Th
 are written to ROOT/scenarios/ (a shipped scenario plus the overrides below, paths made absolute), so
 each campaign can be rerun alone with the command printed for it.
 
-`report` reads every ROOT/*/summary.json and the runs' outcome.json files and prints markdown tables
+`report` reads the campaigns in the folders given (DIR/summary.json, or DIR/*/summary.json) and
+their runs' outcome.json files (with --seeds, only those seeds) and prints markdown tables
 (per campaign: landed, unsafe, aborts, time to land, touchdown distance, |relative vertical velocity|
 and deck tilt percentiles, and how the runs that did not land ended); with --figures it also writes
 histograms of the touchdown figures and, for the sea set, success against heave.
@@ -99,6 +100,11 @@ def write_yaml(path, data, header):
     return path
 
 
+# Variants end at this simulated time: a landing takes about 27 s; runs that never land would
+# otherwise fly the shipped scenarios' 240 s.
+VARIANT_TIME_LIMIT_S = 120
+
+
 def campaigns(kind, root):
     """[(name, scenario path, extra deckland_sim args)] of a set; writes the variant files."""
     out = []
@@ -106,7 +112,7 @@ def campaigns(kind, root):
         for path in sorted(glob.glob(os.path.join(SCENARIOS, "*.yaml"))):
             out.append((os.path.splitext(os.path.basename(path))[0], path, []))
     elif kind == "sea":
-        base = load_scenario("paper")
+        base = merge(load_scenario("paper"), {"time_limit_s": VARIANT_TIME_LIMIT_S})
         for h, amp in SEA:
             sc = merge(base, {"sea": {"heave_peak_to_peak_m": h, "roll_amplitude_deg": amp,
                                       "pitch_amplitude_deg": amp},
@@ -115,7 +121,7 @@ def campaigns(kind, root):
             out.append((name, write_yaml(os.path.join(root, "scenarios", name + ".yaml"), sc,
                                          "sea sweep: paper.yaml with %.2f m peak to peak, %.2f deg" % (h, amp)), []))
     elif kind == "faults":
-        base = load_scenario("paper")
+        base = merge(load_scenario("paper"), {"time_limit_s": VARIANT_TIME_LIMIT_S})
         for name, over in FAULTS.items():
             out.append(("fault_" + name, write_yaml(os.path.join(root, "scenarios", "fault_" + name + ".yaml"),
                                                     merge(base, over), "fault sweep: paper.yaml + " + json.dumps(over)), []))
@@ -202,20 +208,35 @@ HEADER = ("| campaign | runs | landed | unsafe | aborts | time to land p50 / p95
           "|---|---|---|---|---|---|---|---|---|---|")
 
 
+def campaign_dirs(paths):
+    """Campaign folders (DIR/summary.json) among paths, or one level under them."""
+    out = []
+    for p in paths:
+        p = os.path.abspath(p)
+        if os.path.isfile(os.path.join(p, "summary.json")):
+            out.append(p)
+        else:
+            out += sorted(d for d in glob.glob(os.path.join(p, "*")) if os.path.isfile(os.path.join(d, "summary.json")))
+    return out
+
+
 def cmd_report(a):
-    root = os.path.abspath(a.root)
-    dirs = sorted(d for d in glob.glob(os.path.join(root, "*")) if os.path.isfile(os.path.join(d, "summary.json")))
+    dirs = campaign_dirs(a.paths)
     if not dirs:
-        raise SystemExit("no campaign (DIR/summary.json) under " + root)
-    data = {os.path.basename(d): load_campaign(d) for d in dirs}
+        raise SystemExit("no campaign (DIR/summary.json) in " + " ".join(a.paths))
+    lo, hi = (int(x) for x in a.seeds.split("-")) if a.seeds else (0, 1 << 62)
+    data = {}
+    for d in dirs:
+        data[os.path.basename(d)] = [o for o in load_campaign(d) if lo <= o["seed"] <= hi]
     print(HEADER)
     for name, runs in data.items():
         print(row(name, runs))
-    for name in data:
-        with open(os.path.join(root, name, "summary.json")) as f:
+    for d in dirs:
+        with open(os.path.join(d, "summary.json")) as f:
             s = json.load(f)
-        print("<!-- %s: %s, seeds %s-%s, campaign real-time factor %.1f -->"
-              % (name, s["scenario"], s["seeds"]["first"], s["seeds"]["last"], s.get("real_time_factor", 0)))
+        print("<!-- %s: %s; outcomes of seeds %s; campaign real-time factor %.1f -->"
+              % (os.path.basename(d), s["scenario"], a.seeds or "%s-%s" % (s["seeds"]["first"], s["seeds"]["last"]),
+                 s.get("real_time_factor", 0)))
     if a.figures:
         figures(a.figures, data)
 
@@ -275,7 +296,8 @@ def main():
     r.add_argument("--only", help="comma-separated campaign names of the set")
     r.set_defaults(func=cmd_run)
     q = sub.add_parser("report")
-    q.add_argument("root")
+    q.add_argument("paths", nargs="+", help="campaign folders, or folders holding them")
+    q.add_argument("--seeds", help="only the runs of seeds A-B (the same seeds for every campaign)")
     q.add_argument("--figures", help="folder for the plots")
     q.set_defaults(func=cmd_report)
     a = p.parse_args()

@@ -150,3 +150,6 @@ if(DECKLAND_WITH_ROS AND DECKLAND_WITH_SIM)
                    ${DECKLAND_CHECK_CONTRACTS})
   set_tests_properties(rostest_sim_launch_lands PROPERTIES TIMEOUT 900 RESOURCE_LOCK ros_master)
 endif()
+
+# Deck-motion prediction and calm-window touchdown (issue 7, parts 1 and 2).
+deckland_add_gtest(test_deck_predictor DeckPredictorTest.cpp CalmWindowTest.cpp)

@@ -1,0 +1,172 @@
+#pragma once
+/// \file
+/// \brief Online prediction of the deck's heave, roll and pitch, 1-3 s (and more) ahead.
+///
+/// Beyond the paper (issue 7, part 1). Each of the three signals is modelled, over a sliding
+/// window of its recent samples, as a mean plus a sum of a few harmonics:
+///
+///     y(t) ~ c + sum_k a_k cos(w_k t) + b_k sin(w_k t),   k = 1..harmonics
+///
+/// The frequencies w_k are found in the window by matching pursuit over a frequency grid
+/// [min_frequency_radps, max_frequency_radps] (at each pass the frequency whose sinusoid removes
+/// the most of the weighted residual, refined by a parabola through the grid's neighbours), and
+/// c, a_k, b_k are then fitted jointly by weighted least squares (weights exp(-age/fit_weight_tau_s),
+/// so the fit follows the sea's slowly beating envelope). The model is refitted every
+/// refit_period_s and extrapolated to predict; its derivative gives the rates.
+///
+/// Uncertainty: every refit records the model's predictions at the horizons 0.5, 1.0, ...,
+/// max_horizon_s; when the samples at those times arrive the errors are scored into an
+/// exponentially weighted mean square per horizon (error_tau_s). The 1-sigma of a prediction at
+/// horizon h is the larger of the fit's residual RMS and the scored RMS at h (interpolated).
+/// A channel is confident at h when at least min_checks predictions at h have been scored and
+/// their RMS is at most max_error_ratio times the signal's own RMS about its mean.
+///
+/// Inputs (what the on-board chain has): the deck height in the world (vehicle altitude minus the
+/// range filter's relative height, eq. (2), or the pad's height from padInWorld), the deck roll
+/// and pitch of padInWorld. Samples are averaged into sample_period_s bins; gaps are allowed (the
+/// fit uses the bins it has); a gap longer than max_gap_s restarts the channel. NaN, infinite,
+/// out-of-range and out-of-order samples are refused (the call returns false).
+///
+/// \code
+///   deckland::DeckPredictor predictor(deckland::DeckPredictorConfig{});
+///   predictor.addHeave(t, vehicle_z - range.height_m);       // at the range rate
+///   predictor.addTilt(obs.stamp_s, obs.deck_roll_rad, obs.deck_pitch_rad);  // per pad observation
+///   const auto p = predictor.predict(deckland::DeckAxis::kHeave, t + 2.0);
+///   if (p.valid && predictor.confident(deckland::DeckAxis::kHeave, 2.0)) use(p.value, p.rate, p.std);
+/// \endcode
+
+#include <array>
+#include <cstddef>
+#include <deque>
+#include <string>
+#include <vector>
+
+namespace deckland {
+
+/// The predicted signals.
+enum class DeckAxis {
+  kHeave,  ///< deck height in the world, m
+  kRoll,   ///< deck roll about the pad's x axis, rad
+  kPitch,  ///< deck pitch about the pad's y axis, rad
+};
+constexpr std::size_t kDeckAxisCount = 3;
+std::string toString(DeckAxis axis);
+
+/// Settings of the predictor (`deck_predictor:` in config/landing.yaml).
+struct DeckPredictorConfig {
+  double sample_period_s = 0.1;        ///< samples are averaged into bins this long, s, (0, 1]
+  double window_s = 40.0;              ///< fit window, s, [5, 600]
+  double min_window_s = 10.0;          ///< data span needed before a fit, s, [2, window_s]
+  double refit_period_s = 0.5;         ///< time between refits, s, (0, 60]
+  double min_frequency_radps = 0.3;    ///< lowest harmonic searched, rad/s, (0, max)
+  double max_frequency_radps = 2.0;    ///< highest harmonic searched, rad/s, (min, 20]
+  double frequency_step_radps = 0.01;  ///< grid step of the search, rad/s, (0, 1]
+  int harmonics = 6;                   ///< harmonics fitted, [1, 32]
+  double fit_weight_tau_s = 20.0;      ///< age at which a sample's weight falls to 1/e, s, (0, 1e4]
+  double max_horizon_s = 6.0;          ///< furthest prediction, s, [0.5, 60]
+  double max_gap_s = 5.0;              ///< a longer gap restarts the channel, s, (sample_period_s, 600]
+  double error_tau_s = 30.0;           ///< memory of the scored prediction errors, s, (0, 1e4]
+  int min_checks = 5;                  ///< scored predictions at a horizon before confident, [1, 10000]
+  double max_error_ratio = 0.7;        ///< confident when scored RMS <= this x signal RMS, (0, 10]
+  double max_abs_heave_m = 1000.0;     ///< |deck height| beyond this is refused, m, (0, 1e5]
+  double max_abs_tilt_rad = 0.8;       ///< |roll|, |pitch| beyond this is refused, rad, (0, 1.5]
+  /// Throws InputError naming the first field out of its range.
+  void validate() const;
+};
+
+/// One prediction of one signal at one time.
+struct DeckPrediction {
+  bool valid = false;   ///< a model exists and the time is within max_horizon_s of the data
+  double t_s = 0.0;     ///< the time predicted, s
+  double value = 0.0;   ///< m (heave) or rad (roll, pitch)
+  double rate = 0.0;    ///< its time derivative, m/s or rad/s
+  double std = 0.0;     ///< 1-sigma uncertainty of value (see the file comment)
+  double horizon_s = 0.0;  ///< t_s minus the newest sample's time, s
+};
+
+/// The fitted model of one signal (for tests, docs and displays).
+struct HarmonicModel {
+  bool valid = false;
+  double t_ref_s = 0.0;  ///< the model's time origin, s
+  double mean = 0.0;
+  std::vector<double> omega_radps, a, b;  ///< y = mean + sum a cos(w (t - t_ref)) + b sin(...)
+  double residual_rms = 0.0;  ///< weighted RMS of the fit's residual
+  double signal_rms = 0.0;    ///< weighted RMS of the samples about their mean
+  double value(double t_s) const;
+  double rate(double t_s) const;
+};
+
+/// The predictor of one scalar signal (DeckPredictor holds three).
+class HarmonicPredictor {
+ public:
+  HarmonicPredictor(const DeckPredictorConfig& config, double max_abs_value);
+  /// A sample at stamp_s; false (and nothing changes) when not finite, out of range, or older
+  /// than the newest sample.
+  bool add(double stamp_s, double value);
+  DeckPrediction predict(double t_s) const;
+  /// Scored RMS error at a horizon (interpolated between the scored horizons); NaN before any.
+  double scoredRms(double horizon_s) const;
+  /// Number of scored predictions at the scored horizon nearest at or above horizon_s.
+  int checks(double horizon_s) const;
+  bool confident(double horizon_s) const;
+  const HarmonicModel& model() const { return model_; }
+  /// Newest sample time, s (-inf before any).
+  double lastStamp() const { return last_stamp_s_; }
+  void reset();
+
+ private:
+  struct Bin {
+    double t_s;
+    double sum;
+    int n;
+    double value() const { return sum / n; }
+  };
+  struct Pending {
+    double target_s;
+    double value;
+    std::size_t horizon_index;
+  };
+  void closeBin();
+  void refit();
+  void score(double t_s, double value);
+  std::size_t horizonIndex(double horizon_s) const;
+
+  DeckPredictorConfig config_;
+  double max_abs_value_;
+  std::vector<double> horizons_s_;  ///< 0.5, 1.0, ..., max_horizon_s
+  std::deque<Bin> bins_;            ///< closed bins, oldest first
+  bool open_ = false;
+  Bin current_{0.0, 0.0, 0};
+  double last_stamp_s_;
+  double last_fit_s_;
+  HarmonicModel model_;
+  std::deque<Pending> pending_;
+  std::vector<double> scored_ms_;
+  std::vector<int> scored_n_;
+};
+
+/// Heave, roll and pitch of the deck (see the file comment).
+class DeckPredictor {
+ public:
+  /// Throws InputError when the config does not validate.
+  explicit DeckPredictor(const DeckPredictorConfig& config);
+  /// Deck height in the world at stamp_s, m. False when refused.
+  bool addHeave(double stamp_s, double deck_z_w_m);
+  /// Deck roll and pitch at stamp_s, rad (padInWorld). False when refused (both or neither).
+  bool addTilt(double stamp_s, double roll_rad, double pitch_rad);
+  /// The signal at the absolute time t_s.
+  DeckPrediction predict(DeckAxis axis, double t_s) const;
+  /// The axis' model predicts horizon_s ahead within its error budget (file comment).
+  bool confident(DeckAxis axis, double horizon_s) const;
+  const HarmonicPredictor& channel(DeckAxis axis) const {
+    return channels_[static_cast<std::size_t>(axis)];
+  }
+  const DeckPredictorConfig& config() const { return config_; }
+  void reset();
+
+ private:
+  DeckPredictorConfig config_;
+  std::array<HarmonicPredictor, kDeckAxisCount> channels_;
+};
+
+}  // namespace deckland

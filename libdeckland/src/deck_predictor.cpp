@@ -1,0 +1,431 @@
+#include "deckland/deck_predictor.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+
+#include "deckland/input_error.h"
+
+namespace deckland {
+
+namespace {
+void check(bool ok, const char* field, const std::string& expected) {
+  if (!ok) throw InputError("", 0, std::string("deck_predictor.") + field, "expected " + expected);
+}
+bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+bool inOpen(double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; }
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kHorizonStep_s = 0.5;
+}  // namespace
+
+std::string toString(DeckAxis axis) {
+  switch (axis) {
+    case DeckAxis::kHeave:
+      return "heave";
+    case DeckAxis::kRoll:
+      return "roll";
+    case DeckAxis::kPitch:
+      return "pitch";
+  }
+  return "unknown";
+}
+
+void DeckPredictorConfig::validate() const {
+  check(inOpen(sample_period_s, 0.0, 1.0), "sample_period_s", "a period in (0, 1] s");
+  check(in(window_s, 5.0, 600.0), "window_s", "a duration in [5, 600] s");
+  check(in(min_window_s, 2.0, window_s), "min_window_s", "a duration in [2, window_s] s");
+  check(inOpen(refit_period_s, 0.0, 60.0), "refit_period_s", "a period in (0, 60] s");
+  check(inOpen(max_frequency_radps, 0.0, 20.0), "max_frequency_radps",
+        "a frequency in (0, 20] rad/s");
+  check(std::isfinite(min_frequency_radps) && min_frequency_radps > 0.0 &&
+            min_frequency_radps < max_frequency_radps,
+        "min_frequency_radps", "a frequency in (0, max_frequency_radps) rad/s");
+  check(inOpen(frequency_step_radps, 0.0, 1.0), "frequency_step_radps", "a step in (0, 1] rad/s");
+  check(harmonics >= 1 && harmonics <= 32, "harmonics", "a count in [1, 32]");
+  check(inOpen(fit_weight_tau_s, 0.0, 1e4), "fit_weight_tau_s", "a duration in (0, 1e4] s");
+  check(in(max_horizon_s, kHorizonStep_s, 60.0), "max_horizon_s", "a horizon in [0.5, 60] s");
+  check(std::isfinite(max_gap_s) && max_gap_s > sample_period_s && max_gap_s <= 600.0, "max_gap_s",
+        "a duration in (sample_period_s, 600] s");
+  check(inOpen(error_tau_s, 0.0, 1e4), "error_tau_s", "a duration in (0, 1e4] s");
+  check(min_checks >= 1 && min_checks <= 10000, "min_checks", "a count in [1, 10000]");
+  check(inOpen(max_error_ratio, 0.0, 10.0), "max_error_ratio", "a ratio in (0, 10]");
+  check(inOpen(max_abs_heave_m, 0.0, 1e5), "max_abs_heave_m", "a height in (0, 1e5] m");
+  check(inOpen(max_abs_tilt_rad, 0.0, 1.5), "max_abs_tilt_rad", "an angle in (0, 1.5] rad");
+}
+
+// --- the model -----------------------------------------------------------------------------------
+
+double HarmonicModel::value(double t_s) const {
+  const double tau = t_s - t_ref_s;
+  double y = mean;
+  for (std::size_t k = 0; k < omega_radps.size(); ++k) {
+    y += a[k] * std::cos(omega_radps[k] * tau) + b[k] * std::sin(omega_radps[k] * tau);
+  }
+  return y;
+}
+
+double HarmonicModel::rate(double t_s) const {
+  const double tau = t_s - t_ref_s;
+  double r = 0.0;
+  for (std::size_t k = 0; k < omega_radps.size(); ++k) {
+    const double w = omega_radps[k];
+    r += w * (-a[k] * std::sin(w * tau) + b[k] * std::cos(w * tau));
+  }
+  return r;
+}
+
+// --- one channel ---------------------------------------------------------------------------------
+
+HarmonicPredictor::HarmonicPredictor(const DeckPredictorConfig& config, double max_abs_value)
+    : config_(config), max_abs_value_(max_abs_value) {
+  for (double h = kHorizonStep_s; h <= config_.max_horizon_s + 1e-9; h += kHorizonStep_s) {
+    horizons_s_.push_back(h);
+  }
+  reset();
+}
+
+void HarmonicPredictor::reset() {
+  bins_.clear();
+  open_ = false;
+  current_ = Bin{0.0, 0.0, 0};
+  last_stamp_s_ = -std::numeric_limits<double>::infinity();
+  last_fit_s_ = -std::numeric_limits<double>::infinity();
+  model_ = HarmonicModel{};
+  pending_.clear();
+  scored_ms_.assign(horizons_s_.size(), 0.0);
+  scored_n_.assign(horizons_s_.size(), 0);
+}
+
+bool HarmonicPredictor::add(double stamp_s, double value) {
+  if (!std::isfinite(stamp_s) || !std::isfinite(value) || std::abs(value) > max_abs_value_) {
+    return false;
+  }
+  if (stamp_s < last_stamp_s_) return false;
+  if (stamp_s - last_stamp_s_ > config_.max_gap_s && std::isfinite(last_stamp_s_)) reset();
+  last_stamp_s_ = stamp_s;
+  const double dt = config_.sample_period_s;
+  const double bin_t = (std::floor(stamp_s / dt) + 0.5) * dt;
+  if (open_ && std::abs(bin_t - current_.t_s) < 0.25 * dt) {
+    current_.sum += value;
+    ++current_.n;
+    return true;
+  }
+  if (open_) closeBin();
+  current_ = Bin{bin_t, value, 1};
+  open_ = true;
+  return true;
+}
+
+void HarmonicPredictor::closeBin() {
+  const Bin bin = current_;
+  open_ = false;
+  bins_.push_back(bin);
+  while (!bins_.empty() && bins_.front().t_s < bin.t_s - config_.window_s) bins_.pop_front();
+  score(bin.t_s, bin.value());
+  if (bin.t_s - last_fit_s_ >= config_.refit_period_s - 1e-9 &&
+      bins_.back().t_s - bins_.front().t_s >= config_.min_window_s) {
+    refit();
+    last_fit_s_ = bin.t_s;
+  }
+}
+
+void HarmonicPredictor::score(double t_s, double value) {
+  const double half = 0.5 * config_.sample_period_s + 1e-9;
+  const double alpha_floor = std::min(1.0, config_.refit_period_s / config_.error_tau_s);
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    if (it->target_s < t_s - half) {  // its bin was missed (a gap): drop it
+      it = pending_.erase(it);
+    } else if (std::abs(it->target_s - t_s) <= half) {
+      const std::size_t j = it->horizon_index;
+      const double e = it->value - value;
+      ++scored_n_[j];
+      const double alpha = std::max(1.0 / scored_n_[j], alpha_floor);
+      scored_ms_[j] += alpha * (e * e - scored_ms_[j]);
+      it = pending_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+namespace {
+// cos and sin of omega * tau_i at bins tau_i = -m_i dt (m_i decreasing with i, last m = 0), by
+// rotation z_m = exp(-i omega m dt): no trigonometric call per bin.
+void harmonicColumns(double omega, double dt, const std::vector<int>& m, double* c, double* s) {
+  const std::complex<double> step = std::polar(1.0, -omega * dt);
+  std::complex<double> z(1.0, 0.0);
+  int at = 0;
+  for (std::size_t ii = m.size(); ii-- > 0;) {
+    while (at < m[ii]) {
+      z *= step;
+      ++at;
+    }
+    c[ii] = z.real();
+    s[ii] = z.imag();
+  }
+}
+}  // namespace
+
+void HarmonicPredictor::refit() {
+  const std::size_t n = bins_.size();
+  const double dt = config_.sample_period_s;
+  const double t_ref = bins_.back().t_s;
+  // Bin times are on the sample grid: tau_i = -m_i dt.
+  std::vector<int> m(n);
+  Eigen::VectorXd y(n), w(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    m[i] = static_cast<int>(std::lround((t_ref - bins_[i].t_s) / dt));
+    y[i] = bins_[i].value();
+    w[i] = std::exp(-(t_ref - bins_[i].t_s) / config_.fit_weight_tau_s);
+  }
+  const double wsum = w.sum();
+  const double mean0 = w.dot(y) / wsum;
+  const double signal_ms = w.dot((y.array() - mean0).square().matrix()) / wsum;
+  const double n_eff = wsum * wsum / w.squaredNorm();
+
+  // The frequency grid: C(i, f) = cos(w_f tau_i), S(i, f) = sin(w_f tau_i), and the weighted
+  // Gram entries of each (cos, sin) pair, which do not depend on the residual.
+  const double f0 = config_.min_frequency_radps, df = config_.frequency_step_radps;
+  const std::size_t nf =
+      static_cast<std::size_t>(std::floor((config_.max_frequency_radps - f0) / df + 1e-9)) + 1;
+  Eigen::MatrixXd C(n, nf), S(n, nf);
+  for (std::size_t f = 0; f < nf; ++f) {
+    harmonicColumns(f0 + df * f, dt, m, C.col(f).data(), S.col(f).data());
+  }
+  const Eigen::VectorXd cc = C.cwiseAbs2().transpose() * w;
+  const Eigen::VectorXd ss = S.cwiseAbs2().transpose() * w;
+  const Eigen::VectorXd cs = C.cwiseProduct(S).transpose() * w;
+
+  const double span = bins_.back().t_s - bins_.front().t_s;
+  const double min_sep = M_PI / std::max(span, 1.0);
+
+  // theta = [mean, a_1, b_1, w_1, ..., a_K, b_K, w_K]; y = mean + sum a cos(w tau) + b sin(w tau).
+  std::vector<double> col_c(n), col_s(n);
+  auto residualOf = [&](const Eigen::VectorXd& th, Eigen::MatrixXd* J) {
+    const std::size_t K = (th.size() - 1) / 3;
+    Eigen::VectorXd r = y.array() - th[0];
+    if (J) {
+      J->resize(n, th.size());
+      J->col(0).setOnes();
+    }
+    for (std::size_t k = 0; k < K; ++k) {
+      const double a = th[1 + 3 * k], b = th[2 + 3 * k], om = th[3 + 3 * k];
+      harmonicColumns(om, dt, m, col_c.data(), col_s.data());
+      for (std::size_t i = 0; i < n; ++i) {
+        r[i] -= a * col_c[i] + b * col_s[i];
+        if (J) {
+          (*J)(i, 1 + 3 * k) = col_c[i];
+          (*J)(i, 2 + 3 * k) = col_s[i];
+          (*J)(i, 3 + 3 * k) = -m[i] * dt * (-a * col_s[i] + b * col_c[i]);
+        }
+      }
+    }
+    return r;
+  };
+  auto costOf = [&](const Eigen::VectorXd& r) { return w.dot(r.cwiseAbs2()); };
+  // Levenberg-Marquardt on the weighted squared residual over all of theta: the grid and the
+  // leakage between neighbouring components bias the pursuit's frequencies, this removes it.
+  auto refine = [&](Eigen::VectorXd& th) {
+    const std::size_t K = (th.size() - 1) / 3;
+    Eigen::MatrixXd J;
+    Eigen::VectorXd r = residualOf(th, &J);
+    double cost = costOf(r);
+    double lambda = 1e-3;
+    for (int it = 0; it < 6; ++it) {
+      const Eigen::MatrixXd Jw = w.asDiagonal() * J;
+      // Small products evaluated coefficient-wise: no GEMM (nor its OpenMP threads).
+      const Eigen::MatrixXd H = J.transpose().lazyProduct(Jw);
+      const Eigen::VectorXd g = Jw.transpose() * r;
+      bool improved = false, converged = false;
+      for (int tries = 0; tries < 4 && !improved; ++tries) {
+        Eigen::MatrixXd Hl = H;
+        Hl.diagonal() += lambda * H.diagonal().cwiseMax(1e-12);
+        const Eigen::VectorXd delta = Hl.ldlt().solve(g);
+        if (!delta.allFinite()) break;
+        const Eigen::VectorXd cand = th + delta;
+        bool ok = true;
+        for (std::size_t k = 0; k < K; ++k) {
+          const double om = cand[3 + 3 * k];
+          ok = ok && om >= 0.5 * config_.min_frequency_radps &&
+               om <= 1.5 * config_.max_frequency_radps;
+          for (std::size_t j = k + 1; j < K; ++j) {
+            ok = ok && std::abs(om - cand[3 + 3 * j]) >= 0.5 * min_sep;
+          }
+        }
+        const double c_new = ok ? costOf(residualOf(cand, nullptr)) : cost;
+        if (ok && c_new < cost) {
+          converged = cost - c_new < 1e-6 * cost;
+          th = cand;
+          cost = c_new;
+          lambda = std::max(lambda * 0.3, 1e-9);
+          improved = true;
+        } else {
+          lambda *= 10.0;
+        }
+      }
+      if (!improved || converged) break;
+      r = residualOf(th, &J);
+    }
+  };
+
+  // Matching pursuit: at each pass the grid frequency whose (cos, sin) pair removes the most of
+  // the weighted residual (refined by a parabola), then the joint fit of every component so far.
+  Eigen::VectorXd theta(1);
+  theta[0] = mean0;
+  Eigen::VectorXd residual = y.array() - mean0;
+  for (int k = 0; k < config_.harmonics; ++k) {
+    const Eigen::VectorXd wr = w.cwiseProduct(residual);
+    const Eigen::VectorXd rc = C.transpose() * wr, rs = S.transpose() * wr;
+    std::vector<double> e(nf, 0.0);
+    std::size_t best = nf;
+    for (std::size_t f = 0; f < nf; ++f) {
+      const double omega = f0 + df * f;
+      bool near = false;
+      for (Eigen::Index j = 3; j < theta.size(); j += 3) {
+        near = near || std::abs(theta[j] - omega) < min_sep;
+      }
+      if (near) continue;
+      const double det = cc[f] * ss[f] - cs[f] * cs[f];
+      if (!(det > 1e-12 * (cc[f] + ss[f]) * (cc[f] + ss[f]))) continue;
+      // r^T N^-1 r with N = [cc cs; cs ss]: the weighted residual the pair removes.
+      e[f] = (ss[f] * rc[f] * rc[f] - 2.0 * cs[f] * rc[f] * rs[f] + cc[f] * rs[f] * rs[f]) / det;
+      if (best == nf || e[f] > e[best]) best = f;
+    }
+    if (best == nf || !(e[best] > 0.0)) break;
+    double omega = f0 + df * best;
+    if (best > 0 && best + 1 < nf && e[best - 1] > 0.0 && e[best + 1] > 0.0) {
+      const double den = e[best - 1] - 2.0 * e[best] + e[best + 1];
+      if (den < 0.0) omega += df * std::clamp(0.5 * (e[best - 1] - e[best + 1]) / den, -0.5, 0.5);
+    }
+    const double det = cc[best] * ss[best] - cs[best] * cs[best];
+    Eigen::VectorXd cand(theta.size() + 3);
+    cand.head(theta.size()) = theta;
+    cand[theta.size()] = (ss[best] * rc[best] - cs[best] * rs[best]) / det;
+    cand[theta.size() + 1] = (cc[best] * rs[best] - cs[best] * rc[best]) / det;
+    cand[theta.size() + 2] = omega;
+    refine(cand);
+    const Eigen::VectorXd rk = residualOf(cand, nullptr);
+    // Model order by the Bayesian information criterion on the weighted residual (n_eff the
+    // effective sample count of the weights): a harmonic (3 parameters) that explains noise only
+    // is not kept, it would extrapolate that noise.
+    const double rss_before = costOf(residual), rss_after = costOf(rk);
+    if (!cand.allFinite() || !(rss_after > 0.0) ||
+        n_eff * std::log(rss_before / rss_after) < 3.0 * std::log(n_eff)) {
+      break;
+    }
+    theta = cand;
+    residual = rk;
+  }
+  const std::size_t K = (theta.size() - 1) / 3;
+  if (K == 0) {
+    model_ = HarmonicModel{};
+    return;
+  }
+  HarmonicModel model;
+  model.valid = true;
+  model.t_ref_s = t_ref;
+  model.mean = theta[0];
+  for (std::size_t k = 0; k < K; ++k) {
+    model.omega_radps.push_back(theta[3 + 3 * k]);
+    model.a.push_back(theta[1 + 3 * k]);
+    model.b.push_back(theta[2 + 3 * k]);
+  }
+  model.residual_rms = std::sqrt(w.dot(residual.cwiseAbs2()) / wsum);
+  model.signal_rms = std::sqrt(signal_ms);
+  model_ = model;
+  for (std::size_t j = 0; j < horizons_s_.size(); ++j) {
+    const double target = t_ref + horizons_s_[j];
+    pending_.push_back({target, model_.value(target), j});
+  }
+}
+
+std::size_t HarmonicPredictor::horizonIndex(double horizon_s) const {
+  const double k = std::ceil(std::max(horizon_s, kHorizonStep_s) / kHorizonStep_s - 1e-9) - 1.0;
+  return std::min(static_cast<std::size_t>(std::max(k, 0.0)), horizons_s_.size() - 1);
+}
+
+double HarmonicPredictor::scoredRms(double horizon_s) const {
+  if (!std::isfinite(horizon_s)) return kNaN;
+  const double h = std::clamp(horizon_s, kHorizonStep_s, horizons_s_.back());
+  const std::size_t hi = horizonIndex(h);
+  const std::size_t lo = hi > 0 && horizons_s_[hi] > h + 1e-9 ? hi - 1 : hi;
+  if (scored_n_[hi] == 0 || scored_n_[lo] == 0) return kNaN;
+  const double u =
+      hi == lo ? 0.0 : (h - horizons_s_[lo]) / (horizons_s_[hi] - horizons_s_[lo]);
+  return std::sqrt((1.0 - u) * scored_ms_[lo] + u * scored_ms_[hi]);
+}
+
+int HarmonicPredictor::checks(double horizon_s) const {
+  if (!std::isfinite(horizon_s)) return 0;
+  return scored_n_[horizonIndex(std::min(horizon_s, horizons_s_.back()))];
+}
+
+bool HarmonicPredictor::confident(double horizon_s) const {
+  if (!model_.valid || !std::isfinite(horizon_s) || horizon_s > config_.max_horizon_s) return false;
+  if (checks(horizon_s) < config_.min_checks) return false;
+  const double rms = scoredRms(horizon_s);
+  return std::isfinite(rms) && rms <= config_.max_error_ratio * model_.signal_rms;
+}
+
+DeckPrediction HarmonicPredictor::predict(double t_s) const {
+  DeckPrediction p;
+  p.t_s = t_s;
+  p.horizon_s = t_s - last_stamp_s_;
+  if (!model_.valid || !std::isfinite(t_s) || p.horizon_s > config_.max_horizon_s ||
+      t_s < model_.t_ref_s - config_.window_s) {
+    return p;
+  }
+  p.valid = true;
+  p.value = model_.value(t_s);
+  p.rate = model_.rate(t_s);
+  const double scored = scoredRms(std::max(p.horizon_s, 0.0));
+  p.std = std::isfinite(scored) ? std::max(scored, model_.residual_rms)
+                                : std::max(model_.signal_rms, model_.residual_rms);
+  return p;
+}
+
+// --- three channels ------------------------------------------------------------------------------
+
+namespace {
+const DeckPredictorConfig& validated(const DeckPredictorConfig& c) {
+  c.validate();
+  return c;
+}
+}  // namespace
+
+DeckPredictor::DeckPredictor(const DeckPredictorConfig& config)
+    : config_(validated(config)),
+      channels_{HarmonicPredictor(config_, config_.max_abs_heave_m),
+                HarmonicPredictor(config_, config_.max_abs_tilt_rad),
+                HarmonicPredictor(config_, config_.max_abs_tilt_rad)} {}
+
+bool DeckPredictor::addHeave(double stamp_s, double deck_z_w_m) {
+  return channels_[0].add(stamp_s, deck_z_w_m);
+}
+
+bool DeckPredictor::addTilt(double stamp_s, double roll_rad, double pitch_rad) {
+  if (!std::isfinite(stamp_s) || !std::isfinite(roll_rad) || !std::isfinite(pitch_rad) ||
+      std::abs(roll_rad) > config_.max_abs_tilt_rad ||
+      std::abs(pitch_rad) > config_.max_abs_tilt_rad || stamp_s < channels_[1].lastStamp() ||
+      stamp_s < channels_[2].lastStamp()) {
+    return false;
+  }
+  return channels_[1].add(stamp_s, roll_rad) && channels_[2].add(stamp_s, pitch_rad);
+}
+
+DeckPrediction DeckPredictor::predict(DeckAxis axis, double t_s) const {
+  return channel(axis).predict(t_s);
+}
+
+bool DeckPredictor::confident(DeckAxis axis, double horizon_s) const {
+  return channel(axis).confident(horizon_s);
+}
+
+void DeckPredictor::reset() {
+  for (HarmonicPredictor& c : channels_) c.reset();
+}
+
+}  // namespace deckland

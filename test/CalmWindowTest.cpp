@@ -1,0 +1,163 @@
+// Calm-window touchdown (landing.touchdown_timing: calm_window) on the point-mass closed loop of
+// ClosedLoopWorld.h, against the paper's immediate descent on the same seeds; its parameters;
+// the state machine's own deck predictor fed from the range and the pad observations.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "ClosedLoopWorld.h"
+#include "deckland/input_error.h"
+
+using deckland::LandingConfig;
+using deckland::TouchdownTiming;
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+using namespace deckland_test;
+
+namespace {
+
+const std::string kMission = DECKLAND_SOURCE_DIR "/config/land.mission";
+const std::string kConfig = DECKLAND_SOURCE_DIR "/config/landing.yaml";
+
+LandingConfig config(TouchdownTiming timing) {
+  LandingConfig c = deckland::loadLandingConfig(kConfig);
+  c.landing.touchdown_timing = timing;
+  return c;
+}
+
+// The deck here heaves with two sines and rolls and pitches with one each (ClosedLoopWorld.h).
+Sea sea() {
+  Sea s;
+  s.omega_radps = 0.8;
+  s.heave_pp_m = 0.5;
+  s.tilt_amp_rad = 3.0 * M_PI / 180;
+  return s;
+}
+
+double tiltAt(const Outcome& o) { return o.touchdown_tilt_rad; }
+
+}  // namespace
+
+TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
+  const LandingConfig f = deckland::loadLandingConfig(kConfig);
+  const LandingConfig d;
+  EXPECT_EQ(f.landing.touchdown_timing, d.landing.touchdown_timing);
+#define SAME(x) EXPECT_EQ(f.x, d.x) << #x
+  SAME(deck_predictor.sample_period_s);
+  SAME(deck_predictor.window_s);
+  SAME(deck_predictor.min_window_s);
+  SAME(deck_predictor.refit_period_s);
+  SAME(deck_predictor.min_frequency_radps);
+  SAME(deck_predictor.max_frequency_radps);
+  SAME(deck_predictor.frequency_step_radps);
+  SAME(deck_predictor.harmonics);
+  SAME(deck_predictor.fit_weight_tau_s);
+  SAME(deck_predictor.max_horizon_s);
+  SAME(deck_predictor.max_gap_s);
+  SAME(deck_predictor.error_tau_s);
+  SAME(deck_predictor.min_checks);
+  SAME(deck_predictor.max_error_ratio);
+  SAME(deck_predictor.max_abs_heave_m);
+  SAME(deck_predictor.max_abs_tilt_rad);
+  SAME(calm_window.final_speed_mps);
+  SAME(calm_window.search_s);
+  SAME(calm_window.search_step_s);
+  SAME(calm_window.speed_scale_mps);
+  SAME(calm_window.tilt_scale_rad);
+  SAME(calm_window.refine_s);
+  SAME(calm_window.max_wait_s);
+  SAME(calm_window.deck_velocity_ff);
+#undef SAME
+}
+
+TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
+  auto refusal = [](const std::string& text) {
+    try {
+      deckland::parseLandingConfig(text, "landing.yaml");
+    } catch (const deckland::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(refusal("landing:\n  touchdown_timing: later\n")
+                .find("landing.yaml:2: landing.touchdown_timing: expected immediate or calm_window"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  final_speed_mps: 0\n")
+                .find("landing.yaml:2: calm_window.final_speed_mps"),
+            std::string::npos);
+  EXPECT_NE(refusal("deck_predictor:\n  harmonics: 0\n").find("landing.yaml:2: deck_predictor.harmonics"),
+            std::string::npos);
+  EXPECT_NE(refusal("deck_predictor:\n  bogus: 1\n").find("deck_predictor.bogus: unknown key"),
+            std::string::npos);
+  // The window must be within the predictor's horizon when the calm window is on.
+  EXPECT_NE(refusal("landing:\n  touchdown_timing: calm_window\ncalm_window:\n  search_s: 10\n")
+                .find("calm_window.search_s"),
+            std::string::npos);
+  EXPECT_EQ(refusal("landing:\n  touchdown_timing: calm_window\n"), "");
+}
+
+// Same seeds, same sea: the calm window lands every time the paper's law does, and its
+// touchdowns are slower and on a more level deck (the medians over the seeds).
+TEST(CalmWindowClosedLoop, QuieterTouchdownsThanThePapersLawOnTheSameSeeds) {
+  std::vector<double> vz_paper, vz_calm, tilt_paper, tilt_calm;
+  int planned = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    const LandingConfig paper = config(TouchdownTiming::kImmediate);
+    const LandingConfig calm = config(TouchdownTiming::kCalmWindow);
+    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, paper);
+    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, calm);
+    ASSERT_TRUE(a.landed) << seed;
+    ASSERT_TRUE(b.landed) << seed;
+    EXPECT_LE(b.aborts, a.aborts + 1) << seed;
+    EXPECT_GT(b.min_height_before_cut_m, 0.0) << seed;
+    EXPECT_LT(std::abs(b.touchdown_rel_vz_mps), calm.landing.max_touchdown_speed_mps) << seed;
+    EXPECT_LT(b.touchdown_error_m, calm.landing.touchdown_align_m + 0.03) << seed;
+    vz_paper.push_back(std::abs(a.touchdown_rel_vz_mps));
+    vz_calm.push_back(std::abs(b.touchdown_rel_vz_mps));
+    tilt_paper.push_back(tiltAt(a));
+    tilt_calm.push_back(tiltAt(b));
+    // The attempt spent time waiting in landing for the window.
+    planned += b.time_in[static_cast<std::size_t>(deckland::LandingState::kLanding)] >
+               a.time_in[static_cast<std::size_t>(deckland::LandingState::kLanding)];
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  EXPECT_LT(median(vz_calm), 0.8 * median(vz_paper));
+  EXPECT_LT(median(tilt_calm), 0.8 * median(tilt_paper));
+  EXPECT_GE(planned, 4);
+}
+
+// Not enough history for the predictor (a short window of data is never trusted when
+// min_checks is large): the calm window falls back to the paper's descent, which lands.
+TEST(CalmWindowClosedLoop, FallsBackToThePapersDescentWhenThePredictorIsNotConfident) {
+  LandingConfig c = config(TouchdownTiming::kCalmWindow);
+  c.deck_predictor.min_checks = 10000;
+  const Outcome calm = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 3, c);
+  const Outcome paper = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 3,
+                            config(TouchdownTiming::kImmediate));
+  ASSERT_TRUE(calm.landed);
+  ASSERT_TRUE(paper.landed);
+  // The same run as the paper's law, to the control step.
+  EXPECT_NEAR(calm.time_s, paper.time_s, 1e-9);
+  EXPECT_NEAR(calm.touchdown_rel_vz_mps, paper.touchdown_rel_vz_mps, 1e-9);
+}
+
+// A deck too tilted for landing nearly all the time (12 degrees against the 5 degree limit): the
+// calm window finds no admissible moment that holds, never cuts the motors, and the state machine
+// gives up after max_aborts as with the paper's law.
+TEST(CalmWindowClosedLoop, NeverCutsOnADeckTooTilted) {
+  Sea s = sea();
+  s.tilt_amp_rad = 12.0 * M_PI / 180;
+  s.omega_radps = 1.3;
+  const LandingConfig c = config(TouchdownTiming::kCalmWindow);
+  const Outcome o = fly(kMission, Vector3d(-6, 4, 0), s, Vector2d::Zero(), 31, c, 400);
+  EXPECT_FALSE(o.landed);
+  EXPECT_TRUE(o.gave_up);
+  EXPECT_EQ(o.aborts, c.landing.max_aborts);
+  EXPECT_GT(o.min_height_before_cut_m, 0.0);
+}

@@ -35,3 +35,12 @@ foreach(prog bench_perception eval_perception)
 endforeach()
 target_link_libraries(bench_perception PRIVATE apriltag::apriltag ${VISP_LIBRARIES})
 target_include_directories(bench_perception SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+
+# Deck-motion prediction against ground truth in simulated landings (docs/results.md).
+if(DECKLAND_WITH_SIM)
+  find_package(CLI11 REQUIRED)
+  add_executable(deckland_deck_prediction_eval deck_prediction_eval.cpp)
+  target_link_libraries(deckland_deck_prediction_eval PRIVATE deckland_sim_core CLI11::CLI11)
+  target_compile_options(deckland_deck_prediction_eval PRIVATE -Wall -Wextra)
+  set_target_properties(deckland_deck_prediction_eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endif()

@@ -73,9 +73,39 @@ landing:                         # the state machine
   max_attempt_s: 45.0            # an attempt (compensation + landing, e.g. waiting for a level deck) longer than this aborts; s; (0, 600]
   landing_pad_timeout_s: 2.5     # in landing, the last pad observation counts this long (the camera is too close to see a tag in the last decimetres); s; [pad_timeout_s, 10]
   control_period_max_s: 0.5      # a longer step is a gap: integrators reset, nothing integrated; s; (0, 5]
+  touchdown_timing: immediate    # when the final descent starts: immediate (the paper's) or calm_window (a predicted quiet moment of the deck, section calm_window)
 
 mission:                         # takeoff, climb, cruise, descend tasks
   vertical_speed_mps: 1.0        # takeoff/climb/descend setpoint speed; m/s; (0, 5]
   altitude_tolerance_m: 0.2      # takeoff/climb/descend done within this of the height; m; (0, 2]
   position_tolerance_m: 0.3      # cruise done within this of the target; m; (0, 10]
   settle_speed_mps: 0.3          # and with the vehicle slower than this; m/s; (0, 5]
+
+deck_predictor:                  # deck heave, roll, pitch: mean + a few harmonics fitted by weighted least squares over a sliding window
+  sample_period_s: 0.1           # samples are averaged into bins this long; s; (0, 1]
+  window_s: 40.0                 # fit window; s; [5, 600]
+  min_window_s: 10.0             # data span needed before the first fit; s; [2, window_s]
+  refit_period_s: 0.5            # time between refits; s; (0, 60]
+  min_frequency_radps: 0.3       # lowest harmonic searched; rad/s; (0, max_frequency_radps)
+  max_frequency_radps: 2.0       # highest harmonic searched; rad/s; (0, 20]
+  frequency_step_radps: 0.01     # grid step of the frequency search; rad/s; (0, 1]
+  harmonics: 6                   # harmonics fitted per signal; [1, 32]
+  fit_weight_tau_s: 20.0         # a sample's weight in the fit is exp(-age / this); s; (0, 1e4]
+  max_horizon_s: 6.0             # furthest prediction; s; [0.5, 60]
+  max_gap_s: 5.0                 # a longer gap in a signal's samples restarts its model; s; (sample_period_s, 600]
+  error_tau_s: 30.0              # memory of the scored prediction errors (the uncertainty); s; (0, 1e4]
+  min_checks: 5                  # scored predictions at a horizon before the model is trusted there; [1, 10000]
+  max_error_ratio: 0.7           # trusted when the scored RMS error is at most this times the signal's RMS; (0, 10]
+  max_abs_heave_m: 1000.0        # deck heights beyond this are refused; m; (0, 1e5]
+  max_abs_tilt_rad: 0.8          # deck roll or pitch beyond this is refused; rad; (0, 1.5]
+
+calm_window:                     # landing.touchdown_timing: calm_window; t* = argmin (v_deck/speed_scale)^2 + (tilt/tilt_scale)^2
+  final_speed_mps: 0.12          # relative descent speed of the final approach (landing_height_m to the cut); m/s; (0, 1]
+  search_s: 3.0                  # touchdown times searched beyond the earliest reachable; s; (0, 20]
+  search_step_s: 0.1             # step of that search; s; (0, 1]
+  speed_scale_mps: 0.1           # deck vertical speed that weighs as much as tilt_scale_rad; m/s; (0, 5]
+  tilt_scale_rad: 0.035          # deck tilt that weighs as much as speed_scale_mps (2 deg); rad; (0, 1]
+  refine_s: 0.5                  # the planned touchdown may move this much as predictions refresh; s; [0, 5]
+  max_wait_s: 10.0               # longest wait at landing_height_m for the window, then the paper's descent; s; (0, 120]
+  deck_velocity_ff: true         # feed the predicted deck vertical velocity forward while waiting and descending
+  ff_lead_s: 0.3                 # the velocity fed forward is the one predicted this far ahead (the autopilot's lag); s; [0, 2]

@@ -70,6 +70,7 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(calm_window.refine_s);
   SAME(calm_window.max_wait_s);
   SAME(calm_window.deck_velocity_ff);
+  SAME(calm_window.ff_lead_s);
 #undef SAME
 }
 
@@ -132,8 +133,8 @@ TEST(CalmWindowClosedLoop, QuieterTouchdownsThanThePapersLawOnTheSameSeeds) {
   EXPECT_GE(planned, 4);
 }
 
-// Not enough history for the predictor (a short window of data is never trusted when
-// min_checks is large): the calm window falls back to the paper's descent, which lands.
+// A predictor that is never trusted (min_checks out of reach): the calm window waits
+// max_wait_s at landing_height_m for it, then falls back to the paper's descent, which lands.
 TEST(CalmWindowClosedLoop, FallsBackToThePapersDescentWhenThePredictorIsNotConfident) {
   LandingConfig c = config(TouchdownTiming::kCalmWindow);
   c.deck_predictor.min_checks = 10000;
@@ -142,9 +143,10 @@ TEST(CalmWindowClosedLoop, FallsBackToThePapersDescentWhenThePredictorIsNotConfi
                             config(TouchdownTiming::kImmediate));
   ASSERT_TRUE(calm.landed);
   ASSERT_TRUE(paper.landed);
-  // The same run as the paper's law, to the control step.
-  EXPECT_NEAR(calm.time_s, paper.time_s, 1e-9);
-  EXPECT_NEAR(calm.touchdown_rel_vz_mps, paper.touchdown_rel_vz_mps, 1e-9);
+  EXPECT_EQ(calm.aborts, 0);
+  EXPECT_GT(calm.time_s, paper.time_s + 0.8 * c.calm_window.max_wait_s);
+  EXPECT_LT(std::abs(calm.touchdown_rel_vz_mps), c.landing.max_touchdown_speed_mps);
+  EXPECT_GT(calm.min_height_before_cut_m, 0.0);
 }
 
 // A deck too tilted for landing nearly all the time (12 degrees against the 5 degree limit): the

@@ -113,6 +113,8 @@ class LandingPipeline {
   const PadEstimate& lastFrameEstimate() const { return last_; }
   const RangeFilter& rangeFilter() const { return range_filter_; }
   const MissionSequencer& sequencer() const { return sequencer_; }
+  /// The deck-motion predictor of the landing procedure (read only; fed while `land` runs).
+  const DeckPredictor& deckPredictor() const { return sequencer_.landing().deckPredictor(); }
   PadPerception& perception() { return perception_; }
   const LandingPipelineConfig& config() const { return config_; }
 

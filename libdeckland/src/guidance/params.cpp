@@ -26,6 +26,28 @@ std::string toString(HorizontalLaw law) {
   return "unknown";
 }
 
+std::string toString(TouchdownTiming timing) {
+  switch (timing) {
+    case TouchdownTiming::kImmediate:
+      return "immediate";
+    case TouchdownTiming::kCalmWindow:
+      return "calm_window";
+  }
+  return "unknown";
+}
+
+void CalmWindowParams::validate() const {
+  const std::string s = "calm_window";
+  check(inOpen(final_speed_mps, 0, 1), s, "final_speed_mps", "a value in (0, 1] m/s");
+  check(inOpen(search_s, 0, 20), s, "search_s", "a value in (0, 20] s");
+  check(inOpen(search_step_s, 0, 1), s, "search_step_s", "a value in (0, 1] s");
+  check(inOpen(speed_scale_mps, 0, 5), s, "speed_scale_mps", "a value in (0, 5] m/s");
+  check(inOpen(tilt_scale_rad, 0, 1), s, "tilt_scale_rad", "a value in (0, 1] rad");
+  check(in(refine_s, 0, 5), s, "refine_s", "a value in [0, 5] s");
+  check(inOpen(max_wait_s, 0, 120), s, "max_wait_s", "a value in (0, 120] s");
+  check(in(ff_lead_s, 0, 2), s, "ff_lead_s", "a value in [0, 2] s");
+}
+
 void HorizontalPiParams::validate() const {
   const std::string s = "horizontal";
   check(in(kp, 0, 5), s, "kp", "a value in [0, 5]");
@@ -115,6 +137,16 @@ void LandingConfig::validate() const {
   inspection.validate();
   landing.validate();
   mission.validate();
+  deck_predictor.validate();
+  calm_window.validate();
+  const double furthest_s =
+      (landing.landing_height_m - landing.cut_height_m) / calm_window.final_speed_mps +
+      calm_window.search_s + calm_window.refine_s;
+  check(landing.touchdown_timing != TouchdownTiming::kCalmWindow ||
+            furthest_s <= deck_predictor.max_horizon_s,
+        "calm_window", "search_s",
+        "(landing_height_m - cut_height_m) / final_speed_mps + search_s + refine_s within "
+        "deck_predictor.max_horizon_s");
 }
 
 namespace {
@@ -242,6 +274,15 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "max_attempt_s", s.max_attempt_s, "seconds");
     num(r, "landing_pad_timeout_s", s.landing_pad_timeout_s, "seconds");
     num(r, "control_period_max_s", s.control_period_max_s, "seconds");
+    const std::string timing =
+        r.string("touchdown_timing", toString(s.touchdown_timing), "immediate or calm_window");
+    if (timing == "immediate") {
+      s.touchdown_timing = TouchdownTiming::kImmediate;
+    } else if (timing == "calm_window") {
+      s.touchdown_timing = TouchdownTiming::kCalmWindow;
+    } else {
+      r.fail("touchdown_timing", "expected immediate or calm_window, got '" + timing + "'");
+    }
     r.finish();
     validateAt(s, r);
   }
@@ -255,7 +296,49 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     r.finish();
     validateAt(m, r);
   }
+  {
+    FieldReader r = top.map("deck_predictor");
+    DeckPredictorConfig& d = c.deck_predictor;
+    num(r, "sample_period_s", d.sample_period_s, "seconds");
+    num(r, "window_s", d.window_s, "seconds");
+    num(r, "min_window_s", d.min_window_s, "seconds");
+    num(r, "refit_period_s", d.refit_period_s, "seconds");
+    num(r, "min_frequency_radps", d.min_frequency_radps, "rad/s");
+    num(r, "max_frequency_radps", d.max_frequency_radps, "rad/s");
+    num(r, "frequency_step_radps", d.frequency_step_radps, "rad/s");
+    integer(r, "harmonics", d.harmonics, "a count");
+    num(r, "fit_weight_tau_s", d.fit_weight_tau_s, "seconds");
+    num(r, "max_horizon_s", d.max_horizon_s, "seconds");
+    num(r, "max_gap_s", d.max_gap_s, "seconds");
+    num(r, "error_tau_s", d.error_tau_s, "seconds");
+    integer(r, "min_checks", d.min_checks, "a count");
+    num(r, "max_error_ratio", d.max_error_ratio, "a ratio");
+    num(r, "max_abs_heave_m", d.max_abs_heave_m, "metres");
+    num(r, "max_abs_tilt_rad", d.max_abs_tilt_rad, "radians");
+    r.finish();
+    validateAt(d, r);
+  }
+  {
+    FieldReader r = top.map("calm_window");
+    CalmWindowParams& w = c.calm_window;
+    num(r, "final_speed_mps", w.final_speed_mps, "m/s");
+    num(r, "search_s", w.search_s, "seconds");
+    num(r, "search_step_s", w.search_step_s, "seconds");
+    num(r, "speed_scale_mps", w.speed_scale_mps, "m/s");
+    num(r, "tilt_scale_rad", w.tilt_scale_rad, "radians");
+    num(r, "refine_s", w.refine_s, "seconds");
+    num(r, "max_wait_s", w.max_wait_s, "seconds");
+    w.deck_velocity_ff = r.boolean("deck_velocity_ff", w.deck_velocity_ff, "true or false");
+    num(r, "ff_lead_s", w.ff_lead_s, "seconds");
+    r.finish();
+    validateAt(w, r);
+  }
   top.finish();
+  try {
+    c.validate();
+  } catch (const InputError& e) {
+    throw InputError(file, detail::lineOf(root), e.field(), e.message());
+  }
   return c;
 }
 

@@ -140,7 +140,11 @@ TouchdownCheck touchdownCheck(const Situation& s, const StateMachineParams& p) {
 namespace tr = transitions;
 
 LandingStateMachine::LandingStateMachine(const LandingConfig& config)
-    : config_(config), pi_(config.horizontal), pbvs_(config.pbvs), inspection_(config.inspection) {
+    : config_(config),
+      pi_(config.horizontal),
+      pbvs_(config.pbvs),
+      inspection_(config.inspection),
+      predictor_(config.deck_predictor) {
   config_.validate();
 }
 
@@ -171,6 +175,10 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   ff_w_.setZero();
   has_ff_ = false;
   tracking_fresh_ = true;
+  predictor_.reset();
+  plan_ = CalmWindowPlan{};
+  heave_offset_m_ = 0.0;
+  heave_offset_n_ = 0;
   reason_ =
       approx_pad_xy_w_ ? "start above the approximate pad position" : "start where the quad is";
   log_.push_back({stamp_s, state_, state_, reason_});
@@ -193,6 +201,10 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
       to == LandingState::kInspection) {
     sp_z_ = std::max(sp_z_, vehicle_z_m_);
   }
+  plan_ = CalmWindowPlan{};
+  plan_.active = to == LandingState::kLanding &&
+                 config_.landing.touchdown_timing == TouchdownTiming::kCalmWindow;
+  plan_.since_s = sit_.now_s;
   switch (to) {
     case LandingState::kHolding: {
       const StateMachineParams& p = config_.landing;
@@ -251,7 +263,8 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
   s.pad_recent = pad.valid && std::isfinite(pad.stamp_s) && finite(pad.position_w) &&
                  std::isfinite(pad.deck_roll_rad) && std::isfinite(pad.deck_pitch_rad) &&
                  s.pad_age_s >= -1e-3 && s.pad_age_s <= p.landing_pad_timeout_s;
-  if (s.pad_seen && pad.stamp_s != last_pad_stamp_s_) {
+  const bool new_pad = s.pad_seen && pad.stamp_s != last_pad_stamp_s_;
+  if (new_pad) {
     if (!deck_seen_) {
       deck_z_w_ = pad.position_w.z();
       deck_seen_ = true;
@@ -285,6 +298,96 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
   const Eigen::Vector2d target = approx_pad_xy_w_.value_or(init_xy_w_);
   s.distance_to_target_m = (target - in.vehicle.position_w.head<2>()).norm();
   sit_ = s;
+  feedPredictor(in, new_pad);
+}
+
+void LandingStateMachine::feedPredictor(const GuidanceInput& in, bool new_pad) {
+  const StateMachineParams& p = config_.landing;
+  const PadObservation& pad = in.pad;
+  if (new_pad) predictor_.addTilt(pad.stamp_s, pad.deck_roll_rad, pad.deck_pitch_rad);
+  // The range measures the deck only over the pad; there the deck height in the world is the
+  // vehicle's height minus the relative height (eq. (2)), up to the rangefinder's mounting offset,
+  // which is learned against the pad's height from vision. Elsewhere, or until the offset is
+  // learned, the pad's height from vision feeds the heave.
+  constexpr int kMinOffsetPairs = 10;
+  const bool over_pad = sit_.pad_recent && sit_.horizontal_error_m.norm() <= p.align_exit_m;
+  const bool range_heave = sit_.range_ok && over_pad;
+  const double z_range = in.vehicle.position_w.z() - sit_.rel_height_m;
+  if (range_heave && new_pad && std::isfinite(z_range)) {
+    ++heave_offset_n_;
+    const double a = std::max(1.0 / heave_offset_n_, 0.05);
+    heave_offset_m_ += a * (pad.position_w.z() - z_range - heave_offset_m_);
+  }
+  if (range_heave && heave_offset_n_ >= kMinOffsetPairs) {
+    predictor_.addHeave(in.stamp_s, z_range + heave_offset_m_);
+  } else if (new_pad) {
+    predictor_.addHeave(pad.stamp_s, pad.position_w.z());
+  }
+}
+
+bool LandingStateMachine::calmWindowAllowsDescent() {
+  CalmWindowPlan& w = plan_;
+  if (!w.active || w.fallback || w.descending) return true;
+  const CalmWindowParams& cw = config_.calm_window;
+  const StateMachineParams& p = config_.landing;
+  const double now = sit_.now_s;
+  if (now - w.since_s > cw.max_wait_s) {
+    w.fallback = true;
+    w.note = "no calm window within " + fmt(cw.max_wait_s) + " s (" + w.note + ")";
+    return true;
+  }
+  const double t_desc = std::max(0.0, sit_.rel_height_m - p.cut_height_m) / cw.final_speed_mps;
+  const double earliest = now + t_desc;
+  if (w.planned && earliest > w.first_touchdown_s + cw.refine_s) w.planned = false;  // missed
+  const double lo = w.planned ? std::max(earliest, w.first_touchdown_s - cw.refine_s) : earliest;
+  const double hi = w.planned ? w.first_touchdown_s + cw.refine_s : earliest + cw.search_s;
+  // The heave must be predicted with confidence over the final approach (to the earliest
+  // touchdown): until it is, wait (the model learns meanwhile); roll and pitch enter the cost
+  // only where they are predicted with confidence.
+  auto confidentAt = [&](DeckAxis axis, double t) {
+    return predictor_.confident(axis, std::max(t - predictor_.channel(axis).lastStamp(), 0.5));
+  };
+  if (!confidentAt(DeckAxis::kHeave, earliest)) {
+    w.planned = false;
+    w.note = "waiting for the deck predictor (heave, " + fmt(earliest - now) + " s ahead)";
+    return false;
+  }
+  const bool use_tilt =
+      confidentAt(DeckAxis::kRoll, earliest) && confidentAt(DeckAxis::kPitch, earliest);
+  double best_t = std::numeric_limits<double>::quiet_NaN();
+  double best_j = std::numeric_limits<double>::infinity();
+  for (double t = lo; t <= hi + 1e-9; t += cw.search_step_s) {
+    const DeckPrediction z = predictor_.predict(DeckAxis::kHeave, t);
+    const DeckPrediction r = predictor_.predict(DeckAxis::kRoll, t);
+    const DeckPrediction q = predictor_.predict(DeckAxis::kPitch, t);
+    if (!z.valid) continue;
+    double j = std::pow(z.rate / cw.speed_scale_mps, 2);
+    if (use_tilt && r.valid && q.valid) {
+      if (std::abs(r.value) > p.max_deck_roll_rad || std::abs(q.value) > p.max_deck_pitch_rad) {
+        continue;
+      }
+      j += (r.value * r.value + q.value * q.value) / std::pow(cw.tilt_scale_rad, 2);
+    }
+    if (j < best_j) {
+      best_j = j;
+      best_t = t;
+    }
+  }
+  if (!std::isfinite(best_t)) {  // nothing admissible in reach: wait, search again next step
+    w.planned = false;
+    return false;
+  }
+  if (!w.planned) {
+    w.planned = true;
+    w.first_touchdown_s = best_t;
+  }
+  w.touchdown_s = best_t;
+  w.cost = best_j;
+  if (earliest >= best_t - 0.5 * cw.search_step_s) {
+    w.descending = true;
+    return true;
+  }
+  return false;
 }
 
 void LandingStateMachine::rampZ(double target_z_w) {
@@ -382,19 +485,32 @@ void LandingStateMachine::runAscending(const GuidanceInput&) {
   rampZ(deckZ() + p.max_tracking_altitude_m);  // xy held
 }
 
-void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend) {
+void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
+                                     bool final_approach) {
   const StateMachineParams& p = config_.landing;
   const VerticalParams& vp = config_.vertical;
+  // Calm window (not fallen back): the predicted deck vertical velocity fed forward, so that the
+  // relative velocity follows its command (eq. (5) alone closes half of the deck's velocity).
+  double ff = 0.0;
+  if (plan_.active && !plan_.fallback && config_.calm_window.deck_velocity_ff) {
+    const DeckPrediction d =
+        predictor_.predict(DeckAxis::kHeave, sit_.now_s + config_.calm_window.ff_lead_s);
+    if (d.valid && predictor_.confident(DeckAxis::kHeave, std::max(d.horizon_s, 0.5))) ff = d.rate;
+  }
   double v = 0.0;
-  if (may_descend) {
+  if (may_descend && final_approach) {
+    const double v_desc = -config_.calm_window.final_speed_mps;
+    v = std::clamp(v_desc + vp.kp_velocity * (v_desc - sit_.rel_velocity_mps) + ff,
+                   -vp.max_down_speed_mps, vp.max_up_speed_mps);
+  } else if (may_descend) {
     v = verticalVelocity(vp, sit_.rel_height_m, sit_.rel_velocity_mps).velocity_mps;  // eq. (5)
   } else {
     // Not allowed lower: eq. (5) with the desired relative velocity pulling back up to
     // landing_height_m (or holding the relative height above it).
     const double v_des =
         vp.descent_gain_per_s * std::max(0.0, p.landing_height_m - sit_.rel_height_m);
-    v = std::clamp(v_des + vp.kp_velocity * (v_des - sit_.rel_velocity_mps), -vp.max_down_speed_mps,
-                   vp.max_up_speed_mps);
+    v = std::clamp(v_des + vp.kp_velocity * (v_des - sit_.rel_velocity_mps) + ff,
+                   -vp.max_down_speed_mps, vp.max_up_speed_mps);
   }
   // The change of v*_z is limited (max_accel_mps2): a smooth entry, no jerk on the autopilot.
   const double dv = vp.max_accel_mps2 * dt_s_;
@@ -458,8 +574,16 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
   }
   track(in);
   // Above the cut height the final descent goes on while the deck is level and the vehicle
-  // aligned for touchdown; otherwise it waits (back at landing_height_m) for both.
-  compensate(in, tr::deckLevel(sit_, p) && sit_.horizontal_error_m.norm() <= p.align_exit_m);
+  // aligned for touchdown; otherwise it waits (back at landing_height_m) for both. With the calm
+  // window it also waits for the planned moment; an interrupted final approach plans again.
+  const bool may = tr::deckLevel(sit_, p) && sit_.horizontal_error_m.norm() <= p.align_exit_m;
+  if (!plan_.active) return compensate(in, may);
+  if (!may && plan_.descending) {
+    plan_.descending = false;
+    plan_.planned = false;
+  }
+  const bool go = may && calmWindowAllowsDescent();
+  compensate(in, go, plan_.descending && !plan_.fallback);
 }
 
 void LandingStateMachine::runGaveUp(const GuidanceInput&) {

@@ -9,6 +9,7 @@
 
 #include <string>
 
+#include "deckland/deck_predictor.h"
 #include "deckland/range_filter.h"
 
 namespace deckland {
@@ -19,6 +20,13 @@ enum class HorizontalLaw {
   kPbvs,  ///< ViSP vpServo PBVS look-and-move (needs the camera-frame PadEstimate and bMc)
 };
 std::string toString(HorizontalLaw law);
+
+/// When landing makes its final descent (beyond the paper, docs/guidance.md "Calm-window touchdown").
+enum class TouchdownTiming {
+  kImmediate,   ///< the paper's: descend as soon as the deck is level and the vehicle aligned
+  kCalmWindow,  ///< wait for a predicted quiet moment of the deck (DeckPredictor), then descend
+};
+std::string toString(TouchdownTiming timing);
 
 /// Horizontal platform tracking, eq. (3)-(4): p* = p_plat + Kp e + Ki int(e).
 struct HorizontalPiParams {
@@ -61,6 +69,27 @@ struct InspectionParams {
   void validate() const;
 };
 
+/// Calm-window touchdown (landing.touchdown_timing: calm_window). In landing, the touchdown time
+/// t* is chosen among the times the final approach can reach, now + T_desc ... now + T_desc +
+/// search_s (T_desc = (h - cut_height_m) / final_speed_mps), as the minimum of the predicted
+///     J(t) = (v_deck,z(t) / speed_scale_mps)^2 + (tilt(t) / tilt_scale_rad)^2
+/// (tilt = sqrt(roll^2 + pitch^2)); the vehicle waits at landing_height_m until now + T_desc
+/// reaches t*, then descends at final_speed_mps relative to the deck, with the predicted deck
+/// velocity fed forward.
+struct CalmWindowParams {
+  double final_speed_mps = 0.12;   ///< relative descent speed of the final approach, m/s, (0, 1]
+  double search_s = 3.0;           ///< touchdown times searched beyond the earliest, s, (0, 20]
+  double search_step_s = 0.1;      ///< step of that search, s, (0, 1]
+  double speed_scale_mps = 0.1;    ///< deck vertical speed weighing as much as tilt_scale, m/s, (0, 5]
+  double tilt_scale_rad = 0.035;   ///< deck tilt weighing as much as speed_scale, rad, (0, 1]
+  double refine_s = 0.5;           ///< the planned t* may move this much as predictions refresh, s, [0, 5]
+  double max_wait_s = 10.0;        ///< longest wait for the window; then the paper's descent, s, (0, 120]
+  bool deck_velocity_ff = true;    ///< feed the predicted deck vertical velocity forward
+  /// The velocity fed forward is the one predicted this far ahead (the autopilot's lag), s, [0, 2]
+  double ff_lead_s = 0.3;
+  void validate() const;
+};
+
 /// The landing state machine's thresholds and timeouts.
 struct StateMachineParams {
   HorizontalLaw horizontal_law = HorizontalLaw::kPi;
@@ -96,6 +125,8 @@ struct StateMachineParams {
   /// phase relies on the ultrasonic sensor. s, [pad_timeout_s, 10]
   double landing_pad_timeout_s = 2.5;
   double control_period_max_s = 0.5;  ///< larger steps reset the integrators, s, (0, 5]
+  /// When the final descent starts: immediate (the paper's) or calm_window (CalmWindowParams).
+  TouchdownTiming touchdown_timing = TouchdownTiming::kImmediate;
   void validate() const;
 };
 
@@ -117,6 +148,9 @@ struct LandingConfig {
   InspectionParams inspection;
   StateMachineParams landing;
   MissionParams mission;
+  DeckPredictorConfig deck_predictor;  ///< the deck-motion model (deck_predictor.h)
+  CalmWindowParams calm_window;
+  /// Also checks that the calm window's furthest time is within deck_predictor.max_horizon_s.
   void validate() const;
 };
 

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "deckland/deck_predictor.h"
 #include "deckland/guidance/laws.h"
 #include "deckland/guidance/params.h"
 #include "deckland/types.h"
@@ -159,6 +160,20 @@ struct TouchdownCheck {
 TouchdownCheck touchdownCheck(const Situation& s, const StateMachineParams& p);
 }  // namespace transitions
 
+/// The calm-window plan of the current landing attempt (landing.touchdown_timing: calm_window;
+/// CalmWindowParams). Reset on each entry into landing.
+struct CalmWindowPlan {
+  bool active = false;      ///< in landing with the calm_window timing
+  bool planned = false;     ///< a touchdown time is chosen
+  bool descending = false;  ///< the final approach has started
+  bool fallback = false;    ///< the paper's descent instead (reason in `note`)
+  double since_s = 0.0;     ///< landing entered at, s
+  double first_touchdown_s = 0.0;  ///< t* when first planned, s
+  double touchdown_s = 0.0;        ///< t* now (within refine_s of the first), s
+  double cost = 0.0;               ///< J(t*), dimensionless
+  std::string note;
+};
+
 /// The landing procedure. Construct, start(), then step() at the control rate.
 class LandingStateMachine {
  public:
@@ -189,6 +204,10 @@ class LandingStateMachine {
   const std::optional<Eigen::Vector2d>& approximatePad() const { return approx_pad_xy_w_; }
   double deckHeight() const { return deck_z_w_; }
   const LandingConfig& config() const { return config_; }
+  /// The deck-motion model, fed at each step from the range filter (vehicle height minus the
+  /// relative height, when over the pad) and the pad observations (height, roll, pitch).
+  const DeckPredictor& deckPredictor() const { return predictor_; }
+  const CalmWindowPlan& calmWindowPlan() const { return plan_; }
 
  private:
   // One function per state: sets the setpoint and takes at most one transition.
@@ -205,7 +224,10 @@ class LandingStateMachine {
   void abort(LandingState to, const std::string& reason);
   void situate(const GuidanceInput& in);
   void track(const GuidanceInput& in);                         // horizontal law into sp_xy_
-  void compensate(const GuidanceInput& in, bool may_descend);  // eq. (5)-(6) into sp_z_
+  // eq. (5)-(6) into sp_z_; final_approach: the calm window's constant relative descent.
+  void compensate(const GuidanceInput& in, bool may_descend, bool final_approach = false);
+  void feedPredictor(const GuidanceInput& in, bool new_pad);
+  bool calmWindowAllowsDescent();
   void rampZ(double target_z_w);  // altitude waypoints at vertical_speed_mps
   double deckZ() const { return deck_z_w_; }
 
@@ -244,6 +266,10 @@ class LandingStateMachine {
   bool has_ff_ = false;
   bool motor_cut_ = false;
   bool tracking_fresh_ = true;  ///< reset the integrators at the next tracking step
+  DeckPredictor predictor_;
+  CalmWindowPlan plan_;
+  double heave_offset_m_ = 0.0;  ///< pad height minus (vehicle z - range height), learned, m
+  int heave_offset_n_ = 0;
 };
 
 }  // namespace deckland

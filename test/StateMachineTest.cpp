@@ -312,6 +312,25 @@ TEST(StateMachineTransitions, InitializationClimbsThenInspectsWhenPadUnseen) {
   EXPECT_LE(r.sm->situation().distance_to_target_m, r.cfg.landing.position_tolerance_m);
 }
 
+TEST(StateMachineTransitions, InitializationCatchesUpWithAVesselAsFastAsTheTransitSpeed) {
+  // The announced pad moves at transit_speed_mps, updated at 5 Hz (the vessel's GPS), starting
+  // 10 m ahead: the setpoint is carried along with its estimated velocity and closes the distance.
+  Rig r;
+  const double v = r.cfg.landing.transit_speed_mps;
+  r.start(Vector3d(-10.0, 0.0, 1.0));
+  Vector2d pad = Vector2d::Zero();
+  int k = 0;
+  const bool reached = r.runUntil(
+      [&] {
+        if (++k % 10 == 0) r.sm->setApproximatePad(pad = Vector2d(v * r.t, 0.0));  // 5 Hz at kDt
+        return r.state() == LandingState::kInspection;
+      },
+      40.0);
+  ASSERT_TRUE(reached) << "still " << (pad - r.in.vehicle.position_w.head<2>()).norm() << " m behind";
+  EXPECT_LE(r.sm->situation().distance_to_target_m, r.cfg.landing.position_tolerance_m);
+  EXPECT_LT(r.t, 25.0);  // 10 m closed at about transit_speed_mps, after the climb
+}
+
 TEST(StateMachineTransitions, InitializationToHoldingWhenPadSeen) {
   Rig r;
   r.start(Vector3d(-3.0, 2.0, 1.0));

@@ -166,6 +166,9 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   time_in_.fill(0.0);
   if (approx_pad_xy_w && approx_pad_xy_w->allFinite()) approx_pad_xy_w_ = approx_pad_xy_w;
   init_xy_w_ = vehicle.position_w.head<2>();
+  init_prev_target_xy_w_.reset();
+  init_prev_target_t_s_ = 0.0;
+  init_target_vel_w_.setZero();
   deck_z_w_ = config_.landing.approx_deck_height_m;
   deck_seen_ = false;
   last_pad_stamp_s_ = -1e300;
@@ -429,8 +432,31 @@ void LandingStateMachine::runInitialization(const GuidanceInput&) {
                     "at the maximum tracking altitude above the approximate pad, pad not seen");
   }
   const Eigen::Vector2d target = approx_pad_xy_w_.value_or(init_xy_w_);
-  Eigen::Vector2d d = target - sp_xy_;
   const double max_step = p.transit_speed_mps * dt_s_;
+  // A vessel under way moves the approximate pad: estimate its velocity from the updates of the
+  // announced position (low-pass, so that one noisy fix does not throw the setpoint), carry the
+  // setpoint along with it, and close the distance at transit_speed_mps relative to it. Without
+  // this a vessel as fast as transit_speed_mps is never caught up with. A fix implying more than
+  // kMaxVesselSpeed is a jump (a new source, a correction), not a speed; and a position that stops
+  // changing for kUpdateTimeout_s stands still.
+  constexpr double kGain = 0.2;            // per update: about 1 s of a vessel GPS at 5 Hz
+  constexpr double kMaxVesselSpeed = 10.0;  // m/s
+  constexpr double kUpdateTimeout_s = 2.0;
+  if (approx_pad_xy_w_) {
+    if (!init_prev_target_xy_w_) {
+      init_prev_target_xy_w_ = approx_pad_xy_w_;
+      init_prev_target_t_s_ = sit_.now_s;
+    } else if ((*approx_pad_xy_w_ - *init_prev_target_xy_w_).squaredNorm() > 0 &&
+               sit_.now_s > init_prev_target_t_s_) {
+      const Eigen::Vector2d v = (*approx_pad_xy_w_ - *init_prev_target_xy_w_) / (sit_.now_s - init_prev_target_t_s_);
+      if (v.norm() <= kMaxVesselSpeed) init_target_vel_w_ += kGain * (v - init_target_vel_w_);
+      init_prev_target_xy_w_ = approx_pad_xy_w_;
+      init_prev_target_t_s_ = sit_.now_s;
+    }
+    if (sit_.now_s - init_prev_target_t_s_ > kUpdateTimeout_s) init_target_vel_w_.setZero();
+    sp_xy_ += init_target_vel_w_ * dt_s_;
+  }
+  Eigen::Vector2d d = target - sp_xy_;
   if (d.norm() > max_step) d *= max_step / d.norm();
   sp_xy_ += d;
   rampZ(deckZ() + p.max_tracking_altitude_m);

@@ -251,6 +251,10 @@ class LandingStateMachine {
 
   std::optional<Eigen::Vector2d> approx_pad_xy_w_;
   Eigen::Vector2d init_xy_w_ = Eigen::Vector2d::Zero();  ///< initialization target
+  /// The approximate pad's last new value in initialization (its motion carries the setpoint).
+  std::optional<Eigen::Vector2d> init_prev_target_xy_w_;
+  double init_prev_target_t_s_ = 0.0;                          ///< when it was seen to move, s
+  Eigen::Vector2d init_target_vel_w_ = Eigen::Vector2d::Zero();  ///< its velocity estimate, m/s
   double deck_z_w_ = 0.0;
   bool deck_seen_ = false;
   double last_pad_stamp_s_ = -1e300;

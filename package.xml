@@ -24,6 +24,8 @@
   <depend>diagnostic_updater</depend>
   <depend>message_filters</depend>
   <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>visualization_msgs</depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
 
@@ -39,5 +41,9 @@
 
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/ros/nodelet_plugins.xml"/>
+  </export>
 
 </package>

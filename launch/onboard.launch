@@ -15,16 +15,32 @@
   <!-- landing's control step: "timer" at its rate (robot), or one per odometry message (lockstep
        with deck_sim) -->
   <arg name="trigger" default="timer"/>
+  <!-- pad_detector as a node (false) or as the nodelet deckland/PadDetectorNodelet (true), loaded
+       into `manager`: give the camera driver's nodelet manager for zero-copy images, or leave it
+       empty to start one (deckland_manager) -->
+  <arg name="nodelet" default="false"/>
+  <arg name="manager" default=""/>
 
   <node pkg="deckland" type="sensor_mounts" name="sensor_mounts" required="$(arg required)">
     <rosparam command="load" file="$(arg mounts)"/>
     <param name="base_frame" value="$(arg base_frame)"/>
   </node>
 
-  <node pkg="deckland" type="pad_detector" name="pad_detector" required="$(arg required)">
+  <node unless="$(arg nodelet)" pkg="deckland" type="pad_detector" name="pad_detector"
+        required="$(arg required)">
     <param name="pad" value="$(arg pad)"/>
     <param name="perception_config" value="$(arg perception_config)"/>
   </node>
+  <arg name="manager_used" value="$(eval manager if manager else 'deckland_manager')"/>
+  <group if="$(arg nodelet)">
+    <node if="$(eval manager == '')" pkg="nodelet" type="nodelet" name="deckland_manager"
+          args="manager" required="$(arg required)"/>
+    <node pkg="nodelet" type="nodelet" name="pad_detector" required="$(arg required)"
+          args="load deckland/PadDetectorNodelet $(arg manager_used)">
+      <param name="pad" value="$(arg pad)"/>
+      <param name="perception_config" value="$(arg perception_config)"/>
+    </node>
+  </group>
 
   <node pkg="deckland" type="range_filter" name="range_filter" required="$(arg required)">
     <param name="landing_config" value="$(arg landing_config)"/>

@@ -16,6 +16,9 @@
   <arg name="mounts" default="$(find deckland)/config/mounts.yaml"/>
   <arg name="world_frame" default="map"/>
   <arg name="base_frame" default="base_link"/>
+  <!-- pad_detector as a nodelet in `manager` (e.g. the camera driver's, for zero-copy images) -->
+  <arg name="nodelet" default="false"/>
+  <arg name="manager" default=""/>
 
   <group ns="deckland">
     <remap from="image" to="$(arg image)"/>
@@ -32,6 +35,8 @@
       <arg name="mounts" value="$(arg mounts)"/>
       <arg name="world_frame" value="$(arg world_frame)"/>
       <arg name="base_frame" value="$(arg base_frame)"/>
+      <arg name="nodelet" value="$(arg nodelet)"/>
+      <arg name="manager" value="$(arg manager)"/>
     </include>
   </group>
 </launch>

@@ -15,6 +15,7 @@
   <arg name="plots" default="true"/>
   <arg name="mission" default="$(find deckland)/config/land.mission"/>
   <arg name="pad" default="$(find deckland)/config/pad.yaml"/>
+  <arg name="nodelet" default="false"/>     <!-- true: pad_detector as a nodelet in its own manager -->
 
   <param name="/use_sim_time" value="true"/>
 
@@ -30,6 +31,7 @@
     <arg name="pad" value="$(arg pad)"/>
     <arg name="mission" value="$(arg mission)"/>
     <arg name="trigger" value="odometry"/>
+    <arg name="nodelet" value="$(arg nodelet)"/>
   </include>
 
   <node if="$(eval not headless)" pkg="image_view" type="image_view" name="debug_view">

@@ -46,6 +46,19 @@ double optionalDouble(const ros::NodeHandle& nh, const std::string& name, double
   return v;
 }
 
+int optionalInt(const ros::NodeHandle& nh, const std::string& name, int default_value, int min_value,
+                int max_value) {
+  if (!nh.hasParam(name)) return default_value;
+  int v = 0;
+  if (!nh.getParam(name, v)) throw ParameterError("parameter " + full(nh, name) + ": expected an integer");
+  if (v < min_value || v > max_value) {
+    throw ParameterError("parameter " + full(nh, name) + " = " + std::to_string(v) +
+                         ": expected an integer in [" + std::to_string(min_value) + ", " +
+                         std::to_string(max_value) + "]");
+  }
+  return v;
+}
+
 bool optionalBool(const ros::NodeHandle& nh, const std::string& name, bool default_value) {
   if (!nh.hasParam(name)) return default_value;
   bool v = false;
@@ -63,14 +76,11 @@ std::string requiredFile(const ros::NodeHandle& nh, const std::string& name,
 }
 
 bool StampGate::accept(const ros::Time& stamp, const ros::Time& now, std::string* reason) {
+  // Age first: a message from the past is "too old" whatever came before it; "out of order" is
+  // left for a recent message that overtook another one.
   if (stamp.isZero()) {
     ++out_of_order_;
     *reason = "zero time stamp";
-    return false;
-  }
-  if (!last_.isZero() && stamp < last_) {
-    ++out_of_order_;
-    *reason = "out of order (" + std::to_string((last_ - stamp).toSec()) + " s older than the last)";
     return false;
   }
   const double age = (now - stamp).toSec();
@@ -82,6 +92,11 @@ bool StampGate::accept(const ros::Time& stamp, const ros::Time& now, std::string
   if (-age > max_future_s_) {
     ++in_future_;
     *reason = "from the future (" + std::to_string(-age) + " s ahead)";
+    return false;
+  }
+  if (!last_.isZero() && stamp < last_) {
+    ++out_of_order_;
+    *reason = "out of order (" + std::to_string((last_ - stamp).toSec()) + " s older than the last)";
     return false;
   }
   last_ = stamp;

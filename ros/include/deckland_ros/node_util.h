@@ -25,6 +25,8 @@ std::string optionalString(const ros::NodeHandle& nh, const std::string& name,
                            const std::string& default_value);
 double optionalDouble(const ros::NodeHandle& nh, const std::string& name, double default_value,
                       double min_value, double max_value);
+int optionalInt(const ros::NodeHandle& nh, const std::string& name, int default_value, int min_value,
+                int max_value);
 bool optionalBool(const ros::NodeHandle& nh, const std::string& name, bool default_value);
 /// A file path parameter: the file must exist (ParameterError otherwise).
 std::string requiredFile(const ros::NodeHandle& nh, const std::string& name,
@@ -32,8 +34,9 @@ std::string requiredFile(const ros::NodeHandle& nh, const std::string& name,
 
 /// \brief Drops messages whose stamps cannot be trusted, and counts them.
 ///
-/// A stamp is refused when it is zero, older than the previous accepted one (out of order), more
-/// than `max_age_s` in the past, or more than `max_future_s` ahead of the node's clock.
+/// A stamp is refused, in this order of checks, when it is zero (counted out of order), more than
+/// `max_age_s` in the past (too old), more than `max_future_s` ahead of the node's clock (in the
+/// future), or older than the previous accepted one (out of order).
 class StampGate {
  public:
   StampGate(double max_age_s, double max_future_s) : max_age_s_(max_age_s), max_future_s_(max_future_s) {}

@@ -1,5 +1,6 @@
 // Messages <-> libdeckland types: frames, units, covariance layout, the Odometry twist convention.
 #include <gtest/gtest.h>
+#include <tf2_eigen/tf2_eigen.h>
 
 #include <cmath>
 
@@ -182,4 +183,71 @@ TEST(RosConversions, CameraInfo) {
   info.distortion_model = "plumb_bob";
   info.width = 0;
   EXPECT_FALSE(deckland_ros::fromMsg(info, &cam, &error));
+}
+
+TEST(RosConversions, VehicleStateFromATfLookup) {
+  // world -> base_link as tf2 returns it: 1 m east, 2 m north, 3 m up, heading 90 deg, rolled.
+  const Eigen::Quaterniond q_wb(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()) *
+                                Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()));
+  geometry_msgs::TransformStamped wTb;
+  wTb.header.stamp = ros::Time(42, 250000000);
+  wTb.header.frame_id = "map";
+  wTb.child_frame_id = "base_link";
+  wTb.transform.translation.x = 1.0;
+  wTb.transform.translation.y = 2.0;
+  wTb.transform.translation.z = 3.0;
+  // not quite unit, as a hand-written transform may be: normalised on the way in
+  wTb.transform.rotation.w = 2.0 * q_wb.w();
+  wTb.transform.rotation.x = 2.0 * q_wb.x();
+  wTb.transform.rotation.y = 2.0 * q_wb.y();
+  wTb.transform.rotation.z = 2.0 * q_wb.z();
+  const deckland::VehicleState s = deckland_ros::fromTransform(wTb, Eigen::Vector3d(0.5, 0, 0));
+  EXPECT_DOUBLE_EQ(s.stamp_s, 42.25);
+  EXPECT_NEAR((s.position_w - Eigen::Vector3d(1, 2, 3)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(s.q_wb.angularDistance(q_wb), 0.0, 1e-9);
+  EXPECT_NEAR(s.q_wb.norm(), 1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(s.velocity_w.x(), 0.5);  // as given: tf has no velocity
+  // The body's x axis (nose) points to the world's +y.
+  EXPECT_NEAR((s.q_wb * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 0.0, 1e-9);
+  EXPECT_TRUE(deckland_ros::fromTransform(wTb).velocity_w.isZero());
+
+  // Inverse, through tf2's own conversion: the same isometry as tf2_eigen makes of it.
+  const geometry_msgs::TransformStamped back = deckland_ros::toTransform(s, "map", "base_link");
+  EXPECT_EQ(back.header.frame_id, "map");
+  EXPECT_EQ(back.child_frame_id, "base_link");
+  EXPECT_EQ(back.header.stamp, wTb.header.stamp);
+  Eigen::Isometry3d wMb = Eigen::Isometry3d::Identity();
+  wMb.translation() = Eigen::Vector3d(1, 2, 3);
+  wMb.linear() = q_wb.toRotationMatrix();
+  EXPECT_TRUE(tf2::transformToEigen(back).isApprox(wMb, 1e-9));
+}
+
+TEST(RosConversions, LandingStateAsAnRvizText) {
+  deckland::LandingStatus status;
+  status.state = "descending";
+  status.aborts = 2;
+  deckland::RangeEstimate h;
+  h.valid = true;
+  h.stale = false;
+  h.height_m = 1.234;
+  const auto m = deckland_ros::toMarker(status, &h, true, "base_link", 0.6);
+  EXPECT_EQ(m.type, visualization_msgs::Marker::TEXT_VIEW_FACING);
+  EXPECT_EQ(m.action, visualization_msgs::Marker::ADD);
+  EXPECT_EQ(m.header.frame_id, "base_link");
+  EXPECT_TRUE(m.header.stamp.isZero());
+  EXPECT_TRUE(m.frame_locked);
+  EXPECT_DOUBLE_EQ(m.pose.position.z, 0.6);
+  EXPECT_DOUBLE_EQ(m.pose.orientation.w, 1.0);
+  EXPECT_GT(m.scale.z, 0.0);
+  EXPECT_EQ(m.color.a, 1.0f);
+  EXPECT_EQ(m.text, "descending\nh 1.23 m\naborts 2");
+  h.stale = true;  // a stale or invalid height is not shown
+  EXPECT_EQ(deckland_ros::toMarker(status, &h, true, "base_link", 0.6).text, "descending\nh --\naborts 2");
+  h.stale = false;
+  h.valid = false;
+  EXPECT_EQ(deckland_ros::toMarker(status, &h, true, "base_link", 0.6).text, "descending\nh --\naborts 2");
+  status.state = "ascending";
+  const auto lost = deckland_ros::toMarker(status, nullptr, false, "base_link", 0.6);
+  EXPECT_EQ(lost.text, "ascending\nh --\naborts 2\nno odometry");
+  EXPECT_LT(lost.color.b, lost.color.r);  // amber
 }

@@ -3,6 +3,7 @@
 #include <tf2_eigen/tf2_eigen.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace deckland_ros {
 
@@ -167,6 +168,29 @@ deckland::VehicleState fromMsg(const nav_msgs::Odometry& msg) {
   return s;
 }
 
+deckland::VehicleState fromTransform(const geometry_msgs::TransformStamped& wTb,
+                                     const Eigen::Vector3d& velocity_w) {
+  deckland::VehicleState s;
+  s.stamp_s = toSeconds(wTb.header.stamp);
+  tf2::fromMsg(wTb.transform.translation, s.position_w);
+  tf2::fromMsg(wTb.transform.rotation, s.q_wb);
+  s.q_wb.normalize();
+  s.velocity_w = velocity_w;
+  return s;
+}
+
+geometry_msgs::TransformStamped toTransform(const deckland::VehicleState& state,
+                                            const std::string& world_frame,
+                                            const std::string& base_frame) {
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = toRosTime(state.stamp_s);
+  t.header.frame_id = world_frame;
+  t.child_frame_id = base_frame;
+  tf2::toMsg(state.position_w, t.transform.translation);
+  t.transform.rotation = tf2::toMsg(state.q_wb);
+  return t;
+}
+
 geometry_msgs::PoseWithCovarianceStamped toMsg(const deckland::PadEstimate& est,
                                                const std::string& camera_frame) {
   geometry_msgs::PoseWithCovarianceStamped msg;
@@ -236,6 +260,31 @@ geometry_msgs::TwistStamped toTwistMsg(const deckland::Setpoint& sp, const std::
     tf2::toMsg(sp.velocity_ff_w, msg.twist.linear);
   }
   return msg;
+}
+
+visualization_msgs::Marker toMarker(const deckland::LandingStatus& status,
+                                    const deckland::RangeEstimate* height, bool steering,
+                                    const std::string& base_frame, double above_m) {
+  visualization_msgs::Marker m;
+  m.header.frame_id = base_frame;  // stamp zero: the latest transform
+  m.ns = "deckland_state";
+  m.id = 0;
+  m.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+  m.action = visualization_msgs::Marker::ADD;
+  m.frame_locked = true;
+  m.pose.position.z = above_m;
+  m.pose.orientation.w = 1.0;
+  m.scale.z = 0.2;  // text height, m
+  char h[48] = "h --";
+  if (height && height->valid && !height->stale && std::isfinite(height->height_m)) {
+    std::snprintf(h, sizeof h, "h %.2f m", height->height_m);
+  }
+  m.text = status.state + "\n" + h + "\naborts " + std::to_string(status.aborts);
+  if (!steering) m.text += "\nno odometry";
+  m.color.r = m.color.g = m.color.b = m.color.a = 1.0f;
+  if (status.state == "ascending" || status.gave_up) m.color.b = 0.2f;  // amber
+  if (status.state == "landing") m.color.r = m.color.b = 0.3f;          // green
+  return m;
 }
 
 }  // namespace deckland_ros

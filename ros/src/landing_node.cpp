@@ -3,19 +3,24 @@
 //        odometry (nav_msgs/Odometry: the autopilot's local pose), approximate_pad
 //        (geometry_msgs/PointStamped, optional: the vessel's GPS position in the world frame)
 //   pub  setpoint (PoseStamped), setpoint_velocity (TwistStamped, feed-forward), state
-//        (deckland/LandingStatus), motor_cut (std_msgs/Bool, true only when the landing conditions hold)
+//        (deckland/LandingStatus), motor_cut (std_msgs/Bool, true only when the landing conditions hold),
+//        state_marker (visualization_msgs/Marker: the state as text above the quad, in base_link),
+//        track (nav_msgs/Path: the quad's track from the odometry, in the world frame)
 // tf2 gives the camera mounting (base_link -> camera) and the vehicle's pose at each image's
 // capture time (world -> base_link), so the pad is put into the world where it was seen.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PointStamped.h>
 #include <message_filters/subscriber.h>
+#include <nav_msgs/Path.h>
 #include <ros/ros.h>
+#include <boost/make_shared.hpp>
 #include <std_msgs/Bool.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/message_filter.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -39,6 +44,9 @@ class LandingNode {
     velocity_pub_ = nh_.advertise<geometry_msgs::TwistStamped>("setpoint_velocity", 10);
     state_pub_ = nh_.advertise<deckland::LandingStatus>("state", 10, true);
     cut_pub_ = nh_.advertise<std_msgs::Bool>("motor_cut", 1, true);
+    marker_pub_ = nh_.advertise<visualization_msgs::Marker>("state_marker", 2);
+    track_pub_ = nh_.advertise<nav_msgs::Path>("track", 1);
+    track_.header.frame_id = world_frame_;
     // A pad pose waits (without blocking) until tf knows the vehicle's pose at its capture time.
     pad_sub_.subscribe(nh_, "pad_pose", 5);
     pad_filter_ = std::make_unique<tf2_ros::MessageFilter<geometry_msgs::PoseWithCovarianceStamped>>(
@@ -73,6 +81,9 @@ class LandingNode {
     }
     world_frame_ = optionalString(pnh_, "world_frame", "map");
     base_frame_ = optionalString(pnh_, "base_frame", "base_link");
+    marker_height_m_ = optionalDouble(pnh_, "marker_height_m", 0.6, 0.0, 10.0);
+    track_max_poses_ = optionalInt(pnh_, "track_max_poses", 3000, 0, 1000000);
+    track_min_step_m_ = optionalDouble(pnh_, "track_min_step_m", 0.05, 0.0, 10.0);
     config_.validate();
   }
 
@@ -83,6 +94,7 @@ class LandingNode {
       return;
     }
     vehicle_ = s;
+    extendTrack(*msg);
     if (trigger_ == "odometry") control(msg->header.stamp);
   }
 
@@ -98,12 +110,8 @@ class LandingNode {
       const Eigen::Isometry3d bMc =
           tf2::transformToEigen(tf_.lookupTransform(base_frame_, msg->header.frame_id, ros::Time(0)));
       // No timeout: a blocking wait on sim time would stall a lockstep simulator.
-      const Eigen::Isometry3d wMb = tf2::transformToEigen(
-          tf_.lookupTransform(world_frame_, base_frame_, msg->header.stamp));
-      deckland::VehicleState at_capture;
-      at_capture.stamp_s = est.stamp_s;
-      at_capture.position_w = wMb.translation();
-      at_capture.q_wb = Eigen::Quaterniond(wMb.linear());
+      const deckland::VehicleState at_capture =
+          fromTransform(tf_.lookupTransform(world_frame_, base_frame_, msg->header.stamp));
       pad_ = deckland::padInWorld(est, bMc, at_capture);
       pad_camera_ = est;
       bMc_ = bMc;
@@ -145,6 +153,7 @@ class LandingNode {
       state_msg.state = last_state_.empty() ? "waiting" : last_state_;
       state_msg.reason = "no fresh odometry";
       state_pub_.publish(state_msg);
+      publishMarker(state_msg, now, false);
       return;
     }
     deckland::GuidanceInput in;
@@ -175,6 +184,44 @@ class LandingNode {
     state_msg.gave_up = out.landing && out.guidance.gave_up;
     last_state_ = out.phase;
     state_pub_.publish(state_msg);
+    publishMarker(state_msg, now, true);
+  }
+
+  // The state for rviz: text above the quad in base_link (state, relative height, aborts).
+  void publishMarker(const deckland::LandingStatus& status, double now, bool steering) {
+    if (marker_pub_.getNumSubscribers() == 0) return;
+    deckland::RangeEstimate height = range_;
+    if (now - range_.stamp_s > config_.range_filter.stale_timeout_s) height.stale = true;
+    marker_pub_.publish(boost::make_shared<visualization_msgs::Marker>(
+        toMarker(status, &height, steering, base_frame_, marker_height_m_)));
+  }
+
+  // The quad's track: a pose every track_min_step_m of travel, the latest track_max_poses.
+  // (track_.header.stamp: when it was last published)
+  void extendTrack(const nav_msgs::Odometry& odom) {
+    if (track_max_poses_ == 0) return;
+    geometry_msgs::PoseStamped p;
+    p.header = odom.header;
+    p.header.frame_id = world_frame_;
+    p.pose = odom.pose.pose;
+    bool moved = track_.poses.empty();
+    if (!moved) {
+      const auto& q = track_.poses.back().pose.position;
+      const double dx = p.pose.position.x - q.x, dy = p.pose.position.y - q.y,
+                   dz = p.pose.position.z - q.z;
+      moved = std::sqrt(dx * dx + dy * dy + dz * dz) >= track_min_step_m_;
+    }
+    if (moved) track_.poses.push_back(p);
+    if (track_.poses.size() > static_cast<std::size_t>(track_max_poses_)) {
+      track_.poses.erase(track_.poses.begin(),
+                         track_.poses.begin() + (track_.poses.size() - track_max_poses_));
+    }
+    // The whole path goes out at most twice a second (ROS time), and only to a listener.
+    if (track_pub_.getNumSubscribers() > 0 &&
+        std::abs((odom.header.stamp - track_.header.stamp).toSec()) >= 0.5) {
+      track_.header.stamp = odom.header.stamp;
+      track_pub_.publish(track_);
+    }
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
@@ -194,6 +241,9 @@ class LandingNode {
   std::unique_ptr<deckland::MissionSequencer> sequencer_;
   double rate_hz_ = 30.0, vehicle_timeout_s_ = 0.5;
   std::string trigger_ = "timer", world_frame_, base_frame_, last_state_;
+  double marker_height_m_ = 0.6, track_min_step_m_ = 0.05;
+  int track_max_poses_ = 3000;
+  nav_msgs::Path track_;
   std::optional<deckland::VehicleState> vehicle_;
   deckland::PadObservation pad_;
   std::optional<deckland::PadEstimate> pad_camera_;
@@ -204,7 +254,7 @@ class LandingNode {
   std::uint64_t no_vehicle_steps_ = 0, bad_odometry_ = 0, tf_failures_ = 0;
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener tf_listener_;
-  ros::Publisher setpoint_pub_, velocity_pub_, state_pub_, cut_pub_;
+  ros::Publisher setpoint_pub_, velocity_pub_, state_pub_, cut_pub_, marker_pub_, track_pub_;
   message_filters::Subscriber<geometry_msgs::PoseWithCovarianceStamped> pad_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<geometry_msgs::PoseWithCovarianceStamped>> pad_filter_;
   ros::Subscriber range_sub_, odom_sub_, approx_sub_;

@@ -117,7 +117,7 @@ class RangeFilterNode {
   diagnostic_updater::Updater diagnostics_;
   double min_freq_ = 5.0, max_freq_ = 100.0;
   diagnostic_updater::FrequencyStatus range_freq_{
-      diagnostic_updater::FrequencyStatusParam(&min_freq_, &max_freq_, 0.1, 10)};
+      diagnostic_updater::FrequencyStatusParam(&min_freq_, &max_freq_, 0.1, 10), "range input"};
 };
 
 }  // namespace deckland_ros

@@ -8,12 +8,14 @@
 
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/TwistStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/time.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/Range.h>
+#include <visualization_msgs/Marker.h>
 
 #include <cstdint>
 #include <vector>
@@ -22,6 +24,7 @@
 
 #include "deckland/camera_model.h"
 #include "deckland/image.h"
+#include "deckland/LandingStatus.h"
 #include "deckland/RelativeHeight.h"
 #include "deckland/types.h"
 
@@ -66,6 +69,17 @@ deckland::VehicleState fromMsg(const nav_msgs::Odometry& msg);
 nav_msgs::Odometry toMsg(const deckland::VehicleState& state, const std::string& world_frame,
                          const std::string& base_frame);
 
+/// The vehicle's pose from a tf2 lookup of world -> base (`wTb`: the header's frame is the world,
+/// the child the body): position and attitude, stamped with the transform's stamp (the time asked
+/// of the lookup). tf carries no velocity: `velocity_w` (m/s, world frame) is taken as given.
+/// Inverse, for the pose: toTransform(VehicleState).
+deckland::VehicleState fromTransform(const geometry_msgs::TransformStamped& wTb,
+                                     const Eigen::Vector3d& velocity_w = Eigen::Vector3d::Zero());
+/// The vehicle's pose as the transform `world_frame` -> `base_frame` stamped with its time.
+geometry_msgs::TransformStamped toTransform(const deckland::VehicleState& state,
+                                            const std::string& world_frame,
+                                            const std::string& base_frame);
+
 /// cMp with its covariance, in the camera optical frame `camera_frame`. The covariance order is
 /// ROS's (x, y, z, rotation about x, y, z), which for small errors is deckland's [t; theta-u].
 geometry_msgs::PoseWithCovarianceStamped toMsg(const deckland::PadEstimate& est,
@@ -81,5 +95,14 @@ deckland::RangeEstimate fromMsg(const deckland::RelativeHeight& msg);
 geometry_msgs::PoseStamped toPoseMsg(const deckland::Setpoint& sp, const std::string& world_frame);
 /// The setpoint's velocity feed-forward (zero when it has none), in `world_frame`.
 geometry_msgs::TwistStamped toTwistMsg(const deckland::Setpoint& sp, const std::string& world_frame);
+
+/// The landing state for rviz: a TEXT_VIEW_FACING marker in `base_frame`, `above_m` metres over
+/// its origin (frame-locked, stamp zero: drawn with the latest base_link pose), text of three
+/// lines: the state's name, the relative height ("h 1.23 m", "h --" when `height` is null, not
+/// valid or stale) and the abort count, plus "no odometry" when the node is not steering. White;
+/// amber while ascending or after giving up; green in the final landing state.
+visualization_msgs::Marker toMarker(const deckland::LandingStatus& status,
+                                    const deckland::RangeEstimate* height, bool steering,
+                                    const std::string& base_frame, double above_m);
 
 }  // namespace deckland_ros

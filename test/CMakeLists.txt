@@ -32,7 +32,7 @@ if(DECKLAND_WITH_ROS)
 endif()
 
 if(DECKLAND_WITH_ROS)
-  deckland_add_gtest(test_ros_conversions RosConversionsTest.cpp LIBS deckland_ros)
+  deckland_add_gtest(test_ros_conversions RosConversionsTest.cpp RosNodeUtilTest.cpp LIBS deckland_ros)
 endif()
 
 # Range filter, guidance, state machine, missions (issue 3 and issue 2 item 7).
@@ -66,6 +66,13 @@ if(DECKLAND_WITH_ROS)
   deckland_add_rostest(pad_detector pad_detector.test ros/PadDetectorNodeTest.cpp)
   deckland_add_rostest(range_filter range_filter.test ros/RangeFilterNodeTest.cpp)
   deckland_add_rostest(landing landing.test ros/LandingNodeTest.cpp)
+  # The pad_detector test again, against deckland/PadDetectorNodelet loaded into a nodelet manager.
+  add_test(NAME rostest_pad_detector_nodelet
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_rostest.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/ros/pad_detector_nodelet.test)
+  set_tests_properties(rostest_pad_detector_nodelet PROPERTIES TIMEOUT 300 RESOURCE_LOCK ros_master)
+  # range_filter and pad_detector fed known bad inputs: /diagnostics reports the exact counts.
+  deckland_add_rostest(diagnostics diagnostics.test ros/DiagnosticsTest.cpp)
   add_test(NAME ros_nodes_refuse_bad_parameters
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/refuses_bad_parameters.sh ${CMAKE_BINARY_DIR}
                    ${PROJECT_SOURCE_DIR})

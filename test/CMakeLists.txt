@@ -156,4 +156,9 @@ if(DECKLAND_WITH_ROS AND DECKLAND_WITH_SIM)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/sim_landing.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                    ${DECKLAND_CHECK_CONTRACTS})
   set_tests_properties(rostest_sim_launch_lands PROPERTIES TIMEOUT 900 RESOURCE_LOCK ros_master)
+  # ... and with pad_detector as the nodelet in a manager (sim.launch nodelet:=true).
+  add_test(NAME rostest_sim_launch_lands_nodelet
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/sim_landing.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${DECKLAND_CHECK_CONTRACTS} nodelet)
+  set_tests_properties(rostest_sim_launch_lands_nodelet PROPERTIES TIMEOUT 900 RESOURCE_LOCK ros_master)
 endif()

@@ -70,9 +70,9 @@ TEST(RangeFilterNode, FiltersGoodReadingsAndSurvivesBadOnes) {
   // after them passes the stamp gate, is refused by the filter and makes the node publish: its
   // estimate, with its stamp, comes after the other two were handled.
   r.range = 1.0f;
-  r.header.stamp = ros::Time::now() - ros::Duration(5.0);
+  r.header.stamp = ros::Time::now() - ros::Duration(30.0);  // max_age_s is 10 s here
   pub.publish(r);
-  r.header.stamp = ros::Time::now() + ros::Duration(5.0);
+  r.header.stamp = ros::Time::now() + ros::Duration(30.0);
   pub.publish(r);
   r.header.stamp = ros::Time::now();
   r.range = std::numeric_limits<float>::quiet_NaN();

@@ -2,8 +2,10 @@
 <!-- The main job under test: sim.launch, plus a probe of the topics' rates. -->
 <launch>
   <arg name="out_dir"/>
+  <arg name="nodelet" default="false"/>
   <include file="$(find deckland)/launch/sim.launch">
     <arg name="out_dir" value="$(arg out_dir)"/>
+    <arg name="nodelet" value="$(arg nodelet)"/>
     <arg name="plots" value="false"/>
   </include>
   <node pkg="deckland" type="rate_probe.py" name="rate_probe" launch-prefix="/usr/bin/python3">

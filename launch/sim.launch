@@ -11,6 +11,7 @@
   <arg name="headless" default="true"/>     <!-- false: also show the debug image -->
   <arg name="rviz" default="false"/>
   <arg name="speed" default="0"/>           <!-- 0: as fast as the nodes keep up; 1: real time -->
+  <arg name="step_timeout" default="1.0"/>  <!-- wall s deck_sim waits for the nodes at a step -->
   <arg name="out_dir" default="$(env PWD)/deckland_sim_out"/>
   <arg name="plots" default="true"/>
   <arg name="mission" default="$(find deckland)/config/land.mission"/>
@@ -23,6 +24,7 @@
     <param name="scenario" value="$(arg scenario)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="speed" value="$(arg speed)"/>
+    <param name="step_timeout_s" value="$(arg step_timeout)"/>
     <param name="out_dir" value="$(arg out_dir)"/>
     <param name="plots" value="$(arg plots)"/>
   </node>

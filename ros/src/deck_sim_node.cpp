@@ -103,8 +103,12 @@ class RosBridgePilot : public deckland::sim::Pilot {
     }
 
     // Wait until pad_detector and range_filter have taken this step's image and ranges, so that
-    // the landing node's step sees them as a robot fast enough for the camera rate would.
-    const double last_image_s = in.images.empty() ? -1 : rosTime(in.images.back().stamp_s).toSec() - 1e-6;
+    // the landing node's step sees them as a robot fast enough for the camera rate would. The
+    // detector is waited for once it has reported an image: before, it may still lack the
+    // camera_info (published with the images, on another connection) and report nothing.
+    const bool detector_up = last_detection_s_ > 0.0;
+    const double last_image_s =
+        in.images.empty() || !detector_up ? -1 : rosTime(in.images.back().stamp_s).toSec() - 1e-6;
     const double last_range_s = in.ranges.empty() ? -1 : rosTime(in.ranges.back().stamp_s).toSec() - 1e-6;
     const ros::WallTime sensors_deadline = ros::WallTime::now() + ros::WallDuration(opt_.step_timeout_s);
     while (ros::ok() && (last_detection_s_ < last_image_s || last_height_s_ < last_range_s) &&

@@ -13,13 +13,13 @@
 #include <message_filters/subscriber.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
-#include <boost/make_shared.hpp>
 #include <std_msgs/Bool.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/message_filter.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <boost/make_shared.hpp>
 #include <cmath>
 #include <iostream>
 #include <memory>

@@ -11,10 +11,12 @@
   <arg name="headless" default="true"/>     <!-- false: also show the debug image -->
   <arg name="rviz" default="false"/>
   <arg name="speed" default="0"/>           <!-- 0: as fast as the nodes keep up; 1: real time -->
+  <arg name="step_timeout" default="1.0"/>  <!-- wall s deck_sim waits for the nodes at a step -->
   <arg name="out_dir" default="$(env PWD)/deckland_sim_out"/>
   <arg name="plots" default="true"/>
   <arg name="mission" default="$(find deckland)/config/land.mission"/>
   <arg name="pad" default="$(find deckland)/config/pad.yaml"/>
+  <arg name="nodelet" default="false"/>     <!-- true: pad_detector as a nodelet in its own manager -->
 
   <param name="/use_sim_time" value="true"/>
 
@@ -22,6 +24,7 @@
     <param name="scenario" value="$(arg scenario)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="speed" value="$(arg speed)"/>
+    <param name="step_timeout_s" value="$(arg step_timeout)"/>
     <param name="out_dir" value="$(arg out_dir)"/>
     <param name="plots" value="$(arg plots)"/>
   </node>
@@ -30,6 +33,7 @@
     <arg name="pad" value="$(arg pad)"/>
     <arg name="mission" value="$(arg mission)"/>
     <arg name="trigger" value="odometry"/>
+    <arg name="nodelet" value="$(arg nodelet)"/>
   </include>
 
   <node if="$(eval not headless)" pkg="image_view" type="image_view" name="debug_view">

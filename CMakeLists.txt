@@ -22,6 +22,7 @@ option(DECKLAND_WITH_ROS "Build the ROS 1 nodes (needs Debian's catkin and roscp
 option(DECKLAND_WITH_SIM "Build the simulator (needs Bullet and OSMesa)" ON)
 option(DECKLAND_BUILD_TESTS "Build the test suites" ON)
 option(DECKLAND_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DECKLAND_FUZZ "Add the libFuzzer targets of fuzz/ (clang; build --target deckland_fuzzers)" OFF)
 
 if(DECKLAND_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -74,6 +75,9 @@ if(DECKLAND_BUILD_TESTS)
   add_subdirectory(test)
 endif()
 add_subdirectory(bench)
+if(DECKLAND_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # --- CMake package config: find_package(deckland) from the build tree and from an install -------
 include(CMakePackageConfigHelpers)

@@ -20,6 +20,7 @@ DECKLAND_PACKAGES=(
   catkin python3-catkin-pkg python3-rostest librostest-dev python3-rospy python3-matplotlib
   python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs
   python3-numpy python3-yaml
+  clang libclang-rt-14-dev  # the libFuzzer targets of fuzz/ (build-fuzz/)
 )
 
 deckland_log() { printf '\033[1m[deckland]\033[0m %s\n' "$*" >&2; }
@@ -49,6 +50,72 @@ deckland_build() {
     cmake -S "$DECKLAND_ROOT" -B "$DECKLAND_BUILD" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
   fi
   deckland_log "building in $DECKLAND_BUILD"
-  cmake --build "$DECKLAND_BUILD" -j "$jobs" -- --no-print-directory | grep -E "error|warning:|Error" || true
-  test "${PIPESTATUS[0]}" -eq 0
+  # (pipefail: the condition is cmake's status; grep only filters what is shown)
+  if ! cmake --build "$DECKLAND_BUILD" -j "$jobs" -- --no-print-directory \
+      | { grep -E "error|warning:|Error" || true; }; then
+    deckland_log "the build in $DECKLAND_BUILD failed"
+    return 1
+  fi
+}
+
+# --- fuzzing (fuzz/, docs/robustness.md) ----------------------------------------------------------
+DECKLAND_FUZZ_BUILD="${DECKLAND_FUZZ_BUILD:-$DECKLAND_ROOT/build-fuzz}"
+# Each target and the files that seed its corpus (besides fuzz/corpus/<target>/ when it exists).
+DECKLAND_FUZZ_SEEDS=(
+  "pad_layout:config/pad.yaml config/pad_real.yaml"
+  "camera_model:config/camera.yaml"
+  "scenario:config/scenarios/calm.yaml config/scenarios/faults.yaml config/scenarios/moving.yaml config/scenarios/paper.yaml config/scenarios/rough.yaml"
+  "mission:config/land.mission test/ros/land_here.mission"
+  "landing_config:config/landing.yaml"
+  "perception_config:config/perception.yaml"
+  "pad_estimator:"
+)
+
+# Build the fuzz targets with clang in build-fuzz/ (only them and the library sources they need).
+deckland_fuzz_build() {
+  local jobs
+  jobs="$(nproc 2>/dev/null || echo 2)"
+  if [ ! -f "$DECKLAND_FUZZ_BUILD/CMakeCache.txt" ]; then
+    CC=clang CXX=clang++ cmake -S "$DECKLAND_ROOT" -B "$DECKLAND_FUZZ_BUILD" -DDECKLAND_FUZZ=ON \
+      -DDECKLAND_WITH_ROS=OFF -DDECKLAND_WITH_SIM=OFF -DDECKLAND_BUILD_TESTS=OFF \
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  fi
+  deckland_log "building the fuzz targets in $DECKLAND_FUZZ_BUILD"
+  if ! cmake --build "$DECKLAND_FUZZ_BUILD" --target deckland_fuzzers -j "$jobs" -- --no-print-directory \
+      | { grep -E "error|warning:|Error" || true; }; then
+    deckland_log "the build in $DECKLAND_FUZZ_BUILD failed"
+    return 1
+  fi
+}
+
+# deckland_fuzz SECONDS [TARGET...]: run each target (all by default) for SECONDS on its corpus;
+# fails at the first crash, leaking or timing-out input (saved in build-fuzz/artifacts/).
+deckland_fuzz() {
+  local seconds="$1" entry name seeds f rc; shift
+  local only=("$@")
+  mkdir -p "$DECKLAND_FUZZ_BUILD/artifacts"
+  for entry in "${DECKLAND_FUZZ_SEEDS[@]}"; do
+    name="${entry%%:*}"
+    seeds="${entry#*:}"
+    if [ ${#only[@]} -gt 0 ] && [[ ! " ${only[*]} " == *" $name "* ]]; then continue; fi
+    local corpus="$DECKLAND_FUZZ_BUILD/corpus/$name"
+    mkdir -p "$corpus"
+    for f in $seeds; do cp "$DECKLAND_ROOT/$f" "$corpus/"; done
+    local args=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+                -artifact_prefix="$DECKLAND_FUZZ_BUILD/artifacts/$name-")
+    [ -f "$DECKLAND_ROOT/fuzz/dict/$name.dict" ] && args+=(-dict="$DECKLAND_ROOT/fuzz/dict/$name.dict")
+    local dirs=("$corpus")
+    [ -d "$DECKLAND_ROOT/fuzz/corpus/$name" ] && dirs+=("$DECKLAND_ROOT/fuzz/corpus/$name")
+    [ -d "$DECKLAND_ROOT/fuzz/regressions/$name" ] && dirs+=("$DECKLAND_ROOT/fuzz/regressions/$name")
+    deckland_log "fuzzing $name for ${seconds} s"
+    rc=0
+    "$DECKLAND_FUZZ_BUILD/fuzz/deckland_fuzz_$name" "${args[@]}" "${dirs[@]}" \
+      > "$DECKLAND_FUZZ_BUILD/fuzz-$name.log" 2>&1 || rc=$?
+    grep -E "^stat::(number_of_executed_units|peak_rss_mb)|^Done " "$DECKLAND_FUZZ_BUILD/fuzz-$name.log" >&2 || true
+    if [ "$rc" -ne 0 ]; then
+      tail -n 40 "$DECKLAND_FUZZ_BUILD/fuzz-$name.log" >&2
+      deckland_log "fuzz target $name failed (log: $DECKLAND_FUZZ_BUILD/fuzz-$name.log); the input is in $DECKLAND_FUZZ_BUILD/artifacts/: add it to fuzz/regressions/$name/ and fix"
+      return 1
+    fi
+  done
 }

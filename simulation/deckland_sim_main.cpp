@@ -30,10 +30,11 @@ int main(int argc, char** argv) {
   int jobs = 1, frames = -1;
   bool resume = false, no_plots = false, plots = false, no_render = false;
   app.add_option("--scenario", scenario_path, "scenario YAML")->required()->check(CLI::ExistingFile);
-  app.add_option("--seed", seed, "seed of a single run (default: the scenario's)");
+  app.add_option("--seed", seed, "seed of a single run (default: the scenario's)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--out", out_dir, "output folder (default: current folder for one run)");
   app.add_option("--seeds", seeds, "campaign over seeds A-B (inclusive)");
-  app.add_option("--jobs", jobs, "campaign: worker processes")->check(CLI::PositiveNumber);
+  app.add_option("--jobs", jobs, "campaign: worker processes")->check(CLI::Range(1, 1024));
   app.add_option("--shard", shard, "campaign: run shard i of n (1 <= i <= n), e.g. 2/4");
   app.add_flag("--resume", resume, "campaign: keep the runs already done in --out");
   app.add_flag("--no-plots", no_plots, "single run: no matplotlib plots");
@@ -72,7 +73,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     std::smatch m;
-    const std::regex range_re(R"(^(\d+)-(\d+)$)"), shard_re(R"(^(\d+)/(\d+)$)");
+    const std::regex range_re(R"(^(\d{1,18})-(\d{1,18})$)"), shard_re(R"(^(\d{1,9})/(\d{1,9})$)");
     if (!std::regex_match(seeds, m, range_re) || std::stoull(m[1]) > std::stoull(m[2])) {
       std::cerr << "deckland_sim: --seeds expects A-B with A <= B, got '" << seeds << "'\n";
       return 2;

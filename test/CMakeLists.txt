@@ -150,3 +150,23 @@ if(DECKLAND_WITH_ROS AND DECKLAND_WITH_SIM)
                    ${DECKLAND_CHECK_CONTRACTS})
   set_tests_properties(rostest_sim_launch_lands PROPERTIES TIMEOUT 900 RESOURCE_LOCK ros_master)
 endif()
+
+# Robustness (docs/robustness.md): malformed inputs, and every saved input of the fuzz targets of
+# fuzz/ (seeds, corpus, crash regressions) through the normal build.
+set(_robustness_libs)
+set(_robustness_defs)
+if(DECKLAND_WITH_SIM)
+  set(_robustness_libs deckland_sim_core)
+  set(_robustness_defs DECKLAND_FUZZ_WITH_SCENARIO DECKLAND_TEST_SCENARIO)
+endif()
+deckland_add_gtest(test_robustness BadInputTest.cpp FuzzRegressionTest.cpp
+                   ${PROJECT_SOURCE_DIR}/fuzz/fuzz_targets.cpp LIBS ${_robustness_libs})
+target_include_directories(test_robustness PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+target_compile_definitions(test_robustness PRIVATE ${_robustness_defs})
+target_compile_options(test_robustness PRIVATE -Wall -Wextra)
+# Bad command lines and malformed files given to the three tools: exit codes and messages.
+if(DECKLAND_WITH_SIM)
+  add_test(NAME tool_bad_input
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh ${DECKLAND_TOOLS_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(tool_bad_input PROPERTIES TIMEOUT 600)
+endif()

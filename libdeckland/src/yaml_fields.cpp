@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace deckland::detail {
@@ -27,6 +28,22 @@ FieldReader::FieldReader(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
     throw InputError(file_, lineOf(node_), path_, "expected a mapping of key: value");
+  }
+  // yaml-cpp keeps every entry of a mapping and node[key] finds the first: a repeated key would
+  // silently lose its second value, and a non-scalar key could never be read.
+  if (!node_.IsMap()) return;
+  std::map<std::string, int> first_line;
+  for (const auto& kv : node_) {
+    if (!kv.first.IsScalar()) {
+      throw InputError(file_, lineOf(kv.first), path_, "expected a plain key (a name) before ':'");
+    }
+    const std::string key = kv.first.Scalar();
+    const auto [it, inserted] = first_line.emplace(key, lineOf(kv.first));
+    if (!inserted) {
+      throw InputError(file_, lineOf(kv.first), fieldPath(key),
+                       "duplicate key (first given on line " + std::to_string(it->second) +
+                           "); give each key once");
+    }
   }
 }
 

@@ -70,7 +70,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& dir,
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    throw InputError(name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", e.msg);
+    throw InputError(name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "not valid YAML: " + e.msg);
   }
   Scenario s;
   s.source = name;

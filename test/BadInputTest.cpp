@@ -155,8 +155,16 @@ TEST(BadInput, MissingFilesAreNamed) {
        }) {
     EXPECT_EQ(refusal(load).rfind("/nonexistent/cam.yaml", 0), 0u) << what;
   }
-  // A directory is not a file either.
-  EXPECT_EQ(refusal([] { deckland::loadPadLayout(kSource + "/config"); }).rfind(kSource + "/config", 0), 0u);
+  // A directory is not a file either (it threw std::ios_base::failure, or read as empty: fixed).
+  const std::string dir = kSource + "/config";
+  const std::string is_dir = dir + ": is a directory, not a file";
+  EXPECT_EQ(refusal([&] { deckland::loadPadLayout(dir); }), is_dir);
+  EXPECT_EQ(refusal([&] { deckland::loadCameraModel(dir); }), is_dir);
+  EXPECT_EQ(refusal([&] { deckland::loadLandingConfig(dir); }), is_dir);
+  EXPECT_EQ(refusal([&] { deckland::loadMission(dir); }), is_dir);
+#ifdef DECKLAND_TEST_SCENARIO
+  EXPECT_EQ(refusal([&] { deckland::sim::loadScenario(dir, dir); }), is_dir);
+#endif
 }
 
 // Detections no detector gives (a fuzzed corner set): nothing non-finite, behind the camera or

@@ -1,6 +1,7 @@
 #include "deckland/detail/yaml_fields.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -8,6 +9,8 @@
 namespace deckland::detail {
 
 YAML::Node loadYamlFile(const std::string& path) {
+  // A directory opens as a stream on Linux and fails only when read (std::ios_base::failure).
+  if (std::filesystem::is_directory(path)) throw InputError(path, 0, "", "is a directory, not a file");
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "", "cannot open the file");
   try {
@@ -15,6 +18,8 @@ YAML::Node loadYamlFile(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw InputError(path, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
                      "not valid YAML: " + e.msg);
+  } catch (const std::exception& e) {
+    throw InputError(path, 0, "", std::string("cannot read the file: ") + e.what());
   }
 }
 

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -162,6 +163,8 @@ Mission parseMission(const std::string& text, const std::string& name) {
 }
 
 Mission loadMission(const std::string& path) {
+  // A directory opens as a stream and reads as empty: say what it is.
+  if (std::filesystem::is_directory(path)) throw InputError(path, 0, "", "is a directory, not a file");
   std::ifstream f(path);
   if (!f) throw InputError(path, 0, "", "cannot open the mission file");
   std::stringstream ss;

@@ -104,6 +104,8 @@ deckland_fuzz() {
     local args=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
                 -artifact_prefix="$DECKLAND_FUZZ_BUILD/artifacts/$name-")
     [ -f "$DECKLAND_ROOT/fuzz/dict/$name.dict" ] && args+=(-dict="$DECKLAND_ROOT/fuzz/dict/$name.dict")
+    # The estimator decodes up to 9 detections of ~60 bytes: long inputs from the start.
+    [ "$name" = pad_estimator ] && args+=(-max_len=1024 -len_control=0)
     local dirs=("$corpus")
     [ -d "$DECKLAND_ROOT/fuzz/corpus/$name" ] && dirs+=("$DECKLAND_ROOT/fuzz/corpus/$name")
     [ -d "$DECKLAND_ROOT/fuzz/regressions/$name" ] && dirs+=("$DECKLAND_ROOT/fuzz/regressions/$name")

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "deckland/input_error.h"
@@ -236,8 +237,12 @@ PadEstimator::JointResult PadEstimator::jointSolve(const std::vector<TagDetectio
   }
   if (prior) starts.push_back(prior->cMp);
   std::vector<std::pair<double, std::size_t>> ranked;
-  for (std::size_t i = 0; i < starts.size(); ++i)
-    ranked.emplace_back(detail::reprojectionRms(pts, k, starts[i]), i);
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    // A start with a non-finite pose (e.g. a detection's cMt_alt) has a NaN cost: rank it last,
+    // since std::sort on NaN keys is undefined behaviour.
+    const double rms = detail::reprojectionRms(pts, k, starts[i]);
+    ranked.emplace_back(std::isnan(rms) ? std::numeric_limits<double>::infinity() : rms, i);
+  }
   std::sort(ranked.begin(), ranked.end());
 
   detail::PoseFit best = detail::refinePose(pts, k, starts[ranked.front().second]);

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <regex>
 
 #include "deckland/input_error.h"
@@ -31,7 +32,7 @@ int main(int argc, char** argv) {
   bool resume = false, no_plots = false, plots = false, no_render = false;
   app.add_option("--scenario", scenario_path, "scenario YAML")->required()->check(CLI::ExistingFile);
   app.add_option("--seed", seed, "seed of a single run (default: the scenario's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0LL, std::numeric_limits<long long>::max()));
   app.add_option("--out", out_dir, "output folder (default: current folder for one run)");
   app.add_option("--seeds", seeds, "campaign over seeds A-B (inclusive)");
   app.add_option("--jobs", jobs, "campaign: worker processes")->check(CLI::Range(1, 1024));

@@ -82,7 +82,7 @@ expect sim_seeds_overflow 2 "--seeds expects A-B with A <= B, got '9999999999999
 expect sim_shard_beyond 2 "--shard expects i/n with 1 <= i <= n, got '3/2'" "$sim" --scenario "$calm" --seeds 1-2 --shard 3/2 --out o
 expect sim_shard_zero 2 "--shard expects i/n with 1 <= i <= n, got '0/2'" "$sim" --scenario "$calm" --seeds 1-2 --shard 0/2 --out o
 expect sim_shard_overflow 2 "--shard expects i/n with 1 <= i <= n, got '1/99999999999'" "$sim" --scenario "$calm" --seeds 1-2 --shard 1/99999999999 --out o
-expect sim_jobs_zero nonzero "--jobs: Value 0 not in range [1 - 1024]" "$sim" --scenario "$calm" --seeds 1-2 --jobs 0 --out o
+expect sim_jobs_zero nonzero "--jobs: Value 0 not in range 1 to 1024" "$sim" --scenario "$calm" --seeds 1-2 --jobs 0 --out o
 expect sim_campaign_without_out 2 "a campaign needs --out DIR" "$sim" --scenario "$calm" --seeds 1-2
 expect sim_unknown_pilot nonzero "--pilot: human not in {deckland,scripted}" "$sim" --scenario "$calm" --pilot human
 

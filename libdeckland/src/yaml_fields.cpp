@@ -1,12 +1,16 @@
 #include "deckland/detail/yaml_fields.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace deckland::detail {
 
 YAML::Node loadYamlFile(const std::string& path) {
+  // A directory opens as a stream on Linux and fails only when read (std::ios_base::failure).
+  if (std::filesystem::is_directory(path)) throw InputError(path, 0, "", "is a directory, not a file");
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "", "cannot open the file");
   try {
@@ -14,6 +18,8 @@ YAML::Node loadYamlFile(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw InputError(path, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
                      "not valid YAML: " + e.msg);
+  } catch (const std::exception& e) {
+    throw InputError(path, 0, "", std::string("cannot read the file: ") + e.what());
   }
 }
 
@@ -27,6 +33,22 @@ FieldReader::FieldReader(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
     throw InputError(file_, lineOf(node_), path_, "expected a mapping of key: value");
+  }
+  // yaml-cpp keeps every entry of a mapping and node[key] finds the first: a repeated key would
+  // silently lose its second value, and a non-scalar key could never be read.
+  if (!node_.IsMap()) return;
+  std::map<std::string, int> first_line;
+  for (const auto& kv : node_) {
+    if (!kv.first.IsScalar()) {
+      throw InputError(file_, lineOf(kv.first), path_, "expected a plain key (a name) before ':'");
+    }
+    const std::string key = kv.first.Scalar();
+    const auto [it, inserted] = first_line.emplace(key, lineOf(kv.first));
+    if (!inserted) {
+      throw InputError(file_, lineOf(kv.first), fieldPath(key),
+                       "duplicate key (first given on line " + std::to_string(it->second) +
+                           "); give each key once");
+    }
   }
 }
 

@@ -70,7 +70,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& dir,
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    throw InputError(name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", e.msg);
+    throw InputError(name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "not valid YAML: " + e.msg);
   }
   Scenario s;
   s.source = name;
@@ -208,6 +208,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& dir,
 }
 
 Scenario loadScenario(const std::string& file, const std::string& config_dir) {
+  // A directory opens as a stream and reads as empty, i.e. as the default scenario: refuse it.
+  if (fs::is_directory(file)) throw InputError(file, 0, "", "is a directory, not a file");
   std::ifstream in(file);
   if (!in) throw InputError(file, 0, "", "cannot open the scenario file");
   std::stringstream ss;

@@ -10,6 +10,7 @@
 
 #include "SimTestUtil.h"
 #include "deckland_sim/run.h"
+#include "deckland_sim/world.h"
 
 using namespace deckland::sim;
 namespace fs = std::filesystem;
@@ -154,6 +155,42 @@ TEST(SimRunTest, MotorCutHighAboveTheDeckIsUnsafe) {
   EXPECT_GT(std::abs(o.contact_rel_vz_mps), 3.0);
   EXPECT_FALSE(o.touchdown_error_m.has_value());
   EXPECT_EQ(checkContracts("outcome", ro.out_dir), 0);
+}
+
+TEST(SimRunTest, TheAutopilotHoldsSetpointsInTheFrameOfItsOwnEstimate) {
+  // A GPS-like estimate with a large bias and no white noise; the pilot asks for a fixed point.
+  // The autopilot (PX4's stand-in) brings its estimate there, so the true vehicle ends off it by
+  // the bias: the estimate and the setpoint agree, the truth and the setpoint do not.
+  struct HoldPilot : Pilot {
+    deckland::Setpoint sp;
+    std::shared_ptr<Eigen::Vector3d> last_est = std::make_shared<Eigen::Vector3d>();
+    deckland::Setpoint step(const SensorFrame& in) override {
+      *last_est = in.state.position_w;
+      sp.stamp_s = in.t_s;
+      sp.position_w = Eigen::Vector3d(-6.0, 4.0, 2.5);
+      return sp;
+    }
+    std::string stateName() const override { return "initialization"; }
+    int aborts() const override { return 0; }
+  };
+  const Scenario sc = test::scenarioFromText(
+      "time_limit_s: 12\nrender: false\nquad: {start: [-6.0, 4.0, 0.0]}\n"
+      "state_estimate: {model: gps, position_noise_m: 0.0, velocity_noise_mps: 0.0, bias_m: 0.5, bias_tau_s: 1000}\n",
+      cfg());
+  auto est = std::make_shared<Eigen::Vector3d>();
+  Eigen::Vector3d truth_end = Eigen::Vector3d::Zero();
+  RunOptions ro;
+  ro.on_truth = [&](const WorldTruth& t) { truth_end = t.quad.position_w; };
+  runLanding(sc, [&](const PilotContext&) {
+    auto p = std::make_unique<HoldPilot>();
+    p->last_est = est;
+    return p;
+  }, ro);
+  const Eigen::Vector3d sp(-6.0, 4.0, 2.5);
+  EXPECT_LT((*est - sp).norm(), 0.1) << "estimate " << est->transpose();
+  const Eigen::Vector3d bias = *est - truth_end;
+  EXPECT_GT(bias.norm(), 0.1);  // 1-sigma 0.5 m per axis: this seed's bias is not small
+  EXPECT_LT(((truth_end + bias) - sp).norm(), 0.1);
 }
 
 TEST(SimRunTest, FaultsReachThePilot) {

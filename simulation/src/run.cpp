@@ -266,7 +266,11 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
             << (world.autopilot().motorsCut() ? 1 : 0) << '\n';
       }
     }
-    world.step(sp);
+    // The autopilot (PX4's stand-in) tracks the setpoint against its own state estimate, as PX4
+    // does with its EKF's output: where that estimate is off by a bias, so is the vehicle.
+    Setpoint sp_autopilot = sp;
+    sp_autopilot.position_w -= estimator.bias();
+    world.step(sp_autopilot);
     out.states[state] += dt;  // time in the state the pilot reported last
     const ContactReport& c = world.contacts();
     if (c.first_problem_time_s >= 0 && world.time() > c.first_problem_time_s + 1.0) {

@@ -51,6 +51,10 @@ class StateEstimator {
  public:
   StateEstimator(const StateEstimateConfig& cfg, std::uint64_t seed);
   VehicleState measure(double t_s, const QuadTruth& truth);
+  /// The estimate's slowly wandering position error now (estimate minus truth, without the white
+  /// noise), m. The autopilot holds setpoints in the frame of its own estimate, so the vehicle
+  /// flies at setpoint minus this.
+  const Eigen::Vector3d& bias() const { return bias_; }
 
  private:
   StateEstimateConfig cfg_;

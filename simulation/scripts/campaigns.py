@@ -41,7 +41,8 @@ SCENARIOS = os.path.join(SOURCE, "config", "scenarios")
 
 # Sea-state sweep: heave peak to peak (m) and roll = pitch amplitude (deg), 10 deg at 1.5 m. The deck
 # is raised with the heave so that its lowest point stays 0.25 m above the water plane.
-SEA = [(h, round(10.0 * h / 1.5, 2)) for h in (0.25, 0.5, 0.75, 1.0, 1.25, 1.5)]
+# Beyond the issue's range, 2 m and 3 m (roll and pitch held at 10 deg) look for where it fails.
+SEA = [(h, round(10.0 * min(h, 1.5) / 1.5, 2)) for h in (0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0)]
 
 # Each fault of issue 6 alone, on paper.yaml. On the paper's sea and mission, compensation runs from
 # about 20.3 s to 22.7 s and the final descent (state landing) from 22.7 s to touchdown at 27 s.

@@ -191,6 +191,10 @@ def not_landed_summary(runs):
 
 
 def row(name, runs):
+    return _row(name, runs).replace("nan", "–")
+
+
+def _row(name, runs):
     landed = [o for o in runs if o["landed"]]
     err = [o["touchdown_error_m"] * 100 for o in landed]
     vz = [abs(o["touchdown_rel_vz_mps"]) for o in landed]

@@ -184,4 +184,8 @@ if(DECKLAND_WITH_SIM)
   add_test(NAME tool_bad_input
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh ${DECKLAND_TOOLS_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(tool_bad_input PROPERTIES TIMEOUT 600)
+  # simulation/scripts/campaigns.py: its report and the variant scenarios of its sets.
+  add_test(NAME campaigns_script
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaigns_script.sh ${PROJECT_SOURCE_DIR} ${DECKLAND_TOOLS_DIR}/deckland_sim)
+  set_tests_properties(campaigns_script PROPERTIES TIMEOUT 600)
 endif()

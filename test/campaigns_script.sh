@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# simulation/scripts/campaigns.py: the report's table from outcomes it is given, and the variant
+# scenarios of each set (run with a stand-in for deckland_sim that records its arguments).
+set -euo pipefail
+src="$1"; sim="$2"
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+script="$src/simulation/scripts/campaigns.py"
+# A campaign of three runs: two landed, one holding high at the time limit.
+mkdir -p "$tmp/camp/c"
+/usr/bin/python3 - "$tmp/camp/c" <<'PY'
+import json, os, sys
+d = sys.argv[1]
+def run(seed, landed, err, vz, tilt, ttl, state, h):
+    o = {"landed": landed, "unsafe": False, "touchdown_error_m": err, "touchdown_rel_vz_mps": vz,
+         "touchdown_deck_tilt_deg": tilt, "time_to_land_s": ttl, "aborts": 0 if landed else 3,
+         "seed": seed, "end_reason": "landed" if landed else "time_limit", "final_state": state,
+         "final_height_above_deck_m": h}
+    os.makedirs(f"{d}/seed_{seed:06d}")
+    json.dump(o, open(f"{d}/seed_{seed:06d}/outcome.json", "w"))
+run(1, True, 0.01, -0.2, 1.0, 24.0, "landing", 0.0)
+run(2, True, 0.03, -0.4, 2.0, 26.0, "landing", 0.0)
+run(3, False, None, None, None, None, "holding", 3.9)
+json.dump({"scenario": "x.yaml", "seeds": {"first": 1, "last": 3}, "real_time_factor": 5.0},
+          open(f"{d}/summary.json", "w"))
+PY
+out=$(/usr/bin/python3 "$script" report "$tmp/camp")
+echo "$out"
+echo "$out" | grep -F "| c | 3 | 2 (66.7 %) | 0 | 3 | 25.0 / 25.9 | 2.0 / 2.9 / 3.0 | 0.30 / 0.39 / 0.40 |"
+echo "$out" | grep -F "1 time_limit in holding, >= 1 m above the deck"
+# --seeds keeps only those runs.
+/usr/bin/python3 "$script" report "$tmp/camp" --seeds 1-2 | grep -F "| c | 2 | 2 (100.0 %) |"
+# The fault set: one campaign per fault, each variant a valid scenario for deckland_sim.
+cat > "$tmp/fake_sim" <<'SH'
+#!/bin/sh
+echo "$@" >> "$(dirname "$0")/calls"
+SH
+chmod +x "$tmp/fake_sim"
+/usr/bin/python3 "$script" run faults --out "$tmp/f" --seeds 1-2 --sim "$tmp/fake_sim" > /dev/null
+[ "$(wc -l < "$tmp/calls")" -eq 10 ]
+grep -q -- "--seeds 1-2 --jobs 2 --out $tmp/f/fault_latency_150ms --resume" "$tmp/calls"
+grep -q "latency_s: 0.15" "$tmp/f/scenarios/fault_latency_150ms.yaml"
+# Every variant is a scenario deckland_sim accepts (it refuses a bad one with exit code 2): fly each
+# once, fast, without a camera and with the placeholder pilot.
+for f in "$tmp"/f/scenarios/*.yaml; do
+  "$sim" --scenario "$f" --seed 1 --out "$tmp/r" --no-render --no-plots --frames 0 --pilot scripted > /dev/null \
+    || { echo "variant refused: $f"; exit 1; }
+done
+echo "ok"

@@ -147,11 +147,7 @@ int main(int argc, char** argv) {
     const CameraModel cam = loadCameraModel(base.camera);
     RenderOptions ro;
     Renderer renderer(cam, pad, ro);
-    Eigen::Isometry3d bMc = Eigen::Isometry3d::Identity();
-    bMc.linear().col(0) = Eigen::Vector3d(0, -1, 0);
-    bMc.linear().col(1) = Eigen::Vector3d(-1, 0, 0);
-    bMc.linear().col(2) = Eigen::Vector3d(0, 0, -1);
-    bMc.translation() = base.camera_sim.position_b;
+    const Eigen::Isometry3d bMc = downwardCameraMount(base.camera_sim.position_b);  // as runLanding mounts it
     const std::size_t stride = std::max<std::size_t>(1, truths.size() / 1000);
     long checksum = 0;
     for (std::size_t i = 0; i < truths.size(); i += stride) {

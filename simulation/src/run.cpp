@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "deckland/camera_model.h"
+#include "deckland/landing_pipeline.h"
 #include "deckland/pad_layout.h"
 #include "deckland_sim/renderer.h"
 #include "deckland_sim/sea.h"
@@ -138,15 +139,12 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
   std::mt19937_64 fault_rng(streamSeed(sc.seed, 5));
   std::uniform_real_distribution<double> u01(0.0, 1.0);
 
-  // Camera mounting: optical z along the body's -z, image top towards the body's +x.
+  // Camera mounting (deckland::downwardCameraMount): optical z along the body's -z, image top towards the body's +x.
   PilotContext ctx;
   ctx.scenario = &sc;
   ctx.pad = pad;
   ctx.camera = camera;
-  ctx.bMc.linear().col(0) = Eigen::Vector3d(0, -1, 0);
-  ctx.bMc.linear().col(1) = Eigen::Vector3d(-1, 0, 0);
-  ctx.bMc.linear().col(2) = Eigen::Vector3d(0, 0, -1);
-  ctx.bMc.translation() = sc.camera_sim.position_b;
+  ctx.bMc = downwardCameraMount(sc.camera_sim.position_b);
   ctx.rangefinder_b = sc.rangefinder.position_b;
   ctx.gear_depth_m = QuadGeometry::kGearDepth_m;
   std::unique_ptr<Pilot> pilot = make_pilot(ctx);

@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,10 @@ struct RangeEstimate {
   double velocity_mps = 0.0;      ///< d(height)/dt, m/s (negative while closing in)
   double height_var_m2 = 0.0;
   double velocity_var_m2ps2 = 0.0;
+  /// The filtered height at the last accepted reading, not predicted forward to stamp_s, m; NaN
+  /// when not given. The motor cut needs it under the cut height too (docs/guidance.md "Fault
+  /// fixes"): a prediction over a late reading with a lagging velocity must not cut the motors.
+  double reading_height_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The autopilot's own state estimate (PX4 local position), in the world frame.

@@ -126,7 +126,11 @@ std::string TouchdownCheck::failed() const {
 
 TouchdownCheck touchdownCheck(const Situation& s, const StateMachineParams& p) {
   TouchdownCheck c;
-  c.below_cut_height = rangeUsable(s, p) && s.rel_height_m < p.cut_height_m;
+  // The height at the last reading too (Fault fixes, docs/guidance.md): a prediction over a late
+  // reading with a lagging velocity (150 ms latency, a sharp deceleration) read 9 cm while the
+  // readings said 18 cm, and the motors were cut 5 cm above the deck.
+  c.below_cut_height = rangeUsable(s, p) && s.rel_height_m < p.cut_height_m &&
+                       !(s.rel_height_at_reading_m >= p.cut_height_m);
   // Touchdown is checked in landing, where the last observation counts (padRecent).
   c.aligned = s.pad_recent && s.horizontal_error_m.norm() <= p.touchdown_align_m;
   c.deck_level = s.pad_recent && deckLevel(s, p);
@@ -294,6 +298,7 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
   s.range_ok = r.valid && !r.stale && std::isfinite(r.height_m) && std::isfinite(r.velocity_mps) &&
                range_age >= -1e-3 && range_age <= config_.range_filter.stale_timeout_s;
   s.rel_height_m = r.height_m;
+  s.rel_height_at_reading_m = r.reading_height_m;
   s.rel_velocity_mps = r.velocity_mps;
   s.time_in_state_s = in.stamp_s - state_since_s_;
   s.hold_altitude_m = hold_altitude_m_;
@@ -602,7 +607,9 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
   // Above the cut height the final descent goes on while the deck is level and the vehicle
   // aligned for touchdown; otherwise it waits (back at landing_height_m) for both. With the calm
   // window it also waits for the planned moment; an interrupted final approach plans again.
-  const bool may = tr::deckLevel(sit_, p) && sit_.horizontal_error_m.norm() <= p.align_exit_m;
+  // Aligned for touchdown means within touchdown_align_m (Fault fixes, docs/guidance.md): lower
+  // than landing_height_m with a larger error, a gust pushed the quad onto the deck's edge.
+  const bool may = tr::deckLevel(sit_, p) && sit_.horizontal_error_m.norm() <= p.touchdown_align_m;
   if (!plan_.active) return compensate(in, may);
   if (!may && plan_.descending) {
     plan_.descending = false;

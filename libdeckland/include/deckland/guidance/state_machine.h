@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -93,6 +94,9 @@ struct Situation {
   double altitude_m = 0.0;        ///< vehicle above the deck (low-passed deck height), m
   bool range_ok = false;          ///< range valid, not stale, finite
   double rel_height_m = 0.0;      ///< range filter height, m
+  /// range filter height at its last accepted reading (RangeEstimate::reading_height_m), m; NaN:
+  /// not given, the motor cut then reads rel_height_m alone
+  double rel_height_at_reading_m = std::numeric_limits<double>::quiet_NaN();
   double rel_velocity_mps = 0.0;  ///< range filter velocity, m/s
   double deck_roll_rad = 0.0;
   double deck_pitch_rad = 0.0;

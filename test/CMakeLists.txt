@@ -189,3 +189,12 @@ if(DECKLAND_WITH_SIM)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaigns_script.sh ${PROJECT_SOURCE_DIR} ${DECKLAND_TOOLS_DIR}/deckland_sim)
   set_tests_properties(campaigns_script PROPERTIES TIMEOUT 600)
 endif()
+
+# The fixes of the fault sweep (issue 6, docs/results.md "Fault fixes"): state machine and range
+# filter, and the fault runs that were unsafe, flown again on their seeds.
+deckland_add_gtest(test_fault_fixes FaultFixesTest.cpp)
+target_compile_options(test_fault_fixes PRIVATE -Wall -Wextra)
+if(DECKLAND_WITH_SIM)
+  deckland_add_gtest(test_sim_fault_fixes SimFaultFixesTest.cpp LIBS deckland_sim_core)
+  target_compile_options(test_sim_fault_fixes PRIVATE -Wall -Wextra)
+endif()

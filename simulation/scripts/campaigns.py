@@ -55,13 +55,17 @@ FAULTS = {
     "occlusion_2s_compensation": {"faults": {"occlusions_s": [[20.5, 22.5]]}},
     "latency_150ms": {"faults": {"latency_s": 0.15}},
     "gusts_3mps": {"faults": {"gust_mps": 3.0}},
-    "pad_5m_off": {"vessel": {"pad_offset_m": [3.0, 4.0]}},
+    # The mission flies to the announced position (not to fixed map coordinates next to the true
+    # pad), so that inspection must find the pad.
+    "pad_5m_off": {"vessel": {"pad_offset_m": [3.0, 4.0]},
+                   "mission": os.path.join(SOURCE, "config", "land_announced.mission")},
 }
 FAULTS["all_together"] = {
     "rangefinder": {"spike_prob": 0.05, "dropout_prob": 0.05},
     "faults": {"range_dropouts_s": [[24.0, 25.0]], "camera_drop_prob": 0.2, "occlusions_s": [[20.5, 22.5]],
                "latency_s": 0.15, "gust_mps": 3.0},
     "vessel": {"pad_offset_m": [3.0, 4.0]},
+    "mission": os.path.join(SOURCE, "config", "land_announced.mission"),
 }
 
 # Side-by-side comparisons: (name suffix, perception overrides, landing overrides).

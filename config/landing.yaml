@@ -74,6 +74,7 @@ landing:                         # the state machine
   landing_pad_timeout_s: 2.5     # in landing, the last pad observation counts this long (the camera is too close to see a tag in the last decimetres); s; [pad_timeout_s, 10]
   control_period_max_s: 0.5      # a longer step is a gap: integrators reset, nothing integrated; s; (0, 5]
   touchdown_timing: immediate    # when the final descent starts: immediate (the paper's) or calm_window (a predicted quiet moment of the deck, section calm_window)
+  touchdown_confirmation: range  # what confirms the touchdown before the motor cut: range (the paper's: range height under cut_height_m) or multi_sensor (range, accelerometer spike and thrust fall agree, section touchdown)
 
 mission:                         # takeoff, climb, cruise, descend tasks
   vertical_speed_mps: 1.0        # takeoff/climb/descend setpoint speed; m/s; (0, 5]
@@ -109,3 +110,14 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   max_wait_s: 10.0               # longest wait at landing_height_m for the window, then the paper's descent; s; (0, 120]
   deck_velocity_ff: true         # feed the predicted deck vertical velocity forward while waiting and descending
   ff_lead_s: 0.3                 # the velocity fed forward is the one predicted this far ahead (the autopilot's lag); s; [0, 2]
+
+touchdown:                       # landing.touchdown_confirmation: multi_sensor; contact = accelerometer spike and thrust fall, agreeing with the range
+  gravity_mps2: 9.81             # |g|; m/s^2; [9, 10.5]
+  spike_mps2: 4.0                # | |specific force| - g | above this is a contact spike; m/s^2; (0, 100]
+  spike_hold_s: 1.5              # a spike counts this long (the thrust falls after it); s; (0, 10]
+  max_imu_age_s: 0.1             # newest accelerometer sample older than this: stale, no evidence; s; (0, 2]
+  thrust_window_s: 0.3           # collective thrust (relative to hover) averaged over this; s; (0, 5]
+  contact_thrust_ratio: 0.85     # mean thrust below this fraction of hover: the weight is on the deck; (0, 1]
+  max_thrust_age_s: 0.2          # newest thrust sample older than this: stale, no evidence; s; (0, 2]
+  range_agree_m: 0.25            # contact evidence while the range says higher than this: disagreement, veto; m; (0, 2]
+  confirm_timeout_s: 2.0         # range under cut_height_m without contact evidence for this long: veto; s; (0, 30]

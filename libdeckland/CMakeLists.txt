@@ -31,6 +31,7 @@ set(DECKLAND_GUIDANCE_SOURCES
   src/guidance/pbvs.cpp
   src/guidance/state_machine.cpp
   src/guidance/mission.cpp
+  src/touchdown_detector.cpp
 )
 
 add_library(deckland SHARED

@@ -126,6 +126,7 @@ LandingPipeline::LandingPipeline(PadLayout layout, CameraModel camera, Mission m
     : config_(validated(config)),
       perception_(layout, camera, config_.perception.detector, config_.perception.estimator),
       range_filter_(config_.landing.range_filter),
+      touchdown_(config_.landing.touchdown),
       sequencer_(std::move(mission), config_.landing) {}
 
 bool LandingPipeline::addVehicleState(const VehicleState& state) {
@@ -189,6 +190,14 @@ RangeReject LandingPipeline::addRange(double capture_stamp_s, double range_m) {
   return range_filter_.update(capture_stamp_s, range_m);
 }
 
+bool LandingPipeline::addImu(double capture_stamp_s, const Eigen::Vector3d& specific_force_b) {
+  return touchdown_.addImu(capture_stamp_s, specific_force_b);
+}
+
+bool LandingPipeline::addThrust(double stamp_s, double thrust_ratio) {
+  return touchdown_.addThrust(stamp_s, thrust_ratio);
+}
+
 void LandingPipeline::setApproximatePad(const Eigen::Vector2d& xy_w) {
   sequencer_.setApproximatePad(xy_w);
 }
@@ -205,6 +214,7 @@ std::optional<MissionOutput> LandingPipeline::step(double now_s) {
   if (estimate_.found) in.pad_camera = estimate_;
   in.bMc = config_.bMc;
   in.range = range_filter_.estimate(now_s);
+  in.touchdown = touchdown_.evidence(now_s);
   return sequencer_.step(in);
 }
 

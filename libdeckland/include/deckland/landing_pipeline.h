@@ -38,6 +38,7 @@
 #include "deckland/pad_layout.h"
 #include "deckland/range_filter.h"
 #include "deckland/tag_detector.h"
+#include "deckland/touchdown_detector.h"
 #include "deckland/types.h"
 
 namespace deckland {
@@ -94,6 +95,13 @@ class LandingPipeline {
   /// with the attitude at that time when a state is known. Returns why it was refused, if it was.
   RangeReject addRange(double capture_stamp_s, double range_m);
 
+  /// An accelerometer sample (specific force in base_link, m/s^2) for the touchdown confirmation
+  /// (landing.touchdown_confirmation: multi_sensor). False when refused (not finite, out of order).
+  bool addImu(double capture_stamp_s, const Eigen::Vector3d& specific_force_b);
+  /// The autopilot's collective thrust relative to hover (1 = hover), for the same. False when
+  /// refused (not finite, outside [0, 10], out of order).
+  bool addThrust(double stamp_s, double thrust_ratio);
+
   /// The approximate pad position (e.g. the vessel's GPS), a live input for a vessel under way.
   void setApproximatePad(const Eigen::Vector2d& xy_w);
 
@@ -112,6 +120,7 @@ class LandingPipeline {
   /// The estimate of the last frame, valid or not.
   const PadEstimate& lastFrameEstimate() const { return last_; }
   const RangeFilter& rangeFilter() const { return range_filter_; }
+  const TouchdownDetector& touchdownDetector() const { return touchdown_; }
   const MissionSequencer& sequencer() const { return sequencer_; }
   /// The deck-motion predictor of the landing procedure (read only; fed while `land` runs).
   const DeckPredictor& deckPredictor() const { return sequencer_.landing().deckPredictor(); }
@@ -122,6 +131,7 @@ class LandingPipeline {
   LandingPipelineConfig config_;
   PadPerception perception_;
   RangeFilter range_filter_;
+  TouchdownDetector touchdown_;
   MissionSequencer sequencer_;
   std::deque<VehicleState> history_;
   PadEstimate estimate_;       ///< last valid

@@ -36,6 +36,16 @@ std::string toString(TouchdownTiming timing) {
   return "unknown";
 }
 
+std::string toString(TouchdownConfirmation confirmation) {
+  switch (confirmation) {
+    case TouchdownConfirmation::kRange:
+      return "range";
+    case TouchdownConfirmation::kMultiSensor:
+      return "multi_sensor";
+  }
+  return "unknown";
+}
+
 void CalmWindowParams::validate() const {
   const std::string s = "calm_window";
   check(inOpen(final_speed_mps, 0, 1), s, "final_speed_mps", "a value in (0, 1] m/s");
@@ -139,6 +149,7 @@ void LandingConfig::validate() const {
   mission.validate();
   deck_predictor.validate();
   calm_window.validate();
+  touchdown.validate();
   const double furthest_s =
       (landing.landing_height_m - landing.cut_height_m) / calm_window.final_speed_mps +
       calm_window.search_s + calm_window.refine_s;
@@ -283,6 +294,16 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     } else {
       r.fail("touchdown_timing", "expected immediate or calm_window, got '" + timing + "'");
     }
+    const std::string confirmation = r.string(
+        "touchdown_confirmation", toString(s.touchdown_confirmation), "range or multi_sensor");
+    if (confirmation == "range") {
+      s.touchdown_confirmation = TouchdownConfirmation::kRange;
+    } else if (confirmation == "multi_sensor") {
+      s.touchdown_confirmation = TouchdownConfirmation::kMultiSensor;
+    } else {
+      r.fail("touchdown_confirmation",
+             "expected range or multi_sensor, got '" + confirmation + "'");
+    }
     r.finish();
     validateAt(s, r);
   }
@@ -332,6 +353,21 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "ff_lead_s", w.ff_lead_s, "seconds");
     r.finish();
     validateAt(w, r);
+  }
+  {
+    FieldReader r = top.map("touchdown");
+    TouchdownDetectorConfig& t = c.touchdown;
+    num(r, "gravity_mps2", t.gravity_mps2, "m/s^2");
+    num(r, "spike_mps2", t.spike_mps2, "m/s^2");
+    num(r, "spike_hold_s", t.spike_hold_s, "seconds");
+    num(r, "max_imu_age_s", t.max_imu_age_s, "seconds");
+    num(r, "thrust_window_s", t.thrust_window_s, "seconds");
+    num(r, "contact_thrust_ratio", t.contact_thrust_ratio, "a ratio to the hover thrust");
+    num(r, "max_thrust_age_s", t.max_thrust_age_s, "seconds");
+    num(r, "range_agree_m", t.range_agree_m, "metres");
+    num(r, "confirm_timeout_s", t.confirm_timeout_s, "seconds");
+    r.finish();
+    validateAt(t, r);
   }
   top.finish();
   try {

@@ -198,6 +198,7 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
   state_since_s_ = sit_.now_s;
   sit_.time_in_state_s = 0.0;
   reason_ = reason;
+  confirm_waiting_ = false;
   // Entry actions. Into a state that does not descend, the height setpoint starts no lower than
   // the vehicle: a setpoint that led a descent must not keep it going.
   if (to == LandingState::kHolding || to == LandingState::kAscending ||
@@ -572,7 +573,9 @@ void LandingStateMachine::runCompensation(const GuidanceInput& in) {
 void LandingStateMachine::runLanding(const GuidanceInput& in) {
   const StateMachineParams& p = config_.landing;
   const tr::TouchdownCheck check = tr::touchdownCheck(sit_, p);
-  if (check.below_cut_height) {
+  if (p.touchdown_confirmation == TouchdownConfirmation::kMultiSensor) {
+    if (confirmTouchdown(in, check)) return;
+  } else if (check.below_cut_height) {
     if (check.all()) {
       landed_ = true;
       motor_cut_ = true;
@@ -610,6 +613,56 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
   }
   const bool go = may && calmWindowAllowsDescent();
   compensate(in, go, plan_.descending && !plan_.fallback);
+}
+
+bool LandingStateMachine::confirmTouchdown(const GuidanceInput& in,
+                                           const transitions::TouchdownCheck& check) {
+  const StateMachineParams& p = config_.landing;
+  const TouchdownDetectorConfig& c = config_.touchdown;
+  const TouchdownVerdict verdict =
+      touchdownVerdict(in.touchdown, tr::rangeUsable(sit_, p), sit_.rel_height_m, p.cut_height_m, c);
+  if (verdict == TouchdownVerdict::kDisagreement) {
+    confirm_waiting_ = false;
+    abort(LandingState::kHolding, "touchdown vetoed: " + in.touchdown.describe() +
+                                      " but the range says " + fmt(sit_.rel_height_m) + " m");
+    return true;
+  }
+  if (!check.below_cut_height) {
+    confirm_waiting_ = false;  // above the cut height: the descent goes on (runLanding)
+    return false;
+  }
+  // Below the cut height by the range: the landing conditions must hold, as for the paper's cut.
+  if (!check.all()) {
+    confirm_waiting_ = false;
+    abort(LandingState::kHolding, "touchdown refused: " + check.failed());
+    return true;
+  }
+  if (verdict == TouchdownVerdict::kContact) {
+    confirm_waiting_ = false;
+    landed_ = true;
+    motor_cut_ = true;
+    reason_ = "motor cut: relative height " + fmt(sit_.rel_height_m) + " m, error " +
+              fmt(sit_.horizontal_error_m.norm()) + " m, relative speed " +
+              fmt(sit_.rel_velocity_mps) + " m/s, contact confirmed: " + in.touchdown.describe();
+    log_.push_back({sit_.now_s, state_, state_, reason_});
+    return true;
+  }
+  if (!confirm_waiting_) {
+    confirm_waiting_ = true;
+    confirm_since_s_ = sit_.now_s;
+  }
+  if (sit_.now_s - confirm_since_s_ > c.confirm_timeout_s) {
+    confirm_waiting_ = false;
+    abort(LandingState::kHolding, "touchdown vetoed: the range says " + fmt(sit_.rel_height_m) +
+                                      " m but no contact within " + fmt(c.confirm_timeout_s) +
+                                      " s: " + in.touchdown.describe());
+    return true;
+  }
+  // Waiting for the contact: the final descent goes on gently (eq. (5)-(6) at its slowest rate
+  // this close to the deck), tracking the pad.
+  track(in);
+  compensate(in, true);
+  return true;
 }
 
 void LandingStateMachine::runGaveUp(const GuidanceInput&) {

@@ -11,6 +11,7 @@
 
 #include "deckland/deck_predictor.h"
 #include "deckland/range_filter.h"
+#include "deckland/touchdown_detector.h"
 
 namespace deckland {
 
@@ -27,6 +28,13 @@ enum class TouchdownTiming {
   kCalmWindow,  ///< wait for a predicted quiet moment of the deck (DeckPredictor), then descend
 };
 std::string toString(TouchdownTiming timing);
+
+/// What confirms the touchdown before the motor cut (docs/guidance.md "Touchdown confirmation").
+enum class TouchdownConfirmation {
+  kRange,        ///< the paper's: the range filter's height under cut_height_m
+  kMultiSensor,  ///< range, accelerometer spike and thrust fall agree (TouchdownDetectorConfig)
+};
+std::string toString(TouchdownConfirmation confirmation);
 
 /// Horizontal platform tracking, eq. (3)-(4): p* = p_plat + Kp e + Ki int(e).
 struct HorizontalPiParams {
@@ -127,6 +135,8 @@ struct StateMachineParams {
   double control_period_max_s = 0.5;  ///< larger steps reset the integrators, s, (0, 5]
   /// When the final descent starts: immediate (the paper's) or calm_window (CalmWindowParams).
   TouchdownTiming touchdown_timing = TouchdownTiming::kImmediate;
+  /// What confirms the touchdown: range (the paper's) or multi_sensor (section touchdown).
+  TouchdownConfirmation touchdown_confirmation = TouchdownConfirmation::kRange;
   void validate() const;
 };
 
@@ -150,6 +160,7 @@ struct LandingConfig {
   MissionParams mission;
   DeckPredictorConfig deck_predictor;  ///< the deck-motion model (deck_predictor.h)
   CalmWindowParams calm_window;
+  TouchdownDetectorConfig touchdown;  ///< landing.touchdown_confirmation: multi_sensor
   /// Also checks that the calm window's furthest time is within deck_predictor.max_horizon_s.
   void validate() const;
 };

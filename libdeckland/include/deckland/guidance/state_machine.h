@@ -56,6 +56,9 @@ struct GuidanceInput {
   std::optional<PadEstimate> pad_camera;
   Eigen::Isometry3d bMc = Eigen::Isometry3d::Identity();
   RangeEstimate range;  ///< range filter's estimate (RangeFilter::estimate(stamp_s))
+  /// Accelerometer and thrust evidence of a contact (TouchdownDetector::evidence(stamp_s)); read
+  /// with landing.touchdown_confirmation: multi_sensor only. Default: unavailable.
+  TouchdownEvidence touchdown;
 };
 
 /// One logged switch.
@@ -219,6 +222,9 @@ class LandingStateMachine {
   void runCompensation(const GuidanceInput& in);
   void runLanding(const GuidanceInput& in);
   void runGaveUp(const GuidanceInput& in);
+  // landing.touchdown_confirmation: multi_sensor. True when it took over the step (cut, veto,
+  // refusal, or the gentle descent while waiting for contact evidence).
+  bool confirmTouchdown(const GuidanceInput& in, const transitions::TouchdownCheck& check);
 
   void switchTo(LandingState to, const std::string& reason);
   void abort(LandingState to, const std::string& reason);
@@ -272,6 +278,8 @@ class LandingStateMachine {
   bool tracking_fresh_ = true;  ///< reset the integrators at the next tracking step
   DeckPredictor predictor_;
   CalmWindowPlan plan_;
+  bool confirm_waiting_ = false;  ///< multi_sensor: below the cut height, waiting for contact
+  double confirm_since_s_ = 0.0;  ///< since when, s
   double heave_offset_m_ = 0.0;  ///< pad height minus (vehicle z - range height), learned, m
   int heave_offset_n_ = 0;
 };

@@ -19,6 +19,8 @@ LibraryPilot::LibraryPilot(const PilotContext& ctx, const std::string& landing_c
 Setpoint LibraryPilot::step(const SensorFrame& in) {
   pipeline_->addVehicleState(in.state);
   for (const RangeReading& r : in.ranges) pipeline_->addRange(r.stamp_s, r.range_m);
+  for (const ImuSample& s : in.imu) pipeline_->addImu(s.stamp_s, s.specific_force_b);
+  for (const ThrustSample& s : in.thrust) pipeline_->addThrust(s.stamp_s, s.thrust_ratio);
   for (const CameraFrame& f : in.images) {
     pipeline_->addImage(f.image.view(), f.stamp_s);
   }

@@ -138,6 +138,9 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
   VesselGps gps(sc.vessel, streamSeed(sc.seed, 4));
   std::mt19937_64 fault_rng(streamSeed(sc.seed, 5));
   std::uniform_real_distribution<double> u01(0.0, 1.0);
+  Accelerometer accelerometer(sc.imu, streamSeed(sc.seed, 7));
+  double glitch_from_s = -1;  // faults.range_glitch_*: when the glitch started
+  bool glitch_armed = false;
 
   // Camera mounting (deckland::downwardCameraMount): optical z along the body's -z, image top towards the body's +x.
   PilotContext ctx;
@@ -176,7 +179,10 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
   const double dt = world.dt();
   Ticker control(sc.control_rate_hz, dt), cam_tick(sc.camera_sim.rate_hz, dt),
       range_tick(sc.rangefinder.rate_hz, dt), state_tick(sc.state_estimate.rate_hz, dt),
-      gps_tick(sc.vessel.gps_rate_hz, dt);
+      gps_tick(sc.vessel.gps_rate_hz, dt), imu_tick(sc.imu.rate_hz, dt),
+      thrust_tick(sc.imu.thrust_rate_hz, dt);
+  std::vector<ImuSample> imu_pending;
+  std::vector<ThrustSample> thrust_pending;
   std::deque<std::pair<double, CameraFrame>> cam_queue;     // (delivery time, frame)
   std::deque<std::pair<double, RangeReading>> range_queue;  // (delivery time, reading)
   SensorFrame in;
@@ -199,10 +205,31 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
     wMb.translation() = truth.quad.position_w;
     if (state_tick.due(i)) in.state = estimator.measure(t, truth.quad);
     if (gps_tick.due(i)) last_gps = gps.measure(t, truth.deck);
+    if (imu_tick.due(i)) imu_pending.push_back(accelerometer.measure(t, truth.quad));
+    if (thrust_tick.due(i)) thrust_pending.push_back({t, world.autopilot().thrustRatio()});
     if (range_tick.due(i)) {
       RangeReading r = rangefinder.measure(t, wMb, cast);
       for (const auto& w : sc.faults.range_dropouts_s)
         if (t >= w[0] && t < w[1]) r.range_m = rangefinder.noEchoValue();
+      if (sc.faults.range_glitch_below_m > 0) {
+        if (glitch_from_s < 0) {
+          // Armed once the quad has flown higher than twice the trigger (not at take-off).
+          const double true_range = rangefinder.trueRange(wMb, cast);
+          if (true_range > 2.0 * sc.faults.range_glitch_below_m) glitch_armed = true;
+          if (glitch_armed && true_range >= 0 && true_range < sc.faults.range_glitch_below_m)
+            glitch_from_s = t;
+        }
+        if (glitch_from_s >= 0 && t < glitch_from_s + sc.faults.range_glitch_s) {
+          // The echo of an object above the deck: the reading falls short by an offset that
+          // grows over range_glitch_ramp_s (the object comes under the beam), slowly enough for
+          // the range filter to follow it.
+          const double ramp = sc.faults.range_glitch_ramp_s > 0
+                                  ? std::min(1.0, (t - glitch_from_s) / sc.faults.range_glitch_ramp_s)
+                                  : 1.0;
+          if (r.range_m > sc.rangefinder.min_m && r.range_m < sc.rangefinder.max_m)
+            r.range_m = std::max(sc.rangefinder.min_m, r.range_m - ramp * sc.faults.range_glitch_m);
+        }
+      }
       last_range = r.range_m;
       range_queue.emplace_back(t + sc.faults.latency_s, r);
     }
@@ -239,6 +266,10 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
         range_queue.pop_front();
       }
       in.announced_pad = last_gps;
+      in.imu.swap(imu_pending);
+      imu_pending.clear();
+      in.thrust.swap(thrust_pending);
+      thrust_pending.clear();
       out.frames_delivered += static_cast<int>(in.images.size());
       out.ranges_delivered += static_cast<int>(in.ranges.size());
       sp = pilot->step(in);

@@ -178,6 +178,15 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& dir,
     m.finish();
   }
   {
+    FieldReader m = r.map("imu");
+    ImuConfig& c = s.imu;
+    c.rate_hz = num(m, "rate_hz", c.rate_hz, 0, 2000, "Hz", true);
+    c.noise_mps2 = num(m, "noise_mps2", c.noise_mps2, 0, 10, "m/s^2");
+    c.bias_mps2 = num(m, "bias_mps2", c.bias_mps2, 0, 5, "m/s^2");
+    c.thrust_rate_hz = num(m, "thrust_rate_hz", c.thrust_rate_hz, 0, 1000, "Hz", true);
+    m.finish();
+  }
+  {
     FieldReader m = r.map("faults");
     FaultsConfig& c = s.faults;
     c.camera_drop_prob = num(m, "camera_drop_prob", c.camera_drop_prob, 0, 1, "a probability");
@@ -200,6 +209,10 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& dir,
     c.gust_mps = num(m, "gust_mps", c.gust_mps, 0, 20, "m/s");
     c.wind_mps = vec2(m, "wind_mps", c.wind_mps, "[x, y] m/s");
     if (c.wind_mps.norm() > 20) m.fail("wind_mps", "expected a wind of at most 20 m/s");
+    c.range_glitch_below_m = num(m, "range_glitch_below_m", c.range_glitch_below_m, 0, 10, "m");
+    c.range_glitch_s = num(m, "range_glitch_s", c.range_glitch_s, 0, 30, "s", true);
+    c.range_glitch_m = num(m, "range_glitch_m", c.range_glitch_m, 0, 5, "m");
+    c.range_glitch_ramp_s = num(m, "range_glitch_ramp_s", c.range_glitch_ramp_s, 0, 10, "s");
     m.finish();
   }
   r.finish();

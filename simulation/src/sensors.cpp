@@ -13,6 +13,24 @@ std::uint64_t streamSeed(std::uint64_t seed, std::uint64_t stream) {
   return z ^ (z >> 31);
 }
 
+Accelerometer::Accelerometer(const ImuConfig& cfg, std::uint64_t seed) : cfg_(cfg), rng_(seed) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  bias_ = cfg_.bias_mps2 * Eigen::Vector3d(n(rng_), n(rng_), n(rng_));
+}
+
+ImuSample Accelerometer::measure(double t_s, const QuadTruth& truth) {
+  Eigen::Vector3d a_w = Eigen::Vector3d::Zero();
+  if (last_t_ >= 0 && t_s > last_t_) a_w = (truth.velocity_w - last_v_w_) / (t_s - last_t_);
+  last_t_ = t_s;
+  last_v_w_ = truth.velocity_w;
+  std::normal_distribution<double> n(0.0, cfg_.noise_mps2);
+  ImuSample s;
+  s.stamp_s = t_s;
+  s.specific_force_b = truth.q_wb.conjugate() * (a_w + Eigen::Vector3d(0, 0, 9.81)) + bias_ +
+                       Eigen::Vector3d(n(rng_), n(rng_), n(rng_));
+  return s;
+}
+
 Rangefinder::Rangefinder(const RangefinderConfig& cfg, std::uint64_t seed) : cfg_(cfg), rng_(seed) {}
 
 double Rangefinder::noEchoValue() const { return cfg_.no_echo == "zero" ? 0.0 : cfg_.max_m; }

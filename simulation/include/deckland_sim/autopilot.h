@@ -54,6 +54,9 @@ class Autopilot {
   bool motorsCut() const { return cut_; }
   /// The thrust the controller asked for before the lag (N), for tests.
   double commandedThrust() const { return cmd_.thrust_n; }
+  /// The collective thrust after the motor lag relative to the hover thrust m g (what PX4
+  /// reports as the normalised thrust over the hover thrust), dimensionless.
+  double thrustRatio() const { return out_.thrust_n / (quad_.mass_kg * 9.81); }
 
  private:
   QuadConfig quad_;

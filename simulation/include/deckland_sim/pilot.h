@@ -40,6 +40,8 @@ struct SensorFrame {
   VehicleState state;                    ///< the latest autopilot state estimate
   std::vector<CameraFrame> images;       ///< frames delivered since the last step, oldest first
   std::vector<RangeReading> ranges;      ///< readings delivered since the last step, oldest first
+  std::vector<ImuSample> imu;            ///< accelerometer samples since the last step, oldest first
+  std::vector<ThrustSample> thrust;      ///< the autopilot's thrust reports since the last step
   std::optional<AnnouncedPad> announced_pad;  ///< the latest vessel GPS fix, if any yet
 };
 

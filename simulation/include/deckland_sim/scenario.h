@@ -92,6 +92,16 @@ struct QuadConfig {
   double max_tilt_deg = 30.0;    ///< attitude limit of the position controller, deg
 };
 
+/// The accelerometer of the autopilot's IMU (touchdown confirmation, docs/simulation.md): the
+/// specific force in base_link from the Bullet body's velocity change over each sample period
+/// (so a contact shows as a spike), plus a constant bias and white noise per axis.
+struct ImuConfig {
+  double rate_hz = 200.0;     ///< (0, 2000]
+  double noise_mps2 = 0.2;    ///< 1-sigma white noise per axis, m/s^2, [0, 10]
+  double bias_mps2 = 0.1;     ///< 1-sigma of the constant bias per axis (drawn per run), m/s^2, [0, 5]
+  double thrust_rate_hz = 50.0;  ///< rate of the autopilot's thrust reports, Hz, (0, 1000]
+};
+
 /// Failures of the sensors and the weather.
 struct FaultsConfig {
   double camera_drop_prob = 0.0;                   ///< probability a frame is lost, [0, 1]
@@ -101,6 +111,14 @@ struct FaultsConfig {
   double latency_s = 0.0;                          ///< delay of camera and rangefinder data, s, [0, 2]
   double gust_mps = 0.0;                           ///< 1-sigma of gusts around the wind, m/s, [0, 20]
   Eigen::Vector2d wind_mps{0.0, 0.0};              ///< steady wind at the quad, m/s (map x, y)
+  /// A range glitch near the deck (the echo of an object above it under the sonar: a rope, a
+  /// net, a railing): the first time the true range falls under range_glitch_below_m (after
+  /// having been over twice it), for range_glitch_s seconds the readings fall short by
+  /// range_glitch_m, the offset growing linearly over range_glitch_ramp_s. 0: off. m, [0, 10]
+  double range_glitch_below_m = 0.0;
+  double range_glitch_s = 2.0;        ///< s, (0, 30]
+  double range_glitch_m = 0.3;        ///< m, [0, 5]
+  double range_glitch_ramp_s = 0.4;   ///< s, [0, 10]
 };
 
 /// One scenario file, resolved: paths are absolute, every value validated.
@@ -119,6 +137,7 @@ struct Scenario {
   RangefinderConfig rangefinder;
   StateEstimateConfig state_estimate;
   QuadConfig quad;
+  ImuConfig imu;
   FaultsConfig faults;
   std::string source;   ///< the scenario file ("" when built in code)
 

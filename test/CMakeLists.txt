@@ -189,3 +189,9 @@ if(DECKLAND_WITH_SIM)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaigns_script.sh ${PROJECT_SOURCE_DIR} ${DECKLAND_TOOLS_DIR}/deckland_sim)
   set_tests_properties(campaigns_script PROPERTIES TIMEOUT 600)
 endif()
+
+# Touchdown confirmation (issue 7 part 6): the accelerometer/thrust evidence.
+deckland_add_gtest(test_touchdown TouchdownDetectorTest.cpp)
+if(TARGET deckland_sim_core)
+  deckland_add_gtest(test_sim_touchdown SimTouchdownTest.cpp LIBS deckland_sim_core)
+endif()

@@ -902,3 +902,133 @@ TEST(StateMachineApproxPad, InitializationAndInspectionFollowTheLiveEstimate) {
   EXPECT_GE(radius, r.cfg.inspection.start_radius_m - 1e-9);
   EXPECT_LE(radius, r.cfg.inspection.start_radius_m + r.cfg.inspection.radius_step_m);
 }
+
+// --- touchdown confirmation (landing.touchdown_confirmation: multi_sensor) ------------------------
+
+namespace {
+deckland::TouchdownEvidence airEvidence() {
+  deckland::TouchdownEvidence e;
+  e.imu_ok = e.thrust_ok = true;
+  e.peak_spike_mps2 = 0.5;
+  e.thrust_ratio = 1.0;
+  return e;
+}
+deckland::TouchdownEvidence deckEvidence() {
+  deckland::TouchdownEvidence e = airEvidence();
+  e.spike = e.thrust_low = true;
+  e.peak_spike_mps2 = 30.0;
+  e.thrust_ratio = 0.6;
+  return e;
+}
+LandingConfig multiSensor() {
+  LandingConfig c;
+  c.landing.touchdown_confirmation = deckland::TouchdownConfirmation::kMultiSensor;
+  return c;
+}
+}  // namespace
+
+TEST(StateMachineTouchdown, RangeGlitchNearTheDeckCutsWithRangeOnlyAndIsVetoedWithMultiSensor) {
+  // range: the paper's cut on the range alone: a 0.03 m glitch at 0.3 m cuts the motors in the air.
+  Rig paper;
+  toLanding(paper);
+  paper.in.touchdown = airEvidence();
+  paper.range(0.03, -0.2);
+  paper.step();
+  EXPECT_TRUE(paper.out.setpoint.motor_cut);
+  // multi_sensor: the same glitch, the accelerometer and the thrust say the vehicle flies.
+  Rig r(multiSensor());
+  toLanding(r);
+  r.in.touchdown = airEvidence();
+  r.range(0.03, -0.2);
+  const double z0 = r.in.vehicle.position_w.z();
+  const double t0 = r.t;
+  bool aborted = false;
+  double lowest_sp = z0;
+  while (r.t - t0 < r.cfg.touchdown.confirm_timeout_s + 0.5) {
+    r.step();
+    ASSERT_FALSE(r.out.setpoint.motor_cut);
+    ASSERT_FALSE(r.out.landed);
+    if (r.state() != LandingState::kLanding) {
+      aborted = true;
+      break;
+    }
+    lowest_sp = std::min(lowest_sp, r.out.setpoint.position_w.z());
+  }
+  ASSERT_TRUE(aborted);
+  EXPECT_GE(r.t - t0, r.cfg.touchdown.confirm_timeout_s);  // waited for the contact...
+  EXPECT_LT(lowest_sp, z0);  // ...going on down gently meanwhile
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_EQ(r.sm->aborts(), 1);
+  EXPECT_NE(r.last().reason.find("touchdown vetoed"), std::string::npos) << r.last().reason;
+  EXPECT_NE(r.last().reason.find("no accelerometer spike"), std::string::npos) << r.last().reason;
+  for (int k = 0; k < 20; ++k) {
+    r.step();
+    EXPECT_FALSE(r.out.setpoint.motor_cut);
+  }
+}
+
+TEST(StateMachineTouchdown, ShortGlitchOnlyDelaysAndConfirmedContactCuts) {
+  Rig r(multiSensor());
+  toLanding(r);
+  r.in.touchdown = airEvidence();
+  r.range(0.03, -0.2);  // a glitch shorter than the timeout
+  for (int k = 0; k < 10; ++k) {
+    r.step();
+    ASSERT_FALSE(r.out.setpoint.motor_cut);
+  }
+  r.range(0.25, -0.15);  // the range recovers: the descent goes on
+  for (int k = 0; k < 10; ++k) {
+    r.step();
+    ASSERT_EQ(r.state(), LandingState::kLanding);
+  }
+  r.range(0.06, -0.15);  // below the cut height, no contact yet
+  r.step();
+  EXPECT_FALSE(r.out.setpoint.motor_cut);
+  EXPECT_EQ(r.state(), LandingState::kLanding);
+  r.in.touchdown = deckEvidence();  // the feet touch: spike, the thrust falls
+  r.step();
+  EXPECT_TRUE(r.out.setpoint.motor_cut);
+  EXPECT_TRUE(r.out.landed);
+  EXPECT_EQ(r.sm->aborts(), 0);
+  EXPECT_NE(r.out.reason.find("contact confirmed"), std::string::npos) << r.out.reason;
+}
+
+TEST(StateMachineTouchdown, ContactWithoutTheRangeAgreeingIsVetoed) {
+  Rig r(multiSensor());
+  toLanding(r);
+  r.in.touchdown = deckEvidence();  // e.g. the gear hits an obstacle 0.3 m above the deck
+  r.range(0.3, -0.2);
+  r.step();
+  EXPECT_FALSE(r.out.setpoint.motor_cut);
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_NE(r.last().reason.find("range says 0.3 m"), std::string::npos) << r.last().reason;
+  EXPECT_NE(r.last().reason.find("accelerometer spike"), std::string::npos) << r.last().reason;
+}
+
+TEST(StateMachineTouchdown, MultiSensorStillNeedsEveryLandingCondition) {
+  Rig r(multiSensor());
+  toLanding(r);
+  r.in.touchdown = deckEvidence();
+  r.range(0.05, -0.2);
+  r.in.pad.deck_roll_rad = r.cfg.landing.max_deck_roll_rad + 0.01;  // deck not level
+  r.step();
+  EXPECT_FALSE(r.out.setpoint.motor_cut);
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_NE(r.last().reason.find("deck not level"), std::string::npos) << r.last().reason;
+}
+
+TEST(StateMachineTouchdown, MissingAccelerometerAndThrustNeverCut) {
+  Rig r(multiSensor());
+  toLanding(r);
+  r.in.touchdown = deckland::TouchdownEvidence{};  // unavailable
+  r.range(0.05, -0.1);
+  bool aborted = false;
+  for (int k = 0; k < 200 && !aborted; ++k) {
+    r.step();
+    ASSERT_FALSE(r.out.setpoint.motor_cut);
+    aborted = r.state() != LandingState::kLanding;
+  }
+  ASSERT_TRUE(aborted);
+  EXPECT_NE(r.last().reason.find("accelerometer missing or stale"), std::string::npos)
+      << r.last().reason;
+}

@@ -9,6 +9,11 @@
   <arg name="odometry" default="/mavros/local_position/odom"/>
   <arg name="setpoint" default="/mavros/setpoint_position/local"/>
   <arg name="approximate_pad" default="/vessel/pad_position"/>
+  <!-- touchdown confirmation (landing.touchdown_confirmation: multi_sensor): the autopilot's IMU
+       (sensor_msgs/Imu, specific force in base_link) and its collective thrust relative to hover
+       (geometry_msgs/Vector3Stamped, vector.z; from MAVROS, see docs/guidance.md) -->
+  <arg name="imu" default="/mavros/imu/data"/>
+  <arg name="thrust" default="/deckland/thrust"/>
   <arg name="pad" default="$(find deckland)/config/pad_real.yaml"/>
   <arg name="mission" default="$(find deckland)/config/land.mission"/>
   <arg name="landing_config" default="$(find deckland)/config/landing.yaml"/>
@@ -27,6 +32,8 @@
     <remap from="odometry" to="$(arg odometry)"/>
     <remap from="setpoint" to="$(arg setpoint)"/>
     <remap from="approximate_pad" to="$(arg approximate_pad)"/>
+    <remap from="imu" to="$(arg imu)"/>
+    <remap from="thrust" to="$(arg thrust)"/>
     <include file="$(find deckland)/launch/onboard.launch">
       <arg name="pad" value="$(arg pad)"/>
       <arg name="mission" value="$(arg mission)"/>

@@ -57,18 +57,18 @@ Outcome land(const std::string& scenario_text, const std::string& confirmation, 
       ro);
 }
 
-// The paper's sea, a short mission from near the pad.
-std::string shortScenario() {
-  const std::string mission = test::writeFile(cfg() + "/short.mission", "takeoff 2.0\nland 0.0 0.0\n");
-  return "seed: 3\ntime_limit_s: 120\nmission: " + mission +
-         "\nquad: {start: [-2.0, 1.0, 0.0]}\nvessel: {gps_noise_m: 0.3}\n";
+// The paper's scenario (the defaults are its sea, pad, camera and mission), a fixed seed.
+std::string paperScenario() {
+  return "seed: 3\ntime_limit_s: 120\nquad: {start: [-6.0, 4.0, 0.0]}\n";
 }
 }  // namespace
 
 TEST(SimRunTouchdown, LandsWithMultiSensorConfirmationOnAFixedSeed) {
   Seen seen;
-  const Outcome o = land(shortScenario(), "multi_sensor", &seen);
-  ASSERT_TRUE(o.landed) << o.end_reason << " / " << seen.reason;
+  const Outcome o = land(paperScenario(), "multi_sensor", &seen);
+  std::string problems;
+  for (const std::string& p : o.problems) problems += p + "; ";
+  ASSERT_TRUE(o.landed) << o.end_reason << " / " << problems << " / " << seen.reason;
   EXPECT_FALSE(o.unsafe);
   EXPECT_TRUE(o.touched_deck);
   ASSERT_TRUE(o.touchdown_rel_vz_mps.has_value());

@@ -1,6 +1,8 @@
 // deck_sim: the simulator of simulation/ as a node, flying the on-board nodes in closed loop.
 //   pub  /clock (all nodes run on sim time), image + camera_info, range, odometry, tf
-//        map -> base_link (the autopilot's estimate), approximate_pad (the vessel's GPS)
+//        map -> base_link (the autopilot's estimate), approximate_pad (the vessel's GPS),
+//        imu (sensor_msgs/Imu, base_link: the accelerometer's specific force; no orientation) and
+//        thrust (geometry_msgs/Vector3Stamped, vector.z: collective thrust relative to hover)
 //        ground_truth/base_link and ground_truth/pad (PoseStamped, map frame: for displays and
 //        evaluation only, no on-board node reads them)
 //   sub  setpoint (PoseStamped), setpoint_velocity (TwistStamped), motor_cut (Bool), state
@@ -11,6 +13,8 @@
 // clock, then waits (up to ~step_timeout_s of wall time) for the landing node's setpoint of that
 // step. `~speed` 0 runs as fast as the nodes keep up; s > 0 runs at most s times real time.
 #include <geometry_msgs/PointStamped.h>
+#include <geometry_msgs/Vector3Stamped.h>
+#include <sensor_msgs/Imu.h>
 #include <ros/ros.h>
 #include <ros/callback_queue.h>
 #include <rosgraph_msgs/Clock.h>
@@ -60,6 +64,8 @@ class RosBridgePilot : public deckland::sim::Pilot {
     range_pub_ = nh_.advertise<sensor_msgs::Range>("range", 20);
     odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odometry", 20);
     gps_pub_ = nh_.advertise<geometry_msgs::PointStamped>("approximate_pad", 5);
+    imu_pub_ = nh_.advertise<sensor_msgs::Imu>("imu", 100);
+    thrust_pub_ = nh_.advertise<geometry_msgs::Vector3Stamped>("thrust", 20);
     sp_sub_ = nh_.subscribe("setpoint", 10, &RosBridgePilot::onSetpoint, this);
     ff_sub_ = nh_.subscribe("setpoint_velocity", 10, &RosBridgePilot::onVelocity, this);
     cut_sub_ = nh_.subscribe("motor_cut", 2, &RosBridgePilot::onCut, this);
@@ -91,6 +97,24 @@ class RosBridgePilot : public deckland::sim::Pilot {
       camera_info_.header = m.header;
       info_pub_.publish(camera_info_);
       image_pub_.publish(m);
+    }
+    for (const auto& a : in.imu) {
+      sensor_msgs::Imu m;
+      m.header.stamp = rosTime(a.stamp_s);
+      m.header.frame_id = opt_.base_frame;
+      m.orientation_covariance[0] = -1.0;  // no orientation estimate
+      m.angular_velocity_covariance[0] = -1.0;  // no gyro in the model
+      m.linear_acceleration.x = a.specific_force_b.x();
+      m.linear_acceleration.y = a.specific_force_b.y();
+      m.linear_acceleration.z = a.specific_force_b.z();
+      imu_pub_.publish(m);
+    }
+    for (const auto& th : in.thrust) {
+      geometry_msgs::Vector3Stamped m;
+      m.header.stamp = rosTime(th.stamp_s);
+      m.header.frame_id = opt_.base_frame;
+      m.vector.z = th.thrust_ratio;
+      thrust_pub_.publish(m);
     }
     if (in.announced_pad) {
       geometry_msgs::PointStamped p;
@@ -176,7 +200,7 @@ class RosBridgePilot : public deckland::sim::Pilot {
   ros::NodeHandle nh_;
   Options opt_;
   deckland::sim::PilotContext ctx_;
-  ros::Publisher clock_pub_, image_pub_, info_pub_, range_pub_, odom_pub_, gps_pub_;
+  ros::Publisher clock_pub_, image_pub_, info_pub_, range_pub_, odom_pub_, gps_pub_, imu_pub_, thrust_pub_;
   ros::Subscriber sp_sub_, ff_sub_, cut_sub_, state_sub_, detection_sub_, height_sub_;
   double last_detection_s_ = 0.0, last_height_s_ = 0.0;  ///< ROS time of their last output, s
   tf2_ros::TransformBroadcaster tf_;

@@ -1,7 +1,10 @@
 // landing: missions and the landing state machine as a node, at a fixed control rate.
 //   sub  pad_pose (PoseWithCovarianceStamped, camera frame), relative_height (deckland/RelativeHeight),
 //        odometry (nav_msgs/Odometry: the autopilot's local pose), approximate_pad
-//        (geometry_msgs/PointStamped, optional: the vessel's GPS position in the world frame)
+//        (geometry_msgs/PointStamped, optional: the vessel's GPS position in the world frame),
+//        imu (sensor_msgs/Imu, optional: linear_acceleration = specific force in base_link) and
+//        thrust (geometry_msgs/Vector3Stamped, optional: vector.z = the autopilot's collective
+//        thrust relative to hover), read for landing.touchdown_confirmation: multi_sensor
 //   pub  setpoint (PoseStamped), setpoint_velocity (TwistStamped, feed-forward), state
 //        (deckland/LandingStatus), motor_cut (std_msgs/Bool, true only when the landing conditions hold),
 //        state_marker (visualization_msgs/Marker: the state as text above the quad, in base_link),
@@ -11,8 +14,10 @@
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PointStamped.h>
 #include <message_filters/subscriber.h>
+#include <geometry_msgs/Vector3Stamped.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
 #include <std_msgs/Bool.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
@@ -29,6 +34,7 @@
 #include "deckland/guidance/mission.h"
 #include "deckland/guidance/params.h"
 #include "deckland/pad_in_world.h"
+#include "deckland/touchdown_detector.h"
 #include "deckland_ros/conversions.h"
 #include "deckland_ros/node_util.h"
 
@@ -55,6 +61,14 @@ class LandingNode {
     range_sub_ = nh_.subscribe("relative_height", 10, &LandingNode::onRange, this);
     odom_sub_ = nh_.subscribe("odometry", 20, &LandingNode::onOdometry, this);
     approx_sub_ = nh_.subscribe("approximate_pad", 2, &LandingNode::onApproximatePad, this);
+    touchdown_ = std::make_unique<deckland::TouchdownDetector>(config_.touchdown);
+    imu_sub_ = nh_.subscribe("imu", 50, &LandingNode::onImu, this);
+    thrust_sub_ = nh_.subscribe("thrust", 20, &LandingNode::onThrust, this);
+    if (multiSensor()) {
+      ROS_INFO("landing: touchdown confirmed by range, accelerometer (%s) and thrust (%s); without "
+               "them the motor cut is vetoed",
+               imu_sub_.getTopic().c_str(), thrust_sub_.getTopic().c_str());
+    }
     if (trigger_ == "timer") {
       timer_ = nh_.createTimer(ros::Duration(1.0 / rate_hz_), &LandingNode::onTimer, this);
     }
@@ -135,6 +149,18 @@ class LandingNode {
     sequencer_->setApproximatePad(Eigen::Vector2d(msg->point.x, msg->point.y));
   }
 
+  bool multiSensor() const {
+    return config_.landing.touchdown_confirmation == deckland::TouchdownConfirmation::kMultiSensor;
+  }
+  void onImu(const sensor_msgs::Imu::ConstPtr& msg) {
+    const Eigen::Vector3d f(msg->linear_acceleration.x, msg->linear_acceleration.y,
+                            msg->linear_acceleration.z);
+    if (!touchdown_->addImu(toSeconds(msg->header.stamp), f)) ++bad_imu_;
+  }
+  void onThrust(const geometry_msgs::Vector3Stamped::ConstPtr& msg) {
+    if (!touchdown_->addThrust(toSeconds(msg->header.stamp), msg->vector.z)) ++bad_thrust_;
+  }
+
   void onTimer(const ros::TimerEvent&) { control(ros::Time::now()); }
 
   // One control step. `trigger` is the time of what triggered it (the timer, or the odometry
@@ -166,6 +192,12 @@ class LandingNode {
     if (now - range_.stamp_s > config_.range_filter.stale_timeout_s) {
       in.range.stale = true;  // the range filter's last word is too old to vouch for
       in.range.valid = false;
+    }
+    in.touchdown = touchdown_->evidence(now);
+    touchdown_available_ = in.touchdown.available();
+    if (multiSensor() && !touchdown_available_) {
+      ROS_WARN_THROTTLE(5.0, "landing: touchdown_confirmation multi_sensor, but %s: a motor cut "
+                             "would be vetoed", in.touchdown.describe().c_str());
     }
     const deckland::MissionOutput out = sequencer_->step(in);
     setpoint_pub_.publish(toPoseMsg(out.setpoint, world_frame_));
@@ -225,9 +257,15 @@ class LandingNode {
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
-    stat.summary(no_vehicle_steps_ > 0 ? diagnostic_msgs::DiagnosticStatus::WARN
-                                       : diagnostic_msgs::DiagnosticStatus::OK,
+    const bool touchdown_warn = multiSensor() && !touchdown_available_;
+    stat.summary(no_vehicle_steps_ > 0 || touchdown_warn ? diagnostic_msgs::DiagnosticStatus::WARN
+                                                         : diagnostic_msgs::DiagnosticStatus::OK,
                  last_state_.empty() ? "waiting" : last_state_);
+    stat.add("touchdown confirmation", deckland::toString(config_.landing.touchdown_confirmation));
+    stat.add("touchdown evidence available (imu and thrust fresh)", touchdown_available_);
+    stat.add("imu samples", touchdown_->imuCount());
+    stat.add("thrust samples", touchdown_->thrustCount());
+    stat.add("imu/thrust samples refused (NaN, out of order, out of range)", bad_imu_ + bad_thrust_);
     stat.add("steps without fresh odometry", no_vehicle_steps_);
     stat.add("bad odometry messages", bad_odometry_);
     stat.add("pad poses that could not be placed (tf)", tf_failures_);
@@ -257,7 +295,10 @@ class LandingNode {
   ros::Publisher setpoint_pub_, velocity_pub_, state_pub_, cut_pub_, marker_pub_, track_pub_;
   message_filters::Subscriber<geometry_msgs::PoseWithCovarianceStamped> pad_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<geometry_msgs::PoseWithCovarianceStamped>> pad_filter_;
-  ros::Subscriber range_sub_, odom_sub_, approx_sub_;
+  ros::Subscriber range_sub_, odom_sub_, approx_sub_, imu_sub_, thrust_sub_;
+  std::unique_ptr<deckland::TouchdownDetector> touchdown_;
+  bool touchdown_available_ = false;
+  std::uint64_t bad_imu_ = 0, bad_thrust_ = 0;
   ros::Timer timer_;
   diagnostic_updater::Updater diagnostics_;
 };

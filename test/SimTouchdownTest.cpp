@@ -8,7 +8,9 @@
 
 #include "SimTestUtil.h"
 #include "deckland_sim/library_pilot.h"
+#include "deckland/input_error.h"
 #include "deckland_sim/run.h"
+#include "deckland_sim/scenario.h"
 
 using namespace deckland::sim;
 
@@ -80,4 +82,19 @@ TEST(SimRunTouchdown, LandsWithMultiSensorConfirmationOnAFixedSeed) {
   // The cut came after the spike and the thrust fall, the quad on the deck under power.
   EXPECT_NE(seen.reason.find("accelerometer spike"), std::string::npos) << seen.reason;
   EXPECT_NE(seen.reason.find("weight on the deck"), std::string::npos) << seen.reason;
+}
+
+TEST(SimRunTouchdown, ImuAndRangeGlitchScenarioKeysAreReadAndChecked) {
+  const Scenario sc = loadScenario(std::string(DECKLAND_SOURCE_DIR) + "/config/scenarios/range_glitch.yaml");
+  EXPECT_DOUBLE_EQ(sc.faults.range_glitch_below_m, 0.45);
+  EXPECT_DOUBLE_EQ(sc.faults.range_glitch_m, 0.3);
+  EXPECT_DOUBLE_EQ(sc.faults.range_glitch_ramp_s, 1.0);
+  EXPECT_DOUBLE_EQ(sc.imu.rate_hz, 200.0);  // default
+  const Scenario s = test::scenarioFromText("imu: {rate_hz: 400, noise_mps2: 0.5, bias_mps2: 0.0}\n", cfg());
+  EXPECT_DOUBLE_EQ(s.imu.rate_hz, 400.0);
+  EXPECT_DOUBLE_EQ(s.imu.noise_mps2, 0.5);
+  EXPECT_DOUBLE_EQ(s.faults.range_glitch_below_m, 0.0);  // off unless asked for
+  EXPECT_THROW(test::scenarioFromText("imu: {rate_hz: 0}\n", cfg()), deckland::InputError);
+  EXPECT_THROW(test::scenarioFromText("imu: {gyro: 1}\n", cfg()), deckland::InputError);
+  EXPECT_THROW(test::scenarioFromText("faults: {range_glitch_m: -0.1}\n", cfg()), deckland::InputError);
 }

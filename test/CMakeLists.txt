@@ -198,3 +198,10 @@ if(DECKLAND_WITH_SIM)
   deckland_add_gtest(test_sim_fault_fixes SimFaultFixesTest.cpp LIBS deckland_sim_core)
   target_compile_options(test_sim_fault_fixes PRIVATE -Wall -Wextra)
 endif()
+
+
+# Touchdown confirmation (issue 7 part 6): the accelerometer/thrust evidence.
+deckland_add_gtest(test_touchdown TouchdownDetectorTest.cpp)
+if(TARGET deckland_sim_core)
+  deckland_add_gtest(test_sim_touchdown SimTouchdownTest.cpp LIBS deckland_sim_core)
+endif()

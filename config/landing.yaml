@@ -109,3 +109,8 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   max_wait_s: 10.0               # longest wait at landing_height_m for the window, then the paper's descent; s; (0, 120]
   deck_velocity_ff: true         # feed the predicted deck vertical velocity forward while waiting and descending
   ff_lead_s: 0.3                 # the velocity fed forward is the one predicted this far ahead (the autopilot's lag); s; [0, 2]
+
+latency:                         # latency compensation of the range (docs/guidance.md, "Latency compensation")
+  compensation: true             # bring the range estimate from its last reading to the control time with the vehicle's own motion (false: the filter's prediction)
+  reorder_window_s: 0.3          # out-of-order readings this much older than the newest are re-ordered, older ones refused; s; [0, 2]
+  max_forward_s: 0.5             # longest interval a range estimate is brought forward over; s; (0, 2]

@@ -189,3 +189,6 @@ if(DECKLAND_WITH_SIM)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaigns_script.sh ${PROJECT_SOURCE_DIR} ${DECKLAND_TOOLS_DIR}/deckland_sim)
   set_tests_properties(campaigns_script PROPERTIES TIMEOUT 600)
 endif()
+
+# Latency compensation (issue 7 part 4).
+deckland_add_gtest(test_latency LatencyTest.cpp)

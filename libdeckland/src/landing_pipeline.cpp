@@ -125,51 +125,13 @@ LandingPipeline::LandingPipeline(PadLayout layout, CameraModel camera, Mission m
                                  LandingPipelineConfig config)
     : config_(validated(config)),
       perception_(layout, camera, config_.perception.detector, config_.perception.estimator),
-      range_filter_(config_.landing.range_filter),
-      sequencer_(std::move(mission), config_.landing) {}
+      range_filter_(config_.landing.range_filter, config_.landing.latency),
+      sequencer_(std::move(mission), config_.landing),
+      history_(config_.state_history_s) {}
 
-bool LandingPipeline::addVehicleState(const VehicleState& state) {
-  if (!std::isfinite(state.stamp_s) || !state.position_w.allFinite() ||
-      !state.velocity_w.allFinite() || !state.q_wb.coeffs().allFinite()) {
-    return false;
-  }
-  if (!history_.empty() && state.stamp_s < history_.back().stamp_s) return false;
-  history_.push_back(state);
-  history_.back().q_wb.normalize();
-  while (history_.size() > 2 && history_.front().stamp_s < state.stamp_s - config_.state_history_s) {
-    history_.pop_front();
-  }
-  return true;
-}
+bool LandingPipeline::addVehicleState(const VehicleState& state) { return history_.add(state); }
 
-std::optional<VehicleState> LandingPipeline::stateAt(double t) const {
-  if (history_.empty()) return std::nullopt;
-  if (t <= history_.front().stamp_s) return history_.front();
-  if (t >= history_.back().stamp_s) {
-    // Beyond the newest state: extrapolate its position with its velocity for a short while.
-    VehicleState s = history_.back();
-    const double dt = std::min(t - s.stamp_s, 0.1);
-    s.position_w += s.velocity_w * dt;
-    s.stamp_s = t;
-    return s;
-  }
-  // Binary search for the pair around t, then interpolate (position linear, attitude slerp).
-  std::size_t lo = 0, hi = history_.size() - 1;
-  while (hi - lo > 1) {
-    const std::size_t mid = (lo + hi) / 2;
-    (history_[mid].stamp_s <= t ? lo : hi) = mid;
-  }
-  const VehicleState& a = history_[lo];
-  const VehicleState& b = history_[hi];
-  const double span = b.stamp_s - a.stamp_s;
-  const double u = span > 0 ? (t - a.stamp_s) / span : 0.0;
-  VehicleState s;
-  s.stamp_s = t;
-  s.position_w = (1 - u) * a.position_w + u * b.position_w;
-  s.velocity_w = (1 - u) * a.velocity_w + u * b.velocity_w;
-  s.q_wb = a.q_wb.slerp(u, b.q_wb);
-  return s;
-}
+std::optional<VehicleState> LandingPipeline::stateAt(double t) const { return history_.at(t); }
 
 const PadEstimate& LandingPipeline::addImage(const GrayImageView& image, double capture_stamp_s) {
   last_ = perception_.process(image, capture_stamp_s);
@@ -185,8 +147,7 @@ const PadEstimate& LandingPipeline::addImage(const GrayImageView& image, double 
 
 RangeReject LandingPipeline::addRange(double capture_stamp_s, double range_m) {
   const auto state = stateAt(capture_stamp_s);
-  if (state) return range_filter_.update(capture_stamp_s, range_m, state->q_wb);
-  return range_filter_.update(capture_stamp_s, range_m);
+  return range_filter_.update(capture_stamp_s, range_m, state ? &*state : nullptr);
 }
 
 void LandingPipeline::setApproximatePad(const Eigen::Vector2d& xy_w) {
@@ -195,16 +156,16 @@ void LandingPipeline::setApproximatePad(const Eigen::Vector2d& xy_w) {
 
 std::optional<MissionOutput> LandingPipeline::step(double now_s) {
   if (history_.empty() || !std::isfinite(now_s) ||
-      now_s - history_.back().stamp_s > config_.vehicle_timeout_s) {
+      now_s - history_.newest().stamp_s > config_.vehicle_timeout_s) {
     return std::nullopt;
   }
   GuidanceInput in;
   in.stamp_s = now_s;
-  in.vehicle = history_.back();
+  in.vehicle = history_.newest();
   in.pad = observation_;
   if (estimate_.found) in.pad_camera = estimate_;
   in.bMc = config_.bMc;
-  in.range = range_filter_.estimate(now_s);
+  in.range = range_filter_.estimate(now_s, history_);
   return sequencer_.step(in);
 }
 

@@ -50,6 +50,8 @@ std::string toString(RangeReject reason) {
       return "tilted";
     case RangeReject::kGate:
       return "gate";
+    case RangeReject::kNoState:
+      return "no_state";
   }
   return "unknown";
 }
@@ -96,16 +98,24 @@ void RangeFilter::predictTo(double stamp_s, Eigen::Vector2d& x, Eigen::Matrix2d&
 }
 
 RangeReject RangeFilter::update(double stamp_s, double range_m) {
-  return process(stamp_s, range_m, 1.0, false);
+  return process(stamp_s, range_m, 1.0, false, 0.0);
 }
 
 RangeReject RangeFilter::update(double stamp_s, double range_m, const Eigen::Quaterniond& q_wb) {
   const Eigen::Quaterniond q = q_wb.normalized();
   const double cos_tilt = q.toRotationMatrix()(2, 2);
-  return process(stamp_s, range_m, std::isfinite(cos_tilt) ? cos_tilt : -1.0, true);
+  return process(stamp_s, range_m, std::isfinite(cos_tilt) ? cos_tilt : -1.0, true, 0.0);
 }
 
-RangeReject RangeFilter::process(double stamp_s, double range_m, double cos_tilt, bool have_tilt) {
+RangeReject RangeFilter::update(double stamp_s, double range_m, const Eigen::Quaterniond* q_wb,
+                                double offset_m) {
+  if (!q_wb) return process(stamp_s, range_m, 1.0, false, offset_m);
+  const double cos_tilt = q_wb->normalized().toRotationMatrix()(2, 2);
+  return process(stamp_s, range_m, std::isfinite(cos_tilt) ? cos_tilt : -1.0, true, offset_m);
+}
+
+RangeReject RangeFilter::process(double stamp_s, double range_m, double cos_tilt, bool have_tilt,
+                                 double offset_m) {
   ++counters_.readings;
   if (!std::isfinite(stamp_s) || (have_reading_ && stamp_s <= last_stamp_s_)) {
     ++counters_.out_of_order;
@@ -129,7 +139,12 @@ RangeReject RangeFilter::process(double stamp_s, double range_m, double cos_tilt
     ++counters_.tilted;
     return RangeReject::kTilted;
   }
-  const double z = (have_tilt && config_.tilt_correction) ? range_m * cos_tilt : range_m;
+  if (!std::isfinite(offset_m)) {
+    ++counters_.not_finite;
+    return RangeReject::kNotFinite;
+  }
+  const double z =
+      ((have_tilt && config_.tilt_correction) ? range_m * cos_tilt : range_m) + offset_m;
 
   if (!started_ || stamp_s - last_accept_s_ > config_.reinit_gap_s) {
     restart(stamp_s, z);

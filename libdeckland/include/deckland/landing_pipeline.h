@@ -10,7 +10,9 @@
 ///
 /// Each measurement is applied with its own capture stamp: the vehicle state used to put a pad
 /// estimate into the world (and the attitude used to tilt-correct a range) is the one at the
-/// capture time, interpolated in a short history of state estimates, not the latest one.
+/// capture time, interpolated in a short history of state estimates, not the latest one. The
+/// range estimate is brought forward from its last reading to the control time with the vehicle's
+/// own motion (latency.h, `landing.latency.compensation`); out-of-order ranges are re-ordered.
 ///
 /// \code
 ///   deckland::LandingPipeline pipeline(deckland::loadPadLayout("pad.yaml"),
@@ -34,6 +36,7 @@
 #include "deckland/guidance/mission.h"
 #include "deckland/guidance/params.h"
 #include "deckland/image.h"
+#include "deckland/latency.h"
 #include "deckland/pad_estimator.h"
 #include "deckland/pad_layout.h"
 #include "deckland/range_filter.h"
@@ -111,7 +114,9 @@ class LandingPipeline {
   const PadObservation& lastObservation() const { return observation_; }
   /// The estimate of the last frame, valid or not.
   const PadEstimate& lastFrameEstimate() const { return last_; }
-  const RangeFilter& rangeFilter() const { return range_filter_; }
+  const RangeFilter& rangeFilter() const { return range_filter_.filter(); }
+  /// The range filter with its re-ordering and latency compensation.
+  const CompensatedRangeFilter& compensatedRange() const { return range_filter_; }
   const MissionSequencer& sequencer() const { return sequencer_; }
   /// The deck-motion predictor of the landing procedure (read only; fed while `land` runs).
   const DeckPredictor& deckPredictor() const { return sequencer_.landing().deckPredictor(); }
@@ -121,9 +126,9 @@ class LandingPipeline {
  private:
   LandingPipelineConfig config_;
   PadPerception perception_;
-  RangeFilter range_filter_;
+  CompensatedRangeFilter range_filter_;
   MissionSequencer sequencer_;
-  std::deque<VehicleState> history_;
+  StateHistory history_;
   PadEstimate estimate_;       ///< last valid
   PadObservation observation_;  ///< last valid
   PadEstimate last_;           ///< last frame

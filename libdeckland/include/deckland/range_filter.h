@@ -82,6 +82,7 @@ enum class RangeReject {
   kAboveMax,    ///< at or above max_range_m
   kTilted,      ///< body tilt over max_tilt_rad
   kGate,        ///< innovation outside the gate (spike)
+  kNoState,     ///< latency compensation: no vehicle state at the capture time (latency.h)
 };
 std::string toString(RangeReject reason);
 
@@ -115,6 +116,13 @@ class RangeFilter {
   /// The same, with the body attitude at the reading: refused over max_tilt_rad, and corrected to
   /// the vertical when config.tilt_correction.
   RangeReject update(double stamp_s, double range_m, const Eigen::Quaterniond& q_wb);
+  /// The same, the filter then tracking the vertical range plus `offset_m` instead of the range:
+  /// with offset_m = -(the vehicle's height in the world at stamp_s) the state is minus the deck
+  /// height in the world and its rate (latency.h). The reading's checks (finite, min/max range,
+  /// tilt) apply to the raw range; the gate and the restarts to the offset value. `q_wb` may be
+  /// null (no tilt check, no tilt correction).
+  RangeReject update(double stamp_s, double range_m, const Eigen::Quaterniond* q_wb,
+                     double offset_m);
 
   /// The estimate predicted to now_s (not before the last reading; the state is not changed).
   RangeEstimate estimate(double now_s) const;
@@ -129,11 +137,14 @@ class RangeFilter {
   const Eigen::Vector2d& state() const { return x_; }
   const Eigen::Matrix2d& covariance() const { return P_; }
   double lastStamp() const { return last_stamp_s_; }
+  /// Stamp of the last accepted reading (the time state() refers to), s.
+  double lastAcceptedStamp() const { return last_accept_s_; }
 
  private:
   void restart(double stamp_s, double height_m);
   void predictTo(double stamp_s, Eigen::Vector2d& x, Eigen::Matrix2d& P) const;
-  RangeReject process(double stamp_s, double range_m, double cos_tilt, bool have_tilt);
+  RangeReject process(double stamp_s, double range_m, double cos_tilt, bool have_tilt,
+                      double offset_m);
 
   RangeFilterConfig config_;
   RangeFilterCounters counters_;

@@ -139,6 +139,7 @@ void LandingConfig::validate() const {
   mission.validate();
   deck_predictor.validate();
   calm_window.validate();
+  latency.validate();
   const double furthest_s =
       (landing.landing_height_m - landing.cut_height_m) / calm_window.final_speed_mps +
       calm_window.search_s + calm_window.refine_s;
@@ -332,6 +333,15 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "ff_lead_s", w.ff_lead_s, "seconds");
     r.finish();
     validateAt(w, r);
+  }
+  {
+    FieldReader r = top.map("latency");
+    LatencyConfig& l = c.latency;
+    l.compensation = r.boolean("compensation", l.compensation, "true or false");
+    num(r, "reorder_window_s", l.reorder_window_s, "seconds");
+    num(r, "max_forward_s", l.max_forward_s, "seconds");
+    r.finish();
+    validateAt(l, r);
   }
   top.finish();
   try {

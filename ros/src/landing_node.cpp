@@ -7,7 +7,10 @@
 //        state_marker (visualization_msgs/Marker: the state as text above the quad, in base_link),
 //        track (nav_msgs/Path: the quad's track from the odometry, in the world frame)
 // tf2 gives the camera mounting (base_link -> camera) and the vehicle's pose at each image's
-// capture time (world -> base_link), so the pad is put into the world where it was seen.
+// capture time (world -> base_link), so the pad is put into the world where it was seen. With
+// landing.latency.compensation the relative height (stamped by range_filter with its reading's
+// capture time) is brought to the control time with the vehicle's motion since then, from a
+// history of the odometry (deckland::bringForward, deckland/latency.h).
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PointStamped.h>
 #include <message_filters/subscriber.h>
@@ -28,6 +31,7 @@
 #include "deckland/LandingStatus.h"
 #include "deckland/guidance/mission.h"
 #include "deckland/guidance/params.h"
+#include "deckland/latency.h"
 #include "deckland/pad_in_world.h"
 #include "deckland_ros/conversions.h"
 #include "deckland_ros/node_util.h"
@@ -94,6 +98,7 @@ class LandingNode {
       return;
     }
     vehicle_ = s;
+    history_.add(s);
     extendTrack(*msg);
     if (trigger_ == "odometry") control(msg->header.stamp);
   }
@@ -166,6 +171,13 @@ class LandingNode {
     if (now - range_.stamp_s > config_.range_filter.stale_timeout_s) {
       in.range.stale = true;  // the range filter's last word is too old to vouch for
       in.range.valid = false;
+    } else if (config_.latency.compensation) {
+      const auto at_capture = history_.at(range_.stamp_s);
+      const auto at_now = history_.at(now);
+      if (at_capture && at_now && range_.stamp_s >= history_.oldest().stamp_s) {
+        in.range = deckland::bringForward(in.range, *at_capture, *at_now, now,
+                                          config_.latency.max_forward_s);
+      }
     }
     const deckland::MissionOutput out = sequencer_->step(in);
     setpoint_pub_.publish(toPoseMsg(out.setpoint, world_frame_));
@@ -245,6 +257,7 @@ class LandingNode {
   int track_max_poses_ = 3000;
   nav_msgs::Path track_;
   std::optional<deckland::VehicleState> vehicle_;
+  deckland::StateHistory history_{2.0};  ///< odometry, to bring measurements to the control time
   deckland::PadObservation pad_;
   std::optional<deckland::PadEstimate> pad_camera_;
   Eigen::Isometry3d bMc_ = Eigen::Isometry3d::Identity();

@@ -94,12 +94,12 @@ bool StampGate::accept(const ros::Time& stamp, const ros::Time& now, std::string
     *reason = "from the future (" + std::to_string(-age) + " s ahead)";
     return false;
   }
-  if (!last_.isZero() && stamp < last_) {
+  if (!last_.isZero() && stamp < last_ && !allow_out_of_order_) {
     ++out_of_order_;
     *reason = "out of order (" + std::to_string((last_ - stamp).toSec()) + " s older than the last)";
     return false;
   }
-  last_ = stamp;
+  if (last_.isZero() || stamp > last_) last_ = stamp;
   ++accepted_;
   return true;
 }

@@ -1,5 +1,10 @@
 // range_filter: the paper's range Kalman filter (eq. (2)) as a node.
-//   sub  range (sensor_msgs/Range)       pub  relative_height (deckland/RelativeHeight)
+//   sub  range (sensor_msgs/Range), odometry (nav_msgs/Odometry: the vehicle's state estimate)
+//   pub  relative_height (deckland/RelativeHeight, stamped with the capture time of its reading)
+// Each reading is applied at its header stamp (its capture time) against the vehicle's state then
+// (deckland/latency.h): with landing.latency.compensation the filter tracks the deck height in the
+// world and publishes the relative height at the capture time, which the landing node brings to
+// its control time; out-of-order readings within latency.reorder_window_s are re-ordered.
 // Bad readings (NaN, out of range, spikes, stale or out-of-order stamps) are dropped and counted;
 // when readings stop, the published estimate turns stale (the landing node's safe action).
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -11,9 +16,11 @@
 
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "deckland/guidance/params.h"
 #include "deckland/input_error.h"
+#include "deckland/latency.h"
 #include "deckland/range_filter.h"
 #include "deckland_ros/conversions.h"
 #include "deckland_ros/node_util.h"
@@ -25,9 +32,10 @@ class RangeFilterNode {
   RangeFilterNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : nh_(nh), pnh_(pnh), gate_(1.0, 0.2), tf_listener_(tf_) {
     readParameters();
-    filter_ = std::make_unique<deckland::RangeFilter>(config_);
+    filter_ = std::make_unique<deckland::CompensatedRangeFilter>(config_, latency_);
     pub_ = nh_.advertise<deckland::RelativeHeight>("relative_height", 10);
     sub_ = nh_.subscribe("range", 50, &RangeFilterNode::onRange, this);
+    odom_sub_ = nh_.subscribe("odometry", 50, &RangeFilterNode::onOdometry, this);
     timer_ = nh_.createTimer(ros::Duration(1.0 / publish_rate_hz_), &RangeFilterNode::onTimer, this);
     diagnostics_.setHardwareID("rangefinder");
     diagnostics_.add(range_freq_);
@@ -37,13 +45,23 @@ class RangeFilterNode {
  private:
   void readParameters() {
     const std::string config_file = optionalString(pnh_, "landing_config", "");
-    if (!config_file.empty()) config_ = deckland::loadLandingConfig(config_file).range_filter;
+    if (!config_file.empty()) {
+      const deckland::LandingConfig landing = deckland::loadLandingConfig(config_file);
+      config_ = landing.range_filter;
+      latency_ = landing.latency;
+    }
     world_frame_ = optionalString(pnh_, "world_frame", "map");
     base_frame_ = optionalString(pnh_, "base_frame", "base_link");
     publish_rate_hz_ = optionalDouble(pnh_, "stale_publish_rate_hz", 10.0, 0.1, 1000.0);
     gate_ = StampGate(optionalDouble(pnh_, "max_age_s", 1.0, 0.0, 60.0),
                       optionalDouble(pnh_, "max_future_s", 0.2, 0.0, 60.0));
     config_.validate();
+    latency_.validate();
+    gate_.allowOutOfOrder(latency_.reorder_window_s > 0.0);  // the filter re-orders and counts
+  }
+
+  void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
+    if (!history_.add(fromMsg(*msg))) ++bad_odometry_;
   }
 
   void onRange(const sensor_msgs::Range::ConstPtr& msg) {
@@ -54,16 +72,24 @@ class RangeFilterNode {
       return;
     }
     const RangeReading r = fromMsg(*msg);
-    deckland::RangeReject reject;
-    geometry_msgs::TransformStamped wTb;
-    try {
-      wTb = tf_.lookupTransform(world_frame_, base_frame_, msg->header.stamp);
-      Eigen::Quaterniond q_wb;
-      tf2::fromMsg(wTb.transform.rotation, q_wb);
-      reject = filter_->update(r.stamp_s, r.range_m, q_wb);
-    } catch (const tf2::TransformException&) {
-      reject = filter_->update(r.stamp_s, r.range_m);  // no attitude: no tilt correction
+    // The vehicle's state at the capture time: from the odometry history when it covers it,
+    // else (attitude only, enough without compensation) from tf at the header stamp.
+    std::optional<deckland::VehicleState> at_capture;
+    if (!history_.empty() && r.stamp_s >= history_.oldest().stamp_s) at_capture = history_.at(r.stamp_s);
+    if (!at_capture && !latency_.compensation) {
+      try {
+        geometry_msgs::TransformStamped wTb =
+            tf_.lookupTransform(world_frame_, base_frame_, msg->header.stamp);
+        deckland::VehicleState s;
+        s.stamp_s = r.stamp_s;
+        tf2::fromMsg(wTb.transform.rotation, s.q_wb);
+        at_capture = s;
+      } catch (const tf2::TransformException&) {
+        // no attitude: no tilt correction
+      }
     }
+    const deckland::RangeReject reject =
+        filter_->update(r.stamp_s, r.range_m, at_capture ? &*at_capture : nullptr);
     if (reject != deckland::RangeReject::kNone) {
       ROS_DEBUG("range_filter: reading %.3f m refused: %s", r.range_m, deckland::toString(reject).c_str());
     }
@@ -78,13 +104,13 @@ class RangeFilterNode {
 
   void publish(double stamp_s, const std::string& frame) {
     if (!frame.empty()) frame_ = frame;
-    pub_.publish(toMsg(filter_->estimate(stamp_s), frame_));
+    pub_.publish(toMsg(filter_->estimate(stamp_s, history_), frame_));
     last_publish_s_ = stamp_s;
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
-    const auto& c = filter_->counters();
-    const auto e = filter_->estimate(toSeconds(ros::Time::now()));
+    const auto& c = filter_->filter().counters();
+    const auto e = filter_->estimate(toSeconds(ros::Time::now()), history_);
     if (e.stale) {
       stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "stale: no good range reading");
     } else {
@@ -100,11 +126,19 @@ class RangeFilterNode {
     stat.add("rejected out of order", c.out_of_order + gate_.outOfOrder());
     stat.add("dropped stamps too old", gate_.tooOld());
     stat.add("dropped stamps in the future", gate_.inFuture());
+    stat.add("latency compensation", latency_.compensation ? "on" : "off");
+    stat.add("re-ordered readings", filter_->counters().reordered);
+    stat.add("rejected too late to re-order", filter_->counters().too_late);
+    stat.add("rejected without a vehicle state", filter_->counters().no_state);
+    stat.add("bad odometry", bad_odometry_);
   }
 
   ros::NodeHandle nh_, pnh_;
   deckland::RangeFilterConfig config_;
-  std::unique_ptr<deckland::RangeFilter> filter_;
+  deckland::LatencyConfig latency_;
+  std::unique_ptr<deckland::CompensatedRangeFilter> filter_;
+  deckland::StateHistory history_{2.0};
+  std::uint64_t bad_odometry_ = 0;
   StampGate gate_;
   std::string world_frame_, base_frame_, frame_;
   double publish_rate_hz_ = 10.0;
@@ -112,7 +146,7 @@ class RangeFilterNode {
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener tf_listener_;
   ros::Publisher pub_;
-  ros::Subscriber sub_;
+  ros::Subscriber sub_, odom_sub_;
   ros::Timer timer_;
   diagnostic_updater::Updater diagnostics_;
   double min_freq_ = 5.0, max_freq_ = 100.0;

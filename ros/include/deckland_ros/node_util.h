@@ -47,10 +47,14 @@ class StampGate {
   std::uint64_t inFuture() const { return in_future_; }
   std::uint64_t outOfOrder() const { return out_of_order_; }
   std::uint64_t rejected() const { return too_old_ + in_future_ + out_of_order_; }
+  /// Let through a recent stamp older than the previous one (for a consumer that re-orders
+  /// them itself and counts what it cannot, e.g. deckland::CompensatedRangeFilter).
+  void allowOutOfOrder(bool allow) { allow_out_of_order_ = allow; }
 
  private:
   double max_age_s_;
   double max_future_s_;
+  bool allow_out_of_order_ = false;
   ros::Time last_;
   std::uint64_t accepted_ = 0, too_old_ = 0, in_future_ = 0, out_of_order_ = 0;
 };

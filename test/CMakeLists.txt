@@ -205,3 +205,7 @@ deckland_add_gtest(test_touchdown TouchdownDetectorTest.cpp)
 if(TARGET deckland_sim_core)
   deckland_add_gtest(test_sim_touchdown SimTouchdownTest.cpp LIBS deckland_sim_core)
 endif()
+
+
+# Latency compensation (issue 7 part 4).
+deckland_add_gtest(test_latency LatencyTest.cpp)

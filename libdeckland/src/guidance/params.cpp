@@ -150,6 +150,7 @@ void LandingConfig::validate() const {
   deck_predictor.validate();
   calm_window.validate();
   touchdown.validate();
+  latency.validate();
   const double furthest_s =
       (landing.landing_height_m - landing.cut_height_m) / calm_window.final_speed_mps +
       calm_window.search_s + calm_window.refine_s;
@@ -368,6 +369,15 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "confirm_timeout_s", t.confirm_timeout_s, "seconds");
     r.finish();
     validateAt(t, r);
+  }
+  {
+    FieldReader r = top.map("latency");
+    LatencyConfig& l = c.latency;
+    l.compensation = r.boolean("compensation", l.compensation, "true or false");
+    num(r, "reorder_window_s", l.reorder_window_s, "seconds");
+    num(r, "max_forward_s", l.max_forward_s, "seconds");
+    r.finish();
+    validateAt(l, r);
   }
   top.finish();
   try {

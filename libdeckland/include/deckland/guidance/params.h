@@ -10,6 +10,7 @@
 #include <string>
 
 #include "deckland/deck_predictor.h"
+#include "deckland/latency.h"
 #include "deckland/range_filter.h"
 #include "deckland/touchdown_detector.h"
 
@@ -161,6 +162,7 @@ struct LandingConfig {
   DeckPredictorConfig deck_predictor;  ///< the deck-motion model (deck_predictor.h)
   CalmWindowParams calm_window;
   TouchdownDetectorConfig touchdown;  ///< landing.touchdown_confirmation: multi_sensor
+  LatencyConfig latency;  ///< latency compensation of the range (latency.h)
   /// Also checks that the calm window's furthest time is within deck_predictor.max_horizon_s.
   void validate() const;
 };

@@ -109,3 +109,17 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   max_wait_s: 10.0               # longest wait at landing_height_m for the window, then the paper's descent; s; (0, 120]
   deck_velocity_ff: true         # feed the predicted deck vertical velocity forward while waiting and descending
   ff_lead_s: 0.3                 # the velocity fed forward is the one predicted this far ahead (the autopilot's lag); s; [0, 2]
+
+pad_motion:                      # the pad's horizontal motion (constant-velocity Kalman filter): velocity feed-forward, intercept look-ahead, search centre
+  enabled: true                  # guidance uses the estimate; false: the paper's law (eq. (3)-(4)) on the last observation and the search around the approximate pad
+  accel_noise_mps2: 0.5          # white-acceleration noise of the pad's motion (turns, surge); m/s^2; (0, 20]
+  min_pad_std_m: 0.02            # floor of an observation's 1-sigma (position_std_m); m; (0, 5]
+  gps_noise_m: 1.0               # 1-sigma of the approximate pad (vessel GPS), for its velocity; m; (0, 50]
+  gps_accel_noise_mps2: 0.2      # white-acceleration noise of the approximate pad's filter; m/s^2; (0, 20]
+  initial_speed_std_mps: 3.0     # prior 1-sigma of the pad's velocity when no GPS velocity is known; m/s; (0, 50]
+  gate_chi2: 16.0                # an observation further than this squared Mahalanobis distance is an outlier; (0, 1e4]
+  max_outliers: 5                # outliers in a row before the track restarts at the new observation; [1, 1000]
+  reset_gap_s: 5.0               # a longer gap between observations restarts the track; s; (0, 600]
+  lookahead_s: 0.3               # the tracking laws aim where the pad will be this much later (the autopilot's lag); s; [0, 3]
+  max_track_std_m: 1.5           # the track's prediction is the search centre while its 1-sigma is under this, then the approximate pad moved with its velocity; m; (0, 100]
+  max_ff_speed_mps: 5.0          # limit of the horizontal velocity fed forward; m/s; (0, 20]

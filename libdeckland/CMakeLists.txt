@@ -24,6 +24,7 @@ set(DECKLAND_PERCEPTION_SOURCES
 set(DECKLAND_ESTIMATION_SOURCES
   src/range_filter.cpp
   src/deck_predictor.cpp
+  src/pad_motion.cpp
 )
 set(DECKLAND_GUIDANCE_SOURCES
   src/guidance/params.cpp

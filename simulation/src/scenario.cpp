@@ -101,6 +101,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& dir,
     VesselConfig& c = s.vessel;
     c.speed_mps = num(m, "speed_mps", c.speed_mps, 0, 20, "m/s");
     c.heading_deg = num(m, "heading_deg", c.heading_deg, -360, 360, "degrees");
+    c.turn_rate_dps = num(m, "turn_rate_dps", c.turn_rate_dps, -30, 30, "deg/s");
     c.pad_start = vec2(m, "pad_start", c.pad_start, "[x, y] m in the map frame");
     c.deck_height_m = num(m, "deck_height_m", c.deck_height_m, 0.05, 20, "m");
     c.deck_size_m = vec2(m, "deck_size_m", c.deck_size_m, "[x, y] m");

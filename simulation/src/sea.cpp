@@ -66,17 +66,29 @@ DeckState SeaMotion::at(double t) const {
   s.heave_m = sum(phase_heave_, heave_scale_, t, &dh);
   s.roll_rad = sum(phase_roll_, roll_scale_, t, &droll);
   s.pitch_rad = sum(phase_pitch_, pitch_scale_, t, &dpitch);
-  const double psi = vessel_.heading_deg * kPi / 180;
+  // Heading psi(t) = psi0 + r t (vessel.turn_rate_dps); the pad moves along the arc of radius
+  // v / r (a straight line for r = 0), its velocity along the heading.
+  const double psi0 = vessel_.heading_deg * kPi / 180;
+  const double r = vessel_.turn_rate_dps * kPi / 180;
+  const double psi = psi0 + r * t;
   const Eigen::Vector2d dir(std::cos(psi), std::sin(psi));
-  const Eigen::Vector2d xy = vessel_.pad_start + vessel_.speed_mps * t * dir;
+  Eigen::Vector2d xy;
+  if (std::abs(r) * std::max(t, 1.0) < 1e-9) {
+    xy = vessel_.pad_start + vessel_.speed_mps * t * dir;
+  } else {
+    xy = vessel_.pad_start + vessel_.speed_mps / r *
+                                 Eigen::Vector2d(std::sin(psi) - std::sin(psi0),
+                                                 std::cos(psi0) - std::cos(psi));
+  }
   const Eigen::Matrix3d Rz = Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Matrix3d Rx = Eigen::AngleAxisd(s.roll_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const Eigen::Matrix3d Ry = Eigen::AngleAxisd(s.pitch_rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
   s.wMd.linear() = Rz * Rx * Ry;
   s.wMd.translation() = Eigen::Vector3d(xy.x(), xy.y(), vessel_.deck_height_m + s.heave_m);
   s.velocity_w = Eigen::Vector3d(vessel_.speed_mps * dir.x(), vessel_.speed_mps * dir.y(), dh);
-  // R = Rz Rx(phi) Ry(theta), heading constant: w = Rz (phi' ex + Rx(phi) theta' ey).
-  s.angular_velocity_w = Rz * (droll * Eigen::Vector3d::UnitX() + Rx * (dpitch * Eigen::Vector3d::UnitY()));
+  // R = Rz(psi) Rx(phi) Ry(theta): w = psi' ez + Rz (phi' ex + Rx(phi) theta' ey).
+  s.angular_velocity_w = r * Eigen::Vector3d::UnitZ() +
+      Rz * (droll * Eigen::Vector3d::UnitX() + Rx * (dpitch * Eigen::Vector3d::UnitY()));
   return s;
 }
 

@@ -139,6 +139,7 @@ void LandingConfig::validate() const {
   mission.validate();
   deck_predictor.validate();
   calm_window.validate();
+  pad_motion.validate();
   const double furthest_s =
       (landing.landing_height_m - landing.cut_height_m) / calm_window.final_speed_mps +
       calm_window.search_s + calm_window.refine_s;
@@ -332,6 +333,24 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "ff_lead_s", w.ff_lead_s, "seconds");
     r.finish();
     validateAt(w, r);
+  }
+  {
+    FieldReader r = top.map("pad_motion");
+    PadMotionConfig& m = c.pad_motion;
+    m.enabled = r.boolean("enabled", m.enabled, "true or false");
+    num(r, "accel_noise_mps2", m.accel_noise_mps2, "m/s^2");
+    num(r, "min_pad_std_m", m.min_pad_std_m, "metres");
+    num(r, "gps_noise_m", m.gps_noise_m, "metres");
+    num(r, "gps_accel_noise_mps2", m.gps_accel_noise_mps2, "m/s^2");
+    num(r, "initial_speed_std_mps", m.initial_speed_std_mps, "m/s");
+    num(r, "gate_chi2", m.gate_chi2, "a squared distance");
+    integer(r, "max_outliers", m.max_outliers, "a count");
+    num(r, "reset_gap_s", m.reset_gap_s, "seconds");
+    num(r, "lookahead_s", m.lookahead_s, "seconds");
+    num(r, "max_track_std_m", m.max_track_std_m, "metres");
+    num(r, "max_ff_speed_mps", m.max_ff_speed_mps, "m/s");
+    r.finish();
+    validateAt(m, r);
   }
   top.finish();
   try {

@@ -144,7 +144,8 @@ LandingStateMachine::LandingStateMachine(const LandingConfig& config)
       pi_(config.horizontal),
       pbvs_(config.pbvs),
       inspection_(config.inspection),
-      predictor_(config.deck_predictor) {
+      predictor_(config.deck_predictor),
+      motion_(config.pad_motion) {
   config_.validate();
 }
 
@@ -182,13 +183,52 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   plan_ = CalmWindowPlan{};
   heave_offset_m_ = 0.0;
   heave_offset_n_ = 0;
+  motion_.reset();
+  ff_xy_w_.setZero();
+  approx_stamp_s_ = stamp_s;
+  if (approx_pad_xy_w_) motion_.addApproximate(stamp_s, *approx_pad_xy_w_);
   reason_ =
       approx_pad_xy_w_ ? "start above the approximate pad position" : "start where the quad is";
   log_.push_back({stamp_s, state_, state_, reason_});
 }
 
 void LandingStateMachine::setApproximatePad(const Eigen::Vector2d& xy_w) {
-  if (xy_w.allFinite()) approx_pad_xy_w_ = xy_w;
+  if (!xy_w.allFinite()) return;
+  approx_pad_xy_w_ = xy_w;
+  approx_stamp_s_ = last_stamp_s_;
+  if (started_) motion_.addApproximate(last_stamp_s_, xy_w);
+}
+
+std::optional<PadMotionPrediction> LandingStateMachine::trackedPad(double stamp_s) const {
+  const PadMotionConfig& m = config_.pad_motion;
+  if (!m.enabled || !motion_.padTracked()) return std::nullopt;
+  const PadMotionPrediction p = motion_.predict(stamp_s);
+  if (!p.valid || !p.position_w.allFinite() || p.position_std_m() > m.max_track_std_m) {
+    return std::nullopt;
+  }
+  return p;
+}
+
+std::optional<Eigen::Vector2d> LandingStateMachine::searchCentre(double stamp_s,
+                                                                 Eigen::Vector2d* velocity_w) const {
+  if (velocity_w) velocity_w->setZero();
+  if (const auto p = trackedPad(stamp_s)) {
+    if (velocity_w) *velocity_w = p->velocity_w;
+    return p->position_w;
+  }
+  if (!approx_pad_xy_w_) return std::nullopt;
+  // The approximate pad moved along with its velocity (from the GPS track) since its last fix.
+  const PadMotionPrediction g = motion_.predictApproximate(stamp_s);
+  if (!config_.pad_motion.enabled || !g.valid || !g.velocity_w.allFinite()) return approx_pad_xy_w_;
+  if (velocity_w) *velocity_w = g.velocity_w;
+  return *approx_pad_xy_w_ + g.velocity_w * std::max(0.0, stamp_s - approx_stamp_s_);
+}
+
+void LandingStateMachine::setHorizontalFf(const Eigen::Vector2d& v_w) {
+  Eigen::Vector2d v = v_w.allFinite() ? v_w : Eigen::Vector2d::Zero();
+  const double n = v.norm();
+  if (n > config_.pad_motion.max_ff_speed_mps) v *= config_.pad_motion.max_ff_speed_mps / n;
+  ff_xy_w_ = v;
 }
 
 void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
@@ -226,7 +266,8 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
       sp_z_ = vehicle_z_m_;           // ...and the integrated setpoint from its height
       break;
     case LandingState::kInspection: {
-      const Eigen::Vector2d centre = approx_pad_xy_w_.value_or(init_xy_w_);
+      Eigen::Vector2d centre = approx_pad_xy_w_.value_or(init_xy_w_);
+      if (config_.pad_motion.enabled) centre = searchCentre(sit_.now_s).value_or(centre);
       const Eigen::Vector2d d = sp_xy_ - centre;
       inspection_.reset(d.norm() > 1e-6 ? std::atan2(d.y(), d.x()) : 0.0);
       break;
@@ -268,6 +309,7 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
                  s.pad_age_s >= -1e-3 && s.pad_age_s <= p.landing_pad_timeout_s;
   const bool new_pad = s.pad_seen && pad.stamp_s != last_pad_stamp_s_;
   if (new_pad) {
+    motion_.addPad(pad.stamp_s, pad.position_w.head<2>(), pad.position_std_m);
     if (!deck_seen_) {
       deck_z_w_ = pad.position_w.z();
       deck_seen_ = true;
@@ -280,6 +322,11 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
   }
   if (s.pad_recent) {  // (pad_seen implies pad_recent)
     s.horizontal_error_m = pad.position_w.head<2>() - in.vehicle.position_w.head<2>();  // eq. (3)
+    // pad_motion: eq. (3) against where the pad is now (the observation was captured earlier,
+    // and in landing it may be seconds old while the vessel moves on).
+    if (const auto now = trackedPad(in.stamp_s)) {
+      s.horizontal_error_m = now->position_w - in.vehicle.position_w.head<2>();
+    }
     s.deck_roll_rad = pad.deck_roll_rad;
     s.deck_pitch_rad = pad.deck_pitch_rad;
   } else {
@@ -407,10 +454,25 @@ void LandingStateMachine::track(const GuidanceInput& in) {
     tracking_fresh_ = false;
   }
   const Eigen::Vector2d vehicle_xy = in.vehicle.position_w.head<2>();
+  // pad_motion: the pad's velocity fed forward, eq. (3)-(4) on where the pad is now, and for the
+  // PI law the setpoint led by the look-ahead (the integral takes the lead back in steady state,
+  // so that it only shortens the catching up). Also while the pad is recent but not seen
+  // (landing's last decimetres), from the prediction.
+  const std::optional<PadMotionPrediction> moving =
+      sit_.pad_recent ? trackedPad(in.stamp_s) : std::nullopt;
+  if (moving) setHorizontalFf(moving->velocity_w);
   if (config_.landing.horizontal_law == HorizontalLaw::kPi) {
-    if (sit_.pad_seen) sp_xy_ = pi_.step(in.pad.position_w.head<2>(), vehicle_xy, dt_s_);
+    if (moving) {
+      sp_xy_ = pi_.step(moving->position_w, vehicle_xy, dt_s_) +
+               ff_xy_w_ * config_.pad_motion.lookahead_s;
+    } else if (sit_.pad_seen) {
+      sp_xy_ = pi_.step(in.pad.position_w.head<2>(), vehicle_xy, dt_s_);
+    }
     return;
   }
+  // PBVS is a P law: a lead in its setpoint would stay as an offset, so only the feed-forward
+  // (and, while no fresh camera estimate arrives, the setpoint carried along with the pad).
+  if (moving) sp_xy_ += ff_xy_w_ * dt_s_;
   // PBVS: needs the camera-frame estimate, fresh and reliable; otherwise the setpoint is held.
   if (!in.pad_camera) return;
   const PadEstimate& e = *in.pad_camera;
@@ -465,7 +527,12 @@ void LandingStateMachine::runInitialization(const GuidanceInput&) {
 void LandingStateMachine::runInspection(const GuidanceInput&) {
   const StateMachineParams& p = config_.landing;
   if (tr::padSeen(sit_, p)) return switchTo(LandingState::kHolding, "pad seen");
-  const Eigen::Vector2d centre = approx_pad_xy_w_.value_or(init_xy_w_);
+  Eigen::Vector2d centre = approx_pad_xy_w_.value_or(init_xy_w_);
+  Eigen::Vector2d v = Eigen::Vector2d::Zero();
+  if (config_.pad_motion.enabled) {  // where the pad is now, not where it was last seen
+    if (const auto c = searchCentre(sit_.now_s, &v)) centre = *c;
+    setHorizontalFf(v);
+  }
   sp_xy_ = centre + inspection_.step(dt_s_);
   rampZ(deckZ() + p.max_tracking_altitude_m);
 }
@@ -508,7 +575,15 @@ void LandingStateMachine::runAscending(const GuidanceInput&) {
     return switchTo(LandingState::kInspection,
                     "pad still lost after " + fmt(p.ascend_timeout_s) + " s");
   }
-  rampZ(deckZ() + p.max_tracking_altitude_m);  // xy held
+  // pad_motion: over where the pad is predicted to be now; otherwise xy held (the paper's).
+  Eigen::Vector2d v = Eigen::Vector2d::Zero();
+  if (config_.pad_motion.enabled) {
+    if (const auto c = searchCentre(sit_.now_s, &v)) {
+      sp_xy_ = *c;
+      setHorizontalFf(v);
+    }
+  }
+  rampZ(deckZ() + p.max_tracking_altitude_m);
 }
 
 void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
@@ -631,6 +706,7 @@ GuidanceOutput LandingStateMachine::step(const GuidanceInput& in) {
       tracking_fresh_ = true;
     }
     last_stamp_s_ = in.stamp_s;
+    ff_xy_w_.setZero();  // set again by the states that track or search this step
     const LandingState before = state_;
     situate(in);
     if (gave_up_) {
@@ -674,8 +750,10 @@ GuidanceOutput LandingStateMachine::step(const GuidanceInput& in) {
   out.setpoint.stamp_s = in.stamp_s;
   out.setpoint.position_w = Eigen::Vector3d(sp_xy_.x(), sp_xy_.y(), sp_z_);
   out.setpoint.yaw_rad = sp_yaw_;
-  out.setpoint.has_velocity_ff = has_ff_ && !motor_cut_;
-  out.setpoint.velocity_ff_w = motor_cut_ ? Eigen::Vector3d::Zero() : ff_w_;
+  // The vertical feed-forward (rampZ, compensate) plus the horizontal one of pad_motion.
+  const Eigen::Vector3d ff = ff_w_ + Eigen::Vector3d(ff_xy_w_.x(), ff_xy_w_.y(), 0.0);
+  out.setpoint.has_velocity_ff = (has_ff_ || !ff_xy_w_.isZero()) && !motor_cut_;
+  out.setpoint.velocity_ff_w = motor_cut_ ? Eigen::Vector3d::Zero() : ff;
   out.setpoint.motor_cut = motor_cut_;
   out.state = state_;
   out.reason = reason_;

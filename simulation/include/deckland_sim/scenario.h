@@ -30,6 +30,9 @@ struct SeaConfig {
 struct VesselConfig {
   double speed_mps = 0.0;        ///< forward speed along its heading, m/s, [0, 20]
   double heading_deg = 0.0;      ///< heading of the bow (pad x axis), deg from map x (ENU), counter-clockwise
+  /// Rate of turn, deg/s, [-30, 30] (positive: counter-clockwise): the heading, the pad's yaw and
+  /// its velocity turn at it and the pad runs along a circle of radius speed / rate (the GPS too).
+  double turn_rate_dps = 0.0;
   Eigen::Vector2d pad_start{0.0, 0.0};  ///< pad centre in the map frame at t = 0, m
   double deck_height_m = 0.5;    ///< mean height of the pad surface above the map origin, m, [0.05, 20]
   Eigen::Vector2d deck_size_m{4.0, 3.0};  ///< deck extent around the pad (x bow, y port), m

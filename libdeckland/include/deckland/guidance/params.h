@@ -10,6 +10,7 @@
 #include <string>
 
 #include "deckland/deck_predictor.h"
+#include "deckland/pad_motion.h"
 #include "deckland/range_filter.h"
 
 namespace deckland {
@@ -150,6 +151,7 @@ struct LandingConfig {
   MissionParams mission;
   DeckPredictorConfig deck_predictor;  ///< the deck-motion model (deck_predictor.h)
   CalmWindowParams calm_window;
+  PadMotionConfig pad_motion;  ///< pad velocity, feed-forward, intercept, search (pad_motion.h)
   /// Also checks that the calm window's furthest time is within deck_predictor.max_horizon_s.
   void validate() const;
 };

@@ -22,6 +22,7 @@
 #include "deckland/deck_predictor.h"
 #include "deckland/guidance/laws.h"
 #include "deckland/guidance/params.h"
+#include "deckland/pad_motion.h"
 #include "deckland/types.h"
 
 namespace deckland {
@@ -185,7 +186,8 @@ class LandingStateMachine {
   void start(double stamp_s, const VehicleState& vehicle,
              const std::optional<Eigen::Vector2d>& approx_pad_xy_w = std::nullopt);
   /// Update the approximate pad position (e.g. the vessel's GPS, for a vessel under way): the
-  /// initialization target and the inspection's centre follow it.
+  /// initialization target and the inspection's centre follow it. With pad_motion enabled it also
+  /// feeds the approximate pad's velocity estimate, stamped with the last step's time.
   void setApproximatePad(const Eigen::Vector2d& xy_w);
 
   /// One control step. Must follow start(); stamps must not go backwards.
@@ -208,6 +210,15 @@ class LandingStateMachine {
   /// relative height, when over the pad) and the pad observations (height, roll, pitch).
   const DeckPredictor& deckPredictor() const { return predictor_; }
   const CalmWindowPlan& calmWindowPlan() const { return plan_; }
+  /// The pad's horizontal motion (pad_motion.h), fed with the pad observations and the
+  /// approximate pad (fed whether or not pad_motion.enabled; used only when it is).
+  const PadMotionEstimator& padMotion() const { return motion_; }
+  /// Where the search (ascending, inspection) is centred at stamp_s with pad_motion enabled: the
+  /// pad track's prediction while its 1-sigma is at most max_track_std_m, else the approximate pad
+  /// moved along with its estimated velocity since its last fix; nullopt when neither is known.
+  /// `velocity_w`, when given, receives the centre's velocity (m/s).
+  std::optional<Eigen::Vector2d> searchCentre(double stamp_s,
+                                              Eigen::Vector2d* velocity_w = nullptr) const;
 
  private:
   // One function per state: sets the setpoint and takes at most one transition.
@@ -228,7 +239,10 @@ class LandingStateMachine {
   void compensate(const GuidanceInput& in, bool may_descend, bool final_approach = false);
   void feedPredictor(const GuidanceInput& in, bool new_pad);
   bool calmWindowAllowsDescent();
-  void rampZ(double target_z_w);  // altitude waypoints at vertical_speed_mps
+  void rampZ(double target_z_w);
+  // pad_motion: the track's prediction at stamp_s when enabled, valid and within max_track_std_m.
+  std::optional<PadMotionPrediction> trackedPad(double stamp_s) const;
+  void setHorizontalFf(const Eigen::Vector2d& v_w);  // altitude waypoints at vertical_speed_mps
   double deckZ() const { return deck_z_w_; }
 
   LandingConfig config_;
@@ -272,6 +286,9 @@ class LandingStateMachine {
   bool tracking_fresh_ = true;  ///< reset the integrators at the next tracking step
   DeckPredictor predictor_;
   CalmWindowPlan plan_;
+  PadMotionEstimator motion_;
+  double approx_stamp_s_ = 0.0;  ///< when the approximate pad was last set, s
+  Eigen::Vector2d ff_xy_w_ = Eigen::Vector2d::Zero();  ///< horizontal feed-forward of this step, m/s
   double heave_offset_m_ = 0.0;  ///< pad height minus (vehicle z - range height), learned, m
   int heave_offset_n_ = 0;
 };

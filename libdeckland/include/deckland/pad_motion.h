@@ -1,0 +1,137 @@
+#pragma once
+/// \file
+/// \brief Horizontal motion of the pad in the world: position and velocity, predicted ahead.
+///
+/// Beyond the paper (issue 7, parts 3 and 5). The pad of a vessel under way moves; the paper's
+/// PI law (eq. (3)-(4)) then trails it. This estimator gives guidance the pad's world x, y and
+/// velocity at any time, with their covariance, for the feed-forward, the intercept point and the
+/// search centre (docs/guidance.md, "Pad motion: feed-forward, intercept, search").
+///
+/// Model: a constant-velocity Kalman filter per source, state [x, y, vx, vy] (world, m and m/s),
+/// driven by white acceleration noise of spectral density accel_noise_mps2^2 (m^2/s^3):
+///
+///     x(k+1) = F x(k) + w,   F = [I  dt I; 0  I],
+///     Q = q [dt^3/3 I  dt^2/2 I; dt^2/2 I  dt I],  q = accel_noise_mps2^2
+///
+/// - The pad track is fed with the PadObservations at their capture stamps; R = sigma^2 I with
+///   sigma = max(position_std_m, min_pad_std_m). An innovation whose squared Mahalanobis distance
+///   exceeds gate_chi2 is refused as an outlier; after max_outliers refused in a row the track
+///   restarts at the new observation (the track, not the observations, was wrong). A gap longer
+///   than reset_gap_s since the last accepted observation restarts the track too.
+/// - The approximate pad (the vessel's GPS: metre-level, slowly varying error) is tracked by a
+///   second filter with R = gps_noise_m^2 I. Its position is too coarse to aim with, but its
+///   velocity seeds the pad track's velocity when the track (re)starts, so that a vessel under way
+///   is followed from the first observation.
+///
+/// NaN or infinite values, negative standard deviations and stamps older than the filter's last
+/// update are refused (the call returns false and nothing changes).
+///
+/// \code
+///   deckland::PadMotionEstimator motion(deckland::PadMotionConfig{});
+///   motion.addApproximate(t_gps, gps_xy);          // each vessel GPS fix
+///   motion.addPad(obs.stamp_s, obs.position_w.head<2>(), obs.position_std_m);  // each observation
+///   const deckland::PadMotionPrediction p = motion.predict(t_now + 0.4);
+///   if (p.valid) aim_at(p.position_w, p.velocity_w);
+/// \endcode
+
+#include <Eigen/Core>
+
+namespace deckland {
+
+/// Settings (`pad_motion:` in config/landing.yaml).
+struct PadMotionConfig {
+  /// Guidance uses the estimate (feed-forward, intercept, search centre); false: the paper's law.
+  bool enabled = true;
+  double accel_noise_mps2 = 0.5;  ///< white-acceleration noise of the pad's motion, m/s^2, (0, 20]
+  double min_pad_std_m = 0.02;    ///< floor of an observation's 1-sigma, m, (0, 5]
+  double gps_noise_m = 1.0;       ///< 1-sigma of the approximate pad (vessel GPS), m, (0, 50]
+  double gps_accel_noise_mps2 = 0.2;  ///< its filter's white-acceleration noise, m/s^2, (0, 20]
+  double initial_speed_std_mps = 3.0;  ///< prior 1-sigma of the velocity with no GPS, m/s, (0, 50]
+  double gate_chi2 = 16.0;        ///< outlier gate on the squared Mahalanobis distance, (0, 1e4]
+  int max_outliers = 5;           ///< refused in a row before the track restarts, [1, 1000]
+  double reset_gap_s = 5.0;       ///< a longer gap between observations restarts the track, s, (0, 600]
+  /// Guidance: the tracking laws aim where the pad will be this much later (the autopilot's lag), s, [0, 3]
+  double lookahead_s = 0.3;
+  /// Guidance: the pad track's prediction is used while its horizontal 1-sigma is at most this;
+  /// beyond, the approximate pad (moved along with the GPS velocity) is, m, (0, 100]
+  double max_track_std_m = 1.5;
+  /// Guidance: |velocity fed forward| limit, m/s, (0, 20]
+  double max_ff_speed_mps = 5.0;
+  void validate() const;
+};
+
+/// The estimate at one time.
+struct PadMotionPrediction {
+  bool valid = false;  ///< the track (or source) has been started
+  double stamp_s = 0.0;
+  Eigen::Vector2d position_w = Eigen::Vector2d::Zero();  ///< m
+  Eigen::Vector2d velocity_w = Eigen::Vector2d::Zero();  ///< m/s
+  Eigen::Matrix2d position_cov_m2 = Eigen::Matrix2d::Zero();
+  Eigen::Matrix2d velocity_cov_m2ps2 = Eigen::Matrix2d::Zero();
+  /// 1-sigma of the position (square root of the covariance's largest eigenvalue), m.
+  double position_std_m() const;
+};
+
+/// One constant-velocity Kalman filter of a 2-D position (the model of PadMotionEstimator).
+class ConstantVelocityFilter {
+ public:
+  using Vector4 = Eigen::Matrix<double, 4, 1>;
+  using Matrix4 = Eigen::Matrix<double, 4, 4>;
+
+  explicit ConstantVelocityFilter(double accel_noise_mps2 = 0.5);
+  /// Start at a position (covariance position_std^2) and velocity (velocity_std^2).
+  void start(double stamp_s, const Eigen::Vector2d& xy_w, double position_std_m,
+             const Eigen::Vector2d& v_w, double velocity_std_mps);
+  /// Squared Mahalanobis distance of a measurement against the prediction at its stamp.
+  double mahalanobis2(double stamp_s, const Eigen::Vector2d& xy_w, double std_m) const;
+  /// Predict to stamp_s (>= the last update) and correct with the measurement.
+  void update(double stamp_s, const Eigen::Vector2d& xy_w, double std_m);
+  /// The state at any time (extrapolated with its covariance; before the last update: the last).
+  PadMotionPrediction predict(double stamp_s) const;
+  void reset() { started_ = false; }
+  bool started() const { return started_; }
+  double lastStamp() const { return t_s_; }
+
+ private:
+  void propagate(double dt_s, Vector4& x, Matrix4& P) const;
+  double q_ = 0.25;
+  bool started_ = false;
+  double t_s_ = 0.0;
+  Vector4 x_ = Vector4::Zero();
+  Matrix4 P_ = Matrix4::Identity();
+};
+
+/// The pad track plus the approximate-pad (GPS) track. See the file comment.
+class PadMotionEstimator {
+ public:
+  /// Throws InputError when the config does not validate.
+  explicit PadMotionEstimator(const PadMotionConfig& config);
+
+  /// One pad observation (capture stamp, world xy, its 1-sigma). False when refused (NaN,
+  /// negative std, out of order, or an outlier).
+  bool addPad(double stamp_s, const Eigen::Vector2d& xy_w, double position_std_m);
+  /// One fix of the approximate pad. False when refused (NaN, out of order).
+  bool addApproximate(double stamp_s, const Eigen::Vector2d& xy_w);
+
+  /// The pad track at stamp_s (valid once a pad observation was accepted).
+  PadMotionPrediction predict(double stamp_s) const;
+  /// The approximate-pad track at stamp_s (valid once a fix was accepted).
+  PadMotionPrediction predictApproximate(double stamp_s) const;
+
+  void reset();
+  bool padTracked() const { return pad_.started(); }
+  double lastPadStamp() const { return pad_.lastStamp(); }
+  int outliersInARow() const { return outliers_; }
+  int restarts() const { return restarts_; }  ///< track restarts after a gap or outliers
+  const PadMotionConfig& config() const { return config_; }
+
+ private:
+  void startPad(double stamp_s, const Eigen::Vector2d& xy_w, double std_m);
+  PadMotionConfig config_;
+  ConstantVelocityFilter pad_;
+  ConstantVelocityFilter gps_;
+  int outliers_ = 0;
+  int restarts_ = 0;
+};
+
+}  // namespace deckland

@@ -1,0 +1,189 @@
+#include "deckland/pad_motion.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+
+#include "deckland/input_error.h"
+
+namespace deckland {
+
+namespace {
+void check(bool ok, const char* field, const std::string& expected) {
+  if (!ok) throw InputError("", 0, std::string("pad_motion.") + field, "expected " + expected);
+}
+bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+bool inOpen(double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; }
+// Stamps within this of the last update count as the same time (no propagation), s.
+constexpr double kStampEps = 1e-9;
+}  // namespace
+
+void PadMotionConfig::validate() const {
+  check(inOpen(accel_noise_mps2, 0, 20), "accel_noise_mps2", "a value in (0, 20] m/s^2");
+  check(inOpen(min_pad_std_m, 0, 5), "min_pad_std_m", "a value in (0, 5] m");
+  check(inOpen(gps_noise_m, 0, 50), "gps_noise_m", "a value in (0, 50] m");
+  check(inOpen(gps_accel_noise_mps2, 0, 20), "gps_accel_noise_mps2", "a value in (0, 20] m/s^2");
+  check(inOpen(initial_speed_std_mps, 0, 50), "initial_speed_std_mps", "a value in (0, 50] m/s");
+  check(inOpen(gate_chi2, 0, 1e4), "gate_chi2", "a value in (0, 1e4]");
+  check(max_outliers >= 1 && max_outliers <= 1000, "max_outliers", "an integer in [1, 1000]");
+  check(inOpen(reset_gap_s, 0, 600), "reset_gap_s", "a value in (0, 600] s");
+  check(in(lookahead_s, 0, 3), "lookahead_s", "a value in [0, 3] s");
+  check(inOpen(max_track_std_m, 0, 100), "max_track_std_m", "a value in (0, 100] m");
+  check(inOpen(max_ff_speed_mps, 0, 20), "max_ff_speed_mps", "a value in (0, 20] m/s");
+}
+
+double PadMotionPrediction::position_std_m() const {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(position_cov_m2,
+                                                          Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
+}
+
+// --- ConstantVelocityFilter ----------------------------------------------------------------------
+
+ConstantVelocityFilter::ConstantVelocityFilter(double accel_noise_mps2)
+    : q_(accel_noise_mps2 * accel_noise_mps2) {}
+
+void ConstantVelocityFilter::start(double stamp_s, const Eigen::Vector2d& xy_w,
+                                   double position_std_m, const Eigen::Vector2d& v_w,
+                                   double velocity_std_mps) {
+  started_ = true;
+  t_s_ = stamp_s;
+  x_ << xy_w, v_w;
+  P_.setZero();
+  P_.topLeftCorner<2, 2>() = position_std_m * position_std_m * Eigen::Matrix2d::Identity();
+  P_.bottomRightCorner<2, 2>() = velocity_std_mps * velocity_std_mps * Eigen::Matrix2d::Identity();
+}
+
+void ConstantVelocityFilter::propagate(double dt, Vector4& x, Matrix4& P) const {
+  if (!(dt > 0.0)) return;
+  Matrix4 F = Matrix4::Identity();
+  F.topRightCorner<2, 2>() = dt * Eigen::Matrix2d::Identity();
+  const Eigen::Matrix2d I = Eigen::Matrix2d::Identity();
+  Matrix4 Q;
+  Q << q_ * dt * dt * dt / 3.0 * I, q_ * dt * dt / 2.0 * I, q_ * dt * dt / 2.0 * I, q_ * dt * I;
+  x = F * x;
+  P = F * P * F.transpose() + Q;
+}
+
+double ConstantVelocityFilter::mahalanobis2(double stamp_s, const Eigen::Vector2d& xy_w,
+                                            double std_m) const {
+  Vector4 x = x_;
+  Matrix4 P = P_;
+  propagate(stamp_s - t_s_, x, P);
+  const Eigen::Vector2d nu = xy_w - x.head<2>();
+  const Eigen::Matrix2d S = P.topLeftCorner<2, 2>() + std_m * std_m * Eigen::Matrix2d::Identity();
+  return nu.dot(S.inverse() * nu);
+}
+
+void ConstantVelocityFilter::update(double stamp_s, const Eigen::Vector2d& xy_w, double std_m) {
+  propagate(stamp_s - t_s_, x_, P_);
+  t_s_ = std::max(t_s_, stamp_s);
+  const Eigen::Vector2d nu = xy_w - x_.head<2>();
+  const Eigen::Matrix2d S =
+      P_.topLeftCorner<2, 2>() + std_m * std_m * Eigen::Matrix2d::Identity();
+  const Eigen::Matrix<double, 4, 2> K = P_.leftCols<2>() * S.inverse();
+  x_ += K * nu;
+  // Joseph form keeps P symmetric positive semi-definite.
+  Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
+  H.leftCols<2>().setIdentity();
+  const Matrix4 IKH = Matrix4::Identity() - K * H;
+  P_ = IKH * P_ * IKH.transpose() + std_m * std_m * K * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose());
+}
+
+PadMotionPrediction ConstantVelocityFilter::predict(double stamp_s) const {
+  PadMotionPrediction p;
+  if (!started_ || !std::isfinite(stamp_s)) return p;
+  Vector4 x = x_;
+  Matrix4 P = P_;
+  propagate(stamp_s - t_s_, x, P);
+  p.valid = true;
+  p.stamp_s = stamp_s;
+  p.position_w = x.head<2>();
+  p.velocity_w = x.tail<2>();
+  p.position_cov_m2 = P.topLeftCorner<2, 2>();
+  p.velocity_cov_m2ps2 = P.bottomRightCorner<2, 2>();
+  return p;
+}
+
+// --- PadMotionEstimator --------------------------------------------------------------------------
+
+PadMotionEstimator::PadMotionEstimator(const PadMotionConfig& config)
+    : config_(config), pad_(config.accel_noise_mps2), gps_(config.gps_accel_noise_mps2) {
+  config_.validate();
+}
+
+void PadMotionEstimator::reset() {
+  pad_.reset();
+  gps_.reset();
+  outliers_ = 0;
+  restarts_ = 0;
+}
+
+void PadMotionEstimator::startPad(double stamp_s, const Eigen::Vector2d& xy_w, double std_m) {
+  Eigen::Vector2d v = Eigen::Vector2d::Zero();
+  double v_std = config_.initial_speed_std_mps;
+  const PadMotionPrediction g = gps_.predict(stamp_s);
+  if (g.valid) {  // the vessel's velocity from its GPS, with its own uncertainty
+    v = g.velocity_w;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(g.velocity_cov_m2ps2,
+                                                            Eigen::EigenvaluesOnly);
+    v_std = std::min(v_std, std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff())));
+    v_std = std::max(v_std, 0.05);
+  }
+  pad_.start(stamp_s, xy_w, std_m, v, v_std);
+  outliers_ = 0;
+}
+
+bool PadMotionEstimator::addPad(double stamp_s, const Eigen::Vector2d& xy_w,
+                                double position_std_m) {
+  if (!std::isfinite(stamp_s) || !xy_w.allFinite() || !std::isfinite(position_std_m) ||
+      position_std_m < 0.0) {
+    return false;
+  }
+  const double std_m = std::max(position_std_m, config_.min_pad_std_m);
+  if (!pad_.started()) {
+    startPad(stamp_s, xy_w, std_m);
+    return true;
+  }
+  if (stamp_s < pad_.lastStamp() - kStampEps) return false;  // out of order
+  if (stamp_s - pad_.lastStamp() > config_.reset_gap_s) {
+    ++restarts_;
+    startPad(stamp_s, xy_w, std_m);
+    return true;
+  }
+  if (pad_.mahalanobis2(stamp_s, xy_w, std_m) > config_.gate_chi2) {
+    if (++outliers_ >= config_.max_outliers) {
+      ++restarts_;
+      startPad(stamp_s, xy_w, std_m);
+      return true;
+    }
+    return false;
+  }
+  outliers_ = 0;
+  pad_.update(stamp_s, xy_w, std_m);
+  return true;
+}
+
+bool PadMotionEstimator::addApproximate(double stamp_s, const Eigen::Vector2d& xy_w) {
+  if (!std::isfinite(stamp_s) || !xy_w.allFinite()) return false;
+  if (!gps_.started() || stamp_s - gps_.lastStamp() > config_.reset_gap_s) {
+    gps_.start(stamp_s, xy_w, config_.gps_noise_m, Eigen::Vector2d::Zero(),
+               config_.initial_speed_std_mps);
+    return true;
+  }
+  if (stamp_s < gps_.lastStamp() - kStampEps) return false;
+  gps_.update(stamp_s, xy_w, config_.gps_noise_m);
+  return true;
+}
+
+PadMotionPrediction PadMotionEstimator::predict(double stamp_s) const {
+  return pad_.predict(stamp_s);
+}
+
+PadMotionPrediction PadMotionEstimator::predictApproximate(double stamp_s) const {
+  return gps_.predict(stamp_s);
+}
+
+}  // namespace deckland

@@ -189,3 +189,10 @@ if(DECKLAND_WITH_SIM)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaigns_script.sh ${PROJECT_SOURCE_DIR} ${DECKLAND_TOOLS_DIR}/deckland_sim)
   set_tests_properties(campaigns_script PROPERTIES TIMEOUT 600)
 endif()
+
+# Pad motion (issue 7, parts 3 and 5): the filter, feed-forward, intercept and search; the
+# simulator's turning vessel and a landing on it.
+deckland_add_gtest(test_pad_motion PadMotionTest.cpp)
+if(DECKLAND_WITH_SIM)
+  deckland_add_gtest(test_pad_motion_sim PadMotionSimTest.cpp LIBS deckland_sim_core)
+endif()

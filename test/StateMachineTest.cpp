@@ -38,7 +38,9 @@ struct Rig {
   bool follow = true;
   GuidanceOutput out;
 
-  explicit Rig(const LandingConfig& c = LandingConfig{}) : cfg(c) {}
+  // The paper's state machine: the pad is placed (teleported) by the tests, which the pad-motion
+  // filter would take for a very fast pad; PadMotionTest.cpp covers pad_motion.enabled.
+  explicit Rig(const LandingConfig& c = LandingConfig{}) : cfg(c) { cfg.pad_motion.enabled = false; }
 
   // Start at vehicle position p with the approximate pad at the origin.
   void start(const Vector3d& p, bool approx = true) {

@@ -237,6 +237,22 @@ TEST(PadMotionGuidance, FeedsThePadVelocityForwardAndKeepsTheVerticalOne) {
   EXPECT_LT(off.out.setpoint.velocity_ff_w.head<2>().norm(), 1e-12);
 }
 
+TEST(PadMotionGuidance, InitializationFeedsTheApproximatePadVelocityForward) {
+  for (bool on : {true, false}) {
+    MovingRig r(on);
+    r.seeing = false;
+    r.in.vehicle.position_w.head<2>() += Vector2d(-15.0, 8.0);  // away from the vessel
+    for (int i = 0; i < 250; ++i) r.step();  // 5 s
+    ASSERT_EQ(r.sm->state(), LandingState::kInitialization);
+    const Vector2d ff = r.out.setpoint.velocity_ff_w.head<2>();
+    if (on) {
+      EXPECT_LT((ff - kVel).norm(), 0.3);
+    } else {
+      EXPECT_LT(ff.norm(), 1e-12);
+    }
+  }
+}
+
 TEST(PadMotionGuidance, SearchCentresOnThePredictedPad) {
   for (bool on : {true, false}) {
     MovingRig r(on);

@@ -517,6 +517,9 @@ void LandingStateMachine::runInitialization(const GuidanceInput&) {
     }
     if (sit_.now_s - init_prev_target_t_s_ > kUpdateTimeout_s) init_target_vel_w_.setZero();
     sp_xy_ += init_target_vel_w_ * dt_s_;
+    // pad_motion: that velocity fed forward too, so that the vehicle is not left a standing
+    // v / k behind the moving setpoint (and within position_tolerance_m of it).
+    if (config_.pad_motion.enabled) setHorizontalFf(init_target_vel_w_);
   }
   Eigen::Vector2d d = target - sp_xy_;
   if (d.norm() > max_step) d *= max_step / d.norm();

@@ -209,3 +209,11 @@ endif()
 
 # Latency compensation (issue 7 part 4).
 deckland_add_gtest(test_latency LatencyTest.cpp)
+
+
+# Pad motion (issue 7, parts 3 and 5): the filter, feed-forward, intercept and search; the
+# simulator's turning vessel and a landing on it.
+deckland_add_gtest(test_pad_motion PadMotionTest.cpp)
+if(DECKLAND_WITH_SIM)
+  deckland_add_gtest(test_pad_motion_sim PadMotionSimTest.cpp LIBS deckland_sim_core)
+endif()

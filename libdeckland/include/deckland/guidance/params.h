@@ -11,6 +11,7 @@
 
 #include "deckland/deck_predictor.h"
 #include "deckland/latency.h"
+#include "deckland/pad_motion.h"
 #include "deckland/range_filter.h"
 #include "deckland/touchdown_detector.h"
 
@@ -163,6 +164,7 @@ struct LandingConfig {
   CalmWindowParams calm_window;
   TouchdownDetectorConfig touchdown;  ///< landing.touchdown_confirmation: multi_sensor
   LatencyConfig latency;  ///< latency compensation of the range (latency.h)
+  PadMotionConfig pad_motion;  ///< pad velocity, feed-forward, intercept, search (pad_motion.h)
   /// Also checks that the calm window's furthest time is within deck_predictor.max_horizon_s.
   void validate() const;
 };

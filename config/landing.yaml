@@ -74,7 +74,7 @@ landing:                         # the state machine
   landing_pad_timeout_s: 2.5     # in landing, the last pad observation counts this long (the camera is too close to see a tag in the last decimetres); s; [pad_timeout_s, 10]
   control_period_max_s: 0.5      # a longer step is a gap: integrators reset, nothing integrated; s; (0, 5]
   touchdown_timing: immediate    # when the final descent starts: immediate (the paper's) or calm_window (a predicted quiet moment of the deck, section calm_window)
-  touchdown_confirmation: range  # what confirms the touchdown before the motor cut: range (the paper's: range height under cut_height_m) or multi_sensor (range, accelerometer spike and thrust fall agree, section touchdown)
+  touchdown_confirmation: auto   # what confirms the touchdown before the motor cut: range (the paper's: range height under cut_height_m), multi_sensor (range, accelerometer spike and thrust fall agree, section touchdown), or auto (multi_sensor once an accelerometer and a thrust sample have both been received, range before)
 
 mission:                         # takeoff, climb, cruise, descend tasks
   vertical_speed_mps: 1.0        # takeoff/climb/descend setpoint speed; m/s; (0, 5]

@@ -133,3 +133,44 @@ TEST(StateEstimatorTest, MocapNoiseAndGpsBias) {
   EXPECT_LT((a - b).norm(), 0.05);
   EXPECT_GT((a - x.position_w).norm(), 1e-3);
 }
+
+// The GPS-like estimate's bias: 1-sigma bias_m either way; second_order drifts slowly (an EKF's
+// GPS-aided position), first_order jumps by 0.5 sqrt(2 dt / tau) m every step.
+TEST(StateEstimatorTest, SecondOrderBiasIsSmoothWithTheConfiguredSpread) {
+  auto stats = [](const std::string& model) {
+    StateEstimateConfig c;
+    c.model = "gps";
+    c.position_noise_m = 0.0;
+    c.velocity_noise_mps = 0.0;
+    c.bias_m = 0.5;
+    c.bias_tau_s = 30.0;
+    c.bias_model = model;
+    QuadTruth x;
+    double sum2 = 0, change2 = 0;
+    int n = 0, m = 0;
+    for (int run = 0; run < 40; ++run) {
+      StateEstimator est(c, 100 + run);
+      Eigen::Vector3d one_s_ago = Eigen::Vector3d::Zero();
+      for (int k = 0; k <= 50 * 60; ++k) {  // 60 s at 50 Hz
+        est.measure(k * 0.02, x);
+        sum2 += est.bias().squaredNorm() / 3;
+        ++n;
+        if (k % 50 == 0) {
+          if (k > 0) {
+            change2 += (est.bias() - one_s_ago).squaredNorm() / 3;
+            ++m;
+          }
+          one_s_ago = est.bias();
+        }
+      }
+    }
+    return std::make_pair(std::sqrt(sum2 / n), std::sqrt(change2 / m));
+  };
+  const auto [sigma2, drift2] = stats("second_order");
+  const auto [sigma1, drift1] = stats("first_order");
+  EXPECT_NEAR(sigma2, 0.5, 0.15);
+  EXPECT_NEAR(sigma1, 0.5, 0.15);
+  EXPECT_NEAR(drift1, 0.5 * std::sqrt(2.0 / 30.0), 0.03);  // about 13 cm within 1 s
+  EXPECT_LT(drift2, 0.04);                                   // a few cm within 1 s
+  EXPECT_LT(drift2, drift1 / 3);
+}

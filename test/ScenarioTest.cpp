@@ -104,6 +104,8 @@ TEST(ScenarioTest, OutOfRangeIsRefused) {
   EXPECT_EQ(errorOf("faults: {range_dropouts_s: [[1, 2], [3]]}\n").field(), "faults.range_dropouts_s[1]");
   EXPECT_EQ(errorOf("faults: {range_dropouts_s: 2}\n").field(), "faults.range_dropouts_s");
   EXPECT_EQ(errorOf("state_estimate: {model: sonar}\n").field(), "state_estimate.model");
+  EXPECT_EQ(errorOf("state_estimate: {model: gps, bias_model: third_order}\n").field(),
+            "state_estimate.bias_model");
 }
 
 TEST(ScenarioTest, MissingFileIsRefused) {

@@ -969,6 +969,44 @@ TEST(StateMachineTouchdown, RangeGlitchNearTheDeckCutsWithRangeOnlyAndIsVetoedWi
   }
 }
 
+TEST(StateMachineTouchdown, AutoCutsOnTheRangeWithoutTheSourcesAndWaitsForContactOnceWired) {
+  // auto (the default): no accelerometer or thrust ever received, the paper's cut on the range.
+  Rig unwired;
+  ASSERT_EQ(unwired.cfg.landing.touchdown_confirmation, deckland::TouchdownConfirmation::kAuto);
+  toLanding(unwired);
+  unwired.in.touchdown = deckland::TouchdownEvidence{};
+  unwired.range(0.06, -0.15);
+  unwired.step();
+  EXPECT_TRUE(unwired.out.setpoint.motor_cut);
+  // Both sources wired in: the same reading waits for the contact, then cuts.
+  Rig r;
+  toLanding(r);
+  r.in.touchdown = airEvidence();
+  r.in.touchdown.wired = true;
+  r.range(0.06, -0.15);
+  r.step();
+  EXPECT_FALSE(r.out.setpoint.motor_cut);
+  EXPECT_EQ(r.state(), LandingState::kLanding);
+  r.in.touchdown = deckEvidence();
+  r.in.touchdown.wired = true;
+  r.step();
+  EXPECT_TRUE(r.out.setpoint.motor_cut);
+  EXPECT_NE(r.out.reason.find("contact confirmed"), std::string::npos) << r.out.reason;
+  // Wired, then the accelerometer goes stale: no silent fallback to the range, the cut is vetoed.
+  Rig stale;
+  toLanding(stale);
+  stale.in.touchdown = deckland::TouchdownEvidence{};
+  stale.in.touchdown.wired = true;
+  stale.in.touchdown.thrust_ok = true;
+  stale.range(0.06, -0.15);
+  const double t0 = stale.t;
+  while (stale.state() == LandingState::kLanding && stale.t - t0 < stale.cfg.touchdown.confirm_timeout_s + 0.5) {
+    stale.step();
+    ASSERT_FALSE(stale.out.setpoint.motor_cut);
+  }
+  EXPECT_EQ(stale.state(), LandingState::kHolding);
+}
+
 TEST(StateMachineTouchdown, ShortGlitchOnlyDelaysAndConfirmedContactCuts) {
   Rig r(multiSensor());
   toLanding(r);

@@ -158,6 +158,20 @@ TEST(TouchdownDetector, ConfigValidatedAndReadFromLandingYaml) {
       "landing: {touchdown_confirmation: multi_sensor}\ntouchdown: {spike_mps2: 6.5, "
       "confirm_timeout_s: 3.0}\n");
   EXPECT_EQ(lc.landing.touchdown_confirmation, deckland::TouchdownConfirmation::kMultiSensor);
+  EXPECT_EQ(deckland::parseLandingConfig("landing: {touchdown_confirmation: auto}\n")
+                .landing.touchdown_confirmation,
+            deckland::TouchdownConfirmation::kAuto);
+  EXPECT_EQ(deckland::LandingConfig{}.landing.touchdown_confirmation,
+            deckland::TouchdownConfirmation::kAuto);
+  // `wired`: both sources seen at least once (what auto decides on), stale or not.
+  TouchdownDetector w;
+  EXPECT_FALSE(w.evidence(0.0).wired);
+  ASSERT_TRUE(w.addImu(0.0, Eigen::Vector3d(0, 0, 9.81)));
+  EXPECT_FALSE(w.evidence(0.0).wired);
+  ASSERT_TRUE(w.addThrust(0.0, 1.0));
+  EXPECT_TRUE(w.evidence(0.0).wired);
+  EXPECT_TRUE(w.evidence(100.0).wired);
+  EXPECT_FALSE(w.evidence(100.0).available());
   EXPECT_DOUBLE_EQ(lc.touchdown.spike_mps2, 6.5);
   EXPECT_DOUBLE_EQ(lc.touchdown.confirm_timeout_s, 3.0);
   try {

@@ -104,6 +104,7 @@ bool TouchdownDetector::addThrust(double stamp_s, double ratio) {
 
 TouchdownEvidence TouchdownDetector::evidence(double now_s) const {
   TouchdownEvidence e;
+  e.wired = imu_count_ > 0 && thrust_count_ > 0;
   if (!std::isfinite(now_s)) return e;
   // Newest sample at or before now, and the ones in the windows before it.
   double newest_imu = -1e300, newest_thrust = -1e300;

@@ -68,7 +68,11 @@ class LandingNode {
     touchdown_ = std::make_unique<deckland::TouchdownDetector>(config_.touchdown);
     imu_sub_ = nh_.subscribe("imu", 50, &LandingNode::onImu, this);
     thrust_sub_ = nh_.subscribe("thrust", 20, &LandingNode::onThrust, this);
-    if (multiSensor()) {
+    if (config_.landing.touchdown_confirmation == deckland::TouchdownConfirmation::kAuto) {
+      ROS_INFO("landing: touchdown confirmation auto: by range, accelerometer (%s) and thrust (%s) "
+               "once both have been received, by the range alone (the paper's cut) before",
+               imu_sub_.getTopic().c_str(), thrust_sub_.getTopic().c_str());
+    } else if (multiSensor()) {
       ROS_INFO("landing: touchdown confirmed by range, accelerometer (%s) and thrust (%s); without "
                "them the motor cut is vetoed",
                imu_sub_.getTopic().c_str(), thrust_sub_.getTopic().c_str());
@@ -155,7 +159,10 @@ class LandingNode {
   }
 
   bool multiSensor() const {
-    return config_.landing.touchdown_confirmation == deckland::TouchdownConfirmation::kMultiSensor;
+    const auto mode = config_.landing.touchdown_confirmation;
+    return mode == deckland::TouchdownConfirmation::kMultiSensor ||
+           (mode == deckland::TouchdownConfirmation::kAuto && touchdown_->imuCount() > 0 &&
+            touchdown_->thrustCount() > 0);
   }
   void onImu(const sensor_msgs::Imu::ConstPtr& msg) {
     const Eigen::Vector3d f(msg->linear_acceleration.x, msg->linear_acceleration.y,
@@ -274,6 +281,7 @@ class LandingNode {
                                                          : diagnostic_msgs::DiagnosticStatus::OK,
                  last_state_.empty() ? "waiting" : last_state_);
     stat.add("touchdown confirmation", deckland::toString(config_.landing.touchdown_confirmation));
+    stat.add("touchdown confirmed by", multiSensor() ? "range, accelerometer and thrust" : "range");
     stat.add("touchdown evidence available (imu and thrust fresh)", touchdown_available_);
     stat.add("imu samples", touchdown_->imuCount());
     stat.add("thrust samples", touchdown_->thrustCount());

@@ -1,4 +1,5 @@
 #include "deckland_sim/library_pilot.h"
+#include <cstdio>
 
 #include "deckland/guidance/mission.h"
 #include "deckland/guidance/params.h"
@@ -46,6 +47,16 @@ PilotFactory libraryPilotFactory(const std::string& landing_config,
   return [landing_config, perception_config](const PilotContext& ctx) -> std::unique_ptr<Pilot> {
     return std::make_unique<LibraryPilot>(ctx, landing_config, perception_config);
   };
+}
+
+std::vector<std::string> LibraryPilot::transitions() const {
+  std::vector<std::string> out;
+  for (const Transition& t : pipeline_->sequencer().landing().log()) {
+    char stamp[32];
+    std::snprintf(stamp, sizeof stamp, "%.2f s: ", t.stamp_s);
+    out.push_back(stamp + std::string(toString(t.from)) + " -> " + toString(t.to) + ": " + t.reason);
+  }
+  return out;
 }
 
 }  // namespace deckland::sim

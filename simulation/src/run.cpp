@@ -102,6 +102,7 @@ std::string outcomeJson(const Outcome& o) {
   j["final_height_above_deck_m"] = o.final_height_above_deck_m;
   j["final_distance_from_pad_m"] = o.final_distance_from_pad_m;
   j["problems"] = o.problems;
+  j["transitions"] = o.transitions;
   j["touchdown_time_s"] = optNum(o.touchdown_time_s);
   j["landing_start_s"] = o.landing_start_s;
   nlohmann::ordered_json c;
@@ -345,6 +346,7 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
   }
   out.end_reason = out.landed ? "landed" : out.unsafe ? "unsafe" : end;
   out.aborts = pilot->aborts();
+  out.transitions = pilot->transitions();
   for (const std::string& n : outcomeStateNames()) out.states.emplace(n, 0.0);
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (writing) {

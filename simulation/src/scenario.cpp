@@ -160,6 +160,10 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& dir,
     c.velocity_noise_mps = num(m, "velocity_noise_mps", c.velocity_noise_mps, 0, 10, "m/s");
     c.bias_m = num(m, "bias_m", c.bias_m, 0, 20, "m");
     c.bias_tau_s = num(m, "bias_tau_s", c.bias_tau_s, 0, 1e5, "s", true);
+    c.bias_model = m.string("bias_model", c.bias_model, "\"second_order\" or \"first_order\"");
+    if (c.bias_model != "second_order" && c.bias_model != "first_order") {
+      m.fail("bias_model", "expected \"second_order\" or \"first_order\"");
+    }
     c.attitude_noise_deg = num(m, "attitude_noise_deg", c.attitude_noise_deg, 0, 10, "degrees");
     m.finish();
   }

@@ -82,13 +82,28 @@ StateEstimator::StateEstimator(const StateEstimateConfig& cfg, std::uint64_t see
 VehicleState StateEstimator::measure(double t_s, const QuadTruth& x) {
   std::normal_distribution<double> n01(0.0, 1.0);
   auto vec = [&](double s) { return Eigen::Vector3d(s * n01(rng_), s * n01(rng_), s * n01(rng_)); };
-  if (cfg_.bias_m > 0) {
+  if (cfg_.bias_m > 0 && cfg_.bias_model == "first_order") {
     const double dt = last_t_ < 0 ? 0.0 : t_s - last_t_;
     const double a = std::exp(-dt / cfg_.bias_tau_s);
     if (last_t_ < 0)
       bias_ = vec(cfg_.bias_m);
     else
       bias_ = a * bias_ + vec(cfg_.bias_m * std::sqrt(1 - a * a));
+  } else if (cfg_.bias_m > 0) {
+    // second_order: drive_ is Gauss-Markov of 1-sigma sqrt(2) bias_m; the bias follows it through
+    // one more first-order lag of the same time constant, which leaves it 1-sigma bias_m (the
+    // stationary variance of the cascade is half the driver's) and smooth.
+    const double sigma_drive = std::sqrt(2.0) * cfg_.bias_m;
+    if (last_t_ < 0) {
+      drive_ = vec(sigma_drive);
+      // stationary start: cov(drive, bias) = sigma_drive^2 / 2
+      bias_ = 0.5 * drive_ + vec(0.5 * sigma_drive);
+    } else {
+      const double dt = t_s - last_t_;
+      const double a = std::exp(-dt / cfg_.bias_tau_s);
+      drive_ = a * drive_ + vec(sigma_drive * std::sqrt(1 - a * a));
+      bias_ = a * bias_ + (1 - a) * drive_;
+    }
   }
   last_t_ = t_s;
   VehicleState s;

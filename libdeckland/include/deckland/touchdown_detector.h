@@ -56,6 +56,9 @@ struct TouchdownEvidence {
   bool thrust_low = false; ///< thrust_ok and the mean ratio below contact_thrust_ratio
   double peak_spike_mps2 = 0.0;  ///< largest | |f| - g | within spike_hold_s, m/s^2
   double thrust_ratio = 1.0;     ///< mean thrust / hover over thrust_window_s
+  /// An accelerometer and a thrust sample have both been accepted at least once (the sources are
+  /// wired in); what landing.touchdown_confirmation: auto decides on.
+  bool wired = false;
   /// Both sources present and fresh.
   bool available() const { return imu_ok && thrust_ok; }
   /// Spike and thrust fall together.

@@ -42,6 +42,8 @@ std::string toString(TouchdownConfirmation confirmation) {
       return "range";
     case TouchdownConfirmation::kMultiSensor:
       return "multi_sensor";
+    case TouchdownConfirmation::kAuto:
+      return "auto";
   }
   return "unknown";
 }
@@ -297,14 +299,16 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
       r.fail("touchdown_timing", "expected immediate or calm_window, got '" + timing + "'");
     }
     const std::string confirmation = r.string(
-        "touchdown_confirmation", toString(s.touchdown_confirmation), "range or multi_sensor");
+        "touchdown_confirmation", toString(s.touchdown_confirmation), "range, multi_sensor or auto");
     if (confirmation == "range") {
       s.touchdown_confirmation = TouchdownConfirmation::kRange;
     } else if (confirmation == "multi_sensor") {
       s.touchdown_confirmation = TouchdownConfirmation::kMultiSensor;
+    } else if (confirmation == "auto") {
+      s.touchdown_confirmation = TouchdownConfirmation::kAuto;
     } else {
       r.fail("touchdown_confirmation",
-             "expected range or multi_sensor, got '" + confirmation + "'");
+             "expected range, multi_sensor or auto, got '" + confirmation + "'");
     }
     r.finish();
     validateAt(s, r);

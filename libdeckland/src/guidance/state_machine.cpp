@@ -656,7 +656,10 @@ void LandingStateMachine::runCompensation(const GuidanceInput& in) {
 void LandingStateMachine::runLanding(const GuidanceInput& in) {
   const StateMachineParams& p = config_.landing;
   const tr::TouchdownCheck check = tr::touchdownCheck(sit_, p);
-  if (p.touchdown_confirmation == TouchdownConfirmation::kMultiSensor) {
+  const bool multi_sensor =
+      p.touchdown_confirmation == TouchdownConfirmation::kMultiSensor ||
+      (p.touchdown_confirmation == TouchdownConfirmation::kAuto && in.touchdown.wired);
+  if (multi_sensor) {
     if (confirmTouchdown(in, check)) return;
   } else if (check.below_cut_height) {
     if (check.all()) {

@@ -21,6 +21,7 @@ class LibraryPilot : public Pilot {
   Setpoint step(const SensorFrame& in) override;
   std::string stateName() const override { return state_; }
   int aborts() const override { return aborts_; }
+  std::vector<std::string> transitions() const override;
   const LandingPipeline& pipeline() const { return *pipeline_; }
 
  private:

@@ -64,6 +64,9 @@ class Pilot {
   virtual std::string stateName() const = 0;
   /// How many times the landing was aborted so far.
   virtual int aborts() const = 0;
+  /// The pilot's logged state switches so far, one line each ("t s: from -> to: reason"); they go
+  /// to outcome.json's `transitions`. Empty for a pilot that logs none.
+  virtual std::vector<std::string> transitions() const { return {}; }
 };
 
 using PilotFactory = std::function<std::unique_ptr<Pilot>(const PilotContext&)>;

@@ -34,6 +34,8 @@ struct Outcome {
   /// not land ended (holding high above the deck, hovering, ...).
   double final_height_above_deck_m = 0, final_distance_from_pad_m = 0;
   std::vector<std::string> problems;  ///< why it is unsafe
+  /// The pilot's state switches with their reasons (Pilot::transitions()).
+  std::vector<std::string> transitions;
   // First contact with the deck, whether or not the landing succeeded.
   bool touched_deck = false;
   double contact_error_m = 0, contact_rel_vz_mps = 0, contact_deck_tilt_deg = 0;

@@ -74,12 +74,20 @@ struct CameraSimConfig {
 struct StateEstimateConfig {
   std::string model = "mocap";  ///< "mocap" (indoor) or "gps" (outdoor)
   double rate_hz = 50.0;        ///< (0, 1000]
-  /// mocap: white noise 1-sigma (m, m/s). gps: white noise plus a random walk bias (m, m/s)
+  /// mocap: white noise 1-sigma (m, m/s). gps: white noise plus a slowly wandering position bias
   /// of 1-sigma `bias_m` with correlation time `bias_tau_s`.
   double position_noise_m = 0.002;
   double velocity_noise_mps = 0.01;
   double bias_m = 0.0;
   double bias_tau_s = 30.0;
+  /// How the bias wanders. "second_order" (default): a first-order Gauss-Markov process low-passed
+  /// once more with the same time constant, so the bias is smooth (its rate is about
+  /// bias_m / bias_tau_s, 1.7 cm/s for the gps defaults), as the position of an EKF that fuses the
+  /// IMU with GPS is. "first_order": the Gauss-Markov process itself, whose white increments make
+  /// the position jump by 0.5 * sqrt(2 dt / tau) m per step (13 cm within 1 s for the gps
+  /// defaults) while the velocity estimate stays unbiased: inconsistent, kept to reproduce the
+  /// campaigns made before 2026-12-14 (session 3).
+  std::string bias_model = "second_order";
   double attitude_noise_deg = 0.1;
 };
 

@@ -60,6 +60,7 @@ class StateEstimator {
   StateEstimateConfig cfg_;
   std::mt19937_64 rng_;
   Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d drive_ = Eigen::Vector3d::Zero();  ///< second_order: the process the bias follows
   double last_t_ = -1;
 };
 

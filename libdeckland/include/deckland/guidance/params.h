@@ -35,6 +35,10 @@ std::string toString(TouchdownTiming timing);
 enum class TouchdownConfirmation {
   kRange,        ///< the paper's: the range filter's height under cut_height_m
   kMultiSensor,  ///< range, accelerometer spike and thrust fall agree (TouchdownDetectorConfig)
+  /// multi_sensor once an accelerometer and a thrust sample have both been received (ever), range
+  /// before: an integration that feeds neither flies the paper's cut, one that feeds both is
+  /// protected, and a source that goes stale after it was seen vetoes the cut (no silent fallback).
+  kAuto,
 };
 std::string toString(TouchdownConfirmation confirmation);
 
@@ -138,7 +142,7 @@ struct StateMachineParams {
   /// When the final descent starts: immediate (the paper's) or calm_window (CalmWindowParams).
   TouchdownTiming touchdown_timing = TouchdownTiming::kImmediate;
   /// What confirms the touchdown: range (the paper's) or multi_sensor (section touchdown).
-  TouchdownConfirmation touchdown_confirmation = TouchdownConfirmation::kRange;
+  TouchdownConfirmation touchdown_confirmation = TouchdownConfirmation::kAuto;
   void validate() const;
 };
 

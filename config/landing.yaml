@@ -140,3 +140,5 @@ pad_motion:                      # the pad's horizontal motion (constant-velocit
   lookahead_s: 0.3               # the tracking laws aim where the pad will be this much later (the autopilot's lag); s; [0, 3]
   max_track_std_m: 1.5           # the track's prediction is the search centre while its 1-sigma is under this, then the approximate pad moved with its velocity; m; (0, 100]
   max_ff_speed_mps: 5.0          # limit of the horizontal velocity fed forward; m/s; (0, 20]
+  turn_window_s: 3.0             # the pad's yaw observations over this give the turn rate (least-squares slope); s; [0.5, 30]
+  min_turn_rate_dps: 0.5         # from this turn rate on, predictions beyond the last observation follow a coordinated turn (below: constant velocity); deg/s; [0, 30]

@@ -52,6 +52,43 @@ TEST(PadMotion, ConvergesToAKnownVelocity) {
   EXPECT_EQ(m.restarts(), 0);
 }
 
+TEST(PadMotion, PredictsThroughATurnFromTheYawRate) {
+  // A vessel at 2 m/s turning at 3 deg/s, seen for 10 s, then not for 2.5 s (the final descent).
+  const double v = 2.0, w = 3.0 * M_PI / 180;
+  auto heading = [&](double t) { return 0.3 + w * t; };
+  auto at = [&](double t) {
+    return Vector2d((std::sin(heading(t)) - std::sin(0.3)) * v / w,
+                    (std::cos(0.3) - std::cos(heading(t))) * v / w);
+  };
+  PadMotionConfig c;
+  PadMotionEstimator turn{c}, straight{c};
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 0.01), ny(0.0, 0.005);
+  for (double t = 0; t < 10.0; t += 1.0 / 30) {
+    const Vector2d z = at(t) + Vector2d(n(rng), n(rng));
+    ASSERT_TRUE(turn.addPad(t, z, 0.02, std::remainder(heading(t) + ny(rng), 2 * M_PI)));
+    ASSERT_TRUE(straight.addPad(t, z, 0.02));  // no yaw: the constant-velocity prediction
+  }
+  EXPECT_TRUE(turn.turning());
+  EXPECT_NEAR(turn.turnRate(), w, 0.1 * w);
+  EXPECT_FALSE(straight.turning());
+  const double t = 10.0 + 2.5;
+  const double err_turn = (turn.predict(t).position_w - at(t)).norm();
+  const double err_straight = (straight.predict(t).position_w - at(t)).norm();
+  EXPECT_GT(err_straight, 0.2);  // v w t^2 / 2 = 0.33 m
+  EXPECT_LT(err_turn, 0.08);
+  // A steady heading (a drifting deck) stays under the threshold: constant velocity, unchanged.
+  PadMotionEstimator calm{c}, plain{c};
+  for (double t = 0; t < 10.0; t += 1.0 / 30) {
+    const Vector2d z(0.1 * std::sin(t), 0.05 * t);
+    ASSERT_TRUE(calm.addPad(t, z, 0.02, 0.2 + ny(rng)));
+    ASSERT_TRUE(plain.addPad(t, z, 0.02));
+  }
+  EXPECT_FALSE(calm.turning());
+  EXPECT_EQ(calm.predict(12.0).position_w, plain.predict(12.0).position_w);
+  EXPECT_FALSE(calm.addPad(10.5, Vector2d(0, 0), 0.02, kNaN));  // NaN yaw refused
+}
+
 TEST(PadMotion, RefusesNanInfiniteNegativeAndOutOfOrder) {
   PadMotionEstimator m{PadMotionConfig{}};
   for (double t = 0; t < 2.0; t += 0.1) ASSERT_TRUE(m.addPad(t, padAt(t), 0.02));

@@ -37,7 +37,9 @@ TEST(SimRunFaultFixes, GustsSeed8NoLongerTouchesTheDeckOffThePad) {
   // is not what this test is about).
   EXPECT_TRUE(o.landed || (o.final_state == "holding" && o.final_height_above_deck_m >= 1.0))
       << o.end_reason << " in " << o.final_state << " at " << o.final_height_above_deck_m << " m";
-  if (o.touched_deck) EXPECT_LT(o.contact_error_m, 0.2);  // on the pad (0.7 m), not its edge
+  if (o.touched_deck) {
+    EXPECT_LT(o.contact_error_m, 0.2);  // on the pad (0.7 m), not its edge
+  }
 }
 
 TEST(SimRunFaultFixes, AllFaultsTogetherSeed9NoLongerCutsTheMotorsAboveTheDeck) {
@@ -54,7 +56,9 @@ TEST(SimRunFaultFixes, AllFaultsTogetherSeed9NoLongerCutsTheMotorsAboveTheDeck) 
   sc.seed = 9;
   const Outcome o = fly(sc);
   EXPECT_FALSE(o.unsafe) << o.end_reason;
-  if (o.touched_deck) EXPECT_LT(std::abs(o.contact_rel_vz_mps), 1.0);
+  if (o.touched_deck) {
+    EXPECT_LT(std::abs(o.contact_rel_vz_mps), 1.0);
+  }
   EXPECT_TRUE(o.landed || (o.final_state == "holding" && o.final_height_above_deck_m >= 1.0))
       << o.end_reason << " in " << o.final_state << " at " << o.final_height_above_deck_m << " m";
 }

@@ -31,6 +31,8 @@ void PadMotionConfig::validate() const {
   check(in(lookahead_s, 0, 3), "lookahead_s", "a value in [0, 3] s");
   check(inOpen(max_track_std_m, 0, 100), "max_track_std_m", "a value in (0, 100] m");
   check(inOpen(max_ff_speed_mps, 0, 20), "max_ff_speed_mps", "a value in (0, 20] m/s");
+  check(in(turn_window_s, 0.5, 30), "turn_window_s", "a value in [0.5, 30] s");
+  check(in(min_turn_rate_dps, 0, 30), "min_turn_rate_dps", "a value in [0, 30] deg/s");
 }
 
 double PadMotionPrediction::position_std_m() const {
@@ -117,6 +119,9 @@ PadMotionEstimator::PadMotionEstimator(const PadMotionConfig& config)
 void PadMotionEstimator::reset() {
   pad_.reset();
   gps_.reset();
+  yaw_.clear();
+  turn_rate_radps_ = 0.0;
+  turning_ = false;
   outliers_ = 0;
   restarts_ = 0;
 }
@@ -178,8 +183,61 @@ bool PadMotionEstimator::addApproximate(double stamp_s, const Eigen::Vector2d& x
   return true;
 }
 
+bool PadMotionEstimator::addPad(double stamp_s, const Eigen::Vector2d& xy_w, double position_std_m,
+                                double yaw_rad) {
+  if (!std::isfinite(yaw_rad)) return false;
+  if (!addPad(stamp_s, xy_w, position_std_m)) return false;
+  addYaw(stamp_s, yaw_rad);
+  return true;
+}
+
+void PadMotionEstimator::addYaw(double stamp_s, double yaw_rad) {
+  if (!yaw_.empty() && stamp_s - yaw_.back().first > config_.reset_gap_s) yaw_.clear();
+  double unwrapped = yaw_rad;
+  if (!yaw_.empty()) {  // the nearest of yaw + 2 pi k to the previous sample
+    const double prev = yaw_.back().second;
+    unwrapped = prev + std::remainder(yaw_rad - prev, 2.0 * M_PI);
+  }
+  if (!yaw_.empty() && stamp_s <= yaw_.back().first) return;
+  yaw_.emplace_back(stamp_s, unwrapped);
+  while (!yaw_.empty() && yaw_.front().first < stamp_s - config_.turn_window_s) yaw_.pop_front();
+  // Least-squares slope of yaw against time.
+  turning_ = false;
+  turn_rate_radps_ = 0.0;
+  const double span = yaw_.back().first - yaw_.front().first;
+  if (yaw_.size() < 10 || span < config_.turn_window_s / 3.0) return;
+  double mt = 0.0, my = 0.0;
+  for (const auto& s : yaw_) {
+    mt += s.first;
+    my += s.second;
+  }
+  mt /= static_cast<double>(yaw_.size());
+  my /= static_cast<double>(yaw_.size());
+  double stt = 0.0, sty = 0.0;
+  for (const auto& s : yaw_) {
+    stt += (s.first - mt) * (s.first - mt);
+    sty += (s.first - mt) * (s.second - my);
+  }
+  if (!(stt > 0.0)) return;
+  turn_rate_radps_ = sty / stt;
+  turning_ = std::abs(turn_rate_radps_) >= config_.min_turn_rate_dps * M_PI / 180.0;
+}
+
 PadMotionPrediction PadMotionEstimator::predict(double stamp_s) const {
-  return pad_.predict(stamp_s);
+  PadMotionPrediction p = pad_.predict(stamp_s);
+  const double dt = stamp_s - pad_.lastStamp();
+  if (!p.valid || !turning_ || dt <= 0.0) return p;
+  // A coordinated turn from the last update (see the file comment); covariance as predicted.
+  const PadMotionPrediction last = pad_.predict(pad_.lastStamp());
+  const double w = turn_rate_radps_, th = w * dt;
+  const double s = std::sin(th), c = std::cos(th);
+  Eigen::Matrix2d R;
+  R << c, -s, s, c;
+  Eigen::Matrix2d M;
+  M << s, c - 1.0, 1.0 - c, s;
+  p.velocity_w = R * last.velocity_w;
+  p.position_w = last.position_w + (M / w) * last.velocity_w;
+  return p;
 }
 
 PadMotionPrediction PadMotionEstimator::predictApproximate(double stamp_s) const {

@@ -23,6 +23,19 @@
 ///   velocity seeds the pad track's velocity when the track (re)starts, so that a vessel under way
 ///   is followed from the first observation.
 ///
+/// - Turns: the pad's yaw (the vessel's heading) at each observation gives the turn rate omega, the
+///   least-squares slope of the unwrapped yaw over the last turn_window_s. Beyond the last
+///   observation the prediction follows a coordinated turn when |omega| >= min_turn_rate_dps (the
+///   velocity turns at omega; a constant-velocity extrapolation of a vessel at v turning at omega
+///   is off by v omega t^2 / 2 after t, 0.3 m after the 2.5 s a final descent may go without a tag
+///   at 2 m/s and 3 deg/s):
+///
+///       v(t0 + dt) = R(omega dt) v(t0),
+///       p(t0 + dt) = p(t0) + (1/omega) [sin(omega dt), cos(omega dt) - 1; 1 - cos(omega dt), sin(omega dt)] v(t0)
+///
+///   The covariance stays the constant-velocity one. Under the threshold (a drifting deck, whose
+///   yaw only wanders) the prediction is the constant-velocity one, unchanged.
+///
 /// NaN or infinite values, negative standard deviations and stamps older than the filter's last
 /// update are refused (the call returns false and nothing changes).
 ///
@@ -35,6 +48,9 @@
 /// \endcode
 
 #include <Eigen/Core>
+
+#include <deque>
+#include <utility>
 
 namespace deckland {
 
@@ -57,6 +73,10 @@ struct PadMotionConfig {
   double max_track_std_m = 1.5;
   /// Guidance: |velocity fed forward| limit, m/s, (0, 20]
   double max_ff_speed_mps = 5.0;
+  /// Turn rate: the yaw observations of this window are fitted, s, [0.5, 30]
+  double turn_window_s = 3.0;
+  /// Turn rate: under this |omega| the prediction is the constant-velocity one, deg/s, [0, 30]
+  double min_turn_rate_dps = 0.5;
   void validate() const;
 };
 
@@ -110,6 +130,12 @@ class PadMotionEstimator {
   /// One pad observation (capture stamp, world xy, its 1-sigma). False when refused (NaN,
   /// negative std, out of order, or an outlier).
   bool addPad(double stamp_s, const Eigen::Vector2d& xy_w, double position_std_m);
+  /// The same with the pad's yaw (its x axis in the world, rad), for the turn rate.
+  bool addPad(double stamp_s, const Eigen::Vector2d& xy_w, double position_std_m, double yaw_rad);
+  /// The turn rate from the yaw observations (rad/s), and whether it is used (enough samples over
+  /// at least a third of turn_window_s, |omega| >= min_turn_rate_dps).
+  double turnRate() const { return turn_rate_radps_; }
+  bool turning() const { return turning_; }
   /// One fix of the approximate pad. False when refused (NaN, out of order).
   bool addApproximate(double stamp_s, const Eigen::Vector2d& xy_w);
 
@@ -128,8 +154,12 @@ class PadMotionEstimator {
  private:
   void startPad(double stamp_s, const Eigen::Vector2d& xy_w, double std_m);
   PadMotionConfig config_;
+  void addYaw(double stamp_s, double yaw_rad);
   ConstantVelocityFilter pad_;
   ConstantVelocityFilter gps_;
+  std::deque<std::pair<double, double>> yaw_;  ///< (stamp s, unwrapped yaw rad) in turn_window_s
+  double turn_rate_radps_ = 0.0;
+  bool turning_ = false;
   int outliers_ = 0;
   int restarts_ = 0;
 };

@@ -399,6 +399,8 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "lookahead_s", m.lookahead_s, "seconds");
     num(r, "max_track_std_m", m.max_track_std_m, "metres");
     num(r, "max_ff_speed_mps", m.max_ff_speed_mps, "m/s");
+    num(r, "turn_window_s", m.turn_window_s, "seconds");
+    num(r, "min_turn_rate_dps", m.min_turn_rate_dps, "deg/s");
     r.finish();
     validateAt(m, r);
   }

@@ -314,7 +314,7 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
                  s.pad_age_s >= -1e-3 && s.pad_age_s <= p.landing_pad_timeout_s;
   const bool new_pad = s.pad_seen && pad.stamp_s != last_pad_stamp_s_;
   if (new_pad) {
-    motion_.addPad(pad.stamp_s, pad.position_w.head<2>(), pad.position_std_m);
+    motion_.addPad(pad.stamp_s, pad.position_w.head<2>(), pad.position_std_m, pad.yaw_rad);
     if (!deck_seen_) {
       deck_z_w_ = pad.position_w.z();
       deck_seen_ = true;

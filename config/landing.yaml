@@ -119,11 +119,11 @@ touchdown:                       # landing.touchdown_confirmation: multi_sensor;
   thrust_window_s: 0.3           # collective thrust (relative to hover) averaged over this; s; (0, 5]
   contact_thrust_ratio: 0.85     # mean thrust below this fraction of hover: the weight is on the deck; (0, 1]
   max_thrust_age_s: 0.2          # newest thrust sample older than this: stale, no evidence; s; (0, 2]
-  range_agree_m: 0.25            # contact evidence while the range says higher than this: disagreement, veto; m; (0, 2]
+  range_agree_m: 0.25            # contact evidence agrees with a range height up to this (a sonar on the deck reads about its height above the feet); higher: disagreement, veto; m; (0, 2]
   confirm_timeout_s: 2.0         # range under cut_height_m without contact evidence for this long: veto; s; (0, 30]
 
 latency:                         # latency compensation of the range (docs/guidance.md, "Latency compensation")
-  compensation: true             # bring the range estimate from its last reading to the control time with the vehicle's own motion (false: the filter's prediction)
+  compensation: false            # (on for a chain with >= 100 ms of latency: docs/results.md) bring the range estimate from its last reading to the control time with the vehicle's own motion (false: the filter's prediction)
   reorder_window_s: 0.3          # out-of-order readings this much older than the newest are re-ordered, older ones refused; s; [0, 2]
   max_forward_s: 0.5             # longest interval a range estimate is brought forward over; s; (0, 2]
 

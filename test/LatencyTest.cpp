@@ -15,6 +15,14 @@
 
 using deckland::CompensatedRangeFilter;
 using deckland::LatencyConfig;
+
+namespace {
+LatencyConfig compensated() {
+  LatencyConfig c;
+  c.compensation = true;
+  return c;
+}
+}  // namespace
 using deckland::RangeEstimate;
 using deckland::RangeFilterConfig;
 using deckland::RangeReject;
@@ -153,7 +161,7 @@ TEST(LatencyCompensation, BringForwardFollowsTheEquations) {
 TEST(LatencyCompensation, RelayedThroughBringForwardEqualsTheDirectEstimate) {
   // The ROS split: range_filter publishes the estimate at the capture time, landing brings it
   // forward with its own state history. Same figures as the estimate at the control time.
-  CompensatedRangeFilter f(RangeFilterConfig{}, LatencyConfig{});
+  CompensatedRangeFilter f(RangeFilterConfig{}, compensated());
   StateHistory history;
   for (int k = 0; k <= 200; ++k) history.add(stateAt(k * 0.01));
   for (int k = 0; k < 45; ++k) {
@@ -185,10 +193,10 @@ TEST(LatencyCompensation, OutOfOrderReadingsAreReplayedInStampOrder) {
     const auto s = history.at(readings[i].first);
     return f.update(readings[i].first, readings[i].second, &*s);
   };
-  CompensatedRangeFilter in_order(RangeFilterConfig{}, LatencyConfig{});
+  CompensatedRangeFilter in_order(RangeFilterConfig{}, compensated());
   for (std::size_t i = 0; i < readings.size(); ++i) ASSERT_EQ(feed(in_order, i), RangeReject::kNone);
   // The same readings with pairs swapped (each within the re-order window).
-  CompensatedRangeFilter swapped(RangeFilterConfig{}, LatencyConfig{});
+  CompensatedRangeFilter swapped(RangeFilterConfig{}, compensated());
   for (std::size_t i = 0; i + 1 < readings.size(); i += 2) {
     if (i % 10 == 4) {
       EXPECT_EQ(feed(swapped, i + 1), RangeReject::kNone);
@@ -233,7 +241,7 @@ TEST(LatencyCompensation, ReadingsOlderThanTheWindowAreRefusedAndCounted) {
 }
 
 TEST(LatencyCompensation, NaNAndStaleNeverReachTheEstimate) {
-  CompensatedRangeFilter f(RangeFilterConfig{}, LatencyConfig{});
+  CompensatedRangeFilter f(RangeFilterConfig{}, compensated());
   StateHistory history;
   for (int k = 0; k <= 100; ++k) history.add(stateAt(k * 0.01));
   EXPECT_FALSE(f.estimate(0.5, history).valid);  // no reading yet
@@ -291,7 +299,7 @@ TEST(LatencyConfig, ReadFromLandingYamlAndChecked) {
   EXPECT_FALSE(c.latency.compensation);
   EXPECT_DOUBLE_EQ(c.latency.reorder_window_s, 0.2);
   EXPECT_DOUBLE_EQ(c.latency.max_forward_s, 0.4);
-  EXPECT_TRUE(deckland::LandingConfig{}.latency.compensation);
+  EXPECT_FALSE(deckland::LandingConfig{}.latency.compensation);  // measured: docs/results.md
   try {
     deckland::parseLandingConfig("latency:\n  reorder_window_s: 3.0\n", "landing.yaml");
     ADD_FAILURE() << "a window of 3 s was accepted";

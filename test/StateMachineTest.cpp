@@ -1033,6 +1033,26 @@ TEST(StateMachineTouchdown, ShortGlitchOnlyDelaysAndConfirmedContactCuts) {
   EXPECT_NE(r.out.reason.find("contact confirmed"), std::string::npos) << r.out.reason;
 }
 
+TEST(StateMachineTouchdown, ContactWithTheRangeAtTheSonarsHeightOnTheDeckCuts) {
+  // The feet on the deck, the sonar reads about its own height above them (0.11 m, over the
+  // 0.10 m cut height): spike, thrust fall and a range under range_agree_m agree: the cut.
+  Rig r(multiSensor());
+  toLanding(r);
+  r.in.touchdown = deckEvidence();
+  r.range(0.11, -0.05);
+  r.step();
+  EXPECT_TRUE(r.out.setpoint.motor_cut);
+  EXPECT_NE(r.out.reason.find("contact confirmed"), std::string::npos) << r.out.reason;
+  // The same without the contact evidence: no cut, the descent goes on.
+  Rig air(multiSensor());
+  toLanding(air);
+  air.in.touchdown = airEvidence();
+  air.range(0.11, -0.05);
+  air.step();
+  EXPECT_FALSE(air.out.setpoint.motor_cut);
+  EXPECT_EQ(air.state(), LandingState::kLanding);
+}
+
 TEST(StateMachineTouchdown, ContactWithoutTheRangeAgreeingIsVetoed) {
   Rig r(multiSensor());
   toLanding(r);

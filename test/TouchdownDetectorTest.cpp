@@ -56,8 +56,11 @@ TEST(TouchdownDetector, SpikeAndThrustDropIsContact) {
   EXPECT_NEAR(e.thrust_ratio, 0.6, 1e-9);
   EXPECT_TRUE(e.contact());
   EXPECT_EQ(touchdownVerdict(e, true, 0.05, 0.10, c), TouchdownVerdict::kContact);
-  // Between the cut height and range_agree_m: not yet a contact, not a disagreement.
-  EXPECT_EQ(touchdownVerdict(e, true, 0.15, 0.10, c), TouchdownVerdict::kNoContact);
+  // Between the cut height and range_agree_m: the range agrees (a sonar on the deck reads about
+  // its height above the feet), contact; above range_agree_m: disagreement.
+  EXPECT_EQ(touchdownVerdict(e, true, 0.15, 0.10, c), TouchdownVerdict::kContact);
+  EXPECT_EQ(touchdownVerdict(e, true, c.range_agree_m + 0.01, 0.10, c),
+            TouchdownVerdict::kDisagreement);
   EXPECT_NE(e.describe().find("spike"), std::string::npos);
   EXPECT_NE(e.describe().find("0.60 of hover"), std::string::npos);
   // The spike is forgotten after spike_hold_s: no contact any more, though the thrust stays low.

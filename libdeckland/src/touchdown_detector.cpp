@@ -68,9 +68,10 @@ TouchdownVerdict touchdownVerdict(const TouchdownEvidence& e, bool range_ok, dou
                                   double cut_height_m, const TouchdownDetectorConfig& c) {
   if (!e.available()) return TouchdownVerdict::kUnavailable;
   const bool height_ok = range_ok && std::isfinite(rel_height_m);
+  (void)cut_height_m;  // the state machine checks the cut height; contact needs only agreement
   if (e.contact()) {
-    if (height_ok && rel_height_m < cut_height_m) return TouchdownVerdict::kContact;
-    if (!height_ok || rel_height_m > c.range_agree_m) return TouchdownVerdict::kDisagreement;
+    if (height_ok && rel_height_m <= c.range_agree_m) return TouchdownVerdict::kContact;
+    return TouchdownVerdict::kDisagreement;
   }
   return TouchdownVerdict::kNoContact;
 }

@@ -51,8 +51,11 @@ namespace deckland {
 struct LatencyConfig {
   /// Bring the range estimate forward from its last reading to the control time with the vehicle's
   /// own motion (true), or predict it with the range filter's constant-velocity model (false,
-  /// the paper's chain).
-  bool compensation = true;
+  /// the paper's chain). Default false, as measured (docs/results.md "Latency compensation"): with
+  /// 150 ms of latency on rough.yaml it cuts the |rel vz| p95 by 58 %, but without latency the
+  /// deck-height filter's lag on a heaving deck slows the final descent (rough.yaml seeds 2 and 12:
+  /// an abort each, "pad lost in landing", none without): turn it on for a chain with latency.
+  bool compensation = false;
   /// Out-of-order readings up to this much older than the newest are re-ordered (the filter is
   /// replayed); older ones are refused. 0: every out-of-order reading is refused. s, [0, 2].
   double reorder_window_s = 0.3;

@@ -20,8 +20,10 @@
 /// max age (stale) or there was never one.
 ///
 /// touchdownVerdict() combines the evidence with the range (what the state machine reads):
-/// contact when both say so, disagreement when the contact evidence is there and the range says
-/// the vehicle is higher than range_agree_m.
+/// contact when the contact evidence is there and the range says at most range_agree_m (with the
+/// feet on the deck a sonar reads about its own height above them, 0.10 m on the simulated quad,
+/// which is the paper's cut height: the range need not go under the cut height as well),
+/// disagreement when the evidence is there and the range says higher (or is unusable).
 
 #include <Eigen/Core>
 
@@ -39,7 +41,7 @@ struct TouchdownDetectorConfig {
   double thrust_window_s = 0.3;        ///< thrust ratio averaged over this, s, (0, 5]
   double contact_thrust_ratio = 0.85;  ///< mean thrust / hover thrust below it: low, (0, 1]
   double max_thrust_age_s = 0.2;       ///< newest thrust sample older: stale, s, (0, 2]
-  /// Contact evidence while the range says higher than this: disagreement, m, (0, 2]
+  /// Contact evidence agrees with a range height up to this (contact); higher: disagreement, m, (0, 2]
   double range_agree_m = 0.25;
   /// After the range first says below the cut height, contact evidence must come within this, s,
   /// (0, 30]; otherwise the cut is vetoed (read by the state machine).
@@ -70,7 +72,7 @@ struct TouchdownEvidence {
 
 enum class TouchdownVerdict {
   kNoContact,     ///< nothing to confirm yet (or the range below the cut without contact)
-  kContact,       ///< range below the cut height and contact evidence: the cut may go on
+  kContact,       ///< contact evidence and the range at most range_agree_m: the cut may go on
   kDisagreement,  ///< contact evidence, the range says higher than range_agree_m (or unusable)
   kUnavailable,   ///< accelerometer or thrust missing or stale
 };

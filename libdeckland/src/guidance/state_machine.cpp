@@ -715,17 +715,22 @@ bool LandingStateMachine::confirmTouchdown(const GuidanceInput& in,
                                       " but the range says " + fmt(sit_.rel_height_m) + " m");
     return true;
   }
-  if (!check.below_cut_height) {
-    confirm_waiting_ = false;  // above the cut height: the descent goes on (runLanding)
+  const bool contact = verdict == TouchdownVerdict::kContact;
+  if (!check.below_cut_height && !contact) {
+    confirm_waiting_ = false;  // above the cut height, no contact: the descent goes on (runLanding)
     return false;
   }
-  // Below the cut height by the range: the landing conditions must hold, as for the paper's cut.
-  if (!check.all()) {
+  // Below the cut height by the range, or in contact with the range agreeing (with the feet on the
+  // deck the sonar reads about its own height above them, which may be the cut height): the
+  // landing conditions must hold, as for the paper's cut.
+  tr::TouchdownCheck conditions = check;
+  if (contact) conditions.below_cut_height = true;
+  if (!conditions.all()) {
     confirm_waiting_ = false;
-    abort(LandingState::kHolding, "touchdown refused: " + check.failed());
+    abort(LandingState::kHolding, "touchdown refused: " + conditions.failed());
     return true;
   }
-  if (verdict == TouchdownVerdict::kContact) {
+  if (contact) {
     confirm_waiting_ = false;
     landed_ = true;
     motor_cut_ = true;

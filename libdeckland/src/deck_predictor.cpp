@@ -7,16 +7,17 @@
 #include <complex>
 #include <limits>
 
+#include "config_checks.h"
 #include "deckland/input_error.h"
 
 namespace deckland {
 
 namespace {
 void check(bool ok, const char* field, const std::string& expected) {
-  if (!ok) throw InputError("", 0, std::string("deck_predictor.") + field, "expected " + expected);
+  detail::requireField(ok, "deck_predictor", field, expected);
 }
-bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
-bool inOpen(double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; }
+using detail::in;
+using detail::inOpen;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kHorizonStep_s = 0.5;
 }  // namespace

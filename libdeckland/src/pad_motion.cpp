@@ -5,16 +5,17 @@
 #include <algorithm>
 #include <cmath>
 
+#include "config_checks.h"
 #include "deckland/input_error.h"
 
 namespace deckland {
 
 namespace {
 void check(bool ok, const char* field, const std::string& expected) {
-  if (!ok) throw InputError("", 0, std::string("pad_motion.") + field, "expected " + expected);
+  detail::requireField(ok, "pad_motion", field, expected);
 }
-bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
-bool inOpen(double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; }
+using detail::in;
+using detail::inOpen;
 // Stamps within this of the last update count as the same time (no propagation), s.
 constexpr double kStampEps = 1e-9;
 }  // namespace

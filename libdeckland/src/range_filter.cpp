@@ -3,13 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "config_checks.h"
 #include "deckland/input_error.h"
 
 namespace deckland {
 
 namespace {
 void check(bool ok, const char* field, const std::string& expected) {
-  if (!ok) throw InputError("", 0, std::string("range_filter.") + field, "expected " + expected);
+  detail::requireField(ok, "range_filter", field, expected);
 }
 }  // namespace
 

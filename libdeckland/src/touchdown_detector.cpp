@@ -4,15 +4,16 @@
 #include <cmath>
 #include <cstdio>
 
+#include "config_checks.h"
 #include "deckland/input_error.h"
 
 namespace deckland {
 
 namespace {
 void check(bool ok, const char* field, const std::string& expected) {
-  if (!ok) throw InputError("", 0, std::string("touchdown.") + field, "expected " + expected);
+  detail::requireField(ok, "touchdown", field, expected);
 }
-bool inOpen(double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; }
+using detail::inOpen;
 std::string fmt(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.2f", v);

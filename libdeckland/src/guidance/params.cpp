@@ -4,16 +4,17 @@
 #include <sstream>
 
 #include "deckland/detail/yaml_fields.h"
+#include "../config_checks.h"
 #include "deckland/input_error.h"
 
 namespace deckland {
 
 namespace {
 void check(bool ok, const std::string& section, const char* field, const std::string& expected) {
-  if (!ok) throw InputError("", 0, section + "." + field, "expected " + expected);
+  detail::requireField(ok, section, field, expected);
 }
-bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
-bool inOpen(double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; }
+using detail::in;
+using detail::inOpen;
 }  // namespace
 
 std::string toString(HorizontalLaw law) {

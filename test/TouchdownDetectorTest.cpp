@@ -45,7 +45,7 @@ TEST(TouchdownDetector, SpikeAndThrustDropIsContact) {
   EXPECT_FALSE(e.thrust_low);
   EXPECT_FALSE(e.contact());
   EXPECT_NEAR(e.thrust_ratio, 1.0, 1e-9);
-  EXPECT_EQ(touchdownVerdict(e, true, 0.05, 0.10, c), TouchdownVerdict::kNoContact);
+  EXPECT_EQ(touchdownVerdict(e, true, 0.05, c), TouchdownVerdict::kNoContact);
   // Contact: a 30 m/s^2 spike, then the thrust falls to 0.6 of hover (the deck takes the weight).
   feed(d, 2.0, 2.2, 1.0, 2.05, 30.0);
   feed(d, 2.2, 3.0, 0.6);
@@ -55,11 +55,11 @@ TEST(TouchdownDetector, SpikeAndThrustDropIsContact) {
   EXPECT_TRUE(e.thrust_low);
   EXPECT_NEAR(e.thrust_ratio, 0.6, 1e-9);
   EXPECT_TRUE(e.contact());
-  EXPECT_EQ(touchdownVerdict(e, true, 0.05, 0.10, c), TouchdownVerdict::kContact);
+  EXPECT_EQ(touchdownVerdict(e, true, 0.05, c), TouchdownVerdict::kContact);
   // Between the cut height and range_agree_m: the range agrees (a sonar on the deck reads about
   // its height above the feet), contact; above range_agree_m: disagreement.
-  EXPECT_EQ(touchdownVerdict(e, true, 0.15, 0.10, c), TouchdownVerdict::kContact);
-  EXPECT_EQ(touchdownVerdict(e, true, c.range_agree_m + 0.01, 0.10, c),
+  EXPECT_EQ(touchdownVerdict(e, true, 0.15, c), TouchdownVerdict::kContact);
+  EXPECT_EQ(touchdownVerdict(e, true, c.range_agree_m + 0.01, c),
             TouchdownVerdict::kDisagreement);
   EXPECT_NE(e.describe().find("spike"), std::string::npos);
   EXPECT_NE(e.describe().find("0.60 of hover"), std::string::npos);
@@ -80,7 +80,7 @@ TEST(TouchdownDetector, EitherSignAloneIsNoContact) {
     const TouchdownEvidence e = d->evidence(1.0);
     EXPECT_TRUE(e.available());
     EXPECT_FALSE(e.contact());
-    EXPECT_EQ(touchdownVerdict(e, true, 0.05, 0.10, c), TouchdownVerdict::kNoContact);
+    EXPECT_EQ(touchdownVerdict(e, true, 0.05, c), TouchdownVerdict::kNoContact);
   }
   EXPECT_TRUE(spike_only.evidence(1.0).spike);
   EXPECT_TRUE(thrust_only.evidence(1.0).thrust_low);
@@ -91,16 +91,16 @@ TEST(TouchdownDetector, RangeGlitchWithoutContactIsNoContactAndContactAgainstThe
   TouchdownDetector d(c);
   feed(d, 0.0, 1.0, 1.0);  // flying: the range says 0.03 m (a glitch), the rest says air
   const TouchdownEvidence air = d.evidence(1.0);
-  EXPECT_EQ(touchdownVerdict(air, true, 0.03, 0.10, c), TouchdownVerdict::kNoContact);
+  EXPECT_EQ(touchdownVerdict(air, true, 0.03, c), TouchdownVerdict::kNoContact);
   EXPECT_NE(air.describe().find("no accelerometer spike"), std::string::npos);
   // On the deck while the range says 0.6 m (stuck, or an echo from below the deck): disagreement.
   feed(d, 1.0, 1.2, 1.0, 1.05, 30.0);
   feed(d, 1.2, 2.0, 0.5);
   const TouchdownEvidence deck = d.evidence(2.0);
   ASSERT_TRUE(deck.contact());
-  EXPECT_EQ(touchdownVerdict(deck, true, 0.6, 0.10, c), TouchdownVerdict::kDisagreement);
-  EXPECT_EQ(touchdownVerdict(deck, false, 0.05, 0.10, c), TouchdownVerdict::kDisagreement);
-  EXPECT_EQ(touchdownVerdict(deck, true, std::nan(""), 0.10, c), TouchdownVerdict::kDisagreement);
+  EXPECT_EQ(touchdownVerdict(deck, true, 0.6, c), TouchdownVerdict::kDisagreement);
+  EXPECT_EQ(touchdownVerdict(deck, false, 0.05, c), TouchdownVerdict::kDisagreement);
+  EXPECT_EQ(touchdownVerdict(deck, true, std::nan(""), c), TouchdownVerdict::kDisagreement);
 }
 
 TEST(TouchdownDetector, NanOutOfOrderAndOutOfRangeSamplesRefused) {
@@ -129,7 +129,7 @@ TEST(TouchdownDetector, StaleOrMissingIsUnavailableEvenWithContactSigns) {
   TouchdownDetector none(c);
   EXPECT_FALSE(none.evidence(5.0).imu_ok);
   EXPECT_FALSE(none.evidence(5.0).thrust_ok);
-  EXPECT_EQ(touchdownVerdict(none.evidence(5.0), true, 0.05, 0.10, c), TouchdownVerdict::kUnavailable);
+  EXPECT_EQ(touchdownVerdict(none.evidence(5.0), true, 0.05, c), TouchdownVerdict::kUnavailable);
   TouchdownDetector d(c);
   feed(d, 0.0, 1.0, 1.0, 0.9, 30.0);
   feed(d, 1.0, 1.5, 0.5);
@@ -141,7 +141,7 @@ TEST(TouchdownDetector, StaleOrMissingIsUnavailableEvenWithContactSigns) {
   EXPECT_FALSE(e.spike);
   EXPECT_TRUE(e.thrust_ok);
   EXPECT_FALSE(e.contact());
-  EXPECT_EQ(touchdownVerdict(e, true, 0.05, 0.10, c), TouchdownVerdict::kUnavailable);
+  EXPECT_EQ(touchdownVerdict(e, true, 0.05, c), TouchdownVerdict::kUnavailable);
   EXPECT_NE(e.describe().find("accelerometer missing or stale"), std::string::npos);
   // Samples after now are not used.
   TouchdownDetector later(c);

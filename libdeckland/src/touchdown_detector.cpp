@@ -66,10 +66,10 @@ const char* toString(TouchdownVerdict v) {
 }
 
 TouchdownVerdict touchdownVerdict(const TouchdownEvidence& e, bool range_ok, double rel_height_m,
-                                  double cut_height_m, const TouchdownDetectorConfig& c) {
+                                  const TouchdownDetectorConfig& c) {
   if (!e.available()) return TouchdownVerdict::kUnavailable;
   const bool height_ok = range_ok && std::isfinite(rel_height_m);
-  (void)cut_height_m;  // the state machine checks the cut height; contact needs only agreement
+  // The state machine checks the cut height; contact needs only the range's agreement.
   if (e.contact()) {
     if (height_ok && rel_height_m <= c.range_agree_m) return TouchdownVerdict::kContact;
     return TouchdownVerdict::kDisagreement;

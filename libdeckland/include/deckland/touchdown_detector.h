@@ -81,8 +81,7 @@ const char* toString(TouchdownVerdict verdict);
 /// Combine the evidence with the range filter's height. Pure.
 /// \param range_ok the range estimate is usable; rel_height_m its height above the deck, m
 TouchdownVerdict touchdownVerdict(const TouchdownEvidence& evidence, bool range_ok,
-                                  double rel_height_m, double cut_height_m,
-                                  const TouchdownDetectorConfig& config);
+                                  double rel_height_m, const TouchdownDetectorConfig& config);
 
 /// Keeps the recent accelerometer and thrust samples and says what they show.
 class TouchdownDetector {

@@ -708,7 +708,7 @@ bool LandingStateMachine::confirmTouchdown(const GuidanceInput& in,
   const StateMachineParams& p = config_.landing;
   const TouchdownDetectorConfig& c = config_.touchdown;
   const TouchdownVerdict verdict =
-      touchdownVerdict(in.touchdown, tr::rangeUsable(sit_, p), sit_.rel_height_m, p.cut_height_m, c);
+      touchdownVerdict(in.touchdown, tr::rangeUsable(sit_, p), sit_.rel_height_m, c);
   if (verdict == TouchdownVerdict::kDisagreement) {
     confirm_waiting_ = false;
     abort(LandingState::kHolding, "touchdown vetoed: " + in.touchdown.describe() +

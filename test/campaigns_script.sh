@@ -27,6 +27,9 @@ out=$(/usr/bin/python3 "$script" report "$tmp/camp")
 echo "$out"
 echo "$out" | grep -F "| c | 3 | 2 (66.7 %) | 0 | 3 | 25.0 / 25.9 | 2.0 / 2.9 / 3.0 | 0.30 / 0.39 / 0.40 |"
 echo "$out" | grep -F "1 time_limit in holding, >= 1 m above the deck"
+# --mm gives the touchdown distance in mm, two decimals.
+/usr/bin/python3 "$script" report "$tmp/camp" --mm | grep -F "| 25.0 / 25.9 | 20.00 / 29.00 / 30.00 | 0.30 / 0.39 / 0.40 |"
+/usr/bin/python3 "$script" report "$tmp/camp" --mm | grep -F "touchdown distance p50 / p95 / max [mm]"
 # --seeds keeps only those runs.
 /usr/bin/python3 "$script" report "$tmp/camp" --seeds 1-2 | grep -F "| c | 2 | 2 (100.0 %) |"
 # The fault set: one campaign per fault, each variant a valid scenario for deckland_sim.

@@ -194,27 +194,30 @@ def not_landed_summary(runs):
     return "; ".join("%d %s" % (n, k) for k, n in sorted(kinds.items(), key=lambda kv: -kv[1])) or "-"
 
 
-def row(name, runs):
-    return _row(name, runs).replace("nan", "–")
+def row(name, runs, mm=False):
+    return _row(name, runs, mm).replace("nan", "–")
 
 
-def _row(name, runs):
+def _row(name, runs, mm=False):
     landed = [o for o in runs if o["landed"]]
-    err = [o["touchdown_error_m"] * 100 for o in landed]
+    err = [o["touchdown_error_m"] * (1000 if mm else 100) for o in landed]
     vz = [abs(o["touchdown_rel_vz_mps"]) for o in landed]
     tilt = [o["touchdown_deck_tilt_deg"] for o in landed]
     ttl = [o["time_to_land_s"] for o in landed]
     n = len(runs)
-    return ("| %s | %d | %d (%.1f %%) | %d | %d | %.1f / %.1f | %.1f / %.1f / %.1f | %.2f / %.2f / %.2f | %.1f / %.1f | %s |"
+    d = "%.2f" if mm else "%.1f"  # the distance's figures
+    return (("| %s | %d | %d (%.1f %%) | %d | %d | %.1f / %.1f | " + " / ".join([d] * 3) +
+             " | %.2f / %.2f / %.2f | %.1f / %.1f | %s |")
             % (name, n, len(landed), 100.0 * len(landed) / max(n, 1), sum(o["unsafe"] for o in runs),
                sum(o["aborts"] for o in runs), pct(ttl, 50), pct(ttl, 95), pct(err, 50), pct(err, 95),
                max(err) if err else float("nan"), pct(vz, 50), pct(vz, 95), max(vz) if vz else float("nan"),
                pct(tilt, 50), pct(tilt, 95), not_landed_summary(runs)))
 
 
-HEADER = ("| campaign | runs | landed | unsafe | aborts | time to land p50 / p95 [s] | touchdown distance p50 / p95 / max [cm] "
-          "| \\|rel vz\\| p50 / p95 / max [m/s] | deck tilt p50 / p95 [deg] | runs that did not land |\n"
-          "|---|---|---|---|---|---|---|---|---|---|")
+def header(mm=False):
+    return ("| campaign | runs | landed | unsafe | aborts | time to land p50 / p95 [s] | touchdown distance p50 / p95 / max [%s] "
+            "| \\|rel vz\\| p50 / p95 / max [m/s] | deck tilt p50 / p95 [deg] | runs that did not land |\n"
+            "|---|---|---|---|---|---|---|---|---|---|" % ("mm" if mm else "cm"))
 
 
 def campaign_dirs(paths):
@@ -237,9 +240,9 @@ def cmd_report(a):
     data = {}
     for d in dirs:
         data[os.path.basename(d)] = [o for o in load_campaign(d) if lo <= o["seed"] <= hi]
-    print(HEADER)
+    print(header(a.mm))
     for name, runs in data.items():
-        print(row(name, runs))
+        print(row(name, runs, a.mm))
     for d in dirs:
         with open(os.path.join(d, "summary.json")) as f:
             s = json.load(f)
@@ -308,6 +311,8 @@ def main():
     q.add_argument("paths", nargs="+", help="campaign folders, or folders holding them")
     q.add_argument("--seeds", help="only the runs of seeds A-B (the same seeds for every campaign)")
     q.add_argument("--figures", help="folder for the plots")
+    q.add_argument("--mm", action="store_true",
+                   help="touchdown distance in mm, two decimals (for landings millimetres apart)")
     q.set_defaults(func=cmd_report)
     a = p.parse_args()
     a.func(a)

@@ -127,6 +127,10 @@ latency:                         # latency compensation of the range (docs/guida
   reorder_window_s: 0.3          # out-of-order readings this much older than the newest are re-ordered, older ones refused; s; [0, 2]
   max_forward_s: 0.5             # longest interval a range estimate is brought forward over; s; (0, 2]
 
+state_estimate:                  # smoothing of the autopilot's position estimate (docs/guidance.md, "What the state estimate must be")
+  position_tau_s: 0.5            # complementary filter: propagated with the estimate's velocity, pulled to its position with this time constant; 0: off; s; [0, 5]
+  max_gap_s: 0.5                 # a longer gap between estimates restarts the filter; s; (0, 10]
+
 pad_motion:                      # the pad's horizontal motion (constant-velocity Kalman filter): velocity feed-forward, intercept look-ahead, search centre
   enabled: true                  # guidance uses the estimate; false: the paper's law (eq. (3)-(4)) on the last observation and the search around the approximate pad
   accel_noise_mps2: 0.5          # white-acceleration noise of the pad's motion (turns, surge); m/s^2; (0, 20]

@@ -315,3 +315,88 @@ TEST(LatencyConfig, ReadFromLandingYamlAndChecked) {
   bad.max_forward_s = kNaN;
   EXPECT_THROW(CompensatedRangeFilter(RangeFilterConfig{}, bad), deckland::InputError);
 }
+
+// The state-estimate smoother (StateSmoother, landing.state_estimate).
+namespace {
+VehicleState stateAt(double t, const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
+  VehicleState s;
+  s.stamp_s = t;
+  s.position_w = p;
+  s.velocity_w = v;
+  return s;
+}
+}  // namespace
+
+TEST(StateSmoother, AveragesWhitePositionNoiseAndFollowsTheMotionWithoutLag) {
+  deckland::StateSmoother smoother;  // tau 0.5 s
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.05);  // a GPS fix's scatter, 5 cm
+  const Eigen::Vector3d v(1.0, -0.5, 0.2);             // constant motion, m/s
+  double raw2 = 0, smooth2 = 0, smooth_mean = 0;
+  int n = 0;
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = 0.02 * k;
+    const Eigen::Vector3d truth = v * t;
+    const Eigen::Vector3d raw = truth + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    const VehicleState out = smoother.smooth(stateAt(t, raw, v));
+    EXPECT_DOUBLE_EQ(out.velocity_w.x(), v.x());  // passed on
+    if (k >= 100) {  // after 4 tau
+      raw2 += (raw - truth).squaredNorm();
+      smooth2 += (out.position_w - truth).squaredNorm();
+      smooth_mean += (out.position_w - truth).x();
+      ++n;
+    }
+  }
+  const double raw_rms = std::sqrt(raw2 / n), smooth_rms = std::sqrt(smooth2 / n);
+  EXPECT_NEAR(raw_rms, 0.05 * std::sqrt(3.0), 0.01);
+  // About sqrt(dt / (2 tau)) of the noise: 0.14; well under a third.
+  EXPECT_LT(smooth_rms, raw_rms / 3.0);
+  // No lag behind the motion: the mean error stays at the noise's own scale, not v * tau (0.5 m).
+  EXPECT_LT(std::abs(smooth_mean / n), 0.01);
+}
+
+TEST(StateSmoother, FollowsASlowBiasAndRestartsAfterAGap) {
+  deckland::StateSmoother smoother;
+  // The estimate says the vehicle is still, while its position creeps (a GPS bias, 2 cm/s):
+  // the smoothed position follows within a couple of centimetres.
+  VehicleState out;
+  for (int k = 0; k <= 500; ++k) {
+    const double t = 0.02 * k;
+    out = smoother.smooth(stateAt(t, Eigen::Vector3d(0.02 * t, 0.0, 0.0), Eigen::Vector3d::Zero()));
+  }
+  EXPECT_NEAR(out.position_w.x(), 0.2, 0.02);
+  // A gap beyond max_gap_s (0.5 s): restarts at the estimate.
+  out = smoother.smooth(stateAt(12.0, Eigen::Vector3d(5.0, 0.0, 0.0), Eigen::Vector3d::Zero()));
+  EXPECT_DOUBLE_EQ(out.position_w.x(), 5.0);
+  // A stamp going backwards: restarts too (the pipeline refuses it before the smoother).
+  out = smoother.smooth(stateAt(11.0, Eigen::Vector3d(-1.0, 0.0, 0.0), Eigen::Vector3d::Zero()));
+  EXPECT_DOUBLE_EQ(out.position_w.x(), -1.0);
+  // NaN goes through unchanged and does not enter the filter.
+  out = smoother.smooth(stateAt(11.02, Eigen::Vector3d(kNaN, 0.0, 0.0), Eigen::Vector3d::Zero()));
+  EXPECT_TRUE(std::isnan(out.position_w.x()));
+  out = smoother.smooth(stateAt(11.04, Eigen::Vector3d(-1.0, 0.0, 0.0), Eigen::Vector3d::Zero()));
+  EXPECT_NEAR(out.position_w.x(), -1.0, 1e-12);
+}
+
+TEST(StateSmoother, OffPassesTheEstimateThroughAndTheConfigIsChecked) {
+  deckland::StateSmootherConfig off;
+  off.position_tau_s = 0.0;
+  deckland::StateSmoother smoother(off);
+  smoother.smooth(stateAt(0.0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()));
+  const VehicleState out =
+      smoother.smooth(stateAt(0.02, Eigen::Vector3d(0.3, 0.0, 0.0), Eigen::Vector3d::Zero()));
+  EXPECT_DOUBLE_EQ(out.position_w.x(), 0.3);
+  const auto c = deckland::parseLandingConfig("state_estimate:\n  position_tau_s: 1.5\n");
+  EXPECT_DOUBLE_EQ(c.state_estimate.position_tau_s, 1.5);
+  try {
+    deckland::parseLandingConfig("state_estimate:\n  position_tau_s: 9\n", "landing.yaml");
+    ADD_FAILURE() << "a time constant of 9 s was accepted";
+  } catch (const deckland::InputError& e) {
+    EXPECT_EQ(e.field(), "state_estimate.position_tau_s");
+    EXPECT_EQ(e.line(), 2);
+  }
+  EXPECT_THROW(deckland::parseLandingConfig("state_estimate:\n  tau: 1\n"), deckland::InputError);
+  deckland::StateSmootherConfig bad;
+  bad.max_gap_s = kNaN;
+  EXPECT_THROW(deckland::StateSmoother{bad}, deckland::InputError);
+}

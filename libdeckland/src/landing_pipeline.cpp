@@ -128,9 +128,14 @@ LandingPipeline::LandingPipeline(PadLayout layout, CameraModel camera, Mission m
       range_filter_(config_.landing.range_filter, config_.landing.latency),
       touchdown_(config_.landing.touchdown),
       sequencer_(std::move(mission), config_.landing),
-      history_(config_.state_history_s) {}
+      history_(config_.state_history_s),
+      smoother_(config_.landing.state_estimate) {}
 
-bool LandingPipeline::addVehicleState(const VehicleState& state) { return history_.add(state); }
+bool LandingPipeline::addVehicleState(const VehicleState& state) {
+  // Refused before it reaches the smoother: a stamp going backwards (or NaN) would restart it.
+  if (!history_.empty() && !(state.stamp_s >= history_.newest().stamp_s)) return false;
+  return history_.add(smoother_.smooth(state));
+}
 
 std::optional<VehicleState> LandingPipeline::stateAt(double t) const { return history_.at(t); }
 

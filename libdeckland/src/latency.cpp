@@ -16,6 +16,40 @@ void LatencyConfig::validate() const {
   }
 }
 
+// --- StateSmoother --------------------------------------------------------------------------------
+
+void StateSmootherConfig::validate() const {
+  if (!(position_tau_s >= 0.0 && position_tau_s <= 5.0)) {
+    throw InputError("", 0, "state_estimate.position_tau_s", "expected a value in [0, 5] s");
+  }
+  if (!(max_gap_s > 0.0 && max_gap_s <= 10.0)) {
+    throw InputError("", 0, "state_estimate.max_gap_s", "expected a value in (0, 10] s");
+  }
+}
+
+StateSmoother::StateSmoother(const StateSmootherConfig& config) : config_(config) {
+  config_.validate();
+}
+
+VehicleState StateSmoother::smooth(const VehicleState& in) {
+  if (!std::isfinite(in.stamp_s) || !in.position_w.allFinite() || !in.velocity_w.allFinite()) {
+    return in;
+  }
+  const double dt = in.stamp_s - last_.stamp_s;
+  if (config_.position_tau_s <= 0.0 || !started_ || !(dt >= 0.0) || dt > config_.max_gap_s) {
+    started_ = true;
+    last_ = in;
+    x_ = in.position_w;
+    return in;
+  }
+  const Eigen::Vector3d p = x_ + 0.5 * (last_.velocity_w + in.velocity_w) * dt;
+  x_ = p + dt / (config_.position_tau_s + dt) * (in.position_w - p);
+  last_ = in;
+  VehicleState out = in;
+  out.position_w = x_;
+  return out;
+}
+
 // --- StateHistory --------------------------------------------------------------------------------
 
 bool StateHistory::add(const VehicleState& state) {

@@ -50,6 +50,7 @@ class LandingNode {
       : nh_(nh), pnh_(pnh), pad_gate_(1.0, 0.2), range_gate_(1.0, 0.2), tf_listener_(tf_) {
     readParameters();
     sequencer_ = std::make_unique<deckland::MissionSequencer>(mission_, config_);
+    smoother_ = std::make_unique<deckland::StateSmoother>(config_.state_estimate);
     setpoint_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("setpoint", 10);
     velocity_pub_ = nh_.advertise<geometry_msgs::TwistStamped>("setpoint_velocity", 10);
     state_pub_ = nh_.advertise<deckland::LandingStatus>("state", 10, true);
@@ -115,8 +116,14 @@ class LandingNode {
       ++bad_odometry_;
       return;
     }
-    vehicle_ = s;
-    history_.add(s);
+    // Smoothed (landing.state_estimate) before anything uses it; an older stamp is dropped.
+    if (!history_.empty() && !(s.stamp_s >= history_.newest().stamp_s)) {
+      ++bad_odometry_;
+      return;
+    }
+    const deckland::VehicleState smoothed = smoother_->smooth(s);
+    vehicle_ = smoothed;
+    history_.add(smoothed);
     extendTrack(*msg);
     if (trigger_ == "odometry") control(msg->header.stamp);
   }
@@ -133,8 +140,15 @@ class LandingNode {
       const Eigen::Isometry3d bMc =
           tf2::transformToEigen(tf_.lookupTransform(base_frame_, msg->header.frame_id, ros::Time(0)));
       // No timeout: a blocking wait on sim time would stall a lockstep simulator.
-      const deckland::VehicleState at_capture =
+      deckland::VehicleState at_capture =
           fromTransform(tf_.lookupTransform(world_frame_, base_frame_, msg->header.stamp));
+      // The position from the smoothed odometry when it covers the capture (the same estimate
+      // the tf carries, without its sample-to-sample noise): pad and vehicle in one frame.
+      const double capture_s = msg->header.stamp.toSec();
+      if (config_.state_estimate.position_tau_s > 0.0 && !history_.empty() &&
+          capture_s >= history_.oldest().stamp_s && capture_s <= history_.newest().stamp_s) {
+        if (const auto h = history_.at(capture_s)) at_capture.position_w = h->position_w;
+      }
       pad_ = deckland::padInWorld(est, bMc, at_capture);
       pad_camera_ = est;
       bMc_ = bMc;
@@ -304,6 +318,7 @@ class LandingNode {
   nav_msgs::Path track_;
   std::optional<deckland::VehicleState> vehicle_;
   deckland::StateHistory history_{2.0};  ///< odometry, to bring measurements to the control time
+  std::unique_ptr<deckland::StateSmoother> smoother_;  ///< landing.state_estimate
   deckland::PadObservation pad_;
   std::optional<deckland::PadEstimate> pad_camera_;
   Eigen::Isometry3d bMc_ = Eigen::Isometry3d::Identity();

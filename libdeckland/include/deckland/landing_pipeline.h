@@ -85,7 +85,8 @@ class LandingPipeline {
                   LandingPipelineConfig config);
 
   /// An autopilot state estimate (stamps must not go backwards; an older one is ignored and
-  /// false returned; a non-finite one too).
+  /// false returned; a non-finite one too). Its position is smoothed (StateSmoother,
+  /// `landing.state_estimate`) before anything uses it.
   bool addVehicleState(const VehicleState& state);
 
   /// A camera frame captured at `capture_stamp_s`: detection, pad estimate, and the observation in
@@ -138,7 +139,8 @@ class LandingPipeline {
   CompensatedRangeFilter range_filter_;
   TouchdownDetector touchdown_;
   MissionSequencer sequencer_;
-  StateHistory history_;
+  StateHistory history_;   ///< the smoothed state estimates
+  StateSmoother smoother_;  ///< landing.state_estimate
   PadEstimate estimate_;       ///< last valid
   PadObservation observation_;  ///< last valid
   PadEstimate last_;           ///< last frame

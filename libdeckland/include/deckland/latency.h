@@ -66,6 +66,44 @@ struct LatencyConfig {
   void validate() const;
 };
 
+/// Parameters of the state-estimate smoother (`state_estimate:` of config/landing.yaml).
+struct StateSmootherConfig {
+  /// Time constant of the complementary filter on the estimate's position, s, [0, 5]; 0: off (the
+  /// estimate is used as it comes). Default 0.5, as measured (docs/results.md, "faults.yaml and
+  /// the state estimate's white noise").
+  double position_tau_s = 0.5;
+  /// A longer gap between two estimates (or a stamp going backwards) restarts the filter at the
+  /// estimate's own position, s, (0, 10].
+  double max_gap_s = 0.5;
+  /// Throws InputError naming the first field out of its range.
+  void validate() const;
+};
+
+/// A complementary filter of the vehicle's position estimate: propagated with the estimate's own
+/// velocity and pulled towards its position with time constant tau,
+///     x~(k) = p + dt / (tau + dt) * (x(k) - p),   p = x~(k-1) + (v(k-1) + v(k)) / 2 * dt,
+/// so that sample-to-sample white noise of the position (a GPS fix's scatter, a VIO's jitter) is
+/// averaged over about tau while the motion itself passes through the velocity without lag; a
+/// slow error of the estimate (a GPS bias) passes through unchanged, which is what the pad
+/// observations and the autopilot share. Velocity and attitude are passed on as they come. The
+/// pad observation, the horizontal error of eq. (3) and the setpoint all use the smoothed
+/// position, so that it is one consistent frame.
+class StateSmoother {
+ public:
+  explicit StateSmoother(const StateSmootherConfig& config = {});
+  /// The smoothed state (the input unchanged when tau is 0, on the first call, after a gap or a
+  /// stamp going backwards). A non-finite input is returned unchanged and does not enter the
+  /// filter (StateHistory refuses it).
+  VehicleState smooth(const VehicleState& estimate);
+  void reset() { started_ = false; }
+
+ private:
+  StateSmootherConfig config_;
+  bool started_ = false;
+  VehicleState last_;  ///< the last input
+  Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
+};
+
 /// A short history of vehicle state estimates, to look up the state at a measurement's capture
 /// time. Stamps must not go backwards.
 class StateHistory {

@@ -154,6 +154,7 @@ void LandingConfig::validate() const {
   calm_window.validate();
   touchdown.validate();
   latency.validate();
+  state_estimate.validate();
   pad_motion.validate();
   const double furthest_s =
       (landing.landing_height_m - landing.cut_height_m) / calm_window.final_speed_mps +
@@ -384,6 +385,14 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "max_forward_s", l.max_forward_s, "seconds");
     r.finish();
     validateAt(l, r);
+  }
+  {
+    FieldReader r = top.map("state_estimate");
+    StateSmootherConfig& e = c.state_estimate;
+    num(r, "position_tau_s", e.position_tau_s, "seconds");
+    num(r, "max_gap_s", e.max_gap_s, "seconds");
+    r.finish();
+    validateAt(e, r);
   }
   {
     FieldReader r = top.map("pad_motion");

@@ -169,6 +169,7 @@ struct LandingConfig {
   TouchdownDetectorConfig touchdown;  ///< landing.touchdown_confirmation: multi_sensor
   LatencyConfig latency;  ///< latency compensation of the range (latency.h)
   PadMotionConfig pad_motion;  ///< pad velocity, feed-forward, intercept, search (pad_motion.h)
+  StateSmootherConfig state_estimate;  ///< smoothing of the autopilot's position (latency.h)
   /// Also checks that the calm window's furthest time is within deck_predictor.max_horizon_s.
   void validate() const;
 };

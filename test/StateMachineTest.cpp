@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "deckland/guidance/state_machine.h"
+#include "deckland/input_error.h"
 
 using deckland::GuidanceInput;
 using deckland::GuidanceOutput;
@@ -470,12 +471,64 @@ TEST(StateMachineTransitions, HoldingToCompensationAndBack) {
 }
 
 TEST(StateMachineTransitions, CompensationToAscendingWhenLost) {
-  Rig r;
+  // The paper's immediate abort: compensation_pad_timeout_s = pad_timeout_s, the default.
+  LandingConfig c;
+  ASSERT_DOUBLE_EQ(c.landing.compensation_pad_timeout_s, c.landing.pad_timeout_s);
+  Rig r(c);
   toCompensation(r);
   r.blind();
   ASSERT_TRUE(r.runUntil([&] { return r.state() != LandingState::kCompensation; }, 2.0));
   EXPECT_EQ(r.state(), LandingState::kAscending);
   EXPECT_EQ(r.sm->aborts(), 1);
+  EXPECT_EQ(r.last().reason, "abort 1: pad lost in compensation");
+  EXPECT_NEAR(r.t - r.in.pad.stamp_s, c.landing.pad_timeout_s, 2 * kDt);
+}
+
+TEST(StateMachineTransitions, CompensationRidesOutAShortOcclusionHoldingItsHeight) {
+  LandingConfig c;
+  c.landing.compensation_pad_timeout_s = 2.0;
+  Rig r(c);
+  const double grace = r.cfg.landing.compensation_pad_timeout_s;
+  ASSERT_GT(grace, r.cfg.landing.pad_timeout_s);
+  toCompensation(r);
+  r.follow = false;
+  r.range(0.8, 0.0);
+  r.blind();
+  // Blind for less than the grace: still compensating, no abort, and not descending (eq. (5)
+  // with a zero desired relative velocity above landing_height_m: the vertical command holds).
+  for (double s = 0; s < grace - 0.2; s += kDt) {
+    r.step();
+    ASSERT_EQ(r.state(), LandingState::kCompensation) << "at " << s << " s blind";
+    // (after the command's rate limit has taken the descent back: max_accel_mps2)
+    if (s > 1.0) EXPECT_GE(r.out.setpoint.velocity_ff_w.z(), -1e-9) << "at " << s << " s blind";
+  }
+  EXPECT_EQ(r.sm->aborts(), 0);
+  // Seen again: compensation goes on and descends again.
+  r.seeWithError(Vector2d(0.02, 0.0));
+  for (int k = 0; k < 20; ++k) r.step();
+  EXPECT_EQ(r.state(), LandingState::kCompensation);
+  EXPECT_LT(r.out.setpoint.velocity_ff_w.z(), 0.0);
+  // Blind for longer than the grace: the abort, to ascending.
+  r.blind();
+  ASSERT_TRUE(r.runUntil([&] { return r.state() != LandingState::kCompensation; }, grace + 1.0));
+  EXPECT_EQ(r.state(), LandingState::kAscending);
+  EXPECT_EQ(r.sm->aborts(), 1);
+  EXPECT_EQ(r.last().reason.rfind("abort 1: pad lost in compensation for over", 0), 0u);
+  EXPECT_NEAR(r.t - r.in.pad.stamp_s, grace, 2 * kDt);
+}
+
+TEST(StateMachineParams, CompensationPadTimeoutIsCheckedAgainstTheOtherTimeouts) {
+  LandingConfig c;
+  c.landing.compensation_pad_timeout_s = c.landing.pad_timeout_s - 0.1;
+  EXPECT_THROW(c.validate(), deckland::InputError);
+  c.landing.compensation_pad_timeout_s = c.landing.landing_pad_timeout_s + 0.1;
+  EXPECT_THROW(c.validate(), deckland::InputError);
+  try {
+    deckland::parseLandingConfig("landing:\n  compensation_pad_timeout_s: 9\n", "landing.yaml");
+    ADD_FAILURE() << "9 s accepted";
+  } catch (const deckland::InputError& e) {
+    EXPECT_EQ(e.field(), "landing.compensation_pad_timeout_s");
+  }
 }
 
 TEST(StateMachineTransitions, CompensationDescendsWithEq5AndLands) {

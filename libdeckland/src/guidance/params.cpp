@@ -131,6 +131,9 @@ void StateMachineParams::validate() const {
   check(inOpen(max_attempt_s, 0, 600), s, "max_attempt_s", "a value in (0, 600] s");
   check(landing_pad_timeout_s >= pad_timeout_s && landing_pad_timeout_s <= 10, s,
         "landing_pad_timeout_s", "a value in [pad_timeout_s, 10] s");
+  check(compensation_pad_timeout_s >= pad_timeout_s &&
+            compensation_pad_timeout_s <= landing_pad_timeout_s,
+        s, "compensation_pad_timeout_s", "a value in [pad_timeout_s, landing_pad_timeout_s] s");
   check(inOpen(control_period_max_s, 0, 5), s, "control_period_max_s", "a value in (0, 5] s");
 }
 
@@ -290,6 +293,7 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     integer(r, "max_aborts", s.max_aborts, "a count");
     num(r, "max_attempt_s", s.max_attempt_s, "seconds");
     num(r, "landing_pad_timeout_s", s.landing_pad_timeout_s, "seconds");
+    num(r, "compensation_pad_timeout_s", s.compensation_pad_timeout_s, "seconds");
     num(r, "control_period_max_s", s.control_period_max_s, "seconds");
     const std::string timing =
         r.string("touchdown_timing", toString(s.touchdown_timing), "immediate or calm_window");

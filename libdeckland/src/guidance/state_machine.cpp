@@ -633,7 +633,20 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
 
 void LandingStateMachine::runCompensation(const GuidanceInput& in) {
   const StateMachineParams& p = config_.landing;
-  if (tr::padLost(sit_, p)) return abort(LandingState::kAscending, "pad lost in compensation");
+  // The pad unseen: within compensation_pad_timeout_s the vehicle holds its height above the deck
+  // over the pad's last or predicted position (an occlusion need not cost an attempt); beyond it,
+  // or predicted too far off, the paper's abort.
+  const bool blind = tr::padLost(sit_, p);
+  if (blind && !(sit_.pad_recent && sit_.pad_age_s <= p.compensation_pad_timeout_s)) {
+    return abort(LandingState::kAscending,
+                 p.compensation_pad_timeout_s > p.pad_timeout_s
+                     ? "pad lost in compensation for over " + fmt(p.compensation_pad_timeout_s) + " s"
+                     : std::string("pad lost in compensation"));
+  }
+  if (blind && sit_.horizontal_error_m.norm() > p.align_exit_m) {
+    return abort(LandingState::kAscending, "pad lost in compensation, predicted " +
+                                               fmt(sit_.horizontal_error_m.norm()) + " m off");
+  }
   if (tr::misaligned(sit_, p)) {
     return abort(LandingState::kHolding, "misaligned in compensation: horizontal error " +
                                              fmt(sit_.horizontal_error_m.norm()) + " m");
@@ -650,7 +663,8 @@ void LandingStateMachine::runCompensation(const GuidanceInput& in) {
   }
   track(in);
   // Close to the deck but not allowed to land (deck tilted, not aligned): wait at landing_height_m.
-  compensate(in, sit_.rel_height_m > p.landing_height_m);
+  // Blind: no lower than now.
+  compensate(in, !blind && sit_.rel_height_m > p.landing_height_m);
 }
 
 void LandingStateMachine::runLanding(const GuidanceInput& in) {
@@ -667,7 +681,7 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
       motor_cut_ = true;
       reason_ = "motor cut: relative height " + fmt(sit_.rel_height_m) + " m, error " +
                 fmt(sit_.horizontal_error_m.norm()) + " m, relative speed " +
-                fmt(sit_.rel_velocity_mps) + " m/s";
+                fmt(sit_.rel_velocity_mps) + " m/s, pad seen " + fmt(sit_.pad_age_s) + " s before";
       log_.push_back({sit_.now_s, state_, state_, reason_});
       return;
     }
@@ -736,7 +750,8 @@ bool LandingStateMachine::confirmTouchdown(const GuidanceInput& in,
     motor_cut_ = true;
     reason_ = "motor cut: relative height " + fmt(sit_.rel_height_m) + " m, error " +
               fmt(sit_.horizontal_error_m.norm()) + " m, relative speed " +
-              fmt(sit_.rel_velocity_mps) + " m/s, contact confirmed: " + in.touchdown.describe();
+              fmt(sit_.rel_velocity_mps) + " m/s, pad seen " + fmt(sit_.pad_age_s) +
+              " s before, contact confirmed: " + in.touchdown.describe();
     log_.push_back({sit_.now_s, state_, state_, reason_});
     return true;
   }

@@ -138,6 +138,13 @@ struct StateMachineParams {
   /// in the last decimetres the camera is too close to see a whole tag, and the paper's final
   /// phase relies on the ultrasonic sensor. s, [pad_timeout_s, 10]
   double landing_pad_timeout_s = 2.5;
+  /// In compensation, a pad observation this old still counts: the vehicle holds its height above
+  /// the deck over the pad's last (or, with pad_motion, predicted) position, and aborts only when
+  /// the pad stays unseen longer (an occlusion, a few dropped frames). pad_timeout_s: the paper's
+  /// immediate abort, the default: 2.0 s gained nothing on faults.yaml (its 2 s occlusion's abort
+  /// became one for the rangefinder dropout that follows it; docs/results.md, "faults.yaml and the
+  /// state estimate's white noise"). s, [pad_timeout_s, landing_pad_timeout_s]
+  double compensation_pad_timeout_s = 0.5;
   double control_period_max_s = 0.5;  ///< larger steps reset the integrators, s, (0, 5]
   /// When the final descent starts: immediate (the paper's) or calm_window (CalmWindowParams).
   TouchdownTiming touchdown_timing = TouchdownTiming::kImmediate;

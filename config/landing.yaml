@@ -142,3 +142,4 @@ pad_motion:                      # the pad's horizontal motion (constant-velocit
   max_ff_speed_mps: 5.0          # limit of the horizontal velocity fed forward; m/s; (0, 20]
   turn_window_s: 3.0             # the pad's yaw observations over this give the turn rate (least-squares slope); s; [0.5, 30]
   min_turn_rate_dps: 0.5         # from this turn rate on, predictions beyond the last observation follow a coordinated turn (below: constant velocity); deg/s; [0, 30]
+  search: predicted              # centre of the search for a lost pad (ascending, inspection): predicted (where the pad is now: the track's prediction, then the approximate pad moved with its velocity, fed forward) or last_seen (the paper's: ascending holds where the pad was lost, inspection circles the approximate pad's last fix); predicted or last_seen

@@ -1,6 +1,7 @@
 // The pad's horizontal motion (pad_motion.h) and its use by the state machine: the filter's
 // convergence and refusals, the feed-forward and intercept on a pad moving at 2 m/s against the
-// paper's law, the search centred on the predicted pad.
+// paper's law, the search centred on the predicted pad or (pad_motion.search: last_seen) where the
+// paper centres it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,6 +20,7 @@ using deckland::LandingStateMachine;
 using deckland::PadMotionConfig;
 using deckland::PadMotionEstimator;
 using deckland::PadMotionPrediction;
+using deckland::PadSearch;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 
@@ -199,8 +201,9 @@ struct MovingRig {
   std::mt19937 rng{11};
   static constexpr double kDt = 0.02, kDeck = 0.5;
 
-  explicit MovingRig(bool pad_motion) {
+  explicit MovingRig(bool pad_motion, PadSearch search = PadSearch::kPredicted) {
     cfg.pad_motion.enabled = pad_motion;
+    cfg.pad_motion.search = search;
     sm = std::make_unique<LandingStateMachine>(cfg);
     in.vehicle.position_w = Vector3d(padAt(0).x(), padAt(0).y(), kDeck + 3.0);
     sm->start(0.0, in.vehicle, padAt(0) + Vector2d(0.8, -0.6));
@@ -320,6 +323,92 @@ TEST(PadMotionGuidance, SearchCentresOnThePredictedPad) {
   EXPECT_GT(r.sm->padMotion().predict(r.t).position_std_m(), r.cfg.pad_motion.max_track_std_m);
   EXPECT_LT((*c - (padAt(r.t) + Vector2d(0.8, -0.6))).norm(), 0.5);
   EXPECT_EQ(r.sm->state(), LandingState::kInspection);
+}
+
+TEST(PadMotion, SearchSwitchIsReadValidatedAndRefused) {
+  EXPECT_EQ(PadMotionConfig{}.search, PadSearch::kPredicted);
+  EXPECT_EQ(deckland::parseLandingConfig("").pad_motion.search, PadSearch::kPredicted);
+  EXPECT_EQ(deckland::parseLandingConfig("pad_motion: {search: last_seen}\n").pad_motion.search,
+            PadSearch::kLastSeen);
+  EXPECT_EQ(deckland::parseLandingConfig("pad_motion: {search: predicted}\n").pad_motion.search,
+            PadSearch::kPredicted);
+  EXPECT_EQ(deckland::toString(PadSearch::kLastSeen), "last_seen");
+  EXPECT_EQ(deckland::toString(PadSearch::kPredicted), "predicted");
+  for (const char* bad : {"nearby", "1", "[predicted]", "Last_Seen"}) {
+    try {
+      deckland::parseLandingConfig(std::string("pad_motion:\n  search: ") + bad + "\n",
+                                   "landing.yaml");
+      FAIL() << "search: " << bad << " accepted";
+    } catch (const deckland::InputError& e) {
+      EXPECT_EQ(e.field(), "pad_motion.search") << e.what();
+      EXPECT_EQ(e.line(), 2) << e.what();
+    }
+  }
+  PadMotionConfig c;
+  c.search = static_cast<PadSearch>(7);
+  EXPECT_THROW(c.validate(), deckland::InputError);
+  // The shipped file spells the default out.
+  EXPECT_EQ(deckland::loadLandingConfig(DECKLAND_SOURCE_DIR "/config/landing.yaml").pad_motion.search,
+            PadMotionConfig{}.search);
+}
+
+// pad_motion.search: last_seen keeps the feed-forward of tracking but searches where the paper
+// does: ascending holds the setpoint where the pad was lost (no horizontal feed-forward),
+// inspection circles the approximate pad's last fix. predicted follows the pad in both.
+TEST(PadMotionGuidance, SearchLastSeenHoldsWhereThePadWasLostAndCirclesTheApproximatePad) {
+  for (PadSearch search : {PadSearch::kLastSeen, PadSearch::kPredicted}) {
+    const bool last_seen = search == PadSearch::kLastSeen;
+    MovingRig r(true, search);
+    for (int i = 0; i < 1000; ++i) r.step();  // 20 s tracking
+    ASSERT_TRUE(r.out.setpoint.has_velocity_ff);
+    EXPECT_LT((r.out.setpoint.velocity_ff_w.head<2>() - kVel).norm(), 0.2);  // tracking: fed forward
+    r.seeing = false;
+    while (r.sm->state() != LandingState::kAscending && r.t < 22.0) r.step();
+    ASSERT_EQ(r.sm->state(), LandingState::kAscending);
+    const Vector2d held = r.out.setpoint.position_w.head<2>();
+    double moved_m = 0.0, ff_mps = 0.0;
+    for (int i = 0; i < 100; ++i) {  // 2 s blind
+      r.step();
+      ASSERT_EQ(r.sm->state(), LandingState::kAscending);
+      moved_m = std::max(moved_m, (r.out.setpoint.position_w.head<2>() - held).norm());
+      ff_mps = std::max(ff_mps, r.out.setpoint.velocity_ff_w.head<2>().norm());
+    }
+    const double sp_to_pad = (r.out.setpoint.position_w.head<2>() - padAt(r.t)).norm();
+    if (last_seen) {
+      EXPECT_LT(moved_m, 1e-9);
+      EXPECT_LT(ff_mps, 1e-12);
+      EXPECT_GT(sp_to_pad, 3.0);
+    } else {
+      EXPECT_GT(moved_m, 3.0);
+      EXPECT_GT(ff_mps, 1.5);
+      EXPECT_LT(sp_to_pad, 0.3);
+    }
+    // On into inspection: the spiral around the approximate pad's last fix (last_seen) or the
+    // predicted pad (predicted: here, long lost, that fix moved along with the GPS velocity, up
+    // to 0.2 s x 2 m/s away from it), its radius the one of a pattern stepped alike.
+    while (r.sm->state() != LandingState::kInspection && r.t < 40.0) r.step();
+    ASSERT_EQ(r.sm->state(), LandingState::kInspection);
+    deckland::InspectionPattern pattern(r.cfg.inspection);
+    double centre_gap_m = 0.0;
+    for (int i = 0; i < 50; ++i) {
+      if (i > 0) r.step();  // the step that switched ran inspection's first step
+      pattern.step(MovingRig::kDt);
+      ASSERT_EQ(r.sm->state(), LandingState::kInspection);
+      ASSERT_TRUE(r.sm->approximatePad().has_value());
+      const auto predicted = r.sm->searchCentre(r.t);
+      ASSERT_TRUE(predicted.has_value());
+      const Vector2d centre = last_seen ? *r.sm->approximatePad() : *predicted;
+      EXPECT_NEAR((r.out.setpoint.position_w.head<2>() - centre).norm(), pattern.radius_m(), 1e-6);
+      centre_gap_m = std::max(centre_gap_m, (*predicted - *r.sm->approximatePad()).norm());
+      const double ff = r.out.setpoint.velocity_ff_w.head<2>().norm();
+      if (last_seen) {
+        EXPECT_LT(ff, 1e-12);
+      } else {
+        EXPECT_GT(ff, 1.5);
+      }
+    }
+    EXPECT_GT(centre_gap_m, 0.2);  // the two centres are told apart
+  }
 }
 
 }  // namespace

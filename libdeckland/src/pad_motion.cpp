@@ -20,6 +20,16 @@ using detail::inOpen;
 constexpr double kStampEps = 1e-9;
 }  // namespace
 
+std::string toString(PadSearch search) {
+  switch (search) {
+    case PadSearch::kPredicted:
+      return "predicted";
+    case PadSearch::kLastSeen:
+      return "last_seen";
+  }
+  return "unknown";
+}
+
 void PadMotionConfig::validate() const {
   check(inOpen(accel_noise_mps2, 0, 20), "accel_noise_mps2", "a value in (0, 20] m/s^2");
   check(inOpen(min_pad_std_m, 0, 5), "min_pad_std_m", "a value in (0, 5] m");
@@ -34,6 +44,8 @@ void PadMotionConfig::validate() const {
   check(inOpen(max_ff_speed_mps, 0, 20), "max_ff_speed_mps", "a value in (0, 20] m/s");
   check(in(turn_window_s, 0.5, 30), "turn_window_s", "a value in [0.5, 30] s");
   check(in(min_turn_rate_dps, 0, 30), "min_turn_rate_dps", "a value in [0, 30] deg/s");
+  check(search == PadSearch::kPredicted || search == PadSearch::kLastSeen, "search",
+        "predicted or last_seen");
 }
 
 double PadMotionPrediction::position_std_m() const {

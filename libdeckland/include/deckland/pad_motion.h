@@ -50,9 +50,25 @@
 #include <Eigen/Core>
 
 #include <deque>
+#include <string>
 #include <utility>
 
 namespace deckland {
+
+/// Where guidance centres the search for a lost pad (ascending, inspection) with pad_motion
+/// enabled (`pad_motion.search`; issue 7, part 5).
+enum class PadSearch {
+  /// Where the pad is predicted to be now: the pad track's prediction while it is certain enough
+  /// (max_track_std_m), then the approximate pad moved along with its velocity (and that velocity
+  /// fed forward).
+  kPredicted,
+  /// The paper's: ascending holds the horizontal setpoint where the pad was lost, inspection
+  /// circles around the approximate pad's last fix; no horizontal feed-forward while searching.
+  /// The feed-forward and intercept of tracking stay on.
+  kLastSeen,
+};
+/// "predicted" or "last_seen" (the YAML spelling).
+std::string toString(PadSearch search);
 
 /// Settings (`pad_motion:` in config/landing.yaml).
 struct PadMotionConfig {
@@ -77,6 +93,8 @@ struct PadMotionConfig {
   double turn_window_s = 3.0;
   /// Turn rate: under this |omega| the prediction is the constant-velocity one, deg/s, [0, 30]
   double min_turn_rate_dps = 0.5;
+  /// Guidance: the search centre of ascending and inspection (PadSearch), predicted or last_seen
+  PadSearch search = PadSearch::kPredicted;
   void validate() const;
 };
 

@@ -402,6 +402,14 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "max_ff_speed_mps", m.max_ff_speed_mps, "m/s");
     num(r, "turn_window_s", m.turn_window_s, "seconds");
     num(r, "min_turn_rate_dps", m.min_turn_rate_dps, "deg/s");
+    const std::string search = r.string("search", toString(m.search), "predicted or last_seen");
+    if (search == "predicted") {
+      m.search = PadSearch::kPredicted;
+    } else if (search == "last_seen") {
+      m.search = PadSearch::kLastSeen;
+    } else {
+      r.fail("search", "expected predicted or last_seen, got '" + search + "'");
+    }
     r.finish();
     validateAt(m, r);
   }

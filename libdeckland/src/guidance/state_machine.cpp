@@ -21,6 +21,12 @@ double yawOf(const Eigen::Quaterniond& q) {
   return std::atan2(R(1, 0), R(0, 0));
 }
 
+// pad_motion.search: predicted (issue 7, part 5) centres ascending and inspection on where the pad
+// is predicted now; last_seen (or pad_motion off) searches where the paper does.
+bool searchPredicted(const PadMotionConfig& m) {
+  return m.enabled && m.search == PadSearch::kPredicted;
+}
+
 std::string fmt(double v) {
   std::ostringstream s;
   s.precision(3);
@@ -272,7 +278,7 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
       break;
     case LandingState::kInspection: {
       Eigen::Vector2d centre = approx_pad_xy_w_.value_or(init_xy_w_);
-      if (config_.pad_motion.enabled) centre = searchCentre(sit_.now_s).value_or(centre);
+      if (searchPredicted(config_.pad_motion)) centre = searchCentre(sit_.now_s).value_or(centre);
       const Eigen::Vector2d d = sp_xy_ - centre;
       inspection_.reset(d.norm() > 1e-6 ? std::atan2(d.y(), d.x()) : 0.0);
       break;
@@ -538,7 +544,7 @@ void LandingStateMachine::runInspection(const GuidanceInput&) {
   if (tr::padSeen(sit_, p)) return switchTo(LandingState::kHolding, "pad seen");
   Eigen::Vector2d centre = approx_pad_xy_w_.value_or(init_xy_w_);
   Eigen::Vector2d v = Eigen::Vector2d::Zero();
-  if (config_.pad_motion.enabled) {  // where the pad is now, not where it was last seen
+  if (searchPredicted(config_.pad_motion)) {  // where the pad is now, not where it was last seen
     if (const auto c = searchCentre(sit_.now_s, &v)) centre = *c;
     setHorizontalFf(v);
   }
@@ -584,9 +590,10 @@ void LandingStateMachine::runAscending(const GuidanceInput&) {
     return switchTo(LandingState::kInspection,
                     "pad still lost after " + fmt(p.ascend_timeout_s) + " s");
   }
-  // pad_motion: over where the pad is predicted to be now; otherwise xy held (the paper's).
+  // pad_motion (search: predicted): over where the pad is predicted to be now; otherwise xy held
+  // (the paper's).
   Eigen::Vector2d v = Eigen::Vector2d::Zero();
-  if (config_.pad_motion.enabled) {
+  if (searchPredicted(config_.pad_motion)) {
     if (const auto c = searchCentre(sit_.now_s, &v)) {
       sp_xy_ = *c;
       setHorizontalFf(v);

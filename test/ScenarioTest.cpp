@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "SimTestUtil.h"
 #include "deckland/input_error.h"
 #include "deckland_sim/scenario.h"
@@ -119,4 +121,22 @@ TEST(ScenarioTest, MissingFileIsRefused) {
 TEST(ScenarioTest, SyntaxErrorNamesTheLine) {
   const InputError e = errorOf("seed: 1\nsea: [1, 2\n");
   EXPECT_GT(e.line(), 0);
+}
+
+// lost_pad.yaml (issue 7, part 5): a vessel under way and turning, the camera blind for several
+// seconds at a time the vehicle tracks the pad (docs/simulation.md, docs/results.md "Search").
+TEST(ScenarioTest, LostPadScenarioLosesThePadOnAVesselUnderWay) {
+  const Scenario s = loadScenario(cfg() + "/scenarios/lost_pad.yaml", cfg());
+  EXPECT_GE(s.vessel.speed_mps, 1.5);
+  EXPECT_LE(s.vessel.speed_mps, 2.0);
+  EXPECT_GT(std::abs(s.vessel.turn_rate_dps), 0.0);
+  EXPECT_GT(s.vessel.gps_rate_hz, 0.0);  // the approximate pad is a live input
+  ASSERT_EQ(s.faults.occlusions_s.size(), 1u);
+  const auto& w = s.faults.occlusions_s[0];
+  EXPECT_GE(w[1] - w[0], 3.0);
+  EXPECT_LE(w[1] - w[0], 6.0);
+  EXPECT_GT(w[0], 30.0);  // after the pad is first seen on this mission (about 33-35 s)
+  EXPECT_LT(w[1], s.time_limit_s);
+  EXPECT_EQ(s.pad, cfg() + "/pad.yaml");
+  EXPECT_EQ(s.mission, cfg() + "/land.mission");
 }

@@ -45,4 +45,30 @@ for f in "$tmp"/f/scenarios/*.yaml; do
   "$sim" --scenario "$f" --seed 1 --out "$tmp/r" --no-render --no-plots --frames 0 --pilot scripted > /dev/null \
     || { echo "variant refused: $f"; exit 1; }
 done
+# The search set: lost_pad and turning, each with pad_motion.search predicted and last_seen.
+: > "$tmp/calls"
+/usr/bin/python3 "$script" run search --out "$tmp/s" --seeds 1-2 --sim "$tmp/fake_sim" > /dev/null
+[ "$(wc -l < "$tmp/calls")" -eq 4 ]
+grep -q -- "lost_pad.yaml --seeds 1-2 --jobs 2 --out $tmp/s/lost_pad_last_seen --resume --landing-config $tmp/s/configs/landing_search_last_seen.yaml" "$tmp/calls"
+grep -q "search: last_seen" "$tmp/s/configs/landing_search_last_seen.yaml"
+grep -q "search: predicted" "$tmp/s/configs/landing_search_predicted.yaml"
+# search_table.py: the loss (first ascending from --after on) and the reacquisition from transitions.
+mkdir -p "$tmp/lost/l"
+/usr/bin/python3 - "$tmp/lost/l" <<'PY'
+import json, os, sys
+d = sys.argv[1]
+def run(seed, landed, ttl, transitions, asc, insp):
+    os.makedirs(f"{d}/seed_{seed:06d}")
+    json.dump({"seed": seed, "landed": landed, "unsafe": False, "aborts": 0, "time_to_land_s": ttl,
+               "transitions": transitions, "states": {"ascending": asc, "inspection": insp}},
+              open(f"{d}/seed_{seed:06d}/outcome.json", "w"))
+run(1, True, 60.0, ["10.00 s: holding -> ascending: pad lost", "11.00 s: ascending -> holding: pad seen again",
+                    "41.50 s: descending -> ascending: pad lost", "46.00 s: ascending -> holding: pad seen again"], 5.5, 0.0)
+run(2, True, 80.0, ["41.00 s: descending -> ascending: pad lost", "47.00 s: ascending -> inspection: pad still lost after 6 s",
+                    "61.00 s: inspection -> holding: pad seen"], 6.0, 14.0)
+run(3, False, None, ["42.00 s: descending -> ascending: pad lost", "48.00 s: ascending -> inspection: pad still lost after 6 s"], 6.0, 90.0)
+PY
+out=$(/usr/bin/python3 "$src/simulation/scripts/search_table.py" "$tmp/lost/l" --after 40)
+echo "$out"
+echo "$out" | grep -F "| l | 3 | 2 | 0 | 0 | 70.0 / 79.0 | 3 | 1 / 1 / 1 | 12.2 / 19.2 / 20.0 | 6.0 / 14.0 |"
 echo "ok"

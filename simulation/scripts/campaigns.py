@@ -11,6 +11,8 @@ SET is one of:
   faults      paper.yaml with each fault of issue 6 alone, and all of them together
   compare     paper.yaml and rough.yaml flown four ways on the same seeds: joint pose or the
               paper's area-weighted fusion, PI law or PBVS look-and-move
+  search      lost_pad.yaml and turning.yaml with pad_motion.search predicted (the default) and
+              last_seen (the paper's search, feed-forward and intercept kept), on the same seeds
 
 Every campaign of a set is `deckland_sim --scenario S --seeds A-B --jobs J --out ROOT/NAME --resume`:
 an interrupted set keeps its finished runs, and running it again finishes it. The variant scenarios
@@ -77,6 +79,13 @@ METHODS = [
 ]
 
 
+# pad_motion.search compared (issue 7, part 5): (name suffix, landing overrides).
+SEARCH = [
+    ("predicted", {"pad_motion": {"search": "predicted"}}),
+    ("last_seen", {"pad_motion": {"search": "last_seen"}}),
+]
+
+
 def merge(base, over):
     out = copy.deepcopy(base)
     for k, v in over.items():
@@ -139,8 +148,13 @@ def campaigns(kind, root):
                 if land:
                     args += ["--landing-config", write_config(root, "landing_" + suffix, "landing.yaml", land)]
                 out.append(("%s_%s" % (scen, suffix), os.path.join(SCENARIOS, scen + ".yaml"), args))
+    elif kind == "search":
+        for scen in ("lost_pad", "turning"):
+            for suffix, land in SEARCH:
+                args = ["--landing-config", write_config(root, "landing_search_" + suffix, "landing.yaml", land)]
+                out.append(("%s_%s" % (scen, suffix), os.path.join(SCENARIOS, scen + ".yaml"), args))
     else:
-        raise SystemExit("unknown set %r (scenarios, sea, faults, compare)" % kind)
+        raise SystemExit("unknown set %r (scenarios, sea, faults, compare, search)" % kind)
     return out
 
 
@@ -297,7 +311,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run")
-    r.add_argument("set", choices=["scenarios", "sea", "faults", "compare"])
+    r.add_argument("set", choices=["scenarios", "sea", "faults", "compare", "search"])
     r.add_argument("--out", required=True)
     r.add_argument("--seeds", default="1-200")
     r.add_argument("--jobs", type=int, default=2)

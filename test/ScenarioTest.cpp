@@ -135,7 +135,7 @@ TEST(ScenarioTest, LostPadScenarioLosesThePadOnAVesselUnderWay) {
   const auto& w = s.faults.occlusions_s[0];
   EXPECT_GE(w[1] - w[0], 3.0);
   EXPECT_LE(w[1] - w[0], 6.0);
-  EXPECT_GT(w[0], 30.0);  // after the pad is first seen on this mission (about 33-35 s)
+  EXPECT_GT(w[0], 33.5);  // after the pad is first seen on this mission (30-33 s)
   EXPECT_LT(w[1], s.time_limit_s);
   EXPECT_EQ(s.pad, cfg() + "/pad.yaml");
   EXPECT_EQ(s.mission, cfg() + "/land.mission");

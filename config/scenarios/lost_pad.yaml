@@ -1,9 +1,9 @@
 # The pad lost on a vessel under way (issue 7, part 5: search that knows where to look): 2 m/s,
 # turning at 2 deg/s (a circle of 57 m radius), and no image for 5 s from 41 s on, while the
-# vehicle tracks the pad in descending (on this mission it first sees the pad at about 35 s and
-# reaches the minimum tracking altitude at about 46 s). The pad is lost and must be found again by
-# ascending (6 s) and then inspection; in 5 s the vessel sails 10 m on. The time limit bounds the
-# runs that never find it.
+# vehicle tracks the pad (on this mission it first sees the pad at 30-33 s; at 41 s it is
+# descending in 39 of seeds 1-40, in compensation in one). The pad is lost and must be found again
+# by ascending (6 s) and then inspection; in 5 s the vessel sails 10 m on. The time limit bounds
+# the runs that never find it.
 time_limit_s: 150
 vessel:
   speed_mps: 2.0

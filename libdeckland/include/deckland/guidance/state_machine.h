@@ -221,9 +221,10 @@ class LandingStateMachine {
   /// approximate pad (fed whether or not pad_motion.enabled; used only when it is).
   const PadMotionEstimator& padMotion() const { return motion_; }
   /// Where the search (ascending, inspection) is centred at stamp_s with pad_motion enabled and
-  /// pad_motion.search: predicted (with last_seen ascending holds its setpoint and inspection
-  /// circles around approximatePad(), as with pad_motion off): the pad track's prediction while its 1-sigma is at most max_track_std_m, else the approximate pad
-  /// moved along with its estimated velocity since its last fix; nullopt when neither is known.
+  /// pad_motion.search: predicted: the pad track's prediction while its 1-sigma is at most
+  /// max_track_std_m, else the approximate pad moved along with its estimated velocity since its
+  /// last fix; nullopt when neither is known. (With last_seen, or pad_motion off, ascending holds
+  /// its setpoint and inspection circles approximatePad() instead.)
   /// `velocity_w`, when given, receives the centre's velocity (m/s).
   std::optional<Eigen::Vector2d> searchCentre(double stamp_s,
                                               Eigen::Vector2d* velocity_w = nullptr) const;

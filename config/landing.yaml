@@ -110,6 +110,11 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   max_wait_s: 10.0               # longest wait at landing_height_m for the window, then the paper's descent; s; (0, 120]
   deck_velocity_ff: true         # feed the predicted deck vertical velocity forward while waiting and descending
   ff_lead_s: 0.3                 # the velocity fed forward is the one predicted this far ahead (the autopilot's lag); s; [0, 2]
+  confidence_wait_s: 120.0       # longest wait in landing for the heave to be predicted with confidence over the final approach, then the fall-back at once (max_wait_s still bounds the whole wait); s; [0, 120]
+  fallback_descent: paper        # what the fall-back flies: paper (eq. (5), no feed-forward) or shaped (the final approach at final_speed_mps relative to the deck, deck velocity fed forward)
+  measured_deck_velocity_ff: false  # without a confident prediction, feed forward the deck velocity measured now (vehicle vz minus the range filter's relative velocity, eq. (2))
+  tilt_without_confidence: false # roll and pitch enter J wherever they are modelled, not only where predicted with confidence
+  max_cost: 1000000.0            # a window is taken only when J(t*) <= this, otherwise the search goes on (until max_wait_s); dimensionless; (0, 1e6]
 
 touchdown:                       # landing.touchdown_confirmation: multi_sensor; contact = accelerometer spike and thrust fall, agreeing with the range
   gravity_mps2: 9.81             # |g|; m/s^2; [9, 10.5]

@@ -73,6 +73,11 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(calm_window.max_wait_s);
   SAME(calm_window.deck_velocity_ff);
   SAME(calm_window.ff_lead_s);
+  SAME(calm_window.confidence_wait_s);
+  SAME(calm_window.fallback_descent);
+  SAME(calm_window.measured_deck_velocity_ff);
+  SAME(calm_window.tilt_without_confidence);
+  SAME(calm_window.max_cost);
 #undef SAME
 }
 
@@ -100,6 +105,21 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
                 .find("calm_window.search_s"),
             std::string::npos);
   EXPECT_EQ(refusal("landing:\n  touchdown_timing: calm_window\n"), "");
+  EXPECT_NE(refusal("calm_window:\n  ff_lead_s: 0.3\n  fallback_descent: sometimes\n")
+                .find("landing.yaml:3: calm_window.fallback_descent: expected paper or shaped"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  confidence_wait_s: -1\n")
+                .find("landing.yaml:2: calm_window.confidence_wait_s"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  measured_deck_velocity_ff: 2\n")
+                .find("calm_window.measured_deck_velocity_ff"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  tilt_without_confidence: maybe\n")
+                .find("calm_window.tilt_without_confidence"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  max_cost: 0\n").find("landing.yaml:2: calm_window.max_cost"),
+            std::string::npos);
+  EXPECT_EQ(refusal("calm_window:\n  fallback_descent: shaped\n  confidence_wait_s: 0\n"), "");
 }
 
 // Same seeds, same sea: the calm window lands every time the paper's law does; its touchdown speed
@@ -171,4 +191,85 @@ TEST(CalmWindowClosedLoop, NeverCutsOnADeckTooTilted) {
   EXPECT_TRUE(o.gave_up);
   EXPECT_EQ(o.aborts, c.landing.max_aborts);
   EXPECT_GT(o.min_height_before_cut_m, 0.0);
+}
+
+namespace {
+int countLog(const Outcome& o, const std::string& what) {
+  int n = 0;
+  for (const auto& t : o.log) n += t.reason.find(what) != std::string::npos;
+  return n;
+}
+}  // namespace
+
+// Shorter fall-back (confidence_wait_s): a predictor never trusted makes the calm window fall back
+// after confidence_wait_s, not after max_wait_s; the fall-back is written to the log.
+TEST(CalmWindowClosedLoop, FallsBackAfterConfidenceWaitWhenThePredictorIsNotConfident) {
+  LandingConfig slow = config(TouchdownTiming::kCalmWindow);
+  slow.deck_predictor.min_checks = 10000;
+  LandingConfig quick = slow;
+  quick.calm_window.confidence_wait_s = 1.0;
+  const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 3, slow);
+  const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 3, quick);
+  ASSERT_TRUE(a.landed);
+  ASSERT_TRUE(b.landed);
+  EXPECT_EQ(countLog(a, "calm window: fall-back (paper): no calm window within"), 1);
+  EXPECT_EQ(countLog(b, "calm window: fall-back (paper): heave not predicted with confidence"), 1);
+  EXPECT_EQ(countLog(b, "calm window: final approach"), 0);
+  EXPECT_LT(b.time_s, a.time_s - 0.5 * slow.calm_window.max_wait_s);
+  EXPECT_GT(b.min_height_before_cut_m, 0.0);
+}
+
+// The shaped fall-back with the measured deck velocity fed forward: with a predictor never
+// trusted, every touchdown still meets the deck within 0.08 m/s of final_speed_mps, and its worst
+// is slower than the worst of the paper's fall-back on the same seeds (eq. (5) alone leaves half
+// of the deck's velocity in the relative velocity).
+TEST(CalmWindowClosedLoop, ShapedFallBackMeetsTheDeckAtTheFinalSpeed) {
+  LandingConfig paper = config(TouchdownTiming::kCalmWindow);
+  paper.deck_predictor.min_checks = 10000;
+  paper.calm_window.confidence_wait_s = 0.0;
+  LandingConfig shaped = paper;
+  shaped.calm_window.fallback_descent = deckland::CalmFallback::kShaped;
+  shaped.calm_window.measured_deck_velocity_ff = true;
+  double worst_paper = 0.0, worst_shaped = 0.0;
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, paper);
+    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, shaped);
+    ASSERT_TRUE(a.landed) << seed;
+    ASSERT_TRUE(b.landed) << seed;
+    EXPECT_EQ(countLog(b, "calm window: fall-back (shaped)"), 1 + b.aborts) << seed;
+    EXPECT_GT(b.min_height_before_cut_m, 0.0) << seed;
+    EXPECT_LT(std::abs(b.touchdown_rel_vz_mps), shaped.calm_window.final_speed_mps + 0.08) << seed;
+    worst_paper = std::max(worst_paper, std::abs(a.touchdown_rel_vz_mps));
+    worst_shaped = std::max(worst_shaped, std::abs(b.touchdown_rel_vz_mps));
+    if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
+      std::printf("seed %u: paper fall-back |vz| %.3f; shaped |vz| %.3f\n", seed,
+                  std::abs(a.touchdown_rel_vz_mps), std::abs(b.touchdown_rel_vz_mps));
+    }
+  }
+  EXPECT_LT(worst_shaped, worst_paper);
+}
+
+// tilt_without_confidence: roll and pitch enter the cost as soon as they are modelled, so the
+// final approach is planned on heave and tilt (the log says which), and it still lands.
+TEST(CalmWindowClosedLoop, TiltWithoutConfidencePlansOnHeaveAndTilt) {
+  LandingConfig c = config(TouchdownTiming::kCalmWindow);
+  c.calm_window.tilt_without_confidence = true;
+  c.deck_predictor.max_error_ratio = 10.0;  // heave trusted as soon as scored, tilt never needed
+  const Outcome o = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 2, c);
+  ASSERT_TRUE(o.landed);
+  EXPECT_GE(countLog(o, "calm window: final approach"), 1);
+  EXPECT_EQ(countLog(o, "heave only"), 0);
+  EXPECT_GE(countLog(o, "heave and tilt"), 1);
+}
+
+// max_cost: a window is taken only when its J is at most max_cost. Out of reach (1e-9), the
+// calm window never plans a final approach, falls back after max_wait_s and lands.
+TEST(CalmWindowClosedLoop, NoWindowAboveMaxCost) {
+  LandingConfig c = config(TouchdownTiming::kCalmWindow);
+  c.calm_window.max_cost = 1e-9;
+  const Outcome o = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 4, c);
+  ASSERT_TRUE(o.landed);
+  EXPECT_EQ(countLog(o, "calm window: final approach"), 0);
+  EXPECT_EQ(countLog(o, "calm window: fall-back (paper): no calm window within"), 1 + o.aborts);
+  EXPECT_GE(countLog(o, "no window with J <= 1e-09"), 1 + o.aborts);
 }

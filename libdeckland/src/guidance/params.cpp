@@ -37,6 +37,16 @@ std::string toString(TouchdownTiming timing) {
   return "unknown";
 }
 
+std::string toString(CalmFallback fallback) {
+  switch (fallback) {
+    case CalmFallback::kPaper:
+      return "paper";
+    case CalmFallback::kShaped:
+      return "shaped";
+  }
+  return "unknown";
+}
+
 std::string toString(TouchdownConfirmation confirmation) {
   switch (confirmation) {
     case TouchdownConfirmation::kRange:
@@ -59,6 +69,8 @@ void CalmWindowParams::validate() const {
   check(in(refine_s, 0, 5), s, "refine_s", "a value in [0, 5] s");
   check(inOpen(max_wait_s, 0, 120), s, "max_wait_s", "a value in (0, 120] s");
   check(in(ff_lead_s, 0, 2), s, "ff_lead_s", "a value in [0, 2] s");
+  check(in(confidence_wait_s, 0, 120), s, "confidence_wait_s", "a value in [0, 120] s");
+  check(inOpen(max_cost, 0, 1e6), s, "max_cost", "a value in (0, 1e6]");
 }
 
 void HorizontalPiParams::validate() const {
@@ -358,6 +370,21 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "max_wait_s", w.max_wait_s, "seconds");
     w.deck_velocity_ff = r.boolean("deck_velocity_ff", w.deck_velocity_ff, "true or false");
     num(r, "ff_lead_s", w.ff_lead_s, "seconds");
+    num(r, "confidence_wait_s", w.confidence_wait_s, "seconds");
+    const std::string fallback =
+        r.string("fallback_descent", toString(w.fallback_descent), "paper or shaped");
+    if (fallback == "paper") {
+      w.fallback_descent = CalmFallback::kPaper;
+    } else if (fallback == "shaped") {
+      w.fallback_descent = CalmFallback::kShaped;
+    } else {
+      r.fail("fallback_descent", "expected paper or shaped, got '" + fallback + "'");
+    }
+    w.measured_deck_velocity_ff =
+        r.boolean("measured_deck_velocity_ff", w.measured_deck_velocity_ff, "true or false");
+    w.tilt_without_confidence =
+        r.boolean("tilt_without_confidence", w.tilt_without_confidence, "true or false");
+    num(r, "max_cost", w.max_cost, "a number");
     r.finish();
     validateAt(w, r);
   }

@@ -390,6 +390,8 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
   if (now - w.since_s > cw.max_wait_s) {
     w.fallback = true;
     w.note = "no calm window within " + fmt(cw.max_wait_s) + " s (" + w.note + ")";
+    log_.push_back({now, state_, state_, "calm window: fall-back (" + toString(cw.fallback_descent) +
+                                             "): " + w.note});
     return true;
   }
   const double t_desc = std::max(0.0, sit_.rel_height_m - p.cut_height_m) / cw.final_speed_mps;
@@ -406,10 +408,19 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
   if (!confidentAt(DeckAxis::kHeave, earliest)) {
     w.planned = false;
     w.note = "waiting for the deck predictor (heave, " + fmt(earliest - now) + " s ahead)";
+    if (now - w.since_s >= cw.confidence_wait_s) {  // shorter fall-back: no confidence soon
+      w.fallback = true;
+      w.note = "heave not predicted with confidence " + fmt(earliest - now) + " s ahead after " +
+               fmt(cw.confidence_wait_s) + " s";
+      log_.push_back({now, state_, state_,
+                      "calm window: fall-back (" + toString(cw.fallback_descent) + "): " + w.note});
+      return true;
+    }
     return false;
   }
   const bool use_tilt =
-      confidentAt(DeckAxis::kRoll, earliest) && confidentAt(DeckAxis::kPitch, earliest);
+      cw.tilt_without_confidence ||
+      (confidentAt(DeckAxis::kRoll, earliest) && confidentAt(DeckAxis::kPitch, earliest));
   double best_t = std::numeric_limits<double>::quiet_NaN();
   double best_j = std::numeric_limits<double>::infinity();
   for (double t = lo; t <= hi + 1e-9; t += cw.search_step_s) {
@@ -433,6 +444,10 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
     w.planned = false;
     return false;
   }
+  if (!w.planned && best_j > cw.max_cost) {  // nothing quiet enough in reach: search again
+    w.note = "no window with J <= " + fmt(cw.max_cost) + " in reach (best " + fmt(best_j) + ")";
+    return false;
+  }
   if (!w.planned) {
     w.planned = true;
     w.first_touchdown_s = best_t;
@@ -441,6 +456,9 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
   w.cost = best_j;
   if (earliest >= best_t - 0.5 * cw.search_step_s) {
     w.descending = true;
+    log_.push_back({now, state_, state_,
+                    "calm window: final approach for a touchdown at " + fmt(best_t) + " s (J " +
+                        fmt(best_j) + (use_tilt ? ", heave and tilt" : ", heave only") + ")"});
     return true;
   }
   return false;
@@ -601,14 +619,22 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
   const VerticalParams& vp = config_.vertical;
   // Calm window (not fallen back): the predicted deck vertical velocity fed forward, so that the
   // relative velocity follows its command (eq. (5) alone closes half of the deck's velocity).
+  // Without a confident prediction (calm_window.measured_deck_velocity_ff) the deck velocity
+  // measured now, vehicle vz minus the relative velocity of eq. (2). A paper fall-back: none.
+  const CalmWindowParams& cw = config_.calm_window;
+  const bool shaped_fallback = plan_.fallback && cw.fallback_descent == CalmFallback::kShaped;
   double ff = 0.0;
-  if (plan_.active && !plan_.fallback && config_.calm_window.deck_velocity_ff) {
-    const DeckPrediction d =
-        predictor_.predict(DeckAxis::kHeave, sit_.now_s + config_.calm_window.ff_lead_s);
-    if (d.valid && predictor_.confident(DeckAxis::kHeave, std::max(d.horizon_s, 0.5))) ff = d.rate;
+  if (plan_.active && (!plan_.fallback || shaped_fallback) && cw.deck_velocity_ff) {
+    const DeckPrediction d = predictor_.predict(DeckAxis::kHeave, sit_.now_s + cw.ff_lead_s);
+    if (d.valid && predictor_.confident(DeckAxis::kHeave, std::max(d.horizon_s, 0.5))) {
+      ff = d.rate;
+    } else if (cw.measured_deck_velocity_ff && std::isfinite(sit_.rel_velocity_mps) &&
+               std::isfinite(vehicle_vz_mps_)) {
+      ff = vehicle_vz_mps_ - sit_.rel_velocity_mps;
+    }
   }
   double v = 0.0;
-  if (may_descend && final_approach) {
+  if (may_descend && (final_approach || shaped_fallback)) {
     const double v_desc = -config_.calm_window.final_speed_mps;
     v = std::clamp(v_desc + vp.kp_velocity * (v_desc - sit_.rel_velocity_mps) + ff,
                    -vp.max_down_speed_mps, vp.max_up_speed_mps);

@@ -31,6 +31,13 @@ enum class TouchdownTiming {
 };
 std::string toString(TouchdownTiming timing);
 
+/// The calm window's fall-back descent (calm_window.fallback_descent).
+enum class CalmFallback {
+  kPaper,   ///< eq. (5), no feed-forward (the paper's descent)
+  kShaped,  ///< the final approach at final_speed_mps relative to the deck, deck velocity fed forward
+};
+std::string toString(CalmFallback fallback);
+
 /// What confirms the touchdown before the motor cut (docs/guidance.md "Touchdown confirmation").
 enum class TouchdownConfirmation {
   kRange,        ///< the paper's: the range filter's height under cut_height_m
@@ -101,6 +108,22 @@ struct CalmWindowParams {
   bool deck_velocity_ff = true;    ///< feed the predicted deck vertical velocity forward
   /// The velocity fed forward is the one predicted this far ahead (the autopilot's lag), s, [0, 2]
   double ff_lead_s = 0.3;
+  /// Longest wait in landing for the heave to be predicted with confidence over the final
+  /// approach; then the fall-back at once (max_wait_s still bounds the whole wait), s, [0, 120]
+  double confidence_wait_s = 120.0;
+  /// What the fall-back flies (no window found): the paper's descent (eq. (5)) or the shaped
+  /// final approach (final_speed_mps relative to the deck, the deck velocity fed forward).
+  CalmFallback fallback_descent = CalmFallback::kPaper;
+  /// Where no confident prediction exists, feed forward the deck velocity measured now: the
+  /// vehicle's vertical velocity minus the range filter's relative velocity (eq. (2)).
+  bool measured_deck_velocity_ff = false;
+  /// Roll and pitch enter J wherever the predictor has a model of them, not only where it is
+  /// confident (their errors are scored only after a horizon's worth of time, rarely within a
+  /// landing: without this the tilt seldom counts).
+  bool tilt_without_confidence = false;
+  /// A window is taken only when J(t*) is at most this; otherwise the search goes on at the next
+  /// step (until max_wait_s), dimensionless, (0, 1e6] (1e6: the best reachable is always taken)
+  double max_cost = 1e6;
   void validate() const;
 };
 

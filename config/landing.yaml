@@ -115,6 +115,7 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   measured_deck_velocity_ff: false  # without a confident prediction, feed forward the deck velocity measured now (vehicle vz minus the range filter's relative velocity, eq. (2))
   tilt_without_confidence: false # roll and pitch enter J wherever they are modelled, not only where predicted with confidence
   max_cost: 1000000.0            # a window is taken only when J(t*) <= this, otherwise the search goes on (until max_wait_s); dimensionless; (0, 1e6]
+  meet_at_planned_time: false    # the final approach's relative speed is (h - cut_height_m) / (t* - now), within [0.75, 1.25] x final_speed_mps, so that it meets the deck at t*
 
 touchdown:                       # landing.touchdown_confirmation: multi_sensor; contact = accelerometer spike and thrust fall, agreeing with the range
   gravity_mps2: 9.81             # |g|; m/s^2; [9, 10.5]

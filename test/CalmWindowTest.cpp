@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include "ClosedLoopWorld.h"
@@ -78,6 +80,7 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(calm_window.measured_deck_velocity_ff);
   SAME(calm_window.tilt_without_confidence);
   SAME(calm_window.max_cost);
+  SAME(calm_window.meet_at_planned_time);
 #undef SAME
 }
 
@@ -116,6 +119,9 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  tilt_without_confidence: maybe\n")
                 .find("calm_window.tilt_without_confidence"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  meet_at_planned_time: 1.5\n")
+                .find("calm_window.meet_at_planned_time"),
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  max_cost: 0\n").find("landing.yaml:2: calm_window.max_cost"),
             std::string::npos);
@@ -272,4 +278,44 @@ TEST(CalmWindowClosedLoop, NoWindowAboveMaxCost) {
   EXPECT_EQ(countLog(o, "calm window: final approach"), 0);
   EXPECT_EQ(countLog(o, "calm window: fall-back (paper): no calm window within"), 1 + o.aborts);
   EXPECT_GE(countLog(o, "no window with J <= 1e-09"), 1 + o.aborts);
+}
+
+// meet_at_planned_time: the final approach adjusts its speed to reach the cut height at the planned
+// t*; over the same seeds the motor cut comes closer to the last t* planned than with the
+// constant final speed.
+TEST(CalmWindowClosedLoop, MeetAtPlannedTimeCutsCloserToTheChosenMoment) {
+  auto lastPlanned = [](const Outcome& o) {
+    double t = std::numeric_limits<double>::quiet_NaN();
+    const std::string key = "final approach for a touchdown at ";
+    for (const auto& tr : o.log) {
+      const auto at = tr.reason.find(key);
+      if (at != std::string::npos) t = std::stod(tr.reason.substr(at + key.size()));
+    }
+    return t;
+  };
+  LandingConfig constant = config(TouchdownTiming::kCalmWindow);
+  LandingConfig meet = constant;
+  meet.calm_window.meet_at_planned_time = true;
+  double miss_constant = 0.0, miss_meet = 0.0;
+  int n = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, constant);
+    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, meet);
+    ASSERT_TRUE(a.landed) << seed;
+    ASSERT_TRUE(b.landed) << seed;
+    EXPECT_GT(b.min_height_before_cut_m, 0.0) << seed;
+    EXPECT_LT(std::abs(b.touchdown_rel_vz_mps), 1.25 * meet.calm_window.final_speed_mps + 0.06)
+        << seed;
+    const double ta = lastPlanned(a), tb = lastPlanned(b);
+    if (!std::isfinite(ta) || !std::isfinite(tb)) continue;  // fell back: no t*
+    miss_constant += std::abs(a.time_s - ta);
+    miss_meet += std::abs(b.time_s - tb);
+    ++n;
+    if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
+      std::printf("seed %u: cut - t*: constant %+.2f s, meet %+.2f s\n", seed, a.time_s - ta,
+                  b.time_s - tb);
+    }
+  }
+  ASSERT_GE(n, 4);
+  EXPECT_LT(miss_meet, miss_constant);
 }

@@ -385,6 +385,8 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     w.tilt_without_confidence =
         r.boolean("tilt_without_confidence", w.tilt_without_confidence, "true or false");
     num(r, "max_cost", w.max_cost, "a number");
+    w.meet_at_planned_time =
+        r.boolean("meet_at_planned_time", w.meet_at_planned_time, "true or false");
     r.finish();
     validateAt(w, r);
   }

@@ -635,7 +635,13 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
   }
   double v = 0.0;
   if (may_descend && (final_approach || shaped_fallback)) {
-    const double v_desc = -config_.calm_window.final_speed_mps;
+    double v_desc = -cw.final_speed_mps;
+    // meet_at_planned_time: the speed that brings the relative height to the cut height at t*.
+    const double left_s = plan_.touchdown_s - sit_.now_s;
+    if (cw.meet_at_planned_time && plan_.descending && !plan_.fallback && left_s > 0.05) {
+      const double v_meet = std::max(0.0, sit_.rel_height_m - p.cut_height_m) / left_s;
+      v_desc = -std::clamp(v_meet, 0.75 * cw.final_speed_mps, 1.25 * cw.final_speed_mps);
+    }
     v = std::clamp(v_desc + vp.kp_velocity * (v_desc - sit_.rel_velocity_mps) + ff,
                    -vp.max_down_speed_mps, vp.max_up_speed_mps);
   } else if (may_descend) {

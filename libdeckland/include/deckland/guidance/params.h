@@ -124,6 +124,10 @@ struct CalmWindowParams {
   /// A window is taken only when J(t*) is at most this; otherwise the search goes on at the next
   /// step (until max_wait_s), dimensionless, (0, 1e6] (1e6: the best reachable is always taken)
   double max_cost = 1e6;
+  /// The final approach meets the deck at t*: its relative speed is (h - cut_height_m) / (t* -
+  /// now), kept within [0.75, 1.25] x final_speed_mps, instead of final_speed_mps throughout (a
+  /// range filter that lags makes a constant command arrive early, where the tilt has moved on).
+  bool meet_at_planned_time = false;
   void validate() const;
 };
 

@@ -104,18 +104,18 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   final_speed_mps: 0.12          # relative descent speed of the final approach (landing_height_m to the cut); m/s; (0, 1]
   search_s: 3.0                  # touchdown times searched beyond the earliest reachable; s; (0, 20]
   search_step_s: 0.1             # step of that search; s; (0, 1]
-  speed_scale_mps: 0.1           # deck vertical speed that weighs as much as tilt_scale_rad; m/s; (0, 5]
+  speed_scale_mps: 0.2           # deck vertical speed that weighs as much as tilt_scale_rad; m/s; (0, 5]
   tilt_scale_rad: 0.035          # deck tilt that weighs as much as speed_scale_mps (2 deg); rad; (0, 1]
   refine_s: 0.5                  # the planned touchdown may move this much as predictions refresh; s; [0, 5]
-  max_wait_s: 10.0               # longest wait at landing_height_m for the window, then the paper's descent; s; (0, 120]
+  max_wait_s: 10.0               # longest wait at landing_height_m for the window, then the fall-back (fallback_descent); s; (0, 120]
   deck_velocity_ff: true         # feed the predicted deck vertical velocity forward while waiting and descending
   ff_lead_s: 0.3                 # the velocity fed forward is the one predicted this far ahead (the autopilot's lag); s; [0, 2]
   confidence_wait_s: 120.0       # longest wait in landing for the heave to be predicted with confidence over the final approach, then the fall-back at once (max_wait_s still bounds the whole wait); s; [0, 120]
-  fallback_descent: paper        # what the fall-back flies: paper (eq. (5), no feed-forward) or shaped (the final approach at final_speed_mps relative to the deck, deck velocity fed forward)
-  measured_deck_velocity_ff: false  # without a confident prediction, feed forward the deck velocity measured now (vehicle vz minus the range filter's relative velocity, eq. (2))
-  tilt_without_confidence: false # roll and pitch enter J wherever they are modelled, not only where predicted with confidence
-  max_cost: 1000000.0            # a window is taken only when J(t*) <= this, otherwise the search goes on (until max_wait_s); dimensionless; (0, 1e6]
-  meet_at_planned_time: false    # the final approach's relative speed is (h - cut_height_m) / (t* - now), within [0.75, 1.25] x final_speed_mps, so that it meets the deck at t*
+  fallback_descent: shaped       # what the fall-back flies: paper (eq. (5), no feed-forward) or shaped (the final approach at final_speed_mps relative to the deck, deck velocity fed forward)
+  measured_deck_velocity_ff: true   # without a confident prediction, feed forward the deck velocity measured now (vehicle vz minus the range filter's relative velocity, eq. (2))
+  tilt_without_confidence: true  # roll and pitch enter J wherever they are modelled, not only where predicted with confidence
+  max_cost: 1.0                  # a window is taken only when J(t*) <= this, otherwise the search goes on (until max_wait_s); dimensionless; (0, 1e6]
+  meet_at_planned_time: true     # the final approach's relative speed is (h - cut_height_m) / (t* - now), within [0.75, 1.25] x final_speed_mps, so that it meets the deck at t*
 
 touchdown:                       # landing.touchdown_confirmation: multi_sensor; contact = accelerometer spike and thrust fall, agreeing with the range
   gravity_mps2: 9.81             # |g|; m/s^2; [9, 10.5]

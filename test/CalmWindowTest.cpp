@@ -173,6 +173,7 @@ TEST(CalmWindowClosedLoop, QuieterTouchdownsThanThePapersLawOnTheSameSeeds) {
 TEST(CalmWindowClosedLoop, FallsBackToThePapersDescentWhenThePredictorIsNotConfident) {
   LandingConfig c = config(TouchdownTiming::kCalmWindow);
   c.deck_predictor.min_checks = 10000;
+  c.calm_window.fallback_descent = deckland::CalmFallback::kPaper;
   const Outcome calm = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 3, c);
   const Outcome paper = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 3,
                             config(TouchdownTiming::kImmediate));
@@ -212,6 +213,7 @@ int countLog(const Outcome& o, const std::string& what) {
 TEST(CalmWindowClosedLoop, FallsBackAfterConfidenceWaitWhenThePredictorIsNotConfident) {
   LandingConfig slow = config(TouchdownTiming::kCalmWindow);
   slow.deck_predictor.min_checks = 10000;
+  slow.calm_window.fallback_descent = deckland::CalmFallback::kPaper;
   LandingConfig quick = slow;
   quick.calm_window.confidence_wait_s = 1.0;
   const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 3, slow);
@@ -233,6 +235,8 @@ TEST(CalmWindowClosedLoop, ShapedFallBackMeetsTheDeckAtTheFinalSpeed) {
   LandingConfig paper = config(TouchdownTiming::kCalmWindow);
   paper.deck_predictor.min_checks = 10000;
   paper.calm_window.confidence_wait_s = 0.0;
+  paper.calm_window.fallback_descent = deckland::CalmFallback::kPaper;
+  paper.calm_window.measured_deck_velocity_ff = false;
   LandingConfig shaped = paper;
   shaped.calm_window.fallback_descent = deckland::CalmFallback::kShaped;
   shaped.calm_window.measured_deck_velocity_ff = true;
@@ -273,6 +277,7 @@ TEST(CalmWindowClosedLoop, TiltWithoutConfidencePlansOnHeaveAndTilt) {
 TEST(CalmWindowClosedLoop, NoWindowAboveMaxCost) {
   LandingConfig c = config(TouchdownTiming::kCalmWindow);
   c.calm_window.max_cost = 1e-9;
+  c.calm_window.fallback_descent = deckland::CalmFallback::kPaper;
   const Outcome o = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 4, c);
   ASSERT_TRUE(o.landed);
   EXPECT_EQ(countLog(o, "calm window: final approach"), 0);
@@ -294,6 +299,7 @@ TEST(CalmWindowClosedLoop, MeetAtPlannedTimeCutsCloserToTheChosenMoment) {
     return t;
   };
   LandingConfig constant = config(TouchdownTiming::kCalmWindow);
+  constant.calm_window.meet_at_planned_time = false;
   LandingConfig meet = constant;
   meet.calm_window.meet_at_planned_time = true;
   double miss_constant = 0.0, miss_meet = 0.0;

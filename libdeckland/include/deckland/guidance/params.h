@@ -101,10 +101,10 @@ struct CalmWindowParams {
   double final_speed_mps = 0.12;   ///< relative descent speed of the final approach, m/s, (0, 1]
   double search_s = 3.0;           ///< touchdown times searched beyond the earliest, s, (0, 20]
   double search_step_s = 0.1;      ///< step of that search, s, (0, 1]
-  double speed_scale_mps = 0.1;    ///< deck vertical speed weighing as much as tilt_scale, m/s, (0, 5]
+  double speed_scale_mps = 0.2;    ///< deck vertical speed weighing as much as tilt_scale, m/s, (0, 5]
   double tilt_scale_rad = 0.035;   ///< deck tilt weighing as much as speed_scale, rad, (0, 1]
   double refine_s = 0.5;           ///< the planned t* may move this much as predictions refresh, s, [0, 5]
-  double max_wait_s = 10.0;        ///< longest wait for the window; then the paper's descent, s, (0, 120]
+  double max_wait_s = 10.0;        ///< longest wait for the window; then the fall-back, s, (0, 120]
   bool deck_velocity_ff = true;    ///< feed the predicted deck vertical velocity forward
   /// The velocity fed forward is the one predicted this far ahead (the autopilot's lag), s, [0, 2]
   double ff_lead_s = 0.3;
@@ -113,21 +113,21 @@ struct CalmWindowParams {
   double confidence_wait_s = 120.0;
   /// What the fall-back flies (no window found): the paper's descent (eq. (5)) or the shaped
   /// final approach (final_speed_mps relative to the deck, the deck velocity fed forward).
-  CalmFallback fallback_descent = CalmFallback::kPaper;
+  CalmFallback fallback_descent = CalmFallback::kShaped;
   /// Where no confident prediction exists, feed forward the deck velocity measured now: the
   /// vehicle's vertical velocity minus the range filter's relative velocity (eq. (2)).
-  bool measured_deck_velocity_ff = false;
+  bool measured_deck_velocity_ff = true;
   /// Roll and pitch enter J wherever the predictor has a model of them, not only where it is
   /// confident (their errors are scored only after a horizon's worth of time, rarely within a
   /// landing: without this the tilt seldom counts).
-  bool tilt_without_confidence = false;
+  bool tilt_without_confidence = true;
   /// A window is taken only when J(t*) is at most this; otherwise the search goes on at the next
   /// step (until max_wait_s), dimensionless, (0, 1e6] (1e6: the best reachable is always taken)
-  double max_cost = 1e6;
+  double max_cost = 1.0;
   /// The final approach meets the deck at t*: its relative speed is (h - cut_height_m) / (t* -
   /// now), kept within [0.75, 1.25] x final_speed_mps, instead of final_speed_mps throughout (a
   /// range filter that lags makes a constant command arrive early, where the tilt has moved on).
-  bool meet_at_planned_time = false;
+  bool meet_at_planned_time = true;
   void validate() const;
 };
 

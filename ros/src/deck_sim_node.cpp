@@ -157,7 +157,7 @@ class RosBridgePilot : public deckland::sim::Pilot {
       ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.001));
     }
     ros::getGlobalCallbackQueue()->callAvailable();
-    if (last_setpoint_s_ < wanted_s) ++late_steps_;
+    if (last_setpoint_s_ < wanted_s) ++*late_steps_;
     if (opt_.speed > 0) {
       const ros::WallTime due = wall_start_ + ros::WallDuration(in.t_s / opt_.speed);
       if (ros::WallTime::now() < due) (due - ros::WallTime::now()).sleep();
@@ -170,7 +170,9 @@ class RosBridgePilot : public deckland::sim::Pilot {
 
   std::string stateName() const override { return state_; }
   int aborts() const override { return aborts_; }
-  long lateSteps() const { return late_steps_; }
+  /// Control steps that went without a fresh setpoint; shared, so that it outlives the pilot
+  /// (runLanding() destroys it before returning).
+  std::shared_ptr<const long> lateSteps() const { return late_steps_; }
 
  private:
   void onSetpoint(const geometry_msgs::PoseStamped::ConstPtr& m) {
@@ -211,7 +213,7 @@ class RosBridgePilot : public deckland::sim::Pilot {
   bool cut_ = false;
   std::string state_ = "initialization";
   int aborts_ = 0;
-  long late_steps_ = 0;
+  std::shared_ptr<long> late_steps_ = std::make_shared<long>(0);
   ros::WallTime wall_start_;
 };
 
@@ -252,10 +254,10 @@ int main(int argc, char** argv) {
       truth_pad.publish(p);
     };
 
-    RosBridgePilot* bridge = nullptr;
+    std::shared_ptr<const long> late_steps;  // the pilot's counter (the pilot dies in runLanding)
     const auto factory = [&](const deckland::sim::PilotContext& ctx) -> std::unique_ptr<deckland::sim::Pilot> {
       auto p = std::make_unique<RosBridgePilot>(nh, ctx, opt);
-      bridge = p.get();
+      late_steps = p->lateSteps();
       // Publish the clock until the landing node listens, so that nobody starts on time 0 alone.
       ros::Publisher clock = nh.advertise<rosgraph_msgs::Clock>("/clock", 1);
       const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(warmup_s);
@@ -283,8 +285,8 @@ int main(int argc, char** argv) {
                 o.touchdown_rel_vz_mps ? std::to_string(std::abs(*o.touchdown_rel_vz_mps)).c_str() : "-",
                 o.sim_time_s, o.wall_time_s, ro.out_dir.empty() ? "" : ", outcome in ",
                 ro.out_dir.empty() ? "" : (ro.out_dir + "/outcome.json").c_str());
-    if (bridge && bridge->lateSteps() > 0) {
-      ROS_WARN("deck_sim: %ld control steps went without a fresh setpoint", bridge->lateSteps());
+    if (late_steps && *late_steps > 0) {
+      ROS_WARN("deck_sim: %ld control steps went without a fresh setpoint", *late_steps);
     }
     std::fflush(stdout);
     ros::shutdown();  // after the outcome: sim.launch ends with this node

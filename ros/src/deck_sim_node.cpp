@@ -66,13 +66,13 @@ class RosBridgePilot : public deckland::sim::Pilot {
     gps_pub_ = nh_.advertise<geometry_msgs::PointStamped>("approximate_pad", 5);
     imu_pub_ = nh_.advertise<sensor_msgs::Imu>("imu", 100);
     thrust_pub_ = nh_.advertise<geometry_msgs::Vector3Stamped>("thrust", 20);
-    sp_sub_ = nh_.subscribe("setpoint", 10, &RosBridgePilot::onSetpoint, this);
-    ff_sub_ = nh_.subscribe("setpoint_velocity", 10, &RosBridgePilot::onVelocity, this);
-    cut_sub_ = nh_.subscribe("motor_cut", 2, &RosBridgePilot::onCut, this);
+    sp_sub_ = nh_.subscribe("setpoint", 10, &RosBridgePilot::onSetpoint, this, noDelay());
+    ff_sub_ = nh_.subscribe("setpoint_velocity", 10, &RosBridgePilot::onVelocity, this, noDelay());
+    cut_sub_ = nh_.subscribe("motor_cut", 2, &RosBridgePilot::onCut, this, noDelay());
     state_sub_ = nh_.subscribe("state", 10, &RosBridgePilot::onState, this);
     // Lockstep also waits for perception and the range filter to have taken this step's data.
-    detection_sub_ = nh_.subscribe("pad_detection", 10, &RosBridgePilot::onDetection, this);
-    height_sub_ = nh_.subscribe("relative_height", 20, &RosBridgePilot::onHeight, this);
+    detection_sub_ = nh_.subscribe("pad_detection", 10, &RosBridgePilot::onDetection, this, noDelay());
+    height_sub_ = nh_.subscribe("relative_height", 20, &RosBridgePilot::onHeight, this, noDelay());
     camera_info_ = toMsg(ctx.camera, opt_.camera_frame);
     cone_rad_ = ctx.scenario ? ctx.scenario->rangefinder.cone_deg * M_PI / 180.0 : 15.0 * M_PI / 180.0;
     setpoint_.position_w = Eigen::Vector3d::Constant(std::nan(""));

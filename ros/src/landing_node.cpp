@@ -63,12 +63,12 @@ class LandingNode {
     pad_filter_ = std::make_unique<tf2_ros::MessageFilter<geometry_msgs::PoseWithCovarianceStamped>>(
         pad_sub_, tf_, world_frame_, 10, nh_);
     pad_filter_->registerCallback(&LandingNode::onPad, this);
-    range_sub_ = nh_.subscribe("relative_height", 10, &LandingNode::onRange, this);
-    odom_sub_ = nh_.subscribe("odometry", 20, &LandingNode::onOdometry, this);
+    range_sub_ = nh_.subscribe("relative_height", 10, &LandingNode::onRange, this, noDelay());
+    odom_sub_ = nh_.subscribe("odometry", 20, &LandingNode::onOdometry, this, noDelay());
     approx_sub_ = nh_.subscribe("approximate_pad", 2, &LandingNode::onApproximatePad, this);
     touchdown_ = std::make_unique<deckland::TouchdownDetector>(config_.touchdown);
-    imu_sub_ = nh_.subscribe("imu", 50, &LandingNode::onImu, this);
-    thrust_sub_ = nh_.subscribe("thrust", 20, &LandingNode::onThrust, this);
+    imu_sub_ = nh_.subscribe("imu", 50, &LandingNode::onImu, this, noDelay());
+    thrust_sub_ = nh_.subscribe("thrust", 20, &LandingNode::onThrust, this, noDelay());
     if (config_.landing.touchdown_confirmation == deckland::TouchdownConfirmation::kAuto) {
       ROS_INFO("landing: touchdown confirmation auto: by range, accelerometer (%s) and thrust (%s) "
                "once both have been received, by the range alone (the paper's cut) before",

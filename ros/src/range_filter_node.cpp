@@ -34,8 +34,8 @@ class RangeFilterNode {
     readParameters();
     filter_ = std::make_unique<deckland::CompensatedRangeFilter>(config_, latency_);
     pub_ = nh_.advertise<deckland::RelativeHeight>("relative_height", 10);
-    sub_ = nh_.subscribe("range", 50, &RangeFilterNode::onRange, this);
-    odom_sub_ = nh_.subscribe("odometry", 50, &RangeFilterNode::onOdometry, this);
+    sub_ = nh_.subscribe("range", 50, &RangeFilterNode::onRange, this, noDelay());
+    odom_sub_ = nh_.subscribe("odometry", 50, &RangeFilterNode::onOdometry, this, noDelay());
     timer_ = nh_.createTimer(ros::Duration(1.0 / publish_rate_hz_), &RangeFilterNode::onTimer, this);
     diagnostics_.setHardwareID("rangefinder");
     diagnostics_.add(range_freq_);

@@ -3,6 +3,7 @@
 /// \brief What every deckland node shares: strict parameters and a gate on message time stamps.
 
 #include <ros/node_handle.h>
+#include <ros/transport_hints.h>
 #include <ros/time.h>
 
 #include <cstdint>
@@ -58,5 +59,10 @@ class StampGate {
   ros::Time last_;
   std::uint64_t accepted_ = 0, too_old_ = 0, in_future_ = 0, out_of_order_ = 0;
 };
+
+/// Transport hints of the control loop's small, frequent messages (odometry, range, IMU, thrust,
+/// setpoints): TCP_NODELAY, so that Nagle's algorithm does not hold a message back behind the
+/// next (under load such delays made IMU samples older than touchdown.max_imu_age_s).
+inline ros::TransportHints noDelay() { return ros::TransportHints().tcpNoDelay(); }
 
 }  // namespace deckland_ros

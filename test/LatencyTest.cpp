@@ -376,6 +376,16 @@ TEST(StateSmoother, FollowsASlowBiasAndRestartsAfterAGap) {
   EXPECT_TRUE(std::isnan(out.position_w.x()));
   out = smoother.smooth(stateAt(11.04, Eigen::Vector3d(-1.0, 0.0, 0.0), Eigen::Vector3d::Zero()));
   EXPECT_NEAR(out.position_w.x(), -1.0, 1e-12);
+  // reset() (the estimator itself was reset, its position jumped): the next estimate is taken
+  // whole, not pulled towards over tau.
+  out = smoother.smooth(stateAt(11.06, Eigen::Vector3d(-1.0, 0.0, 0.0), Eigen::Vector3d::Zero()));
+  const VehicleState pulled =
+      deckland::StateSmoother(smoother).smooth(stateAt(11.08, Eigen::Vector3d(2.0, 0.0, 0.0),
+                                                       Eigen::Vector3d::Zero()));
+  EXPECT_LT(pulled.position_w.x(), 0.0);  // without the reset: pulled only a little towards 2 m
+  smoother.reset();
+  out = smoother.smooth(stateAt(11.08, Eigen::Vector3d(2.0, 0.0, 0.0), Eigen::Vector3d::Zero()));
+  EXPECT_DOUBLE_EQ(out.position_w.x(), 2.0);
 }
 
 TEST(StateSmoother, OffPassesTheEstimateThroughAndTheConfigIsChecked) {

@@ -95,6 +95,8 @@ class StateSmoother {
   /// stamp going backwards). A non-finite input is returned unchanged and does not enter the
   /// filter (StateHistory refuses it).
   VehicleState smooth(const VehicleState& estimate);
+  /// Forget the filter: the next estimate is taken whole. Call it when the estimator itself was
+  /// reset (an EKF reset, a change of origin: the position jumps within max_gap_s).
   void reset() { started_ = false; }
 
  private:

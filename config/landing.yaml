@@ -72,7 +72,9 @@ landing:                         # the state machine
   max_aborts: 3                  # aborts before giving up (hold at max_tracking_altitude_m for good); [1, 100]
   max_attempt_s: 45.0            # an attempt (compensation + landing, e.g. waiting for a level deck) longer than this aborts; s; (0, 600]
   landing_pad_timeout_s: 2.5     # in landing, the last pad observation counts this long (the camera is too close to see a tag in the last decimetres); s; [pad_timeout_s, 10]
-  compensation_pad_timeout_s: 0.5 # in compensation, the pad unseen this long holds the height over its last/predicted position before the abort (pad_timeout_s: the paper's immediate abort); s; [pad_timeout_s, landing_pad_timeout_s]
+  compensation_pad_timeout_s: 2.5 # in compensation, the pad unseen this long holds the height (reacquire_climb: climbs) over its last/predicted position before the abort (pad_timeout_s: the paper's immediate abort); s; [pad_timeout_s, landing_pad_timeout_s]
+  range_timeout_s: 1.5           # in compensation and landing, the range unusable this long is held (no descent, no cut; the height from the deck's predicted heave or the pad seen) before the abort (0: the paper's immediate abort); s; [0, 5]
+  reacquire_climb: true          # the pad unseen close to the deck: compensation climbs towards min_tracking_altitude_m, and landing not aligned for touchdown goes back to compensation (false: hold and wait blind); needs compensation_pad_timeout_s > pad_timeout_s
   control_period_max_s: 0.5      # a longer step is a gap: integrators reset, nothing integrated; s; (0, 5]
   touchdown_timing: immediate    # when the final descent starts: immediate (the paper's) or calm_window (a predicted quiet moment of the deck, section calm_window)
   touchdown_confirmation: auto   # what confirms the touchdown before the motor cut: range (the paper's: range height under cut_height_m), multi_sensor (range, accelerometer spike and thrust fall agree, section touchdown), or auto (multi_sensor once an accelerometer and a thrust sample have both been received, range before)

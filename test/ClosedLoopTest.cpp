@@ -127,3 +127,36 @@ TEST(ClosedLoopRoughSea, NeverLandsOnADeckTooTiltedAndGivesUp) {
   EXPECT_EQ(o.aborts, cfg.landing.max_aborts);
   EXPECT_GT(o.min_height_before_cut_m, 0.0);
 }
+
+// landing.range_timeout_s: a 1 s rangefinder dropout half a second into compensation. With the
+// paper's immediate abort (range_timeout_s 0) every run aborts for it; held on the deck's height
+// from vision and its heave model, no run does, every run lands safely and sooner, and none comes
+// closer to the deck during the dropout than a safe margin.
+TEST(ClosedLoopRangeDropout, IsHeldInCompensationInsteadOfAborting) {
+  Sea sea;
+  sea.range_dropout_after_compensation_s = 0.5;
+  sea.range_dropout_s = 1.0;
+  auto rangeAborts = [](const Outcome& o) {
+    int n = 0;
+    for (const auto& tr : o.log) {
+      if (tr.reason.find("range stale or invalid") != std::string::npos) ++n;
+    }
+    return n;
+  };
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    LandingConfig paper = deckland::loadLandingConfig(kConfig);
+    paper.landing.range_timeout_s = 0.0;
+    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea, Vector2d::Zero(), seed, paper);
+    print(a);
+    EXPECT_GE(rangeAborts(a), 1);
+    LandingConfig held = deckland::loadLandingConfig(kConfig);
+    held.landing.range_timeout_s = 1.5;
+    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea, Vector2d::Zero(), seed, held);
+    EXPECT_EQ(rangeAborts(b), 0);
+    expectSafeTouchdown(b, held);
+    ASSERT_LT(b.min_height_in_range_dropout_m, 1e8) << "the dropout did not happen";
+    EXPECT_GT(b.min_height_in_range_dropout_m, 0.15);
+    EXPECT_LT(b.time_s, a.time_s);  // the abort's climb and second approach cost time
+  }
+}

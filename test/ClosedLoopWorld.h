@@ -31,6 +31,10 @@ struct Sea {
   double tilt_amp_rad = 3.0 * M_PI / 180;
   double vessel_speed_mps = 0.0;  // along +x
   double vehicle_tau_s = 0.5;     // the vehicle's first-order position time constant
+  /// A rangefinder dropout (no echo at all) of range_dropout_s, starting this long after the
+  /// first entry into compensation; negative: none.
+  double range_dropout_after_compensation_s = -1.0;
+  double range_dropout_s = 1.0;
 };
 
 struct Deck {
@@ -61,6 +65,7 @@ struct Outcome {
   double touchdown_height_m = 1e9;
   double touchdown_tilt_rad = 1e9;
   double min_height_before_cut_m = 1e9;
+  double min_height_in_range_dropout_m = 1e9;  ///< during Sea's range dropout, m
   int aborts = 0;
   std::array<double, deckland::kLandingStateCount> time_in{};
   std::array<bool, deckland::kLandingStateCount> visited{};
@@ -97,6 +102,12 @@ inline Outcome fly(const std::string& mission_path, const Vector3d& start, const
   in.bMc.linear() << 0, -1, 0, -1, 0, 0, 0, 0, -1;
   Outcome o;
   bool cut = false;
+  double compensation_at = -1.0;  // first entry into compensation, s
+  auto inDropout = [&](double t) {
+    if (sea.range_dropout_after_compensation_s < 0 || compensation_at < 0) return false;
+    const double t0 = compensation_at + sea.range_dropout_after_compensation_s;
+    return t >= t0 && t < t0 + sea.range_dropout_s;
+  };
   for (double t = 0; t < limit_s && !cut; t += dt) {
     // Vehicle: first-order tracking of the position setpoint, on the ground until it lifts.
     v = (sp - p) / tau;
@@ -104,6 +115,7 @@ inline Outcome fly(const std::string& mission_path, const Vector3d& start, const
     const double h_true = p.z() - deck.z(t);
     const bool over_deck = (p.head<2>() - pad_xy(t)).norm() < 0.35;
     if (over_deck && t > 1) o.min_height_before_cut_m = std::min(o.min_height_before_cut_m, h_true);
+    if (inDropout(t)) o.min_height_in_range_dropout_m = std::min(o.min_height_in_range_dropout_m, h_true);
 
     // Camera: pad seen from up to ~4.5 m, within a cone of the field of view.
     if (t >= next_camera) {
@@ -149,7 +161,7 @@ inline Outcome fly(const std::string& mission_path, const Vector3d& start, const
         r = r <= 0 ? 0.0 : cfg.range_filter.max_range_m;
       const double draw = u01(rng);
       if (draw < 0.02) r += 0.5 + u01(rng);
-      if (draw > 0.98) r = 0.0;  // no echo
+      if (draw > 0.98 || inDropout(t)) r = 0.0;  // no echo
       filter.update(t, r);
     }
     // Vessel GPS for a vessel under way: 1 m noise at 2 Hz.
@@ -166,6 +178,9 @@ inline Outcome fly(const std::string& mission_path, const Vector3d& start, const
       in.vehicle.velocity_w = v;
       in.range = filter.estimate(t);
       const deckland::MissionOutput out = seq.step(in);
+      if (compensation_at < 0 && seq.landing().state() == deckland::LandingState::kCompensation) {
+        compensation_at = t;
+      }
       sp = out.setpoint.position_w;
       if (out.setpoint.motor_cut) {
         cut = true;

@@ -291,6 +291,10 @@ TEST(GuidanceParams, ShippedFileHoldsTheDefaults) {
   SAME(landing.abort_backoff_m);
   SAME(landing.max_aborts);
   SAME(landing.max_attempt_s);
+  SAME(landing.landing_pad_timeout_s);
+  SAME(landing.compensation_pad_timeout_s);
+  SAME(landing.range_timeout_s);
+  SAME(landing.reacquire_climb);
   SAME(landing.control_period_max_s);
   SAME(mission.vertical_speed_mps);
   SAME(mission.altitude_tolerance_m);

@@ -471,9 +471,11 @@ TEST(StateMachineTransitions, HoldingToCompensationAndBack) {
 }
 
 TEST(StateMachineTransitions, CompensationToAscendingWhenLost) {
-  // The paper's immediate abort: compensation_pad_timeout_s = pad_timeout_s, the default.
+  // The paper's immediate abort: compensation_pad_timeout_s = pad_timeout_s (and so no
+  // reacquire_climb).
   LandingConfig c;
-  ASSERT_DOUBLE_EQ(c.landing.compensation_pad_timeout_s, c.landing.pad_timeout_s);
+  c.landing.compensation_pad_timeout_s = c.landing.pad_timeout_s;
+  c.landing.reacquire_climb = false;
   Rig r(c);
   toCompensation(r);
   r.blind();
@@ -487,6 +489,7 @@ TEST(StateMachineTransitions, CompensationToAscendingWhenLost) {
 TEST(StateMachineTransitions, CompensationRidesOutAShortOcclusionHoldingItsHeight) {
   LandingConfig c;
   c.landing.compensation_pad_timeout_s = 2.0;
+  c.landing.reacquire_climb = false;  // holding the height (the climb: the test below)
   Rig r(c);
   const double grace = r.cfg.landing.compensation_pad_timeout_s;
   ASSERT_GT(grace, r.cfg.landing.pad_timeout_s);
@@ -564,6 +567,8 @@ TEST(StateMachineTransitions, CompensationDescendsWithEq5AndLands) {
   for (int k = 0; k < 100; ++k) r.step();
   EXPECT_EQ(r.state(), LandingState::kCompensation);
   EXPECT_GT(r.out.setpoint.velocity_ff_w.z(), 0.0);  // back up to 0.35 m
+  // ...from the vehicle's height: the lead the descent built below it is gone.
+  EXPECT_GE(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z());
   // Level again: landing.
   r.in.pad.deck_roll_rad = 0.0;
   r.step();
@@ -582,12 +587,190 @@ TEST(StateMachineTransitions, CompensationDescendsWithEq5AndLands) {
 }
 
 TEST(StateMachineTransitions, CompensationAbortsWhenRangeGoesStale) {
-  Rig r;
+  LandingConfig c;
+  c.landing.range_timeout_s = 0.0;  // the paper's immediate abort
+  Rig r(c);
   toCompensation(r);
   r.noRange();
   r.step();
   EXPECT_EQ(r.state(), LandingState::kHolding);
   EXPECT_EQ(r.last().reason, "abort 1: range stale or invalid in compensation");
+}
+
+// landing.range_timeout_s: a range lost in compensation holds on the deck's height from vision
+// (the pad seen, no heave model yet) without descending, resumes when the range returns, and
+// aborts when it stays lost longer; the same in landing, where nothing is cut meanwhile.
+TEST(StateMachineTransitions, RangeLossIsHeldOnThePadSeenWithinRangeTimeout) {
+  LandingConfig c;
+  c.landing.range_timeout_s = 1.0;
+  Rig r(c);
+  toCompensation(r);
+  r.follow = false;
+  r.range(0.8, 0.0);
+  for (int k = 0; k < 30; ++k) r.step();  // the rangefinder's offset to the pad learned
+  ASSERT_EQ(r.state(), LandingState::kCompensation);
+  r.noRange();
+  const double lost_at = r.t;
+  for (double s = 0; s < 0.9; s += kDt) {
+    r.step();
+    ASSERT_EQ(r.state(), LandingState::kCompensation) << "at " << s << " s without range";
+    if (s > 0.5) {  // after the command's rate limit: no descent, no lead below the vehicle
+      EXPECT_GE(r.out.setpoint.velocity_ff_w.z(), -1e-9) << "at " << s << " s";
+      EXPECT_GE(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z() - 1e-9);
+    }
+  }
+  EXPECT_EQ(r.sm->aborts(), 0);
+  r.range(0.8, 0.0);  // back: the descent resumes
+  for (int k = 0; k < 30; ++k) r.step();
+  EXPECT_EQ(r.state(), LandingState::kCompensation);
+  EXPECT_LT(r.out.setpoint.velocity_ff_w.z(), 0.0);
+  r.noRange();  // lost for longer than range_timeout_s: the abort
+  ASSERT_TRUE(r.runUntil([&] { return r.state() != LandingState::kCompensation; }, 2.0));
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_EQ(r.last().reason, "abort 1: range stale or invalid in compensation for over 1 s");
+  EXPECT_GT(r.t - lost_at, 1.0);
+  // In landing: lost, held there (no abort), and nothing is cut on the held height.
+  toLanding(r);
+  for (int k = 0; k < 30; ++k) r.step();
+  ASSERT_EQ(r.state(), LandingState::kLanding);
+  const int aborts = r.sm->aborts();
+  r.noRange();
+  for (double s = 0; s < 0.8; s += kDt) {
+    r.step();
+    ASSERT_FALSE(r.out.setpoint.motor_cut) << "at " << s << " s without range";
+    ASSERT_EQ(r.state(), LandingState::kLanding) << "at " << s << " s without range";
+  }
+  EXPECT_EQ(r.sm->aborts(), aborts);
+}
+
+TEST(StateMachineTransitions, RangeLossWithNeitherTheHeaveNorThePadAborts) {
+  LandingConfig c;
+  c.landing.range_timeout_s = 1.0;
+  c.landing.compensation_pad_timeout_s = 2.0;
+  Rig r(c);
+  toCompensation(r);
+  r.follow = false;
+  r.range(0.8, 0.0);
+  for (int k = 0; k < 30; ++k) r.step();
+  r.blind();
+  r.noRange();
+  ASSERT_TRUE(r.runUntil([&] { return r.state() != LandingState::kCompensation; }, 1.5));
+  // (to holding, and on to ascending in the same step: the pad is lost too)
+  const auto& log = r.sm->log();
+  ASSERT_GE(log.size(), 2u);
+  EXPECT_EQ(log[log.size() - 2].to, LandingState::kHolding);
+  EXPECT_EQ(log[log.size() - 2].reason,
+            "abort 1: range stale or invalid in compensation (not held: neither a heave model nor "
+            "the pad seen)");
+  // Within pad_timeout_s the pad still counts as seen: the hold lasted that long.
+  EXPECT_NEAR(r.t - r.in.pad.stamp_s, r.cfg.landing.pad_timeout_s, 2 * kDt);
+}
+
+// landing.reacquire_climb: blind in landing and not aligned for touchdown, back to compensation
+// (not an abort), which climbs while the pad is unseen and descends again once it has been seen
+// for pad_timeout_s; the attempt's clock runs on across the switch. Without it, landing waits blind until
+// landing_pad_timeout_s aborts.
+TEST(StateMachineTransitions, BlindAndNotAlignedInLandingClimbsToSeeThePadAgain) {
+  for (const bool climb : {false, true}) {
+    SCOPED_TRACE(climb ? "reacquire_climb" : "wait");
+    LandingConfig c;
+    c.landing.compensation_pad_timeout_s = 2.5;
+    c.landing.reacquire_climb = climb;
+    c.landing.max_attempt_s = 3.0;
+    Rig r(c);
+    toCompensation(r);
+    const double attempt_from = r.t;
+    r.follow = false;
+    r.range(0.3, 0.0);
+    r.step();
+    ASSERT_EQ(r.state(), LandingState::kLanding);
+    const Vector2d off(0.14, 0.0);  // aligned for landing (0.15), not for touchdown (0.12)
+    r.seeWithError(off);
+    for (int k = 0; k < 5; ++k) r.step();
+    r.blind();
+    const double blind_from = r.in.pad.stamp_s;
+    if (!climb) {
+      for (double s = 0; s < 1.0; s += kDt) {
+        r.step();
+        ASSERT_EQ(r.state(), LandingState::kLanding) << "at " << s << " s blind";
+      }
+      continue;
+    }
+    ASSERT_TRUE(r.runUntilState(LandingState::kCompensation, 1.0));
+    EXPECT_NEAR(r.t - blind_from, c.landing.pad_timeout_s, 2 * kDt);
+    EXPECT_EQ(r.last().reason.rfind("pad unseen and not aligned for touchdown (0.14 m)", 0), 0u);
+    EXPECT_EQ(r.sm->aborts(), 0);
+    for (int k = 0; k < 25; ++k) r.step();  // after the command's rate limit: climbing
+    ASSERT_EQ(r.state(), LandingState::kCompensation);
+    EXPECT_GT(r.out.setpoint.velocity_ff_w.z(), 0.05);
+    // Seen again (aligned, above landing_height_m): no descent for pad_timeout_s, then eq. (5).
+    r.range(0.6, 0.0);
+    r.seeWithError(Vector2d(0.02, 0.0));
+    for (double s = 0; s < c.landing.pad_timeout_s - 0.1; s += kDt) {
+      r.step();
+      ASSERT_EQ(r.state(), LandingState::kCompensation);
+      EXPECT_GE(r.out.setpoint.velocity_ff_w.z(), -1e-9) << "at " << s << " s seen again";
+    }
+    for (int k = 0; k < 30; ++k) r.step();
+    EXPECT_LT(r.out.setpoint.velocity_ff_w.z(), -0.05);
+    r.blind();
+    // The attempt began at the first entry into compensation: max_attempt_s from there.
+    ASSERT_TRUE(r.runUntil([&] { return r.state() != LandingState::kCompensation; }, 2.0));
+    EXPECT_EQ(r.sm->aborts(), 1);
+    EXPECT_EQ(r.sm->log()[r.sm->log().size() - 2].reason.rfind("abort 1: no landing within 3 s", 0), 0u);
+    EXPECT_NEAR(r.t - attempt_from, c.landing.max_attempt_s, 2 * kDt);
+  }
+}
+
+// An abort's back-off is flown even when the pad flickers right after it (holding -> ascending ->
+// holding close to the deck): no new attempt until the vehicle was back up at
+// min_tracking_altitude_m + abort_backoff_m and descended again.
+TEST(StateMachineTransitions, AbortBackoffSurvivesAFlickeringPad) {
+  Rig r;
+  toCompensation(r);
+  r.follow = false;
+  r.seeWithError(Vector2d(r.cfg.landing.align_exit_m + 0.05, 0.0));
+  r.step();
+  ASSERT_EQ(r.state(), LandingState::kHolding);
+  ASSERT_EQ(r.sm->aborts(), 1);
+  r.blind();
+  ASSERT_TRUE(r.runUntilState(LandingState::kAscending, 1.0));
+  r.see(r.in.vehicle.position_w.head<2>());  // seen again, aligned, still at the minimum
+  r.step();
+  ASSERT_EQ(r.state(), LandingState::kHolding);
+  for (int k = 0; k < 50; ++k) {
+    r.step();
+    ASSERT_EQ(r.state(), LandingState::kHolding) << "step " << k;
+  }
+  r.follow = true;  // now it climbs to the back-off altitude, descends, and tries again
+  ASSERT_TRUE(r.runUntilState(LandingState::kDescending, 10.0));
+  EXPECT_GT(r.altitude(), r.cfg.landing.min_tracking_altitude_m + r.cfg.landing.abort_backoff_m -
+                              r.cfg.landing.altitude_tolerance_m - 1e-6);
+  EXPECT_TRUE(r.runUntilState(LandingState::kCompensation, 10.0));
+}
+
+TEST(StateMachineParams, ReacquireClimbNeedsACompensationPadTimeout) {
+  try {
+    deckland::parseLandingConfig(
+        "landing:\n  reacquire_climb: true\n  compensation_pad_timeout_s: 0.5\n", "landing.yaml");
+    ADD_FAILURE() << "accepted with compensation_pad_timeout_s = pad_timeout_s";
+  } catch (const deckland::InputError& e) {
+    EXPECT_EQ(e.field(), "landing.reacquire_climb");
+  }
+  EXPECT_NO_THROW(deckland::parseLandingConfig(
+      "landing:\n  reacquire_climb: true\n  compensation_pad_timeout_s: 2.0\n", "landing.yaml"));
+}
+
+TEST(StateMachineParams, RangeTimeoutIsRefusedOutOfItsRange) {
+  LandingConfig c;
+  c.landing.range_timeout_s = -0.1;
+  EXPECT_THROW(c.validate(), deckland::InputError);
+  try {
+    deckland::parseLandingConfig("landing:\n  range_timeout_s: 6\n", "landing.yaml");
+    ADD_FAILURE() << "6 s accepted";
+  } catch (const deckland::InputError& e) {
+    EXPECT_EQ(e.field(), "landing.range_timeout_s");
+  }
 }
 
 // --- the motor cut and its conditions

@@ -27,6 +27,10 @@ bool searchPredicted(const PadMotionConfig& m) {
   return m.enabled && m.search == PadSearch::kPredicted;
 }
 
+// Pad observations paired with a usable range before the rangefinder's mounting offset to the pad
+// counts as learned (the heave then comes from the range, and a lost range can be held).
+constexpr int kMinOffsetPairs = 10;
+
 std::string fmt(double v) {
   std::ostringstream s;
   s.precision(3);
@@ -193,6 +197,9 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   plan_ = CalmWindowPlan{};
   heave_offset_m_ = 0.0;
   heave_offset_n_ = 0;
+  last_range_ok_s_ = -1e300;
+  last_blind_climb_s_ = -1e300;
+  backoff_pending_ = false;
   motion_.reset();
   ff_xy_w_.setZero();
   approx_stamp_s_ = stamp_s;
@@ -264,15 +271,25 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
       const StateMachineParams& p = config_.landing;
       hold_altitude_m_ =
           std::clamp(sit_.altitude_m, p.min_tracking_altitude_m, p.max_tracking_altitude_m);
+      if (backoff_pending_) {  // not back at the minimum before the back-off was flown
+        hold_altitude_m_ = std::max(hold_altitude_m_, std::min(p.min_tracking_altitude_m + p.abort_backoff_m,
+                                                               p.max_tracking_altitude_m));
+      }
       if (from == LandingState::kInitialization || from == LandingState::kInspection ||
           from == LandingState::kAscending) {
         tracking_fresh_ = true;
       }
       break;
     }
+    case LandingState::kDescending:
+      backoff_pending_ = false;
+      break;
     case LandingState::kCompensation:
-      attempt_since_s_ = sit_.now_s;
-      sit_.attempt_s = 0.0;
+      backoff_pending_ = false;
+      if (from != LandingState::kLanding) {  // back from landing (reacquire_climb): same attempt
+        attempt_since_s_ = sit_.now_s;
+        sit_.attempt_s = 0.0;
+      }
       vz_cmd_mps_ = vehicle_vz_mps_;  // v*_z starts from the vehicle's own vertical speed...
       sp_z_ = vehicle_z_m_;           // ...and the integrated setpoint from its height
       break;
@@ -290,6 +307,7 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
 
 void LandingStateMachine::abort(LandingState to, const std::string& reason) {
   ++aborts_;
+  backoff_pending_ = true;
   const StateMachineParams& p = config_.landing;
   if (aborts_ >= p.max_aborts) {
     gave_up_ = true;
@@ -354,6 +372,8 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
   s.rel_height_m = r.height_m;
   s.rel_height_at_reading_m = r.reading_height_m;
   s.rel_velocity_mps = r.velocity_mps;
+  if (s.range_ok) last_range_ok_s_ = in.stamp_s;
+  s.range_lost_s = std::max(0.0, in.stamp_s - last_range_ok_s_);
   s.time_in_state_s = in.stamp_s - state_since_s_;
   s.hold_altitude_m = hold_altitude_m_;
   s.attempt_s = in.stamp_s - attempt_since_s_;
@@ -371,7 +391,6 @@ void LandingStateMachine::feedPredictor(const GuidanceInput& in, bool new_pad) {
   // vehicle's height minus the relative height (eq. (2)), up to the rangefinder's mounting offset,
   // which is learned against the pad's height from vision. Elsewhere, or until the offset is
   // learned, the pad's height from vision feeds the heave.
-  constexpr int kMinOffsetPairs = 10;
   const bool over_pad = sit_.pad_recent && sit_.horizontal_error_m.norm() <= p.align_exit_m;
   const bool range_heave = sit_.range_ok && over_pad;
   const double z_range = in.vehicle.position_w.z() - sit_.rel_height_m;
@@ -385,6 +404,47 @@ void LandingStateMachine::feedPredictor(const GuidanceInput& in, bool new_pad) {
   } else if (new_pad) {
     predictor_.addHeave(pad.stamp_s, pad.position_w.z());
   }
+}
+
+bool LandingStateMachine::holdRange(const GuidanceInput& in, std::string* why_not) {
+  const StateMachineParams& p = config_.landing;
+  if (p.range_timeout_s <= 0.0) return false;
+  if (sit_.range_lost_s > p.range_timeout_s) {
+    *why_not = "for over " + fmt(p.range_timeout_s) + " s";
+    return false;
+  }
+  if (heave_offset_n_ < kMinOffsetPairs) {
+    *why_not = "(not held: the rangefinder's offset to the pad not yet learned)";
+    return false;
+  }
+  // The deck's height in the world (as the pad's height from vision): predicted by its heave
+  // model when that is confident. Otherwise the pad's last observation (recent: the state's own
+  // pad timeout) carried to now by the model's change since its capture; without a model, the pad
+  // seen now (within pad_timeout_s) as it was at its capture.
+  const DeckPrediction d = predictor_.predict(DeckAxis::kHeave, sit_.now_s);
+  const double horizon_s = sit_.now_s - predictor_.channel(DeckAxis::kHeave).lastStamp();
+  const bool model = d.valid && std::isfinite(d.value) && std::isfinite(d.rate);
+  const DeckPrediction at_pad = predictor_.predict(DeckAxis::kHeave, in.pad.stamp_s);
+  double deck_z = 0.0, deck_vz = 0.0;
+  if (model && predictor_.confident(DeckAxis::kHeave, std::max(horizon_s, 0.5))) {
+    deck_z = d.value;
+    deck_vz = d.rate;
+  } else if (model && sit_.pad_recent && at_pad.valid && std::isfinite(at_pad.value)) {
+    deck_z = in.pad.position_w.z() + (d.value - at_pad.value);
+    deck_vz = d.rate;
+  } else if (sit_.pad_seen) {
+    deck_z = in.pad.position_w.z();
+  } else {
+    *why_not = "(not held: neither a heave model nor the pad seen)";
+    return false;
+  }
+  // eq. (2) in reverse: the range would read the vehicle's height above that deck, plus the
+  // rangefinder's mounting offset learned against vision (feedPredictor).
+  sit_.rel_height_m = vehicle_z_m_ - (deck_z - heave_offset_m_);
+  sit_.rel_velocity_mps = vehicle_vz_mps_ - deck_vz;
+  sit_.rel_height_at_reading_m = std::numeric_limits<double>::quiet_NaN();
+  sit_.range_held = true;
+  return true;
 }
 
 bool LandingStateMachine::calmWindowAllowsDescent() {
@@ -621,7 +681,7 @@ void LandingStateMachine::runAscending(const GuidanceInput&) {
 }
 
 void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
-                                     bool final_approach) {
+                                     bool final_approach, double floor_m) {
   const StateMachineParams& p = config_.landing;
   const VerticalParams& vp = config_.vertical;
   // Calm window (not fallen back): the predicted deck vertical velocity fed forward, so that the
@@ -655,9 +715,9 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
     v = verticalVelocity(vp, sit_.rel_height_m, sit_.rel_velocity_mps).velocity_mps;  // eq. (5)
   } else {
     // Not allowed lower: eq. (5) with the desired relative velocity pulling back up to
-    // landing_height_m (or holding the relative height above it).
-    const double v_des =
-        vp.descent_gain_per_s * std::max(0.0, p.landing_height_m - sit_.rel_height_m);
+    // landing_height_m, or floor_m (or holding the relative height above it).
+    const double floor = floor_m >= 0.0 ? floor_m : p.landing_height_m;
+    const double v_des = vp.descent_gain_per_s * std::max(0.0, floor - sit_.rel_height_m);
     v = std::clamp(v_des + vp.kp_velocity * (v_des - sit_.rel_velocity_mps) + ff,
                    -vp.max_down_speed_mps, vp.max_up_speed_mps);
   }
@@ -665,6 +725,10 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
   const double dv = vp.max_accel_mps2 * dt_s_;
   v = std::clamp(v, vz_cmd_mps_ - dv, vz_cmd_mps_ + dv);
   vz_cmd_mps_ = v;
+  // Stopped (not allowed lower) with a command that no longer goes down: the setpoint that led
+  // the descent (up to max_lead_m below the vehicle) would keep the autopilot going down onto the
+  // deck; eq. (6) integrates on from the vehicle's height instead.
+  if (!may_descend && v >= 0.0) sp_z_ = std::max(sp_z_, in.vehicle.position_w.z());
   sp_z_ = verticalSetpoint(vp, sp_z_, in.vehicle.position_w.z(), v, dt_s_);  // eq. (6)
   has_ff_ = true;
   ff_w_ = Eigen::Vector3d(0.0, 0.0, v);
@@ -690,8 +754,10 @@ void LandingStateMachine::runCompensation(const GuidanceInput& in) {
     return abort(LandingState::kHolding, "misaligned in compensation: horizontal error " +
                                              fmt(sit_.horizontal_error_m.norm()) + " m");
   }
-  if (!tr::rangeUsable(sit_, p)) {
-    return abort(LandingState::kHolding, "range stale or invalid in compensation");
+  std::string why_not;
+  if (!tr::rangeUsable(sit_, p) && !holdRange(in, &why_not)) {
+    return abort(LandingState::kHolding, "range stale or invalid in compensation" +
+                                             (why_not.empty() ? "" : " " + why_not));
   }
   if (tr::attemptTimedOut(sit_, p)) {
     return abort(LandingState::kHolding,
@@ -702,8 +768,16 @@ void LandingStateMachine::runCompensation(const GuidanceInput& in) {
   }
   track(in);
   // Close to the deck but not allowed to land (deck tilted, not aligned): wait at landing_height_m.
-  // Blind: no lower than now.
-  compensate(in, !blind && sit_.rel_height_m > p.landing_height_m);
+  // Blind, or the range held (range_timeout_s): no lower than now; blind with reacquire_climb,
+  // back up towards the minimum tracking altitude, where the camera sees the pad again. After such
+  // a climb the descent resumes once the pad has been seen again for pad_timeout_s: eq. (5) with
+  // the climb's upward relative velocity would otherwise command a fast descent close to the deck
+  // (Kp (v_desc - v_rel)), into a hard contact.
+  if (blind && p.reacquire_climb) last_blind_climb_s_ = sit_.now_s;
+  const bool settled = sit_.now_s - last_blind_climb_s_ >= p.pad_timeout_s;
+  compensate(in,
+             !blind && settled && !sit_.range_held && sit_.rel_height_m > p.landing_height_m,
+             false, blind && p.reacquire_climb ? p.min_tracking_altitude_m : -1.0);
 }
 
 void LandingStateMachine::runLanding(const GuidanceInput& in) {
@@ -734,8 +808,16 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
     return abort(LandingState::kHolding, "misaligned in landing: horizontal error " +
                                              fmt(sit_.horizontal_error_m.norm()) + " m");
   }
-  if (!tr::rangeUsable(sit_, p)) {
-    return abort(LandingState::kHolding, "range stale or invalid in landing");
+  if (p.reacquire_climb && tr::padLost(sit_, p) &&
+      sit_.horizontal_error_m.norm() > p.touchdown_align_m) {
+    return switchTo(LandingState::kCompensation,
+                    "pad unseen and not aligned for touchdown (" +
+                        fmt(sit_.horizontal_error_m.norm()) + " m): climbing to see it again");
+  }
+  std::string why_not;
+  if (!tr::rangeUsable(sit_, p) && !holdRange(in, &why_not)) {
+    return abort(LandingState::kHolding, "range stale or invalid in landing" +
+                                             (why_not.empty() ? "" : " " + why_not));
   }
   if (tr::attemptTimedOut(sit_, p)) {
     return abort(LandingState::kHolding, "no landing within " + fmt(p.max_attempt_s) + " s");
@@ -746,7 +828,9 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
   // window it also waits for the planned moment; an interrupted final approach plans again.
   // Aligned for touchdown means within touchdown_align_m (Fault fixes, docs/guidance.md): lower
   // than landing_height_m with a larger error, a gust pushed the quad onto the deck's edge.
-  const bool may = tr::deckLevel(sit_, p) && sit_.horizontal_error_m.norm() <= p.touchdown_align_m;
+  // The range held (range_timeout_s): back up to landing_height_m, no descent until it is back.
+  const bool may = tr::deckLevel(sit_, p) &&
+                   sit_.horizontal_error_m.norm() <= p.touchdown_align_m && !sit_.range_held;
   if (!plan_.active) return compensate(in, may);
   if (!may && plan_.descending) {
     plan_.descending = false;

@@ -166,12 +166,26 @@ struct StateMachineParams {
   /// phase relies on the ultrasonic sensor. s, [pad_timeout_s, 10]
   double landing_pad_timeout_s = 2.5;
   /// In compensation, a pad observation this old still counts: the vehicle holds its height above
-  /// the deck over the pad's last (or, with pad_motion, predicted) position, and aborts only when
-  /// the pad stays unseen longer (an occlusion, a few dropped frames). pad_timeout_s: the paper's
-  /// immediate abort, the default: 2.0 s gained nothing on faults.yaml (its 2 s occlusion's abort
-  /// became one for the rangefinder dropout that follows it; docs/results.md, "faults.yaml and the
-  /// state estimate's white noise"). s, [pad_timeout_s, landing_pad_timeout_s]
-  double compensation_pad_timeout_s = 0.5;
+  /// the deck (reacquire_climb: climbs) over the pad's last (or, with pad_motion, predicted)
+  /// position, and aborts only when the pad stays unseen longer (an occlusion, a few dropped
+  /// frames, the camera too close to see a tag). pad_timeout_s: the paper's immediate abort.
+  /// With range_timeout_s and reacquire_climb the default since session 5 (faults.yaml,
+  /// docs/results.md). s, [pad_timeout_s, landing_pad_timeout_s]
+  double compensation_pad_timeout_s = 2.5;
+  /// In compensation and landing, the range unusable (stale or invalid) for up to this long,
+  /// counted from its last usable estimate, holds instead of the abort: no descent and no motor
+  /// cut, on a relative height from eq. (2) in reverse (vehicle height minus the deck's height:
+  /// the deck predictor's heave when confident, else the pad's last observation carried by the
+  /// heave model, else the pad seen now), pulled back up to landing_height_m. With none of them,
+  /// or after this long, the paper's abort. 0: the paper's immediate abort. s, [0, 5]
+  double range_timeout_s = 1.5;
+  /// The pad unseen close to the deck: climb to see it again instead of waiting blind. In
+  /// compensation (within compensation_pad_timeout_s) the vehicle climbs towards
+  /// min_tracking_altitude_m instead of holding its height; in landing, unseen (over pad_timeout_s)
+  /// and not aligned for touchdown (over touchdown_align_m, so it would not descend), it goes back
+  /// to compensation (not an abort; the attempt's max_attempt_s runs on) instead of waiting blind
+  /// until landing_pad_timeout_s aborts. false: hold and wait (the behaviour before).
+  bool reacquire_climb = true;
   double control_period_max_s = 0.5;  ///< larger steps reset the integrators, s, (0, 5]
   /// When the final descent starts: immediate (the paper's) or calm_window (CalmWindowParams).
   TouchdownTiming touchdown_timing = TouchdownTiming::kImmediate;

@@ -102,6 +102,11 @@ struct Situation {
   /// not given, the motor cut then reads rel_height_m alone
   double rel_height_at_reading_m = std::numeric_limits<double>::quiet_NaN();
   double rel_velocity_mps = 0.0;  ///< range filter velocity, m/s
+  /// Time since the range was last usable (range_ok), s; 0 while it is.
+  double range_lost_s = 0.0;
+  /// range_timeout_s: the relative height and velocity come from the deck's predicted heave or
+  /// the pad seen now, not from the range, this step (nothing descends or cuts on them).
+  bool range_held = false;
   double deck_roll_rad = 0.0;
   double deck_pitch_rad = 0.0;
   double time_in_state_s = 0.0;
@@ -247,10 +252,18 @@ class LandingStateMachine {
   void abort(LandingState to, const std::string& reason);
   void situate(const GuidanceInput& in);
   void track(const GuidanceInput& in);                         // horizontal law into sp_xy_
-  // eq. (5)-(6) into sp_z_; final_approach: the calm window's constant relative descent.
-  void compensate(const GuidanceInput& in, bool may_descend, bool final_approach = false);
+  // eq. (5)-(6) into sp_z_; final_approach: the calm window's constant relative descent. Not
+  // allowed to descend, it holds the relative height, pulled back up to floor_m (landing_height_m
+  // when negative).
+  void compensate(const GuidanceInput& in, bool may_descend, bool final_approach = false,
+                  double floor_m = -1.0);
   void feedPredictor(const GuidanceInput& in, bool new_pad);
   bool calmWindowAllowsDescent();
+  // landing.range_timeout_s: with the range unusable, the relative height and velocity from the
+  // deck's predicted heave, or from the pad seen now, into sit_ (range_held). False: no hold (too
+  // long, neither source, or the rangefinder's offset to the pad not learned) with the reason in
+  // why_not, and the caller aborts.
+  bool holdRange(const GuidanceInput& in, std::string* why_not);
   void rampZ(double target_z_w);
   // pad_motion: the track's prediction at stamp_s when enabled, valid and within max_track_std_m.
   std::optional<PadMotionPrediction> trackedPad(double stamp_s) const;
@@ -305,6 +318,12 @@ class LandingStateMachine {
   Eigen::Vector2d ff_xy_w_ = Eigen::Vector2d::Zero();  ///< horizontal feed-forward of this step, m/s
   double heave_offset_m_ = 0.0;  ///< pad height minus (vehicle z - range height), learned, m
   int heave_offset_n_ = 0;
+  double last_range_ok_s_ = -1e300;  ///< when the range was last usable, s
+  double last_blind_climb_s_ = -1e300;  ///< reacquire_climb: the last step of a blind climb, s
+  /// An abort's back-off (min_tracking_altitude_m + abort_backoff_m) still to be flown: kept by
+  /// holding however it is entered (an abort to ascending, or holding -> ascending -> holding
+  /// when the pad flickers), until descending or compensation is entered again.
+  bool backoff_pending_ = false;
 };
 
 }  // namespace deckland

@@ -37,6 +37,11 @@ std::string fmt(double v) {
   s << v;
   return s.str();
 }
+
+// The abort's reason for a range unusable in `phase` and not held (holdRange()'s why_not).
+std::string rangeLostReason(const char* phase, const std::string& why_not) {
+  return std::string("range stale or invalid in ") + phase + (why_not.empty() ? "" : " " + why_not);
+}
 }  // namespace
 
 const char* toString(LandingState state) {
@@ -756,8 +761,7 @@ void LandingStateMachine::runCompensation(const GuidanceInput& in) {
   }
   std::string why_not;
   if (!tr::rangeUsable(sit_, p) && !holdRange(in, &why_not)) {
-    return abort(LandingState::kHolding, "range stale or invalid in compensation" +
-                                             (why_not.empty() ? "" : " " + why_not));
+    return abort(LandingState::kHolding, rangeLostReason("compensation", why_not));
   }
   if (tr::attemptTimedOut(sit_, p)) {
     return abort(LandingState::kHolding,
@@ -816,8 +820,7 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
   }
   std::string why_not;
   if (!tr::rangeUsable(sit_, p) && !holdRange(in, &why_not)) {
-    return abort(LandingState::kHolding, "range stale or invalid in landing" +
-                                             (why_not.empty() ? "" : " " + why_not));
+    return abort(LandingState::kHolding, rangeLostReason("landing", why_not));
   }
   if (tr::attemptTimedOut(sit_, p)) {
     return abort(LandingState::kHolding, "no landing within " + fmt(p.max_attempt_s) + " s");

@@ -294,6 +294,7 @@ TEST(GuidanceParams, ShippedFileHoldsTheDefaults) {
   SAME(landing.landing_pad_timeout_s);
   SAME(landing.compensation_pad_timeout_s);
   SAME(landing.range_timeout_s);
+  SAME(landing.misalign_timeout_s);
   SAME(landing.reacquire_climb);
   SAME(landing.control_period_max_s);
   SAME(mission.vertical_speed_mps);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <string>
 
 #include "deckland_sim/library_pilot.h"
@@ -23,7 +24,54 @@ Outcome fly(const Scenario& sc) {
   return runLanding(sc, libraryPilotFactory(kConfig + "/landing.yaml", kConfig + "/perception.yaml"),
                     ro);
 }
+
+// config/landing.yaml with one line replaced (key: value), written to the test's temp folder.
+std::string landingWith(const std::string& key, const std::string& value) {
+  std::ifstream in(kConfig + "/landing.yaml");
+  const std::string out = ::testing::TempDir() + "/landing_" + key + ".yaml";
+  std::ofstream o(out);
+  int replaced = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("  " + key + ":", 0) == 0) {
+      line = "  " + key + ": " + value;
+      ++replaced;
+    }
+    o << line << "\n";
+  }
+  EXPECT_EQ(replaced, 1) << key << " in " << kConfig << "/landing.yaml";
+  return out;
+}
+
+int countContaining(const std::vector<std::string>& transitions, const std::string& what) {
+  int n = 0;
+  for (const std::string& t : transitions) n += t.find(what) != std::string::npos;
+  return n;
+}
 }  // namespace
+
+TEST(SimRunFaultFixes, GustsOverTheAlignmentLimitAreRiddenOutInsteadOfAborted) {
+  // landing.misalign_timeout_s: 3 m/s gusts push the quad over align_exit_m (0.30 m) in
+  // compensation. Seed 6 with the paper's immediate abort: three "misaligned in compensation"
+  // and similar aborts, gave up at the safe altitude. Ridden out for up to 3 s: fewer aborts,
+  // none of them an immediate misalignment, and still nothing unsafe.
+  Scenario sc = paper();
+  sc.time_limit_s = 120;
+  sc.faults.gust_mps = 3.0;
+  sc.seed = 6;
+  RunOptions ro;
+  ro.plots = false;
+  const Outcome paper_abort = runLanding(
+      sc, libraryPilotFactory(landingWith("misalign_timeout_s", "0.0"), kConfig + "/perception.yaml"), ro);
+  const Outcome ridden = runLanding(
+      sc, libraryPilotFactory(landingWith("misalign_timeout_s", "3.0"), kConfig + "/perception.yaml"), ro);
+  EXPECT_FALSE(paper_abort.unsafe) << paper_abort.end_reason;
+  EXPECT_FALSE(ridden.unsafe) << ridden.end_reason;
+  EXPECT_GE(countContaining(paper_abort.transitions, "misaligned in compensation: "), 1);
+  EXPECT_EQ(countContaining(ridden.transitions, "misaligned in compensation: "), 0);
+  EXPECT_LT(ridden.aborts, paper_abort.aborts);
+  EXPECT_TRUE(ridden.landed || (ridden.final_state == "holding" && ridden.final_height_above_deck_m >= 1.0))
+      << ridden.end_reason << " in " << ridden.final_state;
+}
 
 TEST(SimRunFaultFixes, GustsSeed8NoLongerTouchesTheDeckOffThePad) {
   // Was: touched the deck 0.28 m from the centre, descending in landing though misaligned.

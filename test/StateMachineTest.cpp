@@ -440,7 +440,9 @@ TEST(StateMachineTransitions, AscendingToInspectionAfterTimeout) {
 }
 
 TEST(StateMachineTransitions, HoldingToCompensationAndBack) {
-  Rig r;
+  LandingConfig c;
+  c.landing.misalign_timeout_s = 0.0;  // the paper's immediate abort (MisalignmentWithinItsTimeout...)
+  Rig r(c);
   toHolding(r, r.cfg.landing.min_tracking_altitude_m);
   r.seeWithError(Vector2d(0.02, 0.0));
   // Aligned at the minimum altitude but no range: holding.
@@ -726,7 +728,9 @@ TEST(StateMachineTransitions, BlindAndNotAlignedInLandingClimbsToSeeThePadAgain)
 // holding close to the deck): no new attempt until the vehicle was back up at
 // min_tracking_altitude_m + abort_backoff_m and descended again.
 TEST(StateMachineTransitions, AbortBackoffSurvivesAFlickeringPad) {
-  Rig r;
+  LandingConfig c;
+  c.landing.misalign_timeout_s = 0.0;  // the paper's immediate abort (MisalignmentWithinItsTimeout...)
+  Rig r(c);
   toCompensation(r);
   r.follow = false;
   r.seeWithError(Vector2d(r.cfg.landing.align_exit_m + 0.05, 0.0));
@@ -759,6 +763,18 @@ TEST(StateMachineParams, ReacquireClimbNeedsACompensationPadTimeout) {
   }
   EXPECT_NO_THROW(deckland::parseLandingConfig(
       "landing:\n  reacquire_climb: true\n  compensation_pad_timeout_s: 2.0\n", "landing.yaml"));
+}
+
+TEST(StateMachineParams, MisalignTimeoutIsRefusedOutOfItsRange) {
+  LandingConfig c;
+  c.landing.misalign_timeout_s = -1.0;
+  EXPECT_THROW(c.validate(), deckland::InputError);
+  try {
+    deckland::parseLandingConfig("landing:\n  misalign_timeout_s: 31\n", "landing.yaml");
+    ADD_FAILURE() << "31 s accepted";
+  } catch (const deckland::InputError& e) {
+    EXPECT_EQ(e.field(), "landing.misalign_timeout_s");
+  }
 }
 
 TEST(StateMachineParams, RangeTimeoutIsRefusedOutOfItsRange) {
@@ -856,7 +872,9 @@ TEST(StateMachineLanding, WaitsForALevelDeckAboveTheCutHeight) {
 }
 
 TEST(StateMachineLanding, MisalignedAboveTheCutHeightAborts) {
-  Rig r;
+  LandingConfig c;
+  c.landing.misalign_timeout_s = 0.0;  // the paper's immediate abort (MisalignmentWithinItsTimeout...)
+  Rig r(c);
   toLanding(r);
   r.range(0.2, -0.1);
   r.seeWithError(Vector2d(0.0, r.cfg.landing.align_exit_m + 0.05));
@@ -864,6 +882,72 @@ TEST(StateMachineLanding, MisalignedAboveTheCutHeightAborts) {
   EXPECT_EQ(r.state(), LandingState::kHolding);
   EXPECT_EQ(r.last().reason.rfind("abort 1: misaligned in landing", 0), 0u);
   EXPECT_FALSE(r.out.setpoint.motor_cut);
+}
+
+// landing.misalign_timeout_s: a gust pushing the quad over align_exit_m is ridden out, not aborted.
+TEST(StateMachineLanding, MisalignmentWithinItsTimeoutStopsTheDescentInsteadOfAborting) {
+  LandingConfig c;
+  c.landing.misalign_timeout_s = 2.0;
+  Rig r(c);
+  toCompensation(r);
+  r.follow = false;  // the gust holds the quad off: the error stays
+  const Vector2d off(r.cfg.landing.align_exit_m + 0.1, 0.0);
+  r.seeWithError(off);
+  for (int k = 0; k < 50; ++k) {  // 1 s
+    r.seeWithError(off);
+    r.step();
+    ASSERT_EQ(r.state(), LandingState::kCompensation) << r.last().reason;
+    EXPECT_GE(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z() - 1e-9);  // no descent
+  }
+  EXPECT_EQ(r.sm->aborts(), 0);
+  // Back between align_enter_m and align_exit_m: still no descent (hysteresis)...
+  for (int k = 0; k < 10; ++k) {
+    r.seeWithError(Vector2d(0.5 * (r.cfg.landing.align_enter_m + r.cfg.landing.align_exit_m), 0));
+    r.step();
+    EXPECT_GE(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z() - 1e-9);
+  }
+  // ...within align_enter_m: the descent resumes.
+  for (int k = 0; k < 20; ++k) {
+    r.seeWithError(Vector2d(0.02, 0.0));
+    r.step();
+  }
+  EXPECT_LT(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z() - 0.01);
+  EXPECT_EQ(r.state(), LandingState::kCompensation);
+  // Over align_exit_m for 1.5 s, back under it (not aligned) for a step, over again for 1.5 s:
+  // no abort, the clock counts a continuous excursion; no descent once the commanded descent
+  // has been stopped (at max_accel_mps2, then the setpoint back at the vehicle).
+  const Vector2d mid(0.5 * (r.cfg.landing.align_enter_m + r.cfg.landing.align_exit_m), 0.0);
+  for (int k = 0; k < 151; ++k) {
+    r.seeWithError(k == 75 ? mid : off);
+    r.step();
+    ASSERT_EQ(r.state(), LandingState::kCompensation) << r.last().reason;
+    if (k >= 25) EXPECT_GE(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z() - 1e-9);
+  }
+  r.seeWithError(mid);
+  r.step();
+  // Over align_exit_m for longer than the timeout: the paper's abort, saying so.
+  const double t0 = r.t;
+  ASSERT_TRUE(r.runUntil([&] {
+    r.seeWithError(off);
+    return r.state() != LandingState::kCompensation;
+  }, 3.0));
+  EXPECT_NEAR(r.t - t0, 2.0, 0.1);
+  EXPECT_EQ(r.state(), LandingState::kHolding);
+  EXPECT_EQ(r.last().reason.rfind("abort 1: misaligned in compensation for over 2 s", 0), 0u)
+      << r.last().reason;
+  // In landing: back to compensation, not an abort; the descent waits there.
+  Rig l(c);
+  toLanding(l);
+  l.range(0.3, 0.0);
+  l.seeWithError(Vector2d(0.0, l.cfg.landing.align_exit_m + 0.05));
+  l.step();
+  EXPECT_EQ(l.state(), LandingState::kCompensation);
+  EXPECT_EQ(l.sm->aborts(), 0);
+  EXPECT_NE(l.last().reason.find("back to compensation"), std::string::npos) << l.last().reason;
+  l.step();
+  EXPECT_EQ(l.state(), LandingState::kCompensation);
+  EXPECT_GE(l.out.setpoint.position_w.z(), l.in.vehicle.position_w.z() - 1e-9);
+  EXPECT_FALSE(l.out.setpoint.motor_cut);
 }
 
 TEST(StateMachineTransitions, CompensationTimesOut) {
@@ -1065,6 +1149,7 @@ TEST(StateMachinePbvs, TracksWithTheCameraEstimateAndHoldsWithoutIt) {
 TEST(StateMachineAborts, GivesUpAfterMaxAborts) {
   LandingConfig c;
   c.landing.max_aborts = 3;
+  c.landing.misalign_timeout_s = 0.0;  // each misalignment an abort at once
   Rig r(c);
   toCompensation(r);
   for (int attempt = 1; attempt <= 3; ++attempt) {
@@ -1299,6 +1384,52 @@ TEST(StateMachineTouchdown, ContactWithoutTheRangeAgreeingIsVetoed) {
   EXPECT_EQ(r.state(), LandingState::kHolding);
   EXPECT_NE(r.last().reason.find("range says 0.3 m"), std::string::npos) << r.last().reason;
   EXPECT_NE(r.last().reason.find("accelerometer spike"), std::string::npos) << r.last().reason;
+}
+
+TEST(StateMachineTouchdown, ASpikeFromBeforeALiftOffNeitherVetoesNorConfirms) {
+  // The feet bump the deck (a spike; the cut not taken), the quad climbs off it: the range sees
+  // the lift-off. Stopping the climb lowers the thrust while the old spike is still held
+  // (spike_hold_s): that must not veto the descent that follows (faults.yaml seed 5)...
+  Rig r(multiSensor());
+  toLanding(r);
+  r.in.touchdown = airEvidence();
+  r.range(0.2, -0.1);  // at most range_agree_m: low
+  r.step();
+  r.in.touchdown.spike = true;  // the bump, thrust still at hover: no contact
+  r.in.touchdown.peak_spike_mps2 = 17.0;
+  r.in.touchdown.last_spike_s = r.t + kDt;
+  r.step();
+  ASSERT_EQ(r.state(), LandingState::kLanding);
+  r.range(0.4, 0.3);  // lifted off
+  r.in.touchdown.thrust_low = true;
+  r.in.touchdown.thrust_ratio = 0.8;
+  for (int k = 0; k < 10; ++k) {
+    r.step();
+    ASSERT_EQ(r.state(), LandingState::kLanding) << r.last().reason;
+  }
+  EXPECT_EQ(r.sm->aborts(), 0);
+  // ...nor confirm a touchdown: below the cut height, only a new spike cuts.
+  r.range(0.06, -0.15);
+  r.step();
+  EXPECT_FALSE(r.out.setpoint.motor_cut);
+  EXPECT_EQ(r.state(), LandingState::kLanding);
+  r.in.touchdown.last_spike_s = r.t + kDt;
+  r.step();
+  EXPECT_TRUE(r.out.setpoint.motor_cut);
+  EXPECT_NE(r.out.reason.find("contact confirmed"), std::string::npos) << r.out.reason;
+  // A spike after the lift-off with the range high still disagrees: the veto.
+  Rig v(multiSensor());
+  toLanding(v);
+  v.in.touchdown = airEvidence();
+  v.range(0.2, -0.1);
+  v.step();
+  v.range(0.4, 0.3);
+  v.step();
+  v.in.touchdown = deckEvidence();
+  v.in.touchdown.last_spike_s = v.t + kDt;
+  v.step();
+  EXPECT_EQ(v.state(), LandingState::kHolding);
+  EXPECT_NE(v.last().reason.find("touchdown vetoed"), std::string::npos) << v.last().reason;
 }
 
 TEST(StateMachineTouchdown, MultiSensorStillNeedsEveryLandingCondition) {

@@ -42,6 +42,7 @@ TEST(TouchdownDetector, SpikeAndThrustDropIsContact) {
   TouchdownEvidence e = d.evidence(2.0);
   EXPECT_TRUE(e.available());
   EXPECT_FALSE(e.spike);
+  EXPECT_TRUE(std::isnan(e.last_spike_s));
   EXPECT_FALSE(e.thrust_low);
   EXPECT_FALSE(e.contact());
   EXPECT_NEAR(e.thrust_ratio, 1.0, 1e-9);
@@ -52,6 +53,7 @@ TEST(TouchdownDetector, SpikeAndThrustDropIsContact) {
   e = d.evidence(3.0);
   EXPECT_TRUE(e.spike);
   EXPECT_GT(e.peak_spike_mps2, 25.0);
+  EXPECT_NEAR(e.last_spike_s, 2.05, kImuDt);  // when: the state machine ignores it after a lift-off
   EXPECT_TRUE(e.thrust_low);
   EXPECT_NEAR(e.thrust_ratio, 0.6, 1e-9);
   EXPECT_TRUE(e.contact());

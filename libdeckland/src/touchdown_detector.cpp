@@ -113,7 +113,10 @@ TouchdownEvidence TouchdownDetector::evidence(double now_s) const {
   for (const Sample& s : imu_) {
     if (s.stamp_s > now_s) break;
     newest_imu = s.stamp_s;
-    if (s.stamp_s >= now_s - config_.spike_hold_s) e.peak_spike_mps2 = std::max(e.peak_spike_mps2, s.value);
+    if (s.stamp_s >= now_s - config_.spike_hold_s) {
+      e.peak_spike_mps2 = std::max(e.peak_spike_mps2, s.value);
+      if (s.value > config_.spike_mps2) e.last_spike_s = s.stamp_s;
+    }
   }
   double sum = 0.0;
   int n = 0;

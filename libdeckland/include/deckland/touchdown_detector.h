@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 
 #include <deque>
+#include <limits>
 #include <string>
 
 namespace deckland {
@@ -57,6 +58,10 @@ struct TouchdownEvidence {
   bool spike = false;      ///< imu_ok and a spike within spike_hold_s
   bool thrust_low = false; ///< thrust_ok and the mean ratio below contact_thrust_ratio
   double peak_spike_mps2 = 0.0;  ///< largest | |f| - g | within spike_hold_s, m/s^2
+  /// Stamp of the newest sample above spike_mps2 within spike_hold_s, s; NaN when there is none
+  /// (or the evidence was built without it). The state machine ignores a spike older than a
+  /// lift-off the range has seen since: it belongs to the contact that ended.
+  double last_spike_s = std::numeric_limits<double>::quiet_NaN();
   double thrust_ratio = 1.0;     ///< mean thrust / hover over thrust_window_s
   /// An accelerometer and a thrust sample have both been accepted at least once (the sources are
   /// wired in); what landing.touchdown_confirmation: auto decides on.

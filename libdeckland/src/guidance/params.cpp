@@ -147,6 +147,7 @@ void StateMachineParams::validate() const {
             compensation_pad_timeout_s <= landing_pad_timeout_s,
         s, "compensation_pad_timeout_s", "a value in [pad_timeout_s, landing_pad_timeout_s] s");
   check(in(range_timeout_s, 0, 5), s, "range_timeout_s", "a value in [0, 5] s");
+  check(in(misalign_timeout_s, 0, 30), s, "misalign_timeout_s", "a value in [0, 30] s");
   check(!reacquire_climb || compensation_pad_timeout_s > pad_timeout_s, s, "reacquire_climb",
         "false unless compensation_pad_timeout_s is above pad_timeout_s (the climb to see the pad "
         "again would abort at once)");
@@ -311,6 +312,7 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "landing_pad_timeout_s", s.landing_pad_timeout_s, "seconds");
     num(r, "compensation_pad_timeout_s", s.compensation_pad_timeout_s, "seconds");
     num(r, "range_timeout_s", s.range_timeout_s, "seconds");
+    num(r, "misalign_timeout_s", s.misalign_timeout_s, "seconds");
     s.reacquire_climb = r.boolean("reacquire_climb", s.reacquire_climb, "true or false");
     num(r, "control_period_max_s", s.control_period_max_s, "seconds");
     const std::string timing =

@@ -204,6 +204,9 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   heave_offset_n_ = 0;
   last_range_ok_s_ = -1e300;
   last_blind_climb_s_ = -1e300;
+  lift_off_s_ = -1e300;
+  range_low_ = false;
+  misaligned_ = over_exit_ = false;
   backoff_pending_ = false;
   motion_.reset();
   ff_xy_w_.setZero();
@@ -294,6 +297,7 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
       if (from != LandingState::kLanding) {  // back from landing (reacquire_climb): same attempt
         attempt_since_s_ = sit_.now_s;
         sit_.attempt_s = 0.0;
+        misaligned_ = over_exit_ = false;
       }
       vz_cmd_mps_ = vehicle_vz_mps_;  // v*_z starts from the vehicle's own vertical speed...
       sp_z_ = vehicle_z_m_;           // ...and the integrated setpoint from its height
@@ -379,6 +383,11 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
   s.rel_velocity_mps = r.velocity_mps;
   if (s.range_ok) last_range_ok_s_ = in.stamp_s;
   s.range_lost_s = std::max(0.0, in.stamp_s - last_range_ok_s_);
+  if (s.range_ok) {
+    const bool low = s.rel_height_m <= config_.touchdown.range_agree_m;
+    if (range_low_ && !low) lift_off_s_ = in.stamp_s;
+    range_low_ = low;
+  }
   s.time_in_state_s = in.stamp_s - state_since_s_;
   s.hold_altitude_m = hold_altitude_m_;
   s.attempt_s = in.stamp_s - attempt_since_s_;
@@ -751,13 +760,30 @@ void LandingStateMachine::runCompensation(const GuidanceInput& in) {
                      ? "pad lost in compensation for over " + fmt(p.compensation_pad_timeout_s) + " s"
                      : std::string("pad lost in compensation"));
   }
-  if (blind && sit_.horizontal_error_m.norm() > p.align_exit_m) {
-    return abort(LandingState::kAscending, "pad lost in compensation, predicted " +
-                                               fmt(sit_.horizontal_error_m.norm()) + " m off");
-  }
-  if (tr::misaligned(sit_, p)) {
-    return abort(LandingState::kHolding, "misaligned in compensation: horizontal error " +
-                                             fmt(sit_.horizontal_error_m.norm()) + " m");
+  // Over align_exit_m (blind: the pad's last or predicted position): the paper's abort, or with
+  // misalign_timeout_s (a gust's excursion) no descent until the error is back within
+  // align_enter_m, and the abort only once it has stayed over align_exit_m that long. Blind, the pad is looked for
+  // upward (reacquire_climb), seen, the height above the deck is held (below).
+  const double err_m = sit_.horizontal_error_m.norm();
+  if (err_m > p.align_exit_m) {
+    if (!over_exit_) {
+      over_exit_ = true;
+      misaligned_since_s_ = sit_.now_s;
+    }
+    misaligned_ = true;
+    if (sit_.now_s - misaligned_since_s_ >= p.misalign_timeout_s) {
+      const std::string lasted =
+          p.misalign_timeout_s > 0.0 ? " for over " + fmt(p.misalign_timeout_s) + " s" : "";
+      if (blind) {
+        return abort(LandingState::kAscending,
+                     "pad lost in compensation, predicted " + fmt(err_m) + " m off" + lasted);
+      }
+      return abort(LandingState::kHolding,
+                   "misaligned in compensation" + lasted + ": horizontal error " + fmt(err_m) + " m");
+    }
+  } else {
+    over_exit_ = false;
+    if (misaligned_ && tr::aligned(sit_, p)) misaligned_ = false;
   }
   std::string why_not;
   if (!tr::rangeUsable(sit_, p) && !holdRange(in, &why_not)) {
@@ -780,7 +806,8 @@ void LandingStateMachine::runCompensation(const GuidanceInput& in) {
   if (blind && p.reacquire_climb) last_blind_climb_s_ = sit_.now_s;
   const bool settled = sit_.now_s - last_blind_climb_s_ >= p.pad_timeout_s;
   compensate(in,
-             !blind && settled && !sit_.range_held && sit_.rel_height_m > p.landing_height_m,
+             !blind && settled && !misaligned_ && !sit_.range_held &&
+                 sit_.rel_height_m > p.landing_height_m,
              false, blind && p.reacquire_climb ? p.min_tracking_altitude_m : -1.0);
 }
 
@@ -809,6 +836,13 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
                                                fmt(p.landing_pad_timeout_s) + " s");
   }
   if (sit_.horizontal_error_m.norm() > p.align_exit_m) {
+    if (p.misalign_timeout_s > 0.0) {  // not an abort: compensation holds until realigned
+      misaligned_ = over_exit_ = true;
+      misaligned_since_s_ = sit_.now_s;
+      return switchTo(LandingState::kCompensation,
+                      "misaligned in landing (" + fmt(sit_.horizontal_error_m.norm()) +
+                          " m): back to compensation until aligned again");
+    }
     return abort(LandingState::kHolding, "misaligned in landing: horizontal error " +
                                              fmt(sit_.horizontal_error_m.norm()) + " m");
   }
@@ -847,11 +881,15 @@ bool LandingStateMachine::confirmTouchdown(const GuidanceInput& in,
                                            const transitions::TouchdownCheck& check) {
   const StateMachineParams& p = config_.landing;
   const TouchdownDetectorConfig& c = config_.touchdown;
-  const TouchdownVerdict verdict =
-      touchdownVerdict(in.touchdown, tr::rangeUsable(sit_, p), sit_.rel_height_m, c);
+  // A spike from before the range's last lift-off is the contact that ended (the quad sat on the
+  // deck, was refused the cut and climbed back): it says nothing about this contact, and with
+  // the thrust low as the climb is stopped it would veto a good descent (Fault fixes).
+  TouchdownEvidence ev = in.touchdown;
+  if (ev.spike && std::isfinite(ev.last_spike_s) && ev.last_spike_s <= lift_off_s_) ev.spike = false;
+  const TouchdownVerdict verdict = touchdownVerdict(ev, tr::rangeUsable(sit_, p), sit_.rel_height_m, c);
   if (verdict == TouchdownVerdict::kDisagreement) {
     confirm_waiting_ = false;
-    abort(LandingState::kHolding, "touchdown vetoed: " + in.touchdown.describe() +
+    abort(LandingState::kHolding, "touchdown vetoed: " + ev.describe() +
                                       " but the range says " + fmt(sit_.rel_height_m) + " m");
     return true;
   }
@@ -877,7 +915,7 @@ bool LandingStateMachine::confirmTouchdown(const GuidanceInput& in,
     reason_ = "motor cut: relative height " + fmt(sit_.rel_height_m) + " m, error " +
               fmt(sit_.horizontal_error_m.norm()) + " m, relative speed " +
               fmt(sit_.rel_velocity_mps) + " m/s, pad seen " + fmt(sit_.pad_age_s) +
-              " s before, contact confirmed: " + in.touchdown.describe();
+              " s before, contact confirmed: " + ev.describe();
     log_.push_back({sit_.now_s, state_, state_, reason_});
     return true;
   }
@@ -889,7 +927,7 @@ bool LandingStateMachine::confirmTouchdown(const GuidanceInput& in,
     confirm_waiting_ = false;
     abort(LandingState::kHolding, "touchdown vetoed: the range says " + fmt(sit_.rel_height_m) +
                                       " m but no contact within " + fmt(c.confirm_timeout_s) +
-                                      " s: " + in.touchdown.describe());
+                                      " s: " + ev.describe());
     return true;
   }
   // Waiting for the contact: the final descent goes on gently (eq. (5)-(6) at its slowest rate

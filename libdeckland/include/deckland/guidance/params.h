@@ -186,6 +186,13 @@ struct StateMachineParams {
   /// to compensation (not an abort; the attempt's max_attempt_s runs on) instead of waiting blind
   /// until landing_pad_timeout_s aborts. false: hold and wait (the behaviour before).
   bool reacquire_climb = true;
+  /// In compensation and landing, a horizontal error over align_exit_m (a gust) for up to this
+  /// long without a break does not abort: the descent stops (landing goes
+  /// back to compensation, not an abort; max_attempt_s runs on) and the vehicle holds its height
+  /// above the deck until the error is back within align_enter_m. Longer: the paper's abort.
+  /// Touchdown still needs touchdown_align_m. 0: the paper's immediate abort. The default since
+  /// session 6 (3 m/s gusts, docs/results.md). s, [0, 30]
+  double misalign_timeout_s = 3.0;
   double control_period_max_s = 0.5;  ///< larger steps reset the integrators, s, (0, 5]
   /// When the final descent starts: immediate (the paper's) or calm_window (CalmWindowParams).
   TouchdownTiming touchdown_timing = TouchdownTiming::kImmediate;

@@ -320,6 +320,15 @@ class LandingStateMachine {
   int heave_offset_n_ = 0;
   double last_range_ok_s_ = -1e300;  ///< when the range was last usable, s
   double last_blind_climb_s_ = -1e300;  ///< reacquire_climb: the last step of a blind climb, s
+  /// The range's last lift-off: usable, from at most touchdown.range_agree_m to above it, s.
+  /// An accelerometer spike before it is the old contact's (confirmTouchdown ignores it).
+  double lift_off_s_ = -1e300;
+  bool range_low_ = false;  ///< the range was last usable at most touchdown.range_agree_m
+  /// misalign_timeout_s: the horizontal error went over align_exit_m in this attempt's
+  /// compensation or landing and has not come back within align_enter_m (no descent)...
+  bool misaligned_ = false;
+  bool over_exit_ = false;           ///< ...it is over align_exit_m now, since misaligned_since_s_
+  double misaligned_since_s_ = 0.0;  ///< s
   /// An abort's back-off (min_tracking_altitude_m + abort_backoff_m) still to be flown: kept by
   /// holding however it is entered (an abort to ascending, or holding -> ascending -> holding
   /// when the pad flickers), until descending or compensation is entered again.

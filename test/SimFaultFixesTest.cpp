@@ -18,6 +18,11 @@ const std::string kConfig = std::string(DECKLAND_SOURCE_DIR) + "/config";
 
 Scenario paper() { return loadScenario(kConfig + "/scenarios/paper.yaml", kConfig); }
 
+// Long enough for a run that does not land to end in its safe state: up to max_aborts attempts of
+// up to max_attempt_s (45 s) each, with misalign_timeout_s waiting in compensation while gusts
+// push the quad off, then giving up; at 120 s such a run may still be in an attempt.
+constexpr double kEndStateTimeLimit_s = 300;
+
 Outcome fly(const Scenario& sc) {
   RunOptions ro;  // no output folder: writes nothing
   ro.plots = false;
@@ -76,13 +81,13 @@ TEST(SimRunFaultFixes, GustsOverTheAlignmentLimitAreRiddenOutInsteadOfAborted) {
 TEST(SimRunFaultFixes, GustsSeed8NoLongerTouchesTheDeckOffThePad) {
   // Was: touched the deck 0.28 m from the centre, descending in landing though misaligned.
   Scenario sc = paper();
-  sc.time_limit_s = 120;
+  sc.time_limit_s = kEndStateTimeLimit_s;
   sc.faults.gust_mps = 3.0;
   sc.seed = 8;
   const Outcome o = fly(sc);
   EXPECT_FALSE(o.unsafe) << o.end_reason;
-  // Landed, or ended in the documented safe state (3 m/s gusts land 3 runs in 10: which seeds do
-  // is not what this test is about).
+  // Landed, or ended in the documented safe state (3 m/s gusts land about half the runs in 300 s:
+  // which seeds do is not what this test is about).
   EXPECT_TRUE(o.landed || (o.final_state == "holding" && o.final_height_above_deck_m >= 1.0))
       << o.end_reason << " in " << o.final_state << " at " << o.final_height_above_deck_m << " m";
   if (o.touched_deck) {
@@ -93,7 +98,7 @@ TEST(SimRunFaultFixes, GustsSeed8NoLongerTouchesTheDeckOffThePad) {
 TEST(SimRunFaultFixes, AllFaultsTogetherSeed9NoLongerCutsTheMotorsAboveTheDeck) {
   // Was: motors cut 5 cm above the deck on a predicted height, touchdown at 1.05 m/s.
   Scenario sc = paper();
-  sc.time_limit_s = 120;
+  sc.time_limit_s = kEndStateTimeLimit_s;
   sc.rangefinder.spike_prob = 0.05;
   sc.rangefinder.dropout_prob = 0.05;
   sc.faults.range_dropouts_s = {{24.0, 25.0}};

@@ -762,8 +762,8 @@ void LandingStateMachine::runCompensation(const GuidanceInput& in) {
   }
   // Over align_exit_m (blind: the pad's last or predicted position): the paper's abort, or with
   // misalign_timeout_s (a gust's excursion) no descent until the error is back within
-  // align_enter_m, and the abort only once it has stayed over align_exit_m that long. Blind, the pad is looked for
-  // upward (reacquire_climb), seen, the height above the deck is held (below).
+  // align_enter_m, and the abort only once it has stayed over align_exit_m that long. Blind, the
+  // pad is looked for upward (reacquire_climb); seen, the height above the deck is held (below).
   const double err_m = sit_.horizontal_error_m.norm();
   if (err_m > p.align_exit_m) {
     if (!over_exit_) {

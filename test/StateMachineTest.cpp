@@ -765,28 +765,30 @@ TEST(StateMachineParams, ReacquireClimbNeedsACompensationPadTimeout) {
       "landing:\n  reacquire_climb: true\n  compensation_pad_timeout_s: 2.0\n", "landing.yaml"));
 }
 
+namespace {
+// A landing key parsed from YAML with an out-of-range value: refused, naming "landing.<key>".
+void expectLandingKeyRefused(const std::string& key, const std::string& value) {
+  try {
+    deckland::parseLandingConfig("landing:\n  " + key + ": " + value + "\n", "landing.yaml");
+    ADD_FAILURE() << key << ": " << value << " accepted";
+  } catch (const deckland::InputError& e) {
+    EXPECT_EQ(e.field(), "landing." + key);
+  }
+}
+}  // namespace
+
 TEST(StateMachineParams, MisalignTimeoutIsRefusedOutOfItsRange) {
   LandingConfig c;
   c.landing.misalign_timeout_s = -1.0;
   EXPECT_THROW(c.validate(), deckland::InputError);
-  try {
-    deckland::parseLandingConfig("landing:\n  misalign_timeout_s: 31\n", "landing.yaml");
-    ADD_FAILURE() << "31 s accepted";
-  } catch (const deckland::InputError& e) {
-    EXPECT_EQ(e.field(), "landing.misalign_timeout_s");
-  }
+  expectLandingKeyRefused("misalign_timeout_s", "31");
 }
 
 TEST(StateMachineParams, RangeTimeoutIsRefusedOutOfItsRange) {
   LandingConfig c;
   c.landing.range_timeout_s = -0.1;
   EXPECT_THROW(c.validate(), deckland::InputError);
-  try {
-    deckland::parseLandingConfig("landing:\n  range_timeout_s: 6\n", "landing.yaml");
-    ADD_FAILURE() << "6 s accepted";
-  } catch (const deckland::InputError& e) {
-    EXPECT_EQ(e.field(), "landing.range_timeout_s");
-  }
+  expectLandingKeyRefused("range_timeout_s", "6");
 }
 
 // --- the motor cut and its conditions

@@ -118,6 +118,14 @@ TEST(ScenarioTest, MissingFileIsRefused) {
   EXPECT_THROW(loadScenario(cfg() + "/scenarios/none.yaml", cfg()), InputError);
 }
 
+TEST(ScenarioTest, AFileNameTheSystemRefusesIsABadField) {
+  // Found by the scenario fuzz target: a 300-byte mission name made std::filesystem throw
+  // filesystem_error ("File name too long") out of the parser instead of an InputError.
+  const InputError e = errorOf("seed: 1\nmission: " + std::string(300, 'm') + "\n");
+  EXPECT_EQ(e.field(), "mission");
+  EXPECT_NE(e.message().find("unusable file path"), std::string::npos) << e.message();
+}
+
 TEST(ScenarioTest, SyntaxErrorNamesTheLine) {
   const InputError e = errorOf("seed: 1\nsea: [1, 2\n");
   EXPECT_GT(e.line(), 0);

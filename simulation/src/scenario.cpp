@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <system_error>
 
 #include "deckland/detail/yaml_fields.h"
 #include "deckland/input_error.h"
@@ -47,7 +48,12 @@ std::string path(FieldReader& r, const std::string& key, const std::string& def_
     if (fp.is_relative()) fp = fs::path(dir) / fp;
     p = fp.lexically_normal().string();
   }
-  if (!fs::exists(p)) r.fail(r.has(key) ? key : "", "no such file: " + p);
+  // The error_code overload: a name the OS refuses (too long, ...) is a bad field, not an escaped
+  // filesystem_error (found by the scenario fuzz target: a 300-byte mission name).
+  std::error_code ec;
+  if (!fs::exists(p, ec)) {
+    r.fail(r.has(key) ? key : "", (ec ? "unusable file path (" + ec.message() + "): " : "no such file: ") + p);
+  }
   return p;
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <random>
 
@@ -52,6 +53,48 @@ TEST(PadMotion, ConvergesToAKnownVelocity) {
   EXPECT_GT(m.predict(t + 3.0).position_std_m(), p.position_std_m());
   EXPECT_LT((m.predict(t + 1.0).position_w - padAt(t + 1.0)).norm(), 0.15);
   EXPECT_EQ(m.restarts(), 0);
+}
+
+// Observations that reach the world through a noisy position estimate (5 cm white, as the
+// simulator's GPS-like estimate) while they state the camera's 1 cm: with noise_tau_s the track
+// learns the extra noise, and its velocity, and so a prediction 2.5 s ahead (landing's blind end),
+// is steadier than with the stated sigma alone.
+TEST(PadMotion, LearnsTheNoiseItsObservationsDoNotState) {
+  struct Result {
+    double extra_std_m, velocity_rms_mps, ahead_rms_m;
+    int refused;
+  };
+  auto run = [](double noise_tau_s) {
+    PadMotionConfig c;
+    c.noise_tau_s = noise_tau_s;
+    PadMotionEstimator m{c};
+    std::mt19937 rng(5);
+    std::normal_distribution<double> n(0.0, 0.05);
+    double v2 = 0.0, a2 = 0.0;
+    int count = 0, refused = 0;
+    for (double t = 0; t < 30.0; t += 1.0 / 30) {
+      // With the stated sigma alone good observations fail the gate too.
+      if (!m.addPad(t, padAt(t) + Vector2d(n(rng), n(rng)), 0.01)) ++refused;
+      if (t < 10.0) continue;  // converged
+      const PadMotionPrediction p = m.predict(t);
+      v2 += (p.velocity_w - kVel).squaredNorm();
+      a2 += (m.predict(t + 2.5).position_w - padAt(t + 2.5)).squaredNorm();
+      ++count;
+    }
+    return Result{m.extraNoiseStd_m(), std::sqrt(v2 / count), std::sqrt(a2 / count), refused};
+  };
+  const Result off = run(0.0), on = run(2.0);
+  std::cout << "noise_tau_s 0: velocity rms " << off.velocity_rms_mps << " m/s, 2.5 s ahead rms "
+            << off.ahead_rms_m << " m, refused " << off.refused << "; 2 s: " << on.velocity_rms_mps
+            << ", " << on.ahead_rms_m << ", " << on.refused << ", extra sigma " << on.extra_std_m
+            << " m\n";
+  EXPECT_LT(on.refused, off.refused);
+  EXPECT_EQ(off.extra_std_m, 0.0);
+  EXPECT_NEAR(on.extra_std_m, 0.05, 0.015);  // sqrt(0.05^2 - 0.02^2) = 0.046, the floor stated
+  EXPECT_LT(on.velocity_rms_mps, 0.6 * off.velocity_rms_mps)
+      << "on " << on.velocity_rms_mps << " off " << off.velocity_rms_mps;
+  EXPECT_LT(on.ahead_rms_m, 0.6 * off.ahead_rms_m)
+      << "on " << on.ahead_rms_m << " off " << off.ahead_rms_m;
 }
 
 TEST(PadMotion, PredictsThroughATurnFromTheYawRate) {
@@ -177,6 +220,15 @@ TEST(PadMotion, ConfigIsValidatedAndReadStrictly) {
     FAIL() << "unknown key accepted";
   } catch (const deckland::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bogus"), std::string::npos) << e.what();
+  }
+  EXPECT_DOUBLE_EQ(
+      deckland::parseLandingConfig("pad_motion: {noise_tau_s: 0}\n").pad_motion.noise_tau_s, 0.0);
+  try {
+    deckland::parseLandingConfig("pad_motion:\n  noise_tau_s: 61\n", "landing.yaml");
+    FAIL() << "noise_tau_s 61 accepted";
+  } catch (const deckland::InputError& e) {
+    EXPECT_EQ(e.field(), "pad_motion.noise_tau_s");
+    EXPECT_EQ(e.line(), 2);
   }
   try {
     deckland::parseLandingConfig("pad_motion:\n  max_track_std_m: -1\n", "landing.yaml");

@@ -966,6 +966,60 @@ TEST(StateMachineTransitions, CompensationTimesOut) {
               r.cfg.landing.max_attempt_s, 2 * kDt);
 }
 
+// Landing's blind end (blind_from_velocity): the vehicle's side of eq. (3) is carried by the
+// velocity estimate. A jump of the position estimate (a GPS-like estimate's noise, an EKF reset)
+// with the vehicle at rest does not move the error the cut is checked on; read from the position
+// (false), the same jump takes the quad out of touchdown alignment. A velocity does move it.
+TEST(StateMachineLanding, BlindTheVehicleIsCarriedByItsVelocityNotByPositionJumps) {
+  for (const bool from_velocity : {false, true}) {
+    SCOPED_TRACE(from_velocity ? "blind_from_velocity" : "position estimate");
+    LandingConfig c;
+    c.landing.blind_from_velocity = from_velocity;
+    Rig r(c);
+    toLanding(r);
+    r.range(0.2, -0.2);
+    r.seeWithError(Vector2d(0.02, 0.0));
+    for (int k = 0; k < 5; ++k) r.step();
+    r.blind();
+    while (r.t < r.in.pad.stamp_s + c.landing.pad_timeout_s + 0.1) r.step();
+    ASSERT_EQ(r.state(), LandingState::kLanding);
+    r.in.vehicle.position_w.x() += 0.2;  // the estimate jumps, the vehicle did not move
+    r.step();
+    if (!from_velocity) {
+      EXPECT_EQ(r.state(), LandingState::kCompensation);
+      EXPECT_EQ(r.last().reason.rfind("pad unseen and not aligned for touchdown (0.18 m)", 0), 0u)
+          << r.last().reason;
+      continue;
+    }
+    ASSERT_EQ(r.state(), LandingState::kLanding) << r.last().reason;
+    r.range(0.08, -0.2);
+    r.step();
+    EXPECT_TRUE(r.out.setpoint.motor_cut) << r.last().reason;
+    EXPECT_NE(r.last().reason.find("error 0.02 m"), std::string::npos) << r.last().reason;
+  }
+  // Blind at 0.5 m/s by the velocity estimate, the position estimate still: carried by the
+  // velocity, the quad is out of touchdown alignment once the pad is lost; read from the
+  // position, it is not.
+  for (const bool from_velocity : {false, true}) {
+    SCOPED_TRACE(from_velocity ? "blind_from_velocity, moving" : "position estimate, moving");
+    LandingConfig c;
+    c.landing.blind_from_velocity = from_velocity;
+    Rig r(c);
+    toLanding(r);
+    r.range(0.2, -0.2);
+    r.seeWithError(Vector2d(0.02, 0.0));
+    for (int k = 0; k < 5; ++k) r.step();
+    r.blind();
+    r.in.vehicle.velocity_w = Vector3d(0.5, 0.0, 0.0);
+    const bool left = r.runUntilState(LandingState::kCompensation, 1.0);
+    EXPECT_EQ(left, from_velocity);
+    if (left) {
+      EXPECT_EQ(r.last().reason.rfind("pad unseen and not aligned for touchdown (0.2", 0), 0u)
+          << r.last().reason;  // 0.02 - 0.5 m/s x pad_timeout_s: 0.23 m
+    }
+  }
+}
+
 TEST(StateMachineLanding, AttemptTimesOut) {
   Rig r;
   toLanding(r);

@@ -44,6 +44,7 @@ void PadMotionConfig::validate() const {
   check(inOpen(max_ff_speed_mps, 0, 20), "max_ff_speed_mps", "a value in (0, 20] m/s");
   check(in(turn_window_s, 0.5, 30), "turn_window_s", "a value in [0.5, 30] s");
   check(in(min_turn_rate_dps, 0, 30), "min_turn_rate_dps", "a value in [0, 30] deg/s");
+  check(in(noise_tau_s, 0, 60), "noise_tau_s", "a value in [0, 60] s");
   check(search == PadSearch::kPredicted || search == PadSearch::kLastSeen, "search",
         "predicted or last_seen");
 }
@@ -89,6 +90,15 @@ double ConstantVelocityFilter::mahalanobis2(double stamp_s, const Eigen::Vector2
   const Eigen::Vector2d nu = xy_w - x.head<2>();
   const Eigen::Matrix2d S = P.topLeftCorner<2, 2>() + std_m * std_m * Eigen::Matrix2d::Identity();
   return nu.dot(S.inverse() * nu);
+}
+
+Eigen::Vector2d ConstantVelocityFilter::innovation(double stamp_s, const Eigen::Vector2d& xy_w,
+                                                   Eigen::Matrix2d* position_cov_m2) const {
+  Vector4 x = x_;
+  Matrix4 P = P_;
+  propagate(stamp_s - t_s_, x, P);
+  if (position_cov_m2) *position_cov_m2 = P.topLeftCorner<2, 2>();
+  return xy_w - x.head<2>();
 }
 
 void ConstantVelocityFilter::update(double stamp_s, const Eigen::Vector2d& xy_w, double std_m) {
@@ -137,6 +147,11 @@ void PadMotionEstimator::reset() {
   turning_ = false;
   outliers_ = 0;
   restarts_ = 0;
+  extra_var_m2_ = 0.0;
+}
+
+double PadMotionEstimator::extraNoiseStd_m() const {
+  return config_.noise_tau_s > 0.0 ? std::sqrt(std::max(0.0, extra_var_m2_)) : 0.0;
 }
 
 void PadMotionEstimator::startPad(double stamp_s, const Eigen::Vector2d& xy_w, double std_m) {
@@ -160,7 +175,8 @@ bool PadMotionEstimator::addPad(double stamp_s, const Eigen::Vector2d& xy_w,
       position_std_m < 0.0) {
     return false;
   }
-  const double std_m = std::max(position_std_m, config_.min_pad_std_m);
+  const double own_std_m = std::max(position_std_m, config_.min_pad_std_m);
+  const double std_m = std::hypot(own_std_m, extraNoiseStd_m());
   if (!pad_.started()) {
     startPad(stamp_s, xy_w, std_m);
     return true;
@@ -180,6 +196,13 @@ bool PadMotionEstimator::addPad(double stamp_s, const Eigen::Vector2d& xy_w,
     return false;
   }
   outliers_ = 0;
+  if (config_.noise_tau_s > 0.0) {  // the covariance matching of the file comment
+    Eigen::Matrix2d P_xy;
+    const Eigen::Vector2d nu = pad_.innovation(stamp_s, xy_w, &P_xy);
+    const double sample_m2 = 0.5 * (nu.squaredNorm() - P_xy.trace()) - own_std_m * own_std_m;
+    const double a = 1.0 - std::exp(-std::max(0.0, stamp_s - pad_.lastStamp()) / config_.noise_tau_s);
+    extra_var_m2_ += a * (sample_m2 - extra_var_m2_);
+  }
   pad_.update(stamp_s, xy_w, std_m);
   return true;
 }

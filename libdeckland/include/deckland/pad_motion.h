@@ -18,6 +18,14 @@
 ///   exceeds gate_chi2 is refused as an outlier; after max_outliers refused in a row the track
 ///   restarts at the new observation (the track, not the observations, was wrong). A gap longer
 ///   than reset_gap_s since the last accepted observation restarts the track too.
+/// - Observation noise learned online (noise_tau_s): a pad observation reaches the world through
+///   the vehicle's position estimate, whose noise (5 cm white on a GPS-like estimate) its own sigma
+///   (from the camera) does not hold. With the camera's sigma alone the track follows that noise
+///   and its velocity is off by 0.1 m/s and more, which a blind prediction carries on for seconds.
+///   The extra variance r^2 is the exponentially weighted mean (time constant noise_tau_s) of
+///   (|nu|^2 - trace(P_xy^-)) / 2 - sigma^2 over the accepted innovations nu (the covariance
+///   matching of adaptive Kalman filters), floored at 0; each observation is then used with
+///   sigma^2 + r^2, in the gate too.
 /// - The approximate pad (the vessel's GPS: metre-level, slowly varying error) is tracked by a
 ///   second filter with R = gps_noise_m^2 I. Its position is too coarse to aim with, but its
 ///   velocity seeds the pad track's velocity when the track (re)starts, so that a vessel under way
@@ -93,6 +101,11 @@ struct PadMotionConfig {
   double turn_window_s = 3.0;
   /// Turn rate: under this |omega| the prediction is the constant-velocity one, deg/s, [0, 30]
   double min_turn_rate_dps = 0.5;
+  /// The observations' noise beyond their own 1-sigma (the vehicle's position estimate, through
+  /// which an observation reaches the world), learned from the pad track's innovations with this
+  /// time constant and added to each observation's variance; 0: off (each observation's own
+  /// sigma, the behaviour before). s, [0, 60]
+  double noise_tau_s = 2.0;
   /// Guidance: the search centre of ascending and inspection (PadSearch), predicted or last_seen
   PadSearch search = PadSearch::kPredicted;
   void validate() const;
@@ -122,6 +135,10 @@ class ConstantVelocityFilter {
              const Eigen::Vector2d& v_w, double velocity_std_mps);
   /// Squared Mahalanobis distance of a measurement against the prediction at its stamp.
   double mahalanobis2(double stamp_s, const Eigen::Vector2d& xy_w, double std_m) const;
+  /// The innovation of a measurement at its stamp (measurement minus predicted position), and the
+  /// predicted position's covariance there (m^2).
+  Eigen::Vector2d innovation(double stamp_s, const Eigen::Vector2d& xy_w,
+                             Eigen::Matrix2d* position_cov_m2) const;
   /// Predict to stamp_s (>= the last update) and correct with the measurement.
   void update(double stamp_s, const Eigen::Vector2d& xy_w, double std_m);
   /// The state at any time (extrapolated with its covariance; before the last update: the last).
@@ -167,6 +184,8 @@ class PadMotionEstimator {
   double lastPadStamp() const { return pad_.lastStamp(); }
   int outliersInARow() const { return outliers_; }
   int restarts() const { return restarts_; }  ///< track restarts after a gap or outliers
+  /// The observations' learned extra 1-sigma (noise_tau_s; 0 when off or not yet learned), m.
+  double extraNoiseStd_m() const;
   const PadMotionConfig& config() const { return config_; }
 
  private:
@@ -180,6 +199,7 @@ class PadMotionEstimator {
   bool turning_ = false;
   int outliers_ = 0;
   int restarts_ = 0;
+  double extra_var_m2_ = 0.0;  ///< noise_tau_s: the running mean, m^2 (may be negative)
 };
 
 }  // namespace deckland

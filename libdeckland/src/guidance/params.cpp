@@ -314,6 +314,8 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "range_timeout_s", s.range_timeout_s, "seconds");
     num(r, "misalign_timeout_s", s.misalign_timeout_s, "seconds");
     s.reacquire_climb = r.boolean("reacquire_climb", s.reacquire_climb, "true or false");
+    s.blind_from_velocity =
+        r.boolean("blind_from_velocity", s.blind_from_velocity, "true or false");
     num(r, "control_period_max_s", s.control_period_max_s, "seconds");
     const std::string timing =
         r.string("touchdown_timing", toString(s.touchdown_timing), "immediate or calm_window");
@@ -452,6 +454,7 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "max_ff_speed_mps", m.max_ff_speed_mps, "m/s");
     num(r, "turn_window_s", m.turn_window_s, "seconds");
     num(r, "min_turn_rate_dps", m.min_turn_rate_dps, "deg/s");
+    num(r, "noise_tau_s", m.noise_tau_s, "seconds");
     const std::string search = r.string("search", toString(m.search), "predicted or last_seen");
     if (search == "predicted") {
       m.search = PadSearch::kPredicted;

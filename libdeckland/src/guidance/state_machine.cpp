@@ -192,6 +192,8 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   deck_z_w_ = config_.landing.approx_deck_height_m;
   deck_seen_ = false;
   last_pad_stamp_s_ = -1e300;
+  error_vehicle_set_ = false;
+  error_vehicle_xy_w_ = vehicle.position_w.head<2>();
   sp_xy_ = vehicle.position_w.head<2>();
   sp_z_ = vehicle.position_w.z();
   sp_yaw_ = yawOf(vehicle.q_wb);
@@ -358,12 +360,26 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
     }
     last_pad_stamp_s_ = pad.stamp_s;
   }
+  // The vehicle's side of eq. (3): the position estimate at a step with a new observation; with
+  // blind_from_velocity, from there on (between frames, and blind while the observation is
+  // recent) carried by the velocity estimate, so that the position's sample-to-sample noise and
+  // jumps stay out of the error the cut is checked on.
+  const Eigen::Vector2d position_xy = in.vehicle.position_w.head<2>();
+  if (p.blind_from_velocity && s.pad_recent && !new_pad && error_vehicle_set_ &&
+      in.vehicle.velocity_w.head<2>().allFinite()) {
+    error_vehicle_xy_w_ +=
+        in.vehicle.velocity_w.head<2>() * std::max(0.0, in.stamp_s - error_vehicle_stamp_s_);
+  } else {
+    error_vehicle_xy_w_ = position_xy;
+  }
+  error_vehicle_stamp_s_ = in.stamp_s;
+  error_vehicle_set_ = true;
   if (s.pad_recent) {  // (pad_seen implies pad_recent)
-    s.horizontal_error_m = pad.position_w.head<2>() - in.vehicle.position_w.head<2>();  // eq. (3)
+    s.horizontal_error_m = pad.position_w.head<2>() - error_vehicle_xy_w_;  // eq. (3)
     // pad_motion: eq. (3) against where the pad is now (the observation was captured earlier,
     // and in landing it may be seconds old while the vessel moves on).
     if (const auto now = trackedPad(in.stamp_s)) {
-      s.horizontal_error_m = now->position_w - in.vehicle.position_w.head<2>();
+      s.horizontal_error_m = now->position_w - error_vehicle_xy_w_;
     }
     s.deck_roll_rad = pad.deck_roll_rad;
     s.deck_pitch_rad = pad.deck_pitch_rad;
@@ -557,7 +573,8 @@ void LandingStateMachine::track(const GuidanceInput& in) {
     pi_.reset();
     tracking_fresh_ = false;
   }
-  const Eigen::Vector2d vehicle_xy = in.vehicle.position_w.head<2>();
+  // The vehicle's side of eq. (3), as in situate() (blind_from_velocity).
+  const Eigen::Vector2d vehicle_xy = error_vehicle_xy_w_;
   // pad_motion: the pad's velocity fed forward, eq. (3)-(4) on where the pad is now, and for the
   // PI law the setpoint led by the look-ahead (the integral takes the lead back in steady state,
   // so that it only shortens the catching up). Also while the pad is recent but not seen

@@ -193,6 +193,14 @@ struct StateMachineParams {
   /// Touchdown still needs touchdown_align_m. 0: the paper's immediate abort. The default since
   /// session 6 (3 m/s gusts, docs/results.md). s, [0, 30]
   double misalign_timeout_s = 3.0;
+  /// The vehicle's side of eq. (3) is the position estimate at the step a new pad observation
+  /// arrives; from there on, while that observation is recent (between frames, and unseen in
+  /// landing's last decimetres or a short occlusion), it is carried by the integrated velocity
+  /// estimate instead of being read from the position estimate at each step. The position's
+  /// sample-to-sample noise and jumps (a GPS-like estimate, an EKF reset) then do not enter the
+  /// error the motor cut is checked on. false: the position estimate at every step (the behaviour
+  /// before).
+  bool blind_from_velocity = true;
   double control_period_max_s = 0.5;  ///< larger steps reset the integrators, s, (0, 5]
   /// When the final descent starts: immediate (the paper's) or calm_window (CalmWindowParams).
   TouchdownTiming touchdown_timing = TouchdownTiming::kImmediate;

@@ -1,9 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "SimTestUtil.h"
+#include "deckland/camera_model.h"
+#include "deckland/guidance.h"
 #include "deckland/input_error.h"
+#include "deckland/pad_layout.h"
 #include "deckland_sim/scenario.h"
 
 using namespace deckland::sim;
@@ -124,6 +128,28 @@ TEST(ScenarioTest, AFileNameTheSystemRefusesIsABadField) {
   const InputError e = errorOf("seed: 1\nmission: " + std::string(300, 'm') + "\n");
   EXPECT_EQ(e.field(), "mission");
   EXPECT_NE(e.message().find("unusable file path"), std::string::npos) << e.message();
+}
+
+// The same hole in the loaders themselves: a file path the OS refuses (ENAMETOOLONG) given on the
+// command line is an InputError naming it ("cannot open"), for every file kind.
+TEST(ScenarioTest, EveryLoaderRefusesAPathTheSystemRefuses) {
+  const std::string name = "/tmp/" + std::string(300, 'x') + ".yaml";
+  auto expectCannotOpen = [&](const std::function<void()>& load, const char* what) {
+    try {
+      load();
+      ADD_FAILURE() << what << ": accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), name) << what;
+      EXPECT_NE(e.message().find("cannot open"), std::string::npos) << what << ": " << e.message();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << what << ": not an InputError: " << e.what();
+    }
+  };
+  expectCannotOpen([&] { loadScenario(name, cfg()); }, "scenario");
+  expectCannotOpen([&] { deckland::loadLandingConfig(name); }, "landing config");
+  expectCannotOpen([&] { deckland::loadMission(name); }, "mission");
+  expectCannotOpen([&] { deckland::loadPadLayout(name); }, "pad layout");
+  expectCannotOpen([&] { deckland::loadCameraModel(name); }, "camera");
 }
 
 TEST(ScenarioTest, SyntaxErrorNamesTheLine) {

@@ -10,7 +10,12 @@ namespace deckland::detail {
 
 YAML::Node loadYamlFile(const std::string& path) {
   // A directory opens as a stream on Linux and fails only when read (std::ios_base::failure).
-  if (std::filesystem::is_directory(path)) throw InputError(path, 0, "", "is a directory, not a file");
+  // The error_code overload: a path the OS refuses (a 300-byte name) is "cannot open", not a
+  // filesystem_error.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path, 0, "", "is a directory, not a file");
+  }
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "", "cannot open the file");
   try {

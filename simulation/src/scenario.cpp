@@ -233,7 +233,9 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& dir,
 
 Scenario loadScenario(const std::string& file, const std::string& config_dir) {
   // A directory opens as a stream and reads as empty, i.e. as the default scenario: refuse it.
-  if (fs::is_directory(file)) throw InputError(file, 0, "", "is a directory, not a file");
+  // The error_code overload: a path the OS refuses is "cannot open", not a filesystem_error.
+  std::error_code ec;
+  if (fs::is_directory(file, ec)) throw InputError(file, 0, "", "is a directory, not a file");
   std::ifstream in(file);
   if (!in) throw InputError(file, 0, "", "cannot open the scenario file");
   std::stringstream ss;

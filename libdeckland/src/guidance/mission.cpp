@@ -164,7 +164,11 @@ Mission parseMission(const std::string& text, const std::string& name) {
 
 Mission loadMission(const std::string& path) {
   // A directory opens as a stream and reads as empty: say what it is.
-  if (std::filesystem::is_directory(path)) throw InputError(path, 0, "", "is a directory, not a file");
+  // The error_code overload: a path the OS refuses is "cannot open", not a filesystem_error.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path, 0, "", "is a directory, not a file");
+  }
   std::ifstream f(path);
   if (!f) throw InputError(path, 0, "", "cannot open the mission file");
   std::stringstream ss;

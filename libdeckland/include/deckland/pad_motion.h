@@ -104,8 +104,9 @@ struct PadMotionConfig {
   /// The observations' noise beyond their own 1-sigma (the vehicle's position estimate, through
   /// which an observation reaches the world), learned from the pad track's innovations with this
   /// time constant and added to each observation's variance; 0: off (each observation's own
-  /// sigma, the behaviour before). s, [0, 60]
-  double noise_tau_s = 2.0;
+  /// sigma, the behaviour before, and the default: on faults.yaml it measured no better over 200
+  /// seeds, session 7, docs/results.md). s, [0, 60]; 2 s is a sensible value when used.
+  double noise_tau_s = 0.0;
   /// Guidance: the search centre of ascending and inspection (PadSearch), predicted or last_seen
   PadSearch search = PadSearch::kPredicted;
   void validate() const;

@@ -198,9 +198,11 @@ struct StateMachineParams {
   /// landing's last decimetres or a short occlusion), it is carried by the integrated velocity
   /// estimate instead of being read from the position estimate at each step. The position's
   /// sample-to-sample noise and jumps (a GPS-like estimate, an EKF reset) then do not enter the
-  /// error the motor cut is checked on. false: the position estimate at every step (the behaviour
-  /// before).
-  bool blind_from_velocity = true;
+  /// error the motor cut is checked on. false (the default): the position estimate at every step,
+  /// the behaviour before. On faults.yaml's GPS-like estimate, which the pipeline's StateSmoother
+  /// already smooths, it measured no better over 200 seeds (session 7, docs/results.md), so it is
+  /// an option for estimates that jump.
+  bool blind_from_velocity = false;
   double control_period_max_s = 0.5;  ///< larger steps reset the integrators, s, (0, 5]
   /// When the final descent starts: immediate (the paper's) or calm_window (CalmWindowParams).
   TouchdownTiming touchdown_timing = TouchdownTiming::kImmediate;

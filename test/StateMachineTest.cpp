@@ -970,18 +970,27 @@ TEST(StateMachineTransitions, CompensationTimesOut) {
 // velocity estimate. A jump of the position estimate (a GPS-like estimate's noise, an EKF reset)
 // with the vehicle at rest does not move the error the cut is checked on; read from the position
 // (false), the same jump takes the quad out of touchdown alignment. A velocity does move it.
+namespace {
+// A rig in landing 0.2 m above the deck, 0.02 m off the pad, which has just gone out of sight.
+std::unique_ptr<Rig> blindInLanding(bool from_velocity) {
+  LandingConfig c;
+  c.landing.blind_from_velocity = from_velocity;
+  auto r = std::make_unique<Rig>(c);
+  toLanding(*r);
+  r->range(0.2, -0.2);
+  r->seeWithError(Vector2d(0.02, 0.0));
+  for (int k = 0; k < 5; ++k) r->step();
+  r->blind();
+  return r;
+}
+}  // namespace
+
 TEST(StateMachineLanding, BlindTheVehicleIsCarriedByItsVelocityNotByPositionJumps) {
   for (const bool from_velocity : {false, true}) {
     SCOPED_TRACE(from_velocity ? "blind_from_velocity" : "position estimate");
-    LandingConfig c;
-    c.landing.blind_from_velocity = from_velocity;
-    Rig r(c);
-    toLanding(r);
-    r.range(0.2, -0.2);
-    r.seeWithError(Vector2d(0.02, 0.0));
-    for (int k = 0; k < 5; ++k) r.step();
-    r.blind();
-    while (r.t < r.in.pad.stamp_s + c.landing.pad_timeout_s + 0.1) r.step();
+    const std::unique_ptr<Rig> rig = blindInLanding(from_velocity);
+    Rig& r = *rig;
+    while (r.t < r.in.pad.stamp_s + r.cfg.landing.pad_timeout_s + 0.1) r.step();
     ASSERT_EQ(r.state(), LandingState::kLanding);
     r.in.vehicle.position_w.x() += 0.2;  // the estimate jumps, the vehicle did not move
     r.step();
@@ -1002,14 +1011,8 @@ TEST(StateMachineLanding, BlindTheVehicleIsCarriedByItsVelocityNotByPositionJump
   // position, it is not.
   for (const bool from_velocity : {false, true}) {
     SCOPED_TRACE(from_velocity ? "blind_from_velocity, moving" : "position estimate, moving");
-    LandingConfig c;
-    c.landing.blind_from_velocity = from_velocity;
-    Rig r(c);
-    toLanding(r);
-    r.range(0.2, -0.2);
-    r.seeWithError(Vector2d(0.02, 0.0));
-    for (int k = 0; k < 5; ++k) r.step();
-    r.blind();
+    const std::unique_ptr<Rig> rig = blindInLanding(from_velocity);
+    Rig& r = *rig;
     r.in.vehicle.velocity_w = Vector3d(0.5, 0.0, 0.0);
     const bool left = r.runUntilState(LandingState::kCompensation, 1.0);
     EXPECT_EQ(left, from_velocity);

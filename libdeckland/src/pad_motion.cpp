@@ -82,16 +82,6 @@ void ConstantVelocityFilter::propagate(double dt, Vector4& x, Matrix4& P) const 
   P = F * P * F.transpose() + Q;
 }
 
-double ConstantVelocityFilter::mahalanobis2(double stamp_s, const Eigen::Vector2d& xy_w,
-                                            double std_m) const {
-  Vector4 x = x_;
-  Matrix4 P = P_;
-  propagate(stamp_s - t_s_, x, P);
-  const Eigen::Vector2d nu = xy_w - x.head<2>();
-  const Eigen::Matrix2d S = P.topLeftCorner<2, 2>() + std_m * std_m * Eigen::Matrix2d::Identity();
-  return nu.dot(S.inverse() * nu);
-}
-
 Eigen::Vector2d ConstantVelocityFilter::innovation(double stamp_s, const Eigen::Vector2d& xy_w,
                                                    Eigen::Matrix2d* position_cov_m2) const {
   Vector4 x = x_;
@@ -99,6 +89,14 @@ Eigen::Vector2d ConstantVelocityFilter::innovation(double stamp_s, const Eigen::
   propagate(stamp_s - t_s_, x, P);
   if (position_cov_m2) *position_cov_m2 = P.topLeftCorner<2, 2>();
   return xy_w - x.head<2>();
+}
+
+double ConstantVelocityFilter::mahalanobis2(double stamp_s, const Eigen::Vector2d& xy_w,
+                                            double std_m) const {
+  Eigen::Matrix2d P_xy;
+  const Eigen::Vector2d nu = innovation(stamp_s, xy_w, &P_xy);
+  const Eigen::Matrix2d S = P_xy + std_m * std_m * Eigen::Matrix2d::Identity();
+  return nu.dot(S.inverse() * nu);
 }
 
 void ConstantVelocityFilter::update(double stamp_s, const Eigen::Vector2d& xy_w, double std_m) {

@@ -19,9 +19,10 @@
 ///   restarts at the new observation (the track, not the observations, was wrong). A gap longer
 ///   than reset_gap_s since the last accepted observation restarts the track too.
 /// - Observation noise learned online (noise_tau_s): a pad observation reaches the world through
-///   the vehicle's position estimate, whose noise (5 cm white on a GPS-like estimate) its own sigma
-///   (from the camera) does not hold. With the camera's sigma alone the track follows that noise
-///   and its velocity is off by 0.1 m/s and more, which a blind prediction carries on for seconds.
+///   the vehicle's position estimate, whose noise (5 cm white on a GPS-like estimate, unless
+///   something smooths it as LandingPipeline's StateSmoother does) its own sigma (from the camera)
+///   does not hold. With the camera's sigma alone the track follows that noise and its velocity is
+///   off by 0.1 m/s and more, which a blind prediction carries on for seconds.
 ///   The extra variance r^2 is the exponentially weighted mean (time constant noise_tau_s) of
 ///   (|nu|^2 - trace(P_xy^-)) / 2 - sigma^2 over the accepted innovations nu (the covariance
 ///   matching of adaptive Kalman filters), floored at 0; each observation is then used with

@@ -323,8 +323,9 @@ class LandingStateMachine {
   /// The range's last lift-off: usable, from at most touchdown.range_agree_m to above it, s.
   /// An accelerometer spike before it is the old contact's (confirmTouchdown ignores it).
   double lift_off_s_ = -1e300;
-  /// blind_from_velocity: the vehicle's horizontal position in eq. (3), carried by the velocity
-  /// estimate while the pad is unseen (the position estimate at the last seen step), m.
+  /// The vehicle's horizontal position in eq. (3), m: the position estimate; with
+  /// blind_from_velocity, the estimate at the last step with a new pad observation, carried since
+  /// by the velocity estimate while that observation is recent.
   Eigen::Vector2d error_vehicle_xy_w_ = Eigen::Vector2d::Zero();
   double error_vehicle_stamp_s_ = 0.0;  ///< its stamp, s
   bool error_vehicle_set_ = false;

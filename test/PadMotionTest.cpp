@@ -205,6 +205,19 @@ TEST(PadMotion, TheVesselGpsGivesTheVelocityBeforeThePadIsSeen) {
   EXPECT_LT((p.position_w - padAt(30.0)).norm(), 0.01);  // the position is the pad's, not the GPS's
 }
 
+namespace {
+// `pad_motion: {key: value}` is refused, naming the field and its line in landing.yaml.
+void expectPadMotionKeyRefused(const std::string& key, const std::string& value) {
+  try {
+    deckland::parseLandingConfig("pad_motion:\n  " + key + ": " + value + "\n", "landing.yaml");
+    ADD_FAILURE() << key << ": " << value << " accepted";
+  } catch (const deckland::InputError& e) {
+    EXPECT_EQ(e.field(), "pad_motion." + key);
+    EXPECT_EQ(e.line(), 2);
+  }
+}
+}  // namespace
+
 TEST(PadMotion, ConfigIsValidatedAndReadStrictly) {
   PadMotionConfig c;
   c.lookahead_s = 5.0;
@@ -221,22 +234,11 @@ TEST(PadMotion, ConfigIsValidatedAndReadStrictly) {
   } catch (const deckland::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bogus"), std::string::npos) << e.what();
   }
+  // Read (a value other than the default 0, so that the test can fail).
   EXPECT_DOUBLE_EQ(
-      deckland::parseLandingConfig("pad_motion: {noise_tau_s: 0}\n").pad_motion.noise_tau_s, 0.0);
-  try {
-    deckland::parseLandingConfig("pad_motion:\n  noise_tau_s: 61\n", "landing.yaml");
-    FAIL() << "noise_tau_s 61 accepted";
-  } catch (const deckland::InputError& e) {
-    EXPECT_EQ(e.field(), "pad_motion.noise_tau_s");
-    EXPECT_EQ(e.line(), 2);
-  }
-  try {
-    deckland::parseLandingConfig("pad_motion:\n  max_track_std_m: -1\n", "landing.yaml");
-    FAIL() << "negative max_track_std_m accepted";
-  } catch (const deckland::InputError& e) {
-    EXPECT_EQ(e.field(), "pad_motion.max_track_std_m");
-    EXPECT_EQ(e.line(), 2);
-  }
+      deckland::parseLandingConfig("pad_motion: {noise_tau_s: 2.5}\n").pad_motion.noise_tau_s, 2.5);
+  expectPadMotionKeyRefused("noise_tau_s", "61");
+  expectPadMotionKeyRefused("max_track_std_m", "-1");
 }
 
 // A pad moving at 2 m/s seen by a vehicle with a position-controlled autopilot of the simulator's

@@ -777,6 +777,12 @@ void expectLandingKeyRefused(const std::string& key, const std::string& value) {
 }
 }  // namespace
 
+TEST(StateMachineParams, BlindFromVelocityIsReadAndRefusedWhenNotABoolean) {
+  EXPECT_TRUE(deckland::parseLandingConfig("landing: {blind_from_velocity: true}\n")
+                  .landing.blind_from_velocity);  // the default is false
+  expectLandingKeyRefused("blind_from_velocity", "maybe");
+}
+
 TEST(StateMachineParams, MisalignTimeoutIsRefusedOutOfItsRange) {
   LandingConfig c;
   c.landing.misalign_timeout_s = -1.0;

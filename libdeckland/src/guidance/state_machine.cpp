@@ -192,8 +192,8 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   deck_z_w_ = config_.landing.approx_deck_height_m;
   deck_seen_ = false;
   last_pad_stamp_s_ = -1e300;
-  error_vehicle_set_ = false;
   error_vehicle_xy_w_ = vehicle.position_w.head<2>();
+  error_vehicle_stamp_s_ = stamp_s;
   sp_xy_ = vehicle.position_w.head<2>();
   sp_z_ = vehicle.position_w.z();
   sp_yaw_ = yawOf(vehicle.q_wb);
@@ -365,7 +365,8 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
   // recent) carried by the velocity estimate, so that the position's sample-to-sample noise and
   // jumps stay out of the error the cut is checked on.
   const Eigen::Vector2d position_xy = in.vehicle.position_w.head<2>();
-  if (p.blind_from_velocity && s.pad_recent && !new_pad && error_vehicle_set_ &&
+  // (A recent observation that is not new was new at an earlier step, which set the position.)
+  if (p.blind_from_velocity && s.pad_recent && !new_pad &&
       in.vehicle.velocity_w.head<2>().allFinite()) {
     error_vehicle_xy_w_ +=
         in.vehicle.velocity_w.head<2>() * std::max(0.0, in.stamp_s - error_vehicle_stamp_s_);
@@ -373,7 +374,6 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
     error_vehicle_xy_w_ = position_xy;
   }
   error_vehicle_stamp_s_ = in.stamp_s;
-  error_vehicle_set_ = true;
   if (s.pad_recent) {  // (pad_seen implies pad_recent)
     s.horizontal_error_m = pad.position_w.head<2>() - error_vehicle_xy_w_;  // eq. (3)
     // pad_motion: eq. (3) against where the pad is now (the observation was captured earlier,

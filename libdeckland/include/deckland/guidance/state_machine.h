@@ -328,7 +328,6 @@ class LandingStateMachine {
   /// by the velocity estimate while that observation is recent.
   Eigen::Vector2d error_vehicle_xy_w_ = Eigen::Vector2d::Zero();
   double error_vehicle_stamp_s_ = 0.0;  ///< its stamp, s
-  bool error_vehicle_set_ = false;
   bool range_low_ = false;  ///< the range was last usable at most touchdown.range_agree_m
   /// misalign_timeout_s: the horizontal error went over align_exit_m in this attempt's
   /// compensation or landing and has not come back within align_enter_m (no descent)...

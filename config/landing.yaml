@@ -27,6 +27,15 @@ horizontal:                      # eq. (3)-(4): p* = p_plat + Kp e + Ki int(e)
   max_integral_m: 0.5            # anti-windup clamp on |Ki int e|; m; [0, 10]
   max_setpoint_offset_m: 2.0     # limit on |p* - p_vehicle|; m; (0, 20]
 
+gust_ff:                         # gust feed-forward: offset = -compliance * highpass(lowpass(a - (g + a_z) z_b,xy / z_b,z)), the acceleration the tilt does not explain
+  enabled: false                 # off: the paper's setpoint, unchanged
+  compliance_s2: 0.58            # the autopilot's steady position offset per m/s^2 of disturbance, 1 / (MPC_XY_P * MPC_XY_VEL_P_ACC) (PX4 defaults 0.95, 1.8); s^2; (0, 10]
+  filter_tau_s: 0.2              # low-pass of the observed disturbance; s; (0, 5]
+  washout_tau_s: 3.0             # high-pass: a steady disturbance is left to the autopilot's velocity integrator; s; (0, 120]
+  max_accel_mps2: 3.0            # each observed sample clamped to this norm (contacts); m/s^2; (0, 20]
+  max_offset_m: 0.4              # limit on |offset|; m; (0, 2]
+  max_gap_s: 0.5                 # a longer gap between vehicle states restarts the observer; s; (0, 5]
+
 pbvs:                            # PBVS look-and-move (landing.horizontal_law: pbvs)
   lambda_per_s: 1.0              # vpServo gain lambda; 1/s; (0, 10]
   lead_time_s: 1.3               # p* = p + v * lead_time (lambda * lead_time plays 1 + kp); s; (0, 10]

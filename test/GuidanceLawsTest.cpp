@@ -4,11 +4,16 @@
 
 #include <cmath>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "deckland/guidance/laws.h"
 #include "deckland/guidance/params.h"
 #include "deckland/input_error.h"
 
+using deckland::GustFeedForward;
+using deckland::GustFeedForwardParams;
 using deckland::HorizontalPi;
 using deckland::HorizontalPiParams;
 using deckland::InspectionParams;
@@ -231,6 +236,131 @@ TEST(GuidanceInspection, GrowingCircleGeometry) {
 
 TEST(GuidanceParams, DefaultsValidate) { EXPECT_NO_THROW(deckland::LandingConfig{}.validate()); }
 
+// --- gust feed-forward -----------------------------------------------------------------------
+
+namespace {
+constexpr double kGustDt = 1.0 / 30.0;
+constexpr double kG = 9.81;
+Eigen::Quaterniond pitchedBy(double rad) {  // thrust (body z) tipped towards +x
+  return Eigen::Quaterniond(Eigen::AngleAxisd(rad, Eigen::Vector3d::UnitY()));
+}
+struct GustRig {
+  GustFeedForward ff{GustFeedForwardParams{}};
+  double t = 0.0;
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  // Run for `s` seconds with the body pitched by `pitch` and the acceleration `a` (world).
+  void fly(double s, double pitch, const Eigen::Vector3d& a = Eigen::Vector3d::Zero()) {
+    for (double k = 0.0; k < s - 1e-9; k += kGustDt) {
+      t += kGustDt;
+      v += a * kGustDt;
+      ff.update(t, v, pitchedBy(pitch));
+    }
+  }
+};
+}  // namespace
+
+TEST(GuidanceGust, AnUnexplainedAccelerationIsPushedAgainstThenLeftToTheAutopilot) {
+  GustRig r;
+  r.fly(2.0, 0.0);  // hovering, level, still
+  EXPECT_LT(r.ff.offset_w().norm(), 1e-12);
+  // A wind pushing towards -x at 0.5 m/s^2, held by the autopilot: the thrust tips towards +x and
+  // the vehicle does not accelerate. The unexplained acceleration is -0.5 m/s^2 in x.
+  const double pitch = std::atan(0.5 / kG);
+  r.fly(0.6, pitch);
+  EXPECT_NEAR(r.ff.disturbance_mps2().x(), -0.5, 0.05);
+  EXPECT_NEAR(r.ff.disturbance_mps2().y(), 0.0, 1e-12);
+  // Fed forward against it: towards +x, 0.58 s^2 x 0.5 m/s^2 less what the washout took.
+  EXPECT_GT(r.ff.offset_w().x(), 0.2);
+  EXPECT_LT(r.ff.offset_w().x(), 0.58 * 0.5);
+  EXPECT_NEAR(r.ff.offset_w().y(), 0.0, 1e-12);
+  // Steady, it is the autopilot's integrator's: the offset washes out.
+  r.fly(20.0, pitch);
+  EXPECT_LT(r.ff.offset_w().norm(), 0.01);
+  EXPECT_NEAR(r.ff.disturbance_mps2().x(), -0.5, 0.01);  // still observed
+}
+
+TEST(GuidanceGust, AnAccelerationTheThrustExplainsIsNoDisturbance) {
+  GustRig r;
+  r.fly(1.0, 0.0);
+  // Tipped by 0.2 rad and accelerating as the thrust says, also climbing at 1 m/s^2 (the thrust
+  // then exceeds the weight: (g + a_z) tan(pitch) horizontally).
+  const double pitch = 0.2;
+  r.fly(3.0, pitch, Eigen::Vector3d((kG + 1.0) * std::tan(pitch), 0.0, 1.0));
+  EXPECT_LT(r.ff.disturbance_mps2().norm(), 1e-6);
+  EXPECT_LT(r.ff.offset_w().norm(), 1e-6);
+  // (Read with g alone, the vertical acceleration left out, it would see tan(0.2) = 0.2 m/s^2.)
+}
+
+TEST(GuidanceGust, ContactsAreClampedAndBadOrGappedStatesRestartIt) {
+  GustRig r;
+  r.fly(1.0, 0.0);
+  // A contact's kick: 30 m/s^2 for one sample is clamped to max_accel_mps2 (3) before the filter,
+  // and the offset to max_offset_m.
+  r.v.x() += 30.0 * kGustDt;
+  r.fly(kGustDt, 0.0);
+  const double one = kGustDt / (0.2 + kGustDt);  // the low-pass's gain for one sample
+  EXPECT_NEAR(r.ff.disturbance_mps2().x(), 3.0 * one, 1e-9);
+  r.v.x() += 300.0 * kGustDt;
+  for (int k = 0; k < 30; ++k) {
+    r.v.x() += 300.0 * kGustDt;
+    r.fly(kGustDt, 0.0);
+    EXPECT_LE(r.ff.disturbance_mps2().norm(), 3.0 + 1e-9);
+    EXPECT_LE(r.ff.offset_w().norm(), 0.4 + 1e-9);
+  }
+  EXPECT_NEAR(r.ff.offset_w().norm(), 0.4, 1e-9);
+  // The same state again is not a sample.
+  const Eigen::Vector2d held = r.ff.offset_w();
+  r.ff.update(r.t, r.v, pitchedBy(0.0));
+  EXPECT_EQ(r.ff.offset_w(), held);
+  // A NaN velocity restarts it: no offset until two good states.
+  r.ff.update(r.t + kGustDt, Eigen::Vector3d(NAN, 0.0, 0.0), pitchedBy(0.0));
+  EXPECT_EQ(r.ff.offset_w(), Eigen::Vector2d::Zero());
+  // So does a gap over max_gap_s (0.5 s) or a stamp going backwards.
+  GustRig g;
+  g.fly(1.0, 0.3);
+  g.fly(0.1, 0.0);  // tilt change at rest: an offset
+  ASSERT_GT(g.ff.offset_w().norm(), 0.05);
+  g.t += 0.6;
+  g.fly(kGustDt, 0.0);
+  EXPECT_EQ(g.ff.offset_w(), Eigen::Vector2d::Zero());
+  g.fly(0.3, 0.0);
+  g.fly(0.3, 0.3);  // primed again, and a tilt change: an offset again
+  ASSERT_GT(g.ff.offset_w().norm(), 0.05);
+  g.ff.update(g.t - 1.0, g.v, pitchedBy(0.0));
+  EXPECT_EQ(g.ff.offset_w(), Eigen::Vector2d::Zero());
+}
+
+TEST(GuidanceGust, ConfigIsReadAndRefusedNamingTheField) {
+  const deckland::LandingConfig c = deckland::parseLandingConfig(
+      "gust_ff:\n  enabled: true\n  compliance_s2: 0.7\n  filter_tau_s: 0.3\n  washout_tau_s: 4\n"
+      "  max_accel_mps2: 2\n  max_offset_m: 0.3\n  max_gap_s: 0.25\n");
+  EXPECT_TRUE(c.gust_ff.enabled);
+  EXPECT_EQ(c.gust_ff.compliance_s2, 0.7);
+  EXPECT_EQ(c.gust_ff.filter_tau_s, 0.3);
+  EXPECT_EQ(c.gust_ff.washout_tau_s, 4.0);
+  EXPECT_EQ(c.gust_ff.max_accel_mps2, 2.0);
+  EXPECT_EQ(c.gust_ff.max_offset_m, 0.3);
+  EXPECT_EQ(c.gust_ff.max_gap_s, 0.25);
+  for (const auto& [key, value] :
+       std::vector<std::pair<std::string, std::string>>{{"enabled", "maybe"},
+                                                        {"compliance_s2", "0"},
+                                                        {"filter_tau_s", "-1"},
+                                                        {"washout_tau_s", "121"},
+                                                        {"max_accel_mps2", "nan"},
+                                                        {"max_offset_m", "3"},
+                                                        {"max_gap_s", "0"}}) {
+    SCOPED_TRACE(key);
+    try {
+      deckland::parseLandingConfig("gust_ff:\n  " + key + ": " + value + "\n", "landing.yaml");
+      ADD_FAILURE() << "accepted";
+    } catch (const deckland::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("landing.yaml:2: gust_ff." + key),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(GuidanceParams, ShippedFileHoldsTheDefaults) {
   const deckland::LandingConfig f =
       deckland::loadLandingConfig(DECKLAND_SOURCE_DIR "/config/landing.yaml");
@@ -254,6 +384,13 @@ TEST(GuidanceParams, ShippedFileHoldsTheDefaults) {
   SAME(horizontal.max_correction_m);
   SAME(horizontal.max_integral_m);
   SAME(horizontal.max_setpoint_offset_m);
+  SAME(gust_ff.enabled);
+  SAME(gust_ff.compliance_s2);
+  SAME(gust_ff.filter_tau_s);
+  SAME(gust_ff.washout_tau_s);
+  SAME(gust_ff.max_accel_mps2);
+  SAME(gust_ff.max_offset_m);
+  SAME(gust_ff.max_gap_s);
   SAME(pbvs.lambda_per_s);
   SAME(pbvs.lead_time_s);
   SAME(pbvs.max_speed_mps);

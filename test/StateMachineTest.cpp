@@ -1029,6 +1029,77 @@ TEST(StateMachineLanding, BlindTheVehicleIsCarriedByItsVelocityNotByPositionJump
   }
 }
 
+// gust_ff: the observer's offset is in the setpoint over the pad, never in initialization's
+// transit, never with the motors cut, and the laws' own setpoint is the same with it off.
+TEST(StateMachineGust, TheOffsetIsAddedToTheSetpointOverThePadOnly) {
+  LandingConfig on;
+  on.gust_ff.enabled = true;
+  Rig a(on), b;  // a: gust_ff on, b: off; the same inputs
+  const double pitch = std::atan(0.5 / 9.81);  // a wind towards -x held by the autopilot
+  a.start(Vector3d(0.0, 0.0, kDeckZ + 3.0));
+  b.start(Vector3d(0.0, 0.0, kDeckZ + 3.0));
+  for (Rig* r : {&a, &b}) {
+    r->follow = false;
+    r->in.vehicle.q_wb = Eigen::Quaterniond(Eigen::AngleAxisd(pitch, Vector3d::UnitY()));
+  }
+  a.step();
+  b.step();
+  ASSERT_EQ(a.state(), LandingState::kInitialization);
+  for (int k = 0; k < 10; ++k) {
+    a.step();
+    b.step();
+  }
+  ASSERT_EQ(a.state(), LandingState::kInitialization);
+  EXPECT_EQ(a.out.setpoint.position_w, b.out.setpoint.position_w);  // transit: none
+  // Over the pad (holding), level first: no disturbance, the same setpoint.
+  for (Rig* r : {&a, &b}) {
+    r->in.vehicle.q_wb = Eigen::Quaterniond::Identity();
+    r->seeWithError(Vector2d(0.5, 0.0));
+  }
+  a.step();
+  b.step();
+  ASSERT_EQ(a.state(), LandingState::kHolding);
+  for (int k = 0; k < 5; ++k) {
+    a.step();
+    b.step();
+  }
+  EXPECT_LT((a.out.setpoint.position_w - b.out.setpoint.position_w).norm(), 1e-12);
+  // The wind rises: the setpoint is moved into it by the observer's offset, and only by it.
+  for (Rig* r : {&a, &b}) {
+    r->in.vehicle.q_wb = Eigen::Quaterniond(Eigen::AngleAxisd(pitch, Vector3d::UnitY()));
+  }
+  for (int k = 0; k < 18; ++k) {
+    a.step();
+    b.step();
+  }
+  ASSERT_EQ(a.state(), LandingState::kHolding);
+  const Vector2d offset = a.sm->gustFeedForward().offset_w();
+  EXPECT_GT(offset.x(), 0.15);
+  const Vector3d diff = a.out.setpoint.position_w - b.out.setpoint.position_w;
+  EXPECT_NEAR(diff.x(), offset.x(), 1e-12);
+  EXPECT_NEAR(diff.y(), offset.y(), 1e-12);
+  EXPECT_NEAR(diff.z(), 0.0, 1e-12);
+  EXPECT_EQ(b.sm->gustFeedForward().offset_w(), Vector2d::Zero());
+}
+
+TEST(StateMachineGust, NoOffsetOnceTheMotorsAreCut) {
+  LandingConfig c;
+  c.gust_ff.enabled = true;
+  Rig r(c);
+  toLanding(r);
+  r.in.vehicle.q_wb = Eigen::Quaterniond(Eigen::AngleAxisd(0.05, Vector3d::UnitY()));
+  r.range(0.2, -0.2);
+  r.see(r.in.vehicle.position_w.head<2>());
+  for (int k = 0; k < 6; ++k) r.step();
+  ASSERT_EQ(r.state(), LandingState::kLanding);
+  ASSERT_GT(r.sm->gustFeedForward().offset_w().norm(), 0.05);
+  const Vector2d xy = r.in.vehicle.position_w.head<2>();
+  r.range(0.08, -0.2);
+  r.step();
+  ASSERT_TRUE(r.out.setpoint.motor_cut) << r.last().reason;
+  EXPECT_LT((r.out.setpoint.position_w.head<2>() - xy).norm(), 0.02);
+}
+
 TEST(StateMachineLanding, AttemptTimesOut) {
   Rig r;
   toLanding(r);

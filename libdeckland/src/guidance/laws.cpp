@@ -59,6 +59,54 @@ Eigen::Vector2d HorizontalPi::step(const Eigen::Vector2d& pad_xy_w,
   return vehicle_xy_w + offset;
 }
 
+GustFeedForward::GustFeedForward(const GustFeedForwardParams& params) : params_(params) {
+  params_.validate();
+}
+
+void GustFeedForward::reset() {
+  primed_ = filtered_ = false;
+  lowpass_.setZero();
+  slow_.setZero();
+  offset_w_.setZero();
+}
+
+void GustFeedForward::update(double stamp_s, const Eigen::Vector3d& velocity_w,
+                             const Eigen::Quaterniond& q_wb) {
+  constexpr double kGravity_mps2 = 9.81;
+  if (!std::isfinite(stamp_s) || !velocity_w.allFinite() || !q_wb.coeffs().allFinite() ||
+      q_wb.norm() < 0.5) {
+    reset();
+    return;
+  }
+  const double dt = stamp_s - last_stamp_s_;
+  if (primed_ && dt == 0.0) return;  // the same state again
+  if (!primed_ || dt < 0.0 || dt > params_.max_gap_s) {
+    reset();
+    primed_ = true;
+    last_stamp_s_ = stamp_s;
+    last_velocity_w_ = velocity_w;
+    return;
+  }
+  const Eigen::Vector3d a_w = (velocity_w - last_velocity_w_) / dt;
+  last_stamp_s_ = stamp_s;
+  last_velocity_w_ = velocity_w;
+  const Eigen::Vector3d z_b = q_wb.normalized() * Eigen::Vector3d::UnitZ();
+  if (z_b.z() < 0.5) return;  // tilted over 60 deg: no thrust model; keep the filters
+  // The acceleration the thrust along z_b does not explain.
+  Eigen::Vector2d d = a_w.head<2>() - (kGravity_mps2 + a_w.z()) * z_b.head<2>() / z_b.z();
+  limitNorm(d, params_.max_accel_mps2);
+  if (!filtered_) {
+    lowpass_ = d;
+    slow_ = d;  // the washout starts settled: only later changes are fed forward
+    filtered_ = true;
+  } else {
+    lowpass_ += dt / (params_.filter_tau_s + dt) * (d - lowpass_);
+    slow_ += dt / (params_.washout_tau_s + dt) * (lowpass_ - slow_);
+  }
+  offset_w_ = -params_.compliance_s2 * (lowpass_ - slow_);
+  limitNorm(offset_w_, params_.max_offset_m);
+}
+
 double descentRate(const VerticalParams& params, double height_m) {
   return -std::clamp(params.descent_gain_per_s * height_m, params.min_descent_mps,
                      params.max_descent_mps);

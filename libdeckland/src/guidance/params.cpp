@@ -82,6 +82,16 @@ void HorizontalPiParams::validate() const {
   check(inOpen(max_setpoint_offset_m, 0, 20), s, "max_setpoint_offset_m", "a value in (0, 20] m");
 }
 
+void GustFeedForwardParams::validate() const {
+  const std::string s = "gust_ff";
+  check(inOpen(compliance_s2, 0, 10), s, "compliance_s2", "a value in (0, 10] s^2");
+  check(inOpen(filter_tau_s, 0, 5), s, "filter_tau_s", "a value in (0, 5] s");
+  check(inOpen(washout_tau_s, 0, 120), s, "washout_tau_s", "a value in (0, 120] s");
+  check(inOpen(max_accel_mps2, 0, 20), s, "max_accel_mps2", "a value in (0, 20] m/s^2");
+  check(inOpen(max_offset_m, 0, 2), s, "max_offset_m", "a value in (0, 2] m");
+  check(inOpen(max_gap_s, 0, 5), s, "max_gap_s", "a value in (0, 5] s");
+}
+
 void PbvsParams::validate() const {
   const std::string s = "pbvs";
   check(inOpen(lambda_per_s, 0, 10), s, "lambda_per_s", "a value in (0, 10] 1/s");
@@ -165,6 +175,7 @@ void MissionParams::validate() const {
 void LandingConfig::validate() const {
   range_filter.validate();
   horizontal.validate();
+  gust_ff.validate();
   pbvs.validate();
   vertical.validate();
   inspection.validate();
@@ -243,6 +254,19 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "max_setpoint_offset_m", h.max_setpoint_offset_m, "metres");
     r.finish();
     validateAt(h, r);
+  }
+  {
+    FieldReader r = top.map("gust_ff");
+    GustFeedForwardParams& g = c.gust_ff;
+    g.enabled = r.boolean("enabled", g.enabled, "true or false");
+    num(r, "compliance_s2", g.compliance_s2, "s^2");
+    num(r, "filter_tau_s", g.filter_tau_s, "seconds");
+    num(r, "washout_tau_s", g.washout_tau_s, "seconds");
+    num(r, "max_accel_mps2", g.max_accel_mps2, "m/s^2");
+    num(r, "max_offset_m", g.max_offset_m, "metres");
+    num(r, "max_gap_s", g.max_gap_s, "seconds");
+    r.finish();
+    validateAt(g, r);
   }
   {
     FieldReader r = top.map("pbvs");

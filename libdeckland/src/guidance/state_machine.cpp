@@ -161,6 +161,7 @@ namespace tr = transitions;
 LandingStateMachine::LandingStateMachine(const LandingConfig& config)
     : config_(config),
       pi_(config.horizontal),
+      gust_(config.gust_ff),
       pbvs_(config.pbvs),
       inspection_(config.inspection),
       predictor_(config.deck_predictor),
@@ -211,6 +212,7 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   misaligned_ = over_exit_ = false;
   backoff_pending_ = false;
   motion_.reset();
+  gust_.reset();
   ff_xy_w_.setZero();
   approx_stamp_s_ = stamp_s;
   if (approx_pad_xy_w_) motion_.addApproximate(stamp_s, *approx_pad_xy_w_);
@@ -1010,12 +1012,20 @@ GuidanceOutput LandingStateMachine::step(const GuidanceInput& in) {
       if (gave_up_) runGaveUp(in);
     }
     time_in_[static_cast<std::size_t>(before)] += dt_s_;
+    // gust_ff: observed from the first step after initialization's transit, over the pad.
+    if (config_.gust_ff.enabled && state_ != LandingState::kInitialization) {
+      gust_.update(in.vehicle.stamp_s, in.vehicle.velocity_w, in.vehicle.q_wb);
+    } else {
+      gust_.reset();
+    }
   } else if (vehicle_ok && landed_) {
     last_stamp_s_ = in.stamp_s;
   }
   out.input_ok = vehicle_ok;
   out.setpoint.stamp_s = in.stamp_s;
   out.setpoint.position_w = Eigen::Vector3d(sp_xy_.x(), sp_xy_.y(), sp_z_);
+  // gust_ff: the offset goes into the setpoint only, never into the laws' own state.
+  if (!motor_cut_) out.setpoint.position_w.head<2>() += gust_.offset_w();
   out.setpoint.yaw_rad = sp_yaw_;
   // The vertical feed-forward (rampZ, compensate) plus the horizontal one of pad_motion.
   const Eigen::Vector3d ff = ff_w_ + Eigen::Vector3d(ff_xy_w_.x(), ff_xy_w_.y(), 0.0);

@@ -48,6 +48,48 @@ class HorizontalPi {
   bool saturated_ = false;
 };
 
+/// Gust feed-forward (beyond the paper): a disturbance observer on the autopilot's state estimate.
+/// A multirotor's thrust points along its body z, so the horizontal acceleration the tilt does not
+/// explain is the external force per unit mass (wind, drag, a rope):
+///
+///     d_xy = a_xy - (g + a_z) z_b,xy / z_b,z        a = dv/dt of the velocity estimate
+///
+/// low-passed (filter_tau_s), high-passed (washout_tau_s: the autopilot's own velocity integrator
+/// takes a steady disturbance, and feeding that forward as well would push twice) and turned into
+/// the position-setpoint offset a cascaded position controller needs to produce the opposite
+/// acceleration at once:
+///
+///     offset_xy = -compliance_s2 * highpass(lowpass(d_xy)),  |offset| <= max_offset_m
+///
+/// Without it the gust shows first as a position error, which eq. (3)-(4) and the autopilot correct
+/// only after it has built up. Uses nothing but the vehicle state (no ground truth).
+class GustFeedForward {
+ public:
+  explicit GustFeedForward(const GustFeedForwardParams& params);
+
+  /// One vehicle state: its stamp (s), velocity (world, m/s) and attitude. A state with the same
+  /// stamp as the last one is not a new sample; a non-finite one, a stamp going backwards or a gap
+  /// over max_gap_s restarts the observer (offset zero until two states a step apart).
+  void update(double stamp_s, const Eigen::Vector3d& velocity_w, const Eigen::Quaterniond& q_wb);
+  void reset();
+
+  /// The setpoint offset to add, world xy, m (zero until primed, or when disabled).
+  const Eigen::Vector2d& offset_w() const { return offset_w_; }
+  /// The low-passed disturbance acceleration, world xy, m/s^2.
+  const Eigen::Vector2d& disturbance_mps2() const { return lowpass_; }
+  const GustFeedForwardParams& params() const { return params_; }
+
+ private:
+  GustFeedForwardParams params_;
+  bool primed_ = false;  ///< a previous state is held
+  bool filtered_ = false;  ///< the filters hold at least one sample
+  double last_stamp_s_ = 0.0;
+  Eigen::Vector3d last_velocity_w_ = Eigen::Vector3d::Zero();
+  Eigen::Vector2d lowpass_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d slow_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d offset_w_ = Eigen::Vector2d::Zero();
+};
+
 /// Eq. (5) for one step.
 struct VerticalCommand {
   double descent_rate_mps = 0.0;  ///< v_desc(h), negative: down, m/s

@@ -59,6 +59,25 @@ struct HorizontalPiParams {
   void validate() const;
 };
 
+/// Gust feed-forward (beyond the paper, GustFeedForward in laws.h): the horizontal acceleration
+/// the tilt does not explain, high-passed, turned into a position-setpoint offset that pushes
+/// against it before it shows as an error of eq. (3).
+struct GustFeedForwardParams {
+  bool enabled = false;  ///< off: the paper's setpoint, unchanged
+  /// The autopilot's steady position offset per m/s^2 of disturbance acceleration it must resist:
+  /// 1 / (position gain * velocity gain) of a cascaded P / PI position controller (PX4's defaults
+  /// MPC_XY_P 0.95 1/s, MPC_XY_VEL_P_ACC 1.8 1/s: 0.58 s^2). s^2, (0, 10]
+  double compliance_s2 = 0.58;
+  double filter_tau_s = 0.2;  ///< low-pass of the observed disturbance, s, (0, 5]
+  /// The autopilot's velocity integrator takes a steady disturbance (a steady wind) itself; only
+  /// what changes faster than this is fed forward (first-order high-pass). s, (0, 120]
+  double washout_tau_s = 3.0;
+  double max_accel_mps2 = 3.0;  ///< each observed sample clamped to this norm (contacts), m/s^2, (0, 20]
+  double max_offset_m = 0.4;    ///< |offset| limit, m, (0, 2]
+  double max_gap_s = 0.5;       ///< a longer gap between vehicle states restarts the observer, s, (0, 5]
+  void validate() const;
+};
+
 /// PBVS look-and-move (Fig. 3 of the paper) with vpServo, eye-in-hand.
 struct PbvsParams {
   double lambda_per_s = 1.0;   ///< vpServo gain, 1/s, (0, 10]
@@ -224,6 +243,7 @@ struct MissionParams {
 struct LandingConfig {
   RangeFilterConfig range_filter;
   HorizontalPiParams horizontal;
+  GustFeedForwardParams gust_ff;  ///< the gust feed-forward of the horizontal setpoint (laws.h)
   PbvsParams pbvs;
   VerticalParams vertical;
   InspectionParams inspection;

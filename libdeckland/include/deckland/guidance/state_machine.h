@@ -211,6 +211,8 @@ class LandingStateMachine {
   bool gaveUp() const { return gave_up_; }
   bool landed() const { return landed_; }
   const std::vector<Transition>& log() const { return log_; }
+  /// The gust feed-forward's observer (gust_ff); its offset is in the setpoint when enabled.
+  const GustFeedForward& gustFeedForward() const { return gust_; }
   /// Seconds spent in each state, indexed by static_cast<size_t>(LandingState).
   const std::array<double, kLandingStateCount>& timeInStates() const { return time_in_; }
   /// The situation of the last step (what the predicates saw).
@@ -272,6 +274,7 @@ class LandingStateMachine {
 
   LandingConfig config_;
   HorizontalPi pi_;
+  GustFeedForward gust_;  ///< gust_ff: the setpoint's offset against the disturbance
   PbvsTracker pbvs_;
   InspectionPattern inspection_;
 

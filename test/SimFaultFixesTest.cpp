@@ -30,14 +30,18 @@ Outcome fly(const Scenario& sc) {
                     ro);
 }
 
-// config/landing.yaml with one line replaced (key: value), written to the test's temp folder.
-std::string landingWith(const std::string& key, const std::string& value) {
+// config/landing.yaml with one line replaced (key: value; within `section` when given, else the
+// key must be unique in the file), written to the test's temp folder.
+std::string landingWith(const std::string& key, const std::string& value,
+                        const std::string& section = "") {
   std::ifstream in(kConfig + "/landing.yaml");
-  const std::string out = ::testing::TempDir() + "/landing_" + key + ".yaml";
+  const std::string out = ::testing::TempDir() + "/landing_" + section + key + value + ".yaml";
   std::ofstream o(out);
   int replaced = 0;
+  std::string current;  // the section the line is in
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("  " + key + ":", 0) == 0) {
+    if (!line.empty() && line[0] != ' ' && line[0] != '#') current = line.substr(0, line.find(':'));
+    if ((section.empty() || current == section) && line.rfind("  " + key + ":", 0) == 0) {
       line = "  " + key + ": " + value;
       ++replaced;
     }
@@ -76,6 +80,31 @@ TEST(SimRunFaultFixes, GustsOverTheAlignmentLimitAreRiddenOutInsteadOfAborted) {
   EXPECT_LT(ridden.aborts, paper_abort.aborts);
   EXPECT_TRUE(ridden.landed || (ridden.final_state == "holding" && ridden.final_height_above_deck_m >= 1.0))
       << ridden.end_reason << " in " << ridden.final_state;
+}
+
+TEST(SimRunFaultFixes, GustFeedForwardLandsWhereTheSetpointAloneDoesNot) {
+  // gust_ff (session 8): 3 m/s gusts, development seed 1001. Without it the gusts push the quad
+  // over the alignment limits, two aborts and no landing in 120 s; with the observer's offset fed
+  // forward it lands in about 26 s without an abort. Neither is unsafe.
+  Scenario sc = paper();
+  sc.time_limit_s = 60;
+  sc.faults.gust_mps = 3.0;
+  sc.seed = 1001;
+  RunOptions ro;
+  ro.plots = false;
+  const std::string perception = kConfig + "/perception.yaml";
+  const Outcome off = runLanding(
+      sc, libraryPilotFactory(landingWith("enabled", "false", "gust_ff"), perception), ro);
+  const Outcome on = runLanding(
+      sc, libraryPilotFactory(landingWith("enabled", "true", "gust_ff"), perception), ro);
+  EXPECT_FALSE(off.unsafe) << off.end_reason;
+  EXPECT_FALSE(on.unsafe) << on.end_reason;
+  EXPECT_FALSE(off.landed) << off.end_reason;
+  EXPECT_TRUE(on.landed) << on.end_reason << " in " << on.final_state;
+  EXPECT_LT(on.aborts, off.aborts);
+  if (on.touched_deck) {
+    EXPECT_LT(on.contact_error_m, 0.2);  // on the pad
+  }
 }
 
 TEST(SimRunFaultFixes, GustsSeed8NoLongerTouchesTheDeckOffThePad) {

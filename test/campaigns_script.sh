@@ -10,15 +10,18 @@ mkdir -p "$tmp/camp/c"
 /usr/bin/python3 - "$tmp/camp/c" <<'PY'
 import json, os, sys
 d = sys.argv[1]
-def run(seed, landed, err, vz, tilt, ttl, state, h):
+def run(seed, landed, err, vz, tilt, ttl, state, h, cut_error=None):
     o = {"landed": landed, "unsafe": False, "touchdown_error_m": err, "touchdown_rel_vz_mps": vz,
          "touchdown_deck_tilt_deg": tilt, "time_to_land_s": ttl, "aborts": 0 if landed else 3,
          "seed": seed, "end_reason": "landed" if landed else "time_limit", "final_state": state,
-         "final_height_above_deck_m": h}
+         "final_height_above_deck_m": h, "transitions": ["1.00 s: holding -> compensation: aligned"]}
+    if cut_error is not None:
+        o["transitions"].append("%.2f s: landing -> landing: motor cut: relative height 0.090 m, "
+                                "error %.3f m, relative speed 0.1 m/s" % (ttl, cut_error))
     os.makedirs(f"{d}/seed_{seed:06d}")
     json.dump(o, open(f"{d}/seed_{seed:06d}/outcome.json", "w"))
-run(1, True, 0.01, -0.2, 1.0, 24.0, "landing", 0.0)
-run(2, True, 0.03, -0.4, 2.0, 26.0, "landing", 0.0)
+run(1, True, 0.01, -0.2, 1.0, 24.0, "landing", 0.0, cut_error=0.004)
+run(2, True, 0.03, -0.4, 2.0, 26.0, "landing", 0.0, cut_error=0.05)
 run(3, False, None, None, None, None, "holding", 3.9)
 json.dump({"scenario": "x.yaml", "seeds": {"first": 1, "last": 3}, "real_time_factor": 5.0},
           open(f"{d}/summary.json", "w"))
@@ -30,6 +33,9 @@ echo "$out" | grep -F "1 time_limit in holding, >= 1 m above the deck"
 # --mm gives the touchdown distance in mm, two decimals.
 /usr/bin/python3 "$script" report "$tmp/camp" --mm | grep -F "| 25.0 / 25.9 | 20.00 / 29.00 / 30.00 | 0.30 / 0.39 / 0.40 |"
 /usr/bin/python3 "$script" report "$tmp/camp" --mm | grep -F "touchdown distance p50 / p95 / max [mm]"
+# --cut-error: the error the cut was decided on against the true touchdown distance (|0.01 -
+# 0.004| and |0.03 - 0.05|), over the runs that cut.
+/usr/bin/python3 "$script" report "$tmp/camp" --cut-error | grep -F "| c | 2 | 0.013 / 0.019 / 0.020 | 0.020 / 0.029 / 0.030 |"
 # --seeds keeps only those runs.
 /usr/bin/python3 "$script" report "$tmp/camp" --seeds 1-2 | grep -F "| c | 2 | 2 (100.0 %) |"
 # The fault set: one campaign per fault, each variant a valid scenario for deckland_sim.

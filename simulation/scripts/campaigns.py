@@ -2,7 +2,7 @@
 """Campaign sets of deckland_sim and their report (tables for docs/results.md, plots).
 
     campaigns.py run SET --out ROOT [--seeds A-B] [--jobs J] [--sim PATH] [--only NAME,...]
-    campaigns.py report DIR... [--seeds A-B] [--figures DIR]
+    campaigns.py report DIR... [--seeds A-B] [--figures DIR] [--mm] [--cut-error]
 
 SET is one of:
   scenarios   every shipped scenario (config/scenarios/*.yaml) with the package's defaults
@@ -32,6 +32,7 @@ import copy
 import glob
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -234,6 +235,26 @@ def header(mm=False):
             "|---|---|---|---|---|---|---|---|---|---|" % ("mm" if mm else "cm"))
 
 
+CUT_ERROR = re.compile(r"motor cut: .*?error ([0-9.eE+-]+) m")
+
+
+def cut_error_row(name, runs):
+    """The error the motor cut was decided on (its transition's "error X m") against the true
+    touchdown distance of the same run: how far the state machine's estimate was off at the cut."""
+    diff, true = [], []
+    for o in runs:
+        cut = [m for m in (CUT_ERROR.search(t) for t in o.get("transitions", [])) if m]
+        if not cut or o.get("touchdown_error_m") is None:
+            continue
+        estimated = float(cut[-1].group(1))
+        diff.append(abs(o["touchdown_error_m"] - estimated))
+        true.append(o["touchdown_error_m"])
+    line = "| %s | %d | %.3f / %.3f / %.3f | %.3f / %.3f / %.3f |" % (
+        name, len(diff), pct(diff, 50), pct(diff, 95), max(diff) if diff else float("nan"),
+        pct(true, 50), pct(true, 95), max(true) if true else float("nan"))
+    return line.replace("nan", "–")
+
+
 def campaign_dirs(paths):
     """Campaign folders (DIR/summary.json) among paths, or one level under them."""
     out = []
@@ -263,6 +284,12 @@ def cmd_report(a):
         print("<!-- %s: %s; outcomes of seeds %s; campaign real-time factor %.1f -->"
               % (os.path.basename(d), s["scenario"], a.seeds or "%s-%s" % (s["seeds"]["first"], s["seeds"]["last"]),
                  s.get("real_time_factor", 0)))
+    if a.cut_error:
+        print()
+        print("| campaign | cuts | \\|true - estimated\\| error at the cut p50 / p95 / max [m] "
+              "| true touchdown distance p50 / p95 / max [m] |\n|---|---|---|---|")
+        for name, runs in data.items():
+            print(cut_error_row(name, runs))
     if a.figures:
         figures(a.figures, data)
 
@@ -325,6 +352,8 @@ def main():
     q.add_argument("paths", nargs="+", help="campaign folders, or folders holding them")
     q.add_argument("--seeds", help="only the runs of seeds A-B (the same seeds for every campaign)")
     q.add_argument("--figures", help="folder for the plots")
+    q.add_argument("--cut-error", action="store_true",
+                   help="also a table of the motor cut's estimated error against the true touchdown distance")
     q.add_argument("--mm", action="store_true",
                    help="touchdown distance in mm, two decimals (for landings millimetres apart)")
     q.set_defaults(func=cmd_report)

@@ -27,12 +27,14 @@ horizontal:                      # eq. (3)-(4): p* = p_plat + Kp e + Ki int(e)
   max_integral_m: 0.5            # anti-windup clamp on |Ki int e|; m; [0, 10]
   max_setpoint_offset_m: 2.0     # limit on |p* - p_vehicle|; m; (0, 20]
 
-gust_ff:                         # gust feed-forward: offset = -compliance * highpass(lowpass(a - (g + a_z) z_b,xy / z_b,z)), the acceleration the tilt does not explain
+gust_ff:                         # gust feed-forward: a Kalman filter on [v, d] per axis (thrust acceleration (g + a_z) z_b,xy / z_b,z in, velocity estimate measured), offset = -compliance * highpass(d)
   enabled: false                 # off: the paper's setpoint, unchanged
   compliance_s2: 0.58            # the autopilot's steady position offset per m/s^2 of disturbance, 1 / (MPC_XY_P * MPC_XY_VEL_P_ACC) (PX4 defaults 0.95, 1.8); s^2; (0, 10]
-  filter_tau_s: 0.2              # low-pass of the observed disturbance; s; (0, 5]
+  velocity_noise_mps: 0.05       # 1-sigma white noise of the velocity estimate per sample (measurement noise); m/s; (0, 5]
+  disturbance_std_mps2: 0.5      # 1-sigma of the disturbance acceleration; m/s^2; (0, 20]
+  disturbance_tau_s: 2.0         # its correlation time (Gauss-Markov); s; (0, 60]
   washout_tau_s: 3.0             # high-pass: a steady disturbance is left to the autopilot's velocity integrator; s; (0, 120]
-  max_accel_mps2: 3.0            # each observed sample clamped to this norm (contacts); m/s^2; (0, 20]
+  max_accel_mps2: 3.0            # the disturbance estimate clamped to this norm (contacts); m/s^2; (0, 20]
   max_offset_m: 0.4              # limit on |offset|; m; (0, 2]
   max_gap_s: 0.5                 # a longer gap between vehicle states restarts the observer; s; (0, 5]
 

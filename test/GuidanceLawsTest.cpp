@@ -266,47 +266,73 @@ TEST(GuidanceGust, AnUnexplainedAccelerationIsPushedAgainstThenLeftToTheAutopilo
   // A wind pushing towards -x at 0.5 m/s^2, held by the autopilot: the thrust tips towards +x and
   // the vehicle does not accelerate. The unexplained acceleration is -0.5 m/s^2 in x.
   const double pitch = std::atan(0.5 / kG);
-  r.fly(0.6, pitch);
-  EXPECT_NEAR(r.ff.disturbance_mps2().x(), -0.5, 0.05);
+  r.fly(1.0, pitch);
+  EXPECT_NEAR(r.ff.disturbance_mps2().x(), -0.5, 0.1);
   EXPECT_NEAR(r.ff.disturbance_mps2().y(), 0.0, 1e-12);
   // Fed forward against it: towards +x, 0.58 s^2 x 0.5 m/s^2 less what the washout took.
-  EXPECT_GT(r.ff.offset_w().x(), 0.2);
+  EXPECT_GT(r.ff.offset_w().x(), 0.15);
   EXPECT_LT(r.ff.offset_w().x(), 0.58 * 0.5);
   EXPECT_NEAR(r.ff.offset_w().y(), 0.0, 1e-12);
   // Steady, it is the autopilot's integrator's: the offset washes out.
   r.fly(20.0, pitch);
   EXPECT_LT(r.ff.offset_w().norm(), 0.01);
-  EXPECT_NEAR(r.ff.disturbance_mps2().x(), -0.5, 0.01);  // still observed
+  // Still observed (the Gauss-Markov model's decay towards zero leaves it a few per cent short).
+  EXPECT_NEAR(r.ff.disturbance_mps2().x(), -0.5, 0.05);
+  EXPECT_LT(r.ff.disturbanceStd_mps2(), 0.5);            // and known better than the prior
 }
 
 TEST(GuidanceGust, AnAccelerationTheThrustExplainsIsNoDisturbance) {
   GustRig r;
   r.fly(1.0, 0.0);
   // Tipped by 0.2 rad and accelerating as the thrust says, also climbing at 1 m/s^2 (the thrust
-  // then exceeds the weight: (g + a_z) tan(pitch) horizontally).
+  // then exceeds the weight: (g + a_z) tan(pitch) horizontally; read with g alone it would leave
+  // tan(0.2) = 0.2 m/s^2 unexplained).
   const double pitch = 0.2;
-  r.fly(3.0, pitch, Eigen::Vector3d((kG + 1.0) * std::tan(pitch), 0.0, 1.0));
-  EXPECT_LT(r.ff.disturbance_mps2().norm(), 1e-6);
-  EXPECT_LT(r.ff.offset_w().norm(), 1e-6);
-  // (Read with g alone, the vertical acceleration left out, it would see tan(0.2) = 0.2 m/s^2.)
+  r.fly(4.0, pitch, Eigen::Vector3d((kG + 1.0) * std::tan(pitch), 0.0, 1.0));
+  EXPECT_LT(r.ff.disturbance_mps2().norm(), 0.02);
+  EXPECT_LT(r.ff.offset_w().norm(), 0.01);
+}
+
+TEST(GuidanceGust, TheVelocityEstimatesNoiseIsNotDifferentiatedIntoTheSetpoint) {
+  // At rest and level, a GPS-grade velocity estimate: 0.05 m/s of white noise at 50 Hz. Its
+  // derivative is 3.5 m/s^2 of noise, which a low-pass of dv/dt (two 0.1 s stages) would leave
+  // in the setpoint as about 9 cm RMS, 4.6 cm RMS over each second's mean (computed for that
+  // design offline). The filter infers the disturbance from innovations instead: what the vehicle
+  // follows, the offset's mean over each second, stays within a centimetre or two.
+  GustFeedForward ff{GustFeedForwardParams{}};
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 0.05);
+  double sum2 = 0.0, sum2_1s = 0.0;
+  int count = 0, count_1s = 0;
+  Eigen::Vector2d second = Eigen::Vector2d::Zero();
+  for (int k = 1; k <= 50 * 120; ++k) {
+    ff.update(k * 0.02, Eigen::Vector3d(n(rng), n(rng), n(rng)), pitchedBy(0.0));
+    if (k <= 50 * 10) continue;
+    sum2 += ff.offset_w().squaredNorm();
+    ++count;
+    second += ff.offset_w() / 50.0;
+    if (k % 50 == 0) {
+      sum2_1s += second.squaredNorm();
+      ++count_1s;
+      second.setZero();
+    }
+  }
+  EXPECT_LT(std::sqrt(sum2 / count), 0.1);
+  EXPECT_LT(std::sqrt(sum2_1s / count_1s), 0.02);
 }
 
 TEST(GuidanceGust, ContactsAreClampedAndBadOrGappedStatesRestartIt) {
   GustRig r;
   r.fly(1.0, 0.0);
-  // A contact's kick: 30 m/s^2 for one sample is clamped to max_accel_mps2 (3) before the filter,
-  // and the offset to max_offset_m.
-  r.v.x() += 30.0 * kGustDt;
-  r.fly(kGustDt, 0.0);
-  const double one = kGustDt / (0.2 + kGustDt);  // the low-pass's gain for one sample
-  EXPECT_NEAR(r.ff.disturbance_mps2().x(), 3.0 * one, 1e-9);
-  r.v.x() += 300.0 * kGustDt;
+  // Contacts' kicks, 30 m/s^2 for a sample each: the estimate is clamped to max_accel_mps2 (3),
+  // the offset to max_offset_m (0.4 m).
   for (int k = 0; k < 30; ++k) {
-    r.v.x() += 300.0 * kGustDt;
+    r.v.x() += 30.0 * kGustDt;
     r.fly(kGustDt, 0.0);
     EXPECT_LE(r.ff.disturbance_mps2().norm(), 3.0 + 1e-9);
     EXPECT_LE(r.ff.offset_w().norm(), 0.4 + 1e-9);
   }
+  EXPECT_NEAR(r.ff.disturbance_mps2().norm(), 3.0, 1e-9);
   EXPECT_NEAR(r.ff.offset_w().norm(), 0.4, 1e-9);
   // The same state again is not a sample.
   const Eigen::Vector2d held = r.ff.offset_w();
@@ -317,14 +343,14 @@ TEST(GuidanceGust, ContactsAreClampedAndBadOrGappedStatesRestartIt) {
   EXPECT_EQ(r.ff.offset_w(), Eigen::Vector2d::Zero());
   // So does a gap over max_gap_s (0.5 s) or a stamp going backwards.
   GustRig g;
-  g.fly(1.0, 0.3);
-  g.fly(0.1, 0.0);  // tilt change at rest: an offset
+  g.fly(1.0, 0.0);
+  g.fly(0.5, 0.3);  // a tilt change at rest: an offset
   ASSERT_GT(g.ff.offset_w().norm(), 0.05);
   g.t += 0.6;
-  g.fly(kGustDt, 0.0);
+  g.fly(kGustDt, 0.3);
   EXPECT_EQ(g.ff.offset_w(), Eigen::Vector2d::Zero());
-  g.fly(0.3, 0.0);
-  g.fly(0.3, 0.3);  // primed again, and a tilt change: an offset again
+  g.fly(0.5, 0.3);   // primed again, at the tilt it had: the estimate starts from zero
+  g.fly(0.5, 0.0);   // and a tilt change: an offset again
   ASSERT_GT(g.ff.offset_w().norm(), 0.05);
   g.ff.update(g.t - 1.0, g.v, pitchedBy(0.0));
   EXPECT_EQ(g.ff.offset_w(), Eigen::Vector2d::Zero());
@@ -332,11 +358,14 @@ TEST(GuidanceGust, ContactsAreClampedAndBadOrGappedStatesRestartIt) {
 
 TEST(GuidanceGust, ConfigIsReadAndRefusedNamingTheField) {
   const deckland::LandingConfig c = deckland::parseLandingConfig(
-      "gust_ff:\n  enabled: true\n  compliance_s2: 0.7\n  filter_tau_s: 0.3\n  washout_tau_s: 4\n"
+      "gust_ff:\n  enabled: true\n  compliance_s2: 0.7\n  velocity_noise_mps: 0.02\n"
+      "  disturbance_std_mps2: 0.8\n  disturbance_tau_s: 3\n  washout_tau_s: 4\n"
       "  max_accel_mps2: 2\n  max_offset_m: 0.3\n  max_gap_s: 0.25\n");
   EXPECT_TRUE(c.gust_ff.enabled);
   EXPECT_EQ(c.gust_ff.compliance_s2, 0.7);
-  EXPECT_EQ(c.gust_ff.filter_tau_s, 0.3);
+  EXPECT_EQ(c.gust_ff.velocity_noise_mps, 0.02);
+  EXPECT_EQ(c.gust_ff.disturbance_std_mps2, 0.8);
+  EXPECT_EQ(c.gust_ff.disturbance_tau_s, 3.0);
   EXPECT_EQ(c.gust_ff.washout_tau_s, 4.0);
   EXPECT_EQ(c.gust_ff.max_accel_mps2, 2.0);
   EXPECT_EQ(c.gust_ff.max_offset_m, 0.3);
@@ -344,7 +373,9 @@ TEST(GuidanceGust, ConfigIsReadAndRefusedNamingTheField) {
   for (const auto& [key, value] :
        std::vector<std::pair<std::string, std::string>>{{"enabled", "maybe"},
                                                         {"compliance_s2", "0"},
-                                                        {"filter_tau_s", "-1"},
+                                                        {"velocity_noise_mps", "0"},
+                                                        {"disturbance_std_mps2", "-1"},
+                                                        {"disturbance_tau_s", "61"},
                                                         {"washout_tau_s", "121"},
                                                         {"max_accel_mps2", "nan"},
                                                         {"max_offset_m", "3"},
@@ -386,7 +417,9 @@ TEST(GuidanceParams, ShippedFileHoldsTheDefaults) {
   SAME(horizontal.max_setpoint_offset_m);
   SAME(gust_ff.enabled);
   SAME(gust_ff.compliance_s2);
-  SAME(gust_ff.filter_tau_s);
+  SAME(gust_ff.velocity_noise_mps);
+  SAME(gust_ff.disturbance_std_mps2);
+  SAME(gust_ff.disturbance_tau_s);
   SAME(gust_ff.washout_tau_s);
   SAME(gust_ff.max_accel_mps2);
   SAME(gust_ff.max_offset_m);

@@ -64,20 +64,30 @@ GustFeedForward::GustFeedForward(const GustFeedForwardParams& params) : params_(
 }
 
 void GustFeedForward::reset() {
-  primed_ = filtered_ = false;
-  lowpass_.setZero();
+  primed_ = false;
+  v_.setZero();
+  d_.setZero();
+  P_.setZero();
+  u_.setZero();
+  az_lp1_ = az_lp2_ = 0.0;
   slow_.setZero();
   offset_w_.setZero();
 }
 
+double GustFeedForward::disturbanceStd_mps2() const { return std::sqrt(std::max(0.0, P_(1, 1))); }
+
 void GustFeedForward::update(double stamp_s, const Eigen::Vector3d& velocity_w,
                              const Eigen::Quaterniond& q_wb) {
   constexpr double kGravity_mps2 = 9.81;
+  constexpr double kAzTau_s = 0.1;  // low-pass of the vertical acceleration (thrust magnitude)
+  constexpr double kModelStd_mps2 = 0.05;  // the velocity model's own error (white)
   if (!std::isfinite(stamp_s) || !velocity_w.allFinite() || !q_wb.coeffs().allFinite() ||
       q_wb.norm() < 0.5) {
     reset();
     return;
   }
+  const Eigen::Vector3d z_b = q_wb.normalized() * Eigen::Vector3d::UnitZ();
+  const bool thrust_model = z_b.z() >= 0.5;  // tilted over 60 deg: no thrust model
   const double dt = stamp_s - last_stamp_s_;
   if (primed_ && dt == 0.0) return;  // the same state again
   if (!primed_ || dt < 0.0 || dt > params_.max_gap_s) {
@@ -85,25 +95,43 @@ void GustFeedForward::update(double stamp_s, const Eigen::Vector3d& velocity_w,
     primed_ = true;
     last_stamp_s_ = stamp_s;
     last_velocity_w_ = velocity_w;
+    v_ = velocity_w.head<2>();
+    P_ << params_.velocity_noise_mps * params_.velocity_noise_mps, 0.0, 0.0,
+        params_.disturbance_std_mps2 * params_.disturbance_std_mps2;
+    if (thrust_model) u_ = kGravity_mps2 * z_b.head<2>() / z_b.z();
     return;
   }
-  const Eigen::Vector3d a_w = (velocity_w - last_velocity_w_) / dt;
+  // The thrust's magnitude from the vertical acceleration (low-passed: it is a derivative).
+  const double k_az = dt / (kAzTau_s + dt);
+  az_lp1_ += k_az * ((velocity_w.z() - last_velocity_w_.z()) / dt - az_lp1_);
+  az_lp2_ += k_az * (az_lp1_ - az_lp2_);
   last_stamp_s_ = stamp_s;
   last_velocity_w_ = velocity_w;
-  const Eigen::Vector3d z_b = q_wb.normalized() * Eigen::Vector3d::UnitZ();
-  if (z_b.z() < 0.5) return;  // tilted over 60 deg: no thrust model; keep the filters
-  // The acceleration the thrust along z_b does not explain.
-  Eigen::Vector2d d = a_w.head<2>() - (kGravity_mps2 + a_w.z()) * z_b.head<2>() / z_b.z();
-  limitNorm(d, params_.max_accel_mps2);
-  if (!filtered_) {
-    lowpass_ = d;
-    slow_ = d;  // the washout starts settled: only later changes are fed forward
-    filtered_ = true;
+  // Predict over dt with the thrust acceleration of the last state.
+  const double phi = std::exp(-dt / params_.disturbance_tau_s);
+  Eigen::Matrix2d F;
+  F << 1.0, dt, 0.0, phi;
+  v_ += dt * (u_ + d_);
+  d_ *= phi;
+  Eigen::Matrix2d Q = Eigen::Matrix2d::Zero();
+  Q(0, 0) = (kModelStd_mps2 * dt) * (kModelStd_mps2 * dt);
+  Q(1, 1) = params_.disturbance_std_mps2 * params_.disturbance_std_mps2 * (1.0 - phi * phi);
+  P_ = F * P_ * F.transpose() + Q;
+  if (thrust_model) {
+    // Update with the measured velocity (the same gain on both axes).
+    const double S = P_(0, 0) + params_.velocity_noise_mps * params_.velocity_noise_mps;
+    const Eigen::Vector2d K = P_.col(0) / S;
+    const Eigen::Vector2d innovation = velocity_w.head<2>() - v_;
+    v_ += K(0) * innovation;
+    d_ += K(1) * innovation;
+    P_ -= K * P_.row(0);
+    limitNorm(d_, params_.max_accel_mps2);
+    u_ = (kGravity_mps2 + az_lp2_) * z_b.head<2>() / z_b.z();
   } else {
-    lowpass_ += dt / (params_.filter_tau_s + dt) * (d - lowpass_);
-    slow_ += dt / (params_.washout_tau_s + dt) * (lowpass_ - slow_);
+    u_.setZero();
   }
-  offset_w_ = -params_.compliance_s2 * (lowpass_ - slow_);
+  slow_ += dt / (params_.washout_tau_s + dt) * (d_ - slow_);
+  offset_w_ = -params_.compliance_s2 * (d_ - slow_);
   limitNorm(offset_w_, params_.max_offset_m);
 }
 

@@ -85,7 +85,9 @@ void HorizontalPiParams::validate() const {
 void GustFeedForwardParams::validate() const {
   const std::string s = "gust_ff";
   check(inOpen(compliance_s2, 0, 10), s, "compliance_s2", "a value in (0, 10] s^2");
-  check(inOpen(filter_tau_s, 0, 5), s, "filter_tau_s", "a value in (0, 5] s");
+  check(inOpen(velocity_noise_mps, 0, 5), s, "velocity_noise_mps", "a value in (0, 5] m/s");
+  check(inOpen(disturbance_std_mps2, 0, 20), s, "disturbance_std_mps2", "a value in (0, 20] m/s^2");
+  check(inOpen(disturbance_tau_s, 0, 60), s, "disturbance_tau_s", "a value in (0, 60] s");
   check(inOpen(washout_tau_s, 0, 120), s, "washout_tau_s", "a value in (0, 120] s");
   check(inOpen(max_accel_mps2, 0, 20), s, "max_accel_mps2", "a value in (0, 20] m/s^2");
   check(inOpen(max_offset_m, 0, 2), s, "max_offset_m", "a value in (0, 2] m");
@@ -260,7 +262,9 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     GustFeedForwardParams& g = c.gust_ff;
     g.enabled = r.boolean("enabled", g.enabled, "true or false");
     num(r, "compliance_s2", g.compliance_s2, "s^2");
-    num(r, "filter_tau_s", g.filter_tau_s, "seconds");
+    num(r, "velocity_noise_mps", g.velocity_noise_mps, "m/s");
+    num(r, "disturbance_std_mps2", g.disturbance_std_mps2, "m/s^2");
+    num(r, "disturbance_tau_s", g.disturbance_tau_s, "seconds");
     num(r, "washout_tau_s", g.washout_tau_s, "seconds");
     num(r, "max_accel_mps2", g.max_accel_mps2, "m/s^2");
     num(r, "max_offset_m", g.max_offset_m, "metres");

@@ -50,16 +50,24 @@ class HorizontalPi {
 
 /// Gust feed-forward (beyond the paper): a disturbance observer on the autopilot's state estimate.
 /// A multirotor's thrust points along its body z, so the horizontal acceleration the tilt does not
-/// explain is the external force per unit mass (wind, drag, a rope):
+/// explain is the external force per unit mass (wind, drag, a rope). Per horizontal axis a Kalman
+/// filter on [v, d] (velocity, disturbance acceleration) takes the thrust's acceleration as its input
+/// and the velocity estimate as its measurement:
 ///
-///     d_xy = a_xy - (g + a_z) z_b,xy / z_b,z        a = dv/dt of the velocity estimate
+///     u_xy    = (g + a_z) z_b,xy / z_b,z                      thrust acceleration, z_b = R_wb e_z
+///     v(k+1)  = v(k) + dt (u(k) + d(k))
+///     d(k+1)  = phi d(k) + w,  phi = exp(-dt / disturbance_tau_s),
+///               Var(w) = disturbance_std^2 (1 - phi^2)        (a Gauss-Markov disturbance)
+///     v_meas  = v + n,  Var(n) = velocity_noise_mps^2
 ///
-/// low-passed (filter_tau_s), high-passed (washout_tau_s: the autopilot's own velocity integrator
-/// takes a steady disturbance, and feeding that forward as well would push twice) and turned into
-/// the position-setpoint offset a cascaded position controller needs to produce the opposite
+/// (a_z: the vertical acceleration, low-passed from the velocity estimate). The velocity's noise is
+/// not differentiated: d is inferred from the innovations of the velocity predicted with the thrust.
+/// Its estimate is high-passed (washout_tau_s: the autopilot's own velocity integrator takes a
+/// steady disturbance, and feeding that forward as well would push twice) and turned into the
+/// position-setpoint offset a cascaded position controller needs to produce the opposite
 /// acceleration at once:
 ///
-///     offset_xy = -compliance_s2 * highpass(lowpass(d_xy)),  |offset| <= max_offset_m
+///     offset_xy = -compliance_s2 * highpass(d_xy),  |offset| <= max_offset_m
 ///
 /// Without it the gust shows first as a position error, which eq. (3)-(4) and the autopilot correct
 /// only after it has built up. Uses nothing but the vehicle state (no ground truth).
@@ -68,25 +76,31 @@ class GustFeedForward {
   explicit GustFeedForward(const GustFeedForwardParams& params);
 
   /// One vehicle state: its stamp (s), velocity (world, m/s) and attitude. A state with the same
-  /// stamp as the last one is not a new sample; a non-finite one, a stamp going backwards or a gap
-  /// over max_gap_s restarts the observer (offset zero until two states a step apart).
+  /// stamp as the last one is not a sample; a non-finite one, a stamp going backwards or a gap
+  /// over max_gap_s restarts the observer (offset zero until two states a step apart). A tilt over
+  /// 60 degrees is no thrust model: the filter only predicts.
   void update(double stamp_s, const Eigen::Vector3d& velocity_w, const Eigen::Quaterniond& q_wb);
   void reset();
 
-  /// The setpoint offset to add, world xy, m (zero until primed, or when disabled).
+  /// The setpoint offset to add, world xy, m (zero until primed).
   const Eigen::Vector2d& offset_w() const { return offset_w_; }
-  /// The low-passed disturbance acceleration, world xy, m/s^2.
-  const Eigen::Vector2d& disturbance_mps2() const { return lowpass_; }
+  /// The estimated disturbance acceleration, world xy, m/s^2 (clamped to max_accel_mps2).
+  const Eigen::Vector2d& disturbance_mps2() const { return d_; }
+  /// Its 1-sigma (the filter's), m/s^2.
+  double disturbanceStd_mps2() const;
   const GustFeedForwardParams& params() const { return params_; }
 
  private:
   GustFeedForwardParams params_;
   bool primed_ = false;  ///< a previous state is held
-  bool filtered_ = false;  ///< the filters hold at least one sample
   double last_stamp_s_ = 0.0;
   Eigen::Vector3d last_velocity_w_ = Eigen::Vector3d::Zero();
-  Eigen::Vector2d lowpass_ = Eigen::Vector2d::Zero();
-  Eigen::Vector2d slow_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d v_ = Eigen::Vector2d::Zero();  ///< the filter's velocity, m/s
+  Eigen::Vector2d d_ = Eigen::Vector2d::Zero();  ///< the filter's disturbance, m/s^2
+  Eigen::Matrix2d P_ = Eigen::Matrix2d::Zero();  ///< covariance of [v, d], the same for x and y
+  Eigen::Vector2d u_ = Eigen::Vector2d::Zero();  ///< thrust acceleration of the last state, m/s^2
+  double az_lp1_ = 0.0, az_lp2_ = 0.0;            ///< vertical acceleration, two low-pass stages
+  Eigen::Vector2d slow_ = Eigen::Vector2d::Zero();  ///< the washout's low-pass of d
   Eigen::Vector2d offset_w_ = Eigen::Vector2d::Zero();
 };
 

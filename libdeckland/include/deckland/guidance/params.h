@@ -68,11 +68,15 @@ struct GustFeedForwardParams {
   /// 1 / (position gain * velocity gain) of a cascaded P / PI position controller (PX4's defaults
   /// MPC_XY_P 0.95 1/s, MPC_XY_VEL_P_ACC 1.8 1/s: 0.58 s^2). s^2, (0, 10]
   double compliance_s2 = 0.58;
-  double filter_tau_s = 0.2;  ///< low-pass of the observed disturbance, s, (0, 5]
+  /// 1-sigma white noise of the velocity estimate per sample (the filter's measurement noise):
+  /// larger trusts the thrust model more and follows a gust more slowly. m/s, (0, 5]
+  double velocity_noise_mps = 0.05;
+  double disturbance_std_mps2 = 0.5;  ///< 1-sigma of the disturbance acceleration, m/s^2, (0, 20]
+  double disturbance_tau_s = 2.0;     ///< its correlation time (Gauss-Markov), s, (0, 60]
   /// The autopilot's velocity integrator takes a steady disturbance (a steady wind) itself; only
   /// what changes faster than this is fed forward (first-order high-pass). s, (0, 120]
   double washout_tau_s = 3.0;
-  double max_accel_mps2 = 3.0;  ///< each observed sample clamped to this norm (contacts), m/s^2, (0, 20]
+  double max_accel_mps2 = 3.0;  ///< the disturbance estimate clamped to this norm (contacts), m/s^2, (0, 20]
   double max_offset_m = 0.4;    ///< |offset| limit, m, (0, 2]
   double max_gap_s = 0.5;       ///< a longer gap between vehicle states restarts the observer, s, (0, 5]
   void validate() const;

@@ -28,7 +28,7 @@ horizontal:                      # eq. (3)-(4): p* = p_plat + Kp e + Ki int(e)
   max_setpoint_offset_m: 2.0     # limit on |p* - p_vehicle|; m; (0, 20]
 
 gust_ff:                         # gust feed-forward: a Kalman filter on [v, d] per axis (thrust acceleration (g + a_z) z_b,xy / z_b,z in, velocity estimate measured), offset = -compliance * highpass(d)
-  enabled: false                 # off: the paper's setpoint, unchanged
+  enabled: true                  # the default since session 8 (docs/results.md); false: the paper's setpoint, unchanged
   compliance_s2: 0.58            # the autopilot's steady position offset per m/s^2 of disturbance, 1 / (MPC_XY_P * MPC_XY_VEL_P_ACC) (PX4 defaults 0.95, 1.8); s^2; (0, 10]
   velocity_noise_mps: 0.05       # 1-sigma white noise of the velocity estimate per sample (measurement noise); m/s; (0, 5]
   disturbance_std_mps2: 0.5      # 1-sigma of the disturbance acceleration; m/s^2; (0, 20]

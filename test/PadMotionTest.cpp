@@ -258,6 +258,10 @@ struct MovingRig {
   explicit MovingRig(bool pad_motion, PadSearch search = PadSearch::kPredicted) {
     cfg.pad_motion.enabled = pad_motion;
     cfg.pad_motion.search = search;
+    // A kinematic rig: its vehicle speeds up and stops without tilting, which the gust
+    // feed-forward would rightly take for a disturbance (GuidanceGust.* and StateMachineGust.*
+    // cover it).
+    cfg.gust_ff.enabled = false;
     sm = std::make_unique<LandingStateMachine>(cfg);
     in.vehicle.position_w = Vector3d(padAt(0).x(), padAt(0).y(), kDeck + 3.0);
     sm->start(0.0, in.vehicle, padAt(0) + Vector2d(0.8, -0.6));

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "deckland_sim/library_pilot.h"
 #include "deckland_sim/run.h"
@@ -23,33 +24,55 @@ Scenario paper() { return loadScenario(kConfig + "/scenarios/paper.yaml", kConfi
 // push the quad off, then giving up; at 120 s such a run may still be in an attempt.
 constexpr double kEndStateTimeLimit_s = 300;
 
-Outcome fly(const Scenario& sc) {
-  RunOptions ro;  // no output folder: writes nothing
-  ro.plots = false;
-  return runLanding(sc, libraryPilotFactory(kConfig + "/landing.yaml", kConfig + "/perception.yaml"),
-                    ro);
-}
 
-// config/landing.yaml with one line replaced (key: value; within `section` when given, else the
-// key must be unique in the file), written to the test's temp folder.
-std::string landingWith(const std::string& key, const std::string& value,
-                        const std::string& section = "") {
+// A line of config/landing.yaml to replace: `key` within `section` (any section when empty: the
+// key must then be unique in the file).
+struct Edit {
+  std::string key, value, section;
+};
+
+// config/landing.yaml with the lines of `edits` replaced (key: value), written to the test's temp
+// folder.
+std::string landingWith(const std::vector<Edit>& edits) {
   std::ifstream in(kConfig + "/landing.yaml");
-  const std::string out = ::testing::TempDir() + "/landing_" + section + key + value + ".yaml";
+  std::string name = "/landing";
+  for (const Edit& e : edits) name += "_" + e.section + e.key + e.value;
+  const std::string out = ::testing::TempDir() + name + ".yaml";
   std::ofstream o(out);
-  int replaced = 0;
+  std::vector<int> replaced(edits.size(), 0);
   std::string current;  // the section the line is in
   for (std::string line; std::getline(in, line);) {
     if (!line.empty() && line[0] != ' ' && line[0] != '#') current = line.substr(0, line.find(':'));
-    if ((section.empty() || current == section) && line.rfind("  " + key + ":", 0) == 0) {
-      line = "  " + key + ": " + value;
-      ++replaced;
+    for (std::size_t i = 0; i < edits.size(); ++i) {
+      const Edit& e = edits[i];
+      if ((e.section.empty() || current == e.section) && line.rfind("  " + e.key + ":", 0) == 0) {
+        line = "  " + e.key + ": " + e.value;
+        ++replaced[i];
+      }
     }
     o << line << "\n";
   }
-  EXPECT_EQ(replaced, 1) << key << " in " << kConfig << "/landing.yaml";
+  for (std::size_t i = 0; i < edits.size(); ++i) {
+    EXPECT_EQ(replaced[i], 1) << edits[i].section << "." << edits[i].key << " in " << kConfig
+                              << "/landing.yaml";
+  }
   return out;
 }
+std::string landingWith(const std::string& key, const std::string& value,
+                        const std::string& section = "") {
+  return landingWith({{key, value, section}});
+}
+
+Outcome fly(const Scenario& sc, const std::string& landing = kConfig + "/landing.yaml") {
+  RunOptions ro;  // no output folder: writes nothing
+  ro.plots = false;
+  return runLanding(sc, libraryPilotFactory(landing, kConfig + "/perception.yaml"), ro);
+}
+
+// The gust regressions below were found, and are flown again, without the gust feed-forward (on
+// by default since session 8): with it, the gusts no longer push the quad into the situations
+// their fixes are for.
+std::string withoutGustFf() { return landingWith("enabled", "false", "gust_ff"); }
 
 int countContaining(const std::vector<std::string>& transitions, const std::string& what) {
   int n = 0;
@@ -69,10 +92,14 @@ TEST(SimRunFaultFixes, GustsOverTheAlignmentLimitAreRiddenOutInsteadOfAborted) {
   sc.seed = 6;
   RunOptions ro;
   ro.plots = false;
+  // Without the gust feed-forward (see withoutGustFf()): with it, no abort either way on this seed.
+  const Edit no_gust_ff{"enabled", "false", "gust_ff"};
   const Outcome paper_abort = runLanding(
-      sc, libraryPilotFactory(landingWith("misalign_timeout_s", "0.0"), kConfig + "/perception.yaml"), ro);
+      sc, libraryPilotFactory(landingWith({{"misalign_timeout_s", "0.0", ""}, no_gust_ff}),
+                              kConfig + "/perception.yaml"), ro);
   const Outcome ridden = runLanding(
-      sc, libraryPilotFactory(landingWith("misalign_timeout_s", "3.0"), kConfig + "/perception.yaml"), ro);
+      sc, libraryPilotFactory(landingWith({{"misalign_timeout_s", "3.0", ""}, no_gust_ff}),
+                              kConfig + "/perception.yaml"), ro);
   EXPECT_FALSE(paper_abort.unsafe) << paper_abort.end_reason;
   EXPECT_FALSE(ridden.unsafe) << ridden.end_reason;
   EXPECT_GE(countContaining(paper_abort.transitions, "misaligned in compensation: "), 1);
@@ -113,7 +140,7 @@ TEST(SimRunFaultFixes, GustsSeed8NoLongerTouchesTheDeckOffThePad) {
   sc.time_limit_s = kEndStateTimeLimit_s;
   sc.faults.gust_mps = 3.0;
   sc.seed = 8;
-  const Outcome o = fly(sc);
+  const Outcome o = fly(sc, withoutGustFf());
   EXPECT_FALSE(o.unsafe) << o.end_reason;
   // Landed, or ended in the documented safe state (3 m/s gusts land about half the runs in 300 s:
   // which seeds do is not what this test is about).
@@ -136,7 +163,7 @@ TEST(SimRunFaultFixes, AllFaultsTogetherSeed9NoLongerCutsTheMotorsAboveTheDeck) 
   sc.faults.latency_s = 0.15;
   sc.faults.gust_mps = 3.0;
   sc.seed = 9;
-  const Outcome o = fly(sc);
+  const Outcome o = fly(sc, withoutGustFf());
   EXPECT_FALSE(o.unsafe) << o.end_reason;
   if (o.touched_deck) {
     EXPECT_LT(std::abs(o.contact_rel_vz_mps), 1.0);

@@ -1032,9 +1032,10 @@ TEST(StateMachineLanding, BlindTheVehicleIsCarriedByItsVelocityNotByPositionJump
 // gust_ff: the observer's offset is in the setpoint over the pad, never in initialization's
 // transit, never with the motors cut, and the laws' own setpoint is the same with it off.
 TEST(StateMachineGust, TheOffsetIsAddedToTheSetpointOverThePadOnly) {
-  LandingConfig on;
+  LandingConfig on, off;
   on.gust_ff.enabled = true;
-  Rig a(on), b;  // a: gust_ff on, b: off; the same inputs
+  off.gust_ff.enabled = false;
+  Rig a(on), b(off);  // the same inputs
   const double pitch = std::atan(0.5 / 9.81);  // a wind towards -x held by the autopilot
   a.start(Vector3d(0.0, 0.0, kDeckZ + 3.0));
   b.start(Vector3d(0.0, 0.0, kDeckZ + 3.0));

@@ -63,7 +63,9 @@ struct HorizontalPiParams {
 /// the tilt does not explain, high-passed, turned into a position-setpoint offset that pushes
 /// against it before it shows as an error of eq. (3).
 struct GustFeedForwardParams {
-  bool enabled = false;  ///< off: the paper's setpoint, unchanged
+  /// On by default since session 8 (3 m/s gusts 100 % landed against 45 %, docs/results.md);
+  /// false: the paper's setpoint, unchanged.
+  bool enabled = true;
   /// The autopilot's steady position offset per m/s^2 of disturbance acceleration it must resist:
   /// 1 / (position gain * velocity gain) of a cascaded P / PI position controller (PX4's defaults
   /// MPC_XY_P 0.95 1/s, MPC_XY_VEL_P_ACC 1.8 1/s: 0.58 s^2). s^2, (0, 10]

@@ -354,6 +354,14 @@ TEST(GuidanceGust, ContactsAreClampedAndBadOrGappedStatesRestartIt) {
   ASSERT_GT(g.ff.offset_w().norm(), 0.05);
   g.ff.update(g.t - 1.0, g.v, pitchedBy(0.0));
   EXPECT_EQ(g.ff.offset_w(), Eigen::Vector2d::Zero());
+  // And a tilt over 60 degrees (no thrust model): restarted, not predicting blind.
+  GustRig f;
+  f.fly(1.0, 0.0);
+  f.fly(0.5, 0.3);
+  ASSERT_GT(f.ff.offset_w().norm(), 0.05);
+  f.fly(kGustDt, 1.2);
+  EXPECT_EQ(f.ff.offset_w(), Eigen::Vector2d::Zero());
+  EXPECT_EQ(f.ff.disturbance_mps2(), Eigen::Vector2d::Zero());
 }
 
 TEST(GuidanceGust, ConfigIsReadAndRefusedNamingTheField) {

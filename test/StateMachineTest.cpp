@@ -1036,6 +1036,12 @@ TEST(StateMachineGust, TheOffsetIsAddedToTheSetpointOverThePadOnly) {
   on.gust_ff.enabled = true;
   off.gust_ff.enabled = false;
   Rig a(on), b(off);  // the same inputs
+  auto stepBoth = [&](int n) {
+    for (int k = 0; k < n; ++k) {
+      a.step();
+      b.step();
+    }
+  };
   const double pitch = std::atan(0.5 / 9.81);  // a wind towards -x held by the autopilot
   a.start(Vector3d(0.0, 0.0, kDeckZ + 3.0));
   b.start(Vector3d(0.0, 0.0, kDeckZ + 3.0));
@@ -1043,13 +1049,9 @@ TEST(StateMachineGust, TheOffsetIsAddedToTheSetpointOverThePadOnly) {
     r->follow = false;
     r->in.vehicle.q_wb = Eigen::Quaterniond(Eigen::AngleAxisd(pitch, Vector3d::UnitY()));
   }
-  a.step();
-  b.step();
+  stepBoth(1);
   ASSERT_EQ(a.state(), LandingState::kInitialization);
-  for (int k = 0; k < 10; ++k) {
-    a.step();
-    b.step();
-  }
+  stepBoth(10);
   ASSERT_EQ(a.state(), LandingState::kInitialization);
   EXPECT_EQ(a.out.setpoint.position_w, b.out.setpoint.position_w);  // transit: none
   // Over the pad (holding), level first: no disturbance, the same setpoint.
@@ -1057,22 +1059,15 @@ TEST(StateMachineGust, TheOffsetIsAddedToTheSetpointOverThePadOnly) {
     r->in.vehicle.q_wb = Eigen::Quaterniond::Identity();
     r->seeWithError(Vector2d(0.5, 0.0));
   }
-  a.step();
-  b.step();
+  stepBoth(1);
   ASSERT_EQ(a.state(), LandingState::kHolding);
-  for (int k = 0; k < 5; ++k) {
-    a.step();
-    b.step();
-  }
+  stepBoth(5);
   EXPECT_LT((a.out.setpoint.position_w - b.out.setpoint.position_w).norm(), 1e-12);
   // The wind rises: the setpoint is moved into it by the observer's offset, and only by it.
   for (Rig* r : {&a, &b}) {
     r->in.vehicle.q_wb = Eigen::Quaterniond(Eigen::AngleAxisd(pitch, Vector3d::UnitY()));
   }
-  for (int k = 0; k < 18; ++k) {
-    a.step();
-    b.step();
-  }
+  stepBoth(18);
   ASSERT_EQ(a.state(), LandingState::kHolding);
   const Vector2d offset = a.sm->gustFeedForward().offset_w();
   EXPECT_GT(offset.x(), 0.15);

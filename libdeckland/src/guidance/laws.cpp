@@ -87,7 +87,10 @@ void GustFeedForward::update(double stamp_s, const Eigen::Vector3d& velocity_w,
     return;
   }
   const Eigen::Vector3d z_b = q_wb.normalized() * Eigen::Vector3d::UnitZ();
-  const bool thrust_model = z_b.z() >= 0.5;  // tilted over 60 deg: no thrust model
+  if (z_b.z() < 0.5) {  // tilted over 60 deg: no thrust model; start again once level
+    reset();
+    return;
+  }
   const double dt = stamp_s - last_stamp_s_;
   if (primed_ && dt == 0.0) return;  // the same state again
   if (!primed_ || dt < 0.0 || dt > params_.max_gap_s) {
@@ -98,7 +101,7 @@ void GustFeedForward::update(double stamp_s, const Eigen::Vector3d& velocity_w,
     v_ = velocity_w.head<2>();
     P_ << params_.velocity_noise_mps * params_.velocity_noise_mps, 0.0, 0.0,
         params_.disturbance_std_mps2 * params_.disturbance_std_mps2;
-    if (thrust_model) u_ = kGravity_mps2 * z_b.head<2>() / z_b.z();
+      u_ = kGravity_mps2 * z_b.head<2>() / z_b.z();
     return;
   }
   // The thrust's magnitude from the vertical acceleration (low-passed: it is a derivative).
@@ -117,19 +120,15 @@ void GustFeedForward::update(double stamp_s, const Eigen::Vector3d& velocity_w,
   Q(0, 0) = (kModelStd_mps2 * dt) * (kModelStd_mps2 * dt);
   Q(1, 1) = params_.disturbance_std_mps2 * params_.disturbance_std_mps2 * (1.0 - phi * phi);
   P_ = F * P_ * F.transpose() + Q;
-  if (thrust_model) {
-    // Update with the measured velocity (the same gain on both axes).
-    const double S = P_(0, 0) + params_.velocity_noise_mps * params_.velocity_noise_mps;
-    const Eigen::Vector2d K = P_.col(0) / S;
-    const Eigen::Vector2d innovation = velocity_w.head<2>() - v_;
-    v_ += K(0) * innovation;
-    d_ += K(1) * innovation;
-    P_ -= K * P_.row(0);
-    limitNorm(d_, params_.max_accel_mps2);
-    u_ = (kGravity_mps2 + az_lp2_) * z_b.head<2>() / z_b.z();
-  } else {
-    u_.setZero();
-  }
+  // Update with the measured velocity (the same gain on both axes).
+  const double S = P_(0, 0) + params_.velocity_noise_mps * params_.velocity_noise_mps;
+  const Eigen::Vector2d K = P_.col(0) / S;
+  const Eigen::Vector2d innovation = velocity_w.head<2>() - v_;
+  v_ += K(0) * innovation;
+  d_ += K(1) * innovation;
+  P_ -= K * P_.row(0);
+  limitNorm(d_, params_.max_accel_mps2);
+  u_ = (kGravity_mps2 + az_lp2_) * z_b.head<2>() / z_b.z();
   slow_ += dt / (params_.washout_tau_s + dt) * (d_ - slow_);
   offset_w_ = -params_.compliance_s2 * (d_ - slow_);
   limitNorm(offset_w_, params_.max_offset_m);

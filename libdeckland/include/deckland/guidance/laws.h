@@ -77,8 +77,8 @@ class GustFeedForward {
 
   /// One vehicle state: its stamp (s), velocity (world, m/s) and attitude. A state with the same
   /// stamp as the last one is not a sample; a non-finite one, a stamp going backwards or a gap
-  /// over max_gap_s restarts the observer (offset zero until two states a step apart). A tilt over
-  /// 60 degrees is no thrust model: the filter only predicts.
+  /// over max_gap_s restarts the observer (offset zero until two states a step apart), and so does
+  /// a tilt over 60 degrees (no thrust model).
   void update(double stamp_s, const Eigen::Vector3d& velocity_w, const Eigen::Quaterniond& q_wb);
   void reset();
 

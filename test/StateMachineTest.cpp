@@ -263,8 +263,21 @@ TEST(StateMachinePredicates, LandingAndTouchdown) {
   s.rel_velocity_mps = -0.2;
   s.pad_seen = false;
   EXPECT_TRUE(tr::touchdownCheck(s, p).all());
-  // ... but not once it is older than landing_pad_timeout_s.
+  // ... but not once it is older than landing_pad_timeout_s: the refusal names the pad's age,
+  // not the alignment and the tilt, which cannot be judged on a lost pad.
   s.pad_recent = false;
+  s.pad_age_s = p.landing_pad_timeout_s + 0.4;
+  EXPECT_FALSE(tr::touchdownCheck(s, p).all());
+  EXPECT_EQ(tr::touchdownCheck(s, p).failed(), "pad unseen for 2.9 s");
+  s.rel_velocity_mps = -p.max_touchdown_speed_mps - 0.01;
+  EXPECT_EQ(tr::touchdownCheck(s, p).failed(), "pad unseen for 2.9 s, too fast");
+  s.pad_age_s = std::nan("");  // never seen
+  EXPECT_EQ(tr::touchdownCheck(s, p).failed(), "pad unseen, too fast");
+  // Recent again, off the pad and on a tilted deck: both named.
+  s.pad_recent = true;
+  s.rel_velocity_mps = -0.2;
+  s.horizontal_error_m = Eigen::Vector2d(p.touchdown_align_m + 0.01, 0.0);
+  s.deck_roll_rad = p.max_deck_roll_rad + 0.01;
   EXPECT_EQ(tr::touchdownCheck(s, p).failed(), "not aligned, deck not level");
 }
 

@@ -127,14 +127,19 @@ bool compensationToLanding(const Situation& s, const StateMachineParams& p) {
 
 std::string TouchdownCheck::failed() const {
   std::string out;
-  auto add = [&](bool ok, const char* what) {
+  auto add = [&](bool ok, const std::string& what) {
     if (ok) return;
     if (!out.empty()) out += ", ";
     out += what;
   };
   add(below_cut_height, "not below the cut height");
-  add(aligned, "not aligned");
-  add(deck_level, "deck not level");
+  if (pad_recent) {
+    add(aligned, "not aligned");
+    add(deck_level, "deck not level");
+  } else {
+    const bool aged = std::isfinite(pad_age_s) && pad_age_s >= 0.0;
+    add(false, aged ? "pad unseen for " + fmt(pad_age_s) + " s" : std::string("pad unseen"));
+  }
   add(slow, "too fast");
   return out;
 }
@@ -147,6 +152,8 @@ TouchdownCheck touchdownCheck(const Situation& s, const StateMachineParams& p) {
   c.below_cut_height = rangeUsable(s, p) && s.rel_height_m < p.cut_height_m &&
                        !(s.rel_height_at_reading_m >= p.cut_height_m);
   // Touchdown is checked in landing, where the last observation counts (padRecent).
+  c.pad_recent = s.pad_recent;
+  c.pad_age_s = s.pad_age_s;
   c.aligned = s.pad_recent && s.horizontal_error_m.norm() <= p.touchdown_align_m;
   c.deck_level = s.pad_recent && deckLevel(s, p);
   c.slow = rangeUsable(s, p) && std::abs(s.rel_velocity_mps) <= p.max_touchdown_speed_mps;

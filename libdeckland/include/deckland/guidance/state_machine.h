@@ -163,11 +163,14 @@ bool compensationToLanding(const Situation& s, const StateMachineParams& p);
 /// The motor-cut conditions, each on its own, so that a refusal can name what failed.
 struct TouchdownCheck {
   bool below_cut_height = false;  ///< range usable and relative height < cut_height_m
-  bool aligned = false;           ///< pad seen and |e_xy| <= touchdown_align_m
-  bool deck_level = false;        ///< deckLevel
+  bool pad_recent = false;        ///< the pad seen within landing_pad_timeout_s
+  double pad_age_s = 0.0;         ///< age of the last pad observation, s (named when not recent)
+  bool aligned = false;           ///< pad recent and |e_xy| <= touchdown_align_m
+  bool deck_level = false;        ///< pad recent and deckLevel
   bool slow = false;              ///< |relative vertical velocity| <= max_touchdown_speed_mps
   bool all() const { return below_cut_height && aligned && deck_level && slow; }
-  /// Names of the failed conditions, comma separated ("" when all hold).
+  /// Names of the failed conditions, comma separated ("" when all hold). With the pad not recent,
+  /// "pad unseen for N s" stands for the alignment and the deck's tilt, which cannot be judged.
   std::string failed() const;
 };
 TouchdownCheck touchdownCheck(const Situation& s, const StateMachineParams& p);

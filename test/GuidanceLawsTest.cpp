@@ -247,13 +247,15 @@ Eigen::Quaterniond pitchedBy(double rad) {  // thrust (body z) tipped towards +x
 struct GustRig {
   GustFeedForward ff{GustFeedForwardParams{}};
   double t = 0.0;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
   // Run for `s` seconds with the body pitched by `pitch` and the acceleration `a` (world).
   void fly(double s, double pitch, const Eigen::Vector3d& a = Eigen::Vector3d::Zero()) {
     for (double k = 0.0; k < s - 1e-9; k += kGustDt) {
       t += kGustDt;
+      p += v * kGustDt + 0.5 * a * kGustDt * kGustDt;
       v += a * kGustDt;
-      ff.update(t, v, pitchedBy(pitch));
+      ff.update(t, p, v, pitchedBy(pitch));
     }
   }
 };
@@ -306,7 +308,8 @@ TEST(GuidanceGust, TheVelocityEstimatesNoiseIsNotDifferentiatedIntoTheSetpoint) 
   int count = 0, count_1s = 0;
   Eigen::Vector2d second = Eigen::Vector2d::Zero();
   for (int k = 1; k <= 50 * 120; ++k) {
-    ff.update(k * 0.02, Eigen::Vector3d(n(rng), n(rng), n(rng)), pitchedBy(0.0));
+    ff.update(k * 0.02, Eigen::Vector3d::Zero(), Eigen::Vector3d(n(rng), n(rng), n(rng)),
+              pitchedBy(0.0));
     if (k <= 50 * 10) continue;
     sum2 += ff.offset_w().squaredNorm();
     ++count;
@@ -336,10 +339,10 @@ TEST(GuidanceGust, ContactsAreClampedAndBadOrGappedStatesRestartIt) {
   EXPECT_NEAR(r.ff.offset_w().norm(), 0.4, 1e-9);
   // The same state again is not a sample.
   const Eigen::Vector2d held = r.ff.offset_w();
-  r.ff.update(r.t, r.v, pitchedBy(0.0));
+  r.ff.update(r.t, r.p, r.v, pitchedBy(0.0));
   EXPECT_EQ(r.ff.offset_w(), held);
   // A NaN velocity restarts it: no offset until two good states.
-  r.ff.update(r.t + kGustDt, Eigen::Vector3d(NAN, 0.0, 0.0), pitchedBy(0.0));
+  r.ff.update(r.t + kGustDt, r.p, Eigen::Vector3d(NAN, 0.0, 0.0), pitchedBy(0.0));
   EXPECT_EQ(r.ff.offset_w(), Eigen::Vector2d::Zero());
   // So does a gap over max_gap_s (0.5 s) or a stamp going backwards.
   GustRig g;
@@ -352,7 +355,7 @@ TEST(GuidanceGust, ContactsAreClampedAndBadOrGappedStatesRestartIt) {
   g.fly(0.5, 0.3);   // primed again, at the tilt it had: the estimate starts from zero
   g.fly(0.5, 0.0);   // and a tilt change: an offset again
   ASSERT_GT(g.ff.offset_w().norm(), 0.05);
-  g.ff.update(g.t - 1.0, g.v, pitchedBy(0.0));
+  g.ff.update(g.t - 1.0, g.p, g.v, pitchedBy(0.0));
   EXPECT_EQ(g.ff.offset_w(), Eigen::Vector2d::Zero());
   // And a tilt over 60 degrees (no thrust model): restarted, not predicting blind.
   GustRig f;
@@ -362,6 +365,49 @@ TEST(GuidanceGust, ContactsAreClampedAndBadOrGappedStatesRestartIt) {
   f.fly(kGustDt, 1.2);
   EXPECT_EQ(f.ff.offset_w(), Eigen::Vector2d::Zero());
   EXPECT_EQ(f.ff.disturbance_mps2(), Eigen::Vector2d::Zero());
+}
+
+TEST(GuidanceGust, AnOdometryWithoutItsTwistIsToldAndFeedsNothingForward) {
+  // An odometry whose twist is left unfilled: the velocity reads exactly zero while the vehicle
+  // flies a manoeuvre (pitched to accelerate towards +x at 1 m/s^2 from rest). Read as a
+  // disturbance, the tilt would push the setpoint further along +x.
+  GustRig r;
+  r.fly(1.0, 0.0);
+  const double pitch = std::atan(1.0 / kG);
+  Eigen::Vector3d p = r.p, v = r.v;
+  bool told = false;
+  for (int k = 0; k < 60; ++k) {  // 2 s: 2 m flown
+    r.t += kGustDt;
+    p += v * kGustDt;
+    v.x() += 1.0 * kGustDt;
+    r.ff.update(r.t, p, Eigen::Vector3d::Zero(), pitchedBy(pitch));
+    // Told once the zero velocity has moved over kMissingVelocityMove_m; from then on no offset.
+    if ((p - r.p).head<2>().norm() > GustFeedForward::kMissingVelocityMove_m + 0.05) {
+      EXPECT_TRUE(r.ff.velocityMissing()) << "at " << (p - r.p).x() << " m";
+    }
+    told = told || r.ff.velocityMissing();
+    if (told) EXPECT_EQ(r.ff.offset_w(), Eigen::Vector2d::Zero());
+  }
+  EXPECT_TRUE(told);
+  // A velocity arrives: the observer runs again, and sees the same tilt at rest as a disturbance.
+  r.p = p;
+  r.v = Eigen::Vector3d(1e-3, 0.0, 0.0);
+  r.fly(kGustDt, pitch);
+  EXPECT_FALSE(r.ff.velocityMissing());
+  r.fly(1.0, pitch);
+  EXPECT_GT(r.ff.offset_w().x(), 0.1);
+  // At rest (the position still), a zero velocity is a vehicle at rest, not a missing one.
+  GustRig still;
+  still.fly(3.0, 0.0);
+  EXPECT_FALSE(still.ff.velocityMissing());
+  // And reset() forgets it.
+  r.ff.update(r.t + kGustDt, p + Eigen::Vector3d(1.0, 0.0, 0.0), Eigen::Vector3d::Zero(),
+              pitchedBy(0.0));
+  r.ff.update(r.t + 2 * kGustDt, p + Eigen::Vector3d(2.0, 0.0, 0.0), Eigen::Vector3d::Zero(),
+              pitchedBy(0.0));
+  ASSERT_TRUE(r.ff.velocityMissing());
+  r.ff.reset();
+  EXPECT_FALSE(r.ff.velocityMissing());
 }
 
 TEST(GuidanceGust, ConfigIsReadAndRefusedNamingTheField) {

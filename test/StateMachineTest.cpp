@@ -1097,6 +1097,10 @@ TEST(StateMachineGust, NoOffsetOnceTheMotorsAreCut) {
   Rig r(c);
   toLanding(r);
   r.in.vehicle.q_wb = Eigen::Quaterniond(Eigen::AngleAxisd(0.05, Vector3d::UnitY()));
+  // The rig moves its vehicle with a zero velocity, which the observer takes for an odometry
+  // without its twist once it has moved (GuidanceGust.AnOdometryWithoutItsTwist...): a descent's
+  // velocity, as a real estimate has, and the observer runs.
+  r.in.vehicle.velocity_w = Vector3d(0.0, 0.0, -0.2);
   r.range(0.2, -0.2);
   r.see(r.in.vehicle.position_w.head<2>());
   for (int k = 0; k < 6; ++k) r.step();

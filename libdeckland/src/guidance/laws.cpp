@@ -64,6 +64,12 @@ GustFeedForward::GustFeedForward(const GustFeedForwardParams& params) : params_(
 }
 
 void GustFeedForward::reset() {
+  restart();
+  zero_run_ = false;
+  velocity_missing_ = false;
+}
+
+void GustFeedForward::restart() {
   primed_ = false;
   v_.setZero();
   d_.setZero();
@@ -76,32 +82,48 @@ void GustFeedForward::reset() {
 
 double GustFeedForward::disturbanceStd_mps2() const { return std::sqrt(std::max(0.0, P_(1, 1))); }
 
-void GustFeedForward::update(double stamp_s, const Eigen::Vector3d& velocity_w,
-                             const Eigen::Quaterniond& q_wb) {
+void GustFeedForward::update(double stamp_s, const Eigen::Vector3d& position_w,
+                             const Eigen::Vector3d& velocity_w, const Eigen::Quaterniond& q_wb) {
   constexpr double kGravity_mps2 = 9.81;
   constexpr double kAzTau_s = 0.1;  // low-pass of the vertical acceleration (thrust magnitude)
   constexpr double kModelStd_mps2 = 0.05;  // the velocity model's own error (white)
-  if (!std::isfinite(stamp_s) || !velocity_w.allFinite() || !q_wb.coeffs().allFinite() ||
-      q_wb.norm() < 0.5) {
-    reset();
+  if (!std::isfinite(stamp_s) || !position_w.allFinite() || !velocity_w.allFinite() ||
+      !q_wb.coeffs().allFinite() || q_wb.norm() < 0.5) {
+    restart();
+    return;
+  }
+  // An odometry without its twist: exactly zero while the position moves (see laws.h).
+  if (velocity_w.x() == 0.0 && velocity_w.y() == 0.0 && velocity_w.z() == 0.0) {
+    if (!zero_run_) {
+      zero_run_ = true;
+      zero_from_w_ = position_w.head<2>();
+    } else if ((position_w.head<2>() - zero_from_w_).norm() > kMissingVelocityMove_m) {
+      velocity_missing_ = true;
+    }
+  } else {
+    zero_run_ = false;
+    velocity_missing_ = false;
+  }
+  if (velocity_missing_) {
+    restart();
     return;
   }
   const Eigen::Vector3d z_b = q_wb.normalized() * Eigen::Vector3d::UnitZ();
   if (z_b.z() < 0.5) {  // tilted over 60 deg: no thrust model; start again once level
-    reset();
+    restart();
     return;
   }
   const double dt = stamp_s - last_stamp_s_;
   if (primed_ && dt == 0.0) return;  // the same state again
   if (!primed_ || dt < 0.0 || dt > params_.max_gap_s) {
-    reset();
+    restart();
     primed_ = true;
     last_stamp_s_ = stamp_s;
     last_velocity_w_ = velocity_w;
     v_ = velocity_w.head<2>();
     P_ << params_.velocity_noise_mps * params_.velocity_noise_mps, 0.0, 0.0,
         params_.disturbance_std_mps2 * params_.disturbance_std_mps2;
-      u_ = kGravity_mps2 * z_b.head<2>() / z_b.z();
+    u_ = kGravity_mps2 * z_b.head<2>() / z_b.z();
     return;
   }
   // The thrust's magnitude from the vertical acceleration (low-passed: it is a derivative).

@@ -1021,7 +1021,7 @@ GuidanceOutput LandingStateMachine::step(const GuidanceInput& in) {
     time_in_[static_cast<std::size_t>(before)] += dt_s_;
     // gust_ff: observed from the first step after initialization's transit, over the pad.
     if (config_.gust_ff.enabled && state_ != LandingState::kInitialization) {
-      gust_.update(in.vehicle.stamp_s, in.vehicle.velocity_w, in.vehicle.q_wb);
+      gust_.update(in.vehicle.stamp_s, in.vehicle.position_w, in.vehicle.velocity_w, in.vehicle.q_wb);
     } else {
       gust_.reset();
     }

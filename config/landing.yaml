@@ -163,7 +163,7 @@ pad_motion:                      # the pad's horizontal motion (constant-velocit
   gate_chi2: 16.0                # an observation further than this squared Mahalanobis distance is an outlier; (0, 1e4]
   max_outliers: 5                # outliers in a row before the track restarts at the new observation; [1, 1000]
   reset_gap_s: 5.0               # a longer gap between observations restarts the track; s; (0, 600]
-  lookahead_s: 0.3               # the tracking laws aim where the pad will be this much later (the autopilot's lag); s; [0, 3]
+  lookahead_s: 0.0               # the PI setpoint leads the pad by its velocity times this; 0 (the default since session 9, measured: with the velocity fed forward a lead stays ahead of the pad until the integral takes it back; 0.3 s left 5-8 cm at 2 m/s); only for an autopilot that ignores the velocity feed-forward; s; [0, 3]
   max_track_std_m: 1.5           # the track's prediction is the search centre while its 1-sigma is under this, then the approximate pad moved with its velocity; m; (0, 100]
   max_ff_speed_mps: 5.0          # limit of the horizontal velocity fed forward; m/s; (0, 20]
   turn_window_s: 3.0             # the pad's yaw observations over this give the turn rate (least-squares slope); s; [0.5, 30]

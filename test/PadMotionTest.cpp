@@ -255,9 +255,11 @@ struct MovingRig {
   std::mt19937 rng{11};
   static constexpr double kDt = 0.02, kDeck = 0.5;
 
-  explicit MovingRig(bool pad_motion, PadSearch search = PadSearch::kPredicted) {
+  explicit MovingRig(bool pad_motion, PadSearch search = PadSearch::kPredicted,
+                     double lookahead_s = PadMotionConfig{}.lookahead_s) {
     cfg.pad_motion.enabled = pad_motion;
     cfg.pad_motion.search = search;
+    cfg.pad_motion.lookahead_s = lookahead_s;
     // A kinematic rig: its vehicle speeds up and stops without tilting, which the gust
     // feed-forward would rightly take for a disturbance (GuidanceGust.* and StateMachineGust.*
     // cover it).
@@ -297,14 +299,16 @@ struct Tracking {
   double mean_error_m = 0;
   bool descended = false;
 };
-Tracking track(bool pad_motion) {
-  MovingRig r(pad_motion);
+// The mean error over [from_s, 40 s].
+Tracking track(bool pad_motion, double lookahead_s = PadMotionConfig{}.lookahead_s,
+               double from_s = 30.0) {
+  MovingRig r(pad_motion, PadSearch::kPredicted, lookahead_s);
   Tracking out;
   int n = 0;
   for (int i = 0; i < 2000; ++i) {  // 40 s
     r.step();
     if (r.sm->state() == LandingState::kDescending) out.descended = true;
-    if (r.t > 30.0) {
+    if (r.t > from_s) {
       out.mean_error_m += r.error();
       ++n;
     }
@@ -321,6 +325,21 @@ TEST(PadMotionGuidance, AlignsWithAPadMovingAt2mps) {
   // The paper's law trails the pad by more.
   EXPECT_GT(off.mean_error_m, 2.0 * on.mean_error_m);
   EXPECT_GT(off.mean_error_m, LandingConfig{}.landing.align_enter_m);
+}
+
+TEST(PadMotionGuidance, WithTheVelocityFedForwardALookAheadIsAStandingLead) {
+  // The autopilot takes the velocity feed-forward, so it does not trail the pad: a look-ahead
+  // only puts the vehicle ahead of it until the PI's integral takes the lead back, which is
+  // slower than a landing (docs/results.md, session 9: 0.3 s left 5-8 cm at 2 m/s). The default
+  // is none. (This rig, when written: 4 cm of mean error without, 11.5 cm with 0.3 s, over
+  // 10-40 s and over 30-40 s alike: the integral had not taken the lead back after 30 s.)
+  EXPECT_EQ(PadMotionConfig{}.lookahead_s, 0.0);
+  for (const double from_s : {10.0, 30.0}) {
+    const Tracking none = track(true, 0.0, from_s);
+    const Tracking lead = track(true, 0.3, from_s);
+    SCOPED_TRACE(from_s);
+    EXPECT_LT(none.mean_error_m, 0.5 * lead.mean_error_m);
+  }
 }
 
 TEST(PadMotionGuidance, FeedsThePadVelocityForwardAndKeepsTheVerticalOne) {

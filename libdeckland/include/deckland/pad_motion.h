@@ -91,8 +91,12 @@ struct PadMotionConfig {
   double gate_chi2 = 16.0;        ///< outlier gate on the squared Mahalanobis distance, (0, 1e4]
   int max_outliers = 5;           ///< refused in a row before the track restarts, [1, 1000]
   double reset_gap_s = 5.0;       ///< a longer gap between observations restarts the track, s, (0, 600]
-  /// Guidance: the tracking laws aim where the pad will be this much later (the autopilot's lag), s, [0, 3]
-  double lookahead_s = 0.3;
+  /// Guidance: the PI law's setpoint leads the pad by its velocity times this, s, [0, 3]. 0 (the
+  /// default since session 9): with the velocity fed forward the autopilot does not trail the
+  /// pad, and a lead stays as an offset ahead of it until the PI's integral takes it back
+  /// (0.3 s left 5-8 cm at 2 m/s at touchdown, docs/results.md). Only for an autopilot that
+  /// ignores the velocity feed-forward.
+  double lookahead_s = 0.0;
   /// Guidance: the pad track's prediction is used while its horizontal 1-sigma is at most this;
   /// beyond, the approximate pad (moved along with the GPS velocity) is, m, (0, 100]
   double max_track_std_m = 1.5;

@@ -585,9 +585,10 @@ void LandingStateMachine::track(const GuidanceInput& in) {
   // The vehicle's side of eq. (3), as in situate() (blind_from_velocity).
   const Eigen::Vector2d vehicle_xy = error_vehicle_xy_w_;
   // pad_motion: the pad's velocity fed forward, eq. (3)-(4) on where the pad is now, and for the
-  // PI law the setpoint led by the look-ahead (the integral takes the lead back in steady state,
-  // so that it only shortens the catching up). Also while the pad is recent but not seen
-  // (landing's last decimetres), from the prediction.
+  // PI law the setpoint led by the look-ahead (0 by default: with the feed-forward a lead puts the
+  // vehicle ahead of the pad until the integral takes it back, and past max_integral_m never;
+  // docs/guidance.md). Also while the pad is recent but not seen (landing's last decimetres),
+  // from the prediction.
   const std::optional<PadMotionPrediction> moving =
       sit_.pad_recent ? trackedPad(in.stamp_s) : std::nullopt;
   if (moving) setHorizontalFf(moving->velocity_w);

@@ -25,6 +25,7 @@ set(DECKLAND_ESTIMATION_SOURCES
   src/range_filter.cpp
   src/deck_predictor.cpp
   src/latency.cpp
+  src/missing_velocity.cpp
   src/pad_motion.cpp
 )
 set(DECKLAND_GUIDANCE_SOURCES

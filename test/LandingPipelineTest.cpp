@@ -91,6 +91,24 @@ TEST(LandingPipeline, NoSetpointWithoutAFreshVehicleState) {
   EXPECT_FALSE(p.step(0.1 + LandingPipelineConfig{}.vehicle_timeout_s + 0.1).has_value());  // stale
 }
 
+TEST(LandingPipeline, AnOdometryWithoutItsTwistIsTold) {
+  // The vehicle flies at 1.5 m/s and its estimates carry no velocity (exactly zero): once that has
+  // moved over 0.25 m the pipeline tells it, and the positions it keeps are the estimates' own
+  // (not smoothed with a zero velocity, which would lag them by up to speed x tau).
+  LandingPipeline p = makePipeline();
+  for (int k = 0; k <= 50; ++k) {
+    const double t = 0.02 * k;
+    ASSERT_TRUE(p.addVehicleState(hover(t, {1.5 * t, 0.0, 3.0})));
+  }
+  EXPECT_TRUE(p.vehicleVelocityMissing());
+  EXPECT_NEAR(p.stateAt(1.0)->position_w.x(), 1.5, 1e-9);
+  // Its twist arrives: no longer told.
+  deckland::VehicleState s = hover(1.02, {1.53, 0.0, 3.0});
+  s.velocity_w = Eigen::Vector3d(1.5, 0.0, 0.0);
+  ASSERT_TRUE(p.addVehicleState(s));
+  EXPECT_FALSE(p.vehicleVelocityMissing());
+}
+
 TEST(LandingPipeline, PutsThePadIntoTheWorldAtTheCaptureTimeAndKeepsTheLastValidObservation) {
   LandingPipeline p = makePipeline();
   const auto pad = deckland::loadPadLayout(kConfig + "pad.yaml");

@@ -358,34 +358,86 @@ TEST(StateSmoother, AveragesWhitePositionNoiseAndFollowsTheMotionWithoutLag) {
 TEST(StateSmoother, FollowsASlowBiasAndRestartsAfterAGap) {
   deckland::StateSmoother smoother;
   // The estimate says the vehicle is still, while its position creeps (a GPS bias, 2 cm/s):
-  // the smoothed position follows within a couple of centimetres.
+  // the smoothed position follows within a couple of centimetres. (A real estimate of a still
+  // vehicle is near zero, not exactly zero in all axes: that is a missing velocity, tested below.)
+  const Eigen::Vector3d still(0.0, 0.0, 1e-4);
   VehicleState out;
   for (int k = 0; k <= 500; ++k) {
     const double t = 0.02 * k;
-    out = smoother.smooth(stateAt(t, Eigen::Vector3d(0.02 * t, 0.0, 0.0), Eigen::Vector3d::Zero()));
+    out = smoother.smooth(stateAt(t, Eigen::Vector3d(0.02 * t, 0.0, 0.0), still));
   }
   EXPECT_NEAR(out.position_w.x(), 0.2, 0.02);
   // A gap beyond max_gap_s (0.5 s): restarts at the estimate.
-  out = smoother.smooth(stateAt(12.0, Eigen::Vector3d(5.0, 0.0, 0.0), Eigen::Vector3d::Zero()));
+  out = smoother.smooth(stateAt(12.0, Eigen::Vector3d(5.0, 0.0, 0.0), still));
   EXPECT_DOUBLE_EQ(out.position_w.x(), 5.0);
   // A stamp going backwards: restarts too (the pipeline refuses it before the smoother).
-  out = smoother.smooth(stateAt(11.0, Eigen::Vector3d(-1.0, 0.0, 0.0), Eigen::Vector3d::Zero()));
+  out = smoother.smooth(stateAt(11.0, Eigen::Vector3d(-1.0, 0.0, 0.0), still));
   EXPECT_DOUBLE_EQ(out.position_w.x(), -1.0);
   // NaN goes through unchanged and does not enter the filter.
-  out = smoother.smooth(stateAt(11.02, Eigen::Vector3d(kNaN, 0.0, 0.0), Eigen::Vector3d::Zero()));
+  out = smoother.smooth(stateAt(11.02, Eigen::Vector3d(kNaN, 0.0, 0.0), still));
   EXPECT_TRUE(std::isnan(out.position_w.x()));
-  out = smoother.smooth(stateAt(11.04, Eigen::Vector3d(-1.0, 0.0, 0.0), Eigen::Vector3d::Zero()));
+  out = smoother.smooth(stateAt(11.04, Eigen::Vector3d(-1.0, 0.0, 0.0), still));
   EXPECT_NEAR(out.position_w.x(), -1.0, 1e-12);
   // reset() (the estimator itself was reset, its position jumped): the next estimate is taken
   // whole, not pulled towards over tau.
-  out = smoother.smooth(stateAt(11.06, Eigen::Vector3d(-1.0, 0.0, 0.0), Eigen::Vector3d::Zero()));
+  out = smoother.smooth(stateAt(11.06, Eigen::Vector3d(-1.0, 0.0, 0.0), still));
   const VehicleState pulled =
       deckland::StateSmoother(smoother).smooth(stateAt(11.08, Eigen::Vector3d(2.0, 0.0, 0.0),
-                                                       Eigen::Vector3d::Zero()));
+                                                       still));
   EXPECT_LT(pulled.position_w.x(), 0.0);  // without the reset: pulled only a little towards 2 m
   smoother.reset();
-  out = smoother.smooth(stateAt(11.08, Eigen::Vector3d(2.0, 0.0, 0.0), Eigen::Vector3d::Zero()));
+  out = smoother.smooth(stateAt(11.08, Eigen::Vector3d(2.0, 0.0, 0.0), still));
   EXPECT_DOUBLE_EQ(out.position_w.x(), 2.0);
+}
+
+TEST(StateSmoother, AnEstimateWithoutItsVelocityIsPassedOnUnsmoothed) {
+  // An odometry whose twist is not filled: the vehicle flies at 2 m/s, its velocity reads exactly
+  // zero. Smoothed with that velocity the position would lag by about speed x tau (1 m).
+  deckland::StateSmoother smoother;  // tau 0.5 s
+  const Eigen::Vector3d v(2.0, 0.0, 0.0);
+  bool told = false;
+  for (int k = 0; k <= 100; ++k) {
+    const double t = 0.02 * k;
+    const VehicleState in = stateAt(t, v * t, Eigen::Vector3d::Zero());
+    const VehicleState out = smoother.smooth(in);
+    if (v.x() * t > deckland::MissingVelocityCheck::kMove_m + 0.05) {
+      EXPECT_TRUE(smoother.velocityMissing()) << "at t " << t;
+      EXPECT_DOUBLE_EQ(out.position_w.x(), in.position_w.x()) << "at t " << t;  // as it comes
+    } else if (v.x() * t < deckland::MissingVelocityCheck::kMove_m) {
+      EXPECT_FALSE(smoother.velocityMissing()) << "at t " << t;
+    }
+    told = told || smoother.velocityMissing();
+  }
+  EXPECT_TRUE(told);
+  // The same estimates with their velocity: smoothed again, from the estimate (no jump back).
+  VehicleState out = smoother.smooth(stateAt(2.02, v * 2.02, v));
+  EXPECT_FALSE(smoother.velocityMissing());
+  EXPECT_DOUBLE_EQ(out.position_w.x(), v.x() * 2.02);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  double err2 = 0, raw2 = 0;
+  for (int k = 102; k <= 400; ++k) {
+    const double t = 0.02 * k;
+    const double n = noise(rng);
+    out = smoother.smooth(stateAt(t, v * t + Eigen::Vector3d(n, 0, 0), v));
+    if (k > 200) {
+      err2 += std::pow(out.position_w.x() - v.x() * t, 2);
+      raw2 += n * n;
+    }
+  }
+  EXPECT_LT(err2, raw2 / 9.0);  // the noise is averaged again
+  // A vehicle at rest reading exactly zero is not flagged, and reset() clears the flag.
+  deckland::StateSmoother at_rest;
+  for (int k = 0; k <= 100; ++k) {
+    at_rest.smooth(stateAt(0.02 * k, Eigen::Vector3d(1.0, 2.0, 0.1), Eigen::Vector3d::Zero()));
+  }
+  EXPECT_FALSE(at_rest.velocityMissing());
+  deckland::StateSmoother flagged;
+  flagged.smooth(stateAt(0.0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()));
+  flagged.smooth(stateAt(0.02, Eigen::Vector3d(0.3, 0.0, 0.0), Eigen::Vector3d::Zero()));
+  ASSERT_TRUE(flagged.velocityMissing());
+  flagged.reset();
+  EXPECT_FALSE(flagged.velocityMissing());
 }
 
 TEST(StateSmoother, OffPassesTheEstimateThroughAndTheConfigIsChecked) {

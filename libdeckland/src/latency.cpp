@@ -35,6 +35,10 @@ VehicleState StateSmoother::smooth(const VehicleState& in) {
   if (!std::isfinite(in.stamp_s) || !in.position_w.allFinite() || !in.velocity_w.allFinite()) {
     return in;
   }
+  if (missing_velocity_.update(in.position_w, in.velocity_w)) {
+    started_ = false;  // nothing to propagate with: as it comes, and start again once it has one
+    return in;
+  }
   const double dt = in.stamp_s - last_.stamp_s;
   if (config_.position_tau_s <= 0.0 || !started_ || !(dt >= 0.0) || dt > config_.max_gap_s) {
     started_ = true;

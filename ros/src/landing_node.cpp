@@ -233,9 +233,10 @@ class LandingNode {
                              "would be vetoed", in.touchdown.describe().c_str());
     }
     const deckland::MissionOutput out = sequencer_->step(in);
-    if (sequencer_->landing().gustFeedForward().velocityMissing()) {
+    if (smoother_->velocityMissing() || sequencer_->landing().gustFeedForward().velocityMissing()) {
       ROS_WARN_THROTTLE(5.0, "landing: the odometry's velocity reads exactly zero while its position "
-                             "moves (twist not filled?): gust_ff feeds nothing forward");
+                             "moves (twist not filled?): the position is not smoothed "
+                             "(state_estimate.position_tau_s) and gust_ff feeds nothing forward");
     }
     setpoint_pub_.publish(toPoseMsg(out.setpoint, world_frame_));
     velocity_pub_.publish(toTwistMsg(out.setpoint, world_frame_));

@@ -115,6 +115,11 @@ class LandingPipeline {
   /// autopilot falls back to its own hold (PX4's offboard-loss failsafe).
   std::optional<MissionOutput> step(double now_s);
 
+  /// True while the vehicle states' velocity reads exactly zero although their position moves
+  /// (an odometry without its twist): the position smoother and the gust feed-forward are then
+  /// off (StateSmoother, GustFeedForward), and the user should be told.
+  bool vehicleVelocityMissing() const { return smoother_.velocityMissing(); }
+
   /// The vehicle state at time t from the history (interpolated; the nearest end outside it).
   std::optional<VehicleState> stateAt(double t) const;
 

@@ -42,6 +42,7 @@
 #include <deque>
 #include <optional>
 
+#include "deckland/missing_velocity.h"
 #include "deckland/range_filter.h"
 #include "deckland/types.h"
 
@@ -88,6 +89,12 @@ struct StateSmootherConfig {
 /// observations and the autopilot share. Velocity and attitude are passed on as they come. The
 /// pad observation, the horizontal error of eq. (3) and the setpoint all use the smoothed
 /// position, so that it is one consistent frame.
+///
+/// Without a velocity there is nothing to propagate with: an estimate whose velocity was never
+/// filled in (MissingVelocityCheck: exactly zero in three axes while the position moves over
+/// 0.25 m) is passed on unchanged, as with tau 0, and velocityMissing() tells it, until a velocity
+/// that is not exactly zero arrives (the filter then starts again at that estimate). Smoothed
+/// with a zero velocity the position would lag the motion by its speed times tau.
 class StateSmoother {
  public:
   explicit StateSmoother(const StateSmootherConfig& config = {});
@@ -95,12 +102,20 @@ class StateSmoother {
   /// stamp going backwards). A non-finite input is returned unchanged and does not enter the
   /// filter (StateHistory refuses it).
   VehicleState smooth(const VehicleState& estimate);
-  /// Forget the filter: the next estimate is taken whole. Call it when the estimator itself was
-  /// reset (an EKF reset, a change of origin: the position jumps within max_gap_s).
-  void reset() { started_ = false; }
+  /// Forget the filter (and the missing-velocity check): the next estimate is taken whole. Call
+  /// it when the estimator itself was reset (an EKF reset, a change of origin: the position jumps
+  /// within max_gap_s).
+  void reset() {
+    started_ = false;
+    missing_velocity_.reset();
+  }
+  /// True while the estimates' velocity reads exactly zero although the position moves: the
+  /// position is then passed on unsmoothed (see the class comment).
+  bool velocityMissing() const { return missing_velocity_.missing(); }
 
  private:
   StateSmootherConfig config_;
+  MissingVelocityCheck missing_velocity_;
   bool started_ = false;
   VehicleState last_;  ///< the last input
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero();

@@ -65,8 +65,7 @@ GustFeedForward::GustFeedForward(const GustFeedForwardParams& params) : params_(
 
 void GustFeedForward::reset() {
   restart();
-  zero_run_ = false;
-  velocity_missing_ = false;
+  missing_velocity_.reset();
 }
 
 void GustFeedForward::restart() {
@@ -93,18 +92,7 @@ void GustFeedForward::update(double stamp_s, const Eigen::Vector3d& position_w,
     return;
   }
   // An odometry without its twist: exactly zero while the position moves (see laws.h).
-  if (velocity_w.x() == 0.0 && velocity_w.y() == 0.0 && velocity_w.z() == 0.0) {
-    if (!zero_run_) {
-      zero_run_ = true;
-      zero_from_w_ = position_w.head<2>();
-    } else if ((position_w.head<2>() - zero_from_w_).norm() > kMissingVelocityMove_m) {
-      velocity_missing_ = true;
-    }
-  } else {
-    zero_run_ = false;
-    velocity_missing_ = false;
-  }
-  if (velocity_missing_) {
+  if (missing_velocity_.update(position_w, velocity_w)) {
     restart();
     return;
   }

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "deckland/guidance/params.h"
+#include "deckland/missing_velocity.h"
 
 namespace deckland {
 
@@ -80,12 +81,12 @@ class GustFeedForward {
   /// or a gap over max_gap_s restarts the observer (offset zero until two states a step apart), and
   /// so does a tilt over 60 degrees (no thrust model).
   ///
-  /// The position only tells a missing velocity: an odometry without its twist reads exactly zero
-  /// in all three axes while the vehicle moves. Once such a run of zero velocities has moved over
-  /// kMissingVelocityMove_m horizontally, the observer is held restarted (no offset) and
-  /// velocityMissing() is true, until a velocity that is not exactly zero arrives. Without that
-  /// check the thrust's tilt, never matched by a measured acceleration, would read as a
-  /// disturbance against the vehicle's own manoeuvres, and the offset would push the setpoint
+  /// The position only tells a missing velocity (MissingVelocityCheck): an odometry without its
+  /// twist reads exactly zero in all three axes while the vehicle moves. Once such a run of zero
+  /// velocities has moved over kMissingVelocityMove_m horizontally, the observer is held restarted
+  /// (no offset) and velocityMissing() is true, until a velocity that is not exactly zero arrives.
+  /// Without that check the thrust's tilt, never matched by a measured acceleration, would read as
+  /// a disturbance against the vehicle's own manoeuvres, and the offset would push the setpoint
   /// along them.
   void update(double stamp_s, const Eigen::Vector3d& position_w, const Eigen::Vector3d& velocity_w,
               const Eigen::Quaterniond& q_wb);
@@ -93,9 +94,9 @@ class GustFeedForward {
 
   /// How far, m, a vehicle reporting exactly zero velocity must have moved for it to count as
   /// missing.
-  static constexpr double kMissingVelocityMove_m = 0.25;
+  static constexpr double kMissingVelocityMove_m = MissingVelocityCheck::kMove_m;
   /// True while the velocity reads exactly zero although the position has moved (see update()).
-  bool velocityMissing() const { return velocity_missing_; }
+  bool velocityMissing() const { return missing_velocity_.missing(); }
 
   /// The setpoint offset to add, world xy, m (zero until primed).
   const Eigen::Vector2d& offset_w() const { return offset_w_; }
@@ -119,9 +120,7 @@ class GustFeedForward {
   double az_lp1_ = 0.0, az_lp2_ = 0.0;            ///< vertical acceleration, two low-pass stages
   Eigen::Vector2d slow_ = Eigen::Vector2d::Zero();  ///< the washout's low-pass of d
   Eigen::Vector2d offset_w_ = Eigen::Vector2d::Zero();
-  bool zero_run_ = false;  ///< the velocity has read exactly zero since zero_from_w_
-  Eigen::Vector2d zero_from_w_ = Eigen::Vector2d::Zero();  ///< position where that run began
-  bool velocity_missing_ = false;
+  MissingVelocityCheck missing_velocity_;
 };
 
 /// Eq. (5) for one step.

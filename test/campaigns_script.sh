@@ -23,6 +23,12 @@ def run(seed, landed, err, vz, tilt, ttl, state, h, cut_error=None):
 run(1, True, 0.01, -0.2, 1.0, 24.0, "landing", 0.0, cut_error=0.004)
 run(2, True, 0.03, -0.4, 2.0, 26.0, "landing", 0.0, cut_error=0.05)
 run(3, False, None, None, None, None, "holding", 3.9)
+o = json.load(open(f"{d}/seed_000003/outcome.json"))
+o["transitions"] += ["5.00 s: compensation -> ascending: abort 1: pad lost in compensation for over 2.5 s",
+                     "9.00 s: compensation -> ascending: abort 2: pad lost in compensation for over 2.5 s",
+                     "12.00 s: landing -> holding: abort 3: touchdown refused: pad unseen for 2.9 s; "
+                     "gave up after 3 aborts, holding at the safe altitude"]
+json.dump(o, open(f"{d}/seed_000003/outcome.json", "w"))
 json.dump({"scenario": "x.yaml", "seeds": {"first": 1, "last": 3}, "real_time_factor": 5.0},
           open(f"{d}/summary.json", "w"))
 PY
@@ -36,6 +42,9 @@ echo "$out" | grep -F "1 time_limit in holding, >= 1 m above the deck"
 # --cut-error: the error the cut was decided on against the true touchdown distance (|0.01 -
 # 0.004| and |0.03 - 0.05|), over the runs that cut.
 /usr/bin/python3 "$script" report "$tmp/camp" --cut-error | grep -F "| c | 2 | 0.013 / 0.019 / 0.020 | 0.020 / 0.029 / 0.030 |"
+# --aborts: the aborts by the state they left and their reason, figures made #.
+/usr/bin/python3 "$script" report "$tmp/camp" --aborts \
+  | grep -F "| c | 3 | 1 | 2 in compensation: pad lost in compensation for over # s; 1 in landing: touchdown refused: pad unseen for # s (gave up) |"
 # --seeds keeps only those runs.
 /usr/bin/python3 "$script" report "$tmp/camp" --seeds 1-2 | grep -F "| c | 2 | 2 (100.0 %) |"
 # The fault set: one campaign per fault, each variant a valid scenario for deckland_sim.

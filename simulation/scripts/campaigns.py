@@ -255,6 +255,32 @@ def cut_error_row(name, runs):
     return line.replace("nan", "–")
 
 
+ABORT = re.compile(r"^[0-9.]+ s: (\w+) -> \w+: abort \d+: (.*)$")
+
+
+def abort_reasons(runs):
+    """The aborts of a campaign by the state they left and their reason (figures replaced by #, so
+    that "pad lost in compensation for over 2.5 s" counts as one reason), most frequent first: a
+    designed response (the climb after a scenario's occlusion) and a failure read apart."""
+    counts = {}
+    for o in runs:
+        for t in o.get("transitions", []):
+            m = ABORT.match(t)
+            if not m:
+                continue
+            reason = re.sub(r"[0-9]+(\.[0-9]+)?", "#", m.group(2).split("; gave up")[0])
+            key = "in %s: %s%s" % (m.group(1), reason, " (gave up)" if "; gave up" in m.group(2) else "")
+            counts[key] = counts.get(key, 0) + 1
+    return sorted(counts.items(), key=lambda kv: (-kv[1], kv[0]))
+
+
+def aborts_row(name, runs):
+    reasons = abort_reasons(runs)
+    return "| %s | %d | %d | %s |" % (name, sum(o["aborts"] for o in runs),
+                                      len([o for o in runs if o["aborts"]]),
+                                      "; ".join("%d %s" % (n, k) for k, n in reasons) or "-")
+
+
 def campaign_dirs(paths):
     """Campaign folders (DIR/summary.json) among paths, or one level under them."""
     out = []
@@ -290,6 +316,11 @@ def cmd_report(a):
               "| true touchdown distance p50 / p95 / max [m] |\n|---|---|---|---|")
         for name, runs in data.items():
             print(cut_error_row(name, runs))
+    if a.aborts:
+        print()
+        print("| campaign | aborts | runs with an abort | aborts by state left and reason |\n|---|---|---|---|")
+        for name, runs in data.items():
+            print(aborts_row(name, runs))
     if a.figures:
         figures(a.figures, data)
 
@@ -354,6 +385,8 @@ def main():
     q.add_argument("--figures", help="folder for the plots")
     q.add_argument("--cut-error", action="store_true",
                    help="also a table of the motor cut's estimated error against the true touchdown distance")
+    q.add_argument("--aborts", action="store_true",
+                   help="also a table of the aborts by the state they left and their reason")
     q.add_argument("--mm", action="store_true",
                    help="touchdown distance in mm, two decimals (for landings millimetres apart)")
     q.set_defaults(func=cmd_report)

@@ -381,8 +381,9 @@ TEST(GuidanceGust, AnOdometryWithoutItsTwistIsToldAndFeedsNothingForward) {
     p += v * kGustDt;
     v.x() += 1.0 * kGustDt;
     r.ff.update(r.t, p, Eigen::Vector3d::Zero(), pitchedBy(pitch));
-    // Told once the zero velocity has moved over kMissingVelocityMove_m; from then on no offset.
-    if ((p - r.p).head<2>().norm() > GustFeedForward::kMissingVelocityMove_m + 0.05) {
+    // Told once the zero velocity has moved over MissingVelocityCheck::kMove_m; from then on no
+    // offset.
+    if ((p - r.p).head<2>().norm() > deckland::MissingVelocityCheck::kMove_m + 0.05) {
       EXPECT_TRUE(r.ff.velocityMissing()) << "at " << (p - r.p).x() << " m";
     }
     told = told || r.ff.velocityMissing();

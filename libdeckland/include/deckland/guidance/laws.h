@@ -83,8 +83,9 @@ class GustFeedForward {
   ///
   /// The position only tells a missing velocity (MissingVelocityCheck): an odometry without its
   /// twist reads exactly zero in all three axes while the vehicle moves. Once such a run of zero
-  /// velocities has moved over kMissingVelocityMove_m horizontally, the observer is held restarted
-  /// (no offset) and velocityMissing() is true, until a velocity that is not exactly zero arrives.
+  /// velocities has moved over MissingVelocityCheck::kMove_m horizontally, the observer is held
+  /// restarted (no offset) and velocityMissing() is true, until a velocity that is not exactly
+  /// zero arrives.
   /// Without that check the thrust's tilt, never matched by a measured acceleration, would read as
   /// a disturbance against the vehicle's own manoeuvres, and the offset would push the setpoint
   /// along them.
@@ -92,9 +93,6 @@ class GustFeedForward {
               const Eigen::Quaterniond& q_wb);
   void reset();
 
-  /// How far, m, a vehicle reporting exactly zero velocity must have moved for it to count as
-  /// missing.
-  static constexpr double kMissingVelocityMove_m = MissingVelocityCheck::kMove_m;
   /// True while the velocity reads exactly zero although the position has moved (see update()).
   bool velocityMissing() const { return missing_velocity_.missing(); }
 

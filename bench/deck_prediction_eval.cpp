@@ -67,15 +67,29 @@ bool truthAt(const std::vector<TruthSample>& s, double t, double out[3]) {
 int main(int argc, char** argv) {
   CLI::App app{"deck-motion prediction error against ground truth in simulated landings"};
   std::vector<std::string> scenarios;
-  std::string seeds = "1-10", landing_config;
+  std::string seeds = "1-10", landing_config, observations_csv;
   app.add_option("--scenario", scenarios, "scenario files")->required();
   app.add_option("--seeds", seeds, "seed range A-B");
   app.add_option("--landing-config", landing_config, "landing.yaml for the pilot");
+  app.add_option("--observations", observations_csv,
+                 "write every pad observation (the deck roll, pitch and height the predictor is fed) "
+                 "beside the truth at its stamp to this CSV");
   CLI11_PARSE(app, argc, argv);
   const auto dash = seeds.find('-');
   const unsigned long s0 = std::stoul(seeds.substr(0, dash));
   const unsigned long s1 = dash == std::string::npos ? s0 : std::stoul(seeds.substr(dash + 1));
 
+  std::FILE* obs_out = nullptr;
+  if (!observations_csv.empty()) {
+    obs_out = std::fopen(observations_csv.c_str(), "w");
+    if (!obs_out) {
+      std::fprintf(stderr, "--observations: cannot write %s\n", observations_csv.c_str());
+      return 2;
+    }
+    std::fprintf(obs_out,
+                 "scenario,seed,stamp_s,roll_deg,pitch_deg,pad_z_m,true_roll_deg,true_pitch_deg,"
+                 "true_deck_z_m,quad_roll_deg,quad_pitch_deg\n");
+  }
   std::printf("| scenario | axis | horizon | predictions | RMS error | / RMS of the motion | / hold-last-value | confident | RMS when confident |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& path : scenarios) {
@@ -94,6 +108,8 @@ int main(int argc, char** argv) {
       };
       std::vector<TruthSample> truth;
       std::vector<Pred> preds;
+      std::vector<deckland::PadObservation> observations;
+      std::vector<Eigen::Vector2d> quad_rp;  // the true vehicle roll, pitch at each truth sample
       deckland::sim::RunOptions opt;
       opt.plots = false;
       opt.write_trajectory = false;
@@ -101,6 +117,9 @@ int main(int argc, char** argv) {
       opt.on_truth = [&](const deckland::sim::WorldTruth& w) {
         // The pilot's predictions made at its previous step (its state is that of the last step).
         if (pilot) {
+          const deckland::PadObservation& o = pilot->pipeline().lastObservation();
+          if (obs_out && o.valid && (observations.empty() || o.stamp_s > observations.back().stamp_s))
+            observations.push_back(o);
           const deckland::DeckPredictor& dp = pilot->pipeline().deckPredictor();
           const double now = truth.empty() ? w.t_s : truth.back().t;
           for (int a = 0; a < 3; ++a) {
@@ -114,10 +133,23 @@ int main(int argc, char** argv) {
         }
         const Eigen::Vector3d ypr = deckland::yawPitchRoll(w.deck.wMd.linear());
         truth.push_back({w.t_s, {w.deck.wMd.translation().z(), ypr[2], ypr[1]}});
+        const Eigen::Vector3d qypr = deckland::yawPitchRoll(w.quad.q_wb.toRotationMatrix());
+        quad_rp.push_back({qypr[2], qypr[1]});
       };
       const deckland::sim::Outcome o =
           deckland::sim::runLanding(sc, factory, opt);
       landed += o.landed;
+      for (const deckland::PadObservation& ob : observations) {
+        double at[3];
+        if (!truthAt(truth, ob.stamp_s, at)) continue;
+        std::size_t k = 0;
+        while (k + 1 < truth.size() && truth[k + 1].t <= ob.stamp_s) ++k;
+        constexpr double kDeg = 180.0 / M_PI;
+        std::fprintf(obs_out, "%s,%lu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", path.c_str(),
+                     seed, ob.stamp_s, ob.deck_roll_rad * kDeg, ob.deck_pitch_rad * kDeg,
+                     ob.position_w.z(), at[1] * kDeg, at[2] * kDeg, at[0], quad_rp[k][0] * kDeg,
+                     quad_rp[k][1] * kDeg);
+      }
       for (const Pred& p : preds) {
         double at_target[3], at_now[3];
         if (!truthAt(truth, p.target_t, at_target) || !truthAt(truth, p.now_t, at_now)) continue;
@@ -165,5 +197,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: %d of %lu landed\n", path.c_str(), landed, s1 - s0 + 1);
     std::fflush(stdout);
   }
+  if (obs_out) std::fclose(obs_out);
   return 0;
 }

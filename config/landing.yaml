@@ -131,7 +131,11 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   measured_deck_velocity_ff: true   # without a confident prediction, feed forward the deck velocity measured now (vehicle vz minus the range filter's relative velocity, eq. (2))
   tilt_without_confidence: true  # roll and pitch enter J wherever they are modelled, not only where predicted with confidence
   max_cost: 1.0                  # a window is taken only when J(t*) <= this, otherwise the search goes on (until max_wait_s); dimensionless; (0, 1e6]
-  meet_at_planned_time: true     # the final approach's relative speed is (h - cut_height_m) / (t* - now), within [0.75, 1.25] x final_speed_mps, so that it meets the deck at t*
+  meet_at_planned_time: true     # the final approach's relative speed is (h - cut_height_m) / (t* - now), within [0.75, max_meet_speed_ratio] x final_speed_mps, so that it meets the deck at t*
+  max_meet_speed_ratio: 1.25     # upper end of that speed, x final_speed_mps; [1, 2]
+  approach_kp_velocity: 1.0      # Kp of eq. (5) on the relative velocity in the final approach and the shaped fall-back (vertical.kp_velocity elsewhere); dimensionless; [0, 10]
+  heave_without_confidence: false   # the heave enters the plan wherever it is modelled, not only where it is predicted with confidence over the final approach
+  best_window_after_wait: false  # after max_wait_s without a window, the best reachable touchdown time within search_s is taken whatever its J and confidence (the fall-back only if none is admissible then)
 
 touchdown:                       # landing.touchdown_confirmation: multi_sensor; contact = accelerometer spike and thrust fall, agreeing with the range
   gravity_mps2: 9.81             # |g|; m/s^2; [9, 10.5]

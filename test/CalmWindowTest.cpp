@@ -81,6 +81,10 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(calm_window.tilt_without_confidence);
   SAME(calm_window.max_cost);
   SAME(calm_window.meet_at_planned_time);
+  SAME(calm_window.max_meet_speed_ratio);
+  SAME(calm_window.approach_kp_velocity);
+  SAME(calm_window.heave_without_confidence);
+  SAME(calm_window.best_window_after_wait);
 #undef SAME
 }
 
@@ -126,6 +130,19 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
   EXPECT_NE(refusal("calm_window:\n  max_cost: 0\n").find("landing.yaml:2: calm_window.max_cost"),
             std::string::npos);
   EXPECT_EQ(refusal("calm_window:\n  fallback_descent: shaped\n  confidence_wait_s: 0\n"), "");
+  EXPECT_NE(refusal("calm_window:\n  max_meet_speed_ratio: 0.9\n")
+                .find("landing.yaml:2: calm_window.max_meet_speed_ratio: expected a value in [1, 2]"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  approach_kp_velocity: -0.1\n")
+                .find("landing.yaml:2: calm_window.approach_kp_velocity"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  heave_without_confidence: often\n")
+                .find("calm_window.heave_without_confidence"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  best_window_after_wait: 3\n")
+                .find("calm_window.best_window_after_wait"),
+            std::string::npos);
+  EXPECT_EQ(refusal("calm_window:\n  max_meet_speed_ratio: 1\n  approach_kp_velocity: 0\n"), "");
 }
 
 // Same seeds, same sea: the calm window lands every time the paper's law does; its touchdown speed
@@ -241,7 +258,7 @@ TEST(CalmWindowClosedLoop, ShapedFallBackMeetsTheDeckAtTheFinalSpeed) {
   shaped.calm_window.fallback_descent = deckland::CalmFallback::kShaped;
   shaped.calm_window.measured_deck_velocity_ff = true;
   double worst_paper = 0.0, worst_shaped = 0.0;
-  for (unsigned seed = 1; seed <= 6; ++seed) {
+  for (unsigned seed = 1; seed <= 8; ++seed) {
     const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, paper);
     const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, shaped);
     ASSERT_TRUE(a.landed) << seed;
@@ -324,4 +341,79 @@ TEST(CalmWindowClosedLoop, MeetAtPlannedTimeCutsCloserToTheChosenMoment) {
   }
   ASSERT_GE(n, 4);
   EXPECT_LT(miss_meet, miss_constant);
+}
+
+// heave_without_confidence: a predictor never trusted (min_checks out of reach) no longer makes
+// the calm window wait max_wait_s and fall back: the final approach is planned on the model's
+// heave and tilt, and it lands.
+TEST(CalmWindowClosedLoop, HeaveWithoutConfidencePlansOnTheModel) {
+  LandingConfig waits = config(TouchdownTiming::kCalmWindow);
+  waits.deck_predictor.min_checks = 10000;
+  waits.calm_window.max_cost = 1e6;  // any window: only the confidence can hold the plan back
+  waits.calm_window.best_window_after_wait = false;
+  waits.calm_window.heave_without_confidence = false;
+  LandingConfig plans = waits;
+  plans.calm_window.heave_without_confidence = true;
+  const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 3, waits);
+  const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 3, plans);
+  ASSERT_TRUE(a.landed);
+  ASSERT_TRUE(b.landed);
+  EXPECT_EQ(countLog(a, "calm window: final approach"), 0);
+  EXPECT_GE(countLog(a, "calm window: fall-back"), 1);
+  EXPECT_GE(countLog(b, "calm window: final approach"), 1);
+  EXPECT_EQ(countLog(b, "calm window: fall-back"), 0);
+  EXPECT_LT(b.time_s, a.time_s - 0.5 * waits.calm_window.max_wait_s);
+  EXPECT_GT(b.min_height_before_cut_m, 0.0);
+}
+
+// best_window_after_wait: with max_cost out of reach, after max_wait_s the best reachable time
+// is taken (the log says so) and flown as a planned final approach, not the fall-back; it lands,
+// with the touchdown speed of a planned approach.
+TEST(CalmWindowClosedLoop, BestWindowAfterWaitInsteadOfTheFallBack) {
+  LandingConfig c = config(TouchdownTiming::kCalmWindow);
+  c.calm_window.max_cost = 1e-9;
+  c.calm_window.best_window_after_wait = true;
+  c.calm_window.search_s = 3.4;  // t* may lie past max_wait_s + search_s: it is still waited for
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    const Outcome o = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, c);
+    ASSERT_TRUE(o.landed) << seed;
+    EXPECT_EQ(countLog(o, "calm window: fall-back"), 0) << seed;
+    EXPECT_EQ(countLog(o, "the best reachable taken"), 1 + o.aborts) << seed;
+    EXPECT_GE(countLog(o, "calm window: final approach"), 1 + o.aborts) << seed;
+    EXPECT_GT(o.time_in[static_cast<std::size_t>(deckland::LandingState::kLanding)],
+              c.calm_window.max_wait_s)
+        << seed;
+    EXPECT_LT(std::abs(o.touchdown_rel_vz_mps), c.calm_window.final_speed_mps + 0.06) << seed;
+    EXPECT_GT(o.min_height_before_cut_m, 0.0) << seed;
+  }
+}
+
+// max_meet_speed_ratio and approach_kp_velocity: a final approach that never speeds up past
+// final_speed_mps to meet t*, with half the gain on the lagging relative velocity, commands a
+// slower descent relative to the deck at its fastest than the second round's 1.25 x and gain 1,
+// on each seed. (What that does to the touchdown speed depends on the autopilot: it is measured
+// in the simulator, docs/results.md; this point mass follows its setpoint without one.)
+TEST(CalmWindowClosedLoop, GentlerApproachCommandsASlowerDescent) {
+  LandingConfig before = config(TouchdownTiming::kCalmWindow);
+  before.calm_window.max_meet_speed_ratio = 1.25;
+  before.calm_window.approach_kp_velocity = 1.0;
+  LandingConfig gentle = before;
+  gentle.calm_window.max_meet_speed_ratio = 1.0;
+  gentle.calm_window.approach_kp_velocity = 0.5;
+  int planned = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, before);
+    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, gentle);
+    ASSERT_TRUE(a.landed) << seed;
+    ASSERT_TRUE(b.landed) << seed;
+    EXPECT_GT(b.min_height_before_cut_m, 0.0) << seed;
+    if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
+      std::printf("seed %u: fastest commanded relative descent before %.3f, gentle %.3f m/s\n",
+                  seed, a.max_approach_command_mps, b.max_approach_command_mps);
+    }
+    if (a.max_approach_command_mps == 0 || b.max_approach_command_mps == 0) continue;  // fell back
+    ++planned;
+    EXPECT_LT(b.max_approach_command_mps, a.max_approach_command_mps) << seed;
+  }
+  EXPECT_GE(planned, 4);
 }

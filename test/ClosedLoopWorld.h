@@ -66,6 +66,9 @@ struct Outcome {
   double touchdown_tilt_rad = 1e9;
   double min_height_before_cut_m = 1e9;
   double min_height_in_range_dropout_m = 1e9;  ///< during Sea's range dropout, m
+  /// Calm window: the fastest descent relative to the deck commanded in a planned final
+  /// approach (the vertical velocity fed forward minus the deck's true one), m/s; 0 if none.
+  double max_approach_command_mps = 0;
   int aborts = 0;
   std::array<double, deckland::kLandingStateCount> time_in{};
   std::array<bool, deckland::kLandingStateCount> visited{};
@@ -182,6 +185,11 @@ inline Outcome fly(const std::string& mission_path, const Vector3d& start, const
         compensation_at = t;
       }
       sp = out.setpoint.position_w;
+      const deckland::CalmWindowPlan& plan = seq.landing().calmWindowPlan();
+      if (plan.active && plan.descending && !plan.fallback && out.setpoint.has_velocity_ff) {
+        o.max_approach_command_mps = std::max(o.max_approach_command_mps,
+                                              deck.vz(t) - out.setpoint.velocity_ff_w.z());
+      }
       if (out.setpoint.motor_cut) {
         cut = true;
         o.landed = true;

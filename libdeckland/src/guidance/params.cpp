@@ -71,6 +71,8 @@ void CalmWindowParams::validate() const {
   check(in(ff_lead_s, 0, 2), s, "ff_lead_s", "a value in [0, 2] s");
   check(in(confidence_wait_s, 0, 120), s, "confidence_wait_s", "a value in [0, 120] s");
   check(inOpen(max_cost, 0, 1e6), s, "max_cost", "a value in (0, 1e6]");
+  check(in(max_meet_speed_ratio, 1, 2), s, "max_meet_speed_ratio", "a value in [1, 2]");
+  check(in(approach_kp_velocity, 0, 10), s, "approach_kp_velocity", "a value in [0, 10]");
 }
 
 void HorizontalPiParams::validate() const {
@@ -428,6 +430,12 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     w.tilt_without_confidence =
         r.boolean("tilt_without_confidence", w.tilt_without_confidence, "true or false");
     num(r, "max_cost", w.max_cost, "a number");
+    num(r, "max_meet_speed_ratio", w.max_meet_speed_ratio, "a number");
+    num(r, "approach_kp_velocity", w.approach_kp_velocity, "a number");
+    w.heave_without_confidence =
+        r.boolean("heave_without_confidence", w.heave_without_confidence, "true or false");
+    w.best_window_after_wait =
+        r.boolean("best_window_after_wait", w.best_window_after_wait, "true or false");
     w.meet_at_planned_time =
         r.boolean("meet_at_planned_time", w.meet_at_planned_time, "true or false");
     r.finish();

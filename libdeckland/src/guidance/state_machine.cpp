@@ -492,7 +492,17 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
   const CalmWindowParams& cw = config_.calm_window;
   const StateMachineParams& p = config_.landing;
   const double now = sit_.now_s;
-  if (now - w.since_s > cw.max_wait_s) {
+  if (now - w.since_s > cw.max_wait_s && cw.best_window_after_wait && !w.relaxed) {
+    w.relaxed = true;
+    log_.push_back({now, state_, state_,
+                    "calm window: none within " + fmt(cw.max_wait_s) + " s (" + w.note +
+                        "): the best reachable taken"});
+  }
+  // Relaxed, a time planned is waited for (until it is missed by more than refine_s); the
+  // fall-back comes when nothing was admissible over the search_s after max_wait_s.
+  const bool relaxed_plan_pending =
+      w.relaxed && w.planned && now <= w.first_touchdown_s + cw.refine_s;
+  if (now - w.since_s > cw.max_wait_s + (w.relaxed ? cw.search_s : 0.0) && !relaxed_plan_pending) {
     w.fallback = true;
     w.note = "no calm window within " + fmt(cw.max_wait_s) + " s (" + w.note + ")";
     log_.push_back({now, state_, state_, "calm window: fall-back (" + toString(cw.fallback_descent) +
@@ -510,7 +520,7 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
   auto confidentAt = [&](DeckAxis axis, double t) {
     return predictor_.confident(axis, std::max(t - predictor_.channel(axis).lastStamp(), 0.5));
   };
-  if (!confidentAt(DeckAxis::kHeave, earliest)) {
+  if (!cw.heave_without_confidence && !w.relaxed && !confidentAt(DeckAxis::kHeave, earliest)) {
     w.planned = false;
     w.note = "waiting for the deck predictor (heave, " + fmt(earliest - now) + " s ahead)";
     if (now - w.since_s >= cw.confidence_wait_s) {  // shorter fall-back: no confidence soon
@@ -549,7 +559,7 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
     w.planned = false;
     return false;
   }
-  if (!w.planned && best_j > cw.max_cost) {  // nothing quiet enough in reach: search again
+  if (!w.planned && !w.relaxed && best_j > cw.max_cost) {  // nothing quiet enough in reach: search again
     w.note = "no window with J <= " + fmt(cw.max_cost) + " in reach (best " + fmt(best_j) + ")";
     return false;
   }
@@ -748,9 +758,10 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
     const double left_s = plan_.touchdown_s - sit_.now_s;
     if (cw.meet_at_planned_time && plan_.descending && !plan_.fallback && left_s > 0.05) {
       const double v_meet = std::max(0.0, sit_.rel_height_m - p.cut_height_m) / left_s;
-      v_desc = -std::clamp(v_meet, 0.75 * cw.final_speed_mps, 1.25 * cw.final_speed_mps);
+      v_desc = -std::clamp(v_meet, 0.75 * cw.final_speed_mps,
+                           cw.max_meet_speed_ratio * cw.final_speed_mps);
     }
-    v = std::clamp(v_desc + vp.kp_velocity * (v_desc - sit_.rel_velocity_mps) + ff,
+    v = std::clamp(v_desc + cw.approach_kp_velocity * (v_desc - sit_.rel_velocity_mps) + ff,
                    -vp.max_down_speed_mps, vp.max_up_speed_mps);
   } else if (may_descend) {
     v = verticalVelocity(vp, sit_.rel_height_m, sit_.rel_velocity_mps).velocity_mps;  // eq. (5)

@@ -153,6 +153,20 @@ struct CalmWindowParams {
   /// now), kept within [0.75, 1.25] x final_speed_mps, instead of final_speed_mps throughout (a
   /// range filter that lags makes a constant command arrive early, where the tilt has moved on).
   bool meet_at_planned_time = true;
+  /// Upper end of that speed, x final_speed_mps, [1, 2] (the lower end is 0.75).
+  double max_meet_speed_ratio = 1.25;
+  /// Kp of eq. (5) on the relative velocity in the final approach and the shaped fall-back,
+  /// dimensionless, [0, 10] (the range filter's relative velocity lags: with the autopilot's lag,
+  /// a gain of 1 leaves the descent oscillating).
+  double approach_kp_velocity = 1.0;
+  /// The heave enters the plan wherever the predictor has a model of it, not only where it is
+  /// confident over the final approach (the wait for that confidence is what most fall-backs are).
+  bool heave_without_confidence = false;
+  /// After max_wait_s without a window, the best reachable touchdown time within search_s is
+  /// taken, whatever its J and the heave's confidence (the deck's tilt and heave still chosen
+  /// on the model), rather than the fall-back descending at once; the fall-back only when
+  /// nothing is admissible search_s later.
+  bool best_window_after_wait = false;
   void validate() const;
 };
 

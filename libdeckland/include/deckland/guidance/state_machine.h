@@ -183,6 +183,7 @@ struct CalmWindowPlan {
   bool planned = false;     ///< a touchdown time is chosen
   bool descending = false;  ///< the final approach has started
   bool fallback = false;    ///< the paper's descent instead (reason in `note`)
+  bool relaxed = false;     ///< past max_wait_s with best_window_after_wait: any J, any confidence
   double since_s = 0.0;     ///< landing entered at, s
   double first_touchdown_s = 0.0;  ///< t* when first planned, s
   double touchdown_s = 0.0;        ///< t* now (within refine_s of the first), s

@@ -29,6 +29,12 @@ o["transitions"] += ["5.00 s: compensation -> ascending: abort 1: pad lost in co
                      "12.00 s: landing -> holding: abort 3: touchdown refused: pad unseen for 2.9 s; "
                      "gave up after 3 aborts, holding at the safe altitude"]
 json.dump(o, open(f"{d}/seed_000003/outcome.json", "w"))
+for seed, text, wait in [(1, "20.00 s: landing -> landing: calm window: none within 10 s (x): the best reachable taken", 12.0),
+                         (2, "22.00 s: landing -> landing: calm window: fall-back (shaped): no calm window within 10 s (x)", 4.0)]:
+    o = json.load(open(f"{d}/seed_{seed:06d}/outcome.json"))
+    o["transitions"].append(text)
+    o["states"] = {"landing": wait}
+    json.dump(o, open(f"{d}/seed_{seed:06d}/outcome.json", "w"))
 json.dump({"scenario": "x.yaml", "seeds": {"first": 1, "last": 3}, "real_time_factor": 5.0},
           open(f"{d}/summary.json", "w"))
 PY
@@ -45,6 +51,9 @@ echo "$out" | grep -F "1 time_limit in holding, >= 1 m above the deck"
 # --aborts: the aborts by the state they left and their reason, figures made #.
 /usr/bin/python3 "$script" report "$tmp/camp" --aborts \
   | grep -F "| c | 3 | 1 | 2 in compensation: pad lost in compensation for over # s; 1 in landing: touchdown refused: pad unseen for # s (gave up) |"
+# --calm: |rel vz| and tilt to three figures, the fall-backs, the best reachable taken, the wait.
+/usr/bin/python3 "$script" report "$tmp/camp" --calm \
+  | grep -F "| c | 3 | 2 | 0 | 0.300 / 0.390 / 0.400 | 1.50 / 1.95 / 2.00 | 1 | 1 | 4.0 / 11.2 |"
 # --seeds keeps only those runs.
 /usr/bin/python3 "$script" report "$tmp/camp" --seeds 1-2 | grep -F "| c | 2 | 2 (100.0 %) |"
 # The fault set: one campaign per fault, each variant a valid scenario for deckland_sim.

@@ -2,7 +2,7 @@
 """Campaign sets of deckland_sim and their report (tables for docs/results.md, plots).
 
     campaigns.py run SET --out ROOT [--seeds A-B] [--jobs J] [--sim PATH] [--only NAME,...]
-    campaigns.py report DIR... [--seeds A-B] [--figures DIR] [--mm] [--cut-error]
+    campaigns.py report DIR... [--seeds A-B] [--figures DIR] [--mm] [--cut-error] [--aborts] [--calm]
 
 SET is one of:
   scenarios   every shipped scenario (config/scenarios/*.yaml) with the package's defaults
@@ -281,6 +281,24 @@ def aborts_row(name, runs):
                                       "; ".join("%d %s" % (n, k) for k, n in reasons) or "-")
 
 
+def calm_row(name, runs):
+    """The calm window's figures (issue 7 part 2): the touchdown's |rel vz| and deck tilt to three
+    figures, the runs whose calm window fell back or took the best reachable time after its wait,
+    and the time spent in landing (the wait)."""
+    landed = [o for o in runs if o["landed"]]
+    vz = [abs(o["touchdown_rel_vz_mps"]) for o in landed]
+    tilt = [o["touchdown_deck_tilt_deg"] for o in landed]
+    wait = [o.get("states", {}).get("landing", 0.0) for o in runs]
+    has = lambda o, text: any(text in t for t in o.get("transitions", []))
+    return ("| %s | %d | %d | %d | %.3f / %.3f / %.3f | %.2f / %.2f / %.2f | %d | %d | %.1f / %.1f |"
+            % (name, len(runs), len(landed), sum(o["unsafe"] for o in runs), pct(vz, 50), pct(vz, 95),
+               max(vz) if vz else float("nan"), pct(tilt, 50), pct(tilt, 95),
+               max(tilt) if tilt else float("nan"),
+               len([o for o in runs if has(o, "calm window: fall-back")]),
+               len([o for o in runs if has(o, "the best reachable taken")]), pct(wait, 50), pct(wait, 95))
+            ).replace("nan", "–")
+
+
 def campaign_dirs(paths):
     """Campaign folders (DIR/summary.json) among paths, or one level under them."""
     out = []
@@ -321,6 +339,13 @@ def cmd_report(a):
         print("| campaign | aborts | runs with an abort | aborts by state left and reason |\n|---|---|---|---|")
         for name, runs in data.items():
             print(aborts_row(name, runs))
+    if a.calm:
+        print()
+        print("| campaign | runs | landed | unsafe | \\|rel vz\\| p50 / p95 / max [m/s] "
+              "| deck tilt p50 / p95 / max [deg] | calm window fell back | best reachable taken "
+              "| time in landing p50 / p95 [s] |\n|---|---|---|---|---|---|---|---|---|")
+        for name, runs in data.items():
+            print(calm_row(name, runs))
     if a.figures:
         figures(a.figures, data)
 
@@ -385,6 +410,9 @@ def main():
     q.add_argument("--figures", help="folder for the plots")
     q.add_argument("--cut-error", action="store_true",
                    help="also a table of the motor cut's estimated error against the true touchdown distance")
+    q.add_argument("--calm", action="store_true",
+                   help="also a table of the calm window's figures: |rel vz| and tilt to three "
+                        "figures, fall-backs, best reachable taken, time in landing")
     q.add_argument("--aborts", action="store_true",
                    help="also a table of the aborts by the state they left and their reason")
     q.add_argument("--mm", action="store_true",

@@ -117,11 +117,11 @@ deck_predictor:                  # deck heave, roll, pitch: mean + a few harmoni
   max_abs_tilt_rad: 0.8          # deck roll or pitch beyond this is refused; rad; (0, 1.5]
 
 calm_window:                     # landing.touchdown_timing: calm_window; t* = argmin (v_deck/speed_scale)^2 + (tilt/tilt_scale)^2
-  final_speed_mps: 0.12          # relative descent speed of the final approach (landing_height_m to the cut); m/s; (0, 1]
+  final_speed_mps: 0.135         # relative descent speed of the final approach (landing_height_m to the cut); m/s; (0, 1]
   search_s: 3.0                  # touchdown times searched beyond the earliest reachable; s; (0, 20]
   search_step_s: 0.1             # step of that search; s; (0, 1]
   speed_scale_mps: 0.2           # deck vertical speed that weighs as much as tilt_scale_rad; m/s; (0, 5]
-  tilt_scale_rad: 0.035          # deck tilt that weighs as much as speed_scale_mps (2 deg); rad; (0, 1]
+  tilt_scale_rad: 0.025          # deck tilt that weighs as much as speed_scale_mps (1.4 deg); rad; (0, 1]
   refine_s: 0.5                  # the planned touchdown may move this much as predictions refresh; s; [0, 5]
   max_wait_s: 10.0               # longest wait at landing_height_m for the window, then the fall-back (fallback_descent); s; (0, 120]
   deck_velocity_ff: true         # feed the predicted deck vertical velocity forward while waiting and descending
@@ -132,10 +132,10 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   tilt_without_confidence: true  # roll and pitch enter J wherever they are modelled, not only where predicted with confidence
   max_cost: 1.0                  # a window is taken only when J(t*) <= this, otherwise the search goes on (until max_wait_s); dimensionless; (0, 1e6]
   meet_at_planned_time: true     # the final approach's relative speed is (h - cut_height_m) / (t* - now), within [0.75, max_meet_speed_ratio] x final_speed_mps, so that it meets the deck at t*
-  max_meet_speed_ratio: 1.25     # upper end of that speed, x final_speed_mps; [1, 2]
-  approach_kp_velocity: 1.0      # Kp of eq. (5) on the relative velocity in the final approach and the shaped fall-back (vertical.kp_velocity elsewhere); dimensionless; [0, 10]
+  max_meet_speed_ratio: 1.0      # upper end of that speed, x final_speed_mps (1: only slower, never faster); [1, 2]
+  approach_kp_velocity: 0.5      # Kp of eq. (5) on the relative velocity in the final approach and the shaped fall-back (vertical.kp_velocity elsewhere); dimensionless; [0, 10]
   heave_without_confidence: false   # the heave enters the plan wherever it is modelled, not only where it is predicted with confidence over the final approach
-  best_window_after_wait: false  # after max_wait_s without a window, the best reachable touchdown time within search_s is taken whatever its J and confidence (the fall-back only if none is admissible then)
+  best_window_after_wait: true   # after max_wait_s without a window, the best reachable touchdown time within search_s is taken whatever its J and confidence (the fall-back only if none is admissible then)
 
 touchdown:                       # landing.touchdown_confirmation: multi_sensor; contact = accelerometer spike and thrust fall, agreeing with the range
   gravity_mps2: 9.81             # |g|; m/s^2; [9, 10.5]

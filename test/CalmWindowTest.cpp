@@ -231,6 +231,7 @@ TEST(CalmWindowClosedLoop, FallsBackAfterConfidenceWaitWhenThePredictorIsNotConf
   LandingConfig slow = config(TouchdownTiming::kCalmWindow);
   slow.deck_predictor.min_checks = 10000;
   slow.calm_window.fallback_descent = deckland::CalmFallback::kPaper;
+  slow.calm_window.best_window_after_wait = false;  // the fall-back itself, not the best reachable
   LandingConfig quick = slow;
   quick.calm_window.confidence_wait_s = 1.0;
   const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 3, slow);
@@ -295,6 +296,7 @@ TEST(CalmWindowClosedLoop, NoWindowAboveMaxCost) {
   LandingConfig c = config(TouchdownTiming::kCalmWindow);
   c.calm_window.max_cost = 1e-9;
   c.calm_window.fallback_descent = deckland::CalmFallback::kPaper;
+  c.calm_window.best_window_after_wait = false;  // the fall-back itself, not the best reachable
   const Outcome o = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 4, c);
   ASSERT_TRUE(o.landed);
   EXPECT_EQ(countLog(o, "calm window: final approach"), 0);
@@ -317,6 +319,9 @@ TEST(CalmWindowClosedLoop, MeetAtPlannedTimeCutsCloserToTheChosenMoment) {
   };
   LandingConfig constant = config(TouchdownTiming::kCalmWindow);
   constant.calm_window.meet_at_planned_time = false;
+  // This point mass arrives late (it follows its setpoint without a velocity feed-forward): the
+  // meeting speed may go up to 1.25 x final_speed_mps here (the default, 1.0, only slows down).
+  constant.calm_window.max_meet_speed_ratio = 1.25;
   LandingConfig meet = constant;
   meet.calm_window.meet_at_planned_time = true;
   double miss_constant = 0.0, miss_meet = 0.0;

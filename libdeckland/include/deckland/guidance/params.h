@@ -123,11 +123,11 @@ struct InspectionParams {
 /// reaches t*, then descends at final_speed_mps relative to the deck, with the predicted deck
 /// velocity fed forward.
 struct CalmWindowParams {
-  double final_speed_mps = 0.12;   ///< relative descent speed of the final approach, m/s, (0, 1]
+  double final_speed_mps = 0.135;  ///< relative descent speed of the final approach, m/s, (0, 1]
   double search_s = 3.0;           ///< touchdown times searched beyond the earliest, s, (0, 20]
   double search_step_s = 0.1;      ///< step of that search, s, (0, 1]
   double speed_scale_mps = 0.2;    ///< deck vertical speed weighing as much as tilt_scale, m/s, (0, 5]
-  double tilt_scale_rad = 0.035;   ///< deck tilt weighing as much as speed_scale, rad, (0, 1]
+  double tilt_scale_rad = 0.025;   ///< deck tilt weighing as much as speed_scale, rad, (0, 1]
   double refine_s = 0.5;           ///< the planned t* may move this much as predictions refresh, s, [0, 5]
   double max_wait_s = 10.0;        ///< longest wait for the window; then the fall-back, s, (0, 120]
   bool deck_velocity_ff = true;    ///< feed the predicted deck vertical velocity forward
@@ -150,15 +150,15 @@ struct CalmWindowParams {
   /// step (until max_wait_s), dimensionless, (0, 1e6] (1e6: the best reachable is always taken)
   double max_cost = 1.0;
   /// The final approach meets the deck at t*: its relative speed is (h - cut_height_m) / (t* -
-  /// now), kept within [0.75, 1.25] x final_speed_mps, instead of final_speed_mps throughout (a
+  /// now), kept within [0.75, max_meet_speed_ratio] x final_speed_mps, instead of final_speed_mps throughout (a
   /// range filter that lags makes a constant command arrive early, where the tilt has moved on).
   bool meet_at_planned_time = true;
   /// Upper end of that speed, x final_speed_mps, [1, 2] (the lower end is 0.75).
-  double max_meet_speed_ratio = 1.25;
+  double max_meet_speed_ratio = 1.0;
   /// Kp of eq. (5) on the relative velocity in the final approach and the shaped fall-back,
   /// dimensionless, [0, 10] (the range filter's relative velocity lags: with the autopilot's lag,
   /// a gain of 1 leaves the descent oscillating).
-  double approach_kp_velocity = 1.0;
+  double approach_kp_velocity = 0.5;
   /// The heave enters the plan wherever the predictor has a model of it, not only where it is
   /// confident over the final approach (the wait for that confidence is what most fall-backs are).
   bool heave_without_confidence = false;
@@ -166,7 +166,7 @@ struct CalmWindowParams {
   /// taken, whatever its J and the heave's confidence (the deck's tilt and heave still chosen
   /// on the model), rather than the fall-back descending at once; the fall-back only when
   /// nothing is admissible search_s later.
-  bool best_window_after_wait = false;
+  bool best_window_after_wait = true;
   void validate() const;
 };
 

@@ -502,7 +502,8 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
   // fall-back comes when nothing was admissible over the search_s after max_wait_s.
   const bool relaxed_plan_pending =
       w.relaxed && w.planned && now <= w.first_touchdown_s + cw.refine_s;
-  if (now - w.since_s > cw.max_wait_s + (w.relaxed ? cw.search_s : 0.0) && !relaxed_plan_pending) {
+  const double deadline_s = cw.max_wait_s + (w.relaxed ? cw.search_s : 0.0);
+  if (now - w.since_s > deadline_s && !relaxed_plan_pending) {
     w.fallback = true;
     w.note = "no calm window within " + fmt(cw.max_wait_s) + " s (" + w.note + ")";
     log_.push_back({now, state_, state_, "calm window: fall-back (" + toString(cw.fallback_descent) +
@@ -559,7 +560,7 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
     w.planned = false;
     return false;
   }
-  if (!w.planned && !w.relaxed && best_j > cw.max_cost) {  // nothing quiet enough in reach: search again
+  if (!w.planned && !w.relaxed && best_j > cw.max_cost) {  // nothing quiet enough: search again
     w.note = "no window with J <= " + fmt(cw.max_cost) + " in reach (best " + fmt(best_j) + ")";
     return false;
   }

@@ -150,8 +150,9 @@ struct CalmWindowParams {
   /// step (until max_wait_s), dimensionless, (0, 1e6] (1e6: the best reachable is always taken)
   double max_cost = 1.0;
   /// The final approach meets the deck at t*: its relative speed is (h - cut_height_m) / (t* -
-  /// now), kept within [0.75, max_meet_speed_ratio] x final_speed_mps, instead of final_speed_mps throughout (a
-  /// range filter that lags makes a constant command arrive early, where the tilt has moved on).
+  /// now), kept within [0.75, max_meet_speed_ratio] x final_speed_mps, instead of final_speed_mps
+  /// throughout (a range filter that lags makes a constant command arrive early, where the tilt
+  /// has moved on).
   bool meet_at_planned_time = true;
   /// Upper end of that speed, x final_speed_mps, [1, 2] (the lower end is 0.75).
   double max_meet_speed_ratio = 1.0;
@@ -160,7 +161,7 @@ struct CalmWindowParams {
   /// a gain of 1 leaves the descent oscillating).
   double approach_kp_velocity = 0.5;
   /// The heave enters the plan wherever the predictor has a model of it, not only where it is
-  /// confident over the final approach (the wait for that confidence is what most fall-backs are).
+  /// confident over the final approach (measured worse than waiting: docs/results.md, session 11).
   bool heave_without_confidence = false;
   /// After max_wait_s without a window, the best reachable touchdown time within search_s is
   /// taken, whatever its J and the heave's confidence (the deck's tilt and heave still chosen

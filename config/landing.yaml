@@ -128,7 +128,8 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   ff_lead_s: 0.3                 # the velocity fed forward is the one predicted this far ahead (the autopilot's lag); s; [0, 2]
   confidence_wait_s: 120.0       # longest wait in landing for the heave to be predicted with confidence over the final approach, then the fall-back at once (max_wait_s still bounds the whole wait); s; [0, 120]
   fallback_descent: shaped       # what the fall-back flies: paper (eq. (5), no feed-forward) or shaped (the final approach at final_speed_mps relative to the deck, deck velocity fed forward)
-  measured_deck_velocity_ff: true   # without a confident prediction, feed forward the deck velocity measured now (vehicle vz minus the range filter's relative velocity, eq. (2)); with >= 100 ms of sensor latency it needs latency.compensation: true (docs/guidance.md)
+  measured_deck_velocity_ff: true   # without a confident prediction, feed forward the deck velocity measured (vehicle vz at the reading's time minus the range filter's relative velocity, eq. (2))
+  measured_ff_max_age_s: 0.1     # ... only while that relative velocity is at most this old (uncompensated latency plus the time since the last reading; 0 with latency.compensation); s; [0, 1]
   tilt_without_confidence: true  # roll and pitch enter J wherever they are modelled, not only where predicted with confidence
   max_cost: 1.0                  # a window is taken only when J(t*) <= this, otherwise the search goes on (until max_wait_s); dimensionless; (0, 1e6]
   meet_at_planned_time: true     # the final approach's relative speed is (h - cut_height_m) / (t* - now), within [0.75, max_meet_speed_ratio] x final_speed_mps, so that it meets the deck at t*

@@ -78,6 +78,7 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(calm_window.confidence_wait_s);
   SAME(calm_window.fallback_descent);
   SAME(calm_window.measured_deck_velocity_ff);
+  SAME(calm_window.measured_ff_max_age_s);
   SAME(calm_window.tilt_without_confidence);
   SAME(calm_window.max_cost);
   SAME(calm_window.meet_at_planned_time);
@@ -141,6 +142,9 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  best_window_after_wait: 3\n")
                 .find("calm_window.best_window_after_wait"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  measured_ff_max_age_s: 1.5\n")
+                .find("landing.yaml:2: calm_window.measured_ff_max_age_s: expected a value in [0, 1] s"),
             std::string::npos);
   EXPECT_EQ(refusal("calm_window:\n  max_meet_speed_ratio: 1\n  approach_kp_velocity: 0\n"), "");
 }
@@ -421,4 +425,35 @@ TEST(CalmWindowClosedLoop, GentlerApproachCommandsASlowerDescent) {
     EXPECT_LT(b.max_approach_command_mps, a.max_approach_command_mps) << seed;
   }
   EXPECT_GE(planned, 4);
+}
+
+// measured_deck_velocity_ff across an uncompensated range latency: the shaped fall-back (no
+// confident prediction) feeds forward the deck velocity measured, the vehicle's velocity at the
+// time of the relative velocity, only while that is at most measured_ff_max_age_s old. With
+// 150 ms of latency it is never fed (the flight is the same as with the key off); with none it is
+// (the flight differs), and both land.
+TEST(CalmWindowClosedLoop, MeasuredDeckVelocityIsNotFedForwardAcrossAnUncompensatedLatency) {
+  LandingConfig on = config(TouchdownTiming::kCalmWindow);
+  on.deck_predictor.min_checks = 10000;  // never confident: the measured feed-forward throughout
+  on.calm_window.confidence_wait_s = 0.0;
+  on.calm_window.fallback_descent = deckland::CalmFallback::kShaped;
+  LandingConfig off = on;
+  off.calm_window.measured_deck_velocity_ff = false;
+  for (const double latency_s : {0.0, 0.15}) {
+    Sea s = sea();
+    s.range_latency_s = latency_s;
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      const Outcome a = fly(kMission, Vector3d(-6, 4, 0), s, Vector2d::Zero(), seed, on);
+      const Outcome b = fly(kMission, Vector3d(-6, 4, 0), s, Vector2d::Zero(), seed, off);
+      ASSERT_TRUE(a.landed) << latency_s << " " << seed;
+      ASSERT_TRUE(b.landed) << latency_s << " " << seed;
+      EXPECT_GT(a.min_height_before_cut_m, 0.0) << latency_s << " " << seed;
+      if (latency_s > on.calm_window.measured_ff_max_age_s) {
+        EXPECT_EQ(a.time_s, b.time_s) << seed;
+        EXPECT_EQ(a.touchdown_rel_vz_mps, b.touchdown_rel_vz_mps) << seed;
+      } else {
+        EXPECT_NE(a.touchdown_rel_vz_mps, b.touchdown_rel_vz_mps) << seed;
+      }
+    }
+  }
 }

@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <deque>
+#include <utility>
 #include <random>
 #include <string>
 #include <vector>
@@ -35,6 +36,9 @@ struct Sea {
   /// first entry into compensation; negative: none.
   double range_dropout_after_compensation_s = -1.0;
   double range_dropout_s = 1.0;
+  /// Each range reading reaches the filter this long after its capture (stamped at its capture,
+  /// not compensated), s.
+  double range_latency_s = 0.0;
 };
 
 struct Deck {
@@ -101,6 +105,7 @@ inline Outcome fly(const std::string& mission_path, const Vector3d& start, const
   Vector3d p = start, v = Vector3d::Zero(), sp = start;
   std::deque<deckland::PadObservation> in_flight;
   std::deque<deckland::PadEstimate> in_flight_cam;
+  std::deque<std::pair<double, double>> range_in_flight;  // (capture stamp, range)
   // A downward camera: optical z = -body z, image x = -body y, image y = -body x.
   in.bMc.linear() << 0, -1, 0, -1, 0, 0, 0, 0, -1;
   Outcome o;
@@ -165,7 +170,11 @@ inline Outcome fly(const std::string& mission_path, const Vector3d& start, const
       const double draw = u01(rng);
       if (draw < 0.02) r += 0.5 + u01(rng);
       if (draw > 0.98 || inDropout(t)) r = 0.0;  // no echo
-      filter.update(t, r);
+      range_in_flight.emplace_back(t, r);
+    }
+    while (!range_in_flight.empty() && t >= range_in_flight.front().first + sea.range_latency_s) {
+      filter.update(range_in_flight.front().first, range_in_flight.front().second);
+      range_in_flight.pop_front();
     }
     // Vessel GPS for a vessel under way: 1 m noise at 2 Hz.
     if (sea.vessel_speed_mps > 0 && t >= next_gps) {

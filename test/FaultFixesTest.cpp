@@ -135,4 +135,8 @@ TEST(RangeFilterFaultFixes, ReadingHeightIsTheStateAtTheLastReadingNotThePredict
   const deckland::RangeEstimate later = f.estimate(last + 0.15);  // 150 ms without a reading
   EXPECT_NEAR(later.reading_height_m, f.state()(0), 1e-12);
   EXPECT_LT(later.height_m, later.reading_height_m - 0.05);  // predicted on at about -0.5 m/s
+  // Its velocity is the one at the last reading (constant-velocity prediction): of that time.
+  EXPECT_DOUBLE_EQ(at.velocity_stamp_s, last);
+  EXPECT_DOUBLE_EQ(later.velocity_stamp_s, last);
+  EXPECT_DOUBLE_EQ(later.velocity_mps, at.velocity_mps);
 }

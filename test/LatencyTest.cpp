@@ -142,6 +142,7 @@ TEST(LatencyCompensation, BringForwardFollowsTheEquations) {
   EXPECT_NEAR(e.velocity_mps, 0.0 - 0.1, 1e-12);
   EXPECT_NEAR(e.height_var_m2, 1e-4 + 0.04 * 0.01, 1e-15);
   EXPECT_DOUBLE_EQ(e.stamp_s, 10.2);
+  EXPECT_DOUBLE_EQ(e.velocity_stamp_s, 10.2);  // the vehicle's velocity now is in it
   EXPECT_TRUE(e.valid);
   // Beyond max_forward_s, backwards in time, or with a NaN state: unchanged, its stamp too.
   EXPECT_DOUBLE_EQ(deckland::bringForward(at_capture, then, now, 10.2, 0.1).stamp_s, 10.0);
@@ -175,6 +176,8 @@ TEST(LatencyCompensation, RelayedThroughBringForwardEqualsTheDirectEstimate) {
       deckland::bringForward(f.estimate(tc, history), *history.at(tc), *history.at(now), now, 0.5);
   EXPECT_NEAR(relayed.height_m, direct.height_m, 1e-9);
   EXPECT_NEAR(relayed.velocity_mps, direct.velocity_mps, 1e-9);
+  EXPECT_DOUBLE_EQ(direct.velocity_stamp_s, now);
+  EXPECT_DOUBLE_EQ(relayed.velocity_stamp_s, now);
   EXPECT_NEAR(direct.height_m, vehicleZ(now) - deckZ(now), 0.01);
 }
 

@@ -96,6 +96,14 @@ TEST(RosConversions, RangeAndRelativeHeight) {
   EXPECT_DOUBLE_EQ(back.velocity_mps, -0.3);
   EXPECT_TRUE(back.valid);
   EXPECT_FALSE(back.stale);
+  // Not given: NaN both ways (the motor cut reads the height alone; the velocity is of the stamp).
+  EXPECT_TRUE(std::isnan(back.reading_height_m));
+  EXPECT_TRUE(std::isnan(back.velocity_stamp_s));
+  est.reading_height_m = 0.85;
+  est.velocity_stamp_s = 3.85;
+  const auto given = fromMsg(toMsg(est, "rangefinder"));
+  EXPECT_DOUBLE_EQ(given.reading_height_m, 0.85);
+  EXPECT_NEAR(given.velocity_stamp_s, 3.85, 1e-9);
 }
 
 TEST(RosConversions, SetpointBecomesPoseAndTwist) {

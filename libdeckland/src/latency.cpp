@@ -117,6 +117,7 @@ RangeEstimate bringForward(const RangeEstimate& at_capture, const VehicleState& 
   e.stamp_s = now_s;
   e.height_m = vehicle_now.position_w.z() - (deck_z_w + deck_vz_w * dt);
   e.velocity_mps = vehicle_now.velocity_w.z() - deck_vz_w;
+  e.velocity_stamp_s = now_s;  // the vehicle's velocity now is in it
   e.height_var_m2 = at_capture.height_var_m2 + dt * dt * at_capture.velocity_var_m2ps2;
   return e;
 }
@@ -198,6 +199,7 @@ RangeEstimate CompensatedRangeFilter::estimate(double t, const StateHistory& his
   }
   e.height_m = vehicle->position_w.z() + e.height_m;
   e.velocity_mps = vehicle->velocity_w.z() + e.velocity_mps;
+  e.velocity_stamp_s = t;  // the vehicle's velocity at t is in it
   e.valid = e.valid && std::isfinite(e.height_m) && std::isfinite(e.velocity_mps);
   return e;
 }

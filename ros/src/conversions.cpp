@@ -227,6 +227,8 @@ deckland::RelativeHeight toMsg(const deckland::RangeEstimate& est, const std::st
   msg.velocity_variance_m2ps2 = est.velocity_var_m2ps2;
   msg.valid = est.valid;
   msg.stale = est.stale;
+  msg.reading_height_m = est.reading_height_m;
+  if (std::isfinite(est.velocity_stamp_s)) msg.velocity_stamp = toRosTime(est.velocity_stamp_s);
   return msg;
 }
 
@@ -239,6 +241,8 @@ deckland::RangeEstimate fromMsg(const deckland::RelativeHeight& msg) {
   est.velocity_var_m2ps2 = msg.velocity_variance_m2ps2;
   est.valid = msg.valid;
   est.stale = msg.stale;
+  est.reading_height_m = msg.reading_height_m;
+  if (!msg.velocity_stamp.isZero()) est.velocity_stamp_s = toSeconds(msg.velocity_stamp);
   return est;
 }
 

@@ -64,6 +64,13 @@ struct RangeEstimate {
   /// when not given. The motor cut needs it under the cut height too (docs/guidance.md "Fault
   /// fixes"): a prediction over a late reading with a lagging velocity must not cut the motors.
   double reading_height_m = std::numeric_limits<double>::quiet_NaN();
+  /// The time whose relative velocity velocity_mps is, s: the last accepted reading's capture
+  /// stamp for RangeFilter (its constant-velocity prediction carries that velocity unchanged), the
+  /// estimate's own time when the vehicle's velocity now is in it (latency compensation,
+  /// bringForward). NaN when not given: taken as stamp_s. The deck's velocity is the vehicle's
+  /// velocity *at this time* minus velocity_mps (docs/guidance.md "Latency and the measured
+  /// feed-forward").
+  double velocity_stamp_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The autopilot's own state estimate (PX4 local position), in the world frame.

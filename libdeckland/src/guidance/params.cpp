@@ -73,6 +73,7 @@ void CalmWindowParams::validate() const {
   check(inOpen(max_cost, 0, 1e6), s, "max_cost", "a value in (0, 1e6]");
   check(in(max_meet_speed_ratio, 1, 2), s, "max_meet_speed_ratio", "a value in [1, 2]");
   check(in(approach_kp_velocity, 0, 10), s, "approach_kp_velocity", "a value in [0, 10]");
+  check(in(measured_ff_max_age_s, 0, 1), s, "measured_ff_max_age_s", "a value in [0, 1] s");
 }
 
 void HorizontalPiParams::validate() const {
@@ -427,6 +428,7 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     }
     w.measured_deck_velocity_ff =
         r.boolean("measured_deck_velocity_ff", w.measured_deck_velocity_ff, "true or false");
+    num(r, "measured_ff_max_age_s", w.measured_ff_max_age_s, "seconds");
     w.tilt_without_confidence =
         r.boolean("tilt_without_confidence", w.tilt_without_confidence, "true or false");
     num(r, "max_cost", w.max_cost, "a number");

@@ -212,6 +212,7 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   plan_ = CalmWindowPlan{};
   heave_offset_m_ = 0.0;
   heave_offset_n_ = 0;
+  vehicle_history_ = StateHistory(1.0);
   last_range_ok_s_ = -1e300;
   last_blind_climb_s_ = -1e300;
   lift_off_s_ = -1e300;
@@ -399,6 +400,7 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
   s.altitude_m = in.vehicle.position_w.z() - deck_z_w_;
   vehicle_z_m_ = in.vehicle.position_w.z();
   vehicle_vz_mps_ = in.vehicle.velocity_w.z();
+  vehicle_history_.add(in.vehicle);
   const RangeEstimate& r = in.range;
   const double range_age = in.stamp_s - r.stamp_s;
   s.range_ok = r.valid && !r.stale && std::isfinite(r.height_m) && std::isfinite(r.velocity_mps) &&
@@ -406,6 +408,7 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
   s.rel_height_m = r.height_m;
   s.rel_height_at_reading_m = r.reading_height_m;
   s.rel_velocity_mps = r.velocity_mps;
+  s.rel_velocity_stamp_s = std::isfinite(r.velocity_stamp_s) ? r.velocity_stamp_s : r.stamp_s;
   if (s.range_ok) last_range_ok_s_ = in.stamp_s;
   s.range_lost_s = std::max(0.0, in.stamp_s - last_range_ok_s_);
   if (s.range_ok) {
@@ -481,6 +484,7 @@ bool LandingStateMachine::holdRange(const GuidanceInput& in, std::string* why_no
   // rangefinder's mounting offset learned against vision (feedPredictor).
   sit_.rel_height_m = vehicle_z_m_ - (deck_z - heave_offset_m_);
   sit_.rel_velocity_mps = vehicle_vz_mps_ - deck_vz;
+  sit_.rel_velocity_stamp_s = sit_.now_s;
   sit_.rel_height_at_reading_m = std::numeric_limits<double>::quiet_NaN();
   sit_.range_held = true;
   return true;
@@ -739,7 +743,11 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
   // Calm window (not fallen back): the predicted deck vertical velocity fed forward, so that the
   // relative velocity follows its command (eq. (5) alone closes half of the deck's velocity).
   // Without a confident prediction (calm_window.measured_deck_velocity_ff) the deck velocity
-  // measured now, vehicle vz minus the relative velocity of eq. (2). A paper fall-back: none.
+  // measured: the vehicle's vz minus the relative velocity of eq. (2), the vz taken at the time
+  // that relative velocity is of (otherwise the vehicle's own change of speed since a late
+  // reading is fed forward as deck motion), and only while that time is at most
+  // measured_ff_max_age_s old: fed forward across an uncompensated latency the loop oscillates
+  // (docs/guidance.md "Latency and the measured feed-forward"). A paper fall-back: none.
   const CalmWindowParams& cw = config_.calm_window;
   const bool shaped_fallback = plan_.fallback && cw.fallback_descent == CalmFallback::kShaped;
   double ff = 0.0;
@@ -748,8 +756,10 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
     if (d.valid && predictor_.confident(DeckAxis::kHeave, std::max(d.horizon_s, 0.5))) {
       ff = d.rate;
     } else if (cw.measured_deck_velocity_ff && std::isfinite(sit_.rel_velocity_mps) &&
-               std::isfinite(vehicle_vz_mps_)) {
-      ff = vehicle_vz_mps_ - sit_.rel_velocity_mps;
+               sit_.now_s - sit_.rel_velocity_stamp_s <= cw.measured_ff_max_age_s) {
+      if (const auto at = vehicle_history_.at(sit_.rel_velocity_stamp_s)) {
+        ff = at->velocity_w.z() - sit_.rel_velocity_mps;
+      }
     }
   }
   double v = 0.0;

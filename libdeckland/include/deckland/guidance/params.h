@@ -139,9 +139,14 @@ struct CalmWindowParams {
   /// What the fall-back flies (no window found): the paper's descent (eq. (5)) or the shaped
   /// final approach (final_speed_mps relative to the deck, the deck velocity fed forward).
   CalmFallback fallback_descent = CalmFallback::kShaped;
-  /// Where no confident prediction exists, feed forward the deck velocity measured now: the
-  /// vehicle's vertical velocity minus the range filter's relative velocity (eq. (2)).
+  /// Where no confident prediction exists, feed forward the deck velocity measured: the
+  /// vehicle's vertical velocity minus the range filter's relative velocity (eq. (2)), the former
+  /// taken at the time the latter is of (RangeEstimate::velocity_stamp_s).
   bool measured_deck_velocity_ff = true;
+  /// ... and only while that relative velocity is at most this old, s: across an uncompensated
+  /// sensor latency (latency.compensation: false) the fed-forward loop oscillates. Compensated,
+  /// its age is 0; uncompensated, the latency plus the time since the last reading.
+  double measured_ff_max_age_s = 0.1;
   /// Roll and pitch enter J wherever the predictor has a model of them, not only where it is
   /// confident (their errors are scored only after a horizon's worth of time, rarely within a
   /// landing: without this the tilt seldom counts).

@@ -23,6 +23,7 @@
 #include "deckland/deck_predictor.h"
 #include "deckland/guidance/laws.h"
 #include "deckland/guidance/params.h"
+#include "deckland/latency.h"
 #include "deckland/pad_motion.h"
 #include "deckland/types.h"
 
@@ -102,6 +103,9 @@ struct Situation {
   /// not given, the motor cut then reads rel_height_m alone
   double rel_height_at_reading_m = std::numeric_limits<double>::quiet_NaN();
   double rel_velocity_mps = 0.0;  ///< range filter velocity, m/s
+  /// The time rel_velocity_mps is of (RangeEstimate::velocity_stamp_s; stamp_s when not given;
+  /// now when held), s. The measured deck velocity takes the vehicle's velocity at this time.
+  double rel_velocity_stamp_s = 0.0;
   /// Time since the range was last usable (range_ok), s; 0 while it is.
   double range_lost_s = 0.0;
   /// range_timeout_s: the relative height and velocity come from the deck's predicted heave or
@@ -309,6 +313,9 @@ class LandingStateMachine {
   double sp_z_ = 0.0;
   double vehicle_z_m_ = 0.0;      ///< vehicle height at the current step, world, m
   double vehicle_vz_mps_ = 0.0;   ///< vehicle vertical speed at the current step, m/s
+  /// The vehicle's states over the last second: its velocity at the time of a range estimate's
+  /// relative velocity (calm_window.measured_deck_velocity_ff).
+  StateHistory vehicle_history_{1.0};
   double attempt_since_s_ = 0.0;  ///< when compensation was entered
   double vz_cmd_mps_ = 0.0;       ///< last v*_z of compensation/landing (rate-limited)
   double sp_yaw_ = 0.0;

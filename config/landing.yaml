@@ -137,6 +137,7 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   approach_kp_velocity: 0.5      # Kp of eq. (5) on the relative velocity in the final approach and the shaped fall-back (vertical.kp_velocity elsewhere); dimensionless; [0, 10]
   heave_without_confidence: false   # the heave enters the plan wherever it is modelled, not only where it is predicted with confidence over the final approach
   best_window_after_wait: true   # after max_wait_s without a window, the best reachable touchdown time within search_s is taken whatever its J and confidence (the fall-back only if none is admissible then)
+  relaxed_replans: 1             # a final approach taken so and interrupted (deck not level, not aligned) is planned again this many times (over the next search_s each) before the fall-back; [0, 10]
 
 touchdown:                       # landing.touchdown_confirmation: multi_sensor; contact = accelerometer spike and thrust fall, agreeing with the range
   gravity_mps2: 9.81             # |g|; m/s^2; [9, 10.5]

@@ -86,6 +86,7 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(calm_window.approach_kp_velocity);
   SAME(calm_window.heave_without_confidence);
   SAME(calm_window.best_window_after_wait);
+  SAME(calm_window.relaxed_replans);
 #undef SAME
 }
 
@@ -142,6 +143,9 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  best_window_after_wait: 3\n")
                 .find("calm_window.best_window_after_wait"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  relaxed_replans: 11\n")
+                .find("landing.yaml:2: calm_window.relaxed_replans: expected a count in [0, 10]"),
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  measured_ff_max_age_s: 1.5\n")
                 .find("landing.yaml:2: calm_window.measured_ff_max_age_s: expected a value in [0, 1] s"),
@@ -395,6 +399,41 @@ TEST(CalmWindowClosedLoop, BestWindowAfterWaitInsteadOfTheFallBack) {
     EXPECT_LT(std::abs(o.touchdown_rel_vz_mps), c.calm_window.final_speed_mps + 0.06) << seed;
     EXPECT_GT(o.min_height_before_cut_m, 0.0) << seed;
   }
+}
+
+// best_window_after_wait, a final approach interrupted after the deadline (here the deck tilts
+// past a tight max_deck_roll_rad / max_deck_pitch_rad during the approach): with relaxed_replans
+// it is planned again for search_s rather than turned into the fall-back at once (which touches
+// down at whatever tilt comes). Both runs of a seed are the same until that interruption, so the
+// fall-back never comes sooner with it, and on some seeds later or not at all.
+TEST(CalmWindowClosedLoop, RelaxedApproachInterruptedIsPlannedAgain) {
+  LandingConfig once = config(TouchdownTiming::kCalmWindow);
+  once.calm_window.max_cost = 1e-9;  // never quiet enough: always the relaxed plan
+  once.calm_window.best_window_after_wait = true;
+  once.landing.max_deck_roll_rad = once.landing.max_deck_pitch_rad = 2.6 * M_PI / 180;  // of 3°
+  LandingConfig never = once;
+  never.calm_window.relaxed_replans = 0;
+  auto firstFallBack = [](const Outcome& o) {
+    for (const auto& t : o.log) {
+      if (t.reason.find("calm window: fall-back") != std::string::npos) return t.stamp_s;
+    }
+    return std::numeric_limits<double>::infinity();
+  };
+  int later = 0;
+  for (unsigned seed = 1; seed <= 7; ++seed) {
+    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, once);
+    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, never);
+    if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
+      std::printf("seed %u: first fall-back at %.2f s with one re-plan, %.2f s without\n", seed,
+                  firstFallBack(a), firstFallBack(b));
+    }
+    ASSERT_TRUE(a.landed) << seed;
+    ASSERT_TRUE(b.landed) << seed;
+    EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
+    EXPECT_GE(firstFallBack(a), firstFallBack(b)) << seed;
+    later += firstFallBack(a) > firstFallBack(b) + 0.1;
+  }
+  EXPECT_GE(later, 2);
 }
 
 // max_meet_speed_ratio and approach_kp_velocity: a final approach that never speeds up past

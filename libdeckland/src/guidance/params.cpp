@@ -74,6 +74,7 @@ void CalmWindowParams::validate() const {
   check(in(max_meet_speed_ratio, 1, 2), s, "max_meet_speed_ratio", "a value in [1, 2]");
   check(in(approach_kp_velocity, 0, 10), s, "approach_kp_velocity", "a value in [0, 10]");
   check(in(measured_ff_max_age_s, 0, 1), s, "measured_ff_max_age_s", "a value in [0, 1] s");
+  check(relaxed_replans >= 0 && relaxed_replans <= 10, s, "relaxed_replans", "a count in [0, 10]");
 }
 
 void HorizontalPiParams::validate() const {
@@ -438,6 +439,7 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
         r.boolean("heave_without_confidence", w.heave_without_confidence, "true or false");
     w.best_window_after_wait =
         r.boolean("best_window_after_wait", w.best_window_after_wait, "true or false");
+    integer(r, "relaxed_replans", w.relaxed_replans, "a count");
     w.meet_at_planned_time =
         r.boolean("meet_at_planned_time", w.meet_at_planned_time, "true or false");
     r.finish();

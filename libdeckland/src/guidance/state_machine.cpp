@@ -502,10 +502,12 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
                     "calm window: none within " + fmt(cw.max_wait_s) + " s (" + w.note +
                         "): the best reachable taken"});
   }
-  // Relaxed, a time planned is waited for (until it is missed by more than refine_s); the
-  // fall-back comes when nothing was admissible over the search_s after max_wait_s.
+  // Relaxed, a time planned is waited for (until it is missed by more than refine_s), and an
+  // interrupted final approach planned again for search_s; the fall-back comes when nothing was
+  // admissible over the search_s after max_wait_s or after the interruption.
   const bool relaxed_plan_pending =
-      w.relaxed && w.planned && now <= w.first_touchdown_s + cw.refine_s;
+      w.relaxed && ((w.planned && now <= w.first_touchdown_s + cw.refine_s) ||
+                    now <= w.replan_until_s);
   const double deadline_s = cw.max_wait_s + (w.relaxed ? cw.search_s : 0.0);
   if (now - w.since_s > deadline_s && !relaxed_plan_pending) {
     w.fallback = true;
@@ -921,6 +923,10 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
   if (!may && plan_.descending) {
     plan_.descending = false;
     plan_.planned = false;
+    if (plan_.relaxed && plan_.replans < config_.calm_window.relaxed_replans) {
+      ++plan_.replans;
+      plan_.replan_until_s = sit_.now_s + config_.calm_window.search_s;
+    }
   }
   const bool go = may && calmWindowAllowsDescent();
   compensate(in, go, plan_.descending && !plan_.fallback);

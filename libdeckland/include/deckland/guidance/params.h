@@ -173,6 +173,10 @@ struct CalmWindowParams {
   /// on the model), rather than the fall-back descending at once; the fall-back only when
   /// nothing is admissible search_s later.
   bool best_window_after_wait = true;
+  /// With best_window_after_wait, how many times a final approach interrupted past that deadline
+  /// (deck not level, vehicle not aligned) is planned again (over the next search_s) before the
+  /// fall-back; 0: the fall-back at once.
+  int relaxed_replans = 1;
   void validate() const;
 };
 

@@ -192,6 +192,10 @@ struct CalmWindowPlan {
   double first_touchdown_s = 0.0;  ///< t* when first planned, s
   double touchdown_s = 0.0;        ///< t* now (within refine_s of the first), s
   double cost = 0.0;               ///< J(t*), dimensionless
+  /// Relaxed: a final approach interrupted (deck not level, not aligned) is planned again, without
+  /// the fall-back, until this time (interruption + search_s; calm_window.relaxed_replans), s.
+  double replan_until_s = -1e300;
+  int replans = 0;  ///< relaxed approaches planned again so far
   std::string note;
 };
 

@@ -61,6 +61,9 @@ TEST(RangeFilterNode, FiltersGoodReadingsAndSurvivesBadOnes) {
   EXPECT_FALSE(l.last->stale);
   EXPECT_NEAR(l.last->height_m, truth, 0.05);
   EXPECT_NEAR(l.last->vertical_velocity_mps, -0.2, 0.15);
+  // The velocity is of the last accepted reading (this one), and its height is given.
+  EXPECT_TRUE(deckland_test::sameStamp(l.last->velocity_stamp, stamp));
+  EXPECT_NEAR(l.last->reading_height_m, truth, 0.05);
 
   // Readings stop: the estimate turns stale (published by the node's timer).
   ASSERT_TRUE(deckland_test::waitFor([&] { return l.last->stale; }));

@@ -178,6 +178,9 @@ TEST(LatencyCompensation, RelayedThroughBringForwardEqualsTheDirectEstimate) {
   EXPECT_NEAR(relayed.velocity_mps, direct.velocity_mps, 1e-9);
   EXPECT_DOUBLE_EQ(direct.velocity_stamp_s, now);
   EXPECT_DOUBLE_EQ(relayed.velocity_stamp_s, now);
+  // The height at the last reading is a relative height too (the motor cut reads it): the
+  // vehicle's height at that reading minus the deck's, not the filter's world state.
+  EXPECT_NEAR(direct.reading_height_m, vehicleZ(tc) - deckZ(tc), 0.01);
   EXPECT_NEAR(direct.height_m, vehicleZ(now) - deckZ(now), 0.01);
 }
 

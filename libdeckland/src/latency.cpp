@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "deckland/input_error.h"
 
@@ -197,6 +198,11 @@ RangeEstimate CompensatedRangeFilter::estimate(double t, const StateHistory& his
     e.valid = false;
     return e;
   }
+  // The height at the last accepted reading (the motor cut reads it) likewise, with the vehicle's
+  // height at that reading (the plain filter's velocity_stamp_s); NaN (not given) without it.
+  const auto at_reading = history.at(e.velocity_stamp_s);
+  e.reading_height_m = at_reading ? at_reading->position_w.z() + e.reading_height_m
+                                  : std::numeric_limits<double>::quiet_NaN();
   e.height_m = vehicle->position_w.z() + e.height_m;
   e.velocity_mps = vehicle->velocity_w.z() + e.velocity_mps;
   e.velocity_stamp_s = t;  // the vehicle's velocity at t is in it

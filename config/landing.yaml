@@ -89,7 +89,7 @@ landing:                         # the state machine
   misalign_timeout_s: 3.0        # in compensation and landing, a horizontal error over align_exit_m (a gust) up to this long without a break does not abort: no descent (landing goes back to compensation), the height held until within align_enter_m again; longer, the abort (0: the paper's immediate abort); s; [0, 30]
   blind_from_velocity: false     # the vehicle's side of eq. (3): the position estimate when a new pad observation arrives, then (between frames, and unseen in landing's last decimetres) carried by the velocity estimate, so that the position's noise and jumps stay out of the error at the cut; false (the default, measured no better on faults.yaml): the position estimate at every step
   control_period_max_s: 0.5      # a longer step is a gap: integrators reset, nothing integrated; s; (0, 5]
-  touchdown_timing: immediate    # when the final descent starts: immediate (the paper's) or calm_window (a predicted quiet moment of the deck, section calm_window)
+  touchdown_timing: calm_window  # when the final descent starts: calm_window (a predicted quiet moment of the deck, section calm_window; the default, docs/results.md) or immediate (the paper's)
   touchdown_confirmation: auto   # what confirms the touchdown before the motor cut: range (the paper's: range height under cut_height_m), multi_sensor (range, accelerometer spike and thrust fall agree, section touchdown), or auto (multi_sensor once an accelerometer and a thrust sample have both been received, range before)
 
 mission:                         # takeoff, climb, cruise, descend tasks
@@ -138,6 +138,7 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   heave_without_confidence: false   # the heave enters the plan wherever it is modelled, not only where it is predicted with confidence over the final approach
   best_window_after_wait: true   # after max_wait_s without a window, the best reachable touchdown time within search_s is taken whatever its J and confidence (the fall-back only if none is admissible then)
   relaxed_replans: 1             # a final approach taken so and interrupted (deck not level, not aligned) is planned again this many times (over the next search_s each) before the fall-back; [0, 10]
+  level_at_touchdown: true       # a planned final approach goes on while the deck is predicted level at its touchdown time, though not level now (the motor cut still needs it level); false: level now, as the paper's descent
 
 touchdown:                       # landing.touchdown_confirmation: multi_sensor; contact = accelerometer spike and thrust fall, agreeing with the range
   gravity_mps2: 9.81             # |g|; m/s^2; [9, 10.5]

@@ -87,6 +87,7 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(calm_window.heave_without_confidence);
   SAME(calm_window.best_window_after_wait);
   SAME(calm_window.relaxed_replans);
+  SAME(calm_window.level_at_touchdown);
 #undef SAME
 }
 
@@ -143,6 +144,9 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  best_window_after_wait: 3\n")
                 .find("calm_window.best_window_after_wait"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  level_at_touchdown: maybe\n")
+                .find("landing.yaml:2: calm_window.level_at_touchdown: expected true or false"),
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  relaxed_replans: 11\n")
                 .find("landing.yaml:2: calm_window.relaxed_replans: expected a count in [0, 10]"),
@@ -408,6 +412,7 @@ TEST(CalmWindowClosedLoop, BestWindowAfterWaitInsteadOfTheFallBack) {
 // fall-back never comes sooner with it, and on some seeds later or not at all.
 TEST(CalmWindowClosedLoop, RelaxedApproachInterruptedIsPlannedAgain) {
   LandingConfig once = config(TouchdownTiming::kCalmWindow);
+  once.calm_window.level_at_touchdown = false;  // the deck tilted now interrupts the approach
   once.calm_window.max_cost = 1e-9;  // never quiet enough: always the relaxed plan
   once.calm_window.best_window_after_wait = true;
   once.landing.max_deck_roll_rad = once.landing.max_deck_pitch_rad = 2.6 * M_PI / 180;  // of 3°
@@ -434,6 +439,49 @@ TEST(CalmWindowClosedLoop, RelaxedApproachInterruptedIsPlannedAgain) {
     later += firstFallBack(a) > firstFallBack(b) + 0.1;
   }
   EXPECT_GE(later, 2);
+}
+
+// level_at_touchdown, a steep and fast sea (6° of roll and pitch at 1.3 rad/s: level within 5°
+// for less than the 2 s final approach takes). Judged on the tilt now, the planned approaches
+// are interrupted, the fall-back's slower one too, and 3 of these 4 seeds never land (3 aborts
+// each, session 13, when the calm window became the default); judged on the tilt predicted at
+// the planned touchdown, each seed lands on its first or second planned approach, sooner, on a
+// level deck, without an abort.
+TEST(CalmWindowClosedLoop, PlannedApproachGoesOnWhileTheDeckIsPredictedLevelAtTouchdown) {
+  Sea steep = sea();
+  steep.omega_radps = 1.3;
+  steep.tilt_amp_rad = 6.0 * M_PI / 180;
+  const LandingConfig at_touchdown = config(TouchdownTiming::kCalmWindow);
+  ASSERT_TRUE(at_touchdown.calm_window.level_at_touchdown);  // the default
+  LandingConfig now = at_touchdown;
+  now.calm_window.level_at_touchdown = false;
+  int not_landed_now = 0;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), steep, Vector2d::Zero(), seed, at_touchdown);
+    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), steep, Vector2d::Zero(), seed, now);
+    if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
+      std::printf("seed %u: predicted level: landed %d, %d aborts, %d approaches, %d fall-backs, "
+                  "tilt %.2f deg, landing %.1f s; level now: landed %d, %d aborts, %d approaches, "
+                  "%d fall-backs, landing %.1f s\n",
+                  seed, a.landed, a.aborts, countLog(a, "calm window: final approach"),
+                  countLog(a, "calm window: fall-back"), tiltAt(a) * 180 / M_PI,
+                  a.time_in[static_cast<std::size_t>(deckland::LandingState::kLanding)], b.landed,
+                  b.aborts, countLog(b, "calm window: final approach"),
+                  countLog(b, "calm window: fall-back"),
+                  b.time_in[static_cast<std::size_t>(deckland::LandingState::kLanding)]);
+    }
+    ASSERT_TRUE(a.landed) << seed;
+    EXPECT_EQ(a.aborts, 0) << seed;
+    EXPECT_EQ(countLog(a, "calm window: fall-back"), 0) << seed;
+    EXPECT_LE(countLog(a, "calm window: final approach"), 2) << seed;
+    EXPECT_LT(tiltAt(a), at_touchdown.landing.max_deck_roll_rad) << seed;
+    EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
+    EXPECT_GT(b.min_height_before_cut_m, 0.0) << seed;
+    const auto landing = static_cast<std::size_t>(deckland::LandingState::kLanding);
+    EXPECT_LT(a.time_in[landing], b.time_in[landing]) << seed;
+    not_landed_now += !b.landed;
+  }
+  EXPECT_GE(not_landed_now, 2);
 }
 
 // max_meet_speed_ratio and approach_kp_velocity: a final approach that never speeds up past

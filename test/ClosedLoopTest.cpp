@@ -131,7 +131,9 @@ TEST(ClosedLoopRoughSea, NeverLandsOnADeckTooTiltedAndGivesUp) {
 // landing.range_timeout_s: a 1 s rangefinder dropout half a second into compensation. With the
 // paper's immediate abort (range_timeout_s 0) every run aborts for it; held on the deck's height
 // from vision and its heave model, no run does, every run lands safely and sooner, and none comes
-// closer to the deck during the dropout than a safe margin.
+// closer to the deck during the dropout than a safe margin. The times are compared with the
+// paper's immediate final descent, whose duration does not hang on a calm window; the default
+// (calm window) is flown held too, for the aborts and the safety.
 TEST(ClosedLoopRangeDropout, IsHeldInCompensationInsteadOfAborting) {
   Sea sea;
   sea.range_dropout_after_compensation_s = 0.5;
@@ -146,11 +148,12 @@ TEST(ClosedLoopRangeDropout, IsHeldInCompensationInsteadOfAborting) {
   for (unsigned seed = 1; seed <= 4; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     LandingConfig paper = deckland::loadLandingConfig(kConfig);
+    paper.landing.touchdown_timing = deckland::TouchdownTiming::kImmediate;
     paper.landing.range_timeout_s = 0.0;
     const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea, Vector2d::Zero(), seed, paper);
     print(a);
     EXPECT_GE(rangeAborts(a), 1);
-    LandingConfig held = deckland::loadLandingConfig(kConfig);
+    LandingConfig held = paper;
     held.landing.range_timeout_s = 1.5;
     const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea, Vector2d::Zero(), seed, held);
     EXPECT_EQ(rangeAborts(b), 0);
@@ -158,5 +161,12 @@ TEST(ClosedLoopRangeDropout, IsHeldInCompensationInsteadOfAborting) {
     ASSERT_LT(b.min_height_in_range_dropout_m, 1e8) << "the dropout did not happen";
     EXPECT_GT(b.min_height_in_range_dropout_m, 0.15);
     EXPECT_LT(b.time_s, a.time_s);  // the abort's climb and second approach cost time
+    LandingConfig calm = deckland::loadLandingConfig(kConfig);  // the default
+    ASSERT_EQ(calm.landing.range_timeout_s, 1.5);
+    const Outcome c = fly(kMission, Vector3d(-6, 4, 0), sea, Vector2d::Zero(), seed, calm);
+    EXPECT_EQ(rangeAborts(c), 0);
+    expectSafeTouchdown(c, calm);
+    ASSERT_LT(c.min_height_in_range_dropout_m, 1e8) << "the dropout did not happen";
+    EXPECT_GT(c.min_height_in_range_dropout_m, 0.15);
   }
 }

@@ -33,9 +33,15 @@ Situation landingSituation(const StateMachineParams& p) {
   return s;
 }
 
-// A machine driven into landing over a level deck, the vehicle placed by the test.
+// A machine driven into landing over a level deck, the vehicle placed by the test; the paper's
+// immediate final descent (the calm window's is in CalmWindowTest.cpp).
+LandingConfig paperDescent() {
+  LandingConfig c;
+  c.landing.touchdown_timing = deckland::TouchdownTiming::kImmediate;
+  return c;
+}
 struct LandingRig {
-  LandingConfig cfg;
+  LandingConfig cfg = paperDescent();
   LandingStateMachine sm{cfg};
   GuidanceInput in;
   double t = 0.0;

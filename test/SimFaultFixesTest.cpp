@@ -74,6 +74,12 @@ Outcome fly(const Scenario& sc, const std::string& landing = kConfig + "/landing
 // their fixes are for.
 std::string withoutGustFf() { return landingWith("enabled", "false", "gust_ff"); }
 
+// The two gust fixes compared within a time limit below were measured with the paper's immediate
+// final descent (the default before session 13); the calm window's longer wait close to the deck
+// would hang their outcome on the limit. faults.yaml's campaigns measure the calm window in gusts
+// (docs/results.md).
+const Edit kPaperDescent{"touchdown_timing", "immediate", "landing"};
+
 int countContaining(const std::vector<std::string>& transitions, const std::string& what) {
   int n = 0;
   for (const std::string& t : transitions) n += t.find(what) != std::string::npos;
@@ -95,11 +101,13 @@ TEST(SimRunFaultFixes, GustsOverTheAlignmentLimitAreRiddenOutInsteadOfAborted) {
   // Without the gust feed-forward (see withoutGustFf()): with it, no abort either way on this seed.
   const Edit no_gust_ff{"enabled", "false", "gust_ff"};
   const Outcome paper_abort = runLanding(
-      sc, libraryPilotFactory(landingWith({{"misalign_timeout_s", "0.0", ""}, no_gust_ff}),
-                              kConfig + "/perception.yaml"), ro);
+      sc, libraryPilotFactory(
+              landingWith({{"misalign_timeout_s", "0.0", ""}, no_gust_ff, kPaperDescent}),
+              kConfig + "/perception.yaml"), ro);
   const Outcome ridden = runLanding(
-      sc, libraryPilotFactory(landingWith({{"misalign_timeout_s", "3.0", ""}, no_gust_ff}),
-                              kConfig + "/perception.yaml"), ro);
+      sc, libraryPilotFactory(
+              landingWith({{"misalign_timeout_s", "3.0", ""}, no_gust_ff, kPaperDescent}),
+              kConfig + "/perception.yaml"), ro);
   EXPECT_FALSE(paper_abort.unsafe) << paper_abort.end_reason;
   EXPECT_FALSE(ridden.unsafe) << ridden.end_reason;
   EXPECT_GE(countContaining(paper_abort.transitions, "misaligned in compensation: "), 1);
@@ -121,9 +129,11 @@ TEST(SimRunFaultFixes, GustFeedForwardLandsWhereTheSetpointAloneDoesNot) {
   ro.plots = false;
   const std::string perception = kConfig + "/perception.yaml";
   const Outcome off = runLanding(
-      sc, libraryPilotFactory(landingWith("enabled", "false", "gust_ff"), perception), ro);
+      sc, libraryPilotFactory(landingWith({{"enabled", "false", "gust_ff"}, kPaperDescent}),
+                              perception), ro);
   const Outcome on = runLanding(
-      sc, libraryPilotFactory(landingWith("enabled", "true", "gust_ff"), perception), ro);
+      sc, libraryPilotFactory(landingWith({{"enabled", "true", "gust_ff"}, kPaperDescent}),
+                              perception), ro);
   EXPECT_FALSE(off.unsafe) << off.end_reason;
   EXPECT_FALSE(on.unsafe) << on.end_reason;
   EXPECT_FALSE(off.landed) << off.end_reason;
@@ -132,6 +142,11 @@ TEST(SimRunFaultFixes, GustFeedForwardLandsWhereTheSetpointAloneDoesNot) {
   if (on.touched_deck) {
     EXPECT_LT(on.contact_error_m, 0.2);  // on the pad
   }
+  // The defaults (the calm window) land too, later: about 87 s (session 13).
+  sc.time_limit_s = 120;
+  const Outcome calm = runLanding(sc, libraryPilotFactory(kConfig + "/landing.yaml", perception), ro);
+  EXPECT_FALSE(calm.unsafe) << calm.end_reason;
+  EXPECT_TRUE(calm.landed) << calm.end_reason << " in " << calm.final_state;
 }
 
 TEST(SimRunFaultFixes, GustsSeed8NoLongerTouchesTheDeckOffThePad) {

@@ -40,8 +40,12 @@ struct Rig {
   GuidanceOutput out;
 
   // The paper's state machine: the pad is placed (teleported) by the tests, which the pad-motion
-  // filter would take for a very fast pad; PadMotionTest.cpp covers pad_motion.enabled.
-  explicit Rig(const LandingConfig& c = LandingConfig{}) : cfg(c) { cfg.pad_motion.enabled = false; }
+  // filter would take for a very fast pad; PadMotionTest.cpp covers pad_motion.enabled. And the
+  // paper's immediate final descent: CalmWindowTest.cpp covers the calm window (the default).
+  explicit Rig(const LandingConfig& c = LandingConfig{}) : cfg(c) {
+    cfg.pad_motion.enabled = false;
+    cfg.landing.touchdown_timing = deckland::TouchdownTiming::kImmediate;
+  }
 
   // Start at vehicle position p with the approximate pad at the origin.
   void start(const Vector3d& p, bool approx = true) {

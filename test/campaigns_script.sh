@@ -98,4 +98,12 @@ PY
 out=$(/usr/bin/python3 "$src/simulation/scripts/search_table.py" "$tmp/lost/l" --after 40)
 echo "$out"
 echo "$out" | grep -F "| l | 3 | 2 | 0 | 0 | 70.0 / 79.0 | 3 | 1 / 1 / 1 | 12.2 / 19.2 / 20.0 | 6.0 / 14.0 |"
+# The timing set: every shipped scenario with the calm window (the defaults) and the paper's law.
+: > "$tmp/calls"
+/usr/bin/python3 "$script" run timing --out "$tmp/t" --seeds 1-2 --sim "$tmp/fake_sim" > /dev/null
+n=$(ls "$src"/config/scenarios/*.yaml | wc -l)
+[ "$(wc -l < "$tmp/calls")" -eq $((2 * n)) ]
+grep -q -- "rough.yaml --seeds 1-2 --jobs 2 --out $tmp/t/rough_calm_window --resume$" "$tmp/calls"
+grep -q -- "rough.yaml --seeds 1-2 --jobs 2 --out $tmp/t/rough_paper_law --resume --landing-config $src/config/landing_paper.yaml$" "$tmp/calls"
+grep -q "touchdown_timing: immediate" "$src/config/landing_paper.yaml"
 echo "ok"

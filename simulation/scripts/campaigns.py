@@ -13,6 +13,8 @@ SET is one of:
               paper's area-weighted fusion, PI law or PBVS look-and-move
   search      lost_pad.yaml and turning.yaml with pad_motion.search predicted (the default) and
               last_seen (the paper's search, feed-forward and intercept kept), on the same seeds
+  timing      every shipped scenario with landing.touchdown_timing calm_window (the default) and
+              immediate (the paper's law, config/landing_paper.yaml), on the same seeds
 
 Every campaign of a set is `deckland_sim --scenario S --seeds A-B --jobs J --out ROOT/NAME --resume`:
 an interrupted set keeps its finished runs, and running it again finishes it. The variant scenarios
@@ -154,8 +156,14 @@ def campaigns(kind, root):
             for suffix, land in SEARCH:
                 args = ["--landing-config", write_config(root, "landing_search_" + suffix, "landing.yaml", land)]
                 out.append(("%s_%s" % (scen, suffix), os.path.join(SCENARIOS, scen + ".yaml"), args))
+    elif kind == "timing":
+        paper_law = os.path.join(SOURCE, "config", "landing_paper.yaml")
+        for path in sorted(glob.glob(os.path.join(SCENARIOS, "*.yaml"))):
+            name = os.path.splitext(os.path.basename(path))[0]
+            out.append((name + "_calm_window", path, []))
+            out.append((name + "_paper_law", path, ["--landing-config", paper_law]))
     else:
-        raise SystemExit("unknown set %r (scenarios, sea, faults, compare, search)" % kind)
+        raise SystemExit("unknown set %r (scenarios, sea, faults, compare, search, timing)" % kind)
     return out
 
 
@@ -397,7 +405,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run")
-    r.add_argument("set", choices=["scenarios", "sea", "faults", "compare", "search"])
+    r.add_argument("set", choices=["scenarios", "sea", "faults", "compare", "search", "timing"])
     r.add_argument("--out", required=True)
     r.add_argument("--seeds", default="1-200")
     r.add_argument("--jobs", type=int, default=2)

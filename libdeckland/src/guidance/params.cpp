@@ -440,6 +440,7 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     w.best_window_after_wait =
         r.boolean("best_window_after_wait", w.best_window_after_wait, "true or false");
     integer(r, "relaxed_replans", w.relaxed_replans, "a count");
+    w.level_at_touchdown = r.boolean("level_at_touchdown", w.level_at_touchdown, "true or false");
     w.meet_at_planned_time =
         r.boolean("meet_at_planned_time", w.meet_at_planned_time, "true or false");
     r.finish();

@@ -490,6 +490,13 @@ bool LandingStateMachine::holdRange(const GuidanceInput& in, std::string* why_no
   return true;
 }
 
+bool LandingStateMachine::predictedLevel(double t_s) const {
+  const DeckPrediction r = predictor_.predict(DeckAxis::kRoll, t_s);
+  const DeckPrediction q = predictor_.predict(DeckAxis::kPitch, t_s);
+  return r.valid && q.valid && std::abs(r.value) <= config_.landing.max_deck_roll_rad &&
+         std::abs(q.value) <= config_.landing.max_deck_pitch_rad;
+}
+
 bool LandingStateMachine::calmWindowAllowsDescent() {
   CalmWindowPlan& w = plan_;
   if (!w.active || w.fallback || w.descending) return true;
@@ -917,8 +924,16 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
   // Aligned for touchdown means within touchdown_align_m (Fault fixes, docs/guidance.md): lower
   // than landing_height_m with a larger error, a gust pushed the quad onto the deck's edge.
   // The range held (range_timeout_s): back up to landing_height_m, no descent until it is back.
-  const bool may = tr::deckLevel(sit_, p) &&
-                   sit_.horizontal_error_m.norm() <= p.touchdown_align_m && !sit_.range_held;
+  // A planned final approach (calm_window.level_at_touchdown) is judged on the deck's tilt at its
+  // touchdown time, what it was planned for: on a steep, fast sea the deck is level for less than
+  // the approach takes. The cut below still needs the deck seen level.
+  const bool level =
+      tr::deckLevel(sit_, p) ||
+      (plan_.active && plan_.descending && !plan_.fallback &&
+       config_.calm_window.level_at_touchdown &&
+       predictedLevel(std::max(plan_.touchdown_s, sit_.now_s)));
+  const bool may =
+      level && sit_.horizontal_error_m.norm() <= p.touchdown_align_m && !sit_.range_held;
   if (!plan_.active) return compensate(in, may);
   if (!may && plan_.descending) {
     plan_.descending = false;

@@ -177,6 +177,12 @@ struct CalmWindowParams {
   /// (deck not level, vehicle not aligned) is planned again (over the next search_s) before the
   /// fall-back; 0: the fall-back at once.
   int relaxed_replans = 1;
+  /// A planned final approach (not the fall-back) goes on while the deck is level *at its planned
+  /// touchdown time* by the predicted roll and pitch, though the deck seen now is not (a steep,
+  /// fast sea: the deck is level for less than the approach takes). The motor cut still needs the
+  /// deck seen level (landing.max_deck_roll_rad / max_deck_pitch_rad). false: the tilt now, as in
+  /// the paper's descent.
+  bool level_at_touchdown = true;
   void validate() const;
 };
 
@@ -253,8 +259,9 @@ struct StateMachineParams {
   /// an option for estimates that jump.
   bool blind_from_velocity = false;
   double control_period_max_s = 0.5;  ///< larger steps reset the integrators, s, (0, 5]
-  /// When the final descent starts: immediate (the paper's) or calm_window (CalmWindowParams).
-  TouchdownTiming touchdown_timing = TouchdownTiming::kImmediate;
+  /// When the final descent starts: calm_window (CalmWindowParams; the default, measured better on
+  /// every shipped scenario, docs/results.md) or immediate (the paper's).
+  TouchdownTiming touchdown_timing = TouchdownTiming::kCalmWindow;
   /// What confirms the touchdown: range (the paper's) or multi_sensor (section touchdown).
   TouchdownConfirmation touchdown_confirmation = TouchdownConfirmation::kAuto;
   void validate() const;

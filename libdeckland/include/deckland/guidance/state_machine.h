@@ -273,6 +273,8 @@ class LandingStateMachine {
                   double floor_m = -1.0);
   void feedPredictor(const GuidanceInput& in, bool new_pad);
   bool calmWindowAllowsDescent();
+  // The deck's predicted roll and pitch at t_s both valid and within the landing's limits.
+  bool predictedLevel(double t_s) const;
   // landing.range_timeout_s: with the range unusable, the relative height and velocity from the
   // deck's predicted heave, or from the pad seen now, into sit_ (range_held). False: no hold (too
   // long, neither source, or the rangefinder's offset to the pad not learned) with the reason in

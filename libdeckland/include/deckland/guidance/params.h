@@ -259,8 +259,10 @@ struct StateMachineParams {
   /// an option for estimates that jump.
   bool blind_from_velocity = false;
   double control_period_max_s = 0.5;  ///< larger steps reset the integrators, s, (0, 5]
-  /// When the final descent starts: calm_window (CalmWindowParams; the default, measured better on
-  /// every shipped scenario, docs/results.md) or immediate (the paper's).
+  /// When the final descent starts: calm_window (CalmWindowParams; the default: lower |rel vz| on
+  /// every shipped scenario measured, lower tilt on most, about the paper's on rough_latency and
+  /// range_glitch, docs/results.md "Session 13") or immediate (the paper's,
+  /// config/landing_paper.yaml).
   TouchdownTiming touchdown_timing = TouchdownTiming::kCalmWindow;
   /// What confirms the touchdown: range (the paper's) or multi_sensor (section touchdown).
   TouchdownConfirmation touchdown_confirmation = TouchdownConfirmation::kAuto;

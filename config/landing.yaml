@@ -115,6 +115,11 @@ deck_predictor:                  # deck heave, roll, pitch: mean + a few harmoni
   max_error_ratio: 0.7           # trusted when the scored RMS error is at most this times the signal's RMS; (0, 10]
   max_abs_heave_m: 1000.0        # deck heights beyond this are refused; m; (0, 1e5]
   max_abs_tilt_rad: 0.8          # deck roll or pitch beyond this is refused; rad; (0, 1.5]
+  heave_model: harmonic          # the heave's model: harmonic (the mean and harmonics above, extrapolated) or linear (below)
+  tilt_model: harmonic           # roll and pitch: harmonic, or linear (better on average in the bench, worse in the calm window: docs/results.md)
+  linear_block_s: 0.5            # linear: y(now + k dt) = c_k + g_k . m, m the means of the last blocks of samples this long; s; [sample_period_s, 5]
+  linear_blocks: 8               # linear: that many blocks (8 x 0.5 s: the last 4 s); [1, 64]
+  linear_ridge: 0.001            # linear: ridge weight of the least squares, relative to the regressors' mean square; [0, 1]
 
 calm_window:                     # landing.touchdown_timing: calm_window; t* = argmin (v_deck/speed_scale)^2 + (tilt/tilt_scale)^2
   final_speed_mps: 0.135         # relative descent speed of the final approach (landing_height_m to the cut); m/s; (0, 1]
@@ -139,6 +144,9 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   best_window_after_wait: true   # after max_wait_s without a window, the best reachable touchdown time within search_s is taken whatever its J and confidence (the fall-back only if none is admissible then)
   relaxed_replans: 1             # a final approach taken so and interrupted (deck not level, not aligned) is planned again this many times (over the next search_s each) before the fall-back; [0, 10]
   level_at_touchdown: true       # a planned final approach goes on while the deck is predicted level at its touchdown time, though not level now (the motor cut still needs it level); false: level now, as the paper's descent
+  recheck_at_start: false        # the final approach starts only while the refreshed J(t*) is still <= max_cost (else the plan is dropped and the search goes on until max_wait_s); false: a plan once made is flown
+  fast_final_speed_mps: 0.0      # a shorter final approach at this speed when the tilt is predicted worse than fast_tilt_error_rad (scored RMS) over the approach at final_speed_mps; 0: off; m/s; 0 or [final_speed_mps, 1]
+  fast_tilt_error_rad: 0.0175    # that error (1 deg); rad; (0, 1]
 
 touchdown:                       # landing.touchdown_confirmation: multi_sensor; contact = accelerometer spike and thrust fall, agreeing with the range
   gravity_mps2: 9.81             # |g|; m/s^2; [9, 10.5]

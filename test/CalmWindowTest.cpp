@@ -66,6 +66,11 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(deck_predictor.max_error_ratio);
   SAME(deck_predictor.max_abs_heave_m);
   SAME(deck_predictor.max_abs_tilt_rad);
+  SAME(deck_predictor.heave_model);
+  SAME(deck_predictor.tilt_model);
+  SAME(deck_predictor.linear_block_s);
+  SAME(deck_predictor.linear_blocks);
+  SAME(deck_predictor.linear_ridge);
   SAME(calm_window.final_speed_mps);
   SAME(calm_window.search_s);
   SAME(calm_window.search_step_s);
@@ -88,6 +93,9 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(calm_window.best_window_after_wait);
   SAME(calm_window.relaxed_replans);
   SAME(calm_window.level_at_touchdown);
+  SAME(calm_window.recheck_at_start);
+  SAME(calm_window.fast_final_speed_mps);
+  SAME(calm_window.fast_tilt_error_rad);
 #undef SAME
 }
 
@@ -107,6 +115,11 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
                 .find("landing.yaml:2: calm_window.final_speed_mps"),
             std::string::npos);
   EXPECT_NE(refusal("deck_predictor:\n  harmonics: 0\n").find("landing.yaml:2: deck_predictor.harmonics"),
+            std::string::npos);
+  EXPECT_NE(refusal("deck_predictor:\n  tilt_model: ar\n")
+                .find("landing.yaml:2: deck_predictor.tilt_model: expected harmonic or linear, got 'ar'"),
+            std::string::npos);
+  EXPECT_NE(refusal("deck_predictor:\n  linear_blocks: 0\n").find("landing.yaml:2: deck_predictor.linear_blocks"),
             std::string::npos);
   EXPECT_NE(refusal("deck_predictor:\n  bogus: 1\n").find("deck_predictor.bogus: unknown key"),
             std::string::npos);
@@ -543,4 +556,97 @@ TEST(CalmWindowClosedLoop, MeasuredDeckVelocityIsNotFedForwardAcrossAnUncompensa
       }
     }
   }
+}
+
+namespace {
+// The J of each final approach started before the window was relaxed (the best reachable taken
+// after max_wait_s) or the attempt aborted, from the log's "final approach ... (J v, ...)".
+std::vector<double> plannedStartCosts(const Outcome& o) {
+  std::vector<double> j;
+  bool landing = false;
+  for (const auto& t : o.log) {
+    if (t.reason.find("the best reachable taken") != std::string::npos) break;
+    if (landing && t.to != deckland::LandingState::kLanding) break;  // the attempt ended
+    landing = t.to == deckland::LandingState::kLanding;
+    const std::size_t at = t.reason.find("calm window: final approach for a touchdown at");
+    if (at == std::string::npos) continue;
+    const std::size_t k = t.reason.find("(J ", at);
+    if (k != std::string::npos) j.push_back(std::stod(t.reason.substr(k + 3)));
+  }
+  return j;
+}
+}  // namespace
+
+// recheck_at_start: the J of the window planned is checked again when its final approach is to
+// start; a plan whose J rose past max_cost as the predictions refreshed is dropped and searched
+// again. On the steep sea every approach started before the relaxed window had J <= max_cost;
+// without it some start above (what the test would miss if the recheck did nothing).
+TEST(CalmWindowClosedLoop, RecheckAtStartDropsAWindowNoLongerQuiet) {
+  Sea broad = sea();
+  broad.tilt_amp_rad = 4.0 * M_PI / 180;
+  broad.tilt_components = 24;   // a broad band, as the simulator's: predicted 1-3 s ahead only roughly
+  broad.tilt_noise_rad = 0.02;  // the vision's per-frame noise
+  LandingConfig on = config(TouchdownTiming::kCalmWindow);
+  on.calm_window.recheck_at_start = true;
+  LandingConfig off = on;
+  off.calm_window.recheck_at_start = false;
+  int above_off = 0, starts_on = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), broad, Vector2d::Zero(), seed, on);
+    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), broad, Vector2d::Zero(), seed, off);
+    ASSERT_TRUE(a.landed) << seed;
+    ASSERT_TRUE(b.landed) << seed;
+    EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
+    for (double j : plannedStartCosts(a)) {
+      EXPECT_LE(j, on.calm_window.max_cost * 1.0001) << seed;
+      ++starts_on;
+    }
+    for (double j : plannedStartCosts(b)) above_off += j > off.calm_window.max_cost * 1.0001;
+    if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
+      std::printf("seed %u: recheck: %zu planned starts, tilt %.2f deg; without: %zu, tilt %.2f deg\n",
+                  seed, plannedStartCosts(a).size(), tiltAt(a) * 180 / M_PI,
+                  plannedStartCosts(b).size(), tiltAt(b) * 180 / M_PI);
+    }
+  }
+  EXPECT_GE(starts_on, 2);
+  EXPECT_GE(above_off, 1);
+}
+
+// fast_final_speed_mps: with the tilt's scored error over the approach above fast_tilt_error_rad
+// (here any error: 1e-6 rad) the final approach is flown faster, and commands a faster relative
+// descent than at final_speed_mps on each seed; above any error seen (0.5 rad) it never is.
+TEST(CalmWindowClosedLoop, FastFinalApproachWhenTheTiltIsPredictedBadly) {
+  LandingConfig fast = config(TouchdownTiming::kCalmWindow);
+  fast.calm_window.fast_final_speed_mps = 0.2;
+  fast.calm_window.fast_tilt_error_rad = 1e-6;
+  LandingConfig never = fast;
+  never.calm_window.fast_tilt_error_rad = 0.5;
+  int planned = 0;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, fast);
+    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, never);
+    ASSERT_TRUE(a.landed) << seed;
+    ASSERT_TRUE(b.landed) << seed;
+    EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
+    EXPECT_GE(countLog(a, "final approach at 0.2 m/s"), 1) << seed;
+    EXPECT_EQ(countLog(b, "final approach at 0.2 m/s"), 0) << seed;
+    if (a.max_approach_command_mps == 0 || b.max_approach_command_mps == 0) continue;  // fell back
+    ++planned;
+    EXPECT_GT(a.max_approach_command_mps, b.max_approach_command_mps) << seed;
+    EXPECT_LT(a.touchdown_rel_vz_mps, fast.landing.max_touchdown_speed_mps) << seed;
+  }
+  EXPECT_GE(planned, 3);
+}
+
+TEST(CalmWindowParams, FastFinalSpeedBelowTheFinalSpeedIsRefused) {
+  LandingConfig c;
+  c.calm_window.fast_final_speed_mps = 0.5 * c.calm_window.final_speed_mps;
+  try {
+    c.calm_window.validate();
+    FAIL() << "accepted";
+  } catch (const deckland::InputError& e) {
+    EXPECT_EQ(e.field(), "calm_window.fast_final_speed_mps");
+  }
+  c.calm_window.fast_final_speed_mps = 0.0;  // off
+  EXPECT_NO_THROW(c.calm_window.validate());
 }

@@ -39,6 +39,11 @@ struct Sea {
   /// Each range reading reaches the filter this long after its capture (stamped at its capture,
   /// not compensated), s.
   double range_latency_s = 0.0;
+  /// 1-sigma noise of each frame's deck roll and pitch, rad (the simulator's vision: about 0.02).
+  double tilt_noise_rad = 0.005;
+  /// > 0: roll and pitch are each a sum of this many sines spread over [0.5, 1.5] x omega_radps
+  /// with random phases (a broad band, as the simulator's sea), of the same RMS as the single sine.
+  int tilt_components = 0;
 };
 
 struct Deck {
@@ -56,8 +61,20 @@ struct Deck {
     return 0.3 * a * w * std::cos(w * t + phase) +
            0.2 * a * 1.6 * w * std::cos(1.6 * w * t + 2 * phase);
   }
-  double roll(double t) const { return sea.tilt_amp_rad * std::sin(0.9 * sea.omega_radps * t + 1); }
-  double pitch(double t) const { return sea.tilt_amp_rad * std::sin(1.1 * sea.omega_radps * t); }
+  std::vector<double> tilt_omega, roll_phase, pitch_phase;  // sea.tilt_components > 0
+  double band(const std::vector<double>& phase, double t) const {
+    double y = 0.0;
+    for (std::size_t i = 0; i < tilt_omega.size(); ++i) y += std::sin(tilt_omega[i] * t + phase[i]);
+    return sea.tilt_amp_rad * y / std::sqrt(static_cast<double>(tilt_omega.size()));
+  }
+  double roll(double t) const {
+    if (!tilt_omega.empty()) return band(roll_phase, t);
+    return sea.tilt_amp_rad * std::sin(0.9 * sea.omega_radps * t + 1);
+  }
+  double pitch(double t) const {
+    if (!tilt_omega.empty()) return band(pitch_phase, t);
+    return sea.tilt_amp_rad * std::sin(1.1 * sea.omega_radps * t);
+  }
   Vector2d xy(double t) const { return Vector2d(sea.vessel_speed_mps * t, 0.0); }
 };
 
@@ -91,6 +108,12 @@ inline Outcome fly(const std::string& mission_path, const Vector3d& start, const
   Deck deck;
   deck.sea = sea;
   deck.phase = 2 * M_PI * u01(rng);
+  for (int i = 0; i < sea.tilt_components; ++i) {
+    const double f = 0.5 + (i + u01(rng)) / sea.tilt_components;  // jittered in its bin
+    deck.tilt_omega.push_back(f * sea.omega_radps);
+    deck.roll_phase.push_back(2 * M_PI * u01(rng));
+    deck.pitch_phase.push_back(2 * M_PI * u01(rng));
+  }
   auto pad_xy = [&](double t) -> Vector2d { return pad_start + deck.xy(t); };
 
   deckland::MissionSequencer seq(deckland::loadMission(mission_path), cfg);
@@ -136,8 +159,8 @@ inline Outcome fly(const std::string& mission_path, const Vector3d& start, const
         obs.valid = true;
         obs.position_w = Vector3d(pad_xy(t).x() + 0.01 * n01(rng), pad_xy(t).y() + 0.01 * n01(rng),
                                   deck.z(t) + 0.01 * n01(rng));
-        obs.deck_roll_rad = deck.roll(t) + 0.005 * n01(rng);
-        obs.deck_pitch_rad = deck.pitch(t) + 0.005 * n01(rng);
+        obs.deck_roll_rad = deck.roll(t) + sea.tilt_noise_rad * n01(rng);
+        obs.deck_pitch_rad = deck.pitch(t) + sea.tilt_noise_rad * n01(rng);
         in_flight.push_back(obs);  // delivered camera_latency later
         // The camera-frame estimate it came from (for the PBVS law): cMp = (wMb bMc)^-1 wMp.
         Eigen::Isometry3d wMp = Eigen::Isometry3d::Identity();

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <vector>
@@ -238,4 +239,135 @@ TEST(DeckPredictor, BeyondTheHorizonOrAfterALongGapNothingIsPredicted) {
   ASSERT_TRUE(p.addHeave(t2, 0.5 + sumOf(s, t2)));
   EXPECT_FALSE(p.predict(DeckAxis::kHeave, t2 + 0.5).valid);
   EXPECT_FALSE(p.confident(DeckAxis::kHeave, 0.5));
+}
+
+// --- the linear model (deck_predictor.tilt_model: linear) ---------------------------------------
+
+namespace {
+DeckPredictorConfig linearConfig() {
+  DeckPredictorConfig c;
+  c.heave_model = deckland::DeckModel::kLinear;
+  c.tilt_model = deckland::DeckModel::kLinear;
+  return c;
+}
+
+// A broad-band sea like the simulator's: 64 components across 0.4-1.3 rad/s, amplitudes from a
+// Pierson-Moskowitz spectrum (10 m/s of wind), random phases; scaled to an RMS of rms.
+std::vector<Sine> broadSea(unsigned seed, double rms) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int n = 64;
+  const double lo = 0.4, hi = 1.3, dw = (hi - lo) / n, w0 = 9.81 / 10.0;
+  std::vector<Sine> s;
+  for (int i = 0; i < n; ++i) {
+    const double w = lo + (i + u(rng)) * dw;
+    const double S = std::pow(w, -5.0) * std::exp(-0.74 * std::pow(w0 / w, 4.0));
+    s.push_back({std::sqrt(2.0 * S * dw), w, 2.0 * M_PI * u(rng)});
+  }
+  const double k = rms / rmsOf(s);
+  for (Sine& c : s) c.amplitude *= k;
+  return s;
+}
+}  // namespace
+
+TEST(LinearModel, PredictsABroadBandSeaBetterThanTheHarmonicModel) {
+  // The rough sea's roll (2 deg RMS) seen through one frame's 1.1 deg of noise: the harmonic
+  // model's few lines cannot follow a broad band locally, the linear predictor learns its
+  // correlation. Same data, same scoring, five seas.
+  const double rms = 0.035, noise = 0.019;
+  std::vector<double> lin(4, 0.0), harm(4, 0.0);
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const std::vector<Sine> s = broadSea(seed, rms);
+    HarmonicPredictor pl(linearConfig(), 1.0, deckland::DeckModel::kLinear);
+    HarmonicPredictor ph(DeckPredictorConfig{}, 1.0, deckland::DeckModel::kHarmonic);
+    const Scores rl = feed(pl, s, seed, noise, 0.0, 120.0, -1, -1, 0.0, 30.0);
+    const Scores rh = feed(ph, s, seed, noise, 0.0, 120.0, -1, -1, 0.0, 30.0);
+    for (std::size_t j = 0; j < 4; ++j) {
+      lin[j] += rl.sq[j] * rl.sq[j] / 5.0;
+      harm[j] += rh.sq[j] * rh.sq[j] / 5.0;
+    }
+  }
+  for (std::size_t j = 0; j < 4; ++j) {
+    lin[j] = std::sqrt(lin[j]);
+    harm[j] = std::sqrt(harm[j]);
+    std::printf("horizon %zu: linear %.2f, harmonic %.2f of the RMS\n", j, lin[j] / rms,
+                harm[j] / rms);
+  }
+  // Measured (the defaults): 0.29 / 0.39 / 0.43 / 0.43 of the RMS against 0.36 / 0.44 / 0.46 / 0.63.
+  EXPECT_LT(lin[0], 0.9 * harm[0]) << "0.5 s";
+  EXPECT_LT(lin[1], 0.95 * harm[1]) << "1 s";
+  EXPECT_LT(lin[2], harm[2]) << "2 s";
+  EXPECT_LT(lin[3], 0.8 * harm[3]) << "3 s";
+  EXPECT_LT(lin[2], 0.6 * rms) << "2 s, against predicting the mean";
+}
+
+TEST(LinearModel, PredictsAFewCleanComponentsAndTheirRate) {
+  // A few slow components (periods up to 11 s) need a longer history than the default's 4 s
+  // to be extrapolated from 1 cm of noise: 16 blocks, 8 s.
+  const std::vector<Sine> s = sea(3);
+  DeckPredictorConfig c = linearConfig();
+  c.linear_blocks = 16;
+  HarmonicPredictor p(c, 1000.0, deckland::DeckModel::kLinear);
+  const Scores r = feed(p, s, 3, 0.01, 0.0, 90.0);
+  const double rms = rmsOf(s);
+  EXPECT_LT(r.sq[0], 0.08 * rms) << "0.5 s";
+  EXPECT_LT(r.sq[2], 0.15 * rms) << "2 s";
+  EXPECT_LT(r.sq[3], 0.25 * rms) << "3 s";
+  EXPECT_TRUE(p.confident(2.0));
+  EXPECT_TRUE(p.linearModel().valid);
+  EXPECT_FALSE(p.model().valid);  // the harmonic model is not fitted
+  const double t = p.lastStamp() + 1.0;
+  const deckland::DeckPrediction d = p.predict(t);
+  ASSERT_TRUE(d.valid);
+  double rms_rate = 0.0;
+  for (const Sine& c : s) rms_rate += 0.5 * std::pow(c.amplitude * c.omega, 2);
+  EXPECT_NEAR(d.rate, rateOf(s, t), 0.15 * std::sqrt(rms_rate));
+}
+
+TEST(LinearModel, NeedsItsDataAndStopsWhenTheNewestBlockIsEmpty) {
+  const std::vector<Sine> s = sea(4);
+  const DeckPredictorConfig c = linearConfig();
+  HarmonicPredictor p(c, 1000.0, deckland::DeckModel::kLinear);
+  double t = 0.0;
+  // min_window_s of pairs at each horizon, after the 4 s of regressors: a 2 s horizon needs
+  // 10 + 4 + 2 s of data.
+  for (; t < 12.0; t += 1.0 / 30.0) ASSERT_TRUE(p.add(t, 0.5 + sumOf(s, t)));
+  EXPECT_FALSE(p.predict(t + 2.0).valid);
+  for (; t < 30.0; t += 1.0 / 30.0) ASSERT_TRUE(p.add(t, 0.5 + sumOf(s, t)));
+  EXPECT_TRUE(p.predict(t + 2.0).valid);
+  EXPECT_TRUE(p.predict(t + c.max_horizon_s - 0.1).valid);
+  EXPECT_FALSE(p.predict(t + c.max_horizon_s + 0.1).valid);
+  // One sample after a 1 s gap (shorter than max_gap_s, longer than a block): the newest block of
+  // regressors is empty, so no trajectory from it; refilled, predictions come back.
+  t += 1.0;
+  ASSERT_TRUE(p.add(t, 0.5 + sumOf(s, t)));
+  t += 0.1;
+  ASSERT_TRUE(p.add(t, 0.5 + sumOf(s, t)));  // closes the bin before
+  EXPECT_FALSE(p.predict(t + 1.0).valid);
+  for (const double end = t + 5.0; t < end; t += 1.0 / 30.0) ASSERT_TRUE(p.add(t, 0.5 + sumOf(s, t)));
+  const deckland::DeckPrediction d = p.predict(t + 1.0);
+  ASSERT_TRUE(d.valid);
+  EXPECT_NEAR(d.value, 0.5 + sumOf(s, t + 1.0), 0.2 * rmsOf(s));
+}
+
+TEST(LinearModel, BadSettingsAreNamed) {
+  auto field = [](DeckPredictorConfig c) {
+    try {
+      c.validate();
+    } catch (const deckland::InputError& e) {
+      return e.field();
+    }
+    return std::string();
+  };
+  DeckPredictorConfig c;
+  c.linear_blocks = 0;
+  EXPECT_EQ(field(c), "deck_predictor.linear_blocks");
+  c = {};
+  c.linear_block_s = 0.5 * c.sample_period_s;
+  EXPECT_EQ(field(c), "deck_predictor.linear_block_s");
+  c = {};
+  c.linear_ridge = -1.0;
+  EXPECT_EQ(field(c), "deck_predictor.linear_ridge");
+  EXPECT_EQ(deckland::toString(deckland::DeckModel::kLinear), "linear");
+  EXPECT_EQ(deckland::toString(deckland::DeckModel::kHarmonic), "harmonic");
 }

@@ -14,6 +14,15 @@
 /// so the fit follows the sea's slowly beating envelope). The model is refitted every
 /// refit_period_s and extrapolated to predict; its derivative gives the rates.
 ///
+/// The other model (`heave_model` / `tilt_model: linear`, LinearModel): a direct linear predictor,
+/// y(now + k dt) = c_k + g_k . m(now), m the means of the last linear_blocks blocks of
+/// linear_block_s of bins, c_k and g_k fitted for each step k by weighted ridge regression over the
+/// window's pairs (m(t_i), y(t_i + k dt)); its trajectory is refreshed at every bin. It follows a
+/// broad-band sea better than a few harmonics once it has data (test/DeckPredictorTest.cpp), but
+/// a step k needs min_window_s of pairs after the blocks' span (a 2 s prediction: 16 s of data),
+/// which the simulator's landings seldom give: measured worse in the calm window, not the default
+/// (docs/results.md, session 14). Beyond its fitted steps nothing is predicted (`valid` false).
+///
 /// Uncertainty: every refit records the model's predictions at the horizons 0.5, 1.0, ...,
 /// max_horizon_s; when the samples at those times arrive the errors are scored into an
 /// exponentially weighted mean square per horizon (error_tau_s). The 1-sigma of a prediction at
@@ -52,6 +61,13 @@ enum class DeckAxis {
 constexpr std::size_t kDeckAxisCount = 3;
 std::string toString(DeckAxis axis);
 
+/// How a channel models its signal (`deck_predictor.heave_model`, `tilt_model`).
+enum class DeckModel {
+  kHarmonic,  ///< mean + a few harmonics fitted over the window, extrapolated (the file comment)
+  kLinear,    ///< direct linear prediction from the means of the last few blocks of samples
+};
+std::string toString(DeckModel model);
+
 /// Settings of the predictor (`deck_predictor:` in config/landing.yaml).
 struct DeckPredictorConfig {
   double sample_period_s = 0.1;        ///< samples are averaged into bins this long, s, (0, 1]
@@ -70,6 +86,11 @@ struct DeckPredictorConfig {
   double max_error_ratio = 0.7;        ///< confident when scored RMS <= this x signal RMS, (0, 10]
   double max_abs_heave_m = 1000.0;     ///< |deck height| beyond this is refused, m, (0, 1e5]
   double max_abs_tilt_rad = 0.8;       ///< |roll|, |pitch| beyond this is refused, rad, (0, 1.5]
+  DeckModel heave_model = DeckModel::kHarmonic;  ///< the heave channel's model
+  DeckModel tilt_model = DeckModel::kHarmonic;   ///< the roll and pitch channels' model
+  double linear_block_s = 0.5;  ///< linear: the regressors are means of blocks this long, s, [sample_period_s, 5]
+  int linear_blocks = 8;        ///< linear: this many blocks back from the newest bin, [1, 64]
+  double linear_ridge = 1e-3;   ///< linear: ridge weight, relative to the regressors' mean square, [0, 1]
   /// Throws InputError naming the first field out of its range.
   void validate() const;
 };
@@ -96,10 +117,30 @@ struct HarmonicModel {
   double rate(double t_s) const;
 };
 
-/// The predictor of one scalar signal (DeckPredictor holds three).
+/// The linear model of one signal: the predicted trajectory from the newest bin on,
+///
+///     y(t_ref + k dt) ~ c_k + sum_j g_kj m_j,   k = 0, 1, ...
+///
+/// m_j the means of the last linear_blocks blocks of linear_block_s of bins before t_ref; c_k and
+/// g_k fitted for each k by weighted ridge regression over the window's pairs (m(t_i), y(t_i + k dt)).
+struct LinearModel {
+  bool valid = false;
+  double t_ref_s = 0.0;        ///< the newest bin the trajectory starts from, s
+  double step_s = 0.1;         ///< its grid (sample_period_s), s
+  std::vector<double> values;  ///< predicted at t_ref_s + k step_s
+  double residual_rms = 0.0;   ///< weighted RMS of the fit's residual at k = 0
+  double signal_rms = 0.0;     ///< weighted RMS of the samples about their mean
+  /// Linear between the grid's points, held before the first and after the last.
+  double value(double t_s) const;
+  /// Central differences of the grid, interpolated.
+  double rate(double t_s) const;
+};
+
+/// The predictor of one scalar signal (DeckPredictor holds three). Harmonic or linear model.
 class HarmonicPredictor {
  public:
-  HarmonicPredictor(const DeckPredictorConfig& config, double max_abs_value);
+  HarmonicPredictor(const DeckPredictorConfig& config, double max_abs_value,
+                    DeckModel kind = DeckModel::kHarmonic);
   /// A sample at stamp_s; false (and nothing changes) when not finite, out of range, or older
   /// than the newest sample.
   bool add(double stamp_s, double value);
@@ -109,7 +150,11 @@ class HarmonicPredictor {
   /// Number of scored predictions at the scored horizon nearest at or above horizon_s.
   int checks(double horizon_s) const;
   bool confident(double horizon_s) const;
+  /// The harmonic model (kHarmonic; invalid otherwise).
   const HarmonicModel& model() const { return model_; }
+  /// The linear model (kLinear; invalid otherwise).
+  const LinearModel& linearModel() const { return linear_; }
+  DeckModel kind() const { return kind_; }
   /// Newest sample time, s (-inf before any).
   double lastStamp() const { return last_stamp_s_; }
   void reset();
@@ -128,11 +173,20 @@ class HarmonicPredictor {
   };
   void closeBin();
   void refit();
+  void refitLinear();
+  /// The linear trajectory from the newest bin with the fitted coefficients.
+  void updateLinear();
+  bool modelValid() const { return kind_ == DeckModel::kLinear ? linear_.valid : model_.valid; }
+  double modelValue(double t_s) const {
+    return kind_ == DeckModel::kLinear ? linear_.value(t_s) : model_.value(t_s);
+  }
+  void pushPending();
   void score(double t_s, double value);
   std::size_t horizonIndex(double horizon_s) const;
 
   DeckPredictorConfig config_;
   double max_abs_value_;
+  DeckModel kind_;
   std::vector<double> horizons_s_;  ///< 0.5, 1.0, ..., max_horizon_s
   std::deque<Bin> bins_;            ///< closed bins, oldest first
   bool open_ = false;
@@ -140,6 +194,9 @@ class HarmonicPredictor {
   double last_stamp_s_;
   double last_fit_s_;
   HarmonicModel model_;
+  LinearModel linear_;
+  /// kLinear: per trajectory step k, [c_k, g_k0, ..., g_k(blocks-1)] (empty: not fitted).
+  std::vector<std::vector<double>> linear_coef_;
   std::deque<Pending> pending_;
   std::vector<double> scored_ms_;
   std::vector<int> scored_n_;

@@ -75,6 +75,9 @@ void CalmWindowParams::validate() const {
   check(in(approach_kp_velocity, 0, 10), s, "approach_kp_velocity", "a value in [0, 10]");
   check(in(measured_ff_max_age_s, 0, 1), s, "measured_ff_max_age_s", "a value in [0, 1] s");
   check(relaxed_replans >= 0 && relaxed_replans <= 10, s, "relaxed_replans", "a count in [0, 10]");
+  check(fast_final_speed_mps == 0.0 || in(fast_final_speed_mps, final_speed_mps, 1), s,
+        "fast_final_speed_mps", "0 (off) or a value in [final_speed_mps, 1] m/s");
+  check(inOpen(fast_tilt_error_rad, 0, 1), s, "fast_tilt_error_rad", "a value in (0, 1] rad");
 }
 
 void HorizontalPiParams::validate() const {
@@ -402,6 +405,20 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "max_error_ratio", d.max_error_ratio, "a ratio");
     num(r, "max_abs_heave_m", d.max_abs_heave_m, "metres");
     num(r, "max_abs_tilt_rad", d.max_abs_tilt_rad, "radians");
+    for (auto [key, model] : {std::pair<const char*, DeckModel*>{"heave_model", &d.heave_model},
+                              std::pair<const char*, DeckModel*>{"tilt_model", &d.tilt_model}}) {
+      const std::string m = r.string(key, toString(*model), "harmonic or linear");
+      if (m == "harmonic") {
+        *model = DeckModel::kHarmonic;
+      } else if (m == "linear") {
+        *model = DeckModel::kLinear;
+      } else {
+        r.fail(key, "expected harmonic or linear, got '" + m + "'");
+      }
+    }
+    num(r, "linear_block_s", d.linear_block_s, "seconds");
+    integer(r, "linear_blocks", d.linear_blocks, "a count");
+    num(r, "linear_ridge", d.linear_ridge, "a weight");
     r.finish();
     validateAt(d, r);
   }
@@ -441,6 +458,9 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
         r.boolean("best_window_after_wait", w.best_window_after_wait, "true or false");
     integer(r, "relaxed_replans", w.relaxed_replans, "a count");
     w.level_at_touchdown = r.boolean("level_at_touchdown", w.level_at_touchdown, "true or false");
+    w.recheck_at_start = r.boolean("recheck_at_start", w.recheck_at_start, "true or false");
+    num(r, "fast_final_speed_mps", w.fast_final_speed_mps, "m/s");
+    num(r, "fast_tilt_error_rad", w.fast_tilt_error_rad, "radians");
     w.meet_at_planned_time =
         r.boolean("meet_at_planned_time", w.meet_at_planned_time, "true or false");
     r.finish();

@@ -523,7 +523,25 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
                                              "): " + w.note});
     return true;
   }
-  const double t_desc = std::max(0.0, sit_.rel_height_m - p.cut_height_m) / cw.final_speed_mps;
+  const double h_above_cut = std::max(0.0, sit_.rel_height_m - p.cut_height_m);
+  if (cw.fast_final_speed_mps > 0.0 && !w.fast) {
+    // fast_final_speed_mps: the tilt predicted worse than fast_tilt_error_rad (scored RMS) over the
+    // approach at final_speed_mps: a shorter approach, a nearer (better predicted) touchdown.
+    const double h_s = std::max(h_above_cut / cw.final_speed_mps, 0.5);
+    const double er = predictor_.channel(DeckAxis::kRoll).scoredRms(h_s);
+    const double ep = predictor_.channel(DeckAxis::kPitch).scoredRms(h_s);
+    if ((std::isfinite(er) && er > cw.fast_tilt_error_rad) ||
+        (std::isfinite(ep) && ep > cw.fast_tilt_error_rad)) {
+      w.fast = true;
+      w.planned = false;  // planned at the other speed
+      log_.push_back({now, state_, state_,
+                      "calm window: tilt predicted to " + fmt(std::max(er, ep) * 180 / M_PI) +
+                          " deg RMS " + fmt(h_s) + " s ahead: final approach at " +
+                          fmt(cw.fast_final_speed_mps) + " m/s"});
+    }
+  }
+  w.speed_mps = w.fast ? cw.fast_final_speed_mps : cw.final_speed_mps;
+  const double t_desc = h_above_cut / w.speed_mps;
   const double earliest = now + t_desc;
   if (w.planned && earliest > w.first_touchdown_s + cw.refine_s) w.planned = false;  // missed
   const double lo = w.planned ? std::max(earliest, w.first_touchdown_s - cw.refine_s) : earliest;
@@ -550,6 +568,11 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
   const bool use_tilt =
       cw.tilt_without_confidence ||
       (confidentAt(DeckAxis::kRoll, earliest) && confidentAt(DeckAxis::kPitch, earliest));
+  // Where roll and pitch are predicted at the earliest touchdown, a later time whose tilt is not
+  // predicted (a model whose horizon is shorter than the search) is no candidate: its J without
+  // the tilt term would be lower than any with it.
+  const bool tilt_predicted = use_tilt && predictor_.predict(DeckAxis::kRoll, earliest).valid &&
+                              predictor_.predict(DeckAxis::kPitch, earliest).valid;
   double best_t = std::numeric_limits<double>::quiet_NaN();
   double best_j = std::numeric_limits<double>::infinity();
   for (double t = lo; t <= hi + 1e-9; t += cw.search_step_s) {
@@ -557,6 +580,7 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
     const DeckPrediction r = predictor_.predict(DeckAxis::kRoll, t);
     const DeckPrediction q = predictor_.predict(DeckAxis::kPitch, t);
     if (!z.valid) continue;
+    if (tilt_predicted && !(r.valid && q.valid)) continue;
     double j = std::pow(z.rate / cw.speed_scale_mps, 2);
     if (use_tilt && r.valid && q.valid) {
       if (std::abs(r.value) > p.max_deck_roll_rad || std::abs(q.value) > p.max_deck_pitch_rad) {
@@ -584,6 +608,13 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
   w.touchdown_s = best_t;
   w.cost = best_j;
   if (earliest >= best_t - 0.5 * cw.search_step_s) {
+    if (cw.recheck_at_start && !w.relaxed && best_j > cw.max_cost) {
+      // The predictions refreshed since the plan: no longer quiet enough. Search again.
+      w.planned = false;
+      w.note = "the window planned rose to J " + fmt(best_j) + " > " + fmt(cw.max_cost) +
+               " before its final approach";
+      return false;
+    }
     w.descending = true;
     log_.push_back({now, state_, state_,
                     "calm window: final approach for a touchdown at " + fmt(best_t) + " s (J " +
@@ -773,13 +804,17 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
   }
   double v = 0.0;
   if (may_descend && (final_approach || shaped_fallback)) {
-    double v_desc = -cw.final_speed_mps;
+    // The planned approach's speed (fast_final_speed_mps for a tilt predicted badly); the shaped
+    // fall-back's is final_speed_mps.
+    const double speed = plan_.descending && !plan_.fallback && plan_.speed_mps > 0.0
+                             ? plan_.speed_mps
+                             : cw.final_speed_mps;
+    double v_desc = -speed;
     // meet_at_planned_time: the speed that brings the relative height to the cut height at t*.
     const double left_s = plan_.touchdown_s - sit_.now_s;
     if (cw.meet_at_planned_time && plan_.descending && !plan_.fallback && left_s > 0.05) {
       const double v_meet = std::max(0.0, sit_.rel_height_m - p.cut_height_m) / left_s;
-      v_desc = -std::clamp(v_meet, 0.75 * cw.final_speed_mps,
-                           cw.max_meet_speed_ratio * cw.final_speed_mps);
+      v_desc = -std::clamp(v_meet, 0.75 * speed, cw.max_meet_speed_ratio * speed);
     }
     v = std::clamp(v_desc + cw.approach_kp_velocity * (v_desc - sit_.rel_velocity_mps) + ff,
                    -vp.max_down_speed_mps, vp.max_up_speed_mps);

@@ -183,6 +183,17 @@ struct CalmWindowParams {
   /// deck seen level (landing.max_deck_roll_rad / max_deck_pitch_rad). false: the tilt now, as in
   /// the paper's descent.
   bool level_at_touchdown = true;
+  /// The final approach starts only while the refreshed J(t*) is still at most max_cost; a plan
+  /// whose J has risen past it by then is dropped and the search goes on (until max_wait_s).
+  /// false: a plan once made is flown whatever its J at the start (refine_s still bounds t*).
+  bool recheck_at_start = false;
+  /// A sea whose tilt is predicted badly over the final approach gets a shorter one: when the
+  /// scored RMS error of the roll or the pitch at the approach's horizon ((h - cut_height_m) /
+  /// final_speed_mps ahead) exceeds fast_tilt_error_rad, the final approach is flown at
+  /// fast_final_speed_mps instead (for the rest of the attempt). 0: off. m/s, 0 or
+  /// [final_speed_mps, 1].
+  double fast_final_speed_mps = 0.0;
+  double fast_tilt_error_rad = 0.0175;  ///< that error (1 deg), rad, (0, 1]
   void validate() const;
 };
 

@@ -196,6 +196,10 @@ struct CalmWindowPlan {
   /// the fall-back, until this time (interruption + search_s; calm_window.relaxed_replans), s.
   double replan_until_s = -1e300;
   int replans = 0;  ///< relaxed approaches planned again so far
+  /// The final approach's relative speed: final_speed_mps, or fast_final_speed_mps once the tilt
+  /// was predicted worse than fast_tilt_error_rad over the approach (this attempt), m/s.
+  double speed_mps = 0.0;
+  bool fast = false;
   std::string note;
 };
 

@@ -37,6 +37,12 @@ double rmsOf(const std::vector<Sine>& s) {
   return std::sqrt(p);
 }
 
+double rmsRateOf(const std::vector<Sine>& s) {
+  double p = 0.0;
+  for (const Sine& c : s) p += 0.5 * std::pow(c.amplitude * c.omega, 2);
+  return std::sqrt(p);
+}
+
 // A sea-like heave: three components in the paper's band, random phases from the seed.
 std::vector<Sine> sea(unsigned seed) {
   std::mt19937 rng(seed);
@@ -167,9 +173,7 @@ TEST_P(SumOfSines, RateIsTheDerivative) {
   const double t = p.lastStamp() + 1.0;
   const deckland::DeckPrediction d = p.predict(t);
   ASSERT_TRUE(d.valid);
-  double rms_rate = 0.0;
-  for (const Sine& c : s) rms_rate += 0.5 * std::pow(c.amplitude * c.omega, 2);
-  EXPECT_NEAR(d.rate, rateOf(s, t), 0.1 * std::sqrt(rms_rate));
+  EXPECT_NEAR(d.rate, rateOf(s, t), 0.1 * rmsRateOf(s));
 }
 
 TEST_P(SumOfSines, UncertaintyFollowsTheErrors) {
@@ -319,9 +323,7 @@ TEST(LinearModel, PredictsAFewCleanComponentsAndTheirRate) {
   const double t = p.lastStamp() + 1.0;
   const deckland::DeckPrediction d = p.predict(t);
   ASSERT_TRUE(d.valid);
-  double rms_rate = 0.0;
-  for (const Sine& c : s) rms_rate += 0.5 * std::pow(c.amplitude * c.omega, 2);
-  EXPECT_NEAR(d.rate, rateOf(s, t), 0.15 * std::sqrt(rms_rate));
+  EXPECT_NEAR(d.rate, rateOf(s, t), 0.15 * rmsRateOf(s));
 }
 
 TEST(LinearModel, NeedsItsDataAndStopsWhenTheNewestBlockIsEmpty) {

@@ -530,12 +530,12 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
     const double h_s = std::max(h_above_cut / cw.final_speed_mps, 0.5);
     const double er = predictor_.channel(DeckAxis::kRoll).scoredRms(h_s);
     const double ep = predictor_.channel(DeckAxis::kPitch).scoredRms(h_s);
-    if ((std::isfinite(er) && er > cw.fast_tilt_error_rad) ||
-        (std::isfinite(ep) && ep > cw.fast_tilt_error_rad)) {
+    const double worst = std::max(std::isfinite(er) ? er : 0.0, std::isfinite(ep) ? ep : 0.0);
+    if (worst > cw.fast_tilt_error_rad) {
       w.fast = true;
       w.planned = false;  // planned at the other speed
       log_.push_back({now, state_, state_,
-                      "calm window: tilt predicted to " + fmt(std::max(er, ep) * 180 / M_PI) +
+                      "calm window: tilt predicted to " + fmt(worst * 180 / M_PI) +
                           " deg RMS " + fmt(h_s) + " s ahead: final approach at " +
                           fmt(cw.fast_final_speed_mps) + " m/s"});
     }

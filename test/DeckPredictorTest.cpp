@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "deckland/deck_predictor.h"
@@ -96,38 +97,40 @@ Scores feed(HarmonicPredictor& p, const std::vector<Sine>& s, unsigned seed, dou
   return r;
 }
 
+// The field a config is refused for ("" when it validates).
+std::string refusedField(const DeckPredictorConfig& c) {
+  try {
+    c.validate();
+  } catch (const deckland::InputError& e) {
+    return e.field();
+  }
+  return std::string();
+}
+
 class SumOfSines : public ::testing::TestWithParam<unsigned> {};
 
 }  // namespace
 
 TEST(DeckPredictorConfig, DefaultsValidateAndBadFieldsAreNamed) {
   EXPECT_NO_THROW(DeckPredictorConfig{}.validate());
-  auto field = [](DeckPredictorConfig c) {
-    try {
-      c.validate();
-    } catch (const deckland::InputError& e) {
-      return e.field();
-    }
-    return std::string();
-  };
   DeckPredictorConfig c;
   c.window_s = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(field(c), "deck_predictor.window_s");
+  EXPECT_EQ(refusedField(c), "deck_predictor.window_s");
   c = {};
   c.min_window_s = c.window_s + 1.0;
-  EXPECT_EQ(field(c), "deck_predictor.min_window_s");
+  EXPECT_EQ(refusedField(c), "deck_predictor.min_window_s");
   c = {};
   c.min_frequency_radps = c.max_frequency_radps;
-  EXPECT_EQ(field(c), "deck_predictor.min_frequency_radps");
+  EXPECT_EQ(refusedField(c), "deck_predictor.min_frequency_radps");
   c = {};
   c.harmonics = 0;
-  EXPECT_EQ(field(c), "deck_predictor.harmonics");
+  EXPECT_EQ(refusedField(c), "deck_predictor.harmonics");
   c = {};
   c.max_gap_s = c.sample_period_s;
-  EXPECT_EQ(field(c), "deck_predictor.max_gap_s");
+  EXPECT_EQ(refusedField(c), "deck_predictor.max_gap_s");
   c = {};
   c.max_horizon_s = 0.1;
-  EXPECT_EQ(field(c), "deck_predictor.max_horizon_s");
+  EXPECT_EQ(refusedField(c), "deck_predictor.max_horizon_s");
   c = {};
   c.sample_period_s = 0.0;
   EXPECT_THROW(DeckPredictor{c}, deckland::InputError);
@@ -353,23 +356,15 @@ TEST(LinearModel, NeedsItsDataAndStopsWhenTheNewestBlockIsEmpty) {
 }
 
 TEST(LinearModel, BadSettingsAreNamed) {
-  auto field = [](DeckPredictorConfig c) {
-    try {
-      c.validate();
-    } catch (const deckland::InputError& e) {
-      return e.field();
-    }
-    return std::string();
-  };
   DeckPredictorConfig c;
   c.linear_blocks = 0;
-  EXPECT_EQ(field(c), "deck_predictor.linear_blocks");
+  EXPECT_EQ(refusedField(c), "deck_predictor.linear_blocks");
   c = {};
   c.linear_block_s = 0.5 * c.sample_period_s;
-  EXPECT_EQ(field(c), "deck_predictor.linear_block_s");
+  EXPECT_EQ(refusedField(c), "deck_predictor.linear_block_s");
   c = {};
   c.linear_ridge = -1.0;
-  EXPECT_EQ(field(c), "deck_predictor.linear_ridge");
+  EXPECT_EQ(refusedField(c), "deck_predictor.linear_ridge");
   EXPECT_EQ(deckland::toString(deckland::DeckModel::kLinear), "linear");
   EXPECT_EQ(deckland::toString(deckland::DeckModel::kHarmonic), "harmonic");
 }

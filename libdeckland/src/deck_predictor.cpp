@@ -422,14 +422,17 @@ void HarmonicPredictor::refitLinear() {
   const double dt = config_.sample_period_s;
   const double t0 = bins_.front().t_s, t_ref = bins_.back().t_s;
   const std::size_t n = static_cast<std::size_t>(std::lround((t_ref - t0) / dt)) + 1;
-  std::vector<double> y(n, 0.0);
+  std::vector<double> y(n, 0.0), wt(n);
   std::vector<char> has(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {  // each grid point's weight by its age
+    wt[i] = std::exp(-(t_ref - (t0 + static_cast<double>(i) * dt)) / config_.fit_weight_tau_s);
+  }
   double wsum = 0.0, wy = 0.0, wyy = 0.0;
   for (const Bin& b : bins_) {
     const std::size_t i = static_cast<std::size_t>(std::lround((b.t_s - t0) / dt));
     y[i] = b.value();
     has[i] = 1;
-    const double w = std::exp(-(t_ref - b.t_s) / config_.fit_weight_tau_s);
+    const double w = wt[i];
     wsum += w;
     wy += w * y[i];
     wyy += w * y[i] * y[i];
@@ -438,11 +441,10 @@ void HarmonicPredictor::refitLinear() {
   const std::size_t p = static_cast<std::size_t>(nb);
   Eigen::MatrixXd M(n, p);  // row i: the regressors at grid point i
   std::vector<char> ok(n, 0);
-  std::vector<double> buf(p), wt(n);
+  std::vector<double> buf(p);
   for (std::size_t i = 0; i < n; ++i) {
     ok[i] = blockMeans(y, has, static_cast<std::ptrdiff_t>(i), nb, per, buf.data()) ? 1 : 0;
     for (std::size_t j = 0; j < p; ++j) M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = buf[j];
-    wt[i] = std::exp(-(t_ref - (t0 + static_cast<double>(i) * dt)) / config_.fit_weight_tau_s);
   }
   // Steps 0 .. the furthest time predict() may be asked (max_horizon_s after the newest sample,
   // which may be up to a refit period newer than t_ref).

@@ -94,6 +94,9 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(calm_window.relaxed_replans);
   SAME(calm_window.level_at_touchdown);
   SAME(calm_window.recheck_at_start);
+  SAME(calm_window.start_with_pad_seen);
+  SAME(calm_window.approach_recheck_until_s);
+  SAME(calm_window.approach_max_cost);
   SAME(calm_window.fast_final_speed_mps);
   SAME(calm_window.fast_tilt_error_rad);
 #undef SAME
@@ -160,6 +163,15 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  level_at_touchdown: maybe\n")
                 .find("landing.yaml:2: calm_window.level_at_touchdown: expected true or false"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  start_with_pad_seen: sometimes\n")
+                .find("landing.yaml:2: calm_window.start_with_pad_seen: expected true or false"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  approach_recheck_until_s: 0.1\n")
+                .find("landing.yaml:2: calm_window.approach_recheck_until_s: expected 0 (off) or a value in [0.2, 5] s"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  approach_max_cost: -1\n")
+                .find("landing.yaml:2: calm_window.approach_max_cost"),
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  relaxed_replans: 11\n")
                 .find("landing.yaml:2: calm_window.relaxed_replans: expected a count in [0, 10]"),
@@ -636,6 +648,94 @@ TEST(CalmWindowClosedLoop, FastFinalApproachWhenTheTiltIsPredictedBadly) {
     EXPECT_LT(a.touchdown_rel_vz_mps, fast.landing.max_touchdown_speed_mps) << seed;
   }
   EXPECT_GE(planned, 3);
+}
+
+// start_with_pad_seen: no planned final approach starts while the camera has not seen the pad for
+// over pad_timeout_s (blind, the horizontal error is the state estimate's drift); the plan waits
+// for the pad. A 2 s camera outage in landing (shorter than landing_pad_timeout_s: no abort), at
+// offsets spread over the plans' starts: without the key some approaches start in it.
+TEST(CalmWindowClosedLoop, FinalApproachStartsOnlyWithThePadSeen) {
+  LandingConfig on = config(TouchdownTiming::kCalmWindow);
+  ASSERT_TRUE(on.calm_window.start_with_pad_seen);  // the default
+  LandingConfig off = on;
+  off.calm_window.start_with_pad_seen = false;
+  const double camera_latency_s = 0.03;  // ClosedLoopWorld's
+  // Approach starts inside the outage once the last observation is older than pad_timeout_s.
+  auto blindStarts = [&](const Outcome& o, const Sea& s) {
+    int n = 0;
+    if (o.camera_outage_from_s < 0) return n;
+    const double from = o.camera_outage_from_s + camera_latency_s + on.landing.pad_timeout_s + 0.05;
+    const double to = o.camera_outage_from_s + s.camera_outage_s;
+    for (const auto& t : o.log) {
+      n += t.reason.find("calm window: final approach for") != std::string::npos &&
+           t.stamp_s > from && t.stamp_s < to;
+    }
+    return n;
+  };
+  int blind_off = 0, waited = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    Sea s = sea();
+    s.camera_outage_after_landing_s = 3.5 + 0.25 * seed;  // the plans start about 5.5 s in
+    s.camera_outage_s = 2.0;
+    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), s, Vector2d::Zero(), seed, on);
+    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), s, Vector2d::Zero(), seed, off);
+    ASSERT_TRUE(a.landed) << seed;
+    ASSERT_TRUE(b.landed) << seed;
+    ASSERT_GE(a.camera_outage_from_s, 0.0) << seed;
+    EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
+    EXPECT_EQ(blindStarts(a, s), 0) << seed;
+    EXPECT_EQ(countLog(b, "waiting for it"), 0) << seed;
+    blind_off += blindStarts(b, s);
+    waited += countLog(a, "at the final approach's start: waiting for it");
+    if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
+      std::printf("seed %u: outage from %.2f s; with the key: %d waits, landed %.1f s; without: "
+                  "%d blind starts, landed %.1f s\n",
+                  seed, a.camera_outage_from_s,
+                  countLog(a, "at the final approach's start: waiting for it"), a.time_s,
+                  blindStarts(b, s), b.time_s);
+    }
+  }
+  EXPECT_GE(blind_off, 1);
+  EXPECT_GE(waited, 1);
+}
+
+// approach_recheck_until_s: on the broad-band sea, the J(t*) refreshed during a planned final
+// approach rises past approach_max_cost on some seeds, and the approach is broken off (and planned
+// again); without the key none is. Both land safely on every seed.
+TEST(CalmWindowClosedLoop, ApproachRecheckBreaksOffAnApproachNoLongerQuiet) {
+  Sea broad = sea();
+  broad.tilt_amp_rad = 4.0 * M_PI / 180;
+  broad.tilt_components = 24;
+  broad.tilt_noise_rad = 0.02;
+  LandingConfig on = config(TouchdownTiming::kCalmWindow);
+  on.calm_window.approach_recheck_until_s = 0.8;
+  on.calm_window.approach_max_cost = 1.0;
+  LandingConfig off = on;
+  off.calm_window.approach_recheck_until_s = 0.0;
+  int broken = 0;
+  double tilt_on = 0, tilt_off = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), broad, Vector2d::Zero(), seed, on);
+    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), broad, Vector2d::Zero(), seed, off);
+    ASSERT_TRUE(a.landed) << seed;
+    ASSERT_TRUE(b.landed) << seed;
+    EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
+    EXPECT_LT(std::abs(a.touchdown_rel_vz_mps), on.landing.max_touchdown_speed_mps) << seed;
+    EXPECT_EQ(countLog(b, "final approach broken off"), 0) << seed;
+    broken += countLog(a, "final approach broken off");
+    tilt_on += tiltAt(a) / 8;
+    tilt_off += tiltAt(b) / 8;
+    if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
+      std::printf("seed %u: recheck in the approach: %d broken off, tilt %.2f deg, %.1f s; "
+                  "without: tilt %.2f deg, %.1f s\n",
+                  seed, countLog(a, "final approach broken off"), tiltAt(a) * 180 / M_PI, a.time_s,
+                  tiltAt(b) * 180 / M_PI, b.time_s);
+    }
+  }
+  if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
+    std::printf("mean tilt %.2f deg against %.2f\n", tilt_on * 180 / M_PI, tilt_off * 180 / M_PI);
+  }
+  EXPECT_GE(broken, 1);
 }
 
 TEST(CalmWindowParams, FastFinalSpeedBelowTheFinalSpeedIsRefused) {

@@ -44,6 +44,10 @@ struct Sea {
   /// > 0: roll and pitch are each a sum of this many sines spread over [0.5, 1.5] x omega_radps
   /// with random phases (a broad band, as the simulator's sea), of the same RMS as the single sine.
   int tilt_components = 0;
+  /// A camera outage (no pad observation at all) of camera_outage_s, starting this long after the
+  /// first entry into landing; negative: none.
+  double camera_outage_after_landing_s = -1.0;
+  double camera_outage_s = 2.0;
 };
 
 struct Deck {
@@ -90,6 +94,7 @@ struct Outcome {
   /// Calm window: the fastest descent relative to the deck commanded in a planned final
   /// approach (the vertical velocity fed forward minus the deck's true one), m/s; 0 if none.
   double max_approach_command_mps = 0;
+  double camera_outage_from_s = -1;  ///< Sea's camera outage began at, s (-1: none)
   int aborts = 0;
   std::array<double, deckland::kLandingStateCount> time_in{};
   std::array<bool, deckland::kLandingStateCount> visited{};
@@ -139,6 +144,13 @@ inline Outcome fly(const std::string& mission_path, const Vector3d& start, const
     const double t0 = compensation_at + sea.range_dropout_after_compensation_s;
     return t >= t0 && t < t0 + sea.range_dropout_s;
   };
+  double landing_at = -1.0;  // first entry into landing, s
+  auto inOutage = [&](double t) {
+    if (sea.camera_outage_after_landing_s < 0 || landing_at < 0) return false;
+    const double t0 = landing_at + sea.camera_outage_after_landing_s;
+    if (t >= t0 && o.camera_outage_from_s < 0) o.camera_outage_from_s = t0;
+    return t >= t0 && t < t0 + sea.camera_outage_s;
+  };
   for (double t = 0; t < limit_s && !cut; t += dt) {
     // Vehicle: first-order tracking of the position setpoint, on the ground until it lifts.
     v = (sp - p) / tau;
@@ -152,7 +164,8 @@ inline Outcome fly(const std::string& mission_path, const Vector3d& start, const
     if (t >= next_camera) {
       next_camera += camera_period;
       const Vector2d e = pad_xy(t) - p.head<2>();
-      const bool visible = h_true > 0.05 && h_true < 4.6 && e.norm() < 0.7 * h_true + 0.3;
+      const bool visible =
+          h_true > 0.05 && h_true < 4.6 && e.norm() < 0.7 * h_true + 0.3 && !inOutage(t);
       if (visible) {
         deckland::PadObservation obs;
         obs.stamp_s = t;
@@ -216,6 +229,7 @@ inline Outcome fly(const std::string& mission_path, const Vector3d& start, const
       if (compensation_at < 0 && seq.landing().state() == deckland::LandingState::kCompensation) {
         compensation_at = t;
       }
+      if (landing_at < 0 && seq.landing().state() == deckland::LandingState::kLanding) landing_at = t;
       sp = out.setpoint.position_w;
       const deckland::CalmWindowPlan& plan = seq.landing().calmWindowPlan();
       if (plan.active && plan.descending && !plan.fallback && out.setpoint.has_velocity_ff) {

@@ -78,6 +78,9 @@ void CalmWindowParams::validate() const {
   check(fast_final_speed_mps == 0.0 || in(fast_final_speed_mps, final_speed_mps, 1), s,
         "fast_final_speed_mps", "0 (off) or a value in [final_speed_mps, 1] m/s");
   check(inOpen(fast_tilt_error_rad, 0, 1), s, "fast_tilt_error_rad", "a value in (0, 1] rad");
+  check(approach_recheck_until_s == 0.0 || in(approach_recheck_until_s, 0.2, 5), s,
+        "approach_recheck_until_s", "0 (off) or a value in [0.2, 5] s");
+  check(inOpen(approach_max_cost, 0, 1e6), s, "approach_max_cost", "a value in (0, 1e6]");
 }
 
 void HorizontalPiParams::validate() const {
@@ -459,6 +462,10 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     integer(r, "relaxed_replans", w.relaxed_replans, "a count");
     w.level_at_touchdown = r.boolean("level_at_touchdown", w.level_at_touchdown, "true or false");
     w.recheck_at_start = r.boolean("recheck_at_start", w.recheck_at_start, "true or false");
+    w.start_with_pad_seen =
+        r.boolean("start_with_pad_seen", w.start_with_pad_seen, "true or false");
+    num(r, "approach_recheck_until_s", w.approach_recheck_until_s, "seconds");
+    num(r, "approach_max_cost", w.approach_max_cost, "a number");
     num(r, "fast_final_speed_mps", w.fast_final_speed_mps, "m/s");
     num(r, "fast_tilt_error_rad", w.fast_tilt_error_rad, "radians");
     w.meet_at_planned_time =

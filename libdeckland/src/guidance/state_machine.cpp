@@ -540,8 +540,7 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
                           fmt(cw.fast_final_speed_mps) + " m/s"});
     }
   }
-  w.speed_mps = w.fast ? cw.fast_final_speed_mps : cw.final_speed_mps;
-  const double t_desc = h_above_cut / w.speed_mps;
+  const double t_desc = h_above_cut / (w.fast ? cw.fast_final_speed_mps : cw.final_speed_mps);
   const double earliest = now + t_desc;
   if (w.planned && earliest > w.first_touchdown_s + cw.refine_s) w.planned = false;  // missed
   const double lo = w.planned ? std::max(earliest, w.first_touchdown_s - cw.refine_s) : earliest;
@@ -576,18 +575,7 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
   double best_t = std::numeric_limits<double>::quiet_NaN();
   double best_j = std::numeric_limits<double>::infinity();
   for (double t = lo; t <= hi + 1e-9; t += cw.search_step_s) {
-    const DeckPrediction z = predictor_.predict(DeckAxis::kHeave, t);
-    const DeckPrediction r = predictor_.predict(DeckAxis::kRoll, t);
-    const DeckPrediction q = predictor_.predict(DeckAxis::kPitch, t);
-    if (!z.valid) continue;
-    if (tilt_predicted && !(r.valid && q.valid)) continue;
-    double j = std::pow(z.rate / cw.speed_scale_mps, 2);
-    if (use_tilt && r.valid && q.valid) {
-      if (std::abs(r.value) > p.max_deck_roll_rad || std::abs(q.value) > p.max_deck_pitch_rad) {
-        continue;
-      }
-      j += (r.value * r.value + q.value * q.value) / std::pow(cw.tilt_scale_rad, 2);
-    }
+    const double j = windowCost(t, use_tilt, tilt_predicted);
     if (j < best_j) {
       best_j = j;
       best_t = t;
@@ -604,6 +592,7 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
   if (!w.planned) {
     w.planned = true;
     w.first_touchdown_s = best_t;
+    w.waiting_for_pad = false;
   }
   w.touchdown_s = best_t;
   w.cost = best_j;
@@ -615,13 +604,69 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
                " before its final approach";
       return false;
     }
+    if (cw.start_with_pad_seen && !sit_.pad_seen) {
+      // Blind (the pad unseen for over pad_timeout_s): the error is the last observation's carried
+      // by the state estimate, which drifts. Wait for the pad until t* is missed (refine_s).
+      if (!w.waiting_for_pad) {
+        w.waiting_for_pad = true;
+        log_.push_back({now, state_, state_,
+                        "calm window: the pad unseen for " + fmt(sit_.pad_age_s) +
+                            " s at the final approach's start: waiting for it"});
+      }
+      return false;
+    }
+    w.waiting_for_pad = false;
     w.descending = true;
+    w.use_tilt = use_tilt;
+    w.need_tilt = tilt_predicted;
     log_.push_back({now, state_, state_,
                     "calm window: final approach for a touchdown at " + fmt(best_t) + " s (J " +
                         fmt(best_j) + (use_tilt ? ", heave and tilt" : ", heave only") + ")"});
     return true;
   }
   return false;
+}
+
+double LandingStateMachine::windowCost(double t_s, bool use_tilt, bool need_tilt) const {
+  const CalmWindowParams& cw = config_.calm_window;
+  const StateMachineParams& p = config_.landing;
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  const DeckPrediction z = predictor_.predict(DeckAxis::kHeave, t_s);
+  const DeckPrediction r = predictor_.predict(DeckAxis::kRoll, t_s);
+  const DeckPrediction q = predictor_.predict(DeckAxis::kPitch, t_s);
+  if (!z.valid) return kNone;
+  if (need_tilt && !(r.valid && q.valid)) return kNone;
+  double j = std::pow(z.rate / cw.speed_scale_mps, 2);
+  if (use_tilt && r.valid && q.valid) {
+    if (std::abs(r.value) > p.max_deck_roll_rad || std::abs(q.value) > p.max_deck_pitch_rad) {
+      return kNone;
+    }
+    j += (r.value * r.value + q.value * q.value) / std::pow(cw.tilt_scale_rad, 2);
+  }
+  return j;
+}
+
+bool LandingStateMachine::approachBrokenOff() {
+  const CalmWindowParams& cw = config_.calm_window;
+  CalmWindowPlan& w = plan_;
+  if (cw.approach_recheck_until_s <= 0.0 || !w.active || !w.descending || w.fallback || w.relaxed) {
+    return false;
+  }
+  const double left_s = w.touchdown_s - sit_.now_s;
+  if (left_s < cw.approach_recheck_until_s) return false;
+  // The same terms as when it was planned, from the predictions refreshed since (a nearer
+  // horizon: better predicted).
+  const double j = windowCost(w.touchdown_s, w.use_tilt, w.need_tilt);
+  if (j <= cw.approach_max_cost) return false;
+  ++w.broken_off;
+  w.descending = false;
+  w.planned = false;
+  w.note = "the final approach broken off";
+  log_.push_back({sit_.now_s, state_, state_,
+                  "calm window: final approach broken off " + fmt(left_s) + " s before its touchdown (J " +
+                      (std::isfinite(j) ? fmt(j) : std::string("not admissible")) + " > " +
+                      fmt(cw.approach_max_cost) + ")"});
+  return true;
 }
 
 void LandingStateMachine::rampZ(double target_z_w) {
@@ -806,8 +851,8 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
   if (may_descend && (final_approach || shaped_fallback)) {
     // The planned approach's speed (fast_final_speed_mps for a tilt predicted badly); the shaped
     // fall-back's is final_speed_mps.
-    const double speed = plan_.descending && !plan_.fallback && plan_.speed_mps > 0.0
-                             ? plan_.speed_mps
+    const double speed = plan_.descending && !plan_.fallback && plan_.fast
+                             ? cw.fast_final_speed_mps
                              : cw.final_speed_mps;
     double v_desc = -speed;
     // meet_at_planned_time: the speed that brings the relative height to the cut height at t*.
@@ -978,6 +1023,7 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
       plan_.replan_until_s = sit_.now_s + config_.calm_window.search_s;
     }
   }
+  approachBrokenOff();
   const bool go = may && calmWindowAllowsDescent();
   compensate(in, go, plan_.descending && !plan_.fallback);
 }

@@ -196,10 +196,14 @@ struct CalmWindowPlan {
   /// the fall-back, until this time (interruption + search_s; calm_window.relaxed_replans), s.
   double replan_until_s = -1e300;
   int replans = 0;  ///< relaxed approaches planned again so far
-  /// The final approach's relative speed: final_speed_mps, or fast_final_speed_mps once the tilt
-  /// was predicted worse than fast_tilt_error_rad over the approach (this attempt), m/s.
-  double speed_mps = 0.0;
+  /// The final approach is flown at fast_final_speed_mps, not final_speed_mps: the tilt was
+  /// predicted worse than fast_tilt_error_rad over the approach (this attempt).
   bool fast = false;
+  /// The planned start found the pad unseen (calm_window.start_with_pad_seen): waiting for it.
+  bool waiting_for_pad = false;
+  bool use_tilt = false;   ///< the approach's J has the tilt term (as planned)
+  bool need_tilt = false;  ///< ... and a time without a tilt prediction was no candidate
+  int broken_off = 0;  ///< planned final approaches broken off (approach_recheck_until_s), this landing
   std::string note;
 };
 
@@ -277,6 +281,12 @@ class LandingStateMachine {
                   double floor_m = -1.0);
   void feedPredictor(const GuidanceInput& in, bool new_pad);
   bool calmWindowAllowsDescent();
+  // The calm window's J at t_s from the newest predictions; +inf where t_s is no candidate (the
+  // heave not modelled, the tilt over the landing's limits, or with need_tilt not modelled).
+  double windowCost(double t_s, bool use_tilt, bool need_tilt) const;
+  // calm_window.approach_recheck_until_s: a planned final approach whose refreshed J(t*) rose
+  // past approach_max_cost is broken off (the reason logged); false while it goes on.
+  bool approachBrokenOff();
   // The deck's predicted roll and pitch at t_s both valid and within the landing's limits.
   bool predictedLevel(double t_s) const;
   // landing.range_timeout_s: with the range unusable, the relative height and velocity from the

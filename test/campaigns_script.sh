@@ -54,6 +54,9 @@ echo "$out" | grep -F "1 time_limit in holding, >= 1 m above the deck"
 # --calm: |rel vz| and tilt to three figures, the fall-backs, the best reachable taken, the wait.
 /usr/bin/python3 "$script" report "$tmp/camp" --calm \
   | grep -F "| c | 3 | 2 | 0 | 0.300 / 0.390 / 0.400 | 1.50 / 1.95 / 2.00 | 1 | 1 | 4.0 / 11.2 |"
+# A campaign that never planned a calm window (the paper's law): its counts are "–", not 0.
+mkdir -p "$tmp/law/p" && cp -r "$tmp/camp/c/seed_000003" "$tmp/law/p/" && cp "$tmp/camp/c/summary.json" "$tmp/law/p/"
+/usr/bin/python3 "$script" report "$tmp/law" --calm | grep -F "| p | 1 | 0 | 0 | – / – / – | – / – / – | – | – |"
 # --seeds keeps only those runs.
 /usr/bin/python3 "$script" report "$tmp/camp" --seeds 1-2 | grep -F "| c | 2 | 2 (100.0 %) |"
 # The fault set: one campaign per fault, each variant a valid scenario for deckland_sim.

@@ -298,12 +298,14 @@ def calm_row(name, runs):
     tilt = [o["touchdown_deck_tilt_deg"] for o in landed]
     wait = [o.get("states", {}).get("landing", 0.0) for o in runs]
     has = lambda o, text: any(text in t for t in o.get("transitions", []))
-    return ("| %s | %d | %d | %d | %.3f / %.3f / %.3f | %.2f / %.2f / %.2f | %d | %d | %.1f / %.1f |"
+    # A campaign that never planned a calm window (the paper's law) has no fall-backs to count: "–".
+    count = (lambda text: str(len([o for o in runs if has(o, text)]))) \
+        if any(has(o, "calm window") for o in runs) else (lambda text: "–")
+    return ("| %s | %d | %d | %d | %.3f / %.3f / %.3f | %.2f / %.2f / %.2f | %s | %s | %.1f / %.1f |"
             % (name, len(runs), len(landed), sum(o["unsafe"] for o in runs), pct(vz, 50), pct(vz, 95),
                max(vz) if vz else float("nan"), pct(tilt, 50), pct(tilt, 95),
-               max(tilt) if tilt else float("nan"),
-               len([o for o in runs if has(o, "calm window: fall-back")]),
-               len([o for o in runs if has(o, "the best reachable taken")]), pct(wait, 50), pct(wait, 95))
+               max(tilt) if tilt else float("nan"), count("calm window: fall-back"),
+               count("the best reachable taken"), pct(wait, 50), pct(wait, 95))
             ).replace("nan", "–")
 
 

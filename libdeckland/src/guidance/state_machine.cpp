@@ -101,9 +101,12 @@ bool reachedInitialPoint(const Situation& s, const StateMachineParams& p) {
 bool ascendTimedOut(const Situation& s, const StateMachineParams& p) {
   return padLost(s, p) && s.time_in_state_s >= p.ascend_timeout_s;
 }
+// Roll and pitch within the landing's limits (NaN: unknown, never within).
+bool withinDeckLimits(double roll_rad, double pitch_rad, const StateMachineParams& p) {
+  return std::abs(roll_rad) <= p.max_deck_roll_rad && std::abs(pitch_rad) <= p.max_deck_pitch_rad;
+}
 bool deckLevel(const Situation& s, const StateMachineParams& p) {
-  return std::abs(s.deck_roll_rad) <= p.max_deck_roll_rad &&
-         std::abs(s.deck_pitch_rad) <= p.max_deck_pitch_rad;
+  return withinDeckLimits(s.deck_roll_rad, s.deck_pitch_rad, p);
 }
 bool closeToDeck(const Situation& s, const StateMachineParams& p) {
   return rangeUsable(s, p) && s.rel_height_m <= p.landing_height_m;
@@ -493,8 +496,7 @@ bool LandingStateMachine::holdRange(const GuidanceInput& in, std::string* why_no
 bool LandingStateMachine::predictedLevel(double t_s) const {
   const DeckPrediction r = predictor_.predict(DeckAxis::kRoll, t_s);
   const DeckPrediction q = predictor_.predict(DeckAxis::kPitch, t_s);
-  return r.valid && q.valid && std::abs(r.value) <= config_.landing.max_deck_roll_rad &&
-         std::abs(q.value) <= config_.landing.max_deck_pitch_rad;
+  return r.valid && q.valid && tr::withinDeckLimits(r.value, q.value, config_.landing);
 }
 
 bool LandingStateMachine::calmWindowAllowsDescent() {
@@ -638,9 +640,7 @@ double LandingStateMachine::windowCost(double t_s, bool use_tilt, bool need_tilt
   if (need_tilt && !(r.valid && q.valid)) return kNone;
   double j = std::pow(z.rate / cw.speed_scale_mps, 2);
   if (use_tilt && r.valid && q.valid) {
-    if (std::abs(r.value) > p.max_deck_roll_rad || std::abs(q.value) > p.max_deck_pitch_rad) {
-      return kNone;
-    }
+    if (!tr::withinDeckLimits(r.value, q.value, p)) return kNone;
     j += (r.value * r.value + q.value * q.value) / std::pow(cw.tilt_scale_rad, 2);
   }
   return j;

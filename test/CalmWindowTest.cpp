@@ -199,11 +199,9 @@ TEST(CalmWindowClosedLoop, QuieterTouchdownsThanThePapersLawOnTheSameSeeds) {
     EXPECT_GT(b.min_height_before_cut_m, 0.0) << seed;
     EXPECT_LT(std::abs(b.touchdown_rel_vz_mps), calm.calm_window.final_speed_mps + 0.06) << seed;
     EXPECT_LT(b.touchdown_error_m, calm.landing.touchdown_align_m + 0.03) << seed;
-    if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
-      std::printf("seed %u: paper |vz| %.3f tilt %.2f deg t %.1f; calm |vz| %.3f tilt %.2f deg t %.1f\n",
+    closedLoopLog("seed %u: paper |vz| %.3f tilt %.2f deg t %.1f; calm |vz| %.3f tilt %.2f deg t %.1f\n",
                   seed, std::abs(a.touchdown_rel_vz_mps), a.touchdown_tilt_rad * 180 / M_PI, a.time_s,
                   std::abs(b.touchdown_rel_vz_mps), b.touchdown_tilt_rad * 180 / M_PI, b.time_s);
-    }
     vz_paper.push_back(std::abs(a.touchdown_rel_vz_mps));
     vz_calm.push_back(std::abs(b.touchdown_rel_vz_mps));
     tilt_paper.push_back(tiltAt(a));
@@ -306,10 +304,8 @@ TEST(CalmWindowClosedLoop, ShapedFallBackMeetsTheDeckAtTheFinalSpeed) {
     EXPECT_LT(std::abs(b.touchdown_rel_vz_mps), shaped.calm_window.final_speed_mps + 0.08) << seed;
     worst_paper = std::max(worst_paper, std::abs(a.touchdown_rel_vz_mps));
     worst_shaped = std::max(worst_shaped, std::abs(b.touchdown_rel_vz_mps));
-    if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
-      std::printf("seed %u: paper fall-back |vz| %.3f; shaped |vz| %.3f\n", seed,
+    closedLoopLog("seed %u: paper fall-back |vz| %.3f; shaped |vz| %.3f\n", seed,
                   std::abs(a.touchdown_rel_vz_mps), std::abs(b.touchdown_rel_vz_mps));
-    }
   }
   EXPECT_LT(worst_shaped, worst_paper);
 }
@@ -376,10 +372,8 @@ TEST(CalmWindowClosedLoop, MeetAtPlannedTimeCutsCloserToTheChosenMoment) {
     miss_constant += std::abs(a.time_s - ta);
     miss_meet += std::abs(b.time_s - tb);
     ++n;
-    if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
-      std::printf("seed %u: cut - t*: constant %+.2f s, meet %+.2f s\n", seed, a.time_s - ta,
+    closedLoopLog("seed %u: cut - t*: constant %+.2f s, meet %+.2f s\n", seed, a.time_s - ta,
                   b.time_s - tb);
-    }
   }
   ASSERT_GE(n, 4);
   EXPECT_LT(miss_meet, miss_constant);
@@ -453,10 +447,8 @@ TEST(CalmWindowClosedLoop, RelaxedApproachInterruptedIsPlannedAgain) {
   for (unsigned seed = 1; seed <= 7; ++seed) {
     const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, once);
     const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, never);
-    if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
-      std::printf("seed %u: first fall-back at %.2f s with one re-plan, %.2f s without\n", seed,
+    closedLoopLog("seed %u: first fall-back at %.2f s with one re-plan, %.2f s without\n", seed,
                   firstFallBack(a), firstFallBack(b));
-    }
     ASSERT_TRUE(a.landed) << seed;
     ASSERT_TRUE(b.landed) << seed;
     EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
@@ -484,8 +476,7 @@ TEST(CalmWindowClosedLoop, PlannedApproachGoesOnWhileTheDeckIsPredictedLevelAtTo
   for (unsigned seed = 1; seed <= 4; ++seed) {
     const Outcome a = fly(kMission, Vector3d(-6, 4, 0), steep, Vector2d::Zero(), seed, at_touchdown);
     const Outcome b = fly(kMission, Vector3d(-6, 4, 0), steep, Vector2d::Zero(), seed, now);
-    if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
-      std::printf("seed %u: predicted level: landed %d, %d aborts, %d approaches, %d fall-backs, "
+    closedLoopLog("seed %u: predicted level: landed %d, %d aborts, %d approaches, %d fall-backs, "
                   "tilt %.2f deg, landing %.1f s; level now: landed %d, %d aborts, %d approaches, "
                   "%d fall-backs, landing %.1f s\n",
                   seed, a.landed, a.aborts, countLog(a, "calm window: final approach"),
@@ -494,7 +485,6 @@ TEST(CalmWindowClosedLoop, PlannedApproachGoesOnWhileTheDeckIsPredictedLevelAtTo
                   b.aborts, countLog(b, "calm window: final approach"),
                   countLog(b, "calm window: fall-back"),
                   b.time_in[static_cast<std::size_t>(deckland::LandingState::kLanding)]);
-    }
     ASSERT_TRUE(a.landed) << seed;
     EXPECT_EQ(a.aborts, 0) << seed;
     EXPECT_EQ(countLog(a, "calm window: fall-back"), 0) << seed;
@@ -528,10 +518,8 @@ TEST(CalmWindowClosedLoop, GentlerApproachCommandsASlowerDescent) {
     ASSERT_TRUE(a.landed) << seed;
     ASSERT_TRUE(b.landed) << seed;
     EXPECT_GT(b.min_height_before_cut_m, 0.0) << seed;
-    if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
-      std::printf("seed %u: fastest commanded relative descent before %.3f, gentle %.3f m/s\n",
+    closedLoopLog("seed %u: fastest commanded relative descent before %.3f, gentle %.3f m/s\n",
                   seed, a.max_approach_command_mps, b.max_approach_command_mps);
-    }
     if (a.max_approach_command_mps == 0 || b.max_approach_command_mps == 0) continue;  // fell back
     ++planned;
     EXPECT_LT(b.max_approach_command_mps, a.max_approach_command_mps) << seed;
@@ -614,11 +602,9 @@ TEST(CalmWindowClosedLoop, RecheckAtStartDropsAWindowNoLongerQuiet) {
       ++starts_on;
     }
     for (double j : plannedStartCosts(b)) above_off += j > off.calm_window.max_cost * 1.0001;
-    if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
-      std::printf("seed %u: recheck: %zu planned starts, tilt %.2f deg; without: %zu, tilt %.2f deg\n",
+    closedLoopLog("seed %u: recheck: %zu planned starts, tilt %.2f deg; without: %zu, tilt %.2f deg\n",
                   seed, plannedStartCosts(a).size(), tiltAt(a) * 180 / M_PI,
                   plannedStartCosts(b).size(), tiltAt(b) * 180 / M_PI);
-    }
   }
   EXPECT_GE(starts_on, 2);
   EXPECT_GE(above_off, 1);
@@ -687,13 +673,11 @@ TEST(CalmWindowClosedLoop, FinalApproachStartsOnlyWithThePadSeen) {
     EXPECT_EQ(countLog(b, "waiting for it"), 0) << seed;
     blind_off += blindStarts(b, s);
     waited += countLog(a, "at the final approach's start: waiting for it");
-    if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
-      std::printf("seed %u: outage from %.2f s; with the key: %d waits, landed %.1f s; without: "
+    closedLoopLog("seed %u: outage from %.2f s; with the key: %d waits, landed %.1f s; without: "
                   "%d blind starts, landed %.1f s\n",
                   seed, a.camera_outage_from_s,
                   countLog(a, "at the final approach's start: waiting for it"), a.time_s,
                   blindStarts(b, s), b.time_s);
-    }
   }
   EXPECT_GE(blind_off, 1);
   EXPECT_GE(waited, 1);
@@ -725,16 +709,12 @@ TEST(CalmWindowClosedLoop, ApproachRecheckBreaksOffAnApproachNoLongerQuiet) {
     broken += countLog(a, "final approach broken off");
     tilt_on += tiltAt(a) / 8;
     tilt_off += tiltAt(b) / 8;
-    if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
-      std::printf("seed %u: recheck in the approach: %d broken off, tilt %.2f deg, %.1f s; "
+    closedLoopLog("seed %u: recheck in the approach: %d broken off, tilt %.2f deg, %.1f s; "
                   "without: tilt %.2f deg, %.1f s\n",
                   seed, countLog(a, "final approach broken off"), tiltAt(a) * 180 / M_PI, a.time_s,
                   tiltAt(b) * 180 / M_PI, b.time_s);
-    }
   }
-  if (std::getenv("DECKLAND_CLOSED_LOOP_LOG")) {
-    std::printf("mean tilt %.2f deg against %.2f\n", tilt_on * 180 / M_PI, tilt_off * 180 / M_PI);
-  }
+  closedLoopLog("mean tilt %.2f deg against %.2f\n", tilt_on * 180 / M_PI, tilt_off * 180 / M_PI);
   EXPECT_GE(broken, 1);
 }
 

@@ -10,6 +10,9 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <utility>
 #include <random>
@@ -24,6 +27,18 @@ namespace deckland_test {
 
 using Eigen::Vector2d;
 using Eigen::Vector3d;
+
+/// With DECKLAND_CLOSED_LOOP_LOG set, a test's per-seed figures printed (printf's format).
+#if defined(__GNUC__)
+__attribute__((format(printf, 1, 2)))
+#endif
+inline void closedLoopLog(const char* format, ...) {
+  if (!std::getenv("DECKLAND_CLOSED_LOOP_LOG")) return;
+  va_list args;
+  va_start(args, format);
+  std::vprintf(format, args);
+  va_end(args);
+}
 
 /// The sea state of the idealised deck.
 struct Sea {

@@ -54,6 +54,18 @@ echo "$out" | grep -F "1 time_limit in holding, >= 1 m above the deck"
 # --calm: |rel vz| and tilt to three figures, the fall-backs, the best reachable taken, the wait.
 /usr/bin/python3 "$script" report "$tmp/camp" --calm \
   | grep -F "| c | 3 | 2 | 0 | 0.300 / 0.390 / 0.400 | 1.50 / 1.95 / 2.00 | 1 | 1 | 4.0 / 11.2 |"
+# --by-cost: the landed runs' tilt split by the J of the approach flown (seed 1: J 0.5, tilt 1.0;
+# seed 2: J 1.5, tilt 2.0; with the limit 2 both are at most it).
+/usr/bin/python3 - "$tmp/camp/c" <<'PY'
+import json, sys
+for seed, j in [(1, 0.5), (2, 1.5)]:
+    f = f"{sys.argv[1]}/seed_{seed:06d}/outcome.json"
+    o = json.load(open(f))
+    o["transitions"].insert(1, "19.00 s: landing -> landing: calm window: final approach for a touchdown at 21.0 s (J %g, heave and tilt)" % j)
+    json.dump(o, open(f, "w"))
+PY
+/usr/bin/python3 "$script" report "$tmp/camp" --by-cost | grep -F "| c | 1 | 1.00 / 1.00 | 1 | 2.00 / 2.00 | 0 | – / – |"
+/usr/bin/python3 "$script" report "$tmp/camp" --by-cost 2 | grep -F "| c | 2 | 1.50 / 1.95 | 0 | – / – | 0 | – / – |"
 # A campaign that never planned a calm window (the paper's law): its counts are "–", not 0.
 mkdir -p "$tmp/law/p" && cp -r "$tmp/camp/c/seed_000003" "$tmp/law/p/" && cp "$tmp/camp/c/summary.json" "$tmp/law/p/"
 /usr/bin/python3 "$script" report "$tmp/law" --calm | grep -F "| p | 1 | 0 | 0 | – / – / – | – / – / – | – | – |"

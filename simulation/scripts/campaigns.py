@@ -2,7 +2,7 @@
 """Campaign sets of deckland_sim and their report (tables for docs/results.md, plots).
 
     campaigns.py run SET --out ROOT [--seeds A-B] [--jobs J] [--sim PATH] [--only NAME,...]
-    campaigns.py report DIR... [--seeds A-B] [--figures DIR] [--mm] [--cut-error] [--aborts] [--calm]
+    campaigns.py report DIR... [--seeds A-B] [--figures DIR] [--mm] [--cut-error] [--aborts] [--calm] [--by-cost [LIMIT]]
 
 SET is one of:
   scenarios   every shipped scenario (config/scenarios/*.yaml) with the package's defaults
@@ -309,6 +309,32 @@ def calm_row(name, runs):
             ).replace("nan", "–")
 
 
+def approach_cost(o):
+    """The J of the last calm-window final approach of a run ("calm window: final approach for a
+    touchdown at 31.2 s (J 0.42, heave and tilt)"), or None (no plan: the paper's law, or the
+    fall-back)."""
+    j = None
+    for t in o.get("transitions", []):
+        m = re.search(r"calm window: final approach for a touchdown at .*\(J ([0-9.]+(?:e[+-]?[0-9]+)?)", t)
+        if m:
+            j = float(m.group(1))
+    return j
+
+
+def cost_row(name, runs, limit):
+    """The landed runs' deck tilt at touchdown split by the J of the approach flown: at most
+    limit (a planned quiet window), above it (the best reachable after the wait), and no plan."""
+    landed = [o for o in runs if o["landed"]]
+    groups = [[o for o in landed if approach_cost(o) is not None and approach_cost(o) <= limit],
+              [o for o in landed if approach_cost(o) is not None and approach_cost(o) > limit],
+              [o for o in landed if approach_cost(o) is None]]
+    cells = []
+    for g in groups:
+        tilt = [o["touchdown_deck_tilt_deg"] for o in g]
+        cells.append("%d | %.2f / %.2f" % (len(g), pct(tilt, 50), pct(tilt, 95)))
+    return ("| %s | %s |" % (name, " | ".join(cells))).replace("nan", "–")
+
+
 def campaign_dirs(paths):
     """Campaign folders (DIR/summary.json) among paths, or one level under them."""
     out = []
@@ -349,6 +375,13 @@ def cmd_report(a):
         print("| campaign | aborts | runs with an abort | aborts by state left and reason |\n|---|---|---|---|")
         for name, runs in data.items():
             print(aborts_row(name, runs))
+    if a.by_cost is not None:
+        print()
+        print("| campaign | runs J <= %g | deck tilt p50 / p95 [deg] | runs J > %g | deck tilt p50 / p95 [deg] "
+              "| runs without a plan | deck tilt p50 / p95 [deg] |\n|---|---|---|---|---|---|---|"
+              % (a.by_cost, a.by_cost))
+        for name, runs in data.items():
+            print(cost_row(name, runs, a.by_cost))
     if a.calm:
         print()
         print("| campaign | runs | landed | unsafe | \\|rel vz\\| p50 / p95 / max [m/s] "
@@ -423,6 +456,9 @@ def main():
     q.add_argument("--calm", action="store_true",
                    help="also a table of the calm window's figures: |rel vz| and tilt to three "
                         "figures, fall-backs, best reachable taken, time in landing")
+    q.add_argument("--by-cost", type=float, nargs="?", const=1.0, metavar="LIMIT",
+                   help="also a table of the landed runs' deck tilt split by the J of the calm-window "
+                        "approach flown: at most LIMIT (default 1, calm_window.max_cost), above, none")
     q.add_argument("--aborts", action="store_true",
                    help="also a table of the aborts by the state they left and their reason")
     q.add_argument("--mm", action="store_true",

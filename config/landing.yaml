@@ -144,9 +144,9 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   best_window_after_wait: true   # after max_wait_s without a window, the best reachable touchdown time within search_s is taken whatever its J and confidence (the fall-back only if none is admissible then)
   relaxed_replans: 1             # a final approach taken so and interrupted (deck not level, not aligned) is planned again this many times (over the next search_s each) before the fall-back; [0, 10]
   level_at_touchdown: true       # a planned final approach goes on while the deck is predicted level at its touchdown time, though not level now (the motor cut still needs it level); false: level now, as the paper's descent
-  recheck_at_start: false        # the final approach starts only while the refreshed J(t*) is still <= max_cost (else the plan is dropped and the search goes on until max_wait_s); false: a plan once made is flown
+  recheck_at_start: true         # the final approach starts only while the refreshed J(t*) is still <= max_cost (else the plan is dropped and the search goes on until max_wait_s); false: a plan once made is flown
   start_with_pad_seen: true      # the final approach starts only while the pad is seen (landing.pad_timeout_s), not merely recent: blind, the horizontal error drifts with the state estimate; a plan waits for the pad until its touchdown time is missed (refine_s); false: started blind too
-  approach_recheck_until_s: 0.0  # during a planned final approach (not the relaxed one, not the fall-back), J(t*) is computed again at every step until this long before t*; above approach_max_cost the approach is broken off and the search goes on; 0: off; s; 0 or [0.2, 5]
+  approach_recheck_until_s: 0.8  # during a planned final approach (not the relaxed one, not the fall-back), J(t*) is computed again at every step until this long before t*; above approach_max_cost the approach is broken off and the search goes on; 0: off; s; 0 or [0.2, 5]
   approach_max_cost: 2.0         # that limit of J; dimensionless; (0, 1e6]
   fast_final_speed_mps: 0.0      # a shorter final approach at this speed when the tilt is predicted worse than fast_tilt_error_rad (scored RMS) over the approach at final_speed_mps; 0: off; m/s; 0 or [final_speed_mps, 1]
   fast_tilt_error_rad: 0.0175    # that error (1 deg); rad; (0, 1]

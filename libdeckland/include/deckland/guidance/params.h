@@ -186,7 +186,7 @@ struct CalmWindowParams {
   /// The final approach starts only while the refreshed J(t*) is still at most max_cost; a plan
   /// whose J has risen past it by then is dropped and the search goes on (until max_wait_s).
   /// false: a plan once made is flown whatever its J at the start (refine_s still bounds t*).
-  bool recheck_at_start = false;
+  bool recheck_at_start = true;
   /// The final approach starts only while the pad is seen (landing.pad_timeout_s), not merely
   /// recent (landing_pad_timeout_s): blind, the horizontal error is the last observation's carried
   /// by the state estimate, which drifts (a GPS-like estimate by decimetres in the seconds of
@@ -199,7 +199,7 @@ struct CalmWindowParams {
   /// landing_height_m) and the search goes on. The prediction 2 s ahead, when the approach
   /// starts, is worse than 1 s ahead. 0: off (a started approach is flown to the deck unless the
   /// deck is predicted not level or the vehicle is not aligned). s, 0 or [0.2, 5].
-  double approach_recheck_until_s = 0.0;
+  double approach_recheck_until_s = 0.8;
   double approach_max_cost = 2.0;  ///< that J's limit, dimensionless, (0, 1e6]
   /// A sea whose tilt is predicted badly over the final approach gets a shorter one: when the
   /// scored RMS error of the roll or the pitch at the approach's horizon ((h - cut_height_m) /

@@ -41,6 +41,16 @@ Sea sea() {
   return s;
 }
 
+// A broad-band tilt, as the simulator's sea: predicted 1-3 s ahead only roughly, so that the
+// predictions change their mind as they refresh.
+Sea broadSea() {
+  Sea s = sea();
+  s.tilt_amp_rad = 4.0 * M_PI / 180;
+  s.tilt_components = 24;
+  s.tilt_noise_rad = 0.02;  // the vision's per-frame noise
+  return s;
+}
+
 double tiltAt(const Outcome& o) { return o.touchdown_tilt_rad; }
 
 }  // namespace
@@ -582,10 +592,7 @@ std::vector<double> plannedStartCosts(const Outcome& o) {
 // again. On the steep sea every approach started before the relaxed window had J <= max_cost;
 // without it some start above (what the test would miss if the recheck did nothing).
 TEST(CalmWindowClosedLoop, RecheckAtStartDropsAWindowNoLongerQuiet) {
-  Sea broad = sea();
-  broad.tilt_amp_rad = 4.0 * M_PI / 180;
-  broad.tilt_components = 24;   // a broad band, as the simulator's: predicted 1-3 s ahead only roughly
-  broad.tilt_noise_rad = 0.02;  // the vision's per-frame noise
+  const Sea broad = broadSea();
   LandingConfig on = config(TouchdownTiming::kCalmWindow);
   on.calm_window.recheck_at_start = true;
   LandingConfig off = on;
@@ -687,10 +694,7 @@ TEST(CalmWindowClosedLoop, FinalApproachStartsOnlyWithThePadSeen) {
 // approach rises past approach_max_cost on some seeds, and the approach is broken off (and planned
 // again); without the key none is. Both land safely on every seed.
 TEST(CalmWindowClosedLoop, ApproachRecheckBreaksOffAnApproachNoLongerQuiet) {
-  Sea broad = sea();
-  broad.tilt_amp_rad = 4.0 * M_PI / 180;
-  broad.tilt_components = 24;
-  broad.tilt_noise_rad = 0.02;
+  const Sea broad = broadSea();
   LandingConfig on = config(TouchdownTiming::kCalmWindow);
   on.calm_window.approach_recheck_until_s = 0.8;
   on.calm_window.approach_max_cost = 1.0;

@@ -105,6 +105,7 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(calm_window.level_at_touchdown);
   SAME(calm_window.recheck_at_start);
   SAME(calm_window.start_with_pad_seen);
+  SAME(calm_window.reacquire_while_waiting);
   SAME(calm_window.approach_recheck_until_s);
   SAME(calm_window.approach_max_cost);
   SAME(calm_window.fast_final_speed_mps);
@@ -176,6 +177,9 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  start_with_pad_seen: sometimes\n")
                 .find("landing.yaml:2: calm_window.start_with_pad_seen: expected true or false"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  reacquire_while_waiting: often\n")
+                .find("landing.yaml:2: calm_window.reacquire_while_waiting: expected true or false"),
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  approach_recheck_until_s: 0.1\n")
                 .find("landing.yaml:2: calm_window.approach_recheck_until_s: expected 0 (off) or a value in [0.2, 5] s"),
@@ -688,6 +692,57 @@ TEST(CalmWindowClosedLoop, FinalApproachStartsOnlyWithThePadSeen) {
   }
   EXPECT_GE(blind_off, 1);
   EXPECT_GE(waited, 1);
+}
+
+// reacquire_while_waiting: a camera outage while the vehicle waits at landing_height_m for a
+// window (max_cost so low that none is quiet enough: it waits until max_wait_s) sends it back to
+// compensation, which climbs until the pad is seen and comes back to landing; the wait's clock
+// runs on from the first entry, so the best reachable is taken max_wait_s after it, as without
+// the key (which waits blind, the outage shorter than landing_pad_timeout_s).
+TEST(CalmWindowClosedLoop, WaitingBlindClimbsToSeeThePadAndKeepsTheWait) {
+  LandingConfig on = config(TouchdownTiming::kCalmWindow);
+  on.calm_window.max_cost = 1e-4;
+  on.calm_window.max_wait_s = 7.0;
+  on.calm_window.reacquire_while_waiting = true;
+  ASSERT_TRUE(on.landing.reacquire_climb);  // the default, which the key needs
+  LandingConfig off = on;
+  off.calm_window.reacquire_while_waiting = false;
+  Sea s = sea();
+  s.camera_outage_after_landing_s = 2.0;
+  s.camera_outage_s = 1.5;
+  const std::string kClimb = "while waiting for the calm window: climbing to see it again";
+  // From the first entry into landing to the log line of the wait's end, s (-1: none).
+  auto waited = [](const Outcome& o) {
+    double entry = -1, relaxed = -1;
+    for (const auto& t : o.log) {
+      if (entry < 0 && t.to == deckland::LandingState::kLanding && t.from != deckland::LandingState::kLanding) {
+        entry = t.stamp_s;
+      }
+      if (relaxed < 0 && t.reason.find("calm window: none within") != std::string::npos) {
+        relaxed = t.stamp_s;
+      }
+    }
+    return entry < 0 || relaxed < 0 ? -1.0 : relaxed - entry;
+  };
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), s, Vector2d::Zero(), seed, on);
+    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), s, Vector2d::Zero(), seed, off);
+    ASSERT_TRUE(a.landed) << seed;
+    ASSERT_TRUE(b.landed) << seed;
+    EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
+    EXPECT_EQ(a.aborts, 0) << seed;
+    EXPECT_EQ(b.aborts, 0) << seed;
+    EXPECT_EQ(countLog(a, kClimb), 1) << seed;
+    EXPECT_EQ(countLog(b, kClimb), 0) << seed;
+    EXPECT_EQ(countLog(a, "close to the deck, deck level, aligned"), 2) << seed;  // came back
+    EXPECT_EQ(countLog(b, "close to the deck, deck level, aligned"), 1) << seed;
+    // The wait kept across the re-entry: max_wait_s from the first entry (one control step).
+    EXPECT_NEAR(waited(a), on.calm_window.max_wait_s, 0.05) << seed;
+    EXPECT_NEAR(waited(b), on.calm_window.max_wait_s, 0.05) << seed;
+    closedLoopLog("seed %u: with the key %d climbs, waited %.2f s, landed %.1f s; without: waited "
+                  "%.2f s, landed %.1f s\n",
+                  seed, countLog(a, kClimb), waited(a), a.time_s, waited(b), b.time_s);
+  }
 }
 
 // approach_recheck_until_s: on the broad-band sea, the J(t*) refreshed during a planned final

@@ -464,6 +464,8 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     w.recheck_at_start = r.boolean("recheck_at_start", w.recheck_at_start, "true or false");
     w.start_with_pad_seen =
         r.boolean("start_with_pad_seen", w.start_with_pad_seen, "true or false");
+    w.reacquire_while_waiting =
+        r.boolean("reacquire_while_waiting", w.reacquire_while_waiting, "true or false");
     num(r, "approach_recheck_until_s", w.approach_recheck_until_s, "seconds");
     num(r, "approach_max_cost", w.approach_max_cost, "a number");
     num(r, "fast_final_speed_mps", w.fast_final_speed_mps, "m/s");

@@ -213,6 +213,7 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   tracking_fresh_ = true;
   predictor_.reset();
   plan_ = CalmWindowPlan{};
+  wait_since_s_ = std::numeric_limits<double>::quiet_NaN();
   heave_offset_m_ = 0.0;
   heave_offset_n_ = 0;
   vehicle_history_ = StateHistory(1.0);
@@ -289,6 +290,19 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
   plan_.active = to == LandingState::kLanding &&
                  config_.landing.touchdown_timing == TouchdownTiming::kCalmWindow;
   plan_.since_s = sit_.now_s;
+  if (plan_.active) {
+    // The wait counts from the attempt's first entry into landing: back from compensation
+    // (misaligned, reacquire_while_waiting) it goes on. Past max_wait_s, a relaxed plan is
+    // searched for over search_s from now before the fall-back.
+    const CalmWindowParams& cw = config_.calm_window;
+    if (!std::isfinite(wait_since_s_)) {
+      wait_since_s_ = sit_.now_s;
+    } else if (sit_.now_s - wait_since_s_ > cw.max_wait_s) {
+      plan_.replan_until_s = sit_.now_s + cw.search_s;
+      plan_.note = "waiting since " + fmt(wait_since_s_) + " s, this attempt";
+    }
+    plan_.since_s = wait_since_s_;
+  }
   switch (to) {
     case LandingState::kHolding: {
       const StateMachineParams& p = config_.landing;
@@ -311,6 +325,7 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
       backoff_pending_ = false;
       if (from != LandingState::kLanding) {  // back from landing (reacquire_climb): same attempt
         attempt_since_s_ = sit_.now_s;
+        wait_since_s_ = std::numeric_limits<double>::quiet_NaN();
         sit_.attempt_s = 0.0;
         misaligned_ = over_exit_ = false;
       }
@@ -989,6 +1004,14 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
     return switchTo(LandingState::kCompensation,
                     "pad unseen and not aligned for touchdown (" +
                         fmt(sit_.horizontal_error_m.norm()) + " m): climbing to see it again");
+  }
+  // Waiting for the calm window blind: no final approach would start (start_with_pad_seen), and
+  // the wait would end in the pad-lost abort above. Climb to see the pad again, the wait kept.
+  if (p.reacquire_climb && config_.calm_window.reacquire_while_waiting && plan_.active &&
+      !plan_.descending && !plan_.fallback && tr::padLost(sit_, p)) {
+    return switchTo(LandingState::kCompensation,
+                    "pad unseen for " + fmt(sit_.pad_age_s) +
+                        " s while waiting for the calm window: climbing to see it again");
   }
   std::string why_not;
   if (!tr::rangeUsable(sit_, p) && !holdRange(in, &why_not)) {

@@ -193,6 +193,13 @@ struct CalmWindowParams {
   /// waiting). A plan whose start finds the pad unseen waits for it until its touchdown time is
   /// missed (refine_s), then the search goes on. false: started blind as well.
   bool start_with_pad_seen = true;
+  /// Waiting at landing_height_m for the window (no final approach flown, not the fall-back), the
+  /// pad unseen for landing.pad_timeout_s: back to compensation at once, which climbs to see it
+  /// again (needs landing.reacquire_climb) and comes back to landing when aligned, the wait's
+  /// clock kept. With start_with_pad_seen no approach starts blind, so waiting blind only ends in
+  /// landing_pad_timeout_s's abort (the whole descent again). false: wait blind. Without
+  /// landing.reacquire_climb it does nothing (compensation would only hold the height, blind).
+  bool reacquire_while_waiting = false;
   /// During a planned final approach (not the relaxed one after max_wait_s, not the fall-back),
   /// J(t*) is computed again from the newest predictions at every step until this long before
   /// t*; when it exceeds approach_max_cost the approach is broken off (back up towards

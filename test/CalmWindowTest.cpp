@@ -108,6 +108,7 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(calm_window.reacquire_while_waiting);
   SAME(calm_window.approach_recheck_until_s);
   SAME(calm_window.approach_max_cost);
+  SAME(calm_window.approach_retime_until_s);
   SAME(calm_window.fast_final_speed_mps);
   SAME(calm_window.fast_tilt_error_rad);
 #undef SAME
@@ -177,6 +178,9 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  start_with_pad_seen: sometimes\n")
                 .find("landing.yaml:2: calm_window.start_with_pad_seen: expected true or false"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  approach_retime_until_s: 0.05\n")
+                .find("landing.yaml:2: calm_window.approach_retime_until_s: expected 0 (off) or a value in [0.1, 5] s"),
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  reacquire_while_waiting: often\n")
                 .find("landing.yaml:2: calm_window.reacquire_while_waiting: expected true or false"),
@@ -775,6 +779,39 @@ TEST(CalmWindowClosedLoop, ApproachRecheckBreaksOffAnApproachNoLongerQuiet) {
   }
   closedLoopLog("mean tilt %.2f deg against %.2f\n", tilt_on * 180 / M_PI, tilt_off * 180 / M_PI);
   EXPECT_GE(broken, 1);
+}
+
+// approach_retime_until_s: on the broad-band sea the refreshed predictions move the least J
+// within the approach's reach, and t* follows (logged); without the key it never moves. Both land
+// on every seed, no faster than the approach allows.
+TEST(CalmWindowClosedLoop, ApproachRetimedToTheRefreshedWindow) {
+  const Sea broad = broadSea();
+  LandingConfig off = config(TouchdownTiming::kCalmWindow);
+  ASSERT_EQ(off.calm_window.approach_retime_until_s, 0.0);
+  LandingConfig on = off;
+  on.calm_window.approach_retime_until_s = 0.3;
+  int retimed = 0;
+  double tilt_on = 0, tilt_off = 0;
+  const int kSeeds = 8;
+  for (unsigned seed = 1; seed <= kSeeds; ++seed) {
+    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), broad, Vector2d::Zero(), seed, on);
+    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), broad, Vector2d::Zero(), seed, off);
+    ASSERT_TRUE(a.landed) << seed;
+    ASSERT_TRUE(b.landed) << seed;
+    EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
+    EXPECT_LT(std::abs(a.touchdown_rel_vz_mps), on.landing.max_touchdown_speed_mps) << seed;
+    EXPECT_EQ(countLog(b, "final approach retimed"), 0) << seed;
+    retimed += countLog(a, "final approach retimed");
+    tilt_on += tiltAt(a) / kSeeds;
+    tilt_off += tiltAt(b) / kSeeds;
+    closedLoopLog("seed %u: retimed %d times, tilt %.2f deg, |rel vz| %.3f m/s; without: tilt "
+                  "%.2f deg, %.3f m/s\n",
+                  seed, countLog(a, "final approach retimed"), tiltAt(a) * 180 / M_PI,
+                  std::abs(a.touchdown_rel_vz_mps), tiltAt(b) * 180 / M_PI,
+                  std::abs(b.touchdown_rel_vz_mps));
+  }
+  closedLoopLog("mean tilt %.2f deg against %.2f\n", tilt_on * 180 / M_PI, tilt_off * 180 / M_PI);
+  EXPECT_GE(retimed, 1);
 }
 
 TEST(CalmWindowParams, FastFinalSpeedBelowTheFinalSpeedIsRefused) {

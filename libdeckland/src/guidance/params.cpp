@@ -81,6 +81,8 @@ void CalmWindowParams::validate() const {
   check(approach_recheck_until_s == 0.0 || in(approach_recheck_until_s, 0.2, 5), s,
         "approach_recheck_until_s", "0 (off) or a value in [0.2, 5] s");
   check(inOpen(approach_max_cost, 0, 1e6), s, "approach_max_cost", "a value in (0, 1e6]");
+  check(approach_retime_until_s == 0.0 || in(approach_retime_until_s, 0.1, 5), s,
+        "approach_retime_until_s", "0 (off) or a value in [0.1, 5] s");
 }
 
 void HorizontalPiParams::validate() const {
@@ -468,6 +470,7 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
         r.boolean("reacquire_while_waiting", w.reacquire_while_waiting, "true or false");
     num(r, "approach_recheck_until_s", w.approach_recheck_until_s, "seconds");
     num(r, "approach_max_cost", w.approach_max_cost, "a number");
+    num(r, "approach_retime_until_s", w.approach_retime_until_s, "seconds");
     num(r, "fast_final_speed_mps", w.fast_final_speed_mps, "m/s");
     num(r, "fast_tilt_error_rad", w.fast_tilt_error_rad, "radians");
     w.meet_at_planned_time =

@@ -634,6 +634,7 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
     }
     w.waiting_for_pad = false;
     w.descending = true;
+    w.logged_touchdown_s = best_t;
     w.use_tilt = use_tilt;
     w.need_tilt = tilt_predicted;
     log_.push_back({now, state_, state_,
@@ -682,6 +683,48 @@ bool LandingStateMachine::approachBrokenOff() {
                       (std::isfinite(j) ? fmt(j) : std::string("not admissible")) + " > " +
                       fmt(cw.approach_max_cost) + ")"});
   return true;
+}
+
+void LandingStateMachine::retimeApproach() {
+  const CalmWindowParams& cw = config_.calm_window;
+  const StateMachineParams& p = config_.landing;
+  CalmWindowPlan& w = plan_;
+  if (cw.approach_retime_until_s <= 0.0 || !w.active || !w.descending || w.fallback ||
+      !cw.meet_at_planned_time) {
+    return;
+  }
+  const double now = sit_.now_s;
+  if (w.touchdown_s - now < cw.approach_retime_until_s) return;
+  const double h = std::max(0.0, sit_.rel_height_m - p.cut_height_m);
+  const double speed = w.fast ? cw.fast_final_speed_mps : cw.final_speed_mps;
+  // The times the approach can meet from here: at its fastest and at its slowest speed.
+  const double lo = std::max(now + h / (cw.max_meet_speed_ratio * speed),
+                             now + cw.approach_retime_until_s);
+  const double hi = now + h / (0.75 * speed);
+  double best_t = w.touchdown_s;
+  double best_j = windowCost(w.touchdown_s, w.use_tilt, w.need_tilt);
+  // On a grid through t* (search_step_s), so that the candidates do not move with each step.
+  const double step = cw.search_step_s;
+  for (double k = std::ceil((lo - w.touchdown_s) / step - 1e-9); w.touchdown_s + k * step <= hi + 1e-9;
+       k += 1.0) {
+    if (k == 0.0) continue;
+    const double t = w.touchdown_s + k * step;
+    const double j = windowCost(t, w.use_tilt, w.need_tilt);
+    if (j < best_j) {
+      best_j = j;
+      best_t = t;
+    }
+  }
+  if (best_t == w.touchdown_s) return;
+  ++w.retimed;
+  w.touchdown_s = best_t;
+  w.cost = best_j;
+  if (std::abs(best_t - w.logged_touchdown_s) >= cw.search_step_s) {
+    w.logged_touchdown_s = best_t;
+    log_.push_back({now, state_, state_,
+                    "calm window: final approach retimed for a touchdown at " + fmt(best_t) +
+                        " s (J " + fmt(best_j) + ")"});
+  }
 }
 
 void LandingStateMachine::rampZ(double target_z_w) {
@@ -1046,7 +1089,7 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
       plan_.replan_until_s = sit_.now_s + config_.calm_window.search_s;
     }
   }
-  approachBrokenOff();
+  if (!approachBrokenOff()) retimeApproach();
   const bool go = may && calmWindowAllowsDescent();
   compensate(in, go, plan_.descending && !plan_.fallback);
 }

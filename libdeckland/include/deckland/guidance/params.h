@@ -208,6 +208,12 @@ struct CalmWindowParams {
   /// deck is predicted not level or the vehicle is not aligned). s, 0 or [0.2, 5].
   double approach_recheck_until_s = 0.8;
   double approach_max_cost = 2.0;  ///< that J's limit, dimensionless, (0, 1e6]
+  /// During a planned final approach (not the fall-back), at every step until this long before
+  /// t*, t* moves to the time of least J among those the approach can still meet (its speed
+  /// within [0.75, max_meet_speed_ratio] x final_speed_mps, meet_at_planned_time), from the
+  /// newest predictions (a nearer horizon than when it was planned). 0: off (t* as planned).
+  /// s, 0 or [0.1, 5].
+  double approach_retime_until_s = 0.0;
   /// A sea whose tilt is predicted badly over the final approach gets a shorter one: when the
   /// scored RMS error of the roll or the pitch at the approach's horizon ((h - cut_height_m) /
   /// final_speed_mps ahead) exceeds fast_tilt_error_rad, the final approach is flown at

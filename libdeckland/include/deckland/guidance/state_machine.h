@@ -205,6 +205,8 @@ struct CalmWindowPlan {
   bool use_tilt = false;   ///< the approach's J has the tilt term (as planned)
   bool need_tilt = false;  ///< ... and a time without a tilt prediction was no candidate
   int broken_off = 0;  ///< planned final approaches broken off (approach_recheck_until_s), this landing
+  int retimed = 0;     ///< times t* was moved during a final approach (approach_retime_until_s)
+  double logged_touchdown_s = 0.0;  ///< t* as last logged, s
   std::string note;
 };
 
@@ -288,6 +290,9 @@ class LandingStateMachine {
   // calm_window.approach_recheck_until_s: a planned final approach whose refreshed J(t*) rose
   // past approach_max_cost is broken off (the reason logged); false while it goes on.
   bool approachBrokenOff();
+  // calm_window.approach_retime_until_s: during a planned final approach, t* moved to the best J
+  // the approach can still meet (its speed within [0.75, max_meet_speed_ratio] x its own).
+  void retimeApproach();
   // The deck's predicted roll and pitch at t_s both valid and within the landing's limits.
   bool predictedLevel(double t_s) const;
   // landing.range_timeout_s: with the range unusable, the relative height and velocity from the

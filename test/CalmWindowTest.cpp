@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ClosedLoopWorld.h"
@@ -52,6 +53,14 @@ Sea broadSea() {
 }
 
 double tiltAt(const Outcome& o) { return o.touchdown_tilt_rad; }
+
+// The file's comparison: one seed flown with two configurations from (-6, 4, 0) m over the same
+// sea, the pad starting at the origin.
+std::pair<Outcome, Outcome> flyBoth(const Sea& s, unsigned seed, const LandingConfig& a,
+                                    const LandingConfig& b) {
+  return {fly(kMission, Vector3d(-6, 4, 0), s, Vector2d::Zero(), seed, a),
+          fly(kMission, Vector3d(-6, 4, 0), s, Vector2d::Zero(), seed, b)};
+}
 
 }  // namespace
 
@@ -209,8 +218,7 @@ TEST(CalmWindowClosedLoop, QuieterTouchdownsThanThePapersLawOnTheSameSeeds) {
   for (unsigned seed = 1; seed <= 8; ++seed) {
     const LandingConfig paper = config(TouchdownTiming::kImmediate);
     const LandingConfig calm = config(TouchdownTiming::kCalmWindow);
-    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, paper);
-    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, calm);
+    const auto [a, b] = flyBoth(sea(), seed, paper, calm);
     ASSERT_TRUE(a.landed) << seed;
     ASSERT_TRUE(b.landed) << seed;
     EXPECT_LE(b.aborts, a.aborts + 1) << seed;
@@ -287,8 +295,7 @@ TEST(CalmWindowClosedLoop, FallsBackAfterConfidenceWaitWhenThePredictorIsNotConf
   slow.calm_window.best_window_after_wait = false;  // the fall-back itself, not the best reachable
   LandingConfig quick = slow;
   quick.calm_window.confidence_wait_s = 1.0;
-  const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 3, slow);
-  const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 3, quick);
+  const auto [a, b] = flyBoth(sea(), 3, slow, quick);
   ASSERT_TRUE(a.landed);
   ASSERT_TRUE(b.landed);
   EXPECT_EQ(countLog(a, "calm window: fall-back (paper): no calm window within"), 1);
@@ -313,8 +320,7 @@ TEST(CalmWindowClosedLoop, ShapedFallBackMeetsTheDeckAtTheFinalSpeed) {
   shaped.calm_window.measured_deck_velocity_ff = true;
   double worst_paper = 0.0, worst_shaped = 0.0;
   for (unsigned seed = 1; seed <= 8; ++seed) {
-    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, paper);
-    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, shaped);
+    const auto [a, b] = flyBoth(sea(), seed, paper, shaped);
     ASSERT_TRUE(a.landed) << seed;
     ASSERT_TRUE(b.landed) << seed;
     EXPECT_EQ(countLog(b, "calm window: fall-back (shaped)"), 1 + b.aborts) << seed;
@@ -378,8 +384,7 @@ TEST(CalmWindowClosedLoop, MeetAtPlannedTimeCutsCloserToTheChosenMoment) {
   double miss_constant = 0.0, miss_meet = 0.0;
   int n = 0;
   for (unsigned seed = 1; seed <= 8; ++seed) {
-    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, constant);
-    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, meet);
+    const auto [a, b] = flyBoth(sea(), seed, constant, meet);
     ASSERT_TRUE(a.landed) << seed;
     ASSERT_TRUE(b.landed) << seed;
     EXPECT_GT(b.min_height_before_cut_m, 0.0) << seed;
@@ -408,8 +413,7 @@ TEST(CalmWindowClosedLoop, HeaveWithoutConfidencePlansOnTheModel) {
   waits.calm_window.heave_without_confidence = false;
   LandingConfig plans = waits;
   plans.calm_window.heave_without_confidence = true;
-  const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 3, waits);
-  const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 3, plans);
+  const auto [a, b] = flyBoth(sea(), 3, waits, plans);
   ASSERT_TRUE(a.landed);
   ASSERT_TRUE(b.landed);
   EXPECT_EQ(countLog(a, "calm window: final approach"), 0);
@@ -463,8 +467,7 @@ TEST(CalmWindowClosedLoop, RelaxedApproachInterruptedIsPlannedAgain) {
   };
   int later = 0;
   for (unsigned seed = 1; seed <= 7; ++seed) {
-    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, once);
-    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, never);
+    const auto [a, b] = flyBoth(sea(), seed, once, never);
     closedLoopLog("seed %u: first fall-back at %.2f s with one re-plan, %.2f s without\n", seed,
                   firstFallBack(a), firstFallBack(b));
     ASSERT_TRUE(a.landed) << seed;
@@ -492,8 +495,7 @@ TEST(CalmWindowClosedLoop, PlannedApproachGoesOnWhileTheDeckIsPredictedLevelAtTo
   now.calm_window.level_at_touchdown = false;
   int not_landed_now = 0;
   for (unsigned seed = 1; seed <= 4; ++seed) {
-    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), steep, Vector2d::Zero(), seed, at_touchdown);
-    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), steep, Vector2d::Zero(), seed, now);
+    const auto [a, b] = flyBoth(steep, seed, at_touchdown, now);
     closedLoopLog("seed %u: predicted level: landed %d, %d aborts, %d approaches, %d fall-backs, "
                   "tilt %.2f deg, landing %.1f s; level now: landed %d, %d aborts, %d approaches, "
                   "%d fall-backs, landing %.1f s\n",
@@ -531,8 +533,7 @@ TEST(CalmWindowClosedLoop, GentlerApproachCommandsASlowerDescent) {
   gentle.calm_window.approach_kp_velocity = 0.5;
   int planned = 0;
   for (unsigned seed = 1; seed <= 8; ++seed) {
-    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, before);
-    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, gentle);
+    const auto [a, b] = flyBoth(sea(), seed, before, gentle);
     ASSERT_TRUE(a.landed) << seed;
     ASSERT_TRUE(b.landed) << seed;
     EXPECT_GT(b.min_height_before_cut_m, 0.0) << seed;
@@ -561,8 +562,7 @@ TEST(CalmWindowClosedLoop, MeasuredDeckVelocityIsNotFedForwardAcrossAnUncompensa
     Sea s = sea();
     s.range_latency_s = latency_s;
     for (unsigned seed = 1; seed <= 3; ++seed) {
-      const Outcome a = fly(kMission, Vector3d(-6, 4, 0), s, Vector2d::Zero(), seed, on);
-      const Outcome b = fly(kMission, Vector3d(-6, 4, 0), s, Vector2d::Zero(), seed, off);
+      const auto [a, b] = flyBoth(s, seed, on, off);
       ASSERT_TRUE(a.landed) << latency_s << " " << seed;
       ASSERT_TRUE(b.landed) << latency_s << " " << seed;
       EXPECT_GT(a.min_height_before_cut_m, 0.0) << latency_s << " " << seed;
@@ -607,8 +607,7 @@ TEST(CalmWindowClosedLoop, RecheckAtStartDropsAWindowNoLongerQuiet) {
   off.calm_window.recheck_at_start = false;
   int above_off = 0, starts_on = 0;
   for (unsigned seed = 1; seed <= 8; ++seed) {
-    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), broad, Vector2d::Zero(), seed, on);
-    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), broad, Vector2d::Zero(), seed, off);
+    const auto [a, b] = flyBoth(broad, seed, on, off);
     ASSERT_TRUE(a.landed) << seed;
     ASSERT_TRUE(b.landed) << seed;
     EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
@@ -636,8 +635,7 @@ TEST(CalmWindowClosedLoop, FastFinalApproachWhenTheTiltIsPredictedBadly) {
   never.calm_window.fast_tilt_error_rad = 0.5;
   int planned = 0;
   for (unsigned seed = 1; seed <= 4; ++seed) {
-    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, fast);
-    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, never);
+    const auto [a, b] = flyBoth(sea(), seed, fast, never);
     ASSERT_TRUE(a.landed) << seed;
     ASSERT_TRUE(b.landed) << seed;
     EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
@@ -678,8 +676,7 @@ TEST(CalmWindowClosedLoop, FinalApproachStartsOnlyWithThePadSeen) {
     Sea s = sea();
     s.camera_outage_after_landing_s = 3.5 + 0.25 * seed;  // the plans start about 5.5 s in
     s.camera_outage_s = 2.0;
-    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), s, Vector2d::Zero(), seed, on);
-    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), s, Vector2d::Zero(), seed, off);
+    const auto [a, b] = flyBoth(s, seed, on, off);
     ASSERT_TRUE(a.landed) << seed;
     ASSERT_TRUE(b.landed) << seed;
     ASSERT_GE(a.camera_outage_from_s, 0.0) << seed;
@@ -729,8 +726,7 @@ TEST(CalmWindowClosedLoop, WaitingBlindClimbsToSeeThePadAndKeepsTheWait) {
     return entry < 0 || relaxed < 0 ? -1.0 : relaxed - entry;
   };
   for (unsigned seed = 1; seed <= 6; ++seed) {
-    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), s, Vector2d::Zero(), seed, on);
-    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), s, Vector2d::Zero(), seed, off);
+    const auto [a, b] = flyBoth(s, seed, on, off);
     ASSERT_TRUE(a.landed) << seed;
     ASSERT_TRUE(b.landed) << seed;
     EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
@@ -762,8 +758,7 @@ TEST(CalmWindowClosedLoop, ApproachRecheckBreaksOffAnApproachNoLongerQuiet) {
   int broken = 0;
   double tilt_on = 0, tilt_off = 0;
   for (unsigned seed = 1; seed <= 8; ++seed) {
-    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), broad, Vector2d::Zero(), seed, on);
-    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), broad, Vector2d::Zero(), seed, off);
+    const auto [a, b] = flyBoth(broad, seed, on, off);
     ASSERT_TRUE(a.landed) << seed;
     ASSERT_TRUE(b.landed) << seed;
     EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
@@ -794,8 +789,7 @@ TEST(CalmWindowClosedLoop, ApproachRetimedToTheRefreshedWindow) {
   double tilt_on = 0, tilt_off = 0;
   const int kSeeds = 8;
   for (unsigned seed = 1; seed <= kSeeds; ++seed) {
-    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), broad, Vector2d::Zero(), seed, on);
-    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), broad, Vector2d::Zero(), seed, off);
+    const auto [a, b] = flyBoth(broad, seed, on, off);
     ASSERT_TRUE(a.landed) << seed;
     ASSERT_TRUE(b.landed) << seed;
     EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;

@@ -781,10 +781,10 @@ TEST(CalmWindowClosedLoop, ApproachRecheckBreaksOffAnApproachNoLongerQuiet) {
 // on every seed, no faster than the approach allows.
 TEST(CalmWindowClosedLoop, ApproachRetimedToTheRefreshedWindow) {
   const Sea broad = broadSea();
-  LandingConfig off = config(TouchdownTiming::kCalmWindow);
-  ASSERT_EQ(off.calm_window.approach_retime_until_s, 0.0);
-  LandingConfig on = off;
-  on.calm_window.approach_retime_until_s = 0.3;
+  const LandingConfig on = config(TouchdownTiming::kCalmWindow);
+  ASSERT_EQ(on.calm_window.approach_retime_until_s, 0.3);  // the default
+  LandingConfig off = on;
+  off.calm_window.approach_retime_until_s = 0.0;
   int retimed = 0;
   double tilt_on = 0, tilt_off = 0;
   const int kSeeds = 8;

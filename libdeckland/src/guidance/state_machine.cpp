@@ -290,10 +290,10 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
   plan_.active = to == LandingState::kLanding &&
                  config_.landing.touchdown_timing == TouchdownTiming::kCalmWindow;
   plan_.since_s = sit_.now_s;
-  if (plan_.active) {
-    // The wait counts from the attempt's first entry into landing: back from compensation
-    // (misaligned, reacquire_while_waiting) it goes on. Past max_wait_s, a relaxed plan is
-    // searched for over search_s from now before the fall-back.
+  if (plan_.active && config_.calm_window.reacquire_while_waiting) {
+    // The wait counts from the attempt's first entry into landing: back from compensation (the
+    // climb to see the pad, misaligned) it goes on. Past max_wait_s, a relaxed plan is searched
+    // for over search_s from now before the fall-back.
     const CalmWindowParams& cw = config_.calm_window;
     if (!std::isfinite(wait_since_s_)) {
       wait_since_s_ = sit_.now_s;

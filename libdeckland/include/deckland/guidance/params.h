@@ -195,10 +195,13 @@ struct CalmWindowParams {
   bool start_with_pad_seen = true;
   /// Waiting at landing_height_m for the window (no final approach flown, not the fall-back), the
   /// pad unseen for landing.pad_timeout_s: back to compensation at once, which climbs to see it
-  /// again (needs landing.reacquire_climb) and comes back to landing when aligned, the wait's
-  /// clock kept. With start_with_pad_seen no approach starts blind, so waiting blind only ends in
-  /// landing_pad_timeout_s's abort (the whole descent again). false: wait blind. Without
-  /// landing.reacquire_climb it does nothing (compensation would only hold the height, blind).
+  /// again (needs landing.reacquire_climb) and comes back to landing when aligned. With the key
+  /// the wait's clock (max_wait_s) runs from the attempt's first entry into landing across every
+  /// re-entry (this climb, reacquire_climb's, misaligned); without it each entry starts it anew.
+  /// With start_with_pad_seen no approach starts blind, so waiting blind only ends in
+  /// landing_pad_timeout_s's abort (the whole descent again). false: wait blind (measured better
+  /// on faults.yaml, docs/results.md "Session 16"). Without landing.reacquire_climb there is no
+  /// climb (compensation would only hold the height, blind), only the kept clock.
   bool reacquire_while_waiting = false;
   /// During a planned final approach (not the relaxed one after max_wait_s, not the fall-back),
   /// J(t*) is computed again from the newest predictions at every step until this long before
@@ -212,8 +215,8 @@ struct CalmWindowParams {
   /// t*, t* moves to the time of least J among those the approach can still meet (its speed
   /// within [0.75, max_meet_speed_ratio] x final_speed_mps, meet_at_planned_time), from the
   /// newest predictions (a nearer horizon than when it was planned). 0: off (t* as planned).
-  /// s, 0 or [0.1, 5].
-  double approach_retime_until_s = 0.0;
+  /// s, 0 or [0.1, 5]. 0.3 s: measured better on rough.yaml (docs/results.md "Session 16").
+  double approach_retime_until_s = 0.3;
   /// A sea whose tilt is predicted badly over the final approach gets a shorter one: when the
   /// scored RMS error of the roll or the pitch at the approach's horizon ((h - cut_height_m) /
   /// final_speed_mps ahead) exceeds fast_tilt_error_rad, the final approach is flown at

@@ -181,15 +181,15 @@ TouchdownCheck touchdownCheck(const Situation& s, const StateMachineParams& p);
 }  // namespace transitions
 
 /// The calm-window plan of the current landing attempt (landing.touchdown_timing: calm_window;
-/// CalmWindowParams). Reset on each entry into landing; its wait's clock (since_s) only with a
-/// new attempt.
+/// CalmWindowParams). Reset on each entry into landing; with reacquire_while_waiting its wait's
+/// clock (since_s) only with a new attempt.
 struct CalmWindowPlan {
   bool active = false;      ///< in landing with the calm_window timing
   bool planned = false;     ///< a touchdown time is chosen
   bool descending = false;  ///< the final approach has started
   bool fallback = false;    ///< the paper's descent instead (reason in `note`)
   bool relaxed = false;     ///< past max_wait_s with best_window_after_wait: any J, any confidence
-  double since_s = 0.0;     ///< the wait's start: this attempt's first entry into landing, s
+  double since_s = 0.0;     ///< the wait's start: this entry into landing (see above), s
   double first_touchdown_s = 0.0;  ///< t* when first planned, s
   double touchdown_s = 0.0;        ///< t* now (within refine_s of the first), s
   double cost = 0.0;               ///< J(t*), dimensionless
@@ -343,8 +343,8 @@ class LandingStateMachine {
   /// relative velocity (calm_window.measured_deck_velocity_ff).
   StateHistory vehicle_history_{1.0};
   double attempt_since_s_ = 0.0;  ///< when compensation was entered
-  /// When this attempt first entered landing: the calm window's wait (max_wait_s) counts from it
-  /// across the attempt's re-entries (misaligned, reacquire_while_waiting); NaN: not yet, s.
+  /// When this attempt first entered landing: with reacquire_while_waiting the calm window's
+  /// wait (max_wait_s) counts from it across the attempt's re-entries; NaN: not yet, s.
   double wait_since_s_ = std::numeric_limits<double>::quiet_NaN();
   double vz_cmd_mps_ = 0.0;       ///< last v*_z of compensation/landing (rate-limited)
   double sp_yaw_ = 0.0;

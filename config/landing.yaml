@@ -149,7 +149,7 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   reacquire_while_waiting: false # waiting at landing_height_m for the window, the pad unseen for landing.pad_timeout_s: back to compensation, which climbs to see it (landing.reacquire_climb; without it, nothing), then landing again, the wait's clock (max_wait_s) kept across the attempt's re-entries; false (measured better on faults.yaml): wait blind until landing_pad_timeout_s aborts, each re-entry's wait anew
   approach_recheck_until_s: 0.8  # during a planned final approach (not the relaxed one, not the fall-back), J(t*) is computed again at every step until this long before t*; above approach_max_cost the approach is broken off and the search goes on; 0: off; s; 0 or [0.2, 5]
   approach_max_cost: 2.0         # that limit of J; dimensionless; (0, 1e6]
-  approach_retime_until_s: 0.3   # during a planned final approach, until this long before t*, t* moves to the least J the approach can still meet (speed within [0.75, max_meet_speed_ratio] x final_speed_mps) from the newest predictions; 0: off; s; 0 or [0.1, 5]
+  approach_retime_until_s: 0.0   # during a planned final approach, until this long before t*, t* moves to the least J the approach can still meet (speed within [0.75, max_meet_speed_ratio] x final_speed_mps) from the newest predictions; 0: off; s; 0 or [0.1, 5]
   fast_final_speed_mps: 0.0      # a shorter final approach at this speed when the tilt is predicted worse than fast_tilt_error_rad (scored RMS) over the approach at final_speed_mps; 0: off; m/s; 0 or [final_speed_mps, 1]
   fast_tilt_error_rad: 0.0175    # that error (1 deg); rad; (0, 1]
 

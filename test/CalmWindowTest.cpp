@@ -781,10 +781,10 @@ TEST(CalmWindowClosedLoop, ApproachRecheckBreaksOffAnApproachNoLongerQuiet) {
 // on every seed, no faster than the approach allows.
 TEST(CalmWindowClosedLoop, ApproachRetimedToTheRefreshedWindow) {
   const Sea broad = broadSea();
-  const LandingConfig on = config(TouchdownTiming::kCalmWindow);
-  ASSERT_EQ(on.calm_window.approach_retime_until_s, 0.3);  // the default
-  LandingConfig off = on;
-  off.calm_window.approach_retime_until_s = 0.0;
+  const LandingConfig off = config(TouchdownTiming::kCalmWindow);
+  ASSERT_EQ(off.calm_window.approach_retime_until_s, 0.0);  // the default
+  LandingConfig on = off;
+  on.calm_window.approach_retime_until_s = 0.3;
   int retimed = 0;
   double tilt_on = 0, tilt_off = 0;
   const int kSeeds = 8;

@@ -215,8 +215,9 @@ struct CalmWindowParams {
   /// t*, t* moves to the time of least J among those the approach can still meet (its speed
   /// within [0.75, max_meet_speed_ratio] x final_speed_mps, meet_at_planned_time), from the
   /// newest predictions (a nearer horizon than when it was planned). 0: off (t* as planned).
-  /// s, 0 or [0.1, 5]. 0.3 s: measured better on rough.yaml (docs/results.md "Session 16").
-  double approach_retime_until_s = 0.3;
+  /// s, 0 or [0.1, 5]. 0.3 s lands on a more level deck on rough.yaml and paper.yaml, but with
+  /// about 50 % more aborts on faults.yaml (docs/results.md "Session 16"): not the default.
+  double approach_retime_until_s = 0.0;
   /// A sea whose tilt is predicted badly over the final approach gets a shorter one: when the
   /// scored RMS error of the roll or the pitch at the approach's horizon ((h - cut_height_m) /
   /// final_speed_mps ahead) exceeds fast_tilt_error_rad, the final approach is flown at

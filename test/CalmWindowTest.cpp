@@ -745,67 +745,59 @@ TEST(CalmWindowClosedLoop, WaitingBlindClimbsToSeeThePadAndKeepsTheWait) {
   }
 }
 
+// On the broad-band sea, seeds 1-8, each flown with a key on and off: both land on every seed,
+// with the key safely (above the deck before the cut, slower than max_touchdown_speed_mps), and
+// the key's log line `what` is never in the runs without it. Returns how often it is in the runs
+// with it.
+namespace {
+int logLinesOnlyWithTheKey(const LandingConfig& on, const LandingConfig& off,
+                           const std::string& what) {
+  const int kSeeds = 8;
+  int n = 0;
+  double tilt_on = 0, tilt_off = 0;
+  for (unsigned seed = 1; seed <= kSeeds; ++seed) {
+    const auto [a, b] = flyBoth(broadSea(), seed, on, off);
+    EXPECT_TRUE(a.landed) << seed;
+    EXPECT_TRUE(b.landed) << seed;
+    if (!a.landed || !b.landed) continue;
+    EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
+    EXPECT_LT(std::abs(a.touchdown_rel_vz_mps), on.landing.max_touchdown_speed_mps) << seed;
+    EXPECT_EQ(countLog(b, what), 0) << seed;
+    n += countLog(a, what);
+    tilt_on += tiltAt(a) / kSeeds;
+    tilt_off += tiltAt(b) / kSeeds;
+    closedLoopLog("seed %u: '%s' %d times, tilt %.2f deg, |rel vz| %.3f m/s, %.1f s; without: "
+                  "tilt %.2f deg, %.3f m/s, %.1f s\n",
+                  seed, what.c_str(), countLog(a, what), tiltAt(a) * 180 / M_PI,
+                  std::abs(a.touchdown_rel_vz_mps), a.time_s, tiltAt(b) * 180 / M_PI,
+                  std::abs(b.touchdown_rel_vz_mps), b.time_s);
+  }
+  closedLoopLog("mean tilt %.2f deg against %.2f\n", tilt_on * 180 / M_PI, tilt_off * 180 / M_PI);
+  return n;
+}
+}  // namespace
+
 // approach_recheck_until_s: on the broad-band sea, the J(t*) refreshed during a planned final
 // approach rises past approach_max_cost on some seeds, and the approach is broken off (and planned
 // again); without the key none is. Both land safely on every seed.
 TEST(CalmWindowClosedLoop, ApproachRecheckBreaksOffAnApproachNoLongerQuiet) {
-  const Sea broad = broadSea();
   LandingConfig on = config(TouchdownTiming::kCalmWindow);
   on.calm_window.approach_recheck_until_s = 0.8;
   on.calm_window.approach_max_cost = 1.0;
   LandingConfig off = on;
   off.calm_window.approach_recheck_until_s = 0.0;
-  int broken = 0;
-  double tilt_on = 0, tilt_off = 0;
-  for (unsigned seed = 1; seed <= 8; ++seed) {
-    const auto [a, b] = flyBoth(broad, seed, on, off);
-    ASSERT_TRUE(a.landed) << seed;
-    ASSERT_TRUE(b.landed) << seed;
-    EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
-    EXPECT_LT(std::abs(a.touchdown_rel_vz_mps), on.landing.max_touchdown_speed_mps) << seed;
-    EXPECT_EQ(countLog(b, "final approach broken off"), 0) << seed;
-    broken += countLog(a, "final approach broken off");
-    tilt_on += tiltAt(a) / 8;
-    tilt_off += tiltAt(b) / 8;
-    closedLoopLog("seed %u: recheck in the approach: %d broken off, tilt %.2f deg, %.1f s; "
-                  "without: tilt %.2f deg, %.1f s\n",
-                  seed, countLog(a, "final approach broken off"), tiltAt(a) * 180 / M_PI, a.time_s,
-                  tiltAt(b) * 180 / M_PI, b.time_s);
-  }
-  closedLoopLog("mean tilt %.2f deg against %.2f\n", tilt_on * 180 / M_PI, tilt_off * 180 / M_PI);
-  EXPECT_GE(broken, 1);
+  EXPECT_GE(logLinesOnlyWithTheKey(on, off, "final approach broken off"), 1);
 }
 
 // approach_retime_until_s: on the broad-band sea the refreshed predictions move the least J
 // within the approach's reach, and t* follows (logged); without the key it never moves. Both land
 // on every seed, no faster than the approach allows.
 TEST(CalmWindowClosedLoop, ApproachRetimedToTheRefreshedWindow) {
-  const Sea broad = broadSea();
   const LandingConfig off = config(TouchdownTiming::kCalmWindow);
   ASSERT_EQ(off.calm_window.approach_retime_until_s, 0.0);  // the default
   LandingConfig on = off;
   on.calm_window.approach_retime_until_s = 0.3;
-  int retimed = 0;
-  double tilt_on = 0, tilt_off = 0;
-  const int kSeeds = 8;
-  for (unsigned seed = 1; seed <= kSeeds; ++seed) {
-    const auto [a, b] = flyBoth(broad, seed, on, off);
-    ASSERT_TRUE(a.landed) << seed;
-    ASSERT_TRUE(b.landed) << seed;
-    EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
-    EXPECT_LT(std::abs(a.touchdown_rel_vz_mps), on.landing.max_touchdown_speed_mps) << seed;
-    EXPECT_EQ(countLog(b, "final approach retimed"), 0) << seed;
-    retimed += countLog(a, "final approach retimed");
-    tilt_on += tiltAt(a) / kSeeds;
-    tilt_off += tiltAt(b) / kSeeds;
-    closedLoopLog("seed %u: retimed %d times, tilt %.2f deg, |rel vz| %.3f m/s; without: tilt "
-                  "%.2f deg, %.3f m/s\n",
-                  seed, countLog(a, "final approach retimed"), tiltAt(a) * 180 / M_PI,
-                  std::abs(a.touchdown_rel_vz_mps), tiltAt(b) * 180 / M_PI,
-                  std::abs(b.touchdown_rel_vz_mps));
-  }
-  closedLoopLog("mean tilt %.2f deg against %.2f\n", tilt_on * 180 / M_PI, tilt_off * 180 / M_PI);
-  EXPECT_GE(retimed, 1);
+  EXPECT_GE(logLinesOnlyWithTheKey(on, off, "final approach retimed"), 1);
 }
 
 TEST(CalmWindowParams, FastFinalSpeedBelowTheFinalSpeedIsRefused) {

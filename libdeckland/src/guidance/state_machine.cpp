@@ -705,8 +705,8 @@ void LandingStateMachine::retimeApproach() {
   double best_j = windowCost(w.touchdown_s, w.use_tilt, w.need_tilt);
   // On a grid through t* (search_step_s), so that the candidates do not move with each step.
   const double step = cw.search_step_s;
-  for (double k = std::ceil((lo - w.touchdown_s) / step - 1e-9); w.touchdown_s + k * step <= hi + 1e-9;
-       k += 1.0) {
+  for (double k = std::ceil((lo - w.touchdown_s) / step - 1e-9);
+       w.touchdown_s + k * step <= hi + 1e-9; k += 1.0) {
     if (k == 0.0) continue;
     const double t = w.touchdown_s + k * step;
     const double j = windowCost(t, w.use_tilt, w.need_tilt);

@@ -115,11 +115,15 @@ deck_predictor:                  # deck heave, roll, pitch: mean + a few harmoni
   max_error_ratio: 0.7           # trusted when the scored RMS error is at most this times the signal's RMS; (0, 10]
   max_abs_heave_m: 1000.0        # deck heights beyond this are refused; m; (0, 1e5]
   max_abs_tilt_rad: 0.8          # deck roll or pitch beyond this is refused; rad; (0, 1.5]
-  heave_model: harmonic          # the heave's model: harmonic (the mean and harmonics above, extrapolated) or linear (below)
-  tilt_model: harmonic           # roll and pitch: harmonic, or linear (better on average in the bench, worse in the calm window: docs/results.md)
+  heave_model: harmonic          # the heave's model: harmonic (the mean and harmonics above, extrapolated), linear or resonator (below)
+  tilt_model: harmonic           # roll and pitch: harmonic, linear (better on average in the bench, worse in the calm window: docs/results.md) or resonator
   linear_block_s: 0.5            # linear: y(now + k dt) = c_k + g_k . m, m the means of the last blocks of samples this long; s; [sample_period_s, 5]
   linear_blocks: 8               # linear: that many blocks (8 x 0.5 s: the last 4 s); [1, 64]
   linear_ridge: 0.001            # linear: ridge weight of the least squares, relative to the regressors' mean square; [0, 1]
+  resonators: 2                  # resonator: damped oscillators driven by noise, tracked by a Kalman filter, at most this many; [1, 4]
+  resonator_frequency_step_radps: 0.05  # resonator: frequency grid between min_ and max_frequency_radps; rad/s; (0, 0.5]
+  resonator_min_damping: 0.03    # resonator: damping ratios searched, from this ...; [0.001, resonator_max_damping]
+  resonator_max_damping: 0.15    # ... to this (three, geometric); [0.001, 0.9]
 
 calm_window:                     # landing.touchdown_timing: calm_window; t* = argmin (v_deck/speed_scale)^2 + (tilt/tilt_scale)^2
   final_speed_mps: 0.135         # relative descent speed of the final approach (landing_height_m to the cut); m/s; (0, 1]

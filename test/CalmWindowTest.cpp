@@ -90,6 +90,10 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(deck_predictor.linear_block_s);
   SAME(deck_predictor.linear_blocks);
   SAME(deck_predictor.linear_ridge);
+  SAME(deck_predictor.resonators);
+  SAME(deck_predictor.resonator_frequency_step_radps);
+  SAME(deck_predictor.resonator_min_damping);
+  SAME(deck_predictor.resonator_max_damping);
   SAME(calm_window.final_speed_mps);
   SAME(calm_window.search_s);
   SAME(calm_window.search_step_s);
@@ -141,7 +145,9 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
   EXPECT_NE(refusal("deck_predictor:\n  harmonics: 0\n").find("landing.yaml:2: deck_predictor.harmonics"),
             std::string::npos);
   EXPECT_NE(refusal("deck_predictor:\n  tilt_model: ar\n")
-                .find("landing.yaml:2: deck_predictor.tilt_model: expected harmonic or linear, got 'ar'"),
+                .find("landing.yaml:2: deck_predictor.tilt_model: expected harmonic, linear or resonator, got 'ar'"),
+            std::string::npos);
+  EXPECT_NE(refusal("deck_predictor:\n  resonators: 9\n").find("landing.yaml:2: deck_predictor.resonators"),
             std::string::npos);
   EXPECT_NE(refusal("deck_predictor:\n  linear_blocks: 0\n").find("landing.yaml:2: deck_predictor.linear_blocks"),
             std::string::npos);

@@ -368,3 +368,116 @@ TEST(LinearModel, BadSettingsAreNamed) {
   EXPECT_EQ(deckland::toString(deckland::DeckModel::kLinear), "linear");
   EXPECT_EQ(deckland::toString(deckland::DeckModel::kHarmonic), "harmonic");
 }
+
+// --- the resonator model (deck_predictor.tilt_model: resonator) ---------------------------------
+
+namespace {
+DeckPredictorConfig resonatorConfig() {
+  DeckPredictorConfig c;
+  c.heave_model = deckland::DeckModel::kResonator;
+  c.tilt_model = deckland::DeckModel::kResonator;
+  return c;
+}
+}  // namespace
+
+TEST(ResonatorModel, PredictsABroadBandSeaBetterThanTheHarmonicModel) {
+  // The rough sea's roll (2 deg RMS) seen through one frame's 1.1 deg of noise, from 10 s of
+  // data on (the landings' short windows, warm_up_s 12): the filter's present state is the
+  // window's samples weighed under a model of the noise, where the harmonic fit extrapolates a
+  // few lines. Same data, same scoring, five seas.
+  const double rms = 0.035, noise = 0.019;
+  std::vector<double> res(4, 0.0), harm(4, 0.0), stds(4, 0.0);
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const std::vector<Sine> s = broadSea(seed, rms);
+    HarmonicPredictor pr(resonatorConfig(), 1.0, deckland::DeckModel::kResonator);
+    HarmonicPredictor ph(DeckPredictorConfig{}, 1.0, deckland::DeckModel::kHarmonic);
+    const Scores rr = feed(pr, s, seed, noise, 0.0, 60.0, -1, -1, 0.0, 12.0);
+    const Scores rh = feed(ph, s, seed, noise, 0.0, 60.0, -1, -1, 0.0, 12.0);
+    for (std::size_t j = 0; j < 4; ++j) {
+      res[j] += rr.sq[j] * rr.sq[j] / 5.0;
+      harm[j] += rh.sq[j] * rh.sq[j] / 5.0;
+      stds[j] += rr.stds[j] / 5.0;
+    }
+    EXPECT_TRUE(pr.resonatorModel().valid);
+    EXPECT_FALSE(pr.model().valid);  // the harmonic model is not fitted
+  }
+  for (std::size_t j = 0; j < 4; ++j) {
+    res[j] = std::sqrt(res[j]);
+    harm[j] = std::sqrt(harm[j]);
+    std::printf("horizon %zu: resonator %.2f (its 1-sigma %.2f), harmonic %.2f of the RMS\n", j,
+                res[j] / rms, stds[j] / rms, harm[j] / rms);
+  }
+  // Measured (the defaults): 0.26 / 0.37 / 0.49 / 0.50 of the RMS against 0.36 / 0.44 / 0.46 /
+  // 0.60. At 2 s these five synthetic seas favour the harmonic model a little; the simulator's
+  // landings do not (docs/results.md, session 17).
+  EXPECT_LT(res[0], 0.85 * harm[0]) << "0.5 s";
+  EXPECT_LT(res[1], 0.9 * harm[1]) << "1 s";
+  EXPECT_LT(res[2], 1.15 * harm[2]) << "2 s";
+  EXPECT_LT(res[3], 0.9 * harm[3]) << "3 s";
+  EXPECT_LT(res[1], 0.6 * rms) << "1 s, against predicting the mean";
+  // Its uncertainty is of the size of its errors (neither a tenth nor ten times).
+  for (std::size_t j = 0; j < 3; ++j) {
+    EXPECT_GT(stds[j], 0.5 * res[j]) << j;
+    EXPECT_LT(stds[j], 2.0 * res[j]) << j;
+  }
+}
+
+TEST(ResonatorModel, FindsTheFrequencyOfANarrowSeaAndItsNoise) {
+  // One clean line at 0.8 rad/s with 1 cm of white noise at 30 Hz: the filter's oscillator
+  // settles on it, the within-bin spread gives the noise, and the rate follows the truth.
+  const std::vector<Sine> s{{0.2, 0.8, 0.3}};
+  HarmonicPredictor p(resonatorConfig(), 1000.0, deckland::DeckModel::kResonator);
+  const Scores r = feed(p, s, 7, 0.01, 0.0, 60.0);
+  const deckland::ResonatorModel& m = p.resonatorModel();
+  ASSERT_TRUE(m.valid);
+  ASSERT_FALSE(m.omega_radps.empty());
+  double nearest = 1e9;
+  for (double w : m.omega_radps) nearest = std::min(nearest, std::abs(w - 0.8));
+  EXPECT_LT(nearest, 0.051);
+  EXPECT_NEAR(std::sqrt(m.noise_var), 0.01, 0.003);
+  EXPECT_NEAR(m.value(m.t_ref_s), 0.5 + sumOf(s, m.t_ref_s), 0.02);
+  const double rms = rmsOf(s);
+  EXPECT_LT(r.sq[0], 0.1 * rms) << "0.5 s";
+  EXPECT_LT(r.sq[2], 0.25 * rms) << "2 s";
+  EXPECT_TRUE(p.confident(2.0));
+  const double t = p.lastStamp() + 1.0;
+  const deckland::DeckPrediction d = p.predict(t);
+  ASSERT_TRUE(d.valid);
+  EXPECT_NEAR(d.rate, rateOf(s, t), 0.2 * rmsRateOf(s));
+  // Further ahead, less known: the 1-sigma grows with the horizon.
+  EXPECT_LT(p.predict(p.lastStamp() + 0.5).std, p.predict(p.lastStamp() + 3.0).std);
+}
+
+TEST(ResonatorModel, NeedsItsWindowAndRestartsAfterAGap) {
+  const std::vector<Sine> s = sea(5);
+  const DeckPredictorConfig c = resonatorConfig();
+  DeckPredictor p(c);
+  double t = 0.0;
+  for (; t < c.min_window_s - 1.0; t += 1.0 / 30.0) ASSERT_TRUE(p.addHeave(t, 0.5 + sumOf(s, t)));
+  EXPECT_FALSE(p.predict(DeckAxis::kHeave, t + 1.0).valid);
+  for (; t < 30.0; t += 1.0 / 30.0) ASSERT_TRUE(p.addHeave(t, 0.5 + sumOf(s, t)));
+  EXPECT_TRUE(p.predict(DeckAxis::kHeave, t + 1.0).valid);
+  EXPECT_FALSE(p.predict(DeckAxis::kHeave, t + c.max_horizon_s + 0.1).valid);
+  const double t2 = t + c.max_gap_s + 1.0;
+  ASSERT_TRUE(p.addHeave(t2, 0.5 + sumOf(s, t2)));
+  EXPECT_FALSE(p.predict(DeckAxis::kHeave, t2 + 0.5).valid);
+}
+
+TEST(ResonatorModel, BadSettingsAreNamed) {
+  DeckPredictorConfig c;
+  c.resonators = 0;
+  EXPECT_EQ(refusedField(c), "deck_predictor.resonators");
+  c = {};
+  c.resonators = 5;
+  EXPECT_EQ(refusedField(c), "deck_predictor.resonators");
+  c = {};
+  c.resonator_frequency_step_radps = 0.0;
+  EXPECT_EQ(refusedField(c), "deck_predictor.resonator_frequency_step_radps");
+  c = {};
+  c.resonator_min_damping = 2.0 * c.resonator_max_damping;
+  EXPECT_EQ(refusedField(c), "deck_predictor.resonator_min_damping");
+  c = {};
+  c.resonator_max_damping = 1.0;
+  EXPECT_EQ(refusedField(c), "deck_predictor.resonator_max_damping");
+  EXPECT_EQ(deckland::toString(deckland::DeckModel::kResonator), "resonator");
+}

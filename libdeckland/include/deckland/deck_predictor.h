@@ -23,6 +23,22 @@
 /// which the simulator's landings seldom give: measured worse in the calm window, not the default
 /// (docs/results.md, session 14). Beyond its fitted steps nothing is predicted (`valid` false).
 ///
+/// The third model (`heave_model` / `tilt_model: resonator`, ResonatorModel): the signal as a
+/// mean plus the sum of `resonators` damped oscillators driven by white noise, seen through white
+/// measurement noise, and tracked by a Kalman filter over the bins:
+///
+///     y_k'' + 2 zeta_k w_k y_k' + w_k^2 y_k = noise,   y = c + sum_k y_k + measurement noise
+///
+/// Each refit chooses (w_k, zeta_k) by the filter's likelihood over the window (a grid of
+/// resonator_frequency_step_radps in [min_frequency_radps, max_frequency_radps] and three
+/// dampings from resonator_min_damping to resonator_max_damping, a resonator added at a time and
+/// kept by the Bayesian information criterion), the oscillators' variances from the signal's
+/// variance less the measurement noise's (the spread of the samples within a bin). Between refits
+/// every bin updates the filter. A prediction propagates the filtered state (each oscillator's free
+/// decay) and its covariance. What it gains over the harmonic model: the present state is filtered
+/// from all the window's samples under a model of the noise, and the amplitude and phase follow
+/// the sea's beating (docs/results.md, session 17).
+///
 /// Uncertainty: every refit records the model's predictions at the horizons 0.5, 1.0, ...,
 /// max_horizon_s; when the samples at those times arrive the errors are scored into an
 /// exponentially weighted mean square per horizon (error_tau_s). The 1-sigma of a prediction at
@@ -65,6 +81,7 @@ std::string toString(DeckAxis axis);
 enum class DeckModel {
   kHarmonic,  ///< mean + a few harmonics fitted over the window, extrapolated (the file comment)
   kLinear,    ///< direct linear prediction from the means of the last few blocks of samples
+  kResonator, ///< damped oscillators driven by noise, tracked by a Kalman filter (the file comment)
 };
 std::string toString(DeckModel model);
 
@@ -91,6 +108,10 @@ struct DeckPredictorConfig {
   double linear_block_s = 0.5;  ///< linear: the regressors are means of blocks this long, s, [sample_period_s, 5]
   int linear_blocks = 8;        ///< linear: this many blocks back from the newest bin, [1, 64]
   double linear_ridge = 1e-3;   ///< linear: ridge weight, relative to the regressors' mean square, [0, 1]
+  int resonators = 2;  ///< resonator: oscillators at most, [1, 4]
+  double resonator_frequency_step_radps = 0.05;  ///< resonator: frequency grid step, rad/s, (0, 0.5]
+  double resonator_min_damping = 0.03;  ///< resonator: lowest damping ratio searched, (0, max]
+  double resonator_max_damping = 0.15;  ///< resonator: highest damping ratio searched, [min, 0.9]
   /// Throws InputError naming the first field out of its range.
   void validate() const;
 };
@@ -136,7 +157,27 @@ struct LinearModel {
   double rate(double t_s) const;
 };
 
-/// The predictor of one scalar signal (DeckPredictor holds three). Harmonic or linear model.
+/// The resonator model of one signal: the Kalman filter's state at t_ref_s, [y_1, y_1', ...,
+/// y_K, y_K', c], and its covariance; predictions are the oscillators' free decay from it.
+struct ResonatorModel {
+  bool valid = false;
+  double t_ref_s = 0.0;                    ///< the newest bin filtered, s
+  std::vector<double> omega_radps;         ///< undamped natural frequencies w_k, rad/s
+  std::vector<double> damping;             ///< damping ratios zeta_k
+  std::vector<double> variance;            ///< each oscillator's stationary variance of y_k
+  std::vector<double> state;               ///< 2K + 1
+  std::vector<double> covariance;          ///< (2K + 1)^2, row-major
+  double noise_var = 0.0;    ///< one sample's measurement noise variance (within-bin spread)
+  double residual_rms = 0.0; ///< RMS of the filter's innovations over the window
+  double signal_rms = 0.0;   ///< RMS of the samples about their mean
+  double log_likelihood = 0.0;  ///< of the window's bins under the chosen parameters
+  double value(double t_s) const;
+  double rate(double t_s) const;
+  /// 1-sigma of value(t_s): the state's covariance propagated, plus the noise driven since.
+  double stddev(double t_s) const;
+};
+
+/// The predictor of one scalar signal (DeckPredictor holds three). Harmonic, linear or resonator.
 class HarmonicPredictor {
  public:
   HarmonicPredictor(const DeckPredictorConfig& config, double max_abs_value,
@@ -154,6 +195,8 @@ class HarmonicPredictor {
   const HarmonicModel& model() const { return model_; }
   /// The linear model (kLinear; invalid otherwise).
   const LinearModel& linearModel() const { return linear_; }
+  /// The resonator model (kResonator; invalid otherwise).
+  const ResonatorModel& resonatorModel() const { return resonator_; }
   DeckModel kind() const { return kind_; }
   /// Newest sample time, s (-inf before any).
   double lastStamp() const { return last_stamp_s_; }
@@ -164,6 +207,7 @@ class HarmonicPredictor {
     double t_s;
     double sum;
     int n;
+    double sum_sq = 0.0;  ///< for the within-bin spread (the resonator's measurement noise)
     double value() const { return sum / n; }
   };
   struct Pending {
@@ -176,10 +220,14 @@ class HarmonicPredictor {
   void refitLinear();
   /// The linear trajectory from the newest bin with the fitted coefficients.
   void updateLinear();
-  bool modelValid() const { return kind_ == DeckModel::kLinear ? linear_.valid : model_.valid; }
-  double modelValue(double t_s) const {
-    return kind_ == DeckModel::kLinear ? linear_.value(t_s) : model_.value(t_s);
-  }
+  void refitResonator();
+  /// The newest bin into the resonator's filter (between refits).
+  void updateResonator(const Bin& bin);
+  bool modelValid() const;
+  double modelValue(double t_s) const;
+  double modelRate(double t_s) const;
+  double signalRms() const;
+  double residualRms() const;
   void pushPending();
   void score(double t_s, double value);
   std::size_t horizonIndex(double horizon_s) const;
@@ -195,6 +243,8 @@ class HarmonicPredictor {
   double last_fit_s_;
   HarmonicModel model_;
   LinearModel linear_;
+  ResonatorModel resonator_;
+  int refits_since_search_ = 0;  ///< resonator: refits since the last full search of the grid
   /// kLinear: per trajectory step k, [c_k, g_k0, ..., g_k(blocks-1)] (empty: not fitted).
   std::vector<std::vector<double>> linear_coef_;
   std::deque<Pending> pending_;

@@ -412,18 +412,24 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "max_abs_tilt_rad", d.max_abs_tilt_rad, "radians");
     for (auto [key, model] : {std::pair<const char*, DeckModel*>{"heave_model", &d.heave_model},
                               std::pair<const char*, DeckModel*>{"tilt_model", &d.tilt_model}}) {
-      const std::string m = r.string(key, toString(*model), "harmonic or linear");
+      const std::string m = r.string(key, toString(*model), "harmonic, linear or resonator");
       if (m == "harmonic") {
         *model = DeckModel::kHarmonic;
       } else if (m == "linear") {
         *model = DeckModel::kLinear;
+      } else if (m == "resonator") {
+        *model = DeckModel::kResonator;
       } else {
-        r.fail(key, "expected harmonic or linear, got '" + m + "'");
+        r.fail(key, "expected harmonic, linear or resonator, got '" + m + "'");
       }
     }
     num(r, "linear_block_s", d.linear_block_s, "seconds");
     integer(r, "linear_blocks", d.linear_blocks, "a count");
     num(r, "linear_ridge", d.linear_ridge, "a weight");
+    integer(r, "resonators", d.resonators, "a count");
+    num(r, "resonator_frequency_step_radps", d.resonator_frequency_step_radps, "rad/s");
+    num(r, "resonator_min_damping", d.resonator_min_damping, "a damping ratio");
+    num(r, "resonator_max_damping", d.resonator_max_damping, "a damping ratio");
     r.finish();
     validateAt(d, r);
   }

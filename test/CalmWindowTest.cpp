@@ -818,3 +818,26 @@ TEST(CalmWindowParams, FastFinalSpeedBelowTheFinalSpeedIsRefused) {
   c.calm_window.fast_final_speed_mps = 0.0;  // off
   EXPECT_NO_THROW(c.calm_window.validate());
 }
+
+// deck_predictor.tilt_model: resonator in the loop: on the broad-band sea the filter's tilt
+// predictions drive the calm window: every seed plans a final approach and lands safely, no
+// faster than allowed (the figures that compare the models are the simulator's campaigns).
+TEST(CalmWindowClosedLoop, ResonatorTiltModelLandsOnTheBroadSea) {
+  const LandingConfig harmonic = config(TouchdownTiming::kCalmWindow);
+  LandingConfig resonator = harmonic;
+  resonator.deck_predictor.tilt_model = deckland::DeckModel::kResonator;
+  double tilt_r = 0, tilt_h = 0;
+  const int kSeeds = 6;
+  for (unsigned seed = 1; seed <= kSeeds; ++seed) {
+    const auto [a, b] = flyBoth(broadSea(), seed, resonator, harmonic);
+    ASSERT_TRUE(a.landed) << seed;
+    ASSERT_TRUE(b.landed) << seed;
+    EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
+    EXPECT_LT(std::abs(a.touchdown_rel_vz_mps), resonator.landing.max_touchdown_speed_mps) << seed;
+    EXPECT_GE(countLog(a, "calm window: final approach for a touchdown"), 1) << seed;
+    tilt_r += tiltAt(a) / kSeeds;
+    tilt_h += tiltAt(b) / kSeeds;
+  }
+  closedLoopLog("mean tilt: resonator %.2f deg, harmonic %.2f deg\n", tilt_r * 180 / M_PI,
+                tilt_h * 180 / M_PI);
+}

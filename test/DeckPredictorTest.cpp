@@ -14,7 +14,7 @@
 using deckland::DeckAxis;
 using deckland::DeckPredictor;
 using deckland::DeckPredictorConfig;
-using deckland::HarmonicPredictor;
+using deckland::DeckChannel;
 
 namespace {
 
@@ -58,7 +58,7 @@ struct Scores {
   std::vector<double> horizons{0.5, 1.0, 2.0, 3.0};
   std::vector<double> sq, n, stds;
 };
-Scores feed(HarmonicPredictor& p, const std::vector<Sine>& s, unsigned seed, double noise_m,
+Scores feed(DeckChannel& p, const std::vector<Sine>& s, unsigned seed, double noise_m,
          double drop_prob, double t1, double gap0 = -1, double gap1 = -1, double offset = 0.5,
          double warm_up_s = 25.0) {
   std::mt19937 rng(seed + 1000);
@@ -139,7 +139,7 @@ TEST(DeckPredictorConfig, DefaultsValidateAndBadFieldsAreNamed) {
 TEST_P(SumOfSines, PredictsWithinBoundsAtEachHorizon) {
   const unsigned seed = GetParam();
   const std::vector<Sine> s = sea(seed);
-  HarmonicPredictor p(DeckPredictorConfig{}, 1000.0);
+  DeckChannel p(DeckPredictorConfig{}, 1000.0);
   const Scores r = feed(p, s, seed, 0.01, 0.0, 90.0);
   const double rms = rmsOf(s);
   // Three clean components, 1 cm of noise: a few percent of the motion at 3 s.
@@ -160,7 +160,7 @@ TEST_P(SumOfSines, PredictsWithinBoundsAtEachHorizon) {
 TEST_P(SumOfSines, GapsAndDropoutsStillPredict) {
   const unsigned seed = GetParam();
   const std::vector<Sine> s = sea(seed);
-  HarmonicPredictor p(DeckPredictorConfig{}, 1000.0);
+  DeckChannel p(DeckPredictorConfig{}, 1000.0);
   // 30 % of the samples lost, and a 2.5 s blackout (shorter than max_gap_s) at 40-42.5 s.
   const Scores r = feed(p, s, seed, 0.02, 0.3, 90.0, 40.0, 42.5);
   const double rms = rmsOf(s);
@@ -171,7 +171,7 @@ TEST_P(SumOfSines, GapsAndDropoutsStillPredict) {
 TEST_P(SumOfSines, RateIsTheDerivative) {
   const unsigned seed = GetParam();
   const std::vector<Sine> s = sea(seed);
-  HarmonicPredictor p(DeckPredictorConfig{}, 1000.0);
+  DeckChannel p(DeckPredictorConfig{}, 1000.0);
   feed(p, s, seed, 0.01, 0.0, 60.0);
   const double t = p.lastStamp() + 1.0;
   const deckland::DeckPrediction d = p.predict(t);
@@ -183,7 +183,7 @@ TEST_P(SumOfSines, UncertaintyFollowsTheErrors) {
   const unsigned seed = GetParam();
   const std::vector<Sine> s = sea(seed);
   // Strong noise: the reported 1-sigma must be of the order of the actual error, not zero.
-  HarmonicPredictor p(DeckPredictorConfig{}, 1000.0);
+  DeckChannel p(DeckPredictorConfig{}, 1000.0);
   const Scores r = feed(p, s, seed, 0.08, 0.0, 120.0, -1, -1, 0.5, 40.0);
   for (std::size_t j = 0; j < r.horizons.size(); ++j) {
     EXPECT_GT(r.stds[j], 0.3 * r.sq[j]) << r.horizons[j];
@@ -196,7 +196,7 @@ INSTANTIATE_TEST_SUITE_P(Seeds, SumOfSines, ::testing::Values(1u, 2u, 3u, 4u, 5u
 TEST(DeckPredictor, WhiteNoiseIsNeverConfident) {
   std::mt19937 rng(7);
   std::normal_distribution<double> noise(0.0, 0.1);
-  HarmonicPredictor p(DeckPredictorConfig{}, 1000.0);
+  DeckChannel p(DeckPredictorConfig{}, 1000.0);
   for (int i = 0; i < 30 * 120; ++i) ASSERT_TRUE(p.add(i / 30.0, noise(rng)));
   // Either no harmonic passes the information criterion, or what was fitted does not predict.
   EXPECT_FALSE(p.confident(0.5));
@@ -285,8 +285,8 @@ TEST(LinearModel, PredictsABroadBandSeaBetterThanTheHarmonicModel) {
   std::vector<double> lin(4, 0.0), harm(4, 0.0);
   for (unsigned seed = 1; seed <= 5; ++seed) {
     const std::vector<Sine> s = broadSea(seed, rms);
-    HarmonicPredictor pl(linearConfig(), 1.0, deckland::DeckModel::kLinear);
-    HarmonicPredictor ph(DeckPredictorConfig{}, 1.0, deckland::DeckModel::kHarmonic);
+    DeckChannel pl(linearConfig(), 1.0, deckland::DeckModel::kLinear);
+    DeckChannel ph(DeckPredictorConfig{}, 1.0, deckland::DeckModel::kHarmonic);
     const Scores rl = feed(pl, s, seed, noise, 0.0, 120.0, -1, -1, 0.0, 30.0);
     const Scores rh = feed(ph, s, seed, noise, 0.0, 120.0, -1, -1, 0.0, 30.0);
     for (std::size_t j = 0; j < 4; ++j) {
@@ -314,7 +314,7 @@ TEST(LinearModel, PredictsAFewCleanComponentsAndTheirRate) {
   const std::vector<Sine> s = sea(3);
   DeckPredictorConfig c = linearConfig();
   c.linear_blocks = 16;
-  HarmonicPredictor p(c, 1000.0, deckland::DeckModel::kLinear);
+  DeckChannel p(c, 1000.0, deckland::DeckModel::kLinear);
   const Scores r = feed(p, s, 3, 0.01, 0.0, 90.0);
   const double rms = rmsOf(s);
   EXPECT_LT(r.sq[0], 0.08 * rms) << "0.5 s";
@@ -332,7 +332,7 @@ TEST(LinearModel, PredictsAFewCleanComponentsAndTheirRate) {
 TEST(LinearModel, NeedsItsDataAndStopsWhenTheNewestBlockIsEmpty) {
   const std::vector<Sine> s = sea(4);
   const DeckPredictorConfig c = linearConfig();
-  HarmonicPredictor p(c, 1000.0, deckland::DeckModel::kLinear);
+  DeckChannel p(c, 1000.0, deckland::DeckModel::kLinear);
   double t = 0.0;
   // min_window_s of pairs at each horizon, after the 4 s of regressors: a 2 s horizon needs
   // 10 + 4 + 2 s of data.
@@ -389,8 +389,8 @@ TEST(ResonatorModel, PredictsABroadBandSeaBetterThanTheHarmonicModel) {
   std::vector<double> res(4, 0.0), harm(4, 0.0), stds(4, 0.0);
   for (unsigned seed = 1; seed <= 5; ++seed) {
     const std::vector<Sine> s = broadSea(seed, rms);
-    HarmonicPredictor pr(resonatorConfig(), 1.0, deckland::DeckModel::kResonator);
-    HarmonicPredictor ph(DeckPredictorConfig{}, 1.0, deckland::DeckModel::kHarmonic);
+    DeckChannel pr(resonatorConfig(), 1.0, deckland::DeckModel::kResonator);
+    DeckChannel ph(DeckPredictorConfig{}, 1.0, deckland::DeckModel::kHarmonic);
     const Scores rr = feed(pr, s, seed, noise, 0.0, 60.0, -1, -1, 0.0, 12.0);
     const Scores rh = feed(ph, s, seed, noise, 0.0, 60.0, -1, -1, 0.0, 12.0);
     for (std::size_t j = 0; j < 4; ++j) {
@@ -426,7 +426,7 @@ TEST(ResonatorModel, FindsTheFrequencyOfANarrowSeaAndItsNoise) {
   // One clean line at 0.8 rad/s with 1 cm of white noise at 30 Hz: the filter's oscillator
   // settles on it, the within-bin spread gives the noise, and the rate follows the truth.
   const std::vector<Sine> s{{0.2, 0.8, 0.3}};
-  HarmonicPredictor p(resonatorConfig(), 1000.0, deckland::DeckModel::kResonator);
+  DeckChannel p(resonatorConfig(), 1000.0, deckland::DeckModel::kResonator);
   const Scores r = feed(p, s, 7, 0.01, 0.0, 60.0);
   const deckland::ResonatorModel& m = p.resonatorModel();
   ASSERT_TRUE(m.valid);

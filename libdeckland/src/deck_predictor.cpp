@@ -126,7 +126,7 @@ double LinearModel::rate(double t_s) const {
 
 // --- one channel ---------------------------------------------------------------------------------
 
-HarmonicPredictor::HarmonicPredictor(const DeckPredictorConfig& config, double max_abs_value,
+DeckChannel::DeckChannel(const DeckPredictorConfig& config, double max_abs_value,
                                      DeckModel kind)
     : config_(config), max_abs_value_(max_abs_value), kind_(kind) {
   for (double h = kHorizonStep_s; h <= config_.max_horizon_s + 1e-9; h += kHorizonStep_s) {
@@ -135,7 +135,7 @@ HarmonicPredictor::HarmonicPredictor(const DeckPredictorConfig& config, double m
   reset();
 }
 
-void HarmonicPredictor::reset() {
+void DeckChannel::reset() {
   bins_.clear();
   open_ = false;
   current_ = Bin{0.0, 0.0, 0};
@@ -151,7 +151,7 @@ void HarmonicPredictor::reset() {
   scored_n_.assign(horizons_s_.size(), 0);
 }
 
-bool HarmonicPredictor::add(double stamp_s, double value) {
+bool DeckChannel::add(double stamp_s, double value) {
   if (!std::isfinite(stamp_s) || !std::isfinite(value) || std::abs(value) > max_abs_value_) {
     return false;
   }
@@ -172,7 +172,7 @@ bool HarmonicPredictor::add(double stamp_s, double value) {
   return true;
 }
 
-void HarmonicPredictor::closeBin() {
+void DeckChannel::closeBin() {
   const Bin bin = current_;
   open_ = false;
   bins_.push_back(bin);
@@ -197,7 +197,7 @@ void HarmonicPredictor::closeBin() {
   }
 }
 
-void HarmonicPredictor::score(double t_s, double value) {
+void DeckChannel::score(double t_s, double value) {
   const double half = 0.5 * config_.sample_period_s + 1e-9;
   const double alpha_floor = std::min(1.0, config_.refit_period_s / config_.error_tau_s);
   for (auto it = pending_.begin(); it != pending_.end();) {
@@ -234,7 +234,7 @@ void harmonicColumns(double omega, double dt, const std::vector<int>& m, double*
 }
 }  // namespace
 
-void HarmonicPredictor::refit() {
+void DeckChannel::refit() {
   const std::size_t n = bins_.size();
   const double dt = config_.sample_period_s;
   const double t_ref = bins_.back().t_s;
@@ -404,7 +404,7 @@ void HarmonicPredictor::refit() {
   pushPending();
 }
 
-void HarmonicPredictor::pushPending() {
+void DeckChannel::pushPending() {
   const double t_ref = bins_.back().t_s;
   for (std::size_t j = 0; j < horizons_s_.size(); ++j) {
     const double target = t_ref + horizons_s_[j];
@@ -439,7 +439,7 @@ int binsPerBlock(const DeckPredictorConfig& c) {
 }
 }  // namespace
 
-void HarmonicPredictor::refitLinear() {
+void DeckChannel::refitLinear() {
   // The bins on a regular grid (gaps are points without a sample).
   const double dt = config_.sample_period_s;
   const double t0 = bins_.front().t_s, t_ref = bins_.back().t_s;
@@ -535,7 +535,7 @@ void HarmonicPredictor::refitLinear() {
   }
 }
 
-void HarmonicPredictor::updateLinear() {
+void DeckChannel::updateLinear() {
   if (linear_coef_.empty() || bins_.empty()) return;
   const int nb = config_.linear_blocks, per = binsPerBlock(config_);
   const double dt = config_.sample_period_s;
@@ -566,12 +566,12 @@ void HarmonicPredictor::updateLinear() {
   linear_.valid = true;
 }
 
-std::size_t HarmonicPredictor::horizonIndex(double horizon_s) const {
+std::size_t DeckChannel::horizonIndex(double horizon_s) const {
   const double k = std::ceil(std::max(horizon_s, kHorizonStep_s) / kHorizonStep_s - 1e-9) - 1.0;
   return std::min(static_cast<std::size_t>(std::max(k, 0.0)), horizons_s_.size() - 1);
 }
 
-double HarmonicPredictor::scoredRms(double horizon_s) const {
+double DeckChannel::scoredRms(double horizon_s) const {
   if (!std::isfinite(horizon_s)) return kNaN;
   const double h = std::clamp(horizon_s, kHorizonStep_s, horizons_s_.back());
   const std::size_t hi = horizonIndex(h);
@@ -582,12 +582,12 @@ double HarmonicPredictor::scoredRms(double horizon_s) const {
   return std::sqrt((1.0 - u) * scored_ms_[lo] + u * scored_ms_[hi]);
 }
 
-int HarmonicPredictor::checks(double horizon_s) const {
+int DeckChannel::checks(double horizon_s) const {
   if (!std::isfinite(horizon_s)) return 0;
   return scored_n_[horizonIndex(std::min(horizon_s, horizons_s_.back()))];
 }
 
-bool HarmonicPredictor::modelValid() const {
+bool DeckChannel::modelValid() const {
   switch (kind_) {
     case DeckModel::kLinear:
       return linear_.valid;
@@ -599,7 +599,7 @@ bool HarmonicPredictor::modelValid() const {
   return model_.valid;
 }
 
-double HarmonicPredictor::modelValue(double t_s) const {
+double DeckChannel::modelValue(double t_s) const {
   switch (kind_) {
     case DeckModel::kLinear:
       return linear_.value(t_s);
@@ -611,7 +611,7 @@ double HarmonicPredictor::modelValue(double t_s) const {
   return model_.value(t_s);
 }
 
-double HarmonicPredictor::modelRate(double t_s) const {
+double DeckChannel::modelRate(double t_s) const {
   switch (kind_) {
     case DeckModel::kLinear:
       return linear_.rate(t_s);
@@ -623,7 +623,7 @@ double HarmonicPredictor::modelRate(double t_s) const {
   return model_.rate(t_s);
 }
 
-double HarmonicPredictor::signalRms() const {
+double DeckChannel::signalRms() const {
   switch (kind_) {
     case DeckModel::kLinear:
       return linear_.signal_rms;
@@ -635,7 +635,7 @@ double HarmonicPredictor::signalRms() const {
   return model_.signal_rms;
 }
 
-double HarmonicPredictor::residualRms() const {
+double DeckChannel::residualRms() const {
   switch (kind_) {
     case DeckModel::kLinear:
       return linear_.residual_rms;
@@ -647,14 +647,14 @@ double HarmonicPredictor::residualRms() const {
   return model_.residual_rms;
 }
 
-bool HarmonicPredictor::confident(double horizon_s) const {
+bool DeckChannel::confident(double horizon_s) const {
   if (!modelValid() || !std::isfinite(horizon_s) || horizon_s > config_.max_horizon_s) return false;
   if (checks(horizon_s) < config_.min_checks) return false;
   const double rms = scoredRms(horizon_s);
   return std::isfinite(rms) && rms <= config_.max_error_ratio * signalRms();
 }
 
-DeckPrediction HarmonicPredictor::predict(double t_s) const {
+DeckPrediction DeckChannel::predict(double t_s) const {
   DeckPrediction p;
   p.t_s = t_s;
   p.horizon_s = t_s - last_stamp_s_;
@@ -825,7 +825,7 @@ double ResonatorModel::stddev(double t_s) const {
   return std::sqrt(std::max(v, 0.0));
 }
 
-void HarmonicPredictor::refitResonator() {
+void DeckChannel::refitResonator() {
   const double dt = config_.sample_period_s;
   std::vector<BinSample> bins;
   bins.reserve(bins_.size());
@@ -957,7 +957,7 @@ void HarmonicPredictor::refitResonator() {
   pushPending();
 }
 
-void HarmonicPredictor::updateResonator(const Bin& bin) {
+void DeckChannel::updateResonator(const Bin& bin) {
   ResonatorModel& m = resonator_;
   if (!m.valid) return;
   const Eigen::Index n = static_cast<Eigen::Index>(m.state.size());
@@ -1001,9 +1001,9 @@ const DeckPredictorConfig& validated(const DeckPredictorConfig& c) {
 
 DeckPredictor::DeckPredictor(const DeckPredictorConfig& config)
     : config_(validated(config)),
-      channels_{HarmonicPredictor(config_, config_.max_abs_heave_m, config_.heave_model),
-                HarmonicPredictor(config_, config_.max_abs_tilt_rad, config_.tilt_model),
-                HarmonicPredictor(config_, config_.max_abs_tilt_rad, config_.tilt_model)} {}
+      channels_{DeckChannel(config_, config_.max_abs_heave_m, config_.heave_model),
+                DeckChannel(config_, config_.max_abs_tilt_rad, config_.tilt_model),
+                DeckChannel(config_, config_.max_abs_tilt_rad, config_.tilt_model)} {}
 
 bool DeckPredictor::addHeave(double stamp_s, double deck_z_w_m) {
   return channels_[0].add(stamp_s, deck_z_w_m);
@@ -1028,7 +1028,7 @@ bool DeckPredictor::confident(DeckAxis axis, double horizon_s) const {
 }
 
 void DeckPredictor::reset() {
-  for (HarmonicPredictor& c : channels_) c.reset();
+  for (DeckChannel& c : channels_) c.reset();
 }
 
 }  // namespace deckland

@@ -178,9 +178,11 @@ struct ResonatorModel {
 };
 
 /// The predictor of one scalar signal (DeckPredictor holds three). Harmonic, linear or resonator.
-class HarmonicPredictor {
+/// (Named HarmonicPredictor before session 17, when the harmonics were its only model; that name
+/// is kept as a deprecated alias below.)
+class DeckChannel {
  public:
-  HarmonicPredictor(const DeckPredictorConfig& config, double max_abs_value,
+  DeckChannel(const DeckPredictorConfig& config, double max_abs_value,
                     DeckModel kind = DeckModel::kHarmonic);
   /// A sample at stamp_s; false (and nothing changes) when not finite, out of range, or older
   /// than the newest sample.
@@ -252,6 +254,9 @@ class HarmonicPredictor {
   std::vector<int> scored_n_;
 };
 
+/// The name of DeckChannel before it held other models than the harmonics.
+using HarmonicPredictor [[deprecated("use deckland::DeckChannel")]] = DeckChannel;
+
 /// Heave, roll and pitch of the deck (see the file comment).
 class DeckPredictor {
  public:
@@ -265,7 +270,7 @@ class DeckPredictor {
   DeckPrediction predict(DeckAxis axis, double t_s) const;
   /// The axis' model predicts horizon_s ahead within its error budget (file comment).
   bool confident(DeckAxis axis, double horizon_s) const;
-  const HarmonicPredictor& channel(DeckAxis axis) const {
+  const DeckChannel& channel(DeckAxis axis) const {
     return channels_[static_cast<std::size_t>(axis)];
   }
   const DeckPredictorConfig& config() const { return config_; }
@@ -273,7 +278,7 @@ class DeckPredictor {
 
  private:
   DeckPredictorConfig config_;
-  std::array<HarmonicPredictor, kDeckAxisCount> channels_;
+  std::array<DeckChannel, kDeckAxisCount> channels_;
 };
 
 }  // namespace deckland

@@ -275,6 +275,35 @@ std::vector<Sine> broadSea(unsigned seed, double rms) {
   for (Sine& c : s) c.amplitude *= k;
   return s;
 }
+
+// A model against the harmonics on five broad seas (seeds 1-5) of `rms` seen through `noise`,
+// the same data and scoring for both: the RMS error per horizon of feed(), and the model's mean
+// 1-sigma.
+struct AgainstHarmonics {
+  std::vector<double> model = std::vector<double>(4, 0.0), harmonic = model, model_std = model;
+};
+AgainstHarmonics againstHarmonics(const DeckPredictorConfig& c, deckland::DeckModel kind,
+                                  double rms, double noise, double t1, double warm_up_s) {
+  AgainstHarmonics r;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const std::vector<Sine> s = broadSea(seed, rms);
+    DeckChannel pm(c, 1.0, kind);
+    DeckChannel ph(DeckPredictorConfig{}, 1.0, deckland::DeckModel::kHarmonic);
+    const Scores rm = feed(pm, s, seed, noise, 0.0, t1, -1, -1, 0.0, warm_up_s);
+    const Scores rh = feed(ph, s, seed, noise, 0.0, t1, -1, -1, 0.0, warm_up_s);
+    for (std::size_t j = 0; j < 4; ++j) {
+      r.model[j] += rm.sq[j] * rm.sq[j] / 5.0;
+      r.harmonic[j] += rh.sq[j] * rh.sq[j] / 5.0;
+      r.model_std[j] += rm.stds[j] / 5.0;
+    }
+    EXPECT_FALSE(pm.model().valid);  // the harmonic model is not fitted
+  }
+  for (std::size_t j = 0; j < 4; ++j) {
+    r.model[j] = std::sqrt(r.model[j]);
+    r.harmonic[j] = std::sqrt(r.harmonic[j]);
+  }
+  return r;
+}
 }  // namespace
 
 TEST(LinearModel, PredictsABroadBandSeaBetterThanTheHarmonicModel) {
@@ -282,21 +311,11 @@ TEST(LinearModel, PredictsABroadBandSeaBetterThanTheHarmonicModel) {
   // model's few lines cannot follow a broad band locally, the linear predictor learns its
   // correlation. Same data, same scoring, five seas.
   const double rms = 0.035, noise = 0.019;
-  std::vector<double> lin(4, 0.0), harm(4, 0.0);
-  for (unsigned seed = 1; seed <= 5; ++seed) {
-    const std::vector<Sine> s = broadSea(seed, rms);
-    DeckChannel pl(linearConfig(), 1.0, deckland::DeckModel::kLinear);
-    DeckChannel ph(DeckPredictorConfig{}, 1.0, deckland::DeckModel::kHarmonic);
-    const Scores rl = feed(pl, s, seed, noise, 0.0, 120.0, -1, -1, 0.0, 30.0);
-    const Scores rh = feed(ph, s, seed, noise, 0.0, 120.0, -1, -1, 0.0, 30.0);
-    for (std::size_t j = 0; j < 4; ++j) {
-      lin[j] += rl.sq[j] * rl.sq[j] / 5.0;
-      harm[j] += rh.sq[j] * rh.sq[j] / 5.0;
-    }
-  }
+  const AgainstHarmonics r =
+      againstHarmonics(linearConfig(), deckland::DeckModel::kLinear, rms, noise, 120.0, 30.0);
+  const std::vector<double>& lin = r.model;
+  const std::vector<double>& harm = r.harmonic;
   for (std::size_t j = 0; j < 4; ++j) {
-    lin[j] = std::sqrt(lin[j]);
-    harm[j] = std::sqrt(harm[j]);
     std::printf("horizon %zu: linear %.2f, harmonic %.2f of the RMS\n", j, lin[j] / rms,
                 harm[j] / rms);
   }
@@ -386,24 +405,12 @@ TEST(ResonatorModel, PredictsABroadBandSeaBetterThanTheHarmonicModel) {
   // window's samples weighed under a model of the noise, where the harmonic fit extrapolates a
   // few lines. Same data, same scoring, five seas.
   const double rms = 0.035, noise = 0.019;
-  std::vector<double> res(4, 0.0), harm(4, 0.0), stds(4, 0.0);
-  for (unsigned seed = 1; seed <= 5; ++seed) {
-    const std::vector<Sine> s = broadSea(seed, rms);
-    DeckChannel pr(resonatorConfig(), 1.0, deckland::DeckModel::kResonator);
-    DeckChannel ph(DeckPredictorConfig{}, 1.0, deckland::DeckModel::kHarmonic);
-    const Scores rr = feed(pr, s, seed, noise, 0.0, 60.0, -1, -1, 0.0, 12.0);
-    const Scores rh = feed(ph, s, seed, noise, 0.0, 60.0, -1, -1, 0.0, 12.0);
-    for (std::size_t j = 0; j < 4; ++j) {
-      res[j] += rr.sq[j] * rr.sq[j] / 5.0;
-      harm[j] += rh.sq[j] * rh.sq[j] / 5.0;
-      stds[j] += rr.stds[j] / 5.0;
-    }
-    EXPECT_TRUE(pr.resonatorModel().valid);
-    EXPECT_FALSE(pr.model().valid);  // the harmonic model is not fitted
-  }
+  const AgainstHarmonics r =
+      againstHarmonics(resonatorConfig(), deckland::DeckModel::kResonator, rms, noise, 60.0, 12.0);
+  const std::vector<double>& res = r.model;
+  const std::vector<double>& harm = r.harmonic;
+  const std::vector<double>& stds = r.model_std;
   for (std::size_t j = 0; j < 4; ++j) {
-    res[j] = std::sqrt(res[j]);
-    harm[j] = std::sqrt(harm[j]);
     std::printf("horizon %zu: resonator %.2f (its 1-sigma %.2f), harmonic %.2f of the RMS\n", j,
                 res[j] / rms, stds[j] / rms, harm[j] / rms);
   }

@@ -740,8 +740,36 @@ struct BinSample {
   int n;
 };
 
-// The Kalman filter over the bins, from the stationary prior about `mean`. The measurement is
-// the sum of the oscillators and the mean; a bin of n samples has noise variance noise_var / n.
+// One step of the filter: (x, P) propagated over `steps` transitions, then updated with a bin of
+// n samples. The measurement is the sum of the oscillators and the mean, C = [1 0 1 0 ... 1], its
+// noise variance noise_var / n. Returns the innovation and its variance (no update when S <= 0).
+struct Innovation {
+  double e = 0.0, S = 0.0;
+};
+Innovation filterBin(const ResMat& F, const ResMat& Q, long steps, double value, int n,
+                     double noise_var, ResVec* x, ResMat* P) {
+  const Eigen::Index dim = x->size();
+  for (; steps > 0; --steps) {
+    *x = F * *x;
+    *P = F * *P * F.transpose() + Q;
+  }
+  // P C is the sum of P's columns 0, 2, ..., dim - 1.
+  ResVec PC = P->col(dim - 1);
+  double cx = (*x)[dim - 1];
+  for (Eigen::Index i = 0; i + 1 < dim; i += 2) {
+    PC += P->col(i);
+    cx += (*x)[i];
+  }
+  Innovation in{value - cx, noise_var / n + PC[dim - 1]};
+  for (Eigen::Index i = 0; i + 1 < dim; i += 2) in.S += PC[i];
+  if (!(in.S > 0.0)) return in;
+  *x += PC * (in.e / in.S);
+  *P -= PC * PC.transpose() / in.S;
+  *P = 0.5 * (*P + P->transpose());
+  return in;
+}
+
+// The Kalman filter over the bins, from the stationary prior about `mean`.
 FilterRun runFilter(const ResonatorParams& rp, const std::vector<double>& var, double mean,
                     double mean_var, double noise_var, const std::vector<BinSample>& bins,
                     double dt) {
@@ -759,29 +787,13 @@ FilterRun runFilter(const ResonatorParams& rp, const std::vector<double>& var, d
   r.P(n - 1, n - 1) = mean_var;
   r.log_likelihood = 0.0;
   double t = bins.empty() ? 0.0 : bins.front().t_s;
-  ResVec PC(n);
   for (const BinSample& b : bins) {
-    for (long m = std::lround((b.t_s - t) / dt); m > 0; --m) {
-      r.x = F * r.x;
-      r.P = F * r.P * F.transpose() + Q;
-    }
+    const Innovation in =
+        filterBin(F, Q, std::lround((b.t_s - t) / dt), b.value, b.n, noise_var, &r.x, &r.P);
     t = b.t_s;
-    // C = [1 0 1 0 ... 1]: P C is the sum of P's columns 0, 2, ..., n - 1.
-    PC = r.P.col(n - 1);
-    double cx = r.x[n - 1];
-    for (Eigen::Index i = 0; i + 1 < n; i += 2) {
-      PC += r.P.col(i);
-      cx += r.x[i];
-    }
-    double S = noise_var / b.n + PC[n - 1];
-    for (Eigen::Index i = 0; i + 1 < n; i += 2) S += PC[i];
-    if (!(S > 0.0)) continue;
-    const double e = b.value - cx;
-    r.x += PC * (e / S);
-    r.P -= PC * PC.transpose() / S;
-    r.P = 0.5 * (r.P + r.P.transpose());
-    r.log_likelihood -= 0.5 * (std::log(2.0 * M_PI * S) + e * e / S);
-    r.innovation_ms += e * e;
+    if (!(in.S > 0.0)) continue;
+    r.log_likelihood -= 0.5 * (std::log(2.0 * M_PI * in.S) + in.e * in.e / in.S);
+    r.innovation_ms += in.e * in.e;
   }
   if (!bins.empty()) r.innovation_ms /= static_cast<double>(bins.size());
   return r;
@@ -966,23 +978,8 @@ void DeckChannel::updateResonator(const Bin& bin) {
   ResVec x = Eigen::Map<const ResVec>(m.state.data(), n);
   ResMat P = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
       m.covariance.data(), n, n);
-  for (long k = std::lround((bin.t_s - m.t_ref_s) / config_.sample_period_s); k > 0; --k) {
-    x = F * x;
-    P = F * P * F.transpose() + Q;
-  }
-  ResVec PC = P.col(n - 1);
-  double cx = x[n - 1];
-  for (Eigen::Index i = 0; i + 1 < n; i += 2) {
-    PC += P.col(i);
-    cx += x[i];
-  }
-  double S = m.noise_var / bin.n + PC[n - 1];
-  for (Eigen::Index i = 0; i + 1 < n; i += 2) S += PC[i];
-  if (S > 0.0) {
-    x += PC * ((bin.value() - cx) / S);
-    P -= PC * PC.transpose() / S;
-    P = 0.5 * (P + P.transpose());
-  }
+  filterBin(F, Q, std::lround((bin.t_s - m.t_ref_s) / config_.sample_period_s), bin.value(), bin.n,
+            m.noise_var, &x, &P);
   m.t_ref_s = bin.t_s;
   for (Eigen::Index i = 0; i < n; ++i) {
     m.state[static_cast<std::size_t>(i)] = x[i];

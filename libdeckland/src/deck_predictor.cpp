@@ -127,7 +127,7 @@ double LinearModel::rate(double t_s) const {
 // --- one channel ---------------------------------------------------------------------------------
 
 DeckChannel::DeckChannel(const DeckPredictorConfig& config, double max_abs_value,
-                                     DeckModel kind)
+                         DeckModel kind)
     : config_(config), max_abs_value_(max_abs_value), kind_(kind) {
   for (double h = kHorizonStep_s; h <= config_.max_horizon_s + 1e-9; h += kHorizonStep_s) {
     horizons_s_.push_back(h);

@@ -183,7 +183,7 @@ struct ResonatorModel {
 class DeckChannel {
  public:
   DeckChannel(const DeckPredictorConfig& config, double max_abs_value,
-                    DeckModel kind = DeckModel::kHarmonic);
+              DeckModel kind = DeckModel::kHarmonic);
   /// A sample at stamp_s; false (and nothing changes) when not finite, out of range, or older
   /// than the newest sample.
   bool add(double stamp_s, double value);

@@ -912,8 +912,10 @@ void DeckChannel::refitResonator() {
   };
   const bool search = !resonator_.valid || refits_since_search_ >= 7;
   if (search) {
-    // Oscillators added one at a time over the grid, the others held; each kept by the Bayesian
-    // information criterion (two parameters: log n of log-likelihood).
+    // Oscillators added one at a time over the grid, the others held; each kept while it raises
+    // the likelihood. (The Bayesian information criterion, log n for two parameters, never kept a
+    // second one on the simulator's seas, where a second one predicted the tilt 7-12 % better
+    // at 0.5-2 s.)
     for (int k = 0; k < config_.resonators; ++k) {
       ResonatorParams trial_best;
       FilterRun trial_run;

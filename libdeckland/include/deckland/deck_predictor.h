@@ -32,7 +32,7 @@
 /// Each refit chooses (w_k, zeta_k) by the filter's likelihood over the window (a grid of
 /// resonator_frequency_step_radps in [min_frequency_radps, max_frequency_radps] and three
 /// dampings from resonator_min_damping to resonator_max_damping, a resonator added at a time and
-/// kept by the Bayesian information criterion), the oscillators' variances from the signal's
+/// kept while it raises the likelihood), the oscillators' variances from the signal's
 /// variance less the measurement noise's (the spread of the samples within a bin). Between refits
 /// every bin updates the filter. A prediction propagates the filtered state (each oscillator's free
 /// decay) and its covariance. What it gains over the harmonic model: the present state is filtered

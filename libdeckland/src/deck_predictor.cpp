@@ -914,8 +914,9 @@ void DeckChannel::refitResonator() {
   if (search) {
     // Oscillators added one at a time over the grid, the others held; each kept while it raises
     // the likelihood. (The Bayesian information criterion, log n for two parameters, never kept a
-    // second one on the simulator's seas, where a second one predicted the tilt 7-12 % better
-    // at 0.5-2 s.)
+    // second one on the simulator's seas; kept on a rise of the likelihood, the bench's rough
+    // pitch error fell from 0.83 / 1.08 / 1.45 deg to 0.69 / 0.89 / 1.18 deg at 0.5 / 1 / 2 s:
+    // docs/results.md, session 17.)
     for (int k = 0; k < config_.resonators; ++k) {
       ResonatorParams trial_best;
       FilterRun trial_run;

@@ -119,6 +119,10 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(calm_window.recheck_at_start);
   SAME(calm_window.start_with_pad_seen);
   SAME(calm_window.reacquire_while_waiting);
+  SAME(calm_window.wait_per_attempt);
+  SAME(calm_window.wait_ceiling_m);
+  SAME(calm_window.ff_bias_tau_s);
+  SAME(calm_window.max_wait_confident_s);
   SAME(calm_window.approach_recheck_until_s);
   SAME(calm_window.approach_max_cost);
   SAME(calm_window.approach_retime_until_s);
@@ -199,6 +203,18 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  reacquire_while_waiting: often\n")
                 .find("landing.yaml:2: calm_window.reacquire_while_waiting: expected true or false"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  wait_per_attempt: always\n")
+                .find("landing.yaml:2: calm_window.wait_per_attempt: expected true or false"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  max_wait_s: 10\n  max_wait_confident_s: 8\n")
+                .find("landing.yaml:3: calm_window.max_wait_confident_s: expected 0 (off) or a value in [max_wait_s, 120] s"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  ff_bias_tau_s: 0.2\n")
+                .find("landing.yaml:2: calm_window.ff_bias_tau_s: expected 0 (off) or a value in [0.5, 60] s"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  wait_ceiling_m: 0.01\n")
+                .find("landing.yaml:2: calm_window.wait_ceiling_m: expected 0 (off) or a value in [0.05, 2] m"),
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  approach_recheck_until_s: 0.1\n")
                 .find("landing.yaml:2: calm_window.approach_recheck_until_s: expected 0 (off) or a value in [0.2, 5] s"),

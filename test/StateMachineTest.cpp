@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <numeric>
+#include <random>
 
 #include "deckland/guidance/state_machine.h"
 #include "deckland/input_error.h"
@@ -34,6 +36,7 @@ struct Rig {
   GuidanceInput in;
   bool seeing = false;
   Vector2d pad_xy = Vector2d::Zero();
+  double pad_z = kDeckZ;  // the pad's height in the world, as vision reports it, m
   bool ranging = false;
   double range_h = 0.0, range_v = 0.0;
   bool follow = true;
@@ -79,7 +82,7 @@ struct Rig {
     if (seeing) {
       in.pad.valid = true;
       in.pad.stamp_s = t;
-      in.pad.position_w = Vector3d(pad_xy.x(), pad_xy.y(), kDeckZ);
+      in.pad.position_w = Vector3d(pad_xy.x(), pad_xy.y(), pad_z);
     }  // else: the last observation just ages
     if (ranging) {
       in.range.valid = true;
@@ -1131,6 +1134,153 @@ TEST(StateMachineLanding, AttemptTimesOut) {
   EXPECT_TRUE(tr::attemptTimedOut(s, r.cfg.landing));
   s.attempt_s = r.cfg.landing.max_attempt_s - 0.01;
   EXPECT_FALSE(tr::attemptTimedOut(s, r.cfg.landing));
+}
+
+// calm_window.wait_ceiling_m: waiting in landing for the calm window (here for a heave model, which
+// a deck seen for a second does not have), a vehicle above landing_height_m + the ceiling is
+// brought back down, no faster than twice final_speed_mps (eq. (5)'s command plus its Kp term),
+// and within the band, or on a range held, it is not; without the key nothing brings it down.
+TEST(StateMachineLanding, WaitCeilingBringsAWaitingVehicleBackDown) {
+  for (const double ceiling : {0.0, 0.15}) {
+    LandingConfig c;
+    c.calm_window.wait_ceiling_m = ceiling;
+    Rig r(c);
+    r.cfg.landing.touchdown_timing = deckland::TouchdownTiming::kCalmWindow;
+    toLanding(r);
+    auto commandAfter = [&](double h, double s) {
+      r.range(h, 0.0);
+      for (double k = 0; k < s; k += kDt) {
+        r.step();
+        EXPECT_EQ(r.state(), LandingState::kLanding) << r.last().reason;
+      }
+      return r.out.setpoint.velocity_ff_w.z();
+    };
+    const double drifted = commandAfter(0.8, 1.0);  // 0.45 m above landing_height_m
+    if (ceiling > 0.0) {
+      EXPECT_LT(drifted, -0.5 * c.calm_window.final_speed_mps) << ceiling;
+      EXPECT_GE(drifted, -2.0 * c.calm_window.final_speed_mps - 1e-9) << ceiling;
+    } else {
+      EXPECT_NEAR(drifted, 0.0, 1e-6);
+    }
+    EXPECT_NEAR(commandAfter(c.landing.landing_height_m + 0.1, 1.0), 0.0, 1e-6) << ceiling;
+    EXPECT_GT(commandAfter(0.2, 1.0), 0.0) << ceiling;  // below landing_height_m: back up
+    r.noRange();  // the range lost and held on the pad seen: not brought down on it
+    for (double k = 0; k < 0.5; k += kDt) r.step();
+    EXPECT_GE(r.out.setpoint.velocity_ff_w.z(), -1e-6) << ceiling;
+    EXPECT_EQ(r.sm->aborts(), 0);
+  }
+}
+
+// calm_window.ff_bias_tau_s: a state estimate whose height wanders (here it creeps up at 3 cm/s
+// while the vehicle hovers, its velocity estimate saying so) shows a deck that rises with it: in
+// the range's eq. (2) and in the pad seen alike. The heave model learns that rise and, fed
+// forward, would drive the waiting vehicle at it; the deck velocity measured (the vehicle's vz
+// minus the range's relative velocity: zero here) says the deck does not move, and the key takes
+// the model's disagreement with it out of the feed-forward.
+TEST(StateMachineLanding, FeedForwardBiasTakesAnEstimateWanderOutOfTheDeckVelocity) {
+  constexpr double kWanderMps = 0.03;
+  double ff_off = 0.0, ff_on = 0.0;
+  for (const double tau_s : {0.0, 2.0}) {
+    LandingConfig c;
+    c.calm_window.ff_bias_tau_s = tau_s;
+    c.landing.max_attempt_s = 200.0;
+    Rig r(c);
+    r.cfg.landing.touchdown_timing = deckland::TouchdownTiming::kCalmWindow;
+    toLanding(r);
+    const double z0 = r.in.vehicle.position_w.z(), t0 = r.t;
+    r.range(c.landing.landing_height_m, 0.0);  // at landing_height_m: no pull up or down
+    for (double k = 0; k < 30.0; k += kDt) {
+      const double wander = kWanderMps * (r.t - t0);
+      r.in.vehicle.position_w.z() = z0 + wander;
+      r.pad_z = kDeckZ + wander;
+      // The deck rolled past max_deck_roll_rad: no final approach, the vehicle waits.
+      r.in.pad.deck_roll_rad = r.cfg.landing.max_deck_roll_rad + 0.05;
+      r.step();
+      ASSERT_EQ(r.state(), LandingState::kLanding) << r.last().reason;
+      if (k >= 15.0) {  // the heave model confident from about 13 s: the last 15 s's mean
+        (tau_s > 0.0 ? ff_on : ff_off) += r.out.setpoint.velocity_ff_w.z() * kDt / 15.0;
+      }
+    }
+  }
+  // Measured 0.020 and -0.004 m/s (each refit's rate at the window's end differs a little).
+  EXPECT_GT(ff_off, 0.5 * kWanderMps);  // the wander fed forward as deck motion
+  EXPECT_LT(std::abs(ff_on), 0.4 * kWanderMps);
+  std::printf("feed-forward %.4f m/s without the key, %.4f with it\n", ff_off, ff_on);
+}
+
+// calm_window.max_wait_confident_s: with the heave predicted with confidence (a steady rise the
+// model follows) the wait for a window goes on to max_wait_confident_s; with a heave no model
+// predicts (white noise seen in the deck's height) it ends at max_wait_s. No window is ever quiet
+// enough here (the deck rolled 2.9 deg, J about 4).
+TEST(StateMachineLanding, MaxWaitConfidentWaitsLongerOnlyOnAConfidentHeave) {
+  for (const bool predictable : {true, false}) {
+    LandingConfig c;
+    c.calm_window.max_wait_s = 15.0;
+    c.calm_window.max_wait_confident_s = 25.0;
+    c.landing.max_attempt_s = 200.0;
+    Rig r(c);
+    r.cfg.landing.touchdown_timing = deckland::TouchdownTiming::kCalmWindow;
+    toLanding(r);
+    const double z0 = r.in.vehicle.position_w.z(), t0 = r.t;
+    std::mt19937 rng(7);
+    std::normal_distribution<double> noise(0.0, 0.1);
+    r.range(c.landing.landing_height_m, 0.0);
+    double ended_s = -1.0, waited_s = -1.0;
+    for (double k = 0; k < 30.0 && ended_s < 0.0; k += kDt) {
+      const double heave = predictable ? 0.03 * (r.t - t0) : noise(rng);
+      r.in.vehicle.position_w.z() = z0 + heave;  // the range constant: the deck moves with it
+      r.pad_z = kDeckZ + heave;
+      r.in.pad.deck_roll_rad = 0.05 + 0.005 * std::sin(r.t);
+      r.in.pad.deck_pitch_rad = 0.005 * std::sin(1.3 * r.t);
+      r.step();
+      ASSERT_EQ(r.state(), LandingState::kLanding) << r.last().reason;
+      for (const auto& l : r.sm->log()) {
+        const auto at = l.reason.find("calm window: none within ");
+        if (at != std::string::npos) {
+          ended_s = l.stamp_s - t0;
+          waited_s = std::stod(l.reason.substr(at + 25));
+        }
+      }
+    }
+    const double expected_s = predictable ? 25.0 : 15.0;
+    EXPECT_NEAR(ended_s, expected_s, 0.1) << predictable;
+    EXPECT_DOUBLE_EQ(waited_s, expected_s) << predictable;
+  }
+}
+
+// calm_window.wait_per_attempt: the wait for the calm window (max_wait_s) runs from the attempt's
+// first entry into landing, across a re-entry from compensation (misaligned in landing); without
+// the key the re-entry waits max_wait_s anew.
+TEST(StateMachineLanding, WaitPerAttemptKeepsTheWaitAcrossAReEntry) {
+  for (const bool per_attempt : {false, true}) {
+    LandingConfig c;
+    c.calm_window.wait_per_attempt = per_attempt;
+    c.calm_window.max_wait_s = 3.0;
+    Rig r(c);
+    r.cfg.landing.touchdown_timing = deckland::TouchdownTiming::kCalmWindow;
+    toLanding(r);
+    const double entry_s = r.t;
+    r.range(0.3, 0.0);
+    for (double k = 0; k < 1.0; k += kDt) r.step();
+    r.seeWithError(Vector2d(0.5, 0.0));  // a gust: misaligned, back to compensation
+    ASSERT_TRUE(r.runUntilState(LandingState::kCompensation, 0.5)) << per_attempt;
+    for (double k = 0; k < 0.5; k += kDt) r.step();
+    r.see(r.in.vehicle.position_w.head<2>());
+    ASSERT_TRUE(r.runUntilState(LandingState::kLanding, 1.0)) << per_attempt;
+    const double reentry_s = r.t;
+    double ended_s = -1.0;
+    ASSERT_TRUE(r.runUntil(
+        [&] {
+          for (const auto& l : r.sm->log()) {
+            if (l.reason.find("calm window: none within") != std::string::npos) ended_s = l.stamp_s;
+          }
+          return ended_s >= 0.0;
+        },
+        c.calm_window.max_wait_s + 2.0))
+        << per_attempt;
+    EXPECT_NEAR(ended_s - (per_attempt ? entry_s : reentry_s), c.calm_window.max_wait_s, 0.05)
+        << per_attempt;
+  }
 }
 
 // --- stale data in each state: a safe action, never a blind descent

@@ -83,6 +83,12 @@ void CalmWindowParams::validate() const {
   check(inOpen(approach_max_cost, 0, 1e6), s, "approach_max_cost", "a value in (0, 1e6]");
   check(approach_retime_until_s == 0.0 || in(approach_retime_until_s, 0.1, 5), s,
         "approach_retime_until_s", "0 (off) or a value in [0.1, 5] s");
+  check(wait_ceiling_m == 0.0 || in(wait_ceiling_m, 0.05, 2), s, "wait_ceiling_m",
+        "0 (off) or a value in [0.05, 2] m");
+  check(ff_bias_tau_s == 0.0 || in(ff_bias_tau_s, 0.5, 60), s, "ff_bias_tau_s",
+        "0 (off) or a value in [0.5, 60] s");
+  check(max_wait_confident_s == 0.0 || in(max_wait_confident_s, max_wait_s, 120), s,
+        "max_wait_confident_s", "0 (off) or a value in [max_wait_s, 120] s");
 }
 
 void HorizontalPiParams::validate() const {
@@ -474,6 +480,10 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
         r.boolean("start_with_pad_seen", w.start_with_pad_seen, "true or false");
     w.reacquire_while_waiting =
         r.boolean("reacquire_while_waiting", w.reacquire_while_waiting, "true or false");
+    w.wait_per_attempt = r.boolean("wait_per_attempt", w.wait_per_attempt, "true or false");
+    num(r, "wait_ceiling_m", w.wait_ceiling_m, "metres");
+    num(r, "ff_bias_tau_s", w.ff_bias_tau_s, "seconds");
+    num(r, "max_wait_confident_s", w.max_wait_confident_s, "seconds");
     num(r, "approach_recheck_until_s", w.approach_recheck_until_s, "seconds");
     num(r, "approach_max_cost", w.approach_max_cost, "a number");
     num(r, "approach_retime_until_s", w.approach_retime_until_s, "seconds");

@@ -216,6 +216,8 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   wait_since_s_ = std::numeric_limits<double>::quiet_NaN();
   heave_offset_m_ = 0.0;
   heave_offset_n_ = 0;
+  ff_bias_mps_ = 0.0;
+  ff_bias_stamp_s_ = -1e300;
   vehicle_history_ = StateHistory(1.0);
   last_range_ok_s_ = -1e300;
   last_blind_climb_s_ = -1e300;
@@ -290,7 +292,8 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
   plan_.active = to == LandingState::kLanding &&
                  config_.landing.touchdown_timing == TouchdownTiming::kCalmWindow;
   plan_.since_s = sit_.now_s;
-  if (plan_.active && config_.calm_window.reacquire_while_waiting) {
+  if (plan_.active &&
+      (config_.calm_window.reacquire_while_waiting || config_.calm_window.wait_per_attempt)) {
     // The wait counts from the attempt's first entry into landing: back from compensation (the
     // climb to see the pad, misaligned) it goes on. Past max_wait_s, a relaxed plan is searched
     // for over search_s from now before the fall-back.
@@ -441,6 +444,7 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
   s.distance_to_target_m = (target - in.vehicle.position_w.head<2>()).norm();
   sit_ = s;
   feedPredictor(in, new_pad);
+  trackFeedForwardBias();
 }
 
 void LandingStateMachine::feedPredictor(const GuidanceInput& in, bool new_pad) {
@@ -464,6 +468,24 @@ void LandingStateMachine::feedPredictor(const GuidanceInput& in, bool new_pad) {
   } else if (new_pad) {
     predictor_.addHeave(pad.stamp_s, pad.position_w.z());
   }
+}
+
+void LandingStateMachine::trackFeedForwardBias() {
+  const double tau_s = config_.calm_window.ff_bias_tau_s;
+  const double t = sit_.rel_velocity_stamp_s;
+  // A new reading over the pad (where the range measures the deck: feedPredictor).
+  if (tau_s <= 0.0 || !sit_.range_ok || !std::isfinite(sit_.rel_velocity_mps) ||
+      !std::isfinite(t) || t <= ff_bias_stamp_s_ || !sit_.pad_recent ||
+      sit_.horizontal_error_m.norm() > config_.landing.align_exit_m) {
+    return;
+  }
+  const auto at = vehicle_history_.at(t);
+  const DeckPrediction d = predictor_.predict(DeckAxis::kHeave, t);
+  if (!at || !d.valid || !std::isfinite(d.rate)) return;
+  const double error = d.rate - (at->velocity_w.z() - sit_.rel_velocity_mps);
+  const double a = 1.0 - std::exp(-(t - ff_bias_stamp_s_) / tau_s);  // 1 at the first reading
+  ff_bias_mps_ += a * (error - ff_bias_mps_);
+  ff_bias_stamp_s_ = t;
 }
 
 bool LandingStateMachine::holdRange(const GuidanceInput& in, std::string* why_not) {
@@ -520,10 +542,15 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
   const CalmWindowParams& cw = config_.calm_window;
   const StateMachineParams& p = config_.landing;
   const double now = sit_.now_s;
-  if (now - w.since_s > cw.max_wait_s && cw.best_window_after_wait && !w.relaxed) {
+  // max_wait_confident_s: a longer wait while the search runs on a heave predicted with
+  // confidence (as of the last step's search); max_wait_s otherwise.
+  const double wait_s = cw.max_wait_confident_s > cw.max_wait_s && w.heave_confident
+                            ? cw.max_wait_confident_s
+                            : cw.max_wait_s;
+  if (now - w.since_s > wait_s && cw.best_window_after_wait && !w.relaxed) {
     w.relaxed = true;
     log_.push_back({now, state_, state_,
-                    "calm window: none within " + fmt(cw.max_wait_s) + " s (" + w.note +
+                    "calm window: none within " + fmt(wait_s) + " s (" + w.note +
                         "): the best reachable taken"});
   }
   // Relaxed, a time planned is waited for (until it is missed by more than refine_s), and an
@@ -532,10 +559,10 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
   const bool relaxed_plan_pending =
       w.relaxed && ((w.planned && now <= w.first_touchdown_s + cw.refine_s) ||
                     now <= w.replan_until_s);
-  const double deadline_s = cw.max_wait_s + (w.relaxed ? cw.search_s : 0.0);
+  const double deadline_s = wait_s + (w.relaxed ? cw.search_s : 0.0);
   if (now - w.since_s > deadline_s && !relaxed_plan_pending) {
     w.fallback = true;
-    w.note = "no calm window within " + fmt(cw.max_wait_s) + " s (" + w.note + ")";
+    w.note = "no calm window within " + fmt(wait_s) + " s (" + w.note + ")";
     log_.push_back({now, state_, state_, "calm window: fall-back (" + toString(cw.fallback_descent) +
                                              "): " + w.note});
     return true;
@@ -568,6 +595,9 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
   auto confidentAt = [&](DeckAxis axis, double t) {
     return predictor_.confident(axis, std::max(t - predictor_.channel(axis).lastStamp(), 0.5));
   };
+  if (!w.relaxed) {
+    w.heave_confident = cw.heave_without_confidence || confidentAt(DeckAxis::kHeave, earliest);
+  }
   if (!cw.heave_without_confidence && !w.relaxed && !confidentAt(DeckAxis::kHeave, earliest)) {
     w.planned = false;
     w.note = "waiting for the deck predictor (heave, " + fmt(earliest - now) + " s ahead)";
@@ -898,6 +928,11 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
     const DeckPrediction d = predictor_.predict(DeckAxis::kHeave, sit_.now_s + cw.ff_lead_s);
     if (d.valid && predictor_.confident(DeckAxis::kHeave, std::max(d.horizon_s, 0.5))) {
       ff = d.rate;
+      // ff_bias_tau_s: less the model's recent disagreement with the deck velocity measured.
+      if (cw.ff_bias_tau_s > 0.0 &&
+          sit_.now_s - ff_bias_stamp_s_ <= std::max(1.0, cw.ff_bias_tau_s)) {
+        ff -= ff_bias_mps_;
+      }
     } else if (cw.measured_deck_velocity_ff && std::isfinite(sit_.rel_velocity_mps) &&
                sit_.now_s - sit_.rel_velocity_stamp_s <= cw.measured_ff_max_age_s) {
       if (const auto at = vehicle_history_.at(sit_.rel_velocity_stamp_s)) {
@@ -927,7 +962,15 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
     // Not allowed lower: eq. (5) with the desired relative velocity pulling back up to
     // landing_height_m, or floor_m (or holding the relative height above it).
     const double floor = floor_m >= 0.0 ? floor_m : p.landing_height_m;
-    const double v_des = vp.descent_gain_per_s * std::max(0.0, floor - sit_.rel_height_m);
+    double v_des = vp.descent_gain_per_s * std::max(0.0, floor - sit_.rel_height_m);
+    // Waiting in landing for the calm window (calm_window.wait_ceiling_m): above the ceiling the
+    // vehicle is brought back down to it, no faster than the final approach, on a measured range
+    // only. Between landing_height_m and the ceiling it floats, as without the key.
+    const double ceiling = p.landing_height_m + cw.wait_ceiling_m;
+    if (cw.wait_ceiling_m > 0.0 && state_ == LandingState::kLanding && plan_.active &&
+        !plan_.descending && !sit_.range_held && sit_.rel_height_m > ceiling) {
+      v_des = -std::min(vp.descent_gain_per_s * (sit_.rel_height_m - ceiling), cw.final_speed_mps);
+    }
     v = std::clamp(v_des + vp.kp_velocity * (v_des - sit_.rel_velocity_mps) + ff,
                    -vp.max_down_speed_mps, vp.max_up_speed_mps);
   }

@@ -203,6 +203,33 @@ struct CalmWindowParams {
   /// on faults.yaml, docs/results.md "Session 16"). Without landing.reacquire_climb there is no
   /// climb (compensation would only hold the height, blind), only the kept clock.
   bool reacquire_while_waiting = false;
+  /// The wait's clock (max_wait_s) runs from the attempt's first entry into landing across every
+  /// re-entry (misaligned in landing, reacquire_climb's climb), as with reacquire_while_waiting
+  /// but without its climb; false: each entry into landing starts the wait anew (gusts that push
+  /// the vehicle off the pad again and again then wait max_wait_s each time, into
+  /// landing.max_attempt_s's abort).
+  bool wait_per_attempt = false;
+  /// Waiting at landing_height_m for the window (plan made, no final approach flown), the vehicle
+  /// is held no higher than landing_height_m + this above the deck: above it, brought back down
+  /// (no faster than final_speed_mps, on a measured range only). Without it nothing pulls a
+  /// vehicle that is not allowed lower back down, and the deck-velocity feed-forward's noise and
+  /// bias drift it up, lengthening the final approach and the horizon it must be predicted over.
+  /// 0: off. m, 0 or [0.05, 2].
+  double wait_ceiling_m = 0.0;
+  /// The heave model's deck velocity fed forward (deck_velocity_ff) is corrected by its mean
+  /// disagreement with the deck velocity measured (the vehicle's vz at a reading's time minus the
+  /// range filter's relative velocity, eq. (2), over the pad), averaged with this time constant. A
+  /// heave seen through a wandering state estimate (a GPS-like one) misleads the harmonics into a
+  /// rate that is wrong for seconds, and fed forward it drifts the vehicle off its height. The
+  /// correction lapses without a reading for this long (at least 1 s). 0: off. s, 0 or [0.5, 60].
+  double ff_bias_tau_s = 0.0;
+  /// The wait for a window (max_wait_s) goes on to this long while the heave is predicted with
+  /// confidence over the final approach: the search is running and has found no J <= max_cost yet,
+  /// and the sea's next quiet moment may come. Where the heave is not predicted with confidence
+  /// (a gusty sea seen through a wandering state estimate) waiting longer only adds time a few
+  /// decimetres above the deck, and max_wait_s ends the wait as before. 0: off (max_wait_s for
+  /// every wait). s, 0 or [max_wait_s, 120].
+  double max_wait_confident_s = 0.0;
   /// During a planned final approach (not the relaxed one after max_wait_s, not the fall-back),
   /// J(t*) is computed again from the newest predictions at every step until this long before
   /// t*; when it exceeds approach_max_cost the approach is broken off (back up towards

@@ -181,14 +181,17 @@ TouchdownCheck touchdownCheck(const Situation& s, const StateMachineParams& p);
 }  // namespace transitions
 
 /// The calm-window plan of the current landing attempt (landing.touchdown_timing: calm_window;
-/// CalmWindowParams). Reset on each entry into landing; with reacquire_while_waiting its wait's
-/// clock (since_s) only with a new attempt.
+/// CalmWindowParams). Reset on each entry into landing; with reacquire_while_waiting or
+/// wait_per_attempt its wait's clock (since_s) only with a new attempt.
 struct CalmWindowPlan {
   bool active = false;      ///< in landing with the calm_window timing
   bool planned = false;     ///< a touchdown time is chosen
   bool descending = false;  ///< the final approach has started
   bool fallback = false;    ///< the paper's descent instead (reason in `note`)
   bool relaxed = false;     ///< past max_wait_s with best_window_after_wait: any J, any confidence
+  /// At the last search, the heave predicted with confidence over the final approach (for
+  /// max_wait_confident_s).
+  bool heave_confident = false;
   double since_s = 0.0;     ///< the wait's start: this entry into landing (see above), s
   double first_touchdown_s = 0.0;  ///< t* when first planned, s
   double touchdown_s = 0.0;        ///< t* now (within refine_s of the first), s
@@ -283,6 +286,9 @@ class LandingStateMachine {
   void compensate(const GuidanceInput& in, bool may_descend, bool final_approach = false,
                   double floor_m = -1.0);
   void feedPredictor(const GuidanceInput& in, bool new_pad);
+  /// calm_window.ff_bias_tau_s: the heave model's deck velocity against the measured one (the
+  /// vehicle's vz at a reading's time minus the range's relative velocity, over the pad), averaged.
+  void trackFeedForwardBias();
   bool calmWindowAllowsDescent();
   // The calm window's J at t_s from the newest predictions; +inf where t_s is no candidate (the
   // heave not modelled, the tilt over the landing's limits, or with need_tilt not modelled).
@@ -343,8 +349,9 @@ class LandingStateMachine {
   /// relative velocity (calm_window.measured_deck_velocity_ff).
   StateHistory vehicle_history_{1.0};
   double attempt_since_s_ = 0.0;  ///< when compensation was entered
-  /// When this attempt first entered landing: with reacquire_while_waiting the calm window's
-  /// wait (max_wait_s) counts from it across the attempt's re-entries; NaN: not yet, s.
+  /// When this attempt first entered landing: with reacquire_while_waiting or wait_per_attempt
+  /// the calm window's wait (max_wait_s) counts from it across the attempt's re-entries; NaN: not
+  /// yet, s.
   double wait_since_s_ = std::numeric_limits<double>::quiet_NaN();
   double vz_cmd_mps_ = 0.0;       ///< last v*_z of compensation/landing (rate-limited)
   double sp_yaw_ = 0.0;
@@ -360,6 +367,8 @@ class LandingStateMachine {
   double approx_stamp_s_ = 0.0;  ///< when the approximate pad was last set, s
   Eigen::Vector2d ff_xy_w_ = Eigen::Vector2d::Zero();  ///< horizontal feed-forward of this step, m/s
   double heave_offset_m_ = 0.0;  ///< pad height minus (vehicle z - range height), learned, m
+  double ff_bias_mps_ = 0.0;      ///< predicted minus measured deck velocity, averaged, m/s
+  double ff_bias_stamp_s_ = -1e300;  ///< the reading it last took in, s
   int heave_offset_n_ = 0;
   double last_range_ok_s_ = -1e300;  ///< when the range was last usable, s
   double last_blind_climb_s_ = -1e300;  ///< reacquire_climb: the last step of a blind climb, s

@@ -453,6 +453,17 @@ TEST(ResonatorModel, FindsTheFrequencyOfANarrowSeaAndItsNoise) {
   EXPECT_NEAR(d.rate, rateOf(s, t), 0.2 * rmsRateOf(s));
   // Further ahead, less known: the 1-sigma grows with the horizon.
   EXPECT_LT(p.predict(p.lastStamp() + 0.5).std, p.predict(p.lastStamp() + 3.0).std);
+  // The window's log-likelihood: the same line seen with three times the noise is less likely
+  // under its own best parameters, by about log(3) per bin (the innovations' variance is the
+  // bins' noise, nine times larger), over the 400 bins of the window: measured 1372 against 979.
+  DeckChannel noisy(resonatorConfig(), 1000.0, deckland::DeckModel::kResonator);
+  feed(noisy, s, 7, 0.03, 0.0, 60.0);
+  const deckland::ResonatorModel& m3 = noisy.resonatorModel();
+  ASSERT_TRUE(m3.valid);
+  ASSERT_TRUE(std::isfinite(m.log_likelihood));
+  ASSERT_TRUE(std::isfinite(m3.log_likelihood));
+  EXPECT_GT(m.log_likelihood - m3.log_likelihood, 0.5 * 400 * std::log(3.0))
+      << m.log_likelihood << " against " << m3.log_likelihood;
 }
 
 TEST(ResonatorModel, NeedsItsWindowAndRestartsAfterAGap) {

@@ -150,6 +150,13 @@ void toLanding(Rig& r) {
   ASSERT_EQ(r.state(), LandingState::kLanding);
 }
 
+// Into landing with the calm window's timing (the Rig's default is the paper's immediate one):
+// without a heave model, the plan waits at landing_height_m.
+void toCalmWindowLanding(Rig& r) {
+  r.cfg.landing.touchdown_timing = deckland::TouchdownTiming::kCalmWindow;
+  toLanding(r);
+}
+
 Situation seenAt(double err, double altitude) {
   Situation s;
   s.pad_seen = true;
@@ -1145,8 +1152,7 @@ TEST(StateMachineLanding, WaitCeilingBringsAWaitingVehicleBackDown) {
     LandingConfig c;
     c.calm_window.wait_ceiling_m = ceiling;
     Rig r(c);
-    r.cfg.landing.touchdown_timing = deckland::TouchdownTiming::kCalmWindow;
-    toLanding(r);
+    toCalmWindowLanding(r);
     auto commandAfter = [&](double h, double s) {
       r.range(h, 0.0);
       for (double k = 0; k < s; k += kDt) {
@@ -1185,8 +1191,7 @@ TEST(StateMachineLanding, FeedForwardBiasTakesAnEstimateWanderOutOfTheDeckVeloci
     c.calm_window.ff_bias_tau_s = tau_s;
     c.landing.max_attempt_s = 200.0;
     Rig r(c);
-    r.cfg.landing.touchdown_timing = deckland::TouchdownTiming::kCalmWindow;
-    toLanding(r);
+    toCalmWindowLanding(r);
     const double z0 = r.in.vehicle.position_w.z(), t0 = r.t;
     r.range(c.landing.landing_height_m, 0.0);  // at landing_height_m: no pull up or down
     for (double k = 0; k < 30.0; k += kDt) {
@@ -1219,8 +1224,7 @@ TEST(StateMachineLanding, MaxWaitConfidentWaitsLongerOnlyOnAConfidentHeave) {
     c.calm_window.max_wait_confident_s = 25.0;
     c.landing.max_attempt_s = 200.0;
     Rig r(c);
-    r.cfg.landing.touchdown_timing = deckland::TouchdownTiming::kCalmWindow;
-    toLanding(r);
+    toCalmWindowLanding(r);
     const double z0 = r.in.vehicle.position_w.z(), t0 = r.t;
     std::mt19937 rng(7);
     std::normal_distribution<double> noise(0.0, 0.1);
@@ -1257,8 +1261,7 @@ TEST(StateMachineLanding, WaitPerAttemptKeepsTheWaitAcrossAReEntry) {
     c.calm_window.wait_per_attempt = per_attempt;
     c.calm_window.max_wait_s = 3.0;
     Rig r(c);
-    r.cfg.landing.touchdown_timing = deckland::TouchdownTiming::kCalmWindow;
-    toLanding(r);
+    toCalmWindowLanding(r);
     const double entry_s = r.t;
     r.range(0.3, 0.0);
     for (double k = 0; k < 1.0; k += kDt) r.step();

@@ -207,9 +207,13 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
   EXPECT_NE(refusal("calm_window:\n  wait_per_attempt: always\n")
                 .find("landing.yaml:2: calm_window.wait_per_attempt: expected true or false"),
             std::string::npos);
-  EXPECT_NE(refusal("calm_window:\n  max_wait_s: 10\n  max_wait_confident_s: 8\n")
-                .find("landing.yaml:3: calm_window.max_wait_confident_s: expected 0 (off) or a value in [max_wait_s, 120] s"),
+  EXPECT_NE(refusal("calm_window:\n  max_wait_s: 10\n  max_wait_confident_s: 130\n")
+                .find("landing.yaml:3: calm_window.max_wait_confident_s: expected a value in [0, 120] s (at or below max_wait_s: off)"),
             std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  max_wait_confident_s: -1\n").find("calm_window.max_wait_confident_s"),
+            std::string::npos);
+  // A max_wait_s raised past max_wait_confident_s is not refused: the longer wait is then off.
+  EXPECT_EQ(refusal("calm_window:\n  max_wait_s: 20\n  max_wait_confident_s: 15\n"), "");
   EXPECT_NE(refusal("calm_window:\n  ff_bias_tau_s: 0.2\n")
                 .find("landing.yaml:2: calm_window.ff_bias_tau_s: expected 0 (off) or a value in [0.5, 60] s"),
             std::string::npos);
@@ -322,7 +326,7 @@ TEST(CalmWindowClosedLoop, FallsBackAfterConfidenceWaitWhenThePredictorIsNotConf
   ASSERT_TRUE(b.landed);
   EXPECT_EQ(countLog(a, "calm window: fall-back (paper): no calm window within"), 1);
   EXPECT_EQ(countLog(b, "calm window: fall-back (paper): heave not predicted with confidence"), 1);
-  EXPECT_EQ(countLog(b, "calm window: final approach"), 0);
+  EXPECT_EQ(countLog(b, "calm window: final approach for"), 0);
   EXPECT_LT(b.time_s, a.time_s - 0.5 * slow.calm_window.max_wait_s);
   EXPECT_GT(b.min_height_before_cut_m, 0.0);
 }
@@ -364,7 +368,7 @@ TEST(CalmWindowClosedLoop, TiltWithoutConfidencePlansOnHeaveAndTilt) {
   c.deck_predictor.max_error_ratio = 10.0;  // heave trusted as soon as scored, tilt never needed
   const Outcome o = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 2, c);
   ASSERT_TRUE(o.landed);
-  EXPECT_GE(countLog(o, "calm window: final approach"), 1);
+  EXPECT_GE(countLog(o, "calm window: final approach for"), 1);
   EXPECT_EQ(countLog(o, "heave only"), 0);
   EXPECT_GE(countLog(o, "heave and tilt"), 1);
 }
@@ -378,7 +382,7 @@ TEST(CalmWindowClosedLoop, NoWindowAboveMaxCost) {
   c.calm_window.best_window_after_wait = false;  // the fall-back itself, not the best reachable
   const Outcome o = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 4, c);
   ASSERT_TRUE(o.landed);
-  EXPECT_EQ(countLog(o, "calm window: final approach"), 0);
+  EXPECT_EQ(countLog(o, "calm window: final approach for"), 0);
   EXPECT_EQ(countLog(o, "calm window: fall-back (paper): no calm window within"), 1 + o.aborts);
   EXPECT_GE(countLog(o, "no window with J <= 1e-09"), 1 + o.aborts);
 }
@@ -438,9 +442,9 @@ TEST(CalmWindowClosedLoop, HeaveWithoutConfidencePlansOnTheModel) {
   const auto [a, b] = flyBoth(sea(), 3, waits, plans);
   ASSERT_TRUE(a.landed);
   ASSERT_TRUE(b.landed);
-  EXPECT_EQ(countLog(a, "calm window: final approach"), 0);
+  EXPECT_EQ(countLog(a, "calm window: final approach for"), 0);
   EXPECT_GE(countLog(a, "calm window: fall-back"), 1);
-  EXPECT_GE(countLog(b, "calm window: final approach"), 1);
+  EXPECT_GE(countLog(b, "calm window: final approach for"), 1);
   EXPECT_EQ(countLog(b, "calm window: fall-back"), 0);
   EXPECT_LT(b.time_s, a.time_s - 0.5 * waits.calm_window.max_wait_s);
   EXPECT_GT(b.min_height_before_cut_m, 0.0);
@@ -459,7 +463,7 @@ TEST(CalmWindowClosedLoop, BestWindowAfterWaitInsteadOfTheFallBack) {
     ASSERT_TRUE(o.landed) << seed;
     EXPECT_EQ(countLog(o, "calm window: fall-back"), 0) << seed;
     EXPECT_EQ(countLog(o, "the best reachable taken"), 1 + o.aborts) << seed;
-    EXPECT_GE(countLog(o, "calm window: final approach"), 1 + o.aborts) << seed;
+    EXPECT_GE(countLog(o, "calm window: final approach for"), 1 + o.aborts) << seed;
     EXPECT_GT(o.time_in[static_cast<std::size_t>(deckland::LandingState::kLanding)],
               c.calm_window.max_wait_s)
         << seed;
@@ -521,16 +525,16 @@ TEST(CalmWindowClosedLoop, PlannedApproachGoesOnWhileTheDeckIsPredictedLevelAtTo
     closedLoopLog("seed %u: predicted level: landed %d, %d aborts, %d approaches, %d fall-backs, "
                   "tilt %.2f deg, landing %.1f s; level now: landed %d, %d aborts, %d approaches, "
                   "%d fall-backs, landing %.1f s\n",
-                  seed, a.landed, a.aborts, countLog(a, "calm window: final approach"),
+                  seed, a.landed, a.aborts, countLog(a, "calm window: final approach for"),
                   countLog(a, "calm window: fall-back"), tiltAt(a) * 180 / M_PI,
                   a.time_in[static_cast<std::size_t>(deckland::LandingState::kLanding)], b.landed,
-                  b.aborts, countLog(b, "calm window: final approach"),
+                  b.aborts, countLog(b, "calm window: final approach for"),
                   countLog(b, "calm window: fall-back"),
                   b.time_in[static_cast<std::size_t>(deckland::LandingState::kLanding)]);
     ASSERT_TRUE(a.landed) << seed;
     EXPECT_EQ(a.aborts, 0) << seed;
     EXPECT_EQ(countLog(a, "calm window: fall-back"), 0) << seed;
-    EXPECT_LE(countLog(a, "calm window: final approach"), 2) << seed;
+    EXPECT_LE(countLog(a, "calm window: final approach for"), 2) << seed;
     EXPECT_LT(tiltAt(a), at_touchdown.landing.max_deck_roll_rad) << seed;
     EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
     EXPECT_GT(b.min_height_before_cut_m, 0.0) << seed;
@@ -726,6 +730,7 @@ TEST(CalmWindowClosedLoop, WaitingBlindClimbsToSeeThePadAndKeepsTheWait) {
   LandingConfig on = config(TouchdownTiming::kCalmWindow);
   on.calm_window.max_cost = 1e-4;
   on.calm_window.max_wait_s = 7.0;
+  on.calm_window.max_wait_confident_s = 0.0;  // max_wait_s ends every wait: the clock under test
   on.calm_window.reacquire_while_waiting = true;
   ASSERT_TRUE(on.landing.reacquire_climb);  // the default, which the key needs
   LandingConfig off = on;

@@ -1216,12 +1216,18 @@ TEST(StateMachineLanding, FeedForwardBiasTakesAnEstimateWanderOutOfTheDeckVeloci
 // calm_window.max_wait_confident_s: with the heave predicted with confidence (a steady rise the
 // model follows) the wait for a window goes on to max_wait_confident_s; with a heave no model
 // predicts (white noise seen in the deck's height) it ends at max_wait_s. No window is ever quiet
-// enough here (the deck rolled 2.9 deg, J about 4).
+// enough here (the deck rolled 2.9 deg, J about 4). A max_wait_confident_s at or below max_wait_s
+// changes nothing: max_wait_s ends every wait.
 TEST(StateMachineLanding, MaxWaitConfidentWaitsLongerOnlyOnAConfidentHeave) {
-  for (const bool predictable : {true, false}) {
+  struct Case {
+    bool predictable;
+    double max_wait_confident_s, expected_s;
+  };
+  for (const Case& cs : {Case{true, 25.0, 25.0}, Case{false, 25.0, 15.0}, Case{true, 8.0, 15.0}}) {
+    const bool predictable = cs.predictable;
     LandingConfig c;
     c.calm_window.max_wait_s = 15.0;
-    c.calm_window.max_wait_confident_s = 25.0;
+    c.calm_window.max_wait_confident_s = cs.max_wait_confident_s;
     c.landing.max_attempt_s = 200.0;
     Rig r(c);
     toCalmWindowLanding(r);
@@ -1246,9 +1252,8 @@ TEST(StateMachineLanding, MaxWaitConfidentWaitsLongerOnlyOnAConfidentHeave) {
         }
       }
     }
-    const double expected_s = predictable ? 25.0 : 15.0;
-    EXPECT_NEAR(ended_s, expected_s, 0.1) << predictable;
-    EXPECT_DOUBLE_EQ(waited_s, expected_s) << predictable;
+    EXPECT_NEAR(ended_s, cs.expected_s, 0.1) << predictable << " " << cs.max_wait_confident_s;
+    EXPECT_DOUBLE_EQ(waited_s, cs.expected_s) << predictable << " " << cs.max_wait_confident_s;
   }
 }
 

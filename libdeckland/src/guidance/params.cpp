@@ -87,8 +87,10 @@ void CalmWindowParams::validate() const {
         "0 (off) or a value in [0.05, 2] m");
   check(ff_bias_tau_s == 0.0 || in(ff_bias_tau_s, 0.5, 60), s, "ff_bias_tau_s",
         "0 (off) or a value in [0.5, 60] s");
-  check(max_wait_confident_s == 0.0 || in(max_wait_confident_s, max_wait_s, 120), s,
-        "max_wait_confident_s", "0 (off) or a value in [max_wait_s, 120] s");
+  // At or below max_wait_s it changes nothing (max_wait_s ends every wait): a user who raises
+  // max_wait_s past the default is not refused for a key not set.
+  check(in(max_wait_confident_s, 0, 120), s, "max_wait_confident_s",
+        "a value in [0, 120] s (at or below max_wait_s: off)");
 }
 
 void HorizontalPiParams::validate() const {

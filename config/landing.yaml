@@ -116,7 +116,7 @@ deck_predictor:                  # deck heave, roll, pitch: mean + a few harmoni
   max_abs_heave_m: 1000.0        # deck heights beyond this are refused; m; (0, 1e5]
   max_abs_tilt_rad: 0.8          # deck roll or pitch beyond this is refused; rad; (0, 1.5]
   heave_model: harmonic          # the heave's model: harmonic (the mean and harmonics above, extrapolated), linear or resonator (below)
-  tilt_model: harmonic           # roll and pitch: harmonic, linear (better on average in the bench, worse in the calm window: docs/results.md) or resonator
+  tilt_model: resonator          # roll and pitch: resonator (the default since session 19: the calm window's touchdowns more level, docs/results.md), harmonic or linear
   linear_block_s: 0.5            # linear: y(now + k dt) = c_k + g_k . m, m the means of the last blocks of samples this long; s; [sample_period_s, 5]
   linear_blocks: 8               # linear: that many blocks (8 x 0.5 s: the last 4 s); [1, 64]
   linear_ridge: 0.001            # linear: ridge weight of the least squares, relative to the regressors' mean square; [0, 1]
@@ -154,10 +154,10 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   wait_per_attempt: false        # the wait's clock (max_wait_s) runs from the attempt's first entry into landing across its re-entries (misaligned, a climb to see the pad), as with reacquire_while_waiting but without its climb; false: each entry waits anew
   wait_ceiling_m: 0.0            # waiting at landing_height_m for the window, above landing_height_m + this the vehicle is brought back down (no faster than final_speed_mps, on a measured range); 0: off (the feed-forward's noise drifts a waiting vehicle up); m; 0 or [0.05, 2]
   ff_bias_tau_s: 0.0             # the heave model's deck velocity fed forward less its mean disagreement with the measured one (vehicle vz at a reading minus the range's relative velocity, over the pad), averaged over this (a heave seen through a wandering state estimate misleads the model); 0: off; s; 0 or [0.5, 60]
-  max_wait_confident_s: 0.0      # the wait for a window goes on to this long while the heave is predicted with confidence over the final approach (the search running, no J <= max_cost yet); max_wait_s ends it otherwise; 0: off (max_wait_s for every wait); s; 0 or [max_wait_s, 120]
+  max_wait_confident_s: 15.0     # the wait for a window goes on to this long while the heave is predicted with confidence over the final approach (the search running, no J <= max_cost yet); max_wait_s ends it otherwise; at or below max_wait_s (0 too): off, max_wait_s for every wait; s; [0, 120]
   approach_recheck_until_s: 0.8  # during a planned final approach (not the relaxed one, not the fall-back), J(t*) is computed again at every step until this long before t*; above approach_max_cost the approach is broken off and the search goes on; 0: off; s; 0 or [0.2, 5]
   approach_max_cost: 2.0         # that limit of J; dimensionless; (0, 1e6]
-  approach_retime_until_s: 0.0   # during a planned final approach, until this long before t*, t* moves to the least J the approach can still meet (speed within [0.75, max_meet_speed_ratio] x final_speed_mps) from the newest predictions; 0: off; s; 0 or [0.1, 5]
+  approach_retime_until_s: 0.3   # during a planned final approach, until this long before t*, t* moves to the least J the approach can still meet (speed within [0.75, max_meet_speed_ratio] x final_speed_mps) from the newest predictions; 0: off; s; 0 or [0.1, 5]
   fast_final_speed_mps: 0.0      # a shorter final approach at this speed when the tilt is predicted worse than fast_tilt_error_rad (scored RMS) over the approach at final_speed_mps; 0: off; m/s; 0 or [final_speed_mps, 1]
   fast_tilt_error_rad: 0.0175    # that error (1 deg); rad; (0, 1]
 

@@ -820,10 +820,10 @@ TEST(CalmWindowClosedLoop, ApproachRecheckBreaksOffAnApproachNoLongerQuiet) {
 // within the approach's reach, and t* follows (logged); without the key it never moves. Both land
 // on every seed, no faster than the approach allows.
 TEST(CalmWindowClosedLoop, ApproachRetimedToTheRefreshedWindow) {
-  const LandingConfig off = config(TouchdownTiming::kCalmWindow);
-  ASSERT_EQ(off.calm_window.approach_retime_until_s, 0.0);  // the default
-  LandingConfig on = off;
-  on.calm_window.approach_retime_until_s = 0.3;
+  const LandingConfig on = config(TouchdownTiming::kCalmWindow);
+  ASSERT_EQ(on.calm_window.approach_retime_until_s, 0.3);  // the default since session 19
+  LandingConfig off = on;
+  off.calm_window.approach_retime_until_s = 0.0;
   EXPECT_GE(logLinesOnlyWithTheKey(on, off, "final approach retimed"), 1);
 }
 
@@ -844,9 +844,10 @@ TEST(CalmWindowParams, FastFinalSpeedBelowTheFinalSpeedIsRefused) {
 // predictions drive the calm window: every seed plans a final approach and lands safely, no
 // faster than allowed (the figures that compare the models are the simulator's campaigns).
 TEST(CalmWindowClosedLoop, ResonatorTiltModelLandsOnTheBroadSea) {
-  const LandingConfig harmonic = config(TouchdownTiming::kCalmWindow);
-  LandingConfig resonator = harmonic;
-  resonator.deck_predictor.tilt_model = deckland::DeckModel::kResonator;
+  const LandingConfig resonator = config(TouchdownTiming::kCalmWindow);
+  ASSERT_EQ(resonator.deck_predictor.tilt_model, deckland::DeckModel::kResonator);  // the default
+  LandingConfig harmonic = resonator;
+  harmonic.deck_predictor.tilt_model = deckland::DeckModel::kHarmonic;
   double tilt_r = 0, tilt_h = 0;
   const int kSeeds = 6;
   for (unsigned seed = 1; seed <= kSeeds; ++seed) {

@@ -2,8 +2,9 @@
 /// \file
 /// \brief Online prediction of the deck's heave, roll and pitch, 1-3 s (and more) ahead.
 ///
-/// Beyond the paper (issue 7, part 1). Each of the three signals is modelled, over a sliding
-/// window of its recent samples, as a mean plus a sum of a few harmonics:
+/// Beyond the paper (issue 7, part 1). Each of the three signals is modelled over a sliding
+/// window of its recent samples. The harmonic model (the heave's default; roll and pitch use the
+/// resonator model below by default): a mean plus a sum of a few harmonics:
 ///
 ///     y(t) ~ c + sum_k a_k cos(w_k t) + b_k sin(w_k t),   k = 1..harmonics
 ///
@@ -37,7 +38,9 @@
 /// every bin updates the filter. A prediction propagates the filtered state (each oscillator's free
 /// decay) and its covariance. What it gains over the harmonic model: the present state is filtered
 /// from all the window's samples under a model of the noise, and the amplitude and phase follow
-/// the sea's beating (docs/results.md, session 17).
+/// the sea's beating (docs/results.md, session 17). It is the roll and pitch channels' default
+/// since session 19; the heave stays harmonic (its samples are far less noisy for their size, and
+/// the harmonics extrapolate them better).
 ///
 /// Uncertainty: every refit records the model's predictions at the horizons 0.5, 1.0, ...,
 /// max_horizon_s; when the samples at those times arrive the errors are scored into an
@@ -104,7 +107,7 @@ struct DeckPredictorConfig {
   double max_abs_heave_m = 1000.0;     ///< |deck height| beyond this is refused, m, (0, 1e5]
   double max_abs_tilt_rad = 0.8;       ///< |roll|, |pitch| beyond this is refused, rad, (0, 1.5]
   DeckModel heave_model = DeckModel::kHarmonic;  ///< the heave channel's model
-  DeckModel tilt_model = DeckModel::kHarmonic;   ///< the roll and pitch channels' model
+  DeckModel tilt_model = DeckModel::kResonator;  ///< the roll and pitch channels' model
   double linear_block_s = 0.5;  ///< linear: the regressors are means of blocks this long, s, [sample_period_s, 5]
   int linear_blocks = 8;        ///< linear: this many blocks back from the newest bin, [1, 64]
   double linear_ridge = 1e-3;   ///< linear: ridge weight, relative to the regressors' mean square, [0, 1]

@@ -227,9 +227,9 @@ struct CalmWindowParams {
   /// confidence over the final approach: the search is running and has found no J <= max_cost yet,
   /// and the sea's next quiet moment may come. Where the heave is not predicted with confidence
   /// (a gusty sea seen through a wandering state estimate) waiting longer only adds time a few
-  /// decimetres above the deck, and max_wait_s ends the wait as before. 0: off (max_wait_s for
-  /// every wait). s, 0 or [max_wait_s, 120].
-  double max_wait_confident_s = 0.0;
+  /// decimetres above the deck, and max_wait_s ends the wait as before. At or below max_wait_s
+  /// (0 among them): off, max_wait_s ends every wait. s, [0, 120]; 15 s since session 19.
+  double max_wait_confident_s = 15.0;
   /// During a planned final approach (not the relaxed one after max_wait_s, not the fall-back),
   /// J(t*) is computed again from the newest predictions at every step until this long before
   /// t*; when it exceeds approach_max_cost the approach is broken off (back up towards
@@ -242,9 +242,10 @@ struct CalmWindowParams {
   /// t*, t* moves to the time of least J among those the approach can still meet (its speed
   /// within [0.75, max_meet_speed_ratio] x final_speed_mps, meet_at_planned_time), from the
   /// newest predictions (a nearer horizon than when it was planned). 0: off (t* as planned).
-  /// s, 0 or [0.1, 5]. 0.3 s lands on a more level deck on rough.yaml and paper.yaml, but with
-  /// about 50 % more aborts on faults.yaml (docs/results.md "Session 16"): not the default.
-  double approach_retime_until_s = 0.0;
+  /// s, 0 or [0.1, 5]. 0.3 s, the default since session 19 (with the resonator tilt model and
+  /// max_wait_confident_s 15 s), lands on a more level deck on every shipped sea but calm.yaml's
+  /// (docs/results.md "Session 19"); alone, with the harmonics, it cost faults.yaml aborts.
+  double approach_retime_until_s = 0.3;
   /// A sea whose tilt is predicted badly over the final approach gets a shorter one: when the
   /// scored RMS error of the roll or the pitch at the approach's horizon ((h - cut_height_m) /
   /// final_speed_mps ahead) exceeds fast_tilt_error_rad, the final approach is flown at

@@ -98,7 +98,7 @@ mission:                         # takeoff, climb, cruise, descend tasks
   position_tolerance_m: 0.3      # cruise done within this of the target; m; (0, 10]
   settle_speed_mps: 0.3          # and with the vehicle slower than this; m/s; (0, 5]
 
-deck_predictor:                  # deck heave, roll, pitch: mean + a few harmonics fitted by weighted least squares over a sliding window
+deck_predictor:                  # deck heave, roll, pitch over a sliding window: the heave as a mean + a few harmonics fitted by weighted least squares, roll and pitch by the resonator model (tilt_model)
   sample_period_s: 0.1           # samples are averaged into bins this long; s; (0, 1]
   window_s: 40.0                 # fit window; s; [5, 600]
   min_window_s: 10.0             # data span needed before the first fit; s; [2, window_s]

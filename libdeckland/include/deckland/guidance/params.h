@@ -243,8 +243,8 @@ struct CalmWindowParams {
   /// within [0.75, max_meet_speed_ratio] x final_speed_mps, meet_at_planned_time), from the
   /// newest predictions (a nearer horizon than when it was planned). 0: off (t* as planned).
   /// s, 0 or [0.1, 5]. 0.3 s, the default since session 19 (with the resonator tilt model and
-  /// max_wait_confident_s 15 s), lands on a more level deck on every shipped sea but calm.yaml's
-  /// (docs/results.md "Session 19"); alone, with the harmonics, it cost faults.yaml aborts.
+  /// max_wait_confident_s 15 s), lands on a more level deck on eight of the eleven shipped
+  /// scenarios, not calm.yaml, lost_pad.yaml or faults.yaml (docs/results.md "Session 19").
   double approach_retime_until_s = 0.3;
   /// A sea whose tilt is predicted badly over the final approach gets a shorter one: when the
   /// scored RMS error of the roll or the pitch at the approach's horizon ((h - cut_height_m) /

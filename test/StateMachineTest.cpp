@@ -1291,6 +1291,51 @@ TEST(StateMachineLanding, WaitPerAttemptKeepsTheWaitAcrossAReEntry) {
   }
 }
 
+// wait_per_attempt with max_wait_confident_s: a re-entry into landing past max_wait_s, but within
+// max_wait_confident_s of the attempt's first entry, goes on waiting when the heave was predicted
+// with confidence as landing was left (the steady rise of
+// MaxWaitConfidentWaitsLongerOnlyOnAConfidentHeave), not ending the wait at the re-entry.
+TEST(StateMachineLanding, WaitPerAttemptKeepsTheConfidentWaitAcrossAReEntry) {
+  LandingConfig c;
+  c.calm_window.wait_per_attempt = true;
+  c.calm_window.max_wait_s = 16.0;
+  c.calm_window.max_wait_confident_s = 30.0;
+  c.landing.max_attempt_s = 200.0;
+  Rig r(c);
+  toCalmWindowLanding(r);
+  const double z0 = r.in.vehicle.position_w.z(), entry_s = r.t;
+  r.range(c.landing.landing_height_m, 0.0);
+  double reentry_s = -1.0, ended_s = -1.0, waited_s = -1.0;
+  for (double k = 0; k < 40.0 && ended_s < 0.0; k += kDt) {
+    const double heave = 0.03 * (r.t - entry_s);
+    r.in.vehicle.position_w.z() = z0 + heave;  // the range constant: the deck moves with it
+    r.pad_z = kDeckZ + heave;
+    r.in.pad.deck_roll_rad = 0.05 + 0.005 * std::sin(r.t);  // no window quiet enough
+    r.in.pad.deck_pitch_rad = 0.005 * std::sin(1.3 * r.t);
+    const double since_s = r.t - entry_s;
+    if (since_s > 18.0 && reentry_s < 0.0) {
+      // a gust for 0.5 s: misaligned, back to compensation; then aligned again
+      r.seeWithError(since_s < 18.5 ? Vector2d(0.5, 0.0) : Vector2d::Zero());
+    }
+    const LandingState before = r.state();
+    r.step();
+    if (before == LandingState::kCompensation && r.state() == LandingState::kLanding) {
+      reentry_s = r.t;
+    }
+    for (const auto& l : r.sm->log()) {
+      const auto at = l.reason.find("calm window: none within ");
+      if (at != std::string::npos) {
+        ended_s = l.stamp_s;
+        waited_s = std::stod(l.reason.substr(at + 25));
+      }
+    }
+  }
+  ASSERT_GT(reentry_s, entry_s + 18.0);
+  ASSERT_LT(reentry_s, entry_s + 20.0);
+  EXPECT_NEAR(ended_s - entry_s, c.calm_window.max_wait_confident_s, 0.1);
+  EXPECT_DOUBLE_EQ(waited_s, c.calm_window.max_wait_confident_s);
+}
+
 // --- stale data in each state: a safe action, never a blind descent
 // -------------------------------
 

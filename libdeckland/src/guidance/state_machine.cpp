@@ -214,6 +214,7 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   predictor_.reset();
   plan_ = CalmWindowPlan{};
   wait_since_s_ = std::numeric_limits<double>::quiet_NaN();
+  wait_heave_confident_ = false;
   heave_offset_m_ = 0.0;
   heave_offset_n_ = 0;
   ff_bias_mps_ = 0.0;
@@ -288,6 +289,7 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
       to == LandingState::kInspection) {
     sp_z_ = std::max(sp_z_, vehicle_z_m_);
   }
+  if (from == LandingState::kLanding && plan_.active) wait_heave_confident_ = plan_.heave_confident;
   plan_ = CalmWindowPlan{};
   plan_.active = to == LandingState::kLanding &&
                  config_.landing.touchdown_timing == TouchdownTiming::kCalmWindow;
@@ -296,11 +298,18 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
       (config_.calm_window.reacquire_while_waiting || config_.calm_window.wait_per_attempt)) {
     // The wait counts from the attempt's first entry into landing: back from compensation (the
     // climb to see the pad, misaligned) it goes on. Past max_wait_s, a relaxed plan is searched
-    // for over search_s from now before the fall-back.
+    // for over search_s from now before the fall-back. The wait is max_wait_confident_s if the
+    // heave was predicted with confidence when landing was left, until the next search says.
     const CalmWindowParams& cw = config_.calm_window;
     if (!std::isfinite(wait_since_s_)) {
       wait_since_s_ = sit_.now_s;
-    } else if (sit_.now_s - wait_since_s_ > cw.max_wait_s) {
+      wait_heave_confident_ = false;
+    }
+    plan_.heave_confident = wait_heave_confident_;
+    const double wait_s = cw.max_wait_confident_s > cw.max_wait_s && plan_.heave_confident
+                              ? cw.max_wait_confident_s
+                              : cw.max_wait_s;
+    if (sit_.now_s - wait_since_s_ > wait_s) {
       plan_.replan_until_s = sit_.now_s + cw.search_s;
       plan_.note = "waiting since " + fmt(wait_since_s_) + " s, this attempt";
     }

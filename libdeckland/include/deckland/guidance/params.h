@@ -207,7 +207,8 @@ struct CalmWindowParams {
   /// re-entry (misaligned in landing, reacquire_climb's climb), as with reacquire_while_waiting
   /// but without its climb; false: each entry into landing starts the wait anew (gusts that push
   /// the vehicle off the pad again and again then wait max_wait_s each time, into
-  /// landing.max_attempt_s's abort).
+  /// landing.max_attempt_s's abort). The kept wait is max_wait_confident_s's if the heave was
+  /// predicted with confidence when landing was left (until the re-entry's first search).
   bool wait_per_attempt = false;
   /// Waiting at landing_height_m for the window (plan made, no final approach flown), the vehicle
   /// is held no higher than landing_height_m + this above the deck: above it, brought back down

@@ -353,6 +353,9 @@ class LandingStateMachine {
   /// the calm window's wait (max_wait_s) counts from it across the attempt's re-entries; NaN: not
   /// yet, s.
   double wait_since_s_ = std::numeric_limits<double>::quiet_NaN();
+  /// The heave predicted with confidence at the attempt's last search before it left landing:
+  /// a re-entry's wait is max_wait_confident_s on it (CalmWindowPlan::heave_confident).
+  bool wait_heave_confident_ = false;
   double vz_cmd_mps_ = 0.0;       ///< last v*_z of compensation/landing (rate-limited)
   double sp_yaw_ = 0.0;
   Eigen::Vector3d ff_w_ = Eigen::Vector3d::Zero();

@@ -66,6 +66,30 @@ for seed, j in [(1, 0.5), (2, 1.5)]:
 PY
 /usr/bin/python3 "$script" report "$tmp/camp" --by-cost | grep -F "| c | 1 | 1.00 / 1.00 | 1 | 2.00 / 2.00 | 0 | – / – |"
 /usr/bin/python3 "$script" report "$tmp/camp" --by-cost 2 | grep -F "| c | 2 | 1.50 / 1.95 | 0 | – / – | 0 | – / – |"
+# --windows: seed 1 took the best reachable at 20 s, seed 2 planned a window (J 1.5) at 19 s.
+# Seed 1's trajectory in landing from 10 s: the deck level and still until 15 s, then rolled
+# 0.05 rad (J 4 with the shipped tilt_scale_rad 0.025): quiet over 4 of the 9 steps before 20 s.
+# Seed 2 has no trajectory: no share ("–").
+/usr/bin/python3 - "$tmp/camp/c/seed_000001" <<'PY'
+import sys
+with open(sys.argv[1] + "/trajectory.csv", "w") as f:
+    f.write("t_s,deck_z_m,deck_roll_deg,deck_pitch_deg,state\n")
+    for t in range(10, 23):
+        f.write("%d,0.5,%g,0,landing\n" % (t, 0.0 if t < 15 else 2.8648))
+PY
+/usr/bin/python3 "$script" report "$tmp/camp" --windows | grep -F "| c | 1 | 2.00 / 2.00 | – | 1 | 1.00 / 1.00 | 44 % |"
+# A deck heaving at 0.3 m/s is never quiet (J 2.25 with the shipped speed_scale_mps 0.2); with a
+# landing config whose speed_scale_mps is 1 (J 0.09 from the heave) it is quiet until its roll.
+/usr/bin/python3 - "$tmp/camp/c/seed_000001" <<'PY'
+import sys
+with open(sys.argv[1] + "/trajectory.csv", "w") as f:
+    f.write("t_s,deck_z_m,deck_roll_deg,deck_pitch_deg,state\n")
+    for t in range(10, 23):
+        f.write("%d,%g,%g,0,landing\n" % (t, 0.3 * t, 0.0 if t < 15 else 2.8648))
+PY
+/usr/bin/python3 "$script" report "$tmp/camp" --windows | grep -F "| 1 | 1.00 / 1.00 | 0 % |"
+printf 'calm_window:\n  speed_scale_mps: 1.0\n' > "$tmp/slow.yaml"
+/usr/bin/python3 "$script" report "$tmp/camp" --windows --landing-config "$tmp/slow.yaml" | grep -F "| 1 | 1.00 / 1.00 | 44 % |"
 # A campaign that never planned a calm window (the paper's law): its counts are "–", not 0.
 mkdir -p "$tmp/law/p" && cp -r "$tmp/camp/c/seed_000003" "$tmp/law/p/" && cp "$tmp/camp/c/summary.json" "$tmp/law/p/"
 /usr/bin/python3 "$script" report "$tmp/law" --calm | grep -F "| p | 1 | 0 | 0 | – / – / – | – / – / – | – | – |"

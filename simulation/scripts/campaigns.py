@@ -3,6 +3,7 @@
 
     campaigns.py run SET --out ROOT [--seeds A-B] [--jobs J] [--sim PATH] [--only NAME,...]
     campaigns.py report DIR... [--seeds A-B] [--figures DIR] [--mm] [--cut-error] [--aborts] [--calm] [--by-cost [LIMIT]]
+                           [--windows [--landing-config FILE]]
 
 SET is one of:
   scenarios   every shipped scenario (config/scenarios/*.yaml) with the package's defaults
@@ -43,6 +44,8 @@ import yaml
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(os.path.dirname(HERE))
 SCENARIOS = os.path.join(SOURCE, "config", "scenarios")
+# The calm window's J, for keys a landing config leaves out (libdeckland's CalmWindowParams defaults).
+CALM_DEFAULTS = {"speed_scale_mps": 0.2, "tilt_scale_rad": 0.025, "max_cost": 1.0}
 
 # Sea-state sweep: heave peak to peak (m) and roll = pitch amplitude (deg), 10 deg at 1.5 m. The deck
 # is raised with the heave so that its lowest point stays 0.25 m above the water plane.
@@ -201,6 +204,7 @@ def load_campaign(d):
     for f in sorted(glob.glob(os.path.join(d, "seed_*", "outcome.json"))):
         with open(f) as fh:
             runs.append(json.load(fh))
+        runs[-1]["_dir"] = os.path.dirname(f)  # the run's folder (trajectory.csv)
     return runs
 
 
@@ -335,6 +339,62 @@ def cost_row(name, runs, limit):
     return ("| %s | %s |" % (name, " | ".join(cells))).replace("nan", "–")
 
 
+def first_stamp(o, text):
+    """The time of a run's first transition containing text ("20.00 s: ..."), or None."""
+    for t in o.get("transitions", []):
+        if text in t:
+            return float(t.split(" s:", 1)[0])
+    return None
+
+
+def true_calm_share(run_dir, until_s, cw):
+    """The share of a run's time in landing before until_s when the true deck (trajectory.csv:
+    deck_z_m, deck_roll_deg, deck_pitch_deg) was quiet enough for the calm window: its J =
+    (deck vz / speed_scale_mps)^2 + (roll^2 + pitch^2) / tilt_scale_rad^2 at most max_cost. None
+    without a trajectory or such time."""
+    import csv
+    import math
+    path = os.path.join(run_dir, "trajectory.csv")
+    if not os.path.isfile(path):
+        return None
+    with open(path) as f:
+        rows = [(float(r["t_s"]), float(r["deck_z_m"]), math.radians(float(r["deck_roll_deg"])),
+                 math.radians(float(r["deck_pitch_deg"])), r["state"]) for r in csv.DictReader(f)]
+    quiet = total = 0
+    for (t0, z0, _, _, _), (t, z, roll, pitch, state) in zip(rows, rows[1:]):
+        if state != "landing" or t >= until_s or t <= t0:
+            continue
+        j = ((z - z0) / (t - t0) / cw["speed_scale_mps"]) ** 2 + (roll ** 2 + pitch ** 2) / cw["tilt_scale_rad"] ** 2
+        total += 1
+        quiet += j <= cw["max_cost"]
+    return quiet / total if total else None
+
+
+def windows_row(name, runs, cw):
+    """The landed runs of a calm-window campaign split into those that planned a window (J <=
+    max_cost) and those that waited it out and took the best reachable time: how many, their deck
+    tilt at touchdown, and the mean share of their wait (in landing, until the plan or the wait's
+    end) when the true deck was quiet enough (true_calm_share). Quiet moments in a wait that ran
+    out were there but not predicted so."""
+    planned, waited_out = [], []
+    for o in runs:
+        if not o["landed"]:
+            continue
+        waited_s = first_stamp(o, "the best reachable taken")
+        planned_s = first_stamp(o, "calm window: final approach for")
+        if waited_s is not None:
+            waited_out.append((o, true_calm_share(o["_dir"], waited_s, cw)))
+        elif planned_s is not None:
+            planned.append((o, true_calm_share(o["_dir"], planned_s, cw)))
+    cells = []
+    for group in (planned, waited_out):
+        tilt = [o["touchdown_deck_tilt_deg"] for o, _ in group]
+        shares = [share for _, share in group if share is not None]
+        cells.append("%d | %.2f / %.2f | %s" % (len(group), pct(tilt, 50), pct(tilt, 95),
+                                                "%.0f %%" % (100.0 * sum(shares) / len(shares)) if shares else "–"))
+    return ("| %s | %s |" % (name, " | ".join(cells))).replace("nan", "–")
+
+
 def campaign_dirs(paths):
     """Campaign folders (DIR/summary.json) among paths, or one level under them."""
     out = []
@@ -382,6 +442,17 @@ def cmd_report(a):
               % (a.by_cost, a.by_cost))
         for name, runs in data.items():
             print(cost_row(name, runs, a.by_cost))
+    if a.windows:
+        with open(a.landing_config) as f:
+            cw = dict(CALM_DEFAULTS, **((yaml.safe_load(f) or {}).get("calm_window") or {}))
+        print()
+        print("| campaign | runs that planned a window | deck tilt p50 / p95 [deg] | true deck quiet in their wait "
+              "| runs that waited it out | deck tilt p50 / p95 [deg] | true deck quiet in their wait |\n"
+              "|---|---|---|---|---|---|---|")
+        for name, runs in data.items():
+            print(windows_row(name, runs, cw))
+        print("<!-- quiet: J = (deck vz / %g m/s)^2 + tilt^2 / (%g rad)^2 <= %g (%s) -->"
+              % (cw["speed_scale_mps"], cw["tilt_scale_rad"], cw["max_cost"], a.landing_config))
     if a.calm:
         print()
         print("| campaign | runs | landed | unsafe | \\|rel vz\\| p50 / p95 / max [m/s] "
@@ -459,6 +530,13 @@ def main():
     q.add_argument("--by-cost", type=float, nargs="?", const=1.0, metavar="LIMIT",
                    help="also a table of the landed runs' deck tilt split by the J of the calm-window "
                         "approach flown: at most LIMIT (default 1, calm_window.max_cost), above, none")
+    q.add_argument("--windows", action="store_true",
+                   help="also a table of the landed runs that planned a calm window and of those that "
+                        "waited it out (the best reachable taken): their tilt, and the share of their "
+                        "wait when the true deck (trajectory.csv) was quiet enough, J <= max_cost")
+    q.add_argument("--landing-config", default=os.path.join(SOURCE, "config", "landing.yaml"),
+                   help="for --windows: the landing config whose calm_window scales and max_cost define "
+                        "J (default: the shipped config/landing.yaml)")
     q.add_argument("--aborts", action="store_true",
                    help="also a table of the aborts by the state they left and their reason")
     q.add_argument("--mm", action="store_true",

@@ -90,6 +90,10 @@ PY
 /usr/bin/python3 "$script" report "$tmp/camp" --windows | grep -F "| 1 | 1.00 / 1.00 | 0 % |"
 printf 'calm_window:\n  speed_scale_mps: 1.0\n' > "$tmp/slow.yaml"
 /usr/bin/python3 "$script" report "$tmp/camp" --windows --landing-config "$tmp/slow.yaml" | grep -F "| 1 | 1.00 / 1.00 | 44 % |"
+# A landing config that is not one is refused, naming it.
+printf 'calm_window:\n  speed_scale_mps: fast\n' > "$tmp/bad.yaml"
+if /usr/bin/python3 "$script" report "$tmp/camp" --windows --landing-config "$tmp/bad.yaml" 2> "$tmp/err"; then exit 1; fi
+grep -F -- "--landing-config $tmp/bad.yaml: not a landing config" "$tmp/err"
 # A campaign that never planned a calm window (the paper's law): its counts are "–", not 0.
 mkdir -p "$tmp/law/p" && cp -r "$tmp/camp/c/seed_000003" "$tmp/law/p/" && cp "$tmp/camp/c/summary.json" "$tmp/law/p/"
 /usr/bin/python3 "$script" report "$tmp/law" --calm | grep -F "| p | 1 | 0 | 0 | – / – / – | – / – / – | – | – |"

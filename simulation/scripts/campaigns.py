@@ -443,8 +443,15 @@ def cmd_report(a):
         for name, runs in data.items():
             print(cost_row(name, runs, a.by_cost))
     if a.windows:
-        with open(a.landing_config) as f:
-            cw = dict(CALM_DEFAULTS, **((yaml.safe_load(f) or {}).get("calm_window") or {}))
+        try:
+            with open(a.landing_config) as f:
+                doc = yaml.safe_load(f) or {}
+            cw = dict(CALM_DEFAULTS, **(doc.get("calm_window") or {}))
+            for k in CALM_DEFAULTS:
+                cw[k] = float(cw[k])
+        except (OSError, yaml.YAMLError, AttributeError, TypeError, ValueError) as e:
+            raise SystemExit("--landing-config %s: not a landing config with calm_window.%s: %s"
+                             % (a.landing_config, "/".join(CALM_DEFAULTS), e))
         print()
         print("| campaign | runs that planned a window | deck tilt p50 / p95 [deg] | true deck quiet in their wait "
               "| runs that waited it out | deck tilt p50 / p95 [deg] | true deck quiet in their wait |\n"

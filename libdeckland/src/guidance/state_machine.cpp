@@ -38,6 +38,13 @@ std::string fmt(double v) {
   return s.str();
 }
 
+// How long the calm window waits for a window: max_wait_confident_s while the heave is predicted
+// with confidence (when it is the longer), max_wait_s otherwise, s.
+double calmWindowWait(const CalmWindowParams& cw, bool heave_confident) {
+  return cw.max_wait_confident_s > cw.max_wait_s && heave_confident ? cw.max_wait_confident_s
+                                                                    : cw.max_wait_s;
+}
+
 // The abort's reason for a range unusable in `phase` and not held (holdRange()'s why_not).
 std::string rangeLostReason(const char* phase, const std::string& why_not) {
   return std::string("range stale or invalid in ") + phase + (why_not.empty() ? "" : " " + why_not);
@@ -306,10 +313,7 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
       wait_heave_confident_ = false;
     }
     plan_.heave_confident = wait_heave_confident_;
-    const double wait_s = cw.max_wait_confident_s > cw.max_wait_s && plan_.heave_confident
-                              ? cw.max_wait_confident_s
-                              : cw.max_wait_s;
-    if (sit_.now_s - wait_since_s_ > wait_s) {
+    if (sit_.now_s - wait_since_s_ > calmWindowWait(cw, plan_.heave_confident)) {
       plan_.replan_until_s = sit_.now_s + cw.search_s;
       plan_.note = "waiting since " + fmt(wait_since_s_) + " s, this attempt";
     }
@@ -553,9 +557,7 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
   const double now = sit_.now_s;
   // max_wait_confident_s: a longer wait while the search runs on a heave predicted with
   // confidence (as of the last step's search); max_wait_s otherwise.
-  const double wait_s = cw.max_wait_confident_s > cw.max_wait_s && w.heave_confident
-                            ? cw.max_wait_confident_s
-                            : cw.max_wait_s;
+  const double wait_s = calmWindowWait(cw, w.heave_confident);
   if (now - w.since_s > wait_s && cw.best_window_after_wait && !w.relaxed) {
     w.relaxed = true;
     log_.push_back({now, state_, state_,

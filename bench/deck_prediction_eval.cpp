@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
     }
     std::fprintf(obs_out,
                  "scenario,seed,stamp_s,roll_deg,pitch_deg,pad_z_m,true_roll_deg,true_pitch_deg,"
-                 "true_deck_z_m,quad_roll_deg,quad_pitch_deg\n");
+                 "true_deck_z_m,quad_roll_deg,quad_pitch_deg,tags_used,quad_height_m\n");
   }
   std::printf("| scenario | axis | horizon | predictions | RMS error | / RMS of the motion | / hold-last-value | confident | RMS when confident |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
       std::vector<Pred> preds;
       std::vector<deckland::PadObservation> observations;
       std::vector<Eigen::Vector2d> quad_rp;  // the true vehicle roll, pitch at each truth sample
+      std::vector<double> quad_height;       // the true body height above the deck's origin, m
       deckland::sim::RunOptions opt;
       opt.plots = false;
       opt.write_trajectory = false;
@@ -135,6 +136,7 @@ int main(int argc, char** argv) {
         truth.push_back({w.t_s, {w.deck.wMd.translation().z(), ypr[2], ypr[1]}});
         const Eigen::Vector3d qypr = deckland::yawPitchRoll(w.quad.q_wb.toRotationMatrix());
         quad_rp.push_back({qypr[2], qypr[1]});
+        quad_height.push_back(w.quad.position_w.z() - w.deck.wMd.translation().z());
       };
       const deckland::sim::Outcome o =
           deckland::sim::runLanding(sc, factory, opt);
@@ -145,10 +147,10 @@ int main(int argc, char** argv) {
         std::size_t k = 0;
         while (k + 1 < truth.size() && truth[k + 1].t <= ob.stamp_s) ++k;
         constexpr double kDeg = 180.0 / M_PI;
-        std::fprintf(obs_out, "%s,%lu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", path.c_str(),
+        std::fprintf(obs_out, "%s,%lu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%zu,%.4f\n", path.c_str(),
                      seed, ob.stamp_s, ob.deck_roll_rad * kDeg, ob.deck_pitch_rad * kDeg,
                      ob.position_w.z(), at[1] * kDeg, at[2] * kDeg, at[0], quad_rp[k][0] * kDeg,
-                     quad_rp[k][1] * kDeg);
+                     quad_rp[k][1] * kDeg, ob.tags_used.size(), quad_height[k]);
       }
       for (const Pred& p : preds) {
         double at_target[3], at_now[3];

@@ -121,6 +121,7 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(calm_window.reacquire_while_waiting);
   SAME(calm_window.wait_per_attempt);
   SAME(calm_window.wait_ceiling_m);
+  SAME(calm_window.wait_height_m);
   SAME(calm_window.ff_bias_tau_s);
   SAME(calm_window.max_wait_confident_s);
   SAME(calm_window.approach_recheck_until_s);
@@ -220,6 +221,18 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
   EXPECT_NE(refusal("calm_window:\n  wait_ceiling_m: 0.01\n")
                 .find("landing.yaml:2: calm_window.wait_ceiling_m: expected 0 (off) or a value in [0.05, 2] m"),
             std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  wait_height_m: -0.1\n")
+                .find("landing.yaml:2: calm_window.wait_height_m: expected 0 (off) or a value in (0, 2] m"),
+            std::string::npos);
+  // Not between the cut and the landing heights: refused too, naming both.
+  for (const char* h : {"0.05", "0.35", "0.5"}) {
+    EXPECT_NE(refusal(std::string("calm_window:\n  wait_height_m: ") + h + "\n")
+                  .find("calm_window.wait_height_m: expected 0 (off) or a value between "
+                        "landing.cut_height_m and landing.landing_height_m"),
+              std::string::npos)
+        << h;
+  }
+  EXPECT_EQ(refusal("calm_window:\n  wait_height_m: 0.25\n"), "");
   EXPECT_NE(refusal("calm_window:\n  approach_recheck_until_s: 0.1\n")
                 .find("landing.yaml:2: calm_window.approach_recheck_until_s: expected 0 (off) or a value in [0.2, 5] s"),
             std::string::npos);
@@ -515,8 +528,11 @@ TEST(CalmWindowClosedLoop, PlannedApproachGoesOnWhileTheDeckIsPredictedLevelAtTo
   Sea steep = sea();
   steep.omega_radps = 1.3;
   steep.tilt_amp_rad = 6.0 * M_PI / 180;
-  const LandingConfig at_touchdown = config(TouchdownTiming::kCalmWindow);
+  LandingConfig at_touchdown = config(TouchdownTiming::kCalmWindow);
   ASSERT_TRUE(at_touchdown.calm_window.level_at_touchdown);  // the default
+  // The final approach from 0.35 m (the default until session 21): 1.9 s, longer than the deck
+  // stays level; from the default 0.25 m it is 1.1 s, and judged on the tilt now lands as well.
+  at_touchdown.landing.landing_height_m = 0.35;
   LandingConfig now = at_touchdown;
   now.calm_window.level_at_touchdown = false;
   int not_landed_now = 0;
@@ -682,6 +698,7 @@ TEST(CalmWindowClosedLoop, FastFinalApproachWhenTheTiltIsPredictedBadly) {
 TEST(CalmWindowClosedLoop, FinalApproachStartsOnlyWithThePadSeen) {
   LandingConfig on = config(TouchdownTiming::kCalmWindow);
   ASSERT_TRUE(on.calm_window.start_with_pad_seen);  // the default
+  on.landing.landing_height_m = 0.35;  // the plans' starts spread as the outages were set for
   LandingConfig off = on;
   off.calm_window.start_with_pad_seen = false;
   const double camera_latency_s = 0.03;  // ClosedLoopWorld's

@@ -73,8 +73,9 @@ struct LandingRig {
       step(h, 0.0, Vector2d::Zero());
     }
     ASSERT_EQ(sm.state(), LandingState::kCompensation);
-    in.vehicle.position_w.z() = kDeckZ + 0.3;
-    step(0.3, -0.2, Vector2d::Zero());
+    const double below = cfg.landing.landing_height_m - 0.05;
+    in.vehicle.position_w.z() = kDeckZ + below;
+    step(below, -0.2, Vector2d::Zero());
     ASSERT_EQ(sm.state(), LandingState::kLanding);
   }
 };

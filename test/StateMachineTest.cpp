@@ -145,7 +145,7 @@ void toCompensation(Rig& r) {
 void toLanding(Rig& r) {
   toCompensation(r);
   r.follow = false;
-  r.range(0.3, -0.2);
+  r.range(r.cfg.landing.landing_height_m - 0.05, -0.2);
   r.step();
   ASSERT_EQ(r.state(), LandingState::kLanding);
 }
@@ -592,10 +592,10 @@ TEST(StateMachineTransitions, CompensationDescendsWithEq5AndLands) {
               r.in.vehicle.position_w.z() - r.cfg.vertical.max_lead_m, 1e-12);
   // Deck tilted: close to the deck it waits at landing_height_m instead of landing.
   r.in.pad.deck_roll_rad = r.cfg.landing.max_deck_roll_rad + 0.05;
-  r.range(0.25, 0.0);
+  r.range(r.cfg.landing.landing_height_m - 0.1, 0.0);
   for (int k = 0; k < 100; ++k) r.step();
   EXPECT_EQ(r.state(), LandingState::kCompensation);
-  EXPECT_GT(r.out.setpoint.velocity_ff_w.z(), 0.0);  // back up to 0.35 m
+  EXPECT_GT(r.out.setpoint.velocity_ff_w.z(), 0.0);  // back up to landing_height_m
   // ...from the vehicle's height: the lead the descent built below it is gone.
   EXPECT_GE(r.out.setpoint.position_w.z(), r.in.vehicle.position_w.z());
   // Level again: landing.
@@ -710,7 +710,7 @@ TEST(StateMachineTransitions, BlindAndNotAlignedInLandingClimbsToSeeThePadAgain)
     toCompensation(r);
     const double attempt_from = r.t;
     r.follow = false;
-    r.range(0.3, 0.0);
+    r.range(r.cfg.landing.landing_height_m - 0.05, 0.0);
     r.step();
     ASSERT_EQ(r.state(), LandingState::kLanding);
     const Vector2d off(0.14, 0.0);  // aligned for landing (0.15), not for touchdown (0.12)
@@ -973,7 +973,7 @@ TEST(StateMachineLanding, MisalignmentWithinItsTimeoutStopsTheDescentInsteadOfAb
   // In landing: back to compensation, not an abort; the descent waits there.
   Rig l(c);
   toLanding(l);
-  l.range(0.3, 0.0);
+  l.range(l.cfg.landing.landing_height_m - 0.05, 0.0);
   l.seeWithError(Vector2d(0.0, l.cfg.landing.align_exit_m + 0.05));
   l.step();
   EXPECT_EQ(l.state(), LandingState::kCompensation);
@@ -989,7 +989,7 @@ TEST(StateMachineTransitions, CompensationTimesOut) {
   Rig r;
   toCompensation(r);
   r.follow = false;
-  r.range(0.3, 0.0);
+  r.range(r.cfg.landing.landing_height_m - 0.05, 0.0);
   r.in.pad.deck_roll_rad = r.cfg.landing.max_deck_roll_rad + 0.1;  // waits for a level deck
   ASSERT_TRUE(r.runUntil([&] { return r.state() != LandingState::kCompensation; },
                          r.cfg.landing.max_attempt_s + 1));
@@ -1130,7 +1130,7 @@ TEST(StateMachineGust, NoOffsetOnceTheMotorsAreCut) {
 TEST(StateMachineLanding, AttemptTimesOut) {
   Rig r;
   toLanding(r);
-  r.range(0.3, 0.0);
+  r.range(r.cfg.landing.landing_height_m - 0.05, 0.0);
   r.in.pad.deck_roll_rad = r.cfg.landing.max_deck_roll_rad + 0.1;  // never level
   ASSERT_TRUE(r.runUntil([&] { return r.state() != LandingState::kLanding; },
                          r.cfg.landing.max_attempt_s + 1));
@@ -1173,6 +1173,51 @@ TEST(StateMachineLanding, WaitCeilingBringsAWaitingVehicleBackDown) {
     r.noRange();  // the range lost and held on the pad seen: not brought down on it
     for (double k = 0; k < 0.5; k += kDt) r.step();
     EXPECT_GE(r.out.setpoint.velocity_ff_w.z(), -1e-6) << ceiling;
+    EXPECT_EQ(r.sm->aborts(), 0);
+  }
+}
+
+// calm_window.wait_height_m: waiting in landing for the calm window with the pad seen, a vehicle
+// above landing_height_m is brought down to the wait height (no faster than twice final_speed_mps:
+// the command plus its Kp term), held there, pushed back up from below it; the pad unseen (past
+// pad_timeout_s, within landing_pad_timeout_s: no abort), it goes back up towards
+// landing_height_m, where the camera's view is wider. Without the key a vehicle above
+// landing_height_m floats (no command), as it always did, and one under it is pulled back up.
+TEST(StateMachineLanding, WaitHeightHoldsAWaitingVehicleLowWhileThePadIsSeen) {
+  for (const double wait_m : {0.0, 0.25}) {
+    LandingConfig c;
+    c.calm_window.wait_height_m = wait_m;
+    Rig r(c);
+    toCalmWindowLanding(r);
+    auto commandAfter = [&](double h, double s) {
+      r.range(h, 0.0);
+      for (double k = 0; k < s; k += kDt) {
+        r.step();
+        EXPECT_EQ(r.state(), LandingState::kLanding) << r.last().reason;
+      }
+      return r.out.setpoint.velocity_ff_w.z();
+    };
+    const double at_landing_height = commandAfter(c.landing.landing_height_m + 0.05, 1.0);
+    const double at_wait_height = commandAfter(0.25, 1.0);
+    const double below = commandAfter(0.2, 1.0);
+    if (wait_m > 0.0) {
+      EXPECT_LT(at_landing_height, -0.3 * c.calm_window.final_speed_mps);
+      EXPECT_GE(at_landing_height, -2.0 * c.calm_window.final_speed_mps - 1e-9);
+      EXPECT_NEAR(at_wait_height, 0.0, 1e-6);
+    } else {
+      EXPECT_NEAR(at_landing_height, 0.0, 1e-6);
+      EXPECT_GT(at_wait_height, 0.0);  // under landing_height_m: back up
+    }
+    EXPECT_GT(below, 0.0) << wait_m;
+    // Blind at the wait height: back up towards landing_height_m, with the key or without.
+    r.blind();
+    r.range(0.25, 0.0);
+    const double blind_from = r.t;
+    while (r.t - blind_from < c.landing.pad_timeout_s + 0.3) {
+      r.step();
+      ASSERT_EQ(r.state(), LandingState::kLanding) << r.last().reason;
+    }
+    EXPECT_GT(r.out.setpoint.velocity_ff_w.z(), 0.0) << wait_m;
     EXPECT_EQ(r.sm->aborts(), 0);
   }
 }
@@ -1268,7 +1313,7 @@ TEST(StateMachineLanding, WaitPerAttemptKeepsTheWaitAcrossAReEntry) {
     Rig r(c);
     toCalmWindowLanding(r);
     const double entry_s = r.t;
-    r.range(0.3, 0.0);
+    r.range(r.cfg.landing.landing_height_m - 0.05, 0.0);
     for (double k = 0; k < 1.0; k += kDt) r.step();
     r.seeWithError(Vector2d(0.5, 0.0));  // a gust: misaligned, back to compensation
     ASSERT_TRUE(r.runUntilState(LandingState::kCompensation, 0.5)) << per_attempt;

@@ -85,6 +85,8 @@ void CalmWindowParams::validate() const {
         "approach_retime_until_s", "0 (off) or a value in [0.1, 5] s");
   check(wait_ceiling_m == 0.0 || in(wait_ceiling_m, 0.05, 2), s, "wait_ceiling_m",
         "0 (off) or a value in [0.05, 2] m");
+  check(wait_height_m == 0.0 || inOpen(wait_height_m, 0, 2), s, "wait_height_m",
+        "0 (off) or a value in (0, 2] m (and between the cut and landing heights)");
   check(ff_bias_tau_s == 0.0 || in(ff_bias_tau_s, 0.5, 60), s, "ff_bias_tau_s",
         "0 (off) or a value in [0.5, 60] s");
   // At or below max_wait_s it changes nothing (max_wait_s ends every wait): a user who raises
@@ -212,6 +214,11 @@ void LandingConfig::validate() const {
   const double furthest_s =
       (landing.landing_height_m - landing.cut_height_m) / calm_window.final_speed_mps +
       calm_window.search_s + calm_window.refine_s;
+  check(calm_window.wait_height_m == 0.0 ||
+            (calm_window.wait_height_m > landing.cut_height_m &&
+             calm_window.wait_height_m < landing.landing_height_m),
+        "calm_window", "wait_height_m",
+        "0 (off) or a value between landing.cut_height_m and landing.landing_height_m");
   check(landing.touchdown_timing != TouchdownTiming::kCalmWindow ||
             furthest_s <= deck_predictor.max_horizon_s,
         "calm_window", "search_s",
@@ -484,6 +491,7 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
         r.boolean("reacquire_while_waiting", w.reacquire_while_waiting, "true or false");
     w.wait_per_attempt = r.boolean("wait_per_attempt", w.wait_per_attempt, "true or false");
     num(r, "wait_ceiling_m", w.wait_ceiling_m, "metres");
+    num(r, "wait_height_m", w.wait_height_m, "metres");
     num(r, "ff_bias_tau_s", w.ff_bias_tau_s, "seconds");
     num(r, "max_wait_confident_s", w.max_wait_confident_s, "seconds");
     num(r, "approach_recheck_until_s", w.approach_recheck_until_s, "seconds");

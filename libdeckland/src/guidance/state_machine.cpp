@@ -972,14 +972,22 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
   } else {
     // Not allowed lower: eq. (5) with the desired relative velocity pulling back up to
     // landing_height_m, or floor_m (or holding the relative height above it).
-    const double floor = floor_m >= 0.0 ? floor_m : p.landing_height_m;
-    double v_des = vp.descent_gain_per_s * std::max(0.0, floor - sit_.rel_height_m);
+    double floor = floor_m >= 0.0 ? floor_m : p.landing_height_m;
     // Waiting in landing for the calm window (calm_window.wait_ceiling_m): above the ceiling the
     // vehicle is brought back down to it, no faster than the final approach, on a measured range
     // only. Between landing_height_m and the ceiling it floats, as without the key.
-    const double ceiling = p.landing_height_m + cw.wait_ceiling_m;
-    if (cw.wait_ceiling_m > 0.0 && state_ == LandingState::kLanding && plan_.active &&
-        !plan_.descending && !sit_.range_held && sit_.rel_height_m > ceiling) {
+    const bool waiting = state_ == LandingState::kLanding && plan_.active && !plan_.descending;
+    double ceiling = cw.wait_ceiling_m > 0.0 ? p.landing_height_m + cw.wait_ceiling_m
+                                             : std::numeric_limits<double>::infinity();
+    // calm_window.wait_height_m: with the pad seen, the wait is lower (the tilt measured better,
+    // the final approach shorter), held between it and wait_ceiling_m above it; the pad unseen,
+    // the floor is landing_height_m again, and the vehicle goes back up where the view is wider.
+    if (waiting && cw.wait_height_m > 0.0 && floor_m < 0.0 && sit_.pad_seen) {
+      floor = cw.wait_height_m;
+      ceiling = cw.wait_height_m + cw.wait_ceiling_m;
+    }
+    double v_des = vp.descent_gain_per_s * std::max(0.0, floor - sit_.rel_height_m);
+    if (waiting && !sit_.range_held && sit_.rel_height_m > ceiling) {
       v_des = -std::min(vp.descent_gain_per_s * (sit_.rel_height_m - ceiling), cw.final_speed_mps);
     }
     v = std::clamp(v_des + vp.kp_velocity * (v_des - sit_.rel_velocity_mps) + ff,

@@ -217,6 +217,17 @@ struct CalmWindowParams {
   /// bias drift it up, lengthening the final approach and the horizon it must be predicted over.
   /// 0: off. m, 0 or [0.05, 2].
   double wait_ceiling_m = 0.0;
+  /// Waiting in landing for the window (plan made, no final approach flown) with the pad seen
+  /// (no older than landing.pad_timeout_s), the vehicle is brought down from landing_height_m to
+  /// this relative height (no faster than final_speed_mps, on a measured range only) and held
+  /// there, up to wait_ceiling_m above it; the pad unseen, it goes back up to landing_height_m,
+  /// where the camera's view is wider. Low over the pad the camera sees the centre tag larger and
+  /// measures the deck's tilt better (on rough.yaml about 0.3 deg of error at 0.25 m, 1 deg at
+  /// 0.40 m), and the final approach is shorter: a nearer horizon to predict. But the view is
+  /// smaller, so gusts and a wandering state estimate lose the pad sooner (docs/results.md
+  /// "Session 21"). 0: off (the wait at landing_height_m). m, 0 or (cut_height_m,
+  /// landing_height_m).
+  double wait_height_m = 0.0;
   /// The heave model's deck velocity fed forward (deck_velocity_ff) is corrected by its mean
   /// disagreement with the deck velocity measured (the vehicle's vz at a reading's time minus the
   /// range filter's relative velocity, eq. (2), over the pad), averaged with this time constant. A

@@ -530,8 +530,8 @@ TEST(CalmWindowClosedLoop, PlannedApproachGoesOnWhileTheDeckIsPredictedLevelAtTo
   steep.tilt_amp_rad = 6.0 * M_PI / 180;
   LandingConfig at_touchdown = config(TouchdownTiming::kCalmWindow);
   ASSERT_TRUE(at_touchdown.calm_window.level_at_touchdown);  // the default
-  // The final approach from 0.35 m (the default until session 21): 1.9 s, longer than the deck
-  // stays level; from the default 0.25 m it is 1.1 s, and judged on the tilt now lands as well.
+  // The final approach from 0.35 m (written out: the premise of this test): 1.9 s, longer than
+  // the deck stays level; from 0.25 m it is 1.1 s, and judged on the tilt now it lands as well.
   at_touchdown.landing.landing_height_m = 0.35;
   LandingConfig now = at_touchdown;
   now.calm_window.level_at_touchdown = false;
@@ -698,7 +698,7 @@ TEST(CalmWindowClosedLoop, FastFinalApproachWhenTheTiltIsPredictedBadly) {
 TEST(CalmWindowClosedLoop, FinalApproachStartsOnlyWithThePadSeen) {
   LandingConfig on = config(TouchdownTiming::kCalmWindow);
   ASSERT_TRUE(on.calm_window.start_with_pad_seen);  // the default
-  on.landing.landing_height_m = 0.35;  // the plans' starts spread as the outages were set for
+  on.landing.landing_height_m = 0.35;  // written out: the outages were set for the plans' starts
   LandingConfig off = on;
   off.calm_window.start_with_pad_seen = false;
   const double camera_latency_s = 0.03;  // ClosedLoopWorld's

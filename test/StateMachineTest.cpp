@@ -1143,6 +1143,18 @@ TEST(StateMachineLanding, AttemptTimesOut) {
   EXPECT_FALSE(tr::attemptTimedOut(s, r.cfg.landing));
 }
 
+namespace {
+// In landing, `s` seconds at relative height `h` (still): the vertical velocity commanded then.
+double landingCommandAfter(Rig& r, double h, double s) {
+  r.range(h, 0.0);
+  for (double k = 0; k < s; k += kDt) {
+    r.step();
+    EXPECT_EQ(r.state(), LandingState::kLanding) << r.last().reason;
+  }
+  return r.out.setpoint.velocity_ff_w.z();
+}
+}  // namespace
+
 // calm_window.wait_ceiling_m: waiting in landing for the calm window (here for a heave model, which
 // a deck seen for a second does not have), a vehicle above landing_height_m + the ceiling is
 // brought back down, no faster than twice final_speed_mps (eq. (5)'s command plus its Kp term),
@@ -1153,14 +1165,7 @@ TEST(StateMachineLanding, WaitCeilingBringsAWaitingVehicleBackDown) {
     c.calm_window.wait_ceiling_m = ceiling;
     Rig r(c);
     toCalmWindowLanding(r);
-    auto commandAfter = [&](double h, double s) {
-      r.range(h, 0.0);
-      for (double k = 0; k < s; k += kDt) {
-        r.step();
-        EXPECT_EQ(r.state(), LandingState::kLanding) << r.last().reason;
-      }
-      return r.out.setpoint.velocity_ff_w.z();
-    };
+    auto commandAfter = [&](double h, double s) { return landingCommandAfter(r, h, s); };
     const double drifted = commandAfter(0.8, 1.0);  // 0.45 m above landing_height_m
     if (ceiling > 0.0) {
       EXPECT_LT(drifted, -0.5 * c.calm_window.final_speed_mps) << ceiling;
@@ -1189,14 +1194,7 @@ TEST(StateMachineLanding, WaitHeightHoldsAWaitingVehicleLowWhileThePadIsSeen) {
     c.calm_window.wait_height_m = wait_m;
     Rig r(c);
     toCalmWindowLanding(r);
-    auto commandAfter = [&](double h, double s) {
-      r.range(h, 0.0);
-      for (double k = 0; k < s; k += kDt) {
-        r.step();
-        EXPECT_EQ(r.state(), LandingState::kLanding) << r.last().reason;
-      }
-      return r.out.setpoint.velocity_ff_w.z();
-    };
+    auto commandAfter = [&](double h, double s) { return landingCommandAfter(r, h, s); };
     const double at_landing_height = commandAfter(c.landing.landing_height_m + 0.05, 1.0);
     const double at_wait_height = commandAfter(0.25, 1.0);
     const double below = commandAfter(0.2, 1.0);

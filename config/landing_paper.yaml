@@ -4,4 +4,4 @@
 #   deckland_sim --landing-config config/landing_paper.yaml --scenario config/scenarios/rough.yaml ...
 landing:
   touchdown_timing: immediate
-  landing_height_m: 0.35         # the paper's descent starts here, as in every campaign of docs/results.md (the default is 0.25 since session 21, for the calm window's wait)
+  landing_height_m: 0.35         # the paper's descent starts here, as in every campaign of docs/results.md; written out so that a change of the default cannot move this baseline

@@ -1165,16 +1165,16 @@ TEST(StateMachineLanding, WaitCeilingBringsAWaitingVehicleBackDown) {
     c.calm_window.wait_ceiling_m = ceiling;
     Rig r(c);
     toCalmWindowLanding(r);
-    auto commandAfter = [&](double h, double s) { return landingCommandAfter(r, h, s); };
-    const double drifted = commandAfter(0.8, 1.0);  // 0.45 m above landing_height_m
+    const double drifted = landingCommandAfter(r, 0.8, 1.0);  // 0.45 m above landing_height_m
     if (ceiling > 0.0) {
       EXPECT_LT(drifted, -0.5 * c.calm_window.final_speed_mps) << ceiling;
       EXPECT_GE(drifted, -2.0 * c.calm_window.final_speed_mps - 1e-9) << ceiling;
     } else {
       EXPECT_NEAR(drifted, 0.0, 1e-6);
     }
-    EXPECT_NEAR(commandAfter(c.landing.landing_height_m + 0.1, 1.0), 0.0, 1e-6) << ceiling;
-    EXPECT_GT(commandAfter(0.2, 1.0), 0.0) << ceiling;  // below landing_height_m: back up
+    EXPECT_NEAR(landingCommandAfter(r, c.landing.landing_height_m + 0.1, 1.0), 0.0, 1e-6)
+        << ceiling;
+    EXPECT_GT(landingCommandAfter(r, 0.2, 1.0), 0.0) << ceiling;  // below landing_height_m: back up
     r.noRange();  // the range lost and held on the pad seen: not brought down on it
     for (double k = 0; k < 0.5; k += kDt) r.step();
     EXPECT_GE(r.out.setpoint.velocity_ff_w.z(), -1e-6) << ceiling;
@@ -1194,10 +1194,9 @@ TEST(StateMachineLanding, WaitHeightHoldsAWaitingVehicleLowWhileThePadIsSeen) {
     c.calm_window.wait_height_m = wait_m;
     Rig r(c);
     toCalmWindowLanding(r);
-    auto commandAfter = [&](double h, double s) { return landingCommandAfter(r, h, s); };
-    const double at_landing_height = commandAfter(c.landing.landing_height_m + 0.05, 1.0);
-    const double at_wait_height = commandAfter(0.25, 1.0);
-    const double below = commandAfter(0.2, 1.0);
+    const double at_landing_height = landingCommandAfter(r, c.landing.landing_height_m + 0.05, 1.0);
+    const double at_wait_height = landingCommandAfter(r, 0.25, 1.0);
+    const double below = landingCommandAfter(r, 0.2, 1.0);
     if (wait_m > 0.0) {
       EXPECT_LT(at_landing_height, -0.3 * c.calm_window.final_speed_mps);
       EXPECT_GE(at_landing_height, -2.0 * c.calm_window.final_speed_mps - 1e-9);

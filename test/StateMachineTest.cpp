@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <numeric>
 #include <random>
 
@@ -1217,6 +1218,28 @@ TEST(StateMachineLanding, WaitHeightHoldsAWaitingVehicleLowWhileThePadIsSeen) {
     EXPECT_GT(r.out.setpoint.velocity_ff_w.z(), 0.0) << wait_m;
     EXPECT_EQ(r.sm->aborts(), 0);
   }
+}
+
+// calm_window.wait_kp_velocity: waiting in landing for the calm window (floating above
+// landing_height_m, where eq. (5)'s desired relative velocity is 0), the command's part that
+// answers a relative velocity is the wait's own gain times it: falling at 0.1 m/s, each 0.5 of
+// gain commands 0.05 m/s more upwards (the feed-forward, whatever it is, the same for all three).
+TEST(StateMachineLanding, WaitKpVelocityIsTheGainOnTheRelativeVelocityInTheWait) {
+  std::map<double, double> command;
+  for (const double kp : {0.0, 0.5, 1.0}) {
+    LandingConfig c;
+    c.calm_window.wait_kp_velocity = kp;
+    Rig r(c);
+    toCalmWindowLanding(r);
+    r.range(c.landing.landing_height_m + 0.05, -0.1);
+    for (double k = 0; k < 1.0; k += kDt) {
+      r.step();
+      ASSERT_EQ(r.state(), LandingState::kLanding) << r.last().reason;
+    }
+    command[kp] = r.out.setpoint.velocity_ff_w.z();
+  }
+  EXPECT_NEAR(command[0.5] - command[0.0], 0.05, 1e-6);
+  EXPECT_NEAR(command[1.0] - command[0.5], 0.05, 1e-6);
 }
 
 // calm_window.ff_bias_tau_s: a state estimate whose height wanders (here it creeps up at 3 cm/s

@@ -87,6 +87,7 @@ void CalmWindowParams::validate() const {
         "0 (off) or a value in [0.05, 2] m");
   check(wait_height_m == 0.0 || inOpen(wait_height_m, 0, 2), s, "wait_height_m",
         "0 (off) or a value in (0, 2] m (and between the cut and landing heights)");
+  check(in(wait_kp_velocity, 0, 10), s, "wait_kp_velocity", "a value in [0, 10]");
   check(ff_bias_tau_s == 0.0 || in(ff_bias_tau_s, 0.5, 60), s, "ff_bias_tau_s",
         "0 (off) or a value in [0.5, 60] s");
   // At or below max_wait_s it changes nothing (max_wait_s ends every wait): a user who raises
@@ -492,6 +493,7 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     w.wait_per_attempt = r.boolean("wait_per_attempt", w.wait_per_attempt, "true or false");
     num(r, "wait_ceiling_m", w.wait_ceiling_m, "metres");
     num(r, "wait_height_m", w.wait_height_m, "metres");
+    num(r, "wait_kp_velocity", w.wait_kp_velocity, "a number");
     num(r, "ff_bias_tau_s", w.ff_bias_tau_s, "seconds");
     num(r, "max_wait_confident_s", w.max_wait_confident_s, "seconds");
     num(r, "approach_recheck_until_s", w.approach_recheck_until_s, "seconds");

@@ -990,8 +990,12 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
     if (waiting && !sit_.range_held && sit_.rel_height_m > ceiling) {
       v_des = -std::min(vp.descent_gain_per_s * (sit_.rel_height_m - ceiling), cw.final_speed_mps);
     }
-    v = std::clamp(v_des + vp.kp_velocity * (v_des - sit_.rel_velocity_mps) + ff,
-                   -vp.max_down_speed_mps, vp.max_up_speed_mps);
+    // The wait's own gain (calm_window.wait_kp_velocity): the deck's velocity is fed forward, and
+    // a gain of 1 around the filter's and the autopilot's lags leaves the waiting vehicle
+    // oscillating over the deck.
+    const double kp = waiting ? cw.wait_kp_velocity : vp.kp_velocity;
+    v = std::clamp(v_des + kp * (v_des - sit_.rel_velocity_mps) + ff, -vp.max_down_speed_mps,
+                   vp.max_up_speed_mps);
   }
   // The change of v*_z is limited (max_accel_mps2): a smooth entry, no jerk on the autopilot.
   const double dv = vp.max_accel_mps2 * dt_s_;

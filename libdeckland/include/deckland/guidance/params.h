@@ -228,6 +228,13 @@ struct CalmWindowParams {
   /// "Session 21"). 0: off (the wait at landing_height_m). m, 0 or (cut_height_m,
   /// landing_height_m).
   double wait_height_m = 0.0;
+  /// Kp of eq. (5) on the relative velocity while waiting in landing for the window (plan made,
+  /// no final approach flown), dimensionless, [0, 10]; vertical.kp_velocity elsewhere before the
+  /// final approach. The deck's velocity is fed forward in the wait too, so the feedback has
+  /// little to do; with a gain of 1 around the range filter's and the autopilot's lags (and a
+  /// sensor latency) the waiting vehicle oscillated on faults.yaml by +-0.2 m at 0.8 Hz, which at a
+  /// low wait_height_m reached the deck (docs/results.md "Session 22").
+  double wait_kp_velocity = 1.0;
   /// The heave model's deck velocity fed forward (deck_velocity_ff) is corrected by its mean
   /// disagreement with the deck velocity measured (the vehicle's vz at a reading's time minus the
   /// range filter's relative velocity, eq. (2), over the pad), averaged with this time constant. A

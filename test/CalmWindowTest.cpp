@@ -123,6 +123,8 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(calm_window.wait_ceiling_m);
   SAME(calm_window.wait_height_m);
   SAME(calm_window.wait_kp_velocity);
+  SAME(calm_window.wait_height_max_error_m);
+  SAME(calm_window.wait_height_settle_s);
   SAME(calm_window.ff_bias_tau_s);
   SAME(calm_window.max_wait_confident_s);
   SAME(calm_window.approach_recheck_until_s);
@@ -187,6 +189,12 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  approach_kp_velocity: -0.1\n")
                 .find("landing.yaml:2: calm_window.approach_kp_velocity"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  wait_height_max_error_m: 0\n")
+                .find("landing.yaml:2: calm_window.wait_height_max_error_m"),
+            std::string::npos);
+  EXPECT_NE(refusal("calm_window:\n  wait_height_settle_s: -1\n")
+                .find("landing.yaml:2: calm_window.wait_height_settle_s"),
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  wait_kp_velocity: 11\n")
                 .find("landing.yaml:2: calm_window.wait_kp_velocity: expected a value in [0, 10]"),

@@ -1183,19 +1183,27 @@ TEST(StateMachineLanding, WaitCeilingBringsAWaitingVehicleBackDown) {
   }
 }
 
-// calm_window.wait_height_m: waiting in landing for the calm window with the pad seen, a vehicle
-// above landing_height_m is brought down to the wait height (no faster than twice final_speed_mps:
-// the command plus its Kp term), held there, pushed back up from below it; the pad unseen (past
-// pad_timeout_s, within landing_pad_timeout_s: no abort), it goes back up towards
+// calm_window.wait_height_m: waiting in landing for the calm window with the pad seen steadily
+// (wait_height_settle_s, the error within wait_height_max_error_m), a vehicle above
+// landing_height_m is brought down to the wait height (no faster than twice final_speed_mps: the
+// command plus its Kp term), held there, pushed back up from below it. Seen 6 cm off (a gust), or
+// seen for less than the settle time, it floats at landing_height_m as without the key; the pad
+// unseen (past pad_timeout_s, within landing_pad_timeout_s: no abort), it goes back up towards
 // landing_height_m, where the camera's view is wider. Without the key a vehicle above
 // landing_height_m floats (no command), as it always did, and one under it is pulled back up.
-TEST(StateMachineLanding, WaitHeightHoldsAWaitingVehicleLowWhileThePadIsSeen) {
+TEST(StateMachineLanding, WaitHeightHoldsAWaitingVehicleLowWhileThePadIsSeenSteadily) {
   for (const double wait_m : {0.0, 0.25}) {
     LandingConfig c;
     c.calm_window.wait_height_m = wait_m;
     Rig r(c);
     toCalmWindowLanding(r);
-    const double at_landing_height = landingCommandAfter(r, c.landing.landing_height_m + 0.05, 1.0);
+    const double above = c.landing.landing_height_m + 0.05;
+    r.seeWithError(Vector2d(c.calm_window.wait_height_max_error_m + 0.02, 0.0));
+    EXPECT_NEAR(landingCommandAfter(r, above, 2.0), 0.0, 1e-6) << wait_m;  // off centre: floats
+    r.seeWithError(Vector2d::Zero());
+    const double settling = landingCommandAfter(r, above, 0.5 * c.calm_window.wait_height_settle_s);
+    EXPECT_NEAR(settling, 0.0, 1e-6) << wait_m;  // not yet steady long enough
+    const double at_landing_height = landingCommandAfter(r, above, c.calm_window.wait_height_settle_s);
     const double at_wait_height = landingCommandAfter(r, 0.25, 1.0);
     const double below = landingCommandAfter(r, 0.2, 1.0);
     if (wait_m > 0.0) {
@@ -1207,7 +1215,13 @@ TEST(StateMachineLanding, WaitHeightHoldsAWaitingVehicleLowWhileThePadIsSeen) {
       EXPECT_GT(at_wait_height, 0.0);  // under landing_height_m: back up
     }
     EXPECT_GT(below, 0.0) << wait_m;
+    // A gust at the wait height (seen 6 cm off): back up towards landing_height_m at once.
+    r.seeWithError(Vector2d(c.calm_window.wait_height_max_error_m + 0.02, 0.0));
+    EXPECT_GT(landingCommandAfter(r, 0.25, 0.3), 0.0) << wait_m;
     // Blind at the wait height: back up towards landing_height_m, with the key or without.
+    r.seeWithError(Vector2d::Zero());
+    const double settled = landingCommandAfter(r, 0.25, 1.5);
+    if (wait_m > 0.0) EXPECT_NEAR(settled, 0.0, 1e-6);  // steady again: held low again
     r.blind();
     r.range(0.25, 0.0);
     const double blind_from = r.t;

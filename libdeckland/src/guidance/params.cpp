@@ -88,6 +88,9 @@ void CalmWindowParams::validate() const {
   check(wait_height_m == 0.0 || inOpen(wait_height_m, 0, 2), s, "wait_height_m",
         "0 (off) or a value in (0, 2] m (and between the cut and landing heights)");
   check(in(wait_kp_velocity, 0, 10), s, "wait_kp_velocity", "a value in [0, 10]");
+  check(inOpen(wait_height_max_error_m, 0, 1), s, "wait_height_max_error_m",
+        "a value in (0, 1] m");
+  check(in(wait_height_settle_s, 0, 10), s, "wait_height_settle_s", "a value in [0, 10] s");
   check(ff_bias_tau_s == 0.0 || in(ff_bias_tau_s, 0.5, 60), s, "ff_bias_tau_s",
         "0 (off) or a value in [0.5, 60] s");
   // At or below max_wait_s it changes nothing (max_wait_s ends every wait): a user who raises
@@ -494,6 +497,8 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "wait_ceiling_m", w.wait_ceiling_m, "metres");
     num(r, "wait_height_m", w.wait_height_m, "metres");
     num(r, "wait_kp_velocity", w.wait_kp_velocity, "a number");
+    num(r, "wait_height_max_error_m", w.wait_height_max_error_m, "metres");
+    num(r, "wait_height_settle_s", w.wait_height_settle_s, "seconds");
     num(r, "ff_bias_tau_s", w.ff_bias_tau_s, "seconds");
     num(r, "max_wait_confident_s", w.max_wait_confident_s, "seconds");
     num(r, "approach_recheck_until_s", w.approach_recheck_until_s, "seconds");

@@ -229,6 +229,7 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   vehicle_history_ = StateHistory(1.0);
   last_range_ok_s_ = -1e300;
   last_blind_climb_s_ = -1e300;
+  steady_since_s_ = std::numeric_limits<double>::quiet_NaN();
   lift_off_s_ = -1e300;
   range_low_ = false;
   misaligned_ = over_exit_ = false;
@@ -933,6 +934,13 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
   // measured_ff_max_age_s old: fed forward across an uncompensated latency the loop oscillates
   // (docs/guidance.md "Latency and the measured feed-forward"). A paper fall-back: none.
   const CalmWindowParams& cw = config_.calm_window;
+  // calm_window.wait_height_m's steadiness: in landing, the pad seen and the error small.
+  if (state_ == LandingState::kLanding && sit_.pad_seen &&
+      sit_.horizontal_error_m.norm() <= cw.wait_height_max_error_m) {
+    if (!std::isfinite(steady_since_s_)) steady_since_s_ = sit_.now_s;
+  } else {
+    steady_since_s_ = std::numeric_limits<double>::quiet_NaN();
+  }
   const bool shaped_fallback = plan_.fallback && cw.fallback_descent == CalmFallback::kShaped;
   double ff = 0.0;
   if (plan_.active && (!plan_.fallback || shaped_fallback) && cw.deck_velocity_ff) {
@@ -982,7 +990,12 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
     // calm_window.wait_height_m: with the pad seen, the wait is lower (the tilt measured better,
     // the final approach shorter), held between it and wait_ceiling_m above it; the pad unseen,
     // the floor is landing_height_m again, and the vehicle goes back up where the view is wider.
-    if (waiting && cw.wait_height_m > 0.0 && floor_m < 0.0 && sit_.pad_seen) {
+    // Only once the pad has been seen steadily (wait_height_settle_s, the error within
+    // wait_height_max_error_m): in gusts and with a wandering state estimate the small view low
+    // over the pad loses it, so the vehicle waits at landing_height_m until the air is still.
+    const bool steady = std::isfinite(steady_since_s_) &&
+                        sit_.now_s - steady_since_s_ >= cw.wait_height_settle_s - 1e-9;
+    if (waiting && cw.wait_height_m > 0.0 && floor_m < 0.0 && steady) {
       floor = cw.wait_height_m;
       ceiling = cw.wait_height_m + cw.wait_ceiling_m;
     }

@@ -228,6 +228,16 @@ struct CalmWindowParams {
   /// "Session 21"). 0: off (the wait at landing_height_m). m, 0 or (cut_height_m,
   /// landing_height_m).
   double wait_height_m = 0.0;
+  /// wait_height_m goes down only once the pad has been seen without a break for
+  /// wait_height_settle_s with the horizontal error within wait_height_max_error_m; the error over
+  /// it, or the pad unseen, the floor is landing_height_m again at once. Low over the pad the
+  /// camera's view is small (at 0.25 m about 0.28 x 0.21 m around a 0.10 m centre tag): in gusts
+  /// and with a wandering state estimate an error of 5-7 cm loses the tag (faults.yaml: "pad lost
+  /// in landing" aborts), while in still air (rough.yaml, p99 3.5 cm) the vehicle stays low.
+  /// m, (0, 1].
+  double wait_height_max_error_m = 0.04;
+  /// s, [0, 10].
+  double wait_height_settle_s = 1.0;
   /// Kp of eq. (5) on the relative velocity while waiting in landing for the window (plan made,
   /// no final approach flown), dimensionless, [0, 10]; vertical.kp_velocity elsewhere before the
   /// final approach. The deck's velocity is fed forward in the wait too, so the feedback has

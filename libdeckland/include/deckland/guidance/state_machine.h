@@ -375,6 +375,9 @@ class LandingStateMachine {
   int heave_offset_n_ = 0;
   double last_range_ok_s_ = -1e300;  ///< when the range was last usable, s
   double last_blind_climb_s_ = -1e300;  ///< reacquire_climb: the last step of a blind climb, s
+  /// calm_window.wait_height_m: since when, in landing, the pad has been seen without a break
+  /// with the horizontal error within wait_height_max_error_m (NaN: not so now), s.
+  double steady_since_s_ = std::numeric_limits<double>::quiet_NaN();
   /// The range's last lift-off: usable, from at most touchdown.range_agree_m to above it, s.
   /// An accelerometer spike before it is the old contact's (confirmTouchdown ignores it).
   double lift_off_s_ = -1e300;

@@ -987,12 +987,11 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
     const bool waiting = state_ == LandingState::kLanding && plan_.active && !plan_.descending;
     double ceiling = cw.wait_ceiling_m > 0.0 ? p.landing_height_m + cw.wait_ceiling_m
                                              : std::numeric_limits<double>::infinity();
-    // calm_window.wait_height_m: with the pad seen, the wait is lower (the tilt measured better,
-    // the final approach shorter), held between it and wait_ceiling_m above it; the pad unseen,
-    // the floor is landing_height_m again, and the vehicle goes back up where the view is wider.
-    // Only once the pad has been seen steadily (wait_height_settle_s, the error within
-    // wait_height_max_error_m): in gusts and with a wandering state estimate the small view low
-    // over the pad loses it, so the vehicle waits at landing_height_m until the air is still.
+    // calm_window.wait_height_m: with the pad seen steadily (for wait_height_settle_s, the error
+    // within wait_height_max_error_m), the wait is lower (the tilt measured better, the final
+    // approach shorter), held between it and wait_ceiling_m above it. Otherwise the floor is
+    // landing_height_m, where the view is wider: in gusts and with a wandering state estimate the
+    // small view low over the pad loses it.
     const bool steady = std::isfinite(steady_since_s_) &&
                         sit_.now_s - steady_since_s_ >= cw.wait_height_settle_s - 1e-9;
     if (waiting && cw.wait_height_m > 0.0 && floor_m < 0.0 && steady) {

@@ -218,14 +218,14 @@ struct CalmWindowParams {
   /// 0: off. m, 0 or [0.05, 2].
   double wait_ceiling_m = 0.0;
   /// Waiting in landing for the window (plan made, no final approach flown) with the pad seen
-  /// (no older than landing.pad_timeout_s), the vehicle is brought down from landing_height_m to
-  /// this relative height (no faster than final_speed_mps, on a measured range only) and held
-  /// there, up to wait_ceiling_m above it; the pad unseen, it goes back up to landing_height_m,
-  /// where the camera's view is wider. Low over the pad the camera sees the centre tag larger and
+  /// steadily (wait_height_max_error_m, wait_height_settle_s), the vehicle is brought down from
+  /// landing_height_m to this relative height (no faster than final_speed_mps, on a measured
+  /// range only) and held there, up to wait_ceiling_m above it; otherwise it goes back up to
+  /// landing_height_m, where the camera's view is wider. Low over the pad the camera sees the centre tag larger and
   /// measures the deck's tilt better (on rough.yaml about 0.3 deg of error at 0.25 m, 1 deg at
   /// 0.40 m), and the final approach is shorter: a nearer horizon to predict. But the view is
   /// smaller, so gusts and a wandering state estimate lose the pad sooner (docs/results.md
-  /// "Session 21"). 0: off (the wait at landing_height_m). m, 0 or (cut_height_m,
+  /// "Session 21", "Session 22"). 0: off (the wait at landing_height_m). m, 0 or (cut_height_m,
   /// landing_height_m).
   double wait_height_m = 0.0;
   /// wait_height_m goes down only once the pad has been seen without a break for
@@ -236,7 +236,8 @@ struct CalmWindowParams {
   /// in landing" aborts), while in still air (rough.yaml, p99 3.5 cm) the vehicle stays low.
   /// m, (0, 1].
   double wait_height_max_error_m = 0.04;
-  /// s, [0, 10].
+  /// How long the pad must have been seen so before the wait goes low (one good frame in a gust
+  /// does not bring it down), s, [0, 10].
   double wait_height_settle_s = 1.0;
   /// Kp of eq. (5) on the relative velocity while waiting in landing for the window (plan made,
   /// no final approach flown), dimensionless, [0, 10]; vertical.kp_velocity elsewhere before the

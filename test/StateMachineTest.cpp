@@ -1218,10 +1218,10 @@ TEST(StateMachineLanding, WaitHeightHoldsAWaitingVehicleLowWhileThePadIsSeenStea
     // A gust at the wait height (seen 6 cm off): back up towards landing_height_m at once.
     r.seeWithError(Vector2d(c.calm_window.wait_height_max_error_m + 0.02, 0.0));
     EXPECT_GT(landingCommandAfter(r, 0.25, 0.3), 0.0) << wait_m;
-    // Blind at the wait height: back up towards landing_height_m, with the key or without.
     r.seeWithError(Vector2d::Zero());
     const double settled = landingCommandAfter(r, 0.25, 1.5);
     if (wait_m > 0.0) EXPECT_NEAR(settled, 0.0, 1e-6);  // steady again: held low again
+    // Blind at the wait height: back up towards landing_height_m, with the key or without.
     r.blind();
     r.range(0.25, 0.0);
     const double blind_from = r.t;

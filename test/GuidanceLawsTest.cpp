@@ -543,6 +543,17 @@ TEST(GuidanceParams, ShippedFileHoldsTheDefaults) {
   SAME(mission.altitude_tolerance_m);
   SAME(mission.position_tolerance_m);
   SAME(mission.settle_speed_mps);
+  SAME(touchdown.gravity_mps2);
+  SAME(touchdown.spike_mps2);
+  SAME(touchdown.spike_hold_s);
+  SAME(touchdown.max_imu_age_s);
+  SAME(touchdown.thrust_window_s);
+  SAME(touchdown.contact_thrust_ratio);
+  SAME(touchdown.max_thrust_age_s);
+  SAME(touchdown.range_agree_m);
+  SAME(touchdown.confirm_timeout_s);
+  SAME(touchdown.press_speed_mps);
+  SAME(touchdown.press_max_height_m);
 #undef SAME
 }
 

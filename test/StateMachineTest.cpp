@@ -1894,3 +1894,87 @@ TEST(StateMachineTouchdown, MissingAccelerometerAndThrustNeverCut) {
   EXPECT_NE(r.last().reason.find("accelerometer missing or stale"), std::string::npos)
       << r.last().reason;
 }
+
+// touchdown.press_speed_mps: a soft touchdown (a spike, the thrust still near hover, the sonar
+// reading its height above the feet, over the cut height) is pressed down at that speed relative
+// to the deck until the thrust confirms the contact; the veto still comes without it. No press
+// above press_max_height_m, nor while the calm window's wait has not begun its final approach
+// (faults.yaml seed 5 with the low wait: the pad aged past landing_pad_timeout_s first).
+TEST(StateMachineTouchdown, PressSpeedPressesASoftTouchdownUntilTheThrustConfirmsIt) {
+  auto soft = [](double stamp_s) {
+    deckland::TouchdownEvidence e = airEvidence();
+    e.spike = true;
+    e.peak_spike_mps2 = 9.7;
+    e.last_spike_s = stamp_s;
+    e.thrust_ratio = 0.95;  // not low: the weight not yet on the deck
+    return e;
+  };
+  // The lowest vertical command over 0.5 s on the deck after the spike, at a range of range_m.
+  auto lowestCommand = [&](double press_mps, double range_m, bool calm_window) {
+    LandingConfig c = multiSensor();
+    c.touchdown.press_speed_mps = press_mps;
+    Rig r(c);
+    if (calm_window) {
+      toCalmWindowLanding(r);
+    } else {
+      toLanding(r);
+    }
+    r.range(range_m, 0.0);
+    r.in.touchdown = soft(r.t + kDt);
+    double lowest = 1e9;
+    for (double t0 = r.t; r.t - t0 < 0.5;) {
+      r.step();
+      EXPECT_EQ(r.state(), LandingState::kLanding) << r.last().reason;
+      EXPECT_FALSE(r.out.setpoint.motor_cut);
+      lowest = std::min(lowest, r.out.setpoint.velocity_ff_w.z());
+    }
+    return lowest;
+  };
+  const double off = lowestCommand(0.0, 0.11, false);
+  EXPECT_GT(off, -0.5);                                     // eq. (5) so near the cut
+  EXPECT_NEAR(lowestCommand(0.8, 0.11, false), -0.8, 0.02);  // pressed (no deck motion fed forward)
+  EXPECT_NEAR(lowestCommand(0.8, 0.2, false), off, 1e-9);   // over press_max_height_m: no press
+  EXPECT_NEAR(lowestCommand(0.8, 0.11, true), lowestCommand(0.0, 0.11, true), 1e-9);  // waiting
+  EXPECT_THROW(
+      {
+        LandingConfig bad = multiSensor();
+        bad.touchdown.press_speed_mps = -0.1;
+        bad.validate();
+      },
+      deckland::InputError);
+  EXPECT_THROW(
+      {
+        LandingConfig bad = multiSensor();
+        bad.touchdown.press_max_height_m = 0.0;
+        bad.validate();
+      },
+      deckland::InputError);
+
+  // Pressed, the thrust falls: the cut, contact confirmed.
+  LandingConfig c = multiSensor();
+  c.touchdown.press_speed_mps = 0.6;
+  Rig r(c);
+  toLanding(r);
+  r.range(0.11, 0.0);
+  r.in.touchdown = soft(r.t + kDt);
+  for (int k = 0; k < 5; ++k) r.step();
+  ASSERT_FALSE(r.out.setpoint.motor_cut);
+  r.in.touchdown.thrust_low = true;
+  r.in.touchdown.thrust_ratio = 0.8;
+  r.step();
+  EXPECT_TRUE(r.out.setpoint.motor_cut);
+  EXPECT_NE(r.out.reason.find("contact confirmed"), std::string::npos) << r.out.reason;
+  // Pressed, the thrust never falls: vetoed after confirm_timeout_s, no cut.
+  Rig v(c);
+  toLanding(v);
+  v.range(0.11, 0.0);
+  v.in.touchdown = soft(v.t + kDt);
+  const double t0 = v.t;
+  while (v.state() == LandingState::kLanding && v.t - t0 < c.touchdown.confirm_timeout_s + 0.5) {
+    v.step();
+    ASSERT_FALSE(v.out.setpoint.motor_cut);
+  }
+  EXPECT_GE(v.t - t0, c.touchdown.confirm_timeout_s);
+  EXPECT_EQ(v.state(), LandingState::kHolding);
+  EXPECT_NE(v.last().reason.find("touchdown vetoed"), std::string::npos) << v.last().reason;
+}

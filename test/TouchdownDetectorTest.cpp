@@ -163,6 +163,20 @@ TEST(TouchdownDetector, ConfigValidatedAndReadFromLandingYaml) {
       "landing: {touchdown_confirmation: multi_sensor}\ntouchdown: {spike_mps2: 6.5, "
       "confirm_timeout_s: 3.0}\n");
   EXPECT_EQ(lc.landing.touchdown_confirmation, deckland::TouchdownConfirmation::kMultiSensor);
+  const deckland::LandingConfig press = deckland::parseLandingConfig(
+      "touchdown: {press_speed_mps: 0.5, press_max_height_m: 0.12}\n");
+  EXPECT_DOUBLE_EQ(press.touchdown.press_speed_mps, 0.5);
+  EXPECT_DOUBLE_EQ(press.touchdown.press_max_height_m, 0.12);
+  for (const char* bad : {"touchdown: {press_speed_mps: 3}\n", "touchdown: {press_speed_mps: -0.1}\n",
+                          "touchdown: {press_max_height_m: 0.6}\n"}) {
+    try {
+      deckland::parseLandingConfig(bad, "l.yaml");
+      ADD_FAILURE() << "accepted: " << bad;
+    } catch (const deckland::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("l.yaml:1: touchdown.press_"), std::string::npos)
+          << e.what();
+    }
+  }
   EXPECT_EQ(deckland::parseLandingConfig("landing: {touchdown_confirmation: auto}\n")
                 .landing.touchdown_confirmation,
             deckland::TouchdownConfirmation::kAuto);

@@ -32,6 +32,9 @@ void TouchdownDetectorConfig::validate() const {
   check(inOpen(max_thrust_age_s, 0, 2), "max_thrust_age_s", "a value in (0, 2] s");
   check(inOpen(range_agree_m, 0, 2), "range_agree_m", "a value in (0, 2] m");
   check(inOpen(confirm_timeout_s, 0, 30), "confirm_timeout_s", "a value in (0, 30] s");
+  check(press_speed_mps == 0.0 || inOpen(press_speed_mps, 0, 2), "press_speed_mps",
+        "0 (off) or a value in (0, 2] m/s");
+  check(inOpen(press_max_height_m, 0, 0.5), "press_max_height_m", "a value in (0, 0.5] m");
 }
 
 std::string TouchdownEvidence::describe() const {

@@ -47,6 +47,16 @@ struct TouchdownDetectorConfig {
   /// After the range first says below the cut height, contact evidence must come within this, s,
   /// (0, 30]; otherwise the cut is vetoed (read by the state machine).
   double confirm_timeout_s = 2.0;
+  /// After a contact spike with the range at most press_max_height_m and the landing conditions
+  /// holding, the final descent presses down at this speed relative to the deck until the contact
+  /// is confirmed (the thrust falls sooner) or confirm_timeout_s vetoes it (read by the state
+  /// machine). A soft touchdown leaves the thrust near hover for a second or more, and the pad,
+  /// unseen the last decimetres, may age past landing_pad_timeout_s before the thrust says the
+  /// weight is on the deck. m/s; 0: off; 0 or (0, 2]
+  double press_speed_mps = 0.0;
+  /// The range at most this for the press (the sonar's reading on the deck, about its height
+  /// above the feet, plus its noise): higher, a spike is no touchdown to press on, m, (0, 0.5]
+  double press_max_height_m = 0.15;
   /// Throws InputError naming the first field out of its range ("touchdown.<field>").
   void validate() const;
 };

@@ -523,6 +523,8 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "max_thrust_age_s", t.max_thrust_age_s, "seconds");
     num(r, "range_agree_m", t.range_agree_m, "metres");
     num(r, "confirm_timeout_s", t.confirm_timeout_s, "seconds");
+    num(r, "press_speed_mps", t.press_speed_mps, "m/s");
+    num(r, "press_max_height_m", t.press_max_height_m, "metres");
     r.finish();
     validateAt(t, r);
   }

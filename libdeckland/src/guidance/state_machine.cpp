@@ -960,7 +960,11 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
     }
   }
   double v = 0.0;
-  if (may_descend && (final_approach || shaped_fallback)) {
+  if (pressing_) {
+    // touchdown.press_speed_mps: on the deck after a spike, relative to it, until the thrust falls.
+    v = std::clamp(ff - config_.touchdown.press_speed_mps, -vp.max_down_speed_mps,
+                   vp.max_up_speed_mps);
+  } else if (may_descend && (final_approach || shaped_fallback)) {
     // The planned approach's speed (fast_final_speed_mps for a tilt predicted badly); the shaped
     // fall-back's is final_speed_mps.
     const double speed = plan_.descending && !plan_.fallback && plan_.fast
@@ -1189,7 +1193,14 @@ bool LandingStateMachine::confirmTouchdown(const GuidanceInput& in,
     return true;
   }
   const bool contact = verdict == TouchdownVerdict::kContact;
-  if (!check.below_cut_height && !contact) {
+  // touchdown.press_speed_mps: a spike with the range on the deck in the final descent, the thrust
+  // not yet low (a soft touchdown): press down so that the thrust falls, and wait for it as below
+  // the cut height. Not while waiting for a calm window: a bump there is no touchdown planned.
+  const bool descending = !plan_.active || plan_.descending || plan_.fallback;
+  const bool press = c.press_speed_mps > 0.0 && !contact && descending && ev.spike &&
+                     ev.available() && tr::rangeUsable(sit_, p) &&
+                     sit_.rel_height_m <= c.press_max_height_m;
+  if (!check.below_cut_height && !contact && !press) {
     confirm_waiting_ = false;  // above the cut height, no contact: the descent goes on (runLanding)
     return false;
   }
@@ -1197,7 +1208,11 @@ bool LandingStateMachine::confirmTouchdown(const GuidanceInput& in,
   // deck the sonar reads about its own height above them, which may be the cut height): the
   // landing conditions must hold, as for the paper's cut.
   tr::TouchdownCheck conditions = check;
-  if (contact) conditions.below_cut_height = true;
+  if (contact || press) conditions.below_cut_height = true;
+  if (!conditions.all() && press && !check.below_cut_height) {
+    confirm_waiting_ = false;  // no press without the landing conditions: the landing goes on
+    return false;
+  }
   if (!conditions.all()) {
     confirm_waiting_ = false;
     abort(LandingState::kHolding, "touchdown refused: " + conditions.failed());
@@ -1226,9 +1241,12 @@ bool LandingStateMachine::confirmTouchdown(const GuidanceInput& in,
     return true;
   }
   // Waiting for the contact: the final descent goes on gently (eq. (5)-(6) at its slowest rate
-  // this close to the deck), tracking the pad.
+  // this close to the deck), tracking the pad; after a spike it presses (press_speed_mps).
   track(in);
+  pressing_ = press || (c.press_speed_mps > 0.0 && descending && ev.spike && ev.available() &&
+                        sit_.rel_height_m <= c.press_max_height_m);
   compensate(in, true);
+  pressing_ = false;
   return true;
 }
 

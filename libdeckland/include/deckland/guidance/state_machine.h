@@ -366,6 +366,7 @@ class LandingStateMachine {
   CalmWindowPlan plan_;
   bool confirm_waiting_ = false;  ///< multi_sensor: below the cut height, waiting for contact
   double confirm_since_s_ = 0.0;  ///< since when, s
+  bool pressing_ = false;  ///< this step's compensate(): touchdown.press_speed_mps after a spike
   PadMotionEstimator motion_;
   double approx_stamp_s_ = 0.0;  ///< when the approximate pad was last set, s
   Eigen::Vector2d ff_xy_w_ = Eigen::Vector2d::Zero();  ///< horizontal feed-forward of this step, m/s

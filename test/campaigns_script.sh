@@ -48,6 +48,16 @@ echo "$out" | grep -F "1 time_limit in holding, >= 1 m above the deck"
 # --cut-error: the error the cut was decided on against the true touchdown distance (|0.01 -
 # 0.004| and |0.03 - 0.05|), over the runs that cut.
 /usr/bin/python3 "$script" report "$tmp/camp" --cut-error | grep -F "| c | 2 | 0.013 / 0.019 / 0.020 | 0.020 / 0.029 / 0.030 |"
+# --cut-delay: from the first contact to the motor cut, over the runs cut (24.0 - 23.6, 26.0 - 25.4).
+/usr/bin/python3 - "$tmp/camp/c" <<'PY'
+import json, sys
+for seed, contact in [(1, 23.6), (2, 25.4)]:
+    f = f"{sys.argv[1]}/seed_{seed:06d}/outcome.json"
+    o = json.load(open(f))
+    o["touchdown_time_s"] = contact
+    json.dump(o, open(f, "w"))
+PY
+/usr/bin/python3 "$script" report "$tmp/camp" --cut-delay | grep -F "| c | 2 | 0.50 / 0.59 / 0.60 |"
 # --aborts: the aborts by the state they left and their reason, figures made #.
 /usr/bin/python3 "$script" report "$tmp/camp" --aborts \
   | grep -F "| c | 3 | 1 | 2 in compensation: pad lost in compensation for over # s; 1 in landing: touchdown refused: pad unseen for # s (gave up) |"

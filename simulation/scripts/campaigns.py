@@ -267,6 +267,25 @@ def cut_error_row(name, runs):
     return line.replace("nan", "–")
 
 
+def cut_delay_row(name, runs):
+    """The time from the first contact with the deck (touchdown_time_s) to the motor cut, over the
+    runs cut in the attempt that made that contact (no abort after it): how long the vehicle sits
+    on the deck with its motors running while the cut is confirmed (touchdown.press_speed_mps)."""
+    delays = []
+    for o in runs:
+        contact = o.get("touchdown_time_s")
+        cut = first_stamp(o, "motor cut")
+        if contact is None or cut is None:
+            continue
+        if any(t.split(" s:", 1)[0] and float(t.split(" s:", 1)[0]) > contact and ": abort " in t
+               for t in o.get("transitions", [])):
+            continue
+        delays.append(cut - contact)
+    line = "| %s | %d | %.2f / %.2f / %.2f |" % (
+        name, len(delays), pct(delays, 50), pct(delays, 95), max(delays) if delays else float("nan"))
+    return line.replace("nan", "–")
+
+
 ABORT = re.compile(r"^[0-9.]+ s: (\w+) -> \w+: abort \d+: (.*)$")
 
 
@@ -430,6 +449,12 @@ def cmd_report(a):
               "| true touchdown distance p50 / p95 / max [m] |\n|---|---|---|---|")
         for name, runs in data.items():
             print(cut_error_row(name, runs))
+    if a.cut_delay:
+        print()
+        print("| campaign | runs cut in the attempt of their first contact "
+              "| first contact to the motor cut p50 / p95 / max [s] |\n|---|---|---|")
+        for name, runs in data.items():
+            print(cut_delay_row(name, runs))
     if a.aborts:
         print()
         print("| campaign | aborts | runs with an abort | aborts by state left and reason |\n|---|---|---|---|")
@@ -544,6 +569,8 @@ def main():
     q.add_argument("--landing-config", default=os.path.join(SOURCE, "config", "landing.yaml"),
                    help="for --windows: the landing config whose calm_window scales and max_cost define "
                         "J (default: the shipped config/landing.yaml)")
+    q.add_argument("--cut-delay", action="store_true",
+                   help="also a table of the time from the first contact to the motor cut")
     q.add_argument("--aborts", action="store_true",
                    help="also a table of the aborts by the state they left and their reason")
     q.add_argument("--mm", action="store_true",

@@ -52,8 +52,9 @@ struct TouchdownDetectorConfig {
   /// is confirmed (the thrust falls sooner) or confirm_timeout_s vetoes it (read by the state
   /// machine). A soft touchdown leaves the thrust near hover for a second or more, and the pad,
   /// unseen the last decimetres, may age past landing_pad_timeout_s before the thrust says the
-  /// weight is on the deck. m/s; 0: off; 0 or (0, 2]
-  double press_speed_mps = 0.0;
+  /// weight is on the deck (faults.yaml: 11 aborts in 200 seeds against 25 without; docs/results.md
+  /// "Session 23"). m/s; 0: off; 0 or (0, 2]
+  double press_speed_mps = 0.5;
   /// The range at most this for the press (the sonar's reading on the deck, about its height
   /// above the feet, plus its noise): higher, a spike is no touchdown to press on, m, (0, 0.5]
   double press_max_height_m = 0.15;

@@ -1243,8 +1243,7 @@ bool LandingStateMachine::confirmTouchdown(const GuidanceInput& in,
   // Waiting for the contact: the final descent goes on gently (eq. (5)-(6) at its slowest rate
   // this close to the deck), tracking the pad; after a spike it presses (press_speed_mps).
   track(in);
-  pressing_ = press || (c.press_speed_mps > 0.0 && descending && ev.spike && ev.available() &&
-                        sit_.rel_height_m <= c.press_max_height_m);
+  pressing_ = press;  // (below the cut height as above it: press needs no more than a spike low)
   compensate(in, true);
   pressing_ = false;
   return true;

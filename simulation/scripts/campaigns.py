@@ -427,6 +427,13 @@ def campaign_dirs(paths):
 
 
 def cmd_report(a):
+    def table(head, row_of):
+        """A further table: its header, then a row of each campaign."""
+        print()
+        print(head)
+        for name, runs in data.items():
+            print(row_of(name, runs))
+
     dirs = campaign_dirs(a.paths)
     if not dirs:
         raise SystemExit("no campaign (DIR/summary.json) in " + " ".join(a.paths))
@@ -444,29 +451,21 @@ def cmd_report(a):
               % (os.path.basename(d), s["scenario"], a.seeds or "%s-%s" % (s["seeds"]["first"], s["seeds"]["last"]),
                  s.get("real_time_factor", 0)))
     if a.cut_error:
-        print()
-        print("| campaign | cuts | \\|true - estimated\\| error at the cut p50 / p95 / max [m] "
-              "| true touchdown distance p50 / p95 / max [m] |\n|---|---|---|---|")
-        for name, runs in data.items():
-            print(cut_error_row(name, runs))
+        table("| campaign | cuts | \\|true - estimated\\| error at the cut p50 / p95 / max [m] "
+              "| true touchdown distance p50 / p95 / max [m] |\n|---|---|---|---|",
+              cut_error_row)
     if a.cut_delay:
-        print()
-        print("| campaign | runs cut in the attempt of their first contact "
-              "| first contact to the motor cut p50 / p95 / max [s] |\n|---|---|---|")
-        for name, runs in data.items():
-            print(cut_delay_row(name, runs))
+        table("| campaign | runs cut in the attempt of their first contact "
+              "| first contact to the motor cut p50 / p95 / max [s] |\n|---|---|---|",
+              cut_delay_row)
     if a.aborts:
-        print()
-        print("| campaign | aborts | runs with an abort | aborts by state left and reason |\n|---|---|---|---|")
-        for name, runs in data.items():
-            print(aborts_row(name, runs))
+        table("| campaign | aborts | runs with an abort | aborts by state left and reason |\n|---|---|---|---|",
+              aborts_row)
     if a.by_cost is not None:
-        print()
-        print("| campaign | runs J <= %g | deck tilt p50 / p95 [deg] | runs J > %g | deck tilt p50 / p95 [deg] "
+        table("| campaign | runs J <= %g | deck tilt p50 / p95 [deg] | runs J > %g | deck tilt p50 / p95 [deg] "
               "| runs without a plan | deck tilt p50 / p95 [deg] |\n|---|---|---|---|---|---|---|"
-              % (a.by_cost, a.by_cost))
-        for name, runs in data.items():
-            print(cost_row(name, runs, a.by_cost))
+              % (a.by_cost, a.by_cost),
+              lambda name, runs: cost_row(name, runs, a.by_cost))
     if a.windows:
         try:
             with open(a.landing_config) as f:
@@ -477,21 +476,17 @@ def cmd_report(a):
         except (OSError, yaml.YAMLError, AttributeError, TypeError, ValueError) as e:
             raise SystemExit("--landing-config %s: not a landing config with calm_window.%s: %s"
                              % (a.landing_config, "/".join(CALM_DEFAULTS), e))
-        print()
-        print("| campaign | runs that planned a window | deck tilt p50 / p95 [deg] | true deck quiet in their wait "
+        table("| campaign | runs that planned a window | deck tilt p50 / p95 [deg] | true deck quiet in their wait "
               "| runs that waited it out | deck tilt p50 / p95 [deg] | true deck quiet in their wait |\n"
-              "|---|---|---|---|---|---|---|")
-        for name, runs in data.items():
-            print(windows_row(name, runs, cw))
+              "|---|---|---|---|---|---|---|",
+              lambda name, runs: windows_row(name, runs, cw))
         print("<!-- quiet: J = (deck vz / %g m/s)^2 + tilt^2 / (%g rad)^2 <= %g (%s) -->"
               % (cw["speed_scale_mps"], cw["tilt_scale_rad"], cw["max_cost"], a.landing_config))
     if a.calm:
-        print()
-        print("| campaign | runs | landed | unsafe | \\|rel vz\\| p50 / p95 / max [m/s] "
+        table("| campaign | runs | landed | unsafe | \\|rel vz\\| p50 / p95 / max [m/s] "
               "| deck tilt p50 / p95 / max [deg] | calm window fell back | best reachable taken "
-              "| time in landing p50 / p95 [s] |\n|---|---|---|---|---|---|---|---|---|")
-        for name, runs in data.items():
-            print(calm_row(name, runs))
+              "| time in landing p50 / p95 [s] |\n|---|---|---|---|---|---|---|---|---|",
+              calm_row)
     if a.figures:
         figures(a.figures, data)
 

@@ -109,6 +109,14 @@ mkdir -p "$tmp/law/p" && cp -r "$tmp/camp/c/seed_000003" "$tmp/law/p/" && cp "$t
 /usr/bin/python3 "$script" report "$tmp/law" --calm | grep -F "| p | 1 | 0 | 0 | – / – / – | – / – / – | – | – |"
 # --seeds keeps only those runs.
 /usr/bin/python3 "$script" report "$tmp/camp" --seeds 1-2 | grep -F "| c | 2 | 2 (100.0 %) |"
+# Two variants of one scenario (camp/D/c, camp/W/c): a row each, named with the variant.
+mkdir -p "$tmp/var/D" "$tmp/var/W"
+cp -r "$tmp/camp/c" "$tmp/var/D/c"
+cp -r "$tmp/camp/c" "$tmp/var/W/c"
+rm -r "$tmp/var/W/c/seed_000003"
+both=$(/usr/bin/python3 "$script" report "$tmp/var/D/c" "$tmp/var/W/c")
+echo "$both" | grep -F "| D/c | 3 | 2 (66.7 %) |"
+echo "$both" | grep -F "| W/c | 2 | 2 (100.0 %) |"
 # The fault set: one campaign per fault, each variant a valid scenario for deckland_sim.
 cat > "$tmp/fake_sim" <<'SH'
 #!/bin/sh

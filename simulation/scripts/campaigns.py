@@ -426,6 +426,14 @@ def campaign_dirs(paths):
     return out
 
 
+def campaign_names(dirs):
+    """A row name for each campaign folder: its name, or, where two share it (variants of one
+    scenario: camp/D/faults, camp/W/faults), its parent's name too ("D/faults")."""
+    base = [os.path.basename(d) for d in dirs]
+    return [os.path.join(os.path.basename(os.path.dirname(d)), b) if base.count(b) > 1 else b
+            for d, b in zip(dirs, base)]
+
+
 def cmd_report(a):
     def table(head, row_of):
         """A further table: its header, then a row of each campaign."""
@@ -438,17 +446,18 @@ def cmd_report(a):
     if not dirs:
         raise SystemExit("no campaign (DIR/summary.json) in " + " ".join(a.paths))
     lo, hi = (int(x) for x in a.seeds.split("-")) if a.seeds else (0, 1 << 62)
+    names = campaign_names(dirs)
     data = {}
-    for d in dirs:
-        data[os.path.basename(d)] = [o for o in load_campaign(d) if lo <= o["seed"] <= hi]
+    for d, name in zip(dirs, names):
+        data[name] = [o for o in load_campaign(d) if lo <= o["seed"] <= hi]
     print(header(a.mm))
     for name, runs in data.items():
         print(row(name, runs, a.mm))
-    for d in dirs:
+    for d, name in zip(dirs, names):
         with open(os.path.join(d, "summary.json")) as f:
             s = json.load(f)
         print("<!-- %s: %s; outcomes of seeds %s; campaign real-time factor %.1f -->"
-              % (os.path.basename(d), s["scenario"], a.seeds or "%s-%s" % (s["seeds"]["first"], s["seeds"]["last"]),
+              % (name, s["scenario"], a.seeds or "%s-%s" % (s["seeds"]["first"], s["seeds"]["last"]),
                  s.get("real_time_factor", 0)))
     if a.cut_error:
         table("| campaign | cuts | \\|true - estimated\\| error at the cut p50 / p95 / max [m] "

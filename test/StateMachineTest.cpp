@@ -1933,7 +1933,7 @@ TEST(StateMachineTouchdown, PressSpeedPressesASoftTouchdownUntilTheThrustConfirm
   const double off = lowestCommand(0.0, 0.11, false);
   EXPECT_GT(off, -0.5);                                     // eq. (5) so near the cut
   EXPECT_NEAR(lowestCommand(0.8, 0.11, false), -0.8, 0.02);  // pressed (no deck motion fed forward)
-  EXPECT_NEAR(lowestCommand(0.8, 0.2, false), off, 1e-9);   // over press_max_height_m: no press
+  EXPECT_NEAR(lowestCommand(0.8, 0.2, false), lowestCommand(0.0, 0.2, false), 1e-9);  // too high
   EXPECT_NEAR(lowestCommand(0.8, 0.11, true), lowestCommand(0.0, 0.11, true), 1e-9);  // waiting
   EXPECT_THROW(
       {

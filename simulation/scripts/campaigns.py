@@ -277,7 +277,7 @@ def cut_delay_row(name, runs):
         cut = first_stamp(o, "motor cut")
         if contact is None or cut is None:
             continue
-        if any(t.split(" s:", 1)[0] and float(t.split(" s:", 1)[0]) > contact and ": abort " in t
+        if any(": abort " in t and float(t.split(" s:", 1)[0]) > contact
                for t in o.get("transitions", [])):
             continue
         delays.append(cut - contact)

@@ -922,7 +922,7 @@ void LandingStateMachine::runAscending(const GuidanceInput&) {
 }
 
 void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
-                                     bool final_approach, double floor_m) {
+                                     bool final_approach, double floor_m, bool press) {
   const StateMachineParams& p = config_.landing;
   const VerticalParams& vp = config_.vertical;
   // Calm window (not fallen back): the predicted deck vertical velocity fed forward, so that the
@@ -960,7 +960,7 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
     }
   }
   double v = 0.0;
-  if (pressing_) {
+  if (press) {
     // touchdown.press_speed_mps: on the deck after a spike, relative to it, until the thrust falls.
     v = std::clamp(ff - config_.touchdown.press_speed_mps, -vp.max_down_speed_mps,
                    vp.max_up_speed_mps);
@@ -1243,9 +1243,7 @@ bool LandingStateMachine::confirmTouchdown(const GuidanceInput& in,
   // Waiting for the contact: the final descent goes on gently (eq. (5)-(6) at its slowest rate
   // this close to the deck), tracking the pad; after a spike it presses (press_speed_mps).
   track(in);
-  pressing_ = press;  // (below the cut height as above it: press needs no more than a spike low)
-  compensate(in, true);
-  pressing_ = false;
+  compensate(in, true, false, -1.0, press);  // press: below the cut height as above it
   return true;
 }
 

@@ -283,8 +283,9 @@ class LandingStateMachine {
   // eq. (5)-(6) into sp_z_; final_approach: the calm window's constant relative descent. Not
   // allowed to descend, it holds the relative height, pulled back up to floor_m (landing_height_m
   // when negative).
+  // press: touchdown.press_speed_mps down relative to the deck instead (after a contact spike).
   void compensate(const GuidanceInput& in, bool may_descend, bool final_approach = false,
-                  double floor_m = -1.0);
+                  double floor_m = -1.0, bool press = false);
   void feedPredictor(const GuidanceInput& in, bool new_pad);
   /// calm_window.ff_bias_tau_s: the heave model's deck velocity against the measured one (the
   /// vehicle's vz at a reading's time minus the range's relative velocity, over the pad), averaged.
@@ -366,7 +367,6 @@ class LandingStateMachine {
   CalmWindowPlan plan_;
   bool confirm_waiting_ = false;  ///< multi_sensor: below the cut height, waiting for contact
   double confirm_since_s_ = 0.0;  ///< since when, s
-  bool pressing_ = false;  ///< this step's compensate(): touchdown.press_speed_mps after a spike
   PadMotionEstimator motion_;
   double approx_stamp_s_ = 0.0;  ///< when the approximate pad was last set, s
   Eigen::Vector2d ff_xy_w_ = Eigen::Vector2d::Zero();  ///< horizontal feed-forward of this step, m/s

@@ -175,8 +175,8 @@ touchdown:                       # landing.touchdown_confirmation: multi_sensor;
   max_thrust_age_s: 0.2          # newest thrust sample older than this: stale, no evidence; s; (0, 2]
   range_agree_m: 0.25            # contact evidence agrees with a range height up to this (a sonar on the deck reads about its height above the feet); higher: disagreement, veto; m; (0, 2]
   confirm_timeout_s: 2.0         # range under cut_height_m without contact evidence for this long: veto; s; (0, 30]
-  press_speed_mps: 0.5           # after a contact spike with the range at most press_max_height_m and the landing conditions holding, the final descent presses down at this speed relative to the deck until the thrust confirms the contact (or confirm_timeout_s vetoes it): a soft touchdown leaves the thrust near hover for a second or more; 0: off; m/s; 0 or (0, 2]
-  press_max_height_m: 0.15       # the range at most this for the press (the sonar on the deck reads about its height above the feet, plus its noise); m; (0, 0.5]
+  press_speed_mps: 0.5           # after a contact spike with the range at most press_max_height_m and the landing conditions holding, the final descent presses down at this speed relative to the deck until the thrust confirms the contact (or confirm_timeout_s vetoes it): a soft touchdown leaves the thrust near hover for a second or more; 0: off; m/s; 0 or (0, 2], at most landing.max_touchdown_speed_mps
+  press_max_height_m: 0.15       # the range at most this for the press (the sonar on the deck reads about its height above the feet, plus its noise); m; (0, 0.5], at most range_agree_m
 
 latency:                         # latency compensation of the range (docs/guidance.md, "Latency compensation")
   compensation: false            # (on for a chain with >= 100 ms of latency: docs/results.md) bring the range estimate from its last reading to the control time with the vehicle's own motion (false: the filter's prediction)

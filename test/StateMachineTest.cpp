@@ -1913,6 +1913,7 @@ TEST(StateMachineTouchdown, PressSpeedPressesASoftTouchdownUntilTheThrustConfirm
   auto lowestCommand = [&](double press_mps, double range_m, bool calm_window) {
     LandingConfig c = multiSensor();
     c.touchdown.press_speed_mps = press_mps;
+    c.landing.max_touchdown_speed_mps = 1.0;  // the press at most this fast (0.8 below)
     Rig r(c);
     if (calm_window) {
       toCalmWindowLanding(r);

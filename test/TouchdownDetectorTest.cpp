@@ -168,7 +168,8 @@ TEST(TouchdownDetector, ConfigValidatedAndReadFromLandingYaml) {
   EXPECT_DOUBLE_EQ(press.touchdown.press_speed_mps, 0.5);
   EXPECT_DOUBLE_EQ(press.touchdown.press_max_height_m, 0.12);
   for (const char* bad : {"touchdown: {press_speed_mps: 3}\n", "touchdown: {press_speed_mps: -0.1}\n",
-                          "touchdown: {press_max_height_m: 0.6}\n"}) {
+                          "touchdown: {press_max_height_m: 0.6}\n",
+                          "touchdown: {press_max_height_m: 0.2, range_agree_m: 0.18}\n"}) {
     try {
       deckland::parseLandingConfig(bad, "l.yaml");
       ADD_FAILURE() << "accepted: " << bad;
@@ -177,6 +178,19 @@ TEST(TouchdownDetector, ConfigValidatedAndReadFromLandingYaml) {
           << e.what();
     }
   }
+  // The press no faster than the cut's speed limit (a false spike's press meets the deck at it).
+  try {
+    deckland::parseLandingConfig(
+        "landing: {max_touchdown_speed_mps: 0.4}\ntouchdown: {press_speed_mps: 0.5}\n", "l.yaml");
+    ADD_FAILURE() << "a press faster than max_touchdown_speed_mps accepted";
+  } catch (const deckland::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("touchdown.press_speed_mps: expected 0 (off) or a value "
+                                         "up to landing.max_touchdown_speed_mps"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(deckland::parseLandingConfig(
+      "landing: {max_touchdown_speed_mps: 0.4}\ntouchdown: {press_speed_mps: 0.4}\n"));
   EXPECT_EQ(deckland::parseLandingConfig("landing: {touchdown_confirmation: auto}\n")
                 .landing.touchdown_confirmation,
             deckland::TouchdownConfirmation::kAuto);

@@ -35,6 +35,8 @@ void TouchdownDetectorConfig::validate() const {
   check(press_speed_mps == 0.0 || inOpen(press_speed_mps, 0, 2), "press_speed_mps",
         "0 (off) or a value in (0, 2] m/s");
   check(inOpen(press_max_height_m, 0, 0.5), "press_max_height_m", "a value in (0, 0.5] m");
+  // Higher, a press would end in the veto (the range disagreeing with the contact).
+  check(press_max_height_m <= range_agree_m, "press_max_height_m", "a value up to range_agree_m");
 }
 
 std::string TouchdownEvidence::describe() const {

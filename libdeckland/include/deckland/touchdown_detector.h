@@ -53,10 +53,12 @@ struct TouchdownDetectorConfig {
   /// machine). A soft touchdown leaves the thrust near hover for a second or more, and the pad,
   /// unseen the last decimetres, may age past landing_pad_timeout_s before the thrust says the
   /// weight is on the deck (faults.yaml: 11 aborts in 200 seeds against 25 without; docs/results.md
-  /// "Session 23"). m/s; 0: off; 0 or (0, 2]
+  /// "Session 23"). m/s; 0: off; 0 or (0, 2], and at most landing.max_touchdown_speed_mps (a
+  /// press started by a false spike, a gust, meets the deck at it: LandingConfig::validate)
   double press_speed_mps = 0.5;
   /// The range at most this for the press (the sonar's reading on the deck, about its height
   /// above the feet, plus its noise): higher, a spike is no touchdown to press on, m, (0, 0.5]
+  /// and at most range_agree_m (higher, the press would end in the veto)
   double press_max_height_m = 0.15;
   /// Throws InputError naming the first field out of its range ("touchdown.<field>").
   void validate() const;

@@ -223,6 +223,9 @@ void LandingConfig::validate() const {
              calm_window.wait_height_m < landing.landing_height_m),
         "calm_window", "wait_height_m",
         "0 (off) or a value between landing.cut_height_m and landing.landing_height_m");
+  // A press started by a false spike (a gust) flies at press_speed_mps onto the deck.
+  check(touchdown.press_speed_mps <= landing.max_touchdown_speed_mps, "touchdown", "press_speed_mps",
+        "0 (off) or a value up to landing.max_touchdown_speed_mps");
   check(landing.touchdown_timing != TouchdownTiming::kCalmWindow ||
             furthest_s <= deck_predictor.max_horizon_s,
         "calm_window", "search_s",

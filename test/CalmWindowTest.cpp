@@ -508,6 +508,9 @@ TEST(CalmWindowClosedLoop, RelaxedApproachInterruptedIsPlannedAgain) {
   once.calm_window.max_cost = 1e-9;  // never quiet enough: always the relaxed plan
   once.calm_window.best_window_after_wait = true;
   once.landing.max_deck_roll_rad = once.landing.max_deck_pitch_rad = 2.6 * M_PI / 180;  // of 3°
+  // The wait at landing_height_m (not the default 0.25 m): a 1.9 s approach, long enough for the
+  // deck to tilt past the limit during it (the premise; from 0.25 m it seldom does).
+  once.calm_window.wait_height_m = 0.0;
   LandingConfig never = once;
   never.calm_window.relaxed_replans = 0;
   auto firstFallBack = [](const Outcome& o) {
@@ -544,7 +547,11 @@ TEST(CalmWindowClosedLoop, PlannedApproachGoesOnWhileTheDeckIsPredictedLevelAtTo
   ASSERT_TRUE(at_touchdown.calm_window.level_at_touchdown);  // the default
   // The final approach from 0.35 m (written out: the premise of this test): 1.9 s, longer than
   // the deck stays level; from 0.25 m it is 1.1 s, and judged on the tilt now it lands as well.
+  // So the wait at landing_height_m too, with its gain of session 13 (not the defaults since
+  // session 24, calm_window.wait_height_m 0.25 and wait_kp_velocity 0.5).
   at_touchdown.landing.landing_height_m = 0.35;
+  at_touchdown.calm_window.wait_height_m = 0.0;
+  at_touchdown.calm_window.wait_kp_velocity = 1.0;
   LandingConfig now = at_touchdown;
   now.calm_window.level_at_touchdown = false;
   int not_landed_now = 0;
@@ -685,6 +692,9 @@ TEST(CalmWindowClosedLoop, FastFinalApproachWhenTheTiltIsPredictedBadly) {
   LandingConfig fast = config(TouchdownTiming::kCalmWindow);
   fast.calm_window.fast_final_speed_mps = 0.2;
   fast.calm_window.fast_tilt_error_rad = 1e-6;
+  // The wait at landing_height_m: from the default 0.25 m an approach at 0.2 m/s lasts under a
+  // second and its peak command is its start's transient rather than its speed.
+  fast.calm_window.wait_height_m = 0.0;
   LandingConfig never = fast;
   never.calm_window.fast_tilt_error_rad = 0.5;
   int planned = 0;
@@ -711,6 +721,7 @@ TEST(CalmWindowClosedLoop, FinalApproachStartsOnlyWithThePadSeen) {
   LandingConfig on = config(TouchdownTiming::kCalmWindow);
   ASSERT_TRUE(on.calm_window.start_with_pad_seen);  // the default
   on.landing.landing_height_m = 0.35;  // written out: the outages were set for the plans' starts
+  on.calm_window.wait_height_m = 0.0;  // likewise the wait there (the low wait lands sooner)
   LandingConfig off = on;
   off.calm_window.start_with_pad_seen = false;
   const double camera_latency_s = 0.03;  // ClosedLoopWorld's

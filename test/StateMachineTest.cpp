@@ -1164,6 +1164,7 @@ TEST(StateMachineLanding, WaitCeilingBringsAWaitingVehicleBackDown) {
   for (const double ceiling : {0.0, 0.15}) {
     LandingConfig c;
     c.calm_window.wait_ceiling_m = ceiling;
+    c.calm_window.wait_height_m = 0.0;  // the wait at landing_height_m, whose ceiling this is
     Rig r(c);
     toCalmWindowLanding(r);
     const double drifted = landingCommandAfter(r, 0.8, 1.0);  // 0.45 m above landing_height_m
@@ -1269,6 +1270,7 @@ TEST(StateMachineLanding, FeedForwardBiasTakesAnEstimateWanderOutOfTheDeckVeloci
     LandingConfig c;
     c.calm_window.ff_bias_tau_s = tau_s;
     c.landing.max_attempt_s = 200.0;
+    c.calm_window.wait_height_m = 0.0;  // held at landing_height_m (below): no pull down
     Rig r(c);
     toCalmWindowLanding(r);
     const double z0 = r.in.vehicle.position_w.z(), t0 = r.t;

@@ -90,7 +90,15 @@ class RangeFilterNode {
     }
     const deckland::RangeReject reject =
         filter_->update(r.stamp_s, r.range_m, at_capture ? &*at_capture : nullptr);
-    if (reject != deckland::RangeReject::kNone) {
+    if (reject == deckland::RangeReject::kNoState) {
+      // latency.compensation (the default) filters the deck's height in the world: it needs the
+      // vehicle's height at each reading's capture time.
+      ROS_WARN_THROTTLE(5.0,
+                        "range_filter: reading refused: no vehicle state at its capture time "
+                        "(latency.compensation needs nav_msgs/Odometry on %s covering the range's "
+                        "stamps)",
+                        odom_sub_.getTopic().c_str());
+    } else if (reject != deckland::RangeReject::kNone) {
       ROS_DEBUG("range_filter: reading %.3f m refused: %s", r.range_m, deckland::toString(reject).c_str());
     }
     publish(r.stamp_s, msg->header.frame_id);
@@ -111,7 +119,11 @@ class RangeFilterNode {
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     const auto& c = filter_->filter().counters();
     const auto e = filter_->estimate(toSeconds(ros::Time::now()), history_);
-    if (e.stale) {
+    if (e.stale && latency_.compensation && filter_->counters().no_state > 0 && c.accepted == 0) {
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   "stale: every reading refused without a vehicle state (latency.compensation "
+                   "needs odometry on " + odom_sub_.getTopic() + ")");
+    } else if (e.stale) {
       stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "stale: no good range reading");
     } else {
       stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "tracking");

@@ -87,6 +87,40 @@ TEST(Diagnostics, RangeFilterCountsEveryRejection) {
   EXPECT_GT(rate->number("Actual frequency (Hz)"), 0.0);
 }
 
+// The default latency.compensation filters the deck's height in the world, which needs the
+// vehicle's state at each reading: without odometry every reading is refused, and the status says
+// why instead of a bare "stale".
+TEST(Diagnostics, RangeFilterWithCompensationAndNoOdometrySaysSo) {
+  ros::NodeHandle nh;
+  DiagnosticsListener diagnostics(nh);
+  ros::Publisher pub = nh.advertise<sensor_msgs::Range>("deck/range", 100);
+  ASSERT_TRUE(deckland_test::waitForSubscriber(pub));
+  sensor_msgs::Range r;
+  r.header.frame_id = "rangefinder";
+  r.radiation_type = sensor_msgs::Range::ULTRASOUND;
+  r.min_range = 0.02f;
+  r.max_range = 4.0f;
+  r.range = 1.0f;
+  ros::Time last;
+  for (int i = 0; i < 5; ++i) {
+    r.header.stamp = freshStamp(&last);
+    pub.publish(r);
+    ros::WallDuration(0.01).sleep();  // pacing only
+  }
+  const auto s = diagnostics.waitFor("deck/range_filter: range filter",
+                                     [](const Status& st) {
+                                       return st.count("rejected without a vehicle state") >= 5;
+                                     });
+  ASSERT_TRUE(s) << "deck/range_filter never reported the 5 readings refused";
+  EXPECT_EQ(s->values.at("latency compensation"), "on");
+  EXPECT_EQ(s->count("rejected without a vehicle state"), 5);
+  EXPECT_EQ(s->count("readings"), 0);  // none reached the filter
+  EXPECT_EQ(s->level, diagnostic_msgs::DiagnosticStatus::WARN);
+  EXPECT_NE(s->message.find("every reading refused without a vehicle state"), std::string::npos)
+      << s->message;
+  EXPECT_NE(s->message.find("/deck/odometry"), std::string::npos) << s->message;
+}
+
 class PadDetectorDiagnostics : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -52,11 +52,15 @@ namespace deckland {
 struct LatencyConfig {
   /// Bring the range estimate forward from its last reading to the control time with the vehicle's
   /// own motion (true), or predict it with the range filter's constant-velocity model (false,
-  /// the paper's chain). Default false, as measured (docs/results.md "Latency compensation"): with
-  /// 150 ms of latency on rough.yaml it cuts the |rel vz| p95 by 58 %, but without latency the
-  /// deck-height filter's lag on a heaving deck slows the final descent (rough.yaml seeds 2 and 12:
-  /// an abort each, "pad lost in landing", none without): turn it on for a chain with latency.
-  bool compensation = false;
+  /// the paper's chain). Default true since session 24, as measured on every shipped scenario
+  /// (docs/results.md "Session 24"): the relative velocity is then the vehicle's own now minus the
+  /// deck's, so the vehicle's acceleration at the final approach's start is not read late (the
+  /// paper's filter lags it and overshoots a short approach from calm_window.wait_height_m); with
+  /// 150 ms of latency on rough.yaml it cut the |rel vz| p95 by 58 % (docs/results.md "Latency
+  /// compensation"). Session 6's finding against it (the deck-height filter's lag slowing the
+  /// final descent on rough.yaml, aborts "pad lost in landing") no longer shows: rough.yaml seeds
+  /// 1-300 with it, 0 aborts.
+  bool compensation = true;
   /// Out-of-order readings up to this much older than the newest are re-ordered (the filter is
   /// replayed); older ones are refused. 0: every out-of-order reading is refused. s, [0, 2].
   double reorder_window_s = 0.3;

@@ -225,9 +225,10 @@ struct CalmWindowParams {
   /// measures the deck's tilt better (on rough.yaml about 0.3 deg of error at 0.25 m, 1 deg at
   /// 0.40 m), and the final approach is shorter: a nearer horizon to predict. But the view is
   /// smaller, so gusts and a wandering state estimate lose the pad sooner (docs/results.md
-  /// "Session 21", "Session 22"). 0: off (the wait at landing_height_m). m, 0 or (cut_height_m,
-  /// landing_height_m).
-  double wait_height_m = 0.0;
+  /// "Session 21", "Session 22"). The default since session 24, with wait_kp_velocity 0.5 and
+  /// latency.compensation (docs/results.md "Session 24"). 0: off (the wait at landing_height_m).
+  /// m, 0 or (cut_height_m, landing_height_m).
+  double wait_height_m = 0.25;
   /// wait_height_m goes down only once the pad has been seen without a break for
   /// wait_height_settle_s with the horizontal error within wait_height_max_error_m; the error over
   /// it, or the pad unseen, the floor is landing_height_m again at once. Low over the pad the
@@ -244,8 +245,8 @@ struct CalmWindowParams {
   /// final approach. The deck's velocity is fed forward in the wait too, so the feedback has
   /// little to do; with a gain of 1 around the range filter's and the autopilot's lags (and a
   /// sensor latency) the waiting vehicle oscillated on faults.yaml by +-0.2 m at 0.8 Hz, which at a
-  /// low wait_height_m reached the deck (docs/results.md "Session 22").
-  double wait_kp_velocity = 1.0;
+  /// low wait_height_m reached the deck (docs/results.md "Session 22"). 0.5 since session 24.
+  double wait_kp_velocity = 0.5;
   /// The heave model's deck velocity fed forward (deck_velocity_ff) is corrected by its mean
   /// disagreement with the deck velocity measured (the vehicle's vz at a reading's time minus the
   /// range filter's relative velocity, eq. (2), over the pad), averaged with this time constant. A

@@ -90,15 +90,17 @@ class RangeFilterNode {
     }
     const deckland::RangeReject reject =
         filter_->update(r.stamp_s, r.range_m, at_capture ? &*at_capture : nullptr);
-    if (reject == deckland::RangeReject::kNoState) {
+    no_state_run_ = reject == deckland::RangeReject::kNoState ? no_state_run_ + 1 : 0;
+    if (no_state_run_ >= 10) {
       // latency.compensation (the default) filters the deck's height in the world: it needs the
-      // vehicle's height at each reading's capture time.
+      // vehicle's height at each reading's capture time. (Ten in a row: not the first reading or
+      // two before the odometry starts.)
       ROS_WARN_THROTTLE(5.0,
                         "range_filter: reading refused: no vehicle state at its capture time "
                         "(latency.compensation needs nav_msgs/Odometry on %s covering the range's "
                         "stamps)",
                         odom_sub_.getTopic().c_str());
-    } else if (reject != deckland::RangeReject::kNone) {
+    } else if (reject != deckland::RangeReject::kNone && reject != deckland::RangeReject::kNoState) {
       ROS_DEBUG("range_filter: reading %.3f m refused: %s", r.range_m, deckland::toString(reject).c_str());
     }
     publish(r.stamp_s, msg->header.frame_id);
@@ -148,6 +150,7 @@ class RangeFilterNode {
   ros::NodeHandle nh_, pnh_;
   deckland::RangeFilterConfig config_;
   deckland::LatencyConfig latency_;
+  int no_state_run_ = 0;  ///< readings refused in a row for want of a vehicle state
   std::unique_ptr<deckland::CompensatedRangeFilter> filter_;
   deckland::StateHistory history_{2.0};
   std::uint64_t bad_odometry_ = 0;

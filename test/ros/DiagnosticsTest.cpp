@@ -38,11 +38,7 @@ TEST(Diagnostics, RangeFilterCountsEveryRejection) {
   ros::Publisher pub = nh.advertise<sensor_msgs::Range>("range", 100);
   ASSERT_TRUE(deckland_test::waitForSubscriber(pub));
 
-  sensor_msgs::Range r;
-  r.header.frame_id = "rangefinder";
-  r.radiation_type = sensor_msgs::Range::ULTRASOUND;
-  r.min_range = 0.02f;
-  r.max_range = 4.0f;
+  sensor_msgs::Range r = deckland_test::ultrasoundRange();
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
   ros::Time last;
@@ -95,11 +91,7 @@ TEST(Diagnostics, RangeFilterWithCompensationAndNoOdometrySaysSo) {
   DiagnosticsListener diagnostics(nh);
   ros::Publisher pub = nh.advertise<sensor_msgs::Range>("deck/range", 100);
   ASSERT_TRUE(deckland_test::waitForSubscriber(pub));
-  sensor_msgs::Range r;
-  r.header.frame_id = "rangefinder";
-  r.radiation_type = sensor_msgs::Range::ULTRASOUND;
-  r.min_range = 0.02f;
-  r.max_range = 4.0f;
+  sensor_msgs::Range r = deckland_test::ultrasoundRange();
   r.range = 1.0f;
   ros::Time last;
   for (int i = 0; i < 5; ++i) {

@@ -31,11 +31,7 @@ TEST(RangeFilterNode, FiltersGoodReadingsAndSurvivesBadOnes) {
   ASSERT_TRUE(deckland_test::waitForSubscriber(pub));
   ASSERT_TRUE(deckland_test::waitForPublisher(sub));
 
-  sensor_msgs::Range r;
-  r.header.frame_id = "rangefinder";
-  r.radiation_type = sensor_msgs::Range::ULTRASOUND;
-  r.min_range = 0.02f;
-  r.max_range = 4.0f;
+  sensor_msgs::Range r = deckland_test::ultrasoundRange();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   // 90 readings at about 30 Hz of a height descending at 0.2 m/s from 2 m (truth from each

@@ -2,6 +2,7 @@
 // What the rostests share: waiting on events (never on a fixed sleep) and reading /diagnostics.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <ros/ros.h>
+#include <sensor_msgs/Range.h>
 
 #include <cmath>
 #include <functional>
@@ -21,6 +22,16 @@ constexpr double kPatienceS = 60.0;
 inline bool sameStamp(const ros::Time& a, const ros::Time& b) { return std::abs((a - b).toSec()) < 1e-6; }
 inline bool notBefore(const ros::Time& a, const ros::Time& since) {
   return a >= since || sameStamp(a, since);
+}
+
+/// A downward HC-SR04's reading (ultrasound, 0.02-4 m), without its stamp and range.
+inline sensor_msgs::Range ultrasoundRange() {
+  sensor_msgs::Range r;
+  r.header.frame_id = "rangefinder";
+  r.radiation_type = sensor_msgs::Range::ULTRASOUND;
+  r.min_range = 0.02f;
+  r.max_range = 4.0f;
+  return r;
 }
 
 /// Spins until `holds()` (true) or `timeout_s` of wall time pass (false). `each`, if given, runs

@@ -245,6 +245,12 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
         << h;
   }
   EXPECT_EQ(refusal("calm_window:\n  wait_height_m: 0.25\n"), "");
+  // The default 0.25 m with landing_height_m lowered to it: refused, saying what to do.
+  EXPECT_NE(refusal("landing:\n  landing_height_m: 0.25\n")
+                .find("its default is 0.25 m: a landing_height_m at or below it needs wait_height_m "
+                      "lower, or 0"),
+            std::string::npos);
+  EXPECT_EQ(refusal("landing:\n  landing_height_m: 0.25\ncalm_window:\n  wait_height_m: 0\n"), "");
   EXPECT_NE(refusal("calm_window:\n  approach_recheck_until_s: 0.1\n")
                 .find("landing.yaml:2: calm_window.approach_recheck_until_s: expected 0 (off) or a value in [0.2, 5] s"),
             std::string::npos);

@@ -17,6 +17,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "deckland/guidance/params.h"
 #include "deckland/input_error.h"
@@ -121,10 +122,11 @@ class RangeFilterNode {
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     const auto& c = filter_->filter().counters();
     const auto e = filter_->estimate(toSeconds(ros::Time::now()), history_);
-    if (e.stale && latency_.compensation && filter_->counters().no_state > 0 && c.accepted == 0) {
+    if (e.stale && no_state_run_ > 0) {
       stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
-                   "stale: every reading refused without a vehicle state (latency.compensation "
-                   "needs odometry on " + odom_sub_.getTopic() + ")");
+                   "stale: the last " + std::to_string(no_state_run_) +
+                       " readings refused without a vehicle state (latency.compensation needs "
+                       "odometry on " + odom_sub_.getTopic() + ")");
     } else if (e.stale) {
       stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "stale: no good range reading");
     } else {

@@ -108,7 +108,7 @@ TEST(Diagnostics, RangeFilterWithCompensationAndNoOdometrySaysSo) {
   EXPECT_EQ(s->count("rejected without a vehicle state"), 5);
   EXPECT_EQ(s->count("readings"), 0);  // none reached the filter
   EXPECT_EQ(s->level, diagnostic_msgs::DiagnosticStatus::WARN);
-  EXPECT_NE(s->message.find("every reading refused without a vehicle state"), std::string::npos)
+  EXPECT_NE(s->message.find("the last 5 readings refused without a vehicle state"), std::string::npos)
       << s->message;
   EXPECT_NE(s->message.find("/deck/odometry"), std::string::npos) << s->message;
 }

@@ -223,7 +223,11 @@ void LandingConfig::validate() const {
              calm_window.wait_height_m < landing.landing_height_m),
         "calm_window", "wait_height_m",
         "0 (off) or a value between landing.cut_height_m and landing.landing_height_m (its "
-        "default is 0.25 m: a landing_height_m at or below it needs wait_height_m lower, or 0)");
+        "default is " + [] {
+          std::ostringstream s;
+          s << CalmWindowParams{}.wait_height_m;
+          return s.str();
+        }() + " m: a landing_height_m at or below it needs wait_height_m lower, or 0)");
   // A press started by a false spike (a gust) flies at press_speed_mps onto the deck.
   check(touchdown.press_speed_mps <= landing.max_touchdown_speed_mps, "touchdown", "press_speed_mps",
         "0 (off) or a value up to landing.max_touchdown_speed_mps");

@@ -61,6 +61,24 @@ PY
 # --aborts: the aborts by the state they left and their reason, figures made #.
 /usr/bin/python3 "$script" report "$tmp/camp" --aborts \
   | grep -F "| c | 3 | 1 | 2 in compensation: pad lost in compensation for over # s; 1 in landing: touchdown refused: pad unseen for # s (gave up) |"
+# --paired: each campaign against the first, seed for seed. d: seed 1 more level and faster,
+# seed 2 less level and slower (tilt changes -0.5 and +0.5, |rel vz| +0.1 and -0.3), seed 3 (not
+# landed in either) with 1 abort against 3.
+cp -r "$tmp/camp/c" "$tmp/camp/d"
+/usr/bin/python3 - "$tmp/camp/d" <<'PY'
+import json, sys
+for seed, change in [(1, {"touchdown_deck_tilt_deg": 0.5, "touchdown_rel_vz_mps": -0.3}),
+                     (2, {"touchdown_deck_tilt_deg": 2.5, "touchdown_rel_vz_mps": -0.1}), (3, {"aborts": 1})]:
+    f = f"{sys.argv[1]}/seed_{seed:06d}/outcome.json"
+    o = json.load(open(f))
+    o.update(change)
+    json.dump(o, open(f, "w"))
+PY
+paired=$(/usr/bin/python3 "$script" report "$tmp/camp/c" "$tmp/camp/d" --paired)
+echo "$paired" | grep -F "| campaign, seed for seed against c |"
+echo "$paired" | grep -F "| c | 2 | 0 / 0 | +0.000 | 0 / 0 | +0.0000 | 0 / 0 |"
+echo "$paired" | grep -F "| d | 2 | 1 / 1 | +0.000 | 1 / 1 | -0.1000 | 0 / 1 |"
+rm -r "$tmp/camp/d"
 # --calm: |rel vz| and tilt to three figures, the fall-backs, the best reachable taken, the wait.
 /usr/bin/python3 "$script" report "$tmp/camp" --calm \
   | grep -F "| c | 3 | 2 | 0 | 0.300 / 0.390 / 0.400 | 1.50 / 1.95 / 2.00 | 1 | 1 | 4.0 / 11.2 |"

@@ -3,7 +3,7 @@
 
     campaigns.py run SET --out ROOT [--seeds A-B] [--jobs J] [--sim PATH] [--only NAME,...]
     campaigns.py report DIR... [--seeds A-B] [--figures DIR] [--mm] [--cut-error] [--aborts] [--calm] [--by-cost [LIMIT]]
-                           [--windows [--landing-config FILE]]
+                           [--windows [--landing-config FILE]] [--cut-delay] [--paired]
 
 SET is one of:
   scenarios   every shipped scenario (config/scenarios/*.yaml) with the package's defaults
@@ -312,6 +312,23 @@ def aborts_row(name, runs):
                                       "; ".join("%d %s" % (n, k) for k, n in reasons) or "-")
 
 
+def paired_row(name, runs, base):
+    """Seed for seed against the first campaign given (`base`), over the seeds landed in both:
+    how many touched down more level and less level, slower and faster (|rel vz|), the mean
+    changes, and the runs with more and with fewer aborts (over the seeds in both)."""
+    by_seed = {o["seed"]: o for o in base}
+    pairs = [(by_seed[o["seed"]], o) for o in runs if o["seed"] in by_seed]
+    landed = [(b, o) for b, o in pairs if b["landed"] and o["landed"]]
+    dt = [o["touchdown_deck_tilt_deg"] - b["touchdown_deck_tilt_deg"] for b, o in landed]
+    dv = [abs(o["touchdown_rel_vz_mps"]) - abs(b["touchdown_rel_vz_mps"]) for b, o in landed]
+    mean = lambda v: sum(v) / len(v) if v else float("nan")
+    return ("| %s | %d | %d / %d | %+.3f | %d / %d | %+.4f | %d / %d |"
+            % (name, len(landed), sum(x < 0 for x in dt), sum(x > 0 for x in dt), mean(dt),
+               sum(x < 0 for x in dv), sum(x > 0 for x in dv), mean(dv),
+               sum(o["aborts"] > b["aborts"] for b, o in pairs),
+               sum(o["aborts"] < b["aborts"] for b, o in pairs))).replace("nan", "–")
+
+
 def calm_row(name, runs):
     """The calm window's figures (issue 7 part 2): the touchdown's |rel vz| and deck tilt to three
     figures, the runs whose calm window fell back or took the best reachable time after its wait,
@@ -496,6 +513,12 @@ def cmd_report(a):
               "| deck tilt p50 / p95 / max [deg] | calm window fell back | best reachable taken "
               "| time in landing p50 / p95 [s] |\n|---|---|---|---|---|---|---|---|---|",
               calm_row)
+    if a.paired:
+        base_name = next(iter(data))
+        table("| campaign, seed for seed against %s | runs landed in both | deck tilt lower / higher "
+              "| mean tilt change [deg] | \\|rel vz\\| lower / higher | mean \\|rel vz\\| change [m/s] "
+              "| runs with more / fewer aborts |\n|---|---|---|---|---|---|---|" % base_name,
+              lambda name, runs: paired_row(name, runs, data[base_name]))
     if a.figures:
         figures(a.figures, data)
 
@@ -577,6 +600,10 @@ def main():
                    help="also a table of the time from the first contact to the motor cut")
     q.add_argument("--aborts", action="store_true",
                    help="also a table of the aborts by the state they left and their reason")
+    q.add_argument("--paired", action="store_true",
+                   help="also a table of each campaign against the first given, seed for seed: runs "
+                        "more and less level, slower and faster at touchdown, the mean changes, runs "
+                        "with more and fewer aborts")
     q.add_argument("--mm", action="store_true",
                    help="touchdown distance in mm, two decimals (for landings millimetres apart)")
     q.set_defaults(func=cmd_report)

@@ -1,6 +1,7 @@
 # The paper's touchdown law, for comparison: every key not given here keeps its default
 # (config/landing.yaml), the final descent starts at once (eq. (5)) instead of in a predicted
-# calm window of the deck, and the range is filtered as the paper does (relative height, eq. (2)). docs/results.md compares the two on the same seeds:
+# calm window of the deck, and the range is filtered as the paper does (relative height, eq. (2)).
+# docs/results.md compares the two on the same seeds:
 #   deckland_sim --landing-config config/landing_paper.yaml --scenario config/scenarios/rough.yaml ...
 landing:
   touchdown_timing: immediate

@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "deckland/deck_predictor.h"
-#include "deckland/pad_in_world.h"
+#include "deckland/estimation/deck_predictor.h"
+#include "deckland/estimation/pad_in_world.h"
 #include "deckland_sim/library_pilot.h"
 #include "deckland_sim/run.h"
 #include "deckland_sim/scenario.h"

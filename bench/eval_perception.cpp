@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "deckland/pad_estimator.h"
-#include "deckland/tag_detector.h"
+#include "deckland/perception/pad_estimator.h"
+#include "deckland/perception/tag_detector.h"
 #include "perception_views.h"
 
 namespace {

@@ -4,7 +4,7 @@
 #include <random>
 #include <vector>
 
-#include "deckland/synthetic_view.h"
+#include "deckland/perception/synthetic_view.h"
 
 namespace deckland_bench {
 

@@ -1,5 +1,5 @@
 # The paper's simulated landing pad: 70 cm x 70 cm, four large tags in a square and one small tag
-# at the centre (Fig. 1; tag 4 in the centre as in the paper's eq. (1)). Format: ARCHITECTURE.md.
+# at the centre (Fig. 1; tag 4 in the centre as in the paper's eq. (1)). Format: docs/architecture.md.
 #
 # Sizes (edge of the outer black square) are chosen for the Raspberry Pi camera of
 # config/camera.yaml (640x480, fx = fy = 530 px, 62 x 49 deg field of view), see docs/perception.md:

@@ -2,10 +2,10 @@
 // seen whole and wide enough to be detected.
 //
 //   pad_summary PAD.yaml CAMERA.yaml
-#include <deckland/camera_model.h>
+#include <deckland/perception/camera_model.h>
 #include <deckland/input_error.h>
-#include <deckland/pad_layout.h>
-#include <deckland/tag_family.h>
+#include <deckland/perception/pad_layout.h>
+#include <deckland/perception/tag_family.h>
 
 #include <algorithm>
 #include <cstdio>

@@ -7,38 +7,41 @@ find_package(VISP REQUIRED COMPONENTS visp_core visp_vision visp_detection visp_
 # One source list per component, so that parallel work touches separate lines.
 set(DECKLAND_CORE_SOURCES
   src/input_error.cpp
-  src/yaml_fields.cpp
-  src/tag_family.cpp
-  src/pad_layout.cpp
-  src/camera_model.cpp
   src/types.cpp
   src/landing_pipeline.cpp
 )
+set(DECKLAND_CONFIG_SOURCES
+  src/config/yaml_fields.cpp
+  src/config/landing_config.cpp
+)
 set(DECKLAND_PERCEPTION_SOURCES
-  src/planar_pose.cpp
-  src/tag_detector.cpp
-  src/pad_estimator.cpp
-  src/pad_in_world.cpp
-  src/synthetic_view.cpp
+  src/perception/tag_family.cpp
+  src/perception/pad_layout.cpp
+  src/perception/camera_model.cpp
+  src/perception/planar_pose.cpp
+  src/perception/tag_detector.cpp
+  src/perception/pad_estimator.cpp
+  src/perception/synthetic_view.cpp
 )
 set(DECKLAND_ESTIMATION_SOURCES
-  src/range_filter.cpp
-  src/deck_predictor.cpp
-  src/latency.cpp
-  src/missing_velocity.cpp
-  src/pad_motion.cpp
+  src/estimation/range_filter.cpp
+  src/estimation/deck_predictor.cpp
+  src/estimation/latency.cpp
+  src/estimation/missing_velocity.cpp
+  src/estimation/pad_motion.cpp
+  src/estimation/pad_in_world.cpp
+  src/estimation/touchdown_detector.cpp
 )
 set(DECKLAND_GUIDANCE_SOURCES
-  src/guidance/params.cpp
   src/guidance/laws.cpp
   src/guidance/pbvs.cpp
   src/guidance/state_machine.cpp
   src/guidance/mission.cpp
-  src/touchdown_detector.cpp
 )
 
 add_library(deckland SHARED
   ${DECKLAND_CORE_SOURCES}
+  ${DECKLAND_CONFIG_SOURCES}
   ${DECKLAND_PERCEPTION_SOURCES}
   ${DECKLAND_ESTIMATION_SOURCES}
   ${DECKLAND_GUIDANCE_SOURCES}

@@ -30,7 +30,7 @@ target_link_libraries(deckland_sim_core
 target_sources(deckland_sim_core PRIVATE src/scripted_pilot.cpp src/run.cpp src/campaign.cpp
                                          src/library_pilot.cpp)
 
-# deckland_sim: the command of ARCHITECTURE.md, beside the other tools.
+# deckland_sim: the command of docs/architecture.md, beside the other tools.
 add_executable(deckland_sim deckland_sim_main.cpp)
 target_link_libraries(deckland_sim PRIVATE deckland_sim_core CLI11::CLI11)
 target_compile_options(deckland_sim PRIVATE -Wall -Wextra)

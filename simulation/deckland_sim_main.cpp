@@ -1,4 +1,4 @@
-// deckland_sim: one closed-loop landing, or a campaign over seeds (ARCHITECTURE.md's contract).
+// deckland_sim: one closed-loop landing, or a campaign over seeds (docs/architecture.md's contract).
 //
 //   deckland_sim --scenario S.yaml [--seed N] [--out DIR]
 //   deckland_sim --scenario S.yaml --seeds A-B [--jobs J] [--shard i/n] [--resume] --out DIR
@@ -23,7 +23,7 @@
 using namespace deckland::sim;
 
 int main(int argc, char** argv) {
-  // llvmpipe's worker threads cost more than they give on a 640x480 frame (ARCHITECTURE.md).
+  // llvmpipe's worker threads cost more than they give on a 640x480 frame (docs/architecture.md).
   setenv("LP_NUM_THREADS", "0", 0);
   CLI::App app{"deckland_sim: closed-loop landings on a simulated moving deck"};
   std::string scenario_path, out_dir, seeds, shard = "1/1";

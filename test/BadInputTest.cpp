@@ -9,13 +9,13 @@
 #include <limits>
 #include <string>
 
-#include "deckland/camera_model.h"
+#include "deckland/perception/camera_model.h"
 #include "deckland/guidance/mission.h"
 #include "deckland/guidance/params.h"
 #include "deckland/input_error.h"
 #include "deckland/landing_pipeline.h"
-#include "deckland/pad_estimator.h"
-#include "deckland/pad_layout.h"
+#include "deckland/perception/pad_estimator.h"
+#include "deckland/perception/pad_layout.h"
 #ifdef DECKLAND_TEST_SCENARIO
 #include "deckland_sim/scenario.h"
 #endif

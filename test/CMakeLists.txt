@@ -98,9 +98,9 @@ deckland_add_gtest(test_guidance_example GuidanceExampleTest.cpp)
 target_include_directories(test_guidance_example PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 
 # Perception tools: deckland_demo_views renders views (fixture); deckland_estimate's output holds to
-# ARCHITECTURE.md (check-contracts), its exit codes follow its documentation.
+# docs/architecture.md (check-contracts), its exit codes follow its documentation.
 set(DECKLAND_CHECK_CONTRACTS "${PROJECT_SOURCE_DIR}/../shared/tools/check-contracts" CACHE FILEPATH
-    "the contract checker of ARCHITECTURE.md")
+    "the contract checker of docs/architecture.md")
 set(_views ${CMAKE_BINARY_DIR}/test/demo_views)
 set(_estimate ${DECKLAND_TOOLS_DIR}/deckland_estimate --pad ${PROJECT_SOURCE_DIR}/config/pad.yaml
               --camera ${PROJECT_SOURCE_DIR}/config/camera.yaml)

@@ -4,7 +4,7 @@
 #include <random>
 #include <string>
 
-#include "deckland/camera_model.h"
+#include "deckland/perception/camera_model.h"
 #include "deckland/input_error.h"
 
 using deckland::CameraModel;

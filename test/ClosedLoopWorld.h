@@ -21,7 +21,7 @@
 
 #include "deckland/guidance/mission.h"
 #include "deckland/guidance/params.h"
-#include "deckland/range_filter.h"
+#include "deckland/estimation/range_filter.h"
 
 namespace deckland_test {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "deckland/deck_predictor.h"
+#include "deckland/estimation/deck_predictor.h"
 #include "deckland/input_error.h"
 
 using deckland::DeckAxis;

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "deckland/guidance/state_machine.h"
-#include "deckland/range_filter.h"
+#include "deckland/estimation/range_filter.h"
 
 using deckland::GuidanceInput;
 using deckland::GuidanceOutput;

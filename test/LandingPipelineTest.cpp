@@ -7,7 +7,7 @@
 
 #include "deckland/input_error.h"
 #include "deckland/landing_pipeline.h"
-#include "deckland/synthetic_view.h"
+#include "deckland/perception/synthetic_view.h"
 
 using deckland::LandingPipeline;
 using deckland::LandingPipelineConfig;

@@ -11,7 +11,7 @@
 
 #include "deckland/guidance/params.h"
 #include "deckland/input_error.h"
-#include "deckland/latency.h"
+#include "deckland/estimation/latency.h"
 
 using deckland::CompensatedRangeFilter;
 using deckland::LatencyConfig;

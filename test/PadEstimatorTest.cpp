@@ -8,8 +8,8 @@
 
 #include "PerceptionTestUtil.h"
 #include "deckland/input_error.h"
-#include "deckland/pad_estimator.h"
-#include "deckland/tag_detector.h"
+#include "deckland/perception/pad_estimator.h"
+#include "deckland/perception/tag_detector.h"
 
 using namespace deckland;
 using namespace deckland_test;

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "deckland/pad_in_world.h"
+#include "deckland/estimation/pad_in_world.h"
 
 using namespace deckland;
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "deckland/input_error.h"
-#include "deckland/pad_layout.h"
+#include "deckland/perception/pad_layout.h"
 
 using deckland::InputError;
 using deckland::PadLayout;

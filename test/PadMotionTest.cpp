@@ -11,7 +11,7 @@
 
 #include "deckland/guidance/state_machine.h"
 #include "deckland/input_error.h"
-#include "deckland/pad_motion.h"
+#include "deckland/estimation/pad_motion.h"
 
 using deckland::GuidanceInput;
 using deckland::GuidanceOutput;

@@ -6,9 +6,9 @@
 #include <ostream>
 #include <string>
 
-#include "deckland/camera_model.h"
-#include "deckland/pad_layout.h"
-#include "deckland/synthetic_view.h"
+#include "deckland/perception/camera_model.h"
+#include "deckland/perception/pad_layout.h"
+#include "deckland/perception/synthetic_view.h"
 
 namespace deckland_test {
 

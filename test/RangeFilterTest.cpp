@@ -7,7 +7,7 @@
 #include <random>
 
 #include "deckland/input_error.h"
-#include "deckland/range_filter.h"
+#include "deckland/estimation/range_filter.h"
 
 using deckland::RangeEstimate;
 using deckland::RangeFilter;

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <map>
 
-#include "deckland/camera_model.h"
-#include "deckland/pad_layout.h"
+#include "deckland/perception/camera_model.h"
+#include "deckland/perception/pad_layout.h"
 #include "deckland_sim/renderer.h"
 
 using namespace deckland;

@@ -4,10 +4,10 @@
 #include <functional>
 
 #include "SimTestUtil.h"
-#include "deckland/camera_model.h"
+#include "deckland/perception/camera_model.h"
 #include "deckland/guidance.h"
 #include "deckland/input_error.h"
-#include "deckland/pad_layout.h"
+#include "deckland/perception/pad_layout.h"
 #include "deckland_sim/scenario.h"
 
 using namespace deckland::sim;

@@ -3,7 +3,7 @@
 
 #include "PerceptionTestUtil.h"
 #include "deckland/input_error.h"
-#include "deckland/synthetic_view.h"
+#include "deckland/perception/synthetic_view.h"
 
 using namespace deckland;
 using namespace deckland_test;

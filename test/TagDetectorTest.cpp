@@ -5,7 +5,7 @@
 
 #include "PerceptionTestUtil.h"
 #include "deckland/input_error.h"
-#include "deckland/tag_detector.h"
+#include "deckland/perception/tag_detector.h"
 
 using namespace deckland;
 using namespace deckland_test;
@@ -20,7 +20,7 @@ std::vector<int> idsOf(const std::vector<TagDetection>& dets) {
 
 }  // namespace
 
-// The corner order and the tag frame are fixed by ARCHITECTURE.md; hold ViSP's output to them on
+// The corner order and the tag frame are fixed by docs/architecture.md; hold ViSP's output to them on
 // views whose every corner is known, turned about the optical axis and tilted.
 TEST(TagDetector, CornersAndTagFrameMatchTheLayout) {
   const PadLayout pad = shippedPad();

@@ -1,7 +1,7 @@
 // Tag families and bitmaps come from the AprilTag library itself.
 #include <gtest/gtest.h>
 
-#include "deckland/tag_family.h"
+#include "deckland/perception/tag_family.h"
 
 TEST(TagFamily, Tag36h11Geometry) {
   const auto info = deckland::tagFamilyInfo("tag36h11");

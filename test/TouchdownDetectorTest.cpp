@@ -6,7 +6,7 @@
 
 #include "deckland/guidance/params.h"
 #include "deckland/input_error.h"
-#include "deckland/touchdown_detector.h"
+#include "deckland/estimation/touchdown_detector.h"
 
 using deckland::TouchdownDetector;
 using deckland::TouchdownDetectorConfig;

@@ -21,7 +21,7 @@ echo "$out"; check_output "$out"
 echo "== against an install"
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
 test -f "$work/prefix/lib/cmake/deckland/decklandConfig.cmake"
-test -f "$work/prefix/include/deckland/pad_layout.h"
+test -f "$work/prefix/include/deckland/perception/pad_layout.h"
 cmake -S "$src/examples" -B "$work/from_install" -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
 cmake --build "$work/from_install" -j2 >/dev/null
 grep -q "$work/prefix" "$work/from_install/CMakeCache.txt"

@@ -1,4 +1,4 @@
-# Command-line programs of ARCHITECTURE.md. They land in ${DECKLAND_TOOLS_DIR} (build/bin).
+# Command-line programs of docs/architecture.md. They land in ${DECKLAND_TOOLS_DIR} (build/bin).
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PNG REQUIRED)
@@ -18,6 +18,6 @@ endfunction()
 deckland_add_tool(deckland_pad deckland_pad.cpp LIBS PNG::PNG ${VISP_LIBRARIES})
 
 
-# Perception: deckland_estimate (ARCHITECTURE.md) and deckland_demo_views (scripts/demo's preview).
+# Perception: deckland_estimate (docs/architecture.md) and deckland_demo_views (scripts/demo's preview).
 deckland_add_tool(deckland_estimate deckland_estimate.cpp LIBS nlohmann_json::nlohmann_json ${VISP_LIBRARIES})
 deckland_add_tool(deckland_demo_views deckland_demo_views.cpp LIBS nlohmann_json::nlohmann_json ${VISP_LIBRARIES})

@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "deckland/input_error.h"
-#include "deckland/pad_estimator.h"
-#include "deckland/synthetic_view.h"
+#include "deckland/perception/pad_estimator.h"
+#include "deckland/perception/synthetic_view.h"
 #include "estimate_json.h"
 
 namespace {

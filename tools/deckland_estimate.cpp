@@ -1,6 +1,6 @@
 // deckland_estimate --pad PAD.yaml --camera CAMERA.yaml IMAGE...
 //
-// Perception on still images (ARCHITECTURE.md): one JSON object a line for each image, in the
+// Perception on still images (docs/architecture.md): one JSON object a line for each image, in the
 // order given: `image`, `tags` (ids seen), `pose` (the pad frame in the camera optical frame,
 // `t` [x, y, z] m and `q` [w, x, y, z]) or null when the pad is not found, `method`; plus
 // `reliable`, `reprojection_error_px` and `tags_used`.
@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "deckland/input_error.h"
-#include "deckland/pad_estimator.h"
+#include "deckland/perception/pad_estimator.h"
 #include "estimate_json.h"
 
 int main(int argc, char** argv) {
@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   deckland::DetectorConfig dcfg;
   deckland::PadEstimatorConfig ecfg;
   bool sequence = false;
-  app.add_option("--pad", pad_path, "pad layout YAML (ARCHITECTURE.md)")->required()->check(CLI::ExistingFile);
+  app.add_option("--pad", pad_path, "pad layout YAML (docs/architecture.md)")->required()->check(CLI::ExistingFile);
   app.add_option("--camera", camera_path, "camera calibration YAML (ROS camera_calibration)")
       ->required()
       ->check(CLI::ExistingFile);

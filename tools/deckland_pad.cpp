@@ -3,7 +3,7 @@
 //   deckland_pad --pad PAD.yaml --out pad.png|pad.svg [--dpi D]
 //
 // The page shows the pad seen from above: page right is the pad's +x (the bow), page up its +y.
-// A tag with yaw 0 is printed upright, as apriltag_to_image() draws it (ARCHITECTURE.md tag frame).
+// A tag with yaw 0 is printed upright, as apriltag_to_image() draws it (docs/architecture.md tag frame).
 // PNG carries its DPI (pHYs chunk) so that printing at 100 % gives the layout's sizes; SVG gives
 // its size in millimetres.
 #include <CLI/CLI.hpp>
@@ -18,8 +18,8 @@
 #include <sstream>
 
 #include "deckland/input_error.h"
-#include "deckland/pad_layout.h"
-#include "deckland/tag_family.h"
+#include "deckland/perception/pad_layout.h"
+#include "deckland/perception/tag_family.h"
 
 namespace {
 
@@ -214,7 +214,7 @@ int main(int argc, char** argv) {
   CLI::App app{"deckland_pad: the printable landing pad, to scale, with tag ids and a scale bar"};
   std::string pad_path, out;
   double dpi = 300;
-  app.add_option("--pad", pad_path, "pad layout YAML (ARCHITECTURE.md)")->required()->check(CLI::ExistingFile);
+  app.add_option("--pad", pad_path, "pad layout YAML (docs/architecture.md)")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out, "output file: .png (raster at --dpi) or .svg (vector, in mm)")->required();
   app.add_option("--dpi", dpi, "dots per inch of the PNG (default 300)")->check(CLI::Range(10.0, 2400.0));
   CLI11_PARSE(app, argc, argv);

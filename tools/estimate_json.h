@@ -1,5 +1,5 @@
 #pragma once
-// The JSON line of one image, as deckland_estimate prints it (ARCHITECTURE.md): `image`, `tags`
+// The JSON line of one image, as deckland_estimate prints it (docs/architecture.md): `image`, `tags`
 // (ids seen), `pose` ({t: [x, y, z] m, q: [w, x, y, z]}: the pad in the camera optical frame, or
 // null), `method`; deckland adds `reliable`, `reprojection_error_px`, `tags_used` and, for an
 // image it could not use, `error`.
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "deckland/pad_estimator.h"
+#include "deckland/perception/pad_estimator.h"
 
 namespace deckland_tools {
 

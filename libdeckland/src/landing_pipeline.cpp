@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "deckland/detail/yaml_fields.h"
+#include "deckland/config/yaml_fields.h"
 #include "deckland/input_error.h"
-#include "deckland/pad_in_world.h"
+#include "deckland/estimation/pad_in_world.h"
 
 namespace deckland {
 

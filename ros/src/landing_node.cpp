@@ -13,7 +13,7 @@
 // capture time (world -> base_link), so the pad is put into the world where it was seen. With
 // landing.latency.compensation the relative height (stamped by range_filter with its reading's
 // capture time) is brought to the control time with the vehicle's motion since then, from a
-// history of the odometry (deckland::bringForward, deckland/latency.h).
+// history of the odometry (deckland::bringForward, deckland/estimation/latency.h).
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PointStamped.h>
 #include <message_filters/subscriber.h>
@@ -36,9 +36,9 @@
 #include "deckland/LandingStatus.h"
 #include "deckland/guidance/mission.h"
 #include "deckland/guidance/params.h"
-#include "deckland/latency.h"
-#include "deckland/pad_in_world.h"
-#include "deckland/touchdown_detector.h"
+#include "deckland/estimation/latency.h"
+#include "deckland/estimation/pad_in_world.h"
+#include "deckland/estimation/touchdown_detector.h"
 #include "deckland_ros/conversions.h"
 #include "deckland_ros/node_util.h"
 
@@ -92,7 +92,7 @@ class LandingNode {
   void readParameters() {
     const std::string config_file = optionalString(pnh_, "landing_config", "");
     if (!config_file.empty()) config_ = deckland::loadLandingConfig(config_file);
-    mission_ = deckland::loadMission(requiredFile(pnh_, "mission", "a mission file (ARCHITECTURE.md format)"));
+    mission_ = deckland::loadMission(requiredFile(pnh_, "mission", "a mission file (docs/architecture.md format)"));
     rate_hz_ = optionalDouble(pnh_, "rate_hz", 30.0, 1.0, 500.0);
     vehicle_timeout_s_ = optionalDouble(pnh_, "vehicle_timeout_s", 0.5, 0.01, 10.0);
     // "timer": a control step every 1/rate_hz (the robot). "odometry": one step per odometry

@@ -9,7 +9,7 @@
 
 #include "deckland/PadDetection.h"
 #include "deckland/input_error.h"
-#include "deckland/pad_estimator.h"
+#include "deckland/perception/pad_estimator.h"
 #include "deckland_ros/conversions.h"
 
 namespace deckland_ros {

@@ -2,7 +2,7 @@
 //   sub  range (sensor_msgs/Range), odometry (nav_msgs/Odometry: the vehicle's state estimate)
 //   pub  relative_height (deckland/RelativeHeight, stamped with the capture time of its reading)
 // Each reading is applied at its header stamp (its capture time) against the vehicle's state then
-// (deckland/latency.h): with landing.latency.compensation the filter tracks the deck height in the
+// (deckland/estimation/latency.h): with landing.latency.compensation the filter tracks the deck height in the
 // world and publishes the relative height at the capture time, which the landing node brings to
 // its control time; out-of-order readings within latency.reorder_window_s are re-ordered.
 // Bad readings (NaN, out of range, spikes, stale or out-of-order stamps) are dropped and counted;
@@ -21,8 +21,8 @@
 
 #include "deckland/guidance/params.h"
 #include "deckland/input_error.h"
-#include "deckland/latency.h"
-#include "deckland/range_filter.h"
+#include "deckland/estimation/latency.h"
+#include "deckland/estimation/range_filter.h"
 #include "deckland_ros/conversions.h"
 #include "deckland_ros/node_util.h"
 

@@ -11,7 +11,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include "deckland/tag_family.h"
+#include "deckland/perception/tag_family.h"
 
 namespace deckland::sim {
 
@@ -99,7 +99,7 @@ Renderer::Renderer(const CameraModel& camera, const PadLayout& pad, const Render
   std::vector<float>().swap(gl_->map_u);
   std::vector<float>().swap(gl_->map_v);
 
-  // llvmpipe's worker threads cost more than they give on frames this small (ARCHITECTURE.md):
+  // llvmpipe's worker threads cost more than they give on frames this small (docs/architecture.md):
   // render on the calling thread unless the user chose otherwise.
   setenv("LP_NUM_THREADS", "0", 0);
   // No depth buffer: the scene is drawn back to front (sea, deck sides, deck top, pad, tags), which

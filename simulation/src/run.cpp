@@ -13,9 +13,9 @@
 #include <iomanip>
 #include <sstream>
 
-#include "deckland/camera_model.h"
+#include "deckland/perception/camera_model.h"
 #include "deckland/landing_pipeline.h"
-#include "deckland/pad_layout.h"
+#include "deckland/perception/pad_layout.h"
 #include "deckland_sim/renderer.h"
 #include "deckland_sim/sea.h"
 #include "deckland_sim/sensors.h"

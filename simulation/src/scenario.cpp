@@ -6,7 +6,7 @@
 #include <sstream>
 #include <system_error>
 
-#include "deckland/detail/yaml_fields.h"
+#include "deckland/config/yaml_fields.h"
 #include "deckland/input_error.h"
 
 #ifndef DECKLAND_CONFIG_DIR

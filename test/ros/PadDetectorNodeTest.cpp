@@ -12,9 +12,9 @@
 #include <set>
 
 #include "deckland/PadDetection.h"
-#include "deckland/camera_model.h"
-#include "deckland/pad_layout.h"
-#include "deckland/synthetic_view.h"
+#include "deckland/perception/camera_model.h"
+#include "deckland/perception/pad_layout.h"
+#include "deckland/perception/synthetic_view.h"
 #include "deckland_ros/conversions.h"
 #include "ros_test_util.h"
 

@@ -7,4 +7,4 @@
 #include "deckland/guidance/mission.h"
 #include "deckland/guidance/params.h"
 #include "deckland/guidance/state_machine.h"
-#include "deckland/range_filter.h"
+#include "deckland/estimation/range_filter.h"

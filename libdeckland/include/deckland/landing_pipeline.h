@@ -32,16 +32,16 @@
 #include <optional>
 #include <string>
 
-#include "deckland/camera_model.h"
+#include "deckland/perception/camera_model.h"
 #include "deckland/guidance/mission.h"
 #include "deckland/guidance/params.h"
 #include "deckland/image.h"
-#include "deckland/latency.h"
-#include "deckland/pad_estimator.h"
-#include "deckland/pad_layout.h"
-#include "deckland/range_filter.h"
-#include "deckland/tag_detector.h"
-#include "deckland/touchdown_detector.h"
+#include "deckland/estimation/latency.h"
+#include "deckland/perception/pad_estimator.h"
+#include "deckland/perception/pad_layout.h"
+#include "deckland/estimation/range_filter.h"
+#include "deckland/perception/tag_detector.h"
+#include "deckland/estimation/touchdown_detector.h"
 #include "deckland/types.h"
 
 namespace deckland {

@@ -6,7 +6,7 @@
 /// Times are seconds on one monotonic clock chosen by the caller (ROS time, simulation time, ...);
 /// every measurement carries the time it was captured, not the time it was processed.
 ///
-/// Frames (ARCHITECTURE.md): `w` world (map/odom, ENU, m), `b` body base_link (FLU), `c` camera
+/// Frames (docs/architecture.md): `w` world (map/odom, ENU, m), `b` body base_link (FLU), `c` camera
 /// optical (z forward, x right, y down), `p` pad (origin at the pad centre, z up out of the pad).
 /// A pose `aMb` is frame b expressed in frame a.
 

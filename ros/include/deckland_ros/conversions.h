@@ -22,7 +22,7 @@
 
 #include <string>
 
-#include "deckland/camera_model.h"
+#include "deckland/perception/camera_model.h"
 #include "deckland/image.h"
 #include "deckland/LandingStatus.h"
 #include "deckland/RelativeHeight.h"

@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "deckland/landing_pipeline.h"
-#include "deckland/pad_layout.h"
+#include "deckland/perception/pad_layout.h"
 #include "deckland_ros/node_util.h"
 
 namespace deckland_ros {

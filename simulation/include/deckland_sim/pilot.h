@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "deckland/camera_model.h"
-#include "deckland/pad_layout.h"
+#include "deckland/perception/camera_model.h"
+#include "deckland/perception/pad_layout.h"
 #include "deckland/types.h"
 #include "deckland_sim/renderer.h"
 #include "deckland_sim/scenario.h"
@@ -109,7 +109,7 @@ class ScriptedPilot : public Pilot {
   bool cut_ = false;
 };
 
-/// Read a mission file's tasks (the format of ARCHITECTURE.md), for ScriptedPilot.
+/// Read a mission file's tasks (the format of docs/architecture.md), for ScriptedPilot.
 std::vector<ScriptedPilot::Task> readMissionTasks(const std::string& path);
 
 }  // namespace deckland::sim

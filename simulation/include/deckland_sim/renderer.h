@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "deckland/camera_model.h"
+#include "deckland/perception/camera_model.h"
 #include "deckland/image.h"
-#include "deckland/pad_layout.h"
+#include "deckland/perception/pad_layout.h"
 
 namespace deckland::sim {
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// \brief One closed-loop landing: the world, the sensors at their rates and the pilot at the
-/// control rate, on one fixed-step clock; its outcome (ARCHITECTURE.md's outcome.json), trajectory
+/// control rate, on one fixed-step clock; its outcome (docs/architecture.md's outcome.json), trajectory
 /// CSV, camera frames and plots.
 
 #include <functional>
@@ -14,7 +14,7 @@
 
 namespace deckland::sim {
 
-/// The state names of the outcome's `states` map (ARCHITECTURE.md), always all present.
+/// The state names of the outcome's `states` map (docs/architecture.md), always all present.
 const std::vector<std::string>& outcomeStateNames();
 
 /// How a landing ended, from ground truth.

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief The simulated world of one landing: the scenario YAML of ARCHITECTURE.md, typed.
+/// \brief The simulated world of one landing: the scenario YAML of docs/architecture.md, typed.
 ///
 /// Every key has a default (given here, in docs/simulation.md and below), so an empty file is the
 /// default scenario: the paper's sea (Pierson-Moskowitz, 7 m/s wind, 0.4-1.3 rad/s, 0.5 m peak to

@@ -10,7 +10,7 @@
 /// scenario's peak to peak (on a 20 ms grid). Roll and pitch are sums over the same components with
 /// their own random phases, scaled so that their largest magnitude is the scenario's amplitude.
 ///
-/// Frames: `d` (deck) is the pad frame of ARCHITECTURE.md (origin at the pad centre on its surface,
+/// Frames: `d` (deck) is the pad frame of docs/architecture.md (origin at the pad centre on its surface,
 /// x towards the bow, z up). wMd = [Rz(heading) Rx(roll) Ry(pitch) | p(t)], p(t) = (pad_start +
 /// speed t (cos heading, sin heading), deck_height + h(t)).
 

@@ -12,7 +12,7 @@
 #include <memory>
 
 #include "deckland/guidance/params.h"
-#include "deckland/missing_velocity.h"
+#include "deckland/estimation/missing_velocity.h"
 
 namespace deckland {
 

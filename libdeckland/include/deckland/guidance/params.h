@@ -9,11 +9,11 @@
 
 #include <string>
 
-#include "deckland/deck_predictor.h"
-#include "deckland/latency.h"
-#include "deckland/pad_motion.h"
-#include "deckland/range_filter.h"
-#include "deckland/touchdown_detector.h"
+#include "deckland/estimation/deck_predictor.h"
+#include "deckland/estimation/latency.h"
+#include "deckland/estimation/pad_motion.h"
+#include "deckland/estimation/range_filter.h"
+#include "deckland/estimation/touchdown_detector.h"
 
 namespace deckland {
 
@@ -370,7 +370,7 @@ struct StateMachineParams {
   void validate() const;
 };
 
-/// Mission tasks other than land (ARCHITECTURE.md mission format).
+/// Mission tasks other than land (docs/architecture.md mission format).
 struct MissionParams {
   double vertical_speed_mps = 1.0;    ///< takeoff/climb/descend setpoint speed, m/s, (0, 5]
   double altitude_tolerance_m = 0.2;  ///< takeoff/climb/descend done within it, m, (0, 2]

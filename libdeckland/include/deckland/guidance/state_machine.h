@@ -20,11 +20,11 @@
 #include <string>
 #include <vector>
 
-#include "deckland/deck_predictor.h"
+#include "deckland/estimation/deck_predictor.h"
 #include "deckland/guidance/laws.h"
 #include "deckland/guidance/params.h"
-#include "deckland/latency.h"
-#include "deckland/pad_motion.h"
+#include "deckland/estimation/latency.h"
+#include "deckland/estimation/pad_motion.h"
 #include "deckland/types.h"
 
 namespace deckland {

@@ -3,7 +3,7 @@
 /// \brief AprilTag detection of the pad's tags (ViSP's vpDetectorAprilTag) with per-tag poses.
 ///
 /// For each tag of the PadLayout found in an image: its id, its four corners, a decision margin,
-/// its area in the image and its pose `cMt` in the tag frame of ARCHITECTURE.md (x towards the
+/// its area in the image and its pose `cMt` in the tag frame of docs/architecture.md (x towards the
 /// right of the printed image, y towards its top, z out of the pad), together with the second
 /// solution of the planar pose ambiguity.
 ///
@@ -33,9 +33,9 @@
 #include <memory>
 #include <vector>
 
-#include "deckland/camera_model.h"
+#include "deckland/perception/camera_model.h"
 #include "deckland/image.h"
-#include "deckland/pad_layout.h"
+#include "deckland/perception/pad_layout.h"
 
 namespace deckland {
 

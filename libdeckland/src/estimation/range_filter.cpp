@@ -1,9 +1,9 @@
-#include "deckland/range_filter.h"
+#include "deckland/estimation/range_filter.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "config_checks.h"
+#include "config/config_checks.h"
 #include "deckland/input_error.h"
 
 namespace deckland {

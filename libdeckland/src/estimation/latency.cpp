@@ -1,4 +1,4 @@
-#include "deckland/latency.h"
+#include "deckland/estimation/latency.h"
 
 #include <algorithm>
 #include <cmath>

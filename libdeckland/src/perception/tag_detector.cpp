@@ -1,4 +1,4 @@
-#include "deckland/tag_detector.h"
+#include "deckland/perception/tag_detector.h"
 
 #include <visp3/core/vpImage.h>
 #include <visp3/detection/vpDetectorAprilTag.h>
@@ -11,8 +11,8 @@
 #include <string>
 
 #include "deckland/input_error.h"
-#include "deckland/tag_family.h"
-#include "planar_pose.h"
+#include "deckland/perception/tag_family.h"
+#include "perception/planar_pose.h"
 
 namespace deckland {
 

@@ -13,9 +13,9 @@
 
 #include <cstdint>
 
-#include "deckland/camera_model.h"
+#include "deckland/perception/camera_model.h"
 #include "deckland/image.h"
-#include "deckland/pad_layout.h"
+#include "deckland/perception/pad_layout.h"
 
 namespace deckland {
 

@@ -1,4 +1,4 @@
-#include "deckland/pad_in_world.h"
+#include "deckland/estimation/pad_in_world.h"
 
 #include <Eigen/Eigenvalues>
 

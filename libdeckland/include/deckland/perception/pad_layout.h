@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief The landing pad: which AprilTags it carries, where, and how big (ARCHITECTURE.md).
+/// \brief The landing pad: which AprilTags it carries, where, and how big (docs/architecture.md).
 ///
 /// Frames: `pad` has its origin at the pad centre on its surface, z up out of the pad, x towards
 /// the vessel's bow. `tag_<id>` has its origin at the tag centre, x towards the right of the
@@ -47,7 +47,7 @@ struct PadLayout {
   void validate() const;
 };
 
-/// \brief Read and validate a pad YAML file (format in ARCHITECTURE.md).
+/// \brief Read and validate a pad YAML file (format in docs/architecture.md).
 ///
 /// Keys: `family` (optional, default tag36h11), `size: [x, y]` (optional pad extent, m), `tags`
 /// (a list of {id, size, position, yaw}). A duplicate id, a non-positive size, overlapping tags,

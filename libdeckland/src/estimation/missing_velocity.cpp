@@ -1,4 +1,4 @@
-#include "deckland/missing_velocity.h"
+#include "deckland/estimation/missing_velocity.h"
 
 namespace deckland {
 

@@ -1,4 +1,4 @@
-#include "planar_pose.h"
+#include "perception/planar_pose.h"
 
 #include <Eigen/Dense>
 

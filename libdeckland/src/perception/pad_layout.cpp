@@ -1,12 +1,12 @@
-#include "deckland/pad_layout.h"
+#include "deckland/perception/pad_layout.h"
 
 #include <cmath>
 #include <map>
 #include <sstream>
 
-#include "deckland/detail/yaml_fields.h"
+#include "deckland/config/yaml_fields.h"
 #include "deckland/input_error.h"
-#include "deckland/tag_family.h"
+#include "deckland/perception/tag_family.h"
 
 namespace deckland {
 

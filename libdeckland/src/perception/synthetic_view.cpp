@@ -1,4 +1,4 @@
-#include "deckland/synthetic_view.h"
+#include "deckland/perception/synthetic_view.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "deckland/input_error.h"
-#include "deckland/tag_family.h"
+#include "deckland/perception/tag_family.h"
 
 namespace deckland {
 

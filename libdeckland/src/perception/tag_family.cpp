@@ -1,4 +1,4 @@
-#include "deckland/tag_family.h"
+#include "deckland/perception/tag_family.h"
 
 #include <apriltag/apriltag.h>
 #include <apriltag/tag16h5.h>

@@ -2,7 +2,7 @@
 /// \file
 /// \brief The pad in the world from a PadEstimate, the camera mounting and the vehicle's state.
 ///
-/// Frames (ARCHITECTURE.md): `wMp = wMb * bMc * cMp`, with wMb the vehicle's pose in the world
+/// Frames (docs/architecture.md): `wMp = wMb * bMc * cMp`, with wMb the vehicle's pose in the world
 /// (VehicleState: base_link position and attitude q_wb), bMc the camera optical frame in base_link
 /// (the fixed mounting, from calibration or the URDF) and cMp the estimate. The pad's yaw, the
 /// deck's roll and pitch are the Z-Y-X (yaw, pitch, roll) angles of wRp: wRp = Rz(yaw) Ry(pitch)

@@ -30,9 +30,9 @@
 #include <optional>
 #include <vector>
 
-#include "deckland/camera_model.h"
-#include "deckland/pad_layout.h"
-#include "deckland/tag_detector.h"
+#include "deckland/perception/camera_model.h"
+#include "deckland/perception/pad_layout.h"
+#include "deckland/perception/tag_detector.h"
 #include "deckland/types.h"
 
 namespace deckland {

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "deckland/detail/yaml_fields.h"
-#include "../config_checks.h"
+#include "deckland/config/yaml_fields.h"
+#include "config/config_checks.h"
 #include "deckland/input_error.h"
 
 namespace deckland {

@@ -1,10 +1,10 @@
-#include "deckland/camera_model.h"
+#include "deckland/perception/camera_model.h"
 
 #include <Eigen/LU>
 
 #include <cmath>
 
-#include "deckland/detail/yaml_fields.h"
+#include "deckland/config/yaml_fields.h"
 #include "deckland/input_error.h"
 
 namespace deckland {

@@ -1,10 +1,10 @@
-#include "deckland/touchdown_detector.h"
+#include "deckland/estimation/touchdown_detector.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "config_checks.h"
+#include "config/config_checks.h"
 #include "deckland/input_error.h"
 
 namespace deckland {

@@ -1,11 +1,11 @@
-#include "deckland/pad_motion.h"
+#include "deckland/estimation/pad_motion.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
-#include "config_checks.h"
+#include "config/config_checks.h"
 #include "deckland/input_error.h"
 
 namespace deckland {

@@ -42,8 +42,8 @@
 #include <deque>
 #include <optional>
 
-#include "deckland/missing_velocity.h"
-#include "deckland/range_filter.h"
+#include "deckland/estimation/missing_velocity.h"
+#include "deckland/estimation/range_filter.h"
 #include "deckland/types.h"
 
 namespace deckland {

@@ -1,4 +1,4 @@
-#include "deckland/detail/yaml_fields.h"
+#include "deckland/config/yaml_fields.h"
 
 #include <cmath>
 #include <filesystem>

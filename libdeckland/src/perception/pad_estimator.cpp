@@ -1,4 +1,4 @@
-#include "deckland/pad_estimator.h"
+#include "deckland/perception/pad_estimator.h"
 
 #include <Eigen/Eigenvalues>
 
@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "deckland/input_error.h"
-#include "planar_pose.h"
+#include "perception/planar_pose.h"
 
 namespace deckland {
 

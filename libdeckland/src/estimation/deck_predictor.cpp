@@ -1,4 +1,4 @@
-#include "deckland/deck_predictor.h"
+#include "deckland/estimation/deck_predictor.h"
 
 #include <Eigen/Dense>
 
@@ -7,7 +7,7 @@
 #include <complex>
 #include <limits>
 
-#include "config_checks.h"
+#include "config/config_checks.h"
 #include "deckland/input_error.h"
 
 namespace deckland {

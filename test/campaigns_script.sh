@@ -185,4 +185,34 @@ n=$(ls "$src"/config/scenarios/*.yaml | wc -l)
 grep -q -- "rough.yaml --seeds 1-2 --jobs 2 --out $tmp/t/rough_calm_window --resume$" "$tmp/calls"
 grep -q -- "rough.yaml --seeds 1-2 --jobs 2 --out $tmp/t/rough_paper_law --resume --landing-config $src/config/landing_paper.yaml$" "$tmp/calls"
 grep -q "touchdown_timing: immediate" "$src/config/landing_paper.yaml"
+# same: two builds' flights seed for seed. A copy is the same; a touchdown 5 mm away is the same
+# (the tolerance is 1 cm), 2 cm is not; an abort more is not; a missing seed is not.
+cp -r "$tmp/camp/c" "$tmp/b_c"
+/usr/bin/python3 "$script" same "$tmp/camp/c" "$tmp/b_c" | grep -F "3 runs compared, 0 different, 0 missing"
+/usr/bin/python3 - "$tmp/b_c" <<'PY'
+import json, sys
+f = f"{sys.argv[1]}/seed_000001/outcome.json"
+o = json.load(open(f)); o["touchdown_error_m"] += 0.005; json.dump(o, open(f, "w"))
+PY
+/usr/bin/python3 "$script" same "$tmp/camp/c" "$tmp/b_c" | grep -F "3 runs compared, 0 different"
+/usr/bin/python3 - "$tmp/b_c" <<'PY'
+import json, sys
+f = f"{sys.argv[1]}/seed_000002/outcome.json"
+o = json.load(open(f)); o["touchdown_error_m"] += 0.02; json.dump(o, open(f, "w"))
+f = f"{sys.argv[1]}/seed_000003/outcome.json"
+o = json.load(open(f)); o["aborts"] += 1; json.dump(o, open(f, "w"))
+PY
+if /usr/bin/python3 "$script" same "$tmp/camp/c" "$tmp/b_c" > "$tmp/same_out"; then exit 1; fi
+grep -F "c seed 2: DIFFERENT: touchdown distance 0.030 -> 0.050 m" "$tmp/same_out"
+grep -F "c seed 3: DIFFERENT: aborts 3 -> 4" "$tmp/same_out"
+grep -F "3 runs compared, 2 different, 0 missing" "$tmp/same_out"
+rm -r "$tmp/b_c/seed_000003"
+if /usr/bin/python3 "$script" same "$tmp/camp/c" "$tmp/b_c" > "$tmp/same_out"; then exit 1; fi
+grep -F "c seed 3: missing from" "$tmp/same_out"
+rm -r "$tmp/b_c"
+# The regression set: paper, rough and faults with the defaults.
+: > "$tmp/calls"
+/usr/bin/python3 "$script" run regression --out "$tmp/g" --seeds 1-20 --sim "$tmp/fake_sim" > /dev/null
+[ "$(wc -l < "$tmp/calls")" -eq 3 ]
+grep -q -- "faults.yaml --seeds 1-20 --jobs 2 --out $tmp/g/faults --resume$" "$tmp/calls"
 echo "ok"

@@ -2,6 +2,7 @@
 """Campaign sets of deckland_sim and their report (tables for docs/results.md, plots).
 
     campaigns.py run SET --out ROOT [--seeds A-B] [--jobs J] [--sim PATH] [--only NAME,...]
+    campaigns.py same BEFORE AFTER [--tolerance-m M]
     campaigns.py report DIR... [--seeds A-B] [--figures DIR] [--mm] [--cut-error] [--aborts] [--calm] [--by-cost [LIMIT]]
                            [--windows [--landing-config FILE]] [--cut-delay] [--paired]
 
@@ -9,18 +10,25 @@ SET is one of:
   scenarios   every shipped scenario (config/scenarios/*.yaml) with the package's defaults
   sea         the sea-state sweep: paper.yaml with 0.25 m to 1.5 m of peak-to-peak heave, roll and
               pitch amplitudes growing with it up to 10 deg
-  faults      paper.yaml with each fault of issue 6 alone, and all of them together
+  faults      paper.yaml with each fault alone, and all of them together
   compare     paper.yaml and rough.yaml flown four ways on the same seeds: joint pose or the
               paper's area-weighted fusion, PI law or PBVS look-and-move
   search      lost_pad.yaml and turning.yaml with pad_motion.search predicted (the default) and
               last_seen (the paper's search, feed-forward and intercept kept), on the same seeds
   timing      every shipped scenario with landing.touchdown_timing calm_window (the default) and
               immediate (the paper's law, config/landing_paper.yaml), on the same seeds
+  regression  paper.yaml, rough.yaml and faults.yaml with the defaults: flown by two builds and
+              compared with `same`, it shows that a change kept the flights as they were
 
 Every campaign of a set is `deckland_sim --scenario S --seeds A-B --jobs J --out ROOT/NAME --resume`:
 an interrupted set keeps its finished runs, and running it again finishes it. The variant scenarios
 are written to ROOT/scenarios/ (a shipped scenario plus the overrides below, paths made absolute), so
 each campaign can be rerun alone with the command printed for it.
+
+`same` compares two sets of the same campaigns seed for seed (e.g. `run regression` by two builds,
+`--sim` naming the other one): the same when landed, unsafe and aborts agree and the touchdown
+distances are within --tolerance-m; a different touchdown time or order of states is printed but
+does not count. Exit 1 when a run differs or is missing.
 
 `report` reads the campaigns in the folders given (DIR/summary.json, or DIR/*/summary.json) and
 their runs' outcome.json files (with --seeds, only those seeds) and prints markdown tables
@@ -49,10 +57,10 @@ CALM_DEFAULTS = {"speed_scale_mps": 0.2, "tilt_scale_rad": 0.025, "max_cost": 1.
 
 # Sea-state sweep: heave peak to peak (m) and roll = pitch amplitude (deg), 10 deg at 1.5 m. The deck
 # is raised with the heave so that its lowest point stays 0.25 m above the water plane.
-# Beyond the issue's range, 2 m and 3 m (roll and pitch held at 10 deg) look for where it fails.
+# Beyond the 0.25-1.5 m range, 2 m and 3 m (roll and pitch held at 10 deg) look for where it fails.
 SEA = [(h, round(10.0 * min(h, 1.5) / 1.5, 2)) for h in (0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0)]
 
-# Each fault of issue 6 alone, on paper.yaml. On the paper's sea and mission, compensation runs from
+# Each fault alone, on paper.yaml. On the paper's sea and mission, compensation runs from
 # about 20.3 s to 22.7 s and the final descent (state landing) from 22.7 s to touchdown at 27 s.
 FAULTS = {
     "spikes_5pct": {"rangefinder": {"spike_prob": 0.05}},
@@ -85,7 +93,7 @@ METHODS = [
 ]
 
 
-# pad_motion.search compared (issue 7, part 5): (name suffix, landing overrides).
+# pad_motion.search compared: (name suffix, landing overrides).
 SEARCH = [
     ("predicted", {"pad_motion": {"search": "predicted"}}),
     ("last_seen", {"pad_motion": {"search": "last_seen"}}),
@@ -159,6 +167,9 @@ def campaigns(kind, root):
             for suffix, land in SEARCH:
                 args = ["--landing-config", write_config(root, "landing_search_" + suffix, "landing.yaml", land)]
                 out.append(("%s_%s" % (scen, suffix), os.path.join(SCENARIOS, scen + ".yaml"), args))
+    elif kind == "regression":
+        for name in REGRESSION:
+            out.append((name, os.path.join(SCENARIOS, name + ".yaml"), []))
     elif kind == "timing":
         paper_law = os.path.join(SOURCE, "config", "landing_paper.yaml")
         for path in sorted(glob.glob(os.path.join(SCENARIOS, "*.yaml"))):
@@ -166,8 +177,13 @@ def campaigns(kind, root):
             out.append((name + "_calm_window", path, []))
             out.append((name + "_paper_law", path, ["--landing-config", paper_law]))
     else:
-        raise SystemExit("unknown set %r (scenarios, sea, faults, compare, search, timing)" % kind)
+        raise SystemExit("unknown set %r (%s)" % (kind, ", ".join(SETS)))
     return out
+
+
+# The scenarios whose flights a change that must not alter behaviour is checked on (`same`).
+REGRESSION = ("paper", "rough", "faults")
+SETS = ("scenarios", "sea", "faults", "compare", "search", "timing", "regression")
 
 
 def write_config(root, name, shipped, over):
@@ -330,7 +346,7 @@ def paired_row(name, runs, base):
 
 
 def calm_row(name, runs):
-    """The calm window's figures (issue 7 part 2): the touchdown's |rel vz| and deck tilt to three
+    """The calm window's figures: the touchdown's |rel vz| and deck tilt to three
     figures, the runs whose calm window fell back or took the best reachable time after its wait,
     and the time spent in landing (the wait)."""
     landed = [o for o in runs if o["landed"]]
@@ -566,11 +582,80 @@ def figures(out, data):
     print("figures in %s (%s)" % (out, prefix), file=sys.stderr)
 
 
+def campaigns_in(root):
+    """{name: folder} of the campaigns in root: root itself when it holds runs, else its subfolders."""
+    if glob.glob(os.path.join(root, "seed_*", "outcome.json")):
+        return {os.path.basename(os.path.normpath(root)): root}
+    return {os.path.basename(d): d for d in sorted(glob.glob(os.path.join(root, "*")))
+            if glob.glob(os.path.join(d, "seed_*", "outcome.json"))}
+
+
+def state_path(o):
+    """The states a run went through, in order (from its transitions, without the reasons)."""
+    path = []
+    for t in o.get("transitions", []):
+        m = re.match(r"\s*[-0-9.]+ s: (\w+) -> (\w+)", t)
+        if m and m.group(1) != m.group(2):
+            path.append(m.group(2))
+    return path
+
+
+def compare_runs(a, b, tolerance_m):
+    """What differs between two outcomes of one seed that `same` counts: landed, unsafe, aborts,
+    the touchdown distance beyond tolerance_m. Returns (differences, notes): notes are
+    differences that do not count (the touchdown time, the states' order)."""
+    diffs, notes = [], []
+    for key in ("landed", "unsafe", "aborts"):
+        if a.get(key) != b.get(key):
+            diffs.append("%s %s -> %s" % (key, a.get(key), b.get(key)))
+    ea, eb = a.get("touchdown_error_m"), b.get("touchdown_error_m")
+    if ea is not None and eb is not None and abs(ea - eb) > tolerance_m:
+        diffs.append("touchdown distance %.3f -> %.3f m" % (ea, eb))
+    ta, tb = a.get("time_to_land_s"), b.get("time_to_land_s")
+    if ta is not None and tb is not None and abs(ta - tb) > 0.05:
+        notes.append("time to land %.2f -> %.2f s" % (ta, tb))
+    if state_path(a) != state_path(b):
+        notes.append("states %s -> %s" % (" ".join(state_path(a)), " ".join(state_path(b))))
+    return diffs, notes
+
+
+def cmd_same(a):
+    before, after = campaigns_in(a.before), campaigns_in(a.after)
+    if not before:
+        raise SystemExit("%s: no campaign (no seed_*/outcome.json)" % a.before)
+    if len(before) == 1 and len(after) == 1 and glob.glob(os.path.join(a.after, "seed_*")):
+        after = {next(iter(before)): next(iter(after.values()))}  # two campaign folders: each other's
+    differing, compared, missing = 0, 0, []
+    for name, d in before.items():
+        if name not in after:
+            missing.append(name)
+            continue
+        runs_b = {o["seed"]: o for o in load_campaign(d)}
+        runs_a = {o["seed"]: o for o in load_campaign(after[name])}
+        for seed in sorted(runs_b):
+            if seed not in runs_a:
+                missing.append("%s seed %d" % (name, seed))
+                continue
+            compared += 1
+            diffs, notes = compare_runs(runs_b[seed], runs_a[seed], a.tolerance_m)
+            if diffs:
+                differing += 1
+                print("%s seed %d: DIFFERENT: %s" % (name, seed, "; ".join(diffs + notes)))
+            elif notes:
+                print("%s seed %d: same (%s)" % (name, seed, "; ".join(notes)))
+    for m in missing:
+        print("%s: missing from %s" % (m, a.after))
+    print("%d runs compared, %d different, %d missing (landed, unsafe, aborts, touchdown within %.3f m)"
+          % (compared, differing, len(missing), a.tolerance_m))
+    if differing or missing or not compared:
+        raise SystemExit(1)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run")
-    r.add_argument("set", choices=["scenarios", "sea", "faults", "compare", "search", "timing"])
+    r.add_argument("set", choices=SETS)
     r.add_argument("--out", required=True)
     r.add_argument("--seeds", default="1-200")
     r.add_argument("--jobs", type=int, default=2)
@@ -607,6 +692,12 @@ def main():
     q.add_argument("--mm", action="store_true",
                    help="touchdown distance in mm, two decimals (for landings millimetres apart)")
     q.set_defaults(func=cmd_report)
+    m = sub.add_parser("same", help="are two builds' flights the same? (exit 1 when not)")
+    m.add_argument("before", help="a campaign folder, or a folder of campaigns (e.g. a `run regression` ROOT)")
+    m.add_argument("after", help="the same campaigns flown by the other build")
+    m.add_argument("--tolerance-m", type=float, default=0.01,
+                   help="largest touchdown-distance difference that counts as the same (default 0.01 m)")
+    m.set_defaults(func=cmd_same)
     a = p.parse_args()
     a.func(a)
 

@@ -1,4 +1,6 @@
-# Test suites, all run by ctest (scripts/test).
+# Test suites, all run by ctest (scripts/test), grouped by component. A group whose component is
+# not built (DECKLAND_WITH_ROS, DECKLAND_WITH_SIM off) registers one placeholder test that says so
+# and is reported as skipped.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -13,11 +15,20 @@ function(deckland_add_gtest name)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test DISCOVERY_TIMEOUT 60)
 endfunction()
 
-deckland_add_gtest(test_core PadLayoutTest.cpp CameraModelTest.cpp TagFamilyTest.cpp)
+# deckland_add_skipped(name message): a test that prints why a group is not run and exits with
+# its SKIP_RETURN_CODE, so that ctest lists it as "Not Run (Skipped)" rather than as passed.
+function(deckland_add_skipped name message)
+  add_test(NAME ${name} COMMAND sh -c "echo '${message}'; exit 77")
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
+endfunction()
 
-find_package(PNG REQUIRED)
-deckland_add_gtest(test_pad_tool PadToolTest.cpp LIBS PNG::PNG)
-add_dependencies(test_pad_tool deckland_pad)
+# The contract checker of docs/architecture.md "Command contracts" (estimate, outcome, summary).
+set(_check_contracts /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_contracts.py)
+string(REPLACE ";" " " _check_contracts_sh "${_check_contracts}")
+
+# --- core & config ----------------------------------------------------------------------------
+# Pad layout, camera model, tag families.
+deckland_add_gtest(test_core PadLayoutTest.cpp CameraModelTest.cpp TagFamilyTest.cpp)
 
 # A separate C++ program finds the library with find_package(deckland), from the build tree and
 # from an install (examples/).
@@ -25,33 +36,160 @@ add_test(NAME find_package_consumer
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
 
-# After `source build/devel/setup.bash` ROS tools find the package and its messages.
-if(DECKLAND_WITH_ROS)
-  add_test(NAME ros_package_found
-           COMMAND bash -c "source '${CMAKE_BINARY_DIR}/devel/setup.bash' && test \"$(rospack find deckland)\" = '${PROJECT_SOURCE_DIR}' && rosmsg show deckland/RelativeHeight | grep -q height_m")
+# --- perception -------------------------------------------------------------------------------
+# Detection, pad-centre estimators, synthetic views.
+deckland_add_gtest(test_perception SyntheticViewTest.cpp TagDetectorTest.cpp PadEstimatorTest.cpp
+                   PadInWorldTest.cpp)
+
+# --- estimation -------------------------------------------------------------------------------
+# Range filter (relative height and vertical velocity).
+deckland_add_gtest(test_range_filter RangeFilterTest.cpp)
+# Latency compensation.
+deckland_add_gtest(test_latency LatencyTest.cpp)
+# Deck-motion prediction.
+deckland_add_gtest(test_deck_predictor DeckPredictorTest.cpp)
+# Pad motion: the filter, feed-forward, intercept and search.
+deckland_add_gtest(test_pad_motion PadMotionTest.cpp)
+# Touchdown confirmation: the accelerometer/thrust evidence.
+deckland_add_gtest(test_touchdown TouchdownDetectorTest.cpp)
+
+# --- guidance ---------------------------------------------------------------------------------
+# Guidance laws, PBVS, the state machine, missions, the closed loop on a model world.
+deckland_add_gtest(test_guidance GuidanceLawsTest.cpp PbvsTest.cpp StateMachineTest.cpp
+                   MissionTest.cpp ClosedLoopTest.cpp)
+# Calm-window touchdown.
+deckland_add_gtest(test_calm_window CalmWindowTest.cpp)
+# The C++ example of docs/guidance.md, extracted so that the test compiles exactly the doc's code.
+set(_deckland_guidance_doc_path ${PROJECT_SOURCE_DIR}/docs/guidance.md)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_deckland_guidance_doc_path})
+file(READ ${_deckland_guidance_doc_path} _deckland_guidance_doc)
+if(NOT _deckland_guidance_doc MATCHES "<!-- example:begin -->\n```cpp\n(.*)```\n<!-- example:end -->")
+  message(FATAL_ERROR "docs/guidance.md: expected a ```cpp block between <!-- example:begin --> and <!-- example:end -->")
 endif()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/guidance_example.inc.tmp "${CMAKE_MATCH_1}")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/guidance_example.inc.tmp
+               ${CMAKE_CURRENT_BINARY_DIR}/guidance_example.inc COPYONLY)  # touched only on change
+deckland_add_gtest(test_guidance_example GuidanceExampleTest.cpp)
+target_include_directories(test_guidance_example PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 
-if(DECKLAND_WITH_ROS)
-  deckland_add_gtest(test_ros_conversions RosConversionsTest.cpp RosNodeUtilTest.cpp LIBS deckland_ros)
-endif()
+# --- pipeline ---------------------------------------------------------------------------------
+# The whole on-board chain in one object (libdeckland's LandingPipeline).
+deckland_add_gtest(test_pipeline LandingPipelineTest.cpp)
 
-# Range filter, guidance, state machine, missions (issue 3 and issue 2 item 7).
-
-# The simulator (simulation/): scenario, sea, Bullet world, sensors, renderer, runs, campaigns.
+# --- simulator --------------------------------------------------------------------------------
 if(DECKLAND_WITH_SIM)
   if(NOT TARGET apriltag::apriltag)
     find_package(apriltag REQUIRED)
   endif()
+  # Scenario, sea, Bullet world, sensors, renderer.
   deckland_add_gtest(test_sim ScenarioTest.cpp SeaMotionTest.cpp BulletWorldTest.cpp
                      RangefinderTest.cpp RenderTest.cpp LIBS deckland_sim_core apriltag::apriltag)
+  # Runs and campaigns, their outputs held to the contracts.
   find_package(nlohmann_json REQUIRED)
   deckland_add_gtest(test_sim_run SimRunTest.cpp CampaignTest.cpp
                      LIBS deckland_sim_core nlohmann_json::nlohmann_json)
   add_dependencies(test_sim_run deckland_sim)
+  # Touchdown confirmation in the simulated world.
+  deckland_add_gtest(test_sim_touchdown SimTouchdownTest.cpp LIBS deckland_sim_core)
+  # The simulator's turning vessel and a landing on it.
+  deckland_add_gtest(test_pad_motion_sim PadMotionSimTest.cpp LIBS deckland_sim_core)
+  # deckland_sim with the library's pilot lands on the paper's scenario (one seed, no plots), and
+  # its outcome holds to the contract.
+  add_test(NAME sim_paper_landing
+           COMMAND sh -c "rm -rf sim_paper && ${DECKLAND_TOOLS_DIR}/deckland_sim --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/paper.yaml --seed 7 --out sim_paper --no-plots && /usr/bin/python3 -c \"import json,sys; o=json.load(open('sim_paper/outcome.json')); sys.exit(0 if o['landed'] and not o['unsafe'] and o['touchdown_error_m'] < 0.10 else 1)\""
+           WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test)
+  set_tests_properties(sim_paper_landing PROPERTIES TIMEOUT 300 FIXTURES_SETUP sim_paper)
+  add_test(NAME sim_paper_landing_contract
+           COMMAND ${_check_contracts} outcome sim_paper/outcome.json
+           WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test)
+  set_tests_properties(sim_paper_landing_contract PROPERTIES FIXTURES_REQUIRED sim_paper)
+  # simulation/scripts/campaigns.py: its report and the variant scenarios of its sets.
+  add_test(NAME campaigns_script
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaigns_script.sh ${PROJECT_SOURCE_DIR} ${DECKLAND_TOOLS_DIR}/deckland_sim)
+  set_tests_properties(campaigns_script PROPERTIES TIMEOUT 600)
+else()
+  deckland_add_skipped(sim_tests_not_run
+    "simulator tests not run: the simulator is not built (DECKLAND_WITH_SIM=OFF): test_sim, test_sim_run, test_sim_touchdown, test_pad_motion_sim, test_sim_fault_tolerance, sim_paper_landing, campaigns_script, tool_bad_input, and the scenario inputs of test_robustness")
 endif()
 
-# ROS nodes: rostests (each on its own master), run by ctest.
+# --- tools ------------------------------------------------------------------------------------
+# deckland_pad: the printable pad.
+find_package(PNG REQUIRED)
+deckland_add_gtest(test_pad_tool PadToolTest.cpp LIBS PNG::PNG)
+add_dependencies(test_pad_tool deckland_pad)
+
+# deckland_demo_views renders views (fixture); deckland_estimate's output holds to
+# docs/architecture.md (tools/check_contracts.py), its exit codes follow its documentation.
+set(_views ${CMAKE_BINARY_DIR}/test/demo_views)
+set(_estimate ${DECKLAND_TOOLS_DIR}/deckland_estimate --pad ${PROJECT_SOURCE_DIR}/config/pad.yaml
+              --camera ${PROJECT_SOURCE_DIR}/config/camera.yaml)
+add_test(NAME tool_demo_views
+         COMMAND ${DECKLAND_TOOLS_DIR}/deckland_demo_views --pad ${PROJECT_SOURCE_DIR}/config/pad.yaml
+                 --camera ${PROJECT_SOURCE_DIR}/config/camera.yaml --out ${_views})
+set_tests_properties(tool_demo_views PROPERTIES FIXTURES_SETUP demo_views
+                     PASS_REGULAR_EXPRESSION "centre_tag_only_0m3 +joint +4 +yes")
+string(REPLACE ";" " " _estimate_sh "${_estimate}")
+foreach(method joint area_weighted)
+  add_test(NAME tool_estimate_contract_${method}
+           COMMAND sh -c "${_estimate_sh} --method ${method} ${_views}/*.png > estimate_${method}.jsonl && ${_check_contracts_sh} estimate estimate_${method}.jsonl && test $(grep -c '\"pose\":{' estimate_${method}.jsonl) -eq 6"
+           WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test)
+  set_tests_properties(tool_estimate_contract_${method} PROPERTIES FIXTURES_REQUIRED demo_views)
+endforeach()
+# An unreadable image: reported on its own line (null pose, `error`), the others processed, exit 1.
+add_test(NAME tool_estimate_unreadable_image
+         COMMAND sh -c "${_estimate_sh} missing.png ${_views}/high_4m.png > estimate_bad.jsonl; rc=$?; test $rc -eq 1 && ${_check_contracts_sh} estimate estimate_bad.jsonl && grep -q '\"error\"' estimate_bad.jsonl && grep -q '\"pose\":{' estimate_bad.jsonl"
+         WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test)
+set_tests_properties(tool_estimate_unreadable_image PROPERTIES FIXTURES_REQUIRED demo_views)
+# A malformed pad file (here: a camera file given as the pad): exit 2 with the file named.
+add_test(NAME tool_estimate_bad_pad
+         COMMAND sh -c "${DECKLAND_TOOLS_DIR}/deckland_estimate --pad ${PROJECT_SOURCE_DIR}/config/camera.yaml --camera ${PROJECT_SOURCE_DIR}/config/camera.yaml x.png 2>&1; test $? -eq 2")
+set_tests_properties(tool_estimate_bad_pad PROPERTIES PASS_REGULAR_EXPRESSION "camera.yaml")
+add_test(NAME tool_estimate_bad_method COMMAND ${_estimate} --method average x.png)
+set_tests_properties(tool_estimate_bad_method PROPERTIES WILL_FAIL TRUE)
+
+# Bad command lines and malformed files given to the three tools: exit codes and messages.
+if(DECKLAND_WITH_SIM)
+  add_test(NAME tool_bad_input
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh ${DECKLAND_TOOLS_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(tool_bad_input PROPERTIES TIMEOUT 600)
+endif()
+
+# tools/check_contracts.py itself, on small fixtures: good files pass, broken ones fail.
+add_test(NAME contracts_script
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/contracts_script.sh ${PROJECT_SOURCE_DIR})
+
+# --- robustness -------------------------------------------------------------------------------
+# Malformed inputs (docs/robustness.md), and every saved input of the fuzz targets of fuzz/ (seeds,
+# corpus, crash regressions) through the normal build.
+set(_robustness_libs)
+set(_robustness_defs)
+if(DECKLAND_WITH_SIM)
+  set(_robustness_libs deckland_sim_core)
+  set(_robustness_defs DECKLAND_FUZZ_WITH_SCENARIO DECKLAND_TEST_SCENARIO)
+endif()
+deckland_add_gtest(test_robustness BadInputTest.cpp FuzzRegressionTest.cpp
+                   ${PROJECT_SOURCE_DIR}/fuzz/fuzz_targets.cpp LIBS ${_robustness_libs})
+target_include_directories(test_robustness PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+target_compile_definitions(test_robustness PRIVATE ${_robustness_defs})
+target_compile_options(test_robustness PRIVATE -Wall -Wextra)
+# Sensor faults met by the state machine and the range filter, and the landings under faults and
+# gusts that were unsafe, flown again on their seeds (docs/results.md, the fault sweep).
+deckland_add_gtest(test_fault_tolerance FaultToleranceTest.cpp)
+target_compile_options(test_fault_tolerance PRIVATE -Wall -Wextra)
+if(DECKLAND_WITH_SIM)
+  deckland_add_gtest(test_sim_fault_tolerance SimFaultToleranceTest.cpp LIBS deckland_sim_core)
+  target_compile_options(test_sim_fault_tolerance PRIVATE -Wall -Wextra)
+endif()
+
+# --- ROS --------------------------------------------------------------------------------------
 if(DECKLAND_WITH_ROS)
+  # After `source build/devel/setup.bash` ROS tools find the package and its messages.
+  add_test(NAME ros_package_found
+           COMMAND bash -c "source '${CMAKE_BINARY_DIR}/devel/setup.bash' && test \"$(rospack find deckland)\" = '${PROJECT_SOURCE_DIR}' && rosmsg show deckland/RelativeHeight | grep -q height_m")
+  # Messages <-> library types, node utilities.
+  deckland_add_gtest(test_ros_conversions RosConversionsTest.cpp RosNodeUtilTest.cpp LIBS deckland_ros)
+
+  # Rostests, each on its own master, run by ctest.
   # deckland_add_rostest(name test_file source): the test node goes to devel/lib/deckland, where
   # rostest finds it by package and type.
   function(deckland_add_rostest name test_file source)
@@ -77,143 +215,23 @@ if(DECKLAND_WITH_ROS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/refuses_bad_parameters.sh ${CMAKE_BINARY_DIR}
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(ros_nodes_refuse_bad_parameters PROPERTIES TIMEOUT 300)
-endif()
 
-# Perception: detection, pad-centre estimators, synthetic views.
-deckland_add_gtest(test_perception SyntheticViewTest.cpp TagDetectorTest.cpp PadEstimatorTest.cpp
-                   PadInWorldTest.cpp)
-
-deckland_add_gtest(test_guidance RangeFilterTest.cpp GuidanceLawsTest.cpp PbvsTest.cpp StateMachineTest.cpp MissionTest.cpp ClosedLoopTest.cpp)
-# The C++ example of docs/guidance.md, extracted so that the test compiles exactly the doc's code.
-set(_deckland_guidance_doc_path ${PROJECT_SOURCE_DIR}/docs/guidance.md)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_deckland_guidance_doc_path})
-file(READ ${_deckland_guidance_doc_path} _deckland_guidance_doc)
-if(NOT _deckland_guidance_doc MATCHES "<!-- example:begin -->\n```cpp\n(.*)```\n<!-- example:end -->")
-  message(FATAL_ERROR "docs/guidance.md: expected a ```cpp block between <!-- example:begin --> and <!-- example:end -->")
-endif()
-file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/guidance_example.inc.tmp "${CMAKE_MATCH_1}")
-configure_file(${CMAKE_CURRENT_BINARY_DIR}/guidance_example.inc.tmp
-               ${CMAKE_CURRENT_BINARY_DIR}/guidance_example.inc COPYONLY)  # touched only on change
-deckland_add_gtest(test_guidance_example GuidanceExampleTest.cpp)
-target_include_directories(test_guidance_example PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-
-# Perception tools: deckland_demo_views renders views (fixture); deckland_estimate's output holds to
-# docs/architecture.md (check-contracts), its exit codes follow its documentation.
-set(DECKLAND_CHECK_CONTRACTS "${PROJECT_SOURCE_DIR}/../shared/tools/check-contracts" CACHE FILEPATH
-    "the contract checker of docs/architecture.md")
-set(_views ${CMAKE_BINARY_DIR}/test/demo_views)
-set(_estimate ${DECKLAND_TOOLS_DIR}/deckland_estimate --pad ${PROJECT_SOURCE_DIR}/config/pad.yaml
-              --camera ${PROJECT_SOURCE_DIR}/config/camera.yaml)
-add_test(NAME tool_demo_views
-         COMMAND ${DECKLAND_TOOLS_DIR}/deckland_demo_views --pad ${PROJECT_SOURCE_DIR}/config/pad.yaml
-                 --camera ${PROJECT_SOURCE_DIR}/config/camera.yaml --out ${_views})
-set_tests_properties(tool_demo_views PROPERTIES FIXTURES_SETUP demo_views
-                     PASS_REGULAR_EXPRESSION "centre_tag_only_0m3 +joint +4 +yes")
-string(REPLACE ";" " " _estimate_sh "${_estimate}")
-if(EXISTS ${DECKLAND_CHECK_CONTRACTS})
-  foreach(method joint area_weighted)
-    add_test(NAME tool_estimate_contract_${method}
-             COMMAND sh -c "${_estimate_sh} --method ${method} ${_views}/*.png > estimate_${method}.jsonl && ${DECKLAND_CHECK_CONTRACTS} estimate estimate_${method}.jsonl && test $(grep -c '\"pose\":{' estimate_${method}.jsonl) -eq 6"
-             WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test)
-    set_tests_properties(tool_estimate_contract_${method} PROPERTIES FIXTURES_REQUIRED demo_views)
-  endforeach()
-  # An unreadable image: reported on its own line (null pose, `error`), the others processed, exit 1.
-  add_test(NAME tool_estimate_unreadable_image
-           COMMAND sh -c "${_estimate_sh} missing.png ${_views}/high_4m.png > estimate_bad.jsonl; rc=$?; test $rc -eq 1 && ${DECKLAND_CHECK_CONTRACTS} estimate estimate_bad.jsonl && grep -q '\"error\"' estimate_bad.jsonl && grep -q '\"pose\":{' estimate_bad.jsonl"
-           WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test)
-  set_tests_properties(tool_estimate_unreadable_image PROPERTIES FIXTURES_REQUIRED demo_views)
-else()
-  message(STATUS "deckland: ${DECKLAND_CHECK_CONTRACTS} not found; deckland_estimate's contract test is not registered")
-endif()
-# A malformed pad file (here: a camera file given as the pad): exit 2 with the file named.
-add_test(NAME tool_estimate_bad_pad
-         COMMAND sh -c "${DECKLAND_TOOLS_DIR}/deckland_estimate --pad ${PROJECT_SOURCE_DIR}/config/camera.yaml --camera ${PROJECT_SOURCE_DIR}/config/camera.yaml x.png 2>&1; test $? -eq 2")
-set_tests_properties(tool_estimate_bad_pad PROPERTIES PASS_REGULAR_EXPRESSION "camera.yaml")
-add_test(NAME tool_estimate_bad_method COMMAND ${_estimate} --method average x.png)
-set_tests_properties(tool_estimate_bad_method PROPERTIES WILL_FAIL TRUE)
-
-# The whole on-board chain in one object (libdeckland's LandingPipeline).
-deckland_add_gtest(test_pipeline LandingPipelineTest.cpp)
-
-# deckland_sim with the library's pilot lands on the paper's scenario (one seed, no plots), and its
-# outcome holds to the contract.
-if(DECKLAND_WITH_SIM)
-  add_test(NAME sim_paper_landing
-           COMMAND sh -c "rm -rf sim_paper && ${DECKLAND_TOOLS_DIR}/deckland_sim --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/paper.yaml --seed 7 --out sim_paper --no-plots && /usr/bin/python3 -c \"import json,sys; o=json.load(open('sim_paper/outcome.json')); sys.exit(0 if o['landed'] and not o['unsafe'] and o['touchdown_error_m'] < 0.10 else 1)\""
-           WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test)
-  set_tests_properties(sim_paper_landing PROPERTIES TIMEOUT 300 FIXTURES_SETUP sim_paper)
-  if(EXISTS ${DECKLAND_CHECK_CONTRACTS})
-    add_test(NAME sim_paper_landing_contract
-             COMMAND ${DECKLAND_CHECK_CONTRACTS} outcome sim_paper/outcome.json
-             WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test)
-    set_tests_properties(sim_paper_landing_contract PROPERTIES FIXTURES_REQUIRED sim_paper)
+  # The main job: sim.launch lands through the ROS nodes, its topics at their rates, its outcome
+  # held to the contract.
+  if(DECKLAND_WITH_SIM)
+    add_test(NAME rostest_sim_launch_lands
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/sim_landing.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+    set_tests_properties(rostest_sim_launch_lands PROPERTIES TIMEOUT 900 RESOURCE_LOCK ros_master)
+    # ... and with pad_detector as the nodelet in a manager (sim.launch nodelet:=true).
+    add_test(NAME rostest_sim_launch_lands_nodelet
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/sim_landing.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                     nodelet)
+    set_tests_properties(rostest_sim_launch_lands_nodelet PROPERTIES TIMEOUT 900 RESOURCE_LOCK ros_master)
+  else()
+    deckland_add_skipped(rostest_sim_launch_not_run
+      "rostest_sim_launch_lands not run: the simulator is not built (DECKLAND_WITH_SIM=OFF)")
   endif()
-endif()
-
-# The main job: sim.launch lands through the ROS nodes, its topics at their rates.
-if(DECKLAND_WITH_ROS AND DECKLAND_WITH_SIM)
-  add_test(NAME rostest_sim_launch_lands
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/sim_landing.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
-                   ${DECKLAND_CHECK_CONTRACTS})
-  set_tests_properties(rostest_sim_launch_lands PROPERTIES TIMEOUT 900 RESOURCE_LOCK ros_master)
-  # ... and with pad_detector as the nodelet in a manager (sim.launch nodelet:=true).
-  add_test(NAME rostest_sim_launch_lands_nodelet
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/sim_landing.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
-                   ${DECKLAND_CHECK_CONTRACTS} nodelet)
-  set_tests_properties(rostest_sim_launch_lands_nodelet PROPERTIES TIMEOUT 900 RESOURCE_LOCK ros_master)
-endif()
-
-# Deck-motion prediction and calm-window touchdown (issue 7, parts 1 and 2).
-deckland_add_gtest(test_deck_predictor DeckPredictorTest.cpp CalmWindowTest.cpp)
-
-# Robustness (docs/robustness.md): malformed inputs, and every saved input of the fuzz targets of
-# fuzz/ (seeds, corpus, crash regressions) through the normal build.
-set(_robustness_libs)
-set(_robustness_defs)
-if(DECKLAND_WITH_SIM)
-  set(_robustness_libs deckland_sim_core)
-  set(_robustness_defs DECKLAND_FUZZ_WITH_SCENARIO DECKLAND_TEST_SCENARIO)
-endif()
-deckland_add_gtest(test_robustness BadInputTest.cpp FuzzRegressionTest.cpp
-                   ${PROJECT_SOURCE_DIR}/fuzz/fuzz_targets.cpp LIBS ${_robustness_libs})
-target_include_directories(test_robustness PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
-target_compile_definitions(test_robustness PRIVATE ${_robustness_defs})
-target_compile_options(test_robustness PRIVATE -Wall -Wextra)
-# Bad command lines and malformed files given to the three tools: exit codes and messages.
-if(DECKLAND_WITH_SIM)
-  add_test(NAME tool_bad_input
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh ${DECKLAND_TOOLS_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(tool_bad_input PROPERTIES TIMEOUT 600)
-  # simulation/scripts/campaigns.py: its report and the variant scenarios of its sets.
-  add_test(NAME campaigns_script
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaigns_script.sh ${PROJECT_SOURCE_DIR} ${DECKLAND_TOOLS_DIR}/deckland_sim)
-  set_tests_properties(campaigns_script PROPERTIES TIMEOUT 600)
-endif()
-
-# The fixes of the fault sweep (issue 6, docs/results.md "Fault fixes"): state machine and range
-# filter, and the fault runs that were unsafe, flown again on their seeds.
-deckland_add_gtest(test_fault_fixes FaultFixesTest.cpp)
-target_compile_options(test_fault_fixes PRIVATE -Wall -Wextra)
-if(DECKLAND_WITH_SIM)
-  deckland_add_gtest(test_sim_fault_fixes SimFaultFixesTest.cpp LIBS deckland_sim_core)
-  target_compile_options(test_sim_fault_fixes PRIVATE -Wall -Wextra)
-endif()
-
-
-# Touchdown confirmation (issue 7 part 6): the accelerometer/thrust evidence.
-deckland_add_gtest(test_touchdown TouchdownDetectorTest.cpp)
-if(TARGET deckland_sim_core)
-  deckland_add_gtest(test_sim_touchdown SimTouchdownTest.cpp LIBS deckland_sim_core)
-endif()
-
-
-# Latency compensation (issue 7 part 4).
-deckland_add_gtest(test_latency LatencyTest.cpp)
-
-
-# Pad motion (issue 7, parts 3 and 5): the filter, feed-forward, intercept and search; the
-# simulator's turning vessel and a landing on it.
-deckland_add_gtest(test_pad_motion PadMotionTest.cpp)
-if(DECKLAND_WITH_SIM)
-  deckland_add_gtest(test_pad_motion_sim PadMotionSimTest.cpp LIBS deckland_sim_core)
+else()
+  deckland_add_skipped(rostests_not_run
+    "rostests not run: the ROS nodes are not built (DECKLAND_WITH_ROS=OFF): ros_package_found, test_ros_conversions, rostest_*, ros_nodes_refuse_bad_parameters")
 endif()

@@ -35,7 +35,9 @@ nlohmann::json outcomeOf(const std::string& dir, std::uint64_t seed) {
   return j;
 }
 int check(const std::string& kind, const std::string& path) {
-  return std::system(("/work/shared/tools/check-contracts " + kind + " '" + path + "' > /dev/null").c_str());
+  const std::string cmd =
+      "/usr/bin/python3 '" DECKLAND_SOURCE_DIR "/tools/check_contracts.py' " + kind + " '" + path + "'";
+  return std::system(cmd.c_str());
 }
 }  // namespace
 

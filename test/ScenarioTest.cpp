@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <functional>
 
 #include "SimTestUtil.h"
@@ -133,7 +134,8 @@ TEST(ScenarioTest, AFileNameTheSystemRefusesIsABadField) {
 // The same hole in the loaders themselves: a file path the OS refuses (ENAMETOOLONG) given on the
 // command line is an InputError naming it ("cannot open"), for every file kind.
 TEST(ScenarioTest, EveryLoaderRefusesAPathTheSystemRefuses) {
-  const std::string name = "/tmp/" + std::string(300, 'x') + ".yaml";
+  const std::string name =
+      (std::filesystem::temp_directory_path() / (std::string(300, 'x') + ".yaml")).string();
   auto expectCannotOpen = [&](const std::function<void()>& load, const char* what) {
     try {
       load();
@@ -157,7 +159,7 @@ TEST(ScenarioTest, SyntaxErrorNamesTheLine) {
   EXPECT_GT(e.line(), 0);
 }
 
-// lost_pad.yaml (issue 7, part 5): a vessel under way and turning, the camera blind for several
+// lost_pad.yaml (search after a loss): a vessel under way and turning, the camera blind for several
 // seconds at a time the vehicle tracks the pad (docs/simulation.md, docs/results.md "Search").
 TEST(ScenarioTest, LostPadScenarioLosesThePadOnAVesselUnderWay) {
   const Scenario s = loadScenario(cfg() + "/scenarios/lost_pad.yaml", cfg());

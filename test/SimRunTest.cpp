@@ -51,7 +51,8 @@ std::vector<std::map<std::string, std::string>> readCsv(const std::string& path)
   return rows;
 }
 int checkContracts(const std::string& kind, const std::string& path) {
-  const std::string cmd = "/work/shared/tools/check-contracts " + kind + " '" + path + "' > /dev/null";
+  const std::string cmd =
+      "/usr/bin/python3 '" DECKLAND_SOURCE_DIR "/tools/check_contracts.py' " + kind + " '" + path + "'";
   return std::system(cmd.c_str());
 }
 }  // namespace

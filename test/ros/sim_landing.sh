@@ -2,8 +2,8 @@
 # roslaunch of the whole closed loop (sim.launch, the paper's scenario, headless): it lands within
 # its time limit, its outcome holds to the contract, and its topics run at their rates (sim time).
 set -euo pipefail
-# A 4th argument `nodelet` runs pad_detector as the nodelet (sim.launch nodelet:=true).
-build="$1"; src="$2"; checker="$3"; variant="${4:-node}"
+# A 3rd argument `nodelet` runs pad_detector as the nodelet (sim.launch nodelet:=true).
+build="$1"; src="$2"; variant="${3:-node}"
 set +u; source "$build/devel/setup.bash"; set -u
 export ROS_HOME="$build/test_results/ros_home"; mkdir -p "$ROS_HOME"
 out="$build/test/sim_launch_out"; nodelet=false
@@ -12,7 +12,7 @@ rm -rf "$out"; mkdir -p "$out"
 port=$((20000 + RANDOM % 20000))
 timeout 600 roslaunch -p "$port" deckland sim_landing.launch out_dir:="$out" nodelet:="$nodelet" > "$out/roslaunch.log" 2>&1 || true
 grep -E "deck_sim: seed" "$out/roslaunch.log" || { tail -30 "$out/roslaunch.log"; exit 1; }
-if [ -x "$checker" ]; then "$checker" outcome "$out/outcome.json"; fi
+/usr/bin/python3 "$src/tools/check_contracts.py" outcome "$out/outcome.json"
 /usr/bin/python3 - "$out" <<'PY'
 import json, sys
 out = sys.argv[1]

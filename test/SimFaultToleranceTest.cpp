@@ -1,6 +1,7 @@
-// Regression runs of the fault sweep's failures (issue 6, docs/results.md "Fault fixes"): each
-// seed that was unsafe, flown again with the library's pilot on paper.yaml plus the fault
-// variant's overrides (simulation/scripts/campaigns.py FAULTS), as deckland_sim flies it.
+// Landings under sensor faults and gusts, flown in the simulator (docs/results.md, the fault
+// sweep): each seed that was unsafe before the state machine's fault handling, flown again with the
+// library's pilot on paper.yaml plus the fault variant's overrides (simulation/scripts/campaigns.py
+// FAULTS), as deckland_sim flies it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -70,12 +71,12 @@ Outcome fly(const Scenario& sc, const std::string& landing = kConfig + "/landing
 }
 
 // The gust regressions below were found, and are flown again, without the gust feed-forward (on
-// by default since session 8): with it, the gusts no longer push the quad into the situations
-// their fixes are for.
+// by default): with it, the gusts no longer push the quad into the situations these behaviours
+// are for.
 std::string withoutGustFf() { return landingWith("enabled", "false", "gust_ff"); }
 
-// The two gust fixes compared within a time limit below were measured with the paper's immediate
-// final descent (the default before session 13); the calm window's longer wait close to the deck
+// The two gust behaviours compared within a time limit below are measured with the paper's
+// immediate final descent (not the default); the calm window's longer wait close to the deck
 // would hang their outcome on the limit. faults.yaml's campaigns measure the calm window in gusts
 // (docs/results.md).
 const Edit kPaperDescent{"touchdown_timing", "immediate", "landing"};
@@ -87,7 +88,7 @@ int countContaining(const std::vector<std::string>& transitions, const std::stri
 }
 }  // namespace
 
-TEST(SimRunFaultFixes, GustsOverTheAlignmentLimitAreRiddenOutInsteadOfAborted) {
+TEST(SimRunFaultTolerance, GustsOverTheAlignmentLimitAreRiddenOutInsteadOfAborted) {
   // landing.misalign_timeout_s: 3 m/s gusts push the quad over align_exit_m (0.30 m) in
   // compensation. Seed 6 with the paper's immediate abort: three "misaligned in compensation"
   // and similar aborts, gave up at the safe altitude. Ridden out for up to 3 s: fewer aborts,
@@ -117,8 +118,8 @@ TEST(SimRunFaultFixes, GustsOverTheAlignmentLimitAreRiddenOutInsteadOfAborted) {
       << ridden.end_reason << " in " << ridden.final_state;
 }
 
-TEST(SimRunFaultFixes, GustFeedForwardLandsWhereTheSetpointAloneDoesNot) {
-  // gust_ff (session 8): 3 m/s gusts, development seed 1001. Without it the gusts push the quad
+TEST(SimRunFaultTolerance, GustFeedForwardLandsWhereTheSetpointAloneDoesNot) {
+  // gust_ff (the gust feed-forward): 3 m/s gusts, development seed 1001. Without it the gusts push the quad
   // over the alignment limits, two aborts and no landing in 120 s; with the observer's offset fed
   // forward it lands in about 26 s without an abort. Neither is unsafe.
   Scenario sc = paper();
@@ -142,14 +143,14 @@ TEST(SimRunFaultFixes, GustFeedForwardLandsWhereTheSetpointAloneDoesNot) {
   if (on.touched_deck) {
     EXPECT_LT(on.contact_error_m, 0.2);  // on the pad
   }
-  // The defaults (the calm window) land too, later: about 87 s (session 13).
+  // The defaults (the calm window) land too, later: about 87 s.
   sc.time_limit_s = 120;
   const Outcome calm = runLanding(sc, libraryPilotFactory(kConfig + "/landing.yaml", perception), ro);
   EXPECT_FALSE(calm.unsafe) << calm.end_reason;
   EXPECT_TRUE(calm.landed) << calm.end_reason << " in " << calm.final_state;
 }
 
-TEST(SimRunFaultFixes, GustsSeed8NoLongerTouchesTheDeckOffThePad) {
+TEST(SimRunFaultTolerance, GustsSeed8NoLongerTouchesTheDeckOffThePad) {
   // Was: touched the deck 0.28 m from the centre, descending in landing though misaligned.
   Scenario sc = paper();
   sc.time_limit_s = kEndStateTimeLimit_s;
@@ -166,7 +167,7 @@ TEST(SimRunFaultFixes, GustsSeed8NoLongerTouchesTheDeckOffThePad) {
   }
 }
 
-TEST(SimRunFaultFixes, AllFaultsTogetherSeed9NoLongerCutsTheMotorsAboveTheDeck) {
+TEST(SimRunFaultTolerance, AllFaultsTogetherSeed9NoLongerCutsTheMotorsAboveTheDeck) {
   // Was: motors cut 5 cm above the deck on a predicted height, touchdown at 1.05 m/s.
   Scenario sc = paper();
   sc.time_limit_s = kEndStateTimeLimit_s;

@@ -1,6 +1,6 @@
-// The fixes of the fault sweep (issue 6, docs/results.md "Fault fixes"), at the level of the state
-// machine and the range filter: the motor cut reads the height at the last range reading too, and
-// the final descent goes on only while aligned for touchdown.
+// Sensor faults (rangefinder dropouts and glitches, gusts) met by the state machine and the range
+// filter: the motor cut reads the height at the last range reading too, and the final descent goes
+// on only while aligned for touchdown (docs/results.md, the fault sweep).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -81,7 +81,7 @@ struct LandingRig {
 };
 }  // namespace
 
-TEST(StateMachineFaultFixes, MotorCutNeedsTheHeightAtTheLastReadingUnderTheCutHeightToo) {
+TEST(StateMachineFaultTolerance, MotorCutNeedsTheHeightAtTheLastReadingUnderTheCutHeightToo) {
   // All-together seed 9: a prediction over a late reading read 9 cm while the reading said 18 cm.
   const StateMachineParams p;
   Situation s = landingSituation(p);
@@ -93,7 +93,7 @@ TEST(StateMachineFaultFixes, MotorCutNeedsTheHeightAtTheLastReadingUnderTheCutHe
   EXPECT_TRUE(tr::touchdownCheck(s, p).all());
 }
 
-TEST(StateMachineFaultFixes, LandingDoesNotCutOnAPredictionTheLastReadingContradicts) {
+TEST(StateMachineFaultTolerance, LandingDoesNotCutOnAPredictionTheLastReadingContradicts) {
   LandingRig r;
   r.toLanding();
   // The filter predicts 8 cm, its last reading said 18 cm: no cut, and no abort either (the
@@ -111,7 +111,7 @@ TEST(StateMachineFaultFixes, LandingDoesNotCutOnAPredictionTheLastReadingContrad
   EXPECT_TRUE(r.out.setpoint.motor_cut) << r.out.reason;
 }
 
-TEST(StateMachineFaultFixes, FinalDescentWaitsWhileNotAlignedForTouchdown) {
+TEST(StateMachineFaultTolerance, FinalDescentWaitsWhileNotAlignedForTouchdown) {
   // Gusts seed 8: 0.27 m off the pad (under align_exit_m, over touchdown_align_m) the final
   // descent went on and a gust put a foot on the deck's edge. Now it climbs back towards
   // landing_height_m until aligned within touchdown_align_m, and stays in landing.
@@ -131,7 +131,7 @@ TEST(StateMachineFaultFixes, FinalDescentWaitsWhileNotAlignedForTouchdown) {
   EXPECT_LT(r.out.setpoint.velocity_ff_w.z(), 0.0);
 }
 
-TEST(RangeFilterFaultFixes, ReadingHeightIsTheStateAtTheLastReadingNotThePrediction) {
+TEST(RangeFilterFaultTolerance, ReadingHeightIsTheStateAtTheLastReadingNotThePrediction) {
   deckland::RangeFilter f(deckland::RangeFilterConfig{});
   double t = 0.0;
   for (int i = 0; i < 30; ++i, t += 1.0 / 30) f.update(t, 1.0 - 0.5 * t);  // closing at 0.5 m/s

@@ -158,6 +158,10 @@ endif()
 add_test(NAME contracts_script
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/contracts_script.sh ${PROJECT_SOURCE_DIR})
 
+# The tracked text speaks of the product, not of the history of its making.
+add_test(NAME product_text_has_no_history
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/no_history_words.sh ${PROJECT_SOURCE_DIR})
+
 # --- robustness -------------------------------------------------------------------------------
 # Malformed inputs (docs/robustness.md), and every saved input of the fuzz targets of fuzz/ (seeds,
 # corpus, crash regressions) through the normal build.

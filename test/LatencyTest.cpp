@@ -305,7 +305,8 @@ TEST(LatencyConfig, ReadFromLandingYamlAndChecked) {
   EXPECT_FALSE(c.latency.compensation);
   EXPECT_DOUBLE_EQ(c.latency.reorder_window_s, 0.2);
   EXPECT_DOUBLE_EQ(c.latency.max_forward_s, 0.4);
-  EXPECT_TRUE(deckland::LandingConfig{}.latency.compensation);  // measured: docs/results.md "Session 24"
+  // The default, as measured in docs/results.md (latency).
+  EXPECT_TRUE(deckland::LandingConfig{}.latency.compensation);
   try {
     deckland::parseLandingConfig("latency:\n  reorder_window_s: 3.0\n", "landing.yaml");
     ADD_FAILURE() << "a window of 3 s was accepted";

@@ -1,6 +1,6 @@
 # The paper's simulated landing (paper.yaml, same sea, vessel, sensors and mission) with every
-# camera frame and rangefinder reading delivered 150 ms after its capture: the latency of issue 7
-# part 4 (docs/results.md, "Latency compensation"). Every key not given takes its default.
+# camera frame and rangefinder reading delivered 150 ms after its capture: the latency the library
+# compensates (docs/results.md, "Latency compensation"). Every key not given takes its default.
 seed: 1
 time_limit_s: 240
 sea:

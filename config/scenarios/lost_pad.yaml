@@ -1,4 +1,4 @@
-# The pad lost on a vessel under way (issue 7, part 5: search that knows where to look): 2 m/s,
+# The pad lost on a vessel under way (the search that knows where to look): 2 m/s,
 # turning at 2 deg/s (a circle of 57 m radius), and no image for 5 s from 41 s on, while the
 # vehicle tracks the pad (on this mission it first sees the pad at 30-33 s; at 41 s it is
 # descending in 39 of seeds 1-40, in compensation in one). The pad is lost and must be found again

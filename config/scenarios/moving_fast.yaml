@@ -1,4 +1,4 @@
-# The vessel under way at 2 m/s (issue 7, part 3): the pad moves in the map frame and its
+# The vessel under way at 2 m/s (pad motion): the pad moves in the map frame and its
 # announced position (the vessel's GPS, metre-level noise at 5 Hz) is a live input.
 vessel:
   speed_mps: 2.0

@@ -1,5 +1,5 @@
-# The paper's sea and mission with a range glitch near the deck (touchdown confirmation, issue 7
-# part 6): the first time the sonar's true range falls under 0.45 m (the final descent), the echo
+# The paper's sea and mission with a range glitch near the deck (touchdown confirmation):
+# the first time the sonar's true range falls under 0.45 m (the final descent), the echo
 # of an object 0.3 m above the deck (a rope, a net) makes the readings 0.3 m short for 2 s, the
 # shortfall ramped in over 1 s, slowly enough for the range filter to follow; and, as in
 # faults.yaml, 5 % of the readings are spikes and 5 % have no echo (read 0).

@@ -1,6 +1,6 @@
 # rough.yaml (1.0 m of heave peak to peak, twice the paper's roll and pitch, stronger wind) with
-# every camera frame and rangefinder reading delivered 150 ms after its capture (issue 7 part 4,
-# docs/results.md, "Latency compensation").
+# every camera frame and rangefinder reading delivered 150 ms after its capture
+# (docs/results.md, "Latency compensation").
 sea:
   wind_speed_mps: 10.0
   band_radps: [0.4, 1.3]

@@ -1,5 +1,5 @@
 # The vessel under way at 2 m/s and turning at 3 deg/s (a circle of 38 m radius, a full turn in
-# 2 min; issue 7, part 3): the pad's heading, yaw and velocity turn, its GPS follows.
+# 2 min; pad motion): the pad's heading, yaw and velocity turn, its GPS follows.
 vessel:
   speed_mps: 2.0
   heading_deg: 30.0

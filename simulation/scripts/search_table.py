@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Search after a loss (issue 7, part 5): deckland_sim campaigns compared on the same seeds.
+"""Search after a loss: deckland_sim campaigns compared on the same seeds.
 
     search_table.py DIR... [--seeds A-B] [--after T]
 

@@ -86,7 +86,7 @@ struct StateEstimateConfig {
   /// IMU with GPS is. "first_order": the Gauss-Markov process itself, whose white increments make
   /// the position jump by 0.5 * sqrt(2 dt / tau) m per step (13 cm within 1 s for the gps
   /// defaults) while the velocity estimate stays unbiased: inconsistent, kept to reproduce the
-  /// campaigns made before 2026-12-14 (session 3).
+  /// campaigns made with the first-order model (before 2026-12-14).
   std::string bias_model = "second_order";
   double attitude_noise_deg = 0.1;
 };

@@ -22,6 +22,7 @@ DECKLAND_PACKAGES=(
   python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs
   python3-numpy python3-yaml
   clang libclang-rt-14-dev  # the libFuzzer targets of fuzz/ (build-fuzz/)
+  clang-format clang-tidy   # (14) the format check of scripts/test, scripts/format, scripts/test --lint
 )
 
 deckland_log() { printf '\033[1m[deckland]\033[0m %s\n' "$*" >&2; }
@@ -57,6 +58,60 @@ deckland_build() {
     deckland_log "the build in $DECKLAND_BUILD failed"
     return 1
   fi
+}
+
+# --- style (.clang-format, .clang-tidy) ---------------------------------------------------------
+# The tracked C++ files (*.h, *.cpp), NUL-separated, relative to DECKLAND_ROOT; not the fuzz inputs.
+deckland_cxx_files() {
+  git -C "$DECKLAND_ROOT" ls-files -z -- '*.h' '*.cpp' ':!:fuzz/corpus/**' ':!:fuzz/regressions/**'
+}
+
+# The format check: every tracked C++ file as clang-format (.clang-format) writes it. On by
+# default; DECKLAND_SKIP_FORMAT_CHECK=1 skips it (while the tree is not yet formatted).
+deckland_format_check() {
+  if [ "${DECKLAND_SKIP_FORMAT_CHECK:-0}" = 1 ]; then
+    deckland_log "format check skipped (DECKLAND_SKIP_FORMAT_CHECK=1)"
+    return 0
+  fi
+  command -v clang-format >/dev/null || { deckland_log "clang-format is not installed"; return 1; }
+  local out bad
+  # One clang-format for all: each misformatted place is a warning "FILE:LINE:COL: error: ...".
+  out="$(cd "$DECKLAND_ROOT" && deckland_cxx_files | xargs -0 -r clang-format --dry-run -Werror 2>&1)" \
+    && return 0 || true
+  bad="$(grep -oE '^[^:]+\.(h|cpp):[0-9]+:[0-9]+: error' <<<"$out" | cut -d: -f1 | sort -u)"
+  if [ -z "$bad" ]; then
+    printf '%s\n' "$out" >&2
+    deckland_log "clang-format failed"
+    return 1
+  fi
+  sed 's/^/  /' <<<"$bad" >&2
+  deckland_log "$(wc -l <<<"$bad") C++ file(s) above are not formatted as .clang-format says: run scripts/format (clang-format -i over them), or see the changes with: clang-format FILE | diff FILE -"
+  return 1
+}
+
+# deckland_lint: clang-tidy (.clang-tidy) over the sources of libdeckland/src, ros/src and
+# simulation/src that the build compiles, with its compile_commands.json; fails on any warning.
+deckland_lint() {
+  command -v clang-tidy >/dev/null || { deckland_log "clang-tidy is not installed"; return 1; }
+  # Built first: the ROS nodes include headers generated from msg/.
+  deckland_build
+  local db="$DECKLAND_BUILD/compile_commands.json" f files=()
+  [ -f "$db" ] || { deckland_log "$db is missing"; return 1; }
+  while IFS= read -r -d '' f; do
+    case "$f" in libdeckland/src/*.cpp|ros/src/*.cpp|simulation/src/*.cpp) ;; *) continue ;; esac
+    # Only what this build compiles (the ROS nodes and the simulator may be off).
+    grep -qF "\"file\": \"$DECKLAND_ROOT/$f\"" "$db" && files+=("$f")
+  done < <(deckland_cxx_files)
+  deckland_log "clang-tidy over ${#files[@]} source file(s)"
+  local log="$DECKLAND_BUILD/clang-tidy.log"
+  if ! (cd "$DECKLAND_ROOT" && printf '%s\0' "${files[@]}" \
+        | xargs -0 -n 1 -P "${DECKLAND_LINT_JOBS:-$(nproc 2>/dev/null || echo 2)}" \
+            clang-tidy -p "$DECKLAND_BUILD" --quiet) > "$log" 2>&1; then
+    grep -E "(warning|error):" "$log" >&2 || tail -n 40 "$log" >&2
+    deckland_log "clang-tidy found the problems above (log: $log)"
+    return 1
+  fi
+  deckland_log "clang-tidy: no warning"
 }
 
 # --- fuzzing (fuzz/, docs/robustness.md) ----------------------------------------------------------

@@ -87,7 +87,6 @@ landing:                         # the state machine
   range_timeout_s: 1.5           # in compensation and landing, the range unusable this long is held (no descent, no cut; the height from the deck's predicted heave or the pad seen) before the abort (0: the paper's immediate abort); s; [0, 5]
   reacquire_climb: true          # the pad unseen close to the deck: compensation climbs towards min_tracking_altitude_m, and landing not aligned for touchdown goes back to compensation (false: hold and wait blind); needs compensation_pad_timeout_s > pad_timeout_s
   misalign_timeout_s: 3.0        # in compensation and landing, a horizontal error over align_exit_m (a gust) up to this long without a break does not abort: no descent (landing goes back to compensation), the height held until within align_enter_m again; longer, the abort (0: the paper's immediate abort); s; [0, 30]
-  blind_from_velocity: false     # the vehicle's side of eq. (3): the position estimate when a new pad observation arrives, then (between frames, and unseen in landing's last decimetres) carried by the velocity estimate, so that the position's noise and jumps stay out of the error at the cut; false (the default, measured no better on faults.yaml): the position estimate at every step
   control_period_max_s: 0.5      # a longer step is a gap: integrators reset, nothing integrated; s; (0, 5]
   touchdown_timing: calm_window  # when the final descent starts: calm_window (a predicted quiet moment of the deck, section calm_window; the default, docs/results.md) or immediate (the paper's)
   touchdown_confirmation: auto   # what confirms the touchdown before the motor cut: range (the paper's: range height under cut_height_m), multi_sensor (range, accelerometer spike and thrust fall agree, section touchdown), or auto (multi_sensor once an accelerometer and a thrust sample have both been received, range before)
@@ -98,7 +97,7 @@ mission:                         # takeoff, climb, cruise, descend tasks
   position_tolerance_m: 0.3      # cruise done within this of the target; m; (0, 10]
   settle_speed_mps: 0.3          # and with the vehicle slower than this; m/s; (0, 5]
 
-deck_predictor:                  # deck heave, roll, pitch over a sliding window: the heave as a mean + a few harmonics fitted by weighted least squares, roll and pitch by the resonator model (tilt_model)
+deck_predictor:                  # deck heave, roll, pitch over a sliding window: the heave as a mean + a few harmonics fitted by weighted least squares, roll and pitch by the resonator model
   sample_period_s: 0.1           # samples are averaged into bins this long; s; (0, 1]
   window_s: 40.0                 # fit window; s; [5, 600]
   min_window_s: 10.0             # data span needed before the first fit; s; [2, window_s]
@@ -115,11 +114,6 @@ deck_predictor:                  # deck heave, roll, pitch over a sliding window
   max_error_ratio: 0.7           # trusted when the scored RMS error is at most this times the signal's RMS; (0, 10]
   max_abs_heave_m: 1000.0        # deck heights beyond this are refused; m; (0, 1e5]
   max_abs_tilt_rad: 0.8          # deck roll or pitch beyond this is refused; rad; (0, 1.5]
-  heave_model: harmonic          # the heave's model: harmonic (the mean and harmonics above, extrapolated), linear or resonator (below)
-  tilt_model: resonator          # roll and pitch: resonator (the default since session 19: the calm window's touchdowns more level, docs/results.md), harmonic or linear
-  linear_block_s: 0.5            # linear: y(now + k dt) = c_k + g_k . m, m the means of the last blocks of samples this long; s; [sample_period_s, 5]
-  linear_blocks: 8               # linear: that many blocks (8 x 0.5 s: the last 4 s); [1, 64]
-  linear_ridge: 0.001            # linear: ridge weight of the least squares, relative to the regressors' mean square; [0, 1]
   resonators: 2                  # resonator: damped oscillators driven by noise, tracked by a Kalman filter, at most this many; [1, 4]
   resonator_frequency_step_radps: 0.05  # resonator: frequency grid between min_ and max_frequency_radps; rad/s; (0, 0.5]
   resonator_min_damping: 0.03    # resonator: damping ratios searched, from this ...; [0.001, resonator_max_damping]
@@ -132,11 +126,10 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   speed_scale_mps: 0.2           # deck vertical speed that weighs as much as tilt_scale_rad; m/s; (0, 5]
   tilt_scale_rad: 0.025          # deck tilt that weighs as much as speed_scale_mps (1.4 deg); rad; (0, 1]
   refine_s: 0.5                  # the planned touchdown may move this much as predictions refresh; s; [0, 5]
-  max_wait_s: 10.0               # longest wait at landing_height_m for the window, then the fall-back (fallback_descent); s; (0, 120]
+  max_wait_s: 10.0               # longest wait at landing_height_m for the window, then the fall-back; s; (0, 120]
   deck_velocity_ff: true         # feed the predicted deck vertical velocity forward while waiting and descending
   ff_lead_s: 0.3                 # the velocity fed forward is the one predicted this far ahead (the autopilot's lag); s; [0, 2]
   confidence_wait_s: 120.0       # longest wait in landing for the heave to be predicted with confidence over the final approach, then the fall-back at once (max_wait_s still bounds the whole wait); s; [0, 120]
-  fallback_descent: shaped       # what the fall-back flies: paper (eq. (5), no feed-forward) or shaped (the final approach at final_speed_mps relative to the deck, deck velocity fed forward)
   measured_deck_velocity_ff: true   # without a confident prediction, feed forward the deck velocity measured (vehicle vz at the reading's time minus the range filter's relative velocity, eq. (2))
   measured_ff_max_age_s: 0.1     # ... only while that relative velocity is at most this old (uncompensated latency plus the time since the last reading; 0 with latency.compensation); s; [0, 1]
   tilt_without_confidence: true  # roll and pitch enter J wherever they are modelled, not only where predicted with confidence
@@ -144,26 +137,19 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   meet_at_planned_time: true     # the final approach's relative speed is (h - cut_height_m) / (t* - now), within [0.75, max_meet_speed_ratio] x final_speed_mps, so that it meets the deck at t*
   max_meet_speed_ratio: 1.0      # upper end of that speed, x final_speed_mps (1: only slower, never faster); [1, 2]
   approach_kp_velocity: 0.5      # Kp of eq. (5) on the relative velocity in the final approach and the shaped fall-back (vertical.kp_velocity elsewhere); dimensionless; [0, 10]
-  heave_without_confidence: false   # the heave enters the plan wherever it is modelled, not only where it is predicted with confidence over the final approach
   best_window_after_wait: true   # after max_wait_s without a window, the best reachable touchdown time within search_s is taken whatever its J and confidence (the fall-back only if none is admissible then)
   relaxed_replans: 1             # a final approach taken so and interrupted (deck not level, not aligned) is planned again this many times (over the next search_s each) before the fall-back; [0, 10]
   level_at_touchdown: true       # a planned final approach goes on while the deck is predicted level at its touchdown time, though not level now (the motor cut still needs it level); false: level now, as the paper's descent
   recheck_at_start: true         # the final approach starts only while the refreshed J(t*) is still <= max_cost (else the plan is dropped and the search goes on until max_wait_s); false: a plan once made is flown
   start_with_pad_seen: true      # the final approach starts only while the pad is seen (landing.pad_timeout_s), not merely recent: blind, the horizontal error drifts with the state estimate; a plan waits for the pad until its touchdown time is missed (refine_s); false: started blind too
-  reacquire_while_waiting: false # waiting at landing_height_m for the window, the pad unseen for landing.pad_timeout_s: back to compensation, which climbs to see it (landing.reacquire_climb; without it, nothing), then landing again, the wait's clock (max_wait_s) kept across the attempt's re-entries; false (measured better on faults.yaml): wait blind until landing_pad_timeout_s aborts, each re-entry's wait anew
-  wait_per_attempt: false        # the wait's clock (max_wait_s) runs from the attempt's first entry into landing across its re-entries (misaligned, a climb to see the pad), as with reacquire_while_waiting but without its climb; false: each entry waits anew
-  wait_ceiling_m: 0.0            # waiting at landing_height_m for the window, above landing_height_m + this the vehicle is brought back down (no faster than final_speed_mps, on a measured range); 0: off (the feed-forward's noise drifts a waiting vehicle up); m; 0 or [0.05, 2]
-  wait_height_m: 0.25            # waiting for the window with the pad seen, the vehicle is brought down to this relative height and held there (up to wait_ceiling_m above); the pad unseen, back up to landing_height_m: the centre tag seen larger measures the tilt better (rough.yaml: ~0.3 deg at 0.25 m, ~1 deg at 0.40 m) and the final approach is shorter, but gusts lose the pad sooner (the steadiness below keeps the vehicle up then; with it and wait_kp_velocity 0.5 safe on faults.yaml, docs/results.md "Session 22"; the default since session 24, "Session 24"); 0: off; m; 0 or (cut_height_m, landing_height_m)
+  wait_height_m: 0.25            # waiting for the window with the pad seen, the vehicle is brought down to this relative height and held there; the pad unseen, back up to landing_height_m: the centre tag seen larger measures the tilt better (rough.yaml: ~0.3 deg at 0.25 m, ~1 deg at 0.40 m) and the final approach is shorter, but gusts lose the pad sooner (the steadiness below keeps the vehicle up then; with it and wait_kp_velocity 0.5 safe on faults.yaml, docs/results.md "Session 22"; the default since session 24, "Session 24"); 0: off; m; 0 or (cut_height_m, landing_height_m)
   wait_height_max_error_m: 0.04  # wait_height_m only once the pad has been seen for wait_height_settle_s with the horizontal error within this (the small view low over the pad loses it in gusts); m; (0, 1]
   wait_height_settle_s: 1.0      # that long; s; [0, 10]
   wait_kp_velocity: 0.5          # Kp of eq. (5) on the relative velocity while waiting in landing for the window (vertical.kp_velocity before it; 1 oscillates over the deck low down); dimensionless; [0, 10]
-  ff_bias_tau_s: 0.0             # the heave model's deck velocity fed forward less its mean disagreement with the measured one (vehicle vz at a reading minus the range's relative velocity, over the pad), averaged over this (a heave seen through a wandering state estimate misleads the model); 0: off; s; 0 or [0.5, 60]
   max_wait_confident_s: 15.0     # the wait for a window goes on to this long while the heave is predicted with confidence over the final approach (the search running, no J <= max_cost yet); max_wait_s ends it otherwise; at or below max_wait_s (0 too): off, max_wait_s for every wait; s; [0, 120]
   approach_recheck_until_s: 0.8  # during a planned final approach (not the relaxed one, not the fall-back), J(t*) is computed again at every step until this long before t*; above approach_max_cost the approach is broken off and the search goes on; 0: off; s; 0 or [0.2, 5]
   approach_max_cost: 2.0         # that limit of J; dimensionless; (0, 1e6]
   approach_retime_until_s: 0.3   # during a planned final approach, until this long before t*, t* moves to the least J the approach can still meet (speed within [0.75, max_meet_speed_ratio] x final_speed_mps) from the newest predictions; 0: off; s; 0 or [0.1, 5]
-  fast_final_speed_mps: 0.0      # a shorter final approach at this speed when the tilt is predicted worse than fast_tilt_error_rad (scored RMS) over the approach at final_speed_mps; 0: off; m/s; 0 or [final_speed_mps, 1]
-  fast_tilt_error_rad: 0.0175    # that error (1 deg); rad; (0, 1]
 
 touchdown:                       # landing.touchdown_confirmation: multi_sensor; contact = accelerometer spike and thrust fall, agreeing with the range
   gravity_mps2: 9.81             # |g|; m/s^2; [9, 10.5]
@@ -197,10 +183,8 @@ pad_motion:                      # the pad's horizontal motion (constant-velocit
   gate_chi2: 16.0                # an observation further than this squared Mahalanobis distance is an outlier; (0, 1e4]
   max_outliers: 5                # outliers in a row before the track restarts at the new observation; [1, 1000]
   reset_gap_s: 5.0               # a longer gap between observations restarts the track; s; (0, 600]
-  lookahead_s: 0.0               # the PI setpoint leads the pad by its velocity times this; 0 (the default since session 9, measured: with the velocity fed forward a lead stays ahead of the pad until the integral takes it back; 0.3 s left 5-8 cm at 2 m/s); only for an autopilot that ignores the velocity feed-forward; s; [0, 3]
   max_track_std_m: 1.5           # the track's prediction is the search centre while its 1-sigma is under this, then the approximate pad moved with its velocity; m; (0, 100]
   max_ff_speed_mps: 5.0          # limit of the horizontal velocity fed forward; m/s; (0, 20]
   turn_window_s: 3.0             # the pad's yaw observations over this give the turn rate (least-squares slope); s; [0.5, 30]
   min_turn_rate_dps: 0.5         # from this turn rate on, predictions beyond the last observation follow a coordinated turn (below: constant velocity); deg/s; [0, 30]
-  noise_tau_s: 0.0               # the observations' noise beyond their own sigma (the vehicle's position estimate) is learned from the track's innovations with this time constant and added to their variance; 0: off (the default, measured no better on faults.yaml; 2 is a sensible value); s; [0, 60]
   search: predicted              # centre of the search for a lost pad (ascending, inspection): predicted (where the pad is now: the track's prediction, then the approximate pad moved with its velocity, fed forward) or last_seen (the paper's: ascending holds where the pad was lost, inspection circles the approximate pad's last fix); predicted or last_seen

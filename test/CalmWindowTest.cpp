@@ -85,11 +85,6 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(deck_predictor.max_error_ratio);
   SAME(deck_predictor.max_abs_heave_m);
   SAME(deck_predictor.max_abs_tilt_rad);
-  SAME(deck_predictor.heave_model);
-  SAME(deck_predictor.tilt_model);
-  SAME(deck_predictor.linear_block_s);
-  SAME(deck_predictor.linear_blocks);
-  SAME(deck_predictor.linear_ridge);
   SAME(deck_predictor.resonators);
   SAME(deck_predictor.resonator_frequency_step_radps);
   SAME(deck_predictor.resonator_min_damping);
@@ -104,7 +99,6 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(calm_window.deck_velocity_ff);
   SAME(calm_window.ff_lead_s);
   SAME(calm_window.confidence_wait_s);
-  SAME(calm_window.fallback_descent);
   SAME(calm_window.measured_deck_velocity_ff);
   SAME(calm_window.measured_ff_max_age_s);
   SAME(calm_window.tilt_without_confidence);
@@ -112,26 +106,19 @@ TEST(CalmWindowParams, ShippedFileHoldsTheDefaults) {
   SAME(calm_window.meet_at_planned_time);
   SAME(calm_window.max_meet_speed_ratio);
   SAME(calm_window.approach_kp_velocity);
-  SAME(calm_window.heave_without_confidence);
   SAME(calm_window.best_window_after_wait);
   SAME(calm_window.relaxed_replans);
   SAME(calm_window.level_at_touchdown);
   SAME(calm_window.recheck_at_start);
   SAME(calm_window.start_with_pad_seen);
-  SAME(calm_window.reacquire_while_waiting);
-  SAME(calm_window.wait_per_attempt);
-  SAME(calm_window.wait_ceiling_m);
   SAME(calm_window.wait_height_m);
   SAME(calm_window.wait_kp_velocity);
   SAME(calm_window.wait_height_max_error_m);
   SAME(calm_window.wait_height_settle_s);
-  SAME(calm_window.ff_bias_tau_s);
   SAME(calm_window.max_wait_confident_s);
   SAME(calm_window.approach_recheck_until_s);
   SAME(calm_window.approach_max_cost);
   SAME(calm_window.approach_retime_until_s);
-  SAME(calm_window.fast_final_speed_mps);
-  SAME(calm_window.fast_tilt_error_rad);
 #undef SAME
 }
 
@@ -152,12 +139,7 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
             std::string::npos);
   EXPECT_NE(refusal("deck_predictor:\n  harmonics: 0\n").find("landing.yaml:2: deck_predictor.harmonics"),
             std::string::npos);
-  EXPECT_NE(refusal("deck_predictor:\n  tilt_model: ar\n")
-                .find("landing.yaml:2: deck_predictor.tilt_model: expected harmonic, linear or resonator, got 'ar'"),
-            std::string::npos);
   EXPECT_NE(refusal("deck_predictor:\n  resonators: 9\n").find("landing.yaml:2: deck_predictor.resonators"),
-            std::string::npos);
-  EXPECT_NE(refusal("deck_predictor:\n  linear_blocks: 0\n").find("landing.yaml:2: deck_predictor.linear_blocks"),
             std::string::npos);
   EXPECT_NE(refusal("deck_predictor:\n  bogus: 1\n").find("deck_predictor.bogus: unknown key"),
             std::string::npos);
@@ -166,9 +148,6 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
                 .find("calm_window.search_s"),
             std::string::npos);
   EXPECT_EQ(refusal("landing:\n  touchdown_timing: calm_window\n"), "");
-  EXPECT_NE(refusal("calm_window:\n  ff_lead_s: 0.3\n  fallback_descent: sometimes\n")
-                .find("landing.yaml:3: calm_window.fallback_descent: expected paper or shaped"),
-            std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  confidence_wait_s: -1\n")
                 .find("landing.yaml:2: calm_window.confidence_wait_s"),
             std::string::npos);
@@ -183,7 +162,7 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  max_cost: 0\n").find("landing.yaml:2: calm_window.max_cost"),
             std::string::npos);
-  EXPECT_EQ(refusal("calm_window:\n  fallback_descent: shaped\n  confidence_wait_s: 0\n"), "");
+  EXPECT_EQ(refusal("calm_window:\n  confidence_wait_s: 0\n"), "");
   EXPECT_NE(refusal("calm_window:\n  max_meet_speed_ratio: 0.9\n")
                 .find("landing.yaml:2: calm_window.max_meet_speed_ratio: expected a value in [1, 2]"),
             std::string::npos);
@@ -199,9 +178,6 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
   EXPECT_NE(refusal("calm_window:\n  wait_kp_velocity: 11\n")
                 .find("landing.yaml:2: calm_window.wait_kp_velocity: expected a value in [0, 10]"),
             std::string::npos);
-  EXPECT_NE(refusal("calm_window:\n  heave_without_confidence: often\n")
-                .find("calm_window.heave_without_confidence"),
-            std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  best_window_after_wait: 3\n")
                 .find("calm_window.best_window_after_wait"),
             std::string::npos);
@@ -214,12 +190,6 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
   EXPECT_NE(refusal("calm_window:\n  approach_retime_until_s: 0.05\n")
                 .find("landing.yaml:2: calm_window.approach_retime_until_s: expected 0 (off) or a value in [0.1, 5] s"),
             std::string::npos);
-  EXPECT_NE(refusal("calm_window:\n  reacquire_while_waiting: often\n")
-                .find("landing.yaml:2: calm_window.reacquire_while_waiting: expected true or false"),
-            std::string::npos);
-  EXPECT_NE(refusal("calm_window:\n  wait_per_attempt: always\n")
-                .find("landing.yaml:2: calm_window.wait_per_attempt: expected true or false"),
-            std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  max_wait_s: 10\n  max_wait_confident_s: 130\n")
                 .find("landing.yaml:3: calm_window.max_wait_confident_s: expected a value in [0, 120] s (at or below max_wait_s: off)"),
             std::string::npos);
@@ -227,12 +197,6 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
             std::string::npos);
   // A max_wait_s raised past max_wait_confident_s is not refused: the longer wait is then off.
   EXPECT_EQ(refusal("calm_window:\n  max_wait_s: 20\n  max_wait_confident_s: 15\n"), "");
-  EXPECT_NE(refusal("calm_window:\n  ff_bias_tau_s: 0.2\n")
-                .find("landing.yaml:2: calm_window.ff_bias_tau_s: expected 0 (off) or a value in [0.5, 60] s"),
-            std::string::npos);
-  EXPECT_NE(refusal("calm_window:\n  wait_ceiling_m: 0.01\n")
-                .find("landing.yaml:2: calm_window.wait_ceiling_m: expected 0 (off) or a value in [0.05, 2] m"),
-            std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  wait_height_m: -0.1\n")
                 .find("landing.yaml:2: calm_window.wait_height_m: expected 0 (off) or a value in (0, 2] m"),
             std::string::npos);
@@ -304,11 +268,10 @@ TEST(CalmWindowClosedLoop, QuieterTouchdownsThanThePapersLawOnTheSameSeeds) {
 }
 
 // A predictor that is never trusted (min_checks out of reach): the calm window waits
-// max_wait_s at landing_height_m for it, then falls back to the paper's descent, which lands.
-TEST(CalmWindowClosedLoop, FallsBackToThePapersDescentWhenThePredictorIsNotConfident) {
+// max_wait_s at landing_height_m for it, then descends without a confident window, and lands.
+TEST(CalmWindowClosedLoop, DescendsAfterMaxWaitWhenThePredictorIsNotConfident) {
   LandingConfig c = config(TouchdownTiming::kCalmWindow);
   c.deck_predictor.min_checks = 10000;
-  c.calm_window.fallback_descent = deckland::CalmFallback::kPaper;
   const Outcome calm = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 3, c);
   const Outcome paper = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 3,
                             config(TouchdownTiming::kImmediate));
@@ -348,47 +311,34 @@ int countLog(const Outcome& o, const std::string& what) {
 TEST(CalmWindowClosedLoop, FallsBackAfterConfidenceWaitWhenThePredictorIsNotConfident) {
   LandingConfig slow = config(TouchdownTiming::kCalmWindow);
   slow.deck_predictor.min_checks = 10000;
-  slow.calm_window.fallback_descent = deckland::CalmFallback::kPaper;
   slow.calm_window.best_window_after_wait = false;  // the fall-back itself, not the best reachable
   LandingConfig quick = slow;
   quick.calm_window.confidence_wait_s = 1.0;
   const auto [a, b] = flyBoth(sea(), 3, slow, quick);
   ASSERT_TRUE(a.landed);
   ASSERT_TRUE(b.landed);
-  EXPECT_EQ(countLog(a, "calm window: fall-back (paper): no calm window within"), 1);
-  EXPECT_EQ(countLog(b, "calm window: fall-back (paper): heave not predicted with confidence"), 1);
+  EXPECT_EQ(countLog(a, "calm window: fall-back (shaped): no calm window within"), 1);
+  EXPECT_EQ(countLog(b, "calm window: fall-back (shaped): heave not predicted with confidence"), 1);
   EXPECT_EQ(countLog(b, "calm window: final approach for"), 0);
   EXPECT_LT(b.time_s, a.time_s - 0.5 * slow.calm_window.max_wait_s);
   EXPECT_GT(b.min_height_before_cut_m, 0.0);
 }
 
-// The shaped fall-back with the measured deck velocity fed forward: with a predictor never
-// trusted, every touchdown still meets the deck within 0.08 m/s of final_speed_mps, and its worst
-// is slower than the worst of the paper's fall-back on the same seeds (eq. (5) alone leaves half
-// of the deck's velocity in the relative velocity).
+// The fall-back (shaped) with the measured deck velocity fed forward: with a predictor never
+// trusted, every touchdown still meets the deck within 0.08 m/s of final_speed_mps.
 TEST(CalmWindowClosedLoop, ShapedFallBackMeetsTheDeckAtTheFinalSpeed) {
-  LandingConfig paper = config(TouchdownTiming::kCalmWindow);
-  paper.deck_predictor.min_checks = 10000;
-  paper.calm_window.confidence_wait_s = 0.0;
-  paper.calm_window.fallback_descent = deckland::CalmFallback::kPaper;
-  paper.calm_window.measured_deck_velocity_ff = false;
-  LandingConfig shaped = paper;
-  shaped.calm_window.fallback_descent = deckland::CalmFallback::kShaped;
-  shaped.calm_window.measured_deck_velocity_ff = true;
-  double worst_paper = 0.0, worst_shaped = 0.0;
+  LandingConfig shaped = config(TouchdownTiming::kCalmWindow);
+  shaped.deck_predictor.min_checks = 10000;
+  shaped.calm_window.confidence_wait_s = 0.0;
+  ASSERT_TRUE(shaped.calm_window.measured_deck_velocity_ff);  // the default
   for (unsigned seed = 1; seed <= 8; ++seed) {
-    const auto [a, b] = flyBoth(sea(), seed, paper, shaped);
-    ASSERT_TRUE(a.landed) << seed;
+    const Outcome b = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), seed, shaped);
     ASSERT_TRUE(b.landed) << seed;
     EXPECT_EQ(countLog(b, "calm window: fall-back (shaped)"), 1 + b.aborts) << seed;
     EXPECT_GT(b.min_height_before_cut_m, 0.0) << seed;
     EXPECT_LT(std::abs(b.touchdown_rel_vz_mps), shaped.calm_window.final_speed_mps + 0.08) << seed;
-    worst_paper = std::max(worst_paper, std::abs(a.touchdown_rel_vz_mps));
-    worst_shaped = std::max(worst_shaped, std::abs(b.touchdown_rel_vz_mps));
-    closedLoopLog("seed %u: paper fall-back |vz| %.3f; shaped |vz| %.3f\n", seed,
-                  std::abs(a.touchdown_rel_vz_mps), std::abs(b.touchdown_rel_vz_mps));
+    closedLoopLog("seed %u: shaped fall-back |vz| %.3f\n", seed, std::abs(b.touchdown_rel_vz_mps));
   }
-  EXPECT_LT(worst_shaped, worst_paper);
 }
 
 // tilt_without_confidence: roll and pitch enter the cost as soon as they are modelled, so the
@@ -409,12 +359,11 @@ TEST(CalmWindowClosedLoop, TiltWithoutConfidencePlansOnHeaveAndTilt) {
 TEST(CalmWindowClosedLoop, NoWindowAboveMaxCost) {
   LandingConfig c = config(TouchdownTiming::kCalmWindow);
   c.calm_window.max_cost = 1e-9;
-  c.calm_window.fallback_descent = deckland::CalmFallback::kPaper;
   c.calm_window.best_window_after_wait = false;  // the fall-back itself, not the best reachable
   const Outcome o = fly(kMission, Vector3d(-6, 4, 0), sea(), Vector2d::Zero(), 4, c);
   ASSERT_TRUE(o.landed);
   EXPECT_EQ(countLog(o, "calm window: final approach for"), 0);
-  EXPECT_EQ(countLog(o, "calm window: fall-back (paper): no calm window within"), 1 + o.aborts);
+  EXPECT_EQ(countLog(o, "calm window: fall-back (shaped): no calm window within"), 1 + o.aborts);
   EXPECT_GE(countLog(o, "no window with J <= 1e-09"), 1 + o.aborts);
 }
 
@@ -457,28 +406,6 @@ TEST(CalmWindowClosedLoop, MeetAtPlannedTimeCutsCloserToTheChosenMoment) {
   }
   ASSERT_GE(n, 4);
   EXPECT_LT(miss_meet, miss_constant);
-}
-
-// heave_without_confidence: a predictor never trusted (min_checks out of reach) no longer makes
-// the calm window wait max_wait_s and fall back: the final approach is planned on the model's
-// heave and tilt, and it lands.
-TEST(CalmWindowClosedLoop, HeaveWithoutConfidencePlansOnTheModel) {
-  LandingConfig waits = config(TouchdownTiming::kCalmWindow);
-  waits.deck_predictor.min_checks = 10000;
-  waits.calm_window.max_cost = 1e6;  // any window: only the confidence can hold the plan back
-  waits.calm_window.best_window_after_wait = false;
-  waits.calm_window.heave_without_confidence = false;
-  LandingConfig plans = waits;
-  plans.calm_window.heave_without_confidence = true;
-  const auto [a, b] = flyBoth(sea(), 3, waits, plans);
-  ASSERT_TRUE(a.landed);
-  ASSERT_TRUE(b.landed);
-  EXPECT_EQ(countLog(a, "calm window: final approach for"), 0);
-  EXPECT_GE(countLog(a, "calm window: fall-back"), 1);
-  EXPECT_GE(countLog(b, "calm window: final approach for"), 1);
-  EXPECT_EQ(countLog(b, "calm window: fall-back"), 0);
-  EXPECT_LT(b.time_s, a.time_s - 0.5 * waits.calm_window.max_wait_s);
-  EXPECT_GT(b.min_height_before_cut_m, 0.0);
 }
 
 // best_window_after_wait: with max_cost out of reach, after max_wait_s the best reachable time
@@ -622,7 +549,6 @@ TEST(CalmWindowClosedLoop, MeasuredDeckVelocityIsNotFedForwardAcrossAnUncompensa
   LandingConfig on = config(TouchdownTiming::kCalmWindow);
   on.deck_predictor.min_checks = 10000;  // never confident: the measured feed-forward throughout
   on.calm_window.confidence_wait_s = 0.0;
-  on.calm_window.fallback_descent = deckland::CalmFallback::kShaped;
   LandingConfig off = on;
   off.calm_window.measured_deck_velocity_ff = false;
   for (const double latency_s : {0.0, 0.15}) {
@@ -691,34 +617,6 @@ TEST(CalmWindowClosedLoop, RecheckAtStartDropsAWindowNoLongerQuiet) {
   EXPECT_GE(above_off, 1);
 }
 
-// fast_final_speed_mps: with the tilt's scored error over the approach above fast_tilt_error_rad
-// (here any error: 1e-6 rad) the final approach is flown faster, and commands a faster relative
-// descent than at final_speed_mps on each seed; above any error seen (0.5 rad) it never is.
-TEST(CalmWindowClosedLoop, FastFinalApproachWhenTheTiltIsPredictedBadly) {
-  LandingConfig fast = config(TouchdownTiming::kCalmWindow);
-  fast.calm_window.fast_final_speed_mps = 0.2;
-  fast.calm_window.fast_tilt_error_rad = 1e-6;
-  // The wait at landing_height_m: from the default 0.25 m an approach at 0.2 m/s lasts under a
-  // second and its peak command is its start's transient rather than its speed.
-  fast.calm_window.wait_height_m = 0.0;
-  LandingConfig never = fast;
-  never.calm_window.fast_tilt_error_rad = 0.5;
-  int planned = 0;
-  for (unsigned seed = 1; seed <= 4; ++seed) {
-    const auto [a, b] = flyBoth(sea(), seed, fast, never);
-    ASSERT_TRUE(a.landed) << seed;
-    ASSERT_TRUE(b.landed) << seed;
-    EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
-    EXPECT_GE(countLog(a, "final approach at 0.2 m/s"), 1) << seed;
-    EXPECT_EQ(countLog(b, "final approach at 0.2 m/s"), 0) << seed;
-    if (a.max_approach_command_mps == 0 || b.max_approach_command_mps == 0) continue;  // fell back
-    ++planned;
-    EXPECT_GT(a.max_approach_command_mps, b.max_approach_command_mps) << seed;
-    EXPECT_LT(a.touchdown_rel_vz_mps, fast.landing.max_touchdown_speed_mps) << seed;
-  }
-  EXPECT_GE(planned, 3);
-}
-
 // start_with_pad_seen: no planned final approach starts while the camera has not seen the pad for
 // over pad_timeout_s (blind, the horizontal error is the state estimate's drift); the plan waits
 // for the pad. A 2 s camera outage in landing (shorter than landing_pad_timeout_s: no abort), at
@@ -765,57 +663,6 @@ TEST(CalmWindowClosedLoop, FinalApproachStartsOnlyWithThePadSeen) {
   }
   EXPECT_GE(blind_off, 1);
   EXPECT_GE(waited, 1);
-}
-
-// reacquire_while_waiting: a camera outage while the vehicle waits at landing_height_m for a
-// window (max_cost so low that none is quiet enough: it waits until max_wait_s) sends it back to
-// compensation, which climbs until the pad is seen and comes back to landing; the wait's clock
-// runs on from the first entry, so the best reachable is taken max_wait_s after it, as without
-// the key (which waits blind, the outage shorter than landing_pad_timeout_s).
-TEST(CalmWindowClosedLoop, WaitingBlindClimbsToSeeThePadAndKeepsTheWait) {
-  LandingConfig on = config(TouchdownTiming::kCalmWindow);
-  on.calm_window.max_cost = 1e-4;
-  on.calm_window.max_wait_s = 7.0;
-  on.calm_window.max_wait_confident_s = 0.0;  // max_wait_s ends every wait: the clock under test
-  on.calm_window.reacquire_while_waiting = true;
-  ASSERT_TRUE(on.landing.reacquire_climb);  // the default, which the key needs
-  LandingConfig off = on;
-  off.calm_window.reacquire_while_waiting = false;
-  Sea s = sea();
-  s.camera_outage_after_landing_s = 2.0;
-  s.camera_outage_s = 1.5;
-  const std::string kClimb = "while waiting for the calm window: climbing to see it again";
-  // From the first entry into landing to the log line of the wait's end, s (-1: none).
-  auto waited = [](const Outcome& o) {
-    double entry = -1, relaxed = -1;
-    for (const auto& t : o.log) {
-      if (entry < 0 && t.to == deckland::LandingState::kLanding && t.from != deckland::LandingState::kLanding) {
-        entry = t.stamp_s;
-      }
-      if (relaxed < 0 && t.reason.find("calm window: none within") != std::string::npos) {
-        relaxed = t.stamp_s;
-      }
-    }
-    return entry < 0 || relaxed < 0 ? -1.0 : relaxed - entry;
-  };
-  for (unsigned seed = 1; seed <= 6; ++seed) {
-    const auto [a, b] = flyBoth(s, seed, on, off);
-    ASSERT_TRUE(a.landed) << seed;
-    ASSERT_TRUE(b.landed) << seed;
-    EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
-    EXPECT_EQ(a.aborts, 0) << seed;
-    EXPECT_EQ(b.aborts, 0) << seed;
-    EXPECT_EQ(countLog(a, kClimb), 1) << seed;
-    EXPECT_EQ(countLog(b, kClimb), 0) << seed;
-    EXPECT_EQ(countLog(a, "close to the deck, deck level, aligned"), 2) << seed;  // came back
-    EXPECT_EQ(countLog(b, "close to the deck, deck level, aligned"), 1) << seed;
-    // The wait kept across the re-entry: max_wait_s from the first entry (one control step).
-    EXPECT_NEAR(waited(a), on.calm_window.max_wait_s, 0.05) << seed;
-    EXPECT_NEAR(waited(b), on.calm_window.max_wait_s, 0.05) << seed;
-    closedLoopLog("seed %u: with the key %d climbs, waited %.2f s, landed %.1f s; without: waited "
-                  "%.2f s, landed %.1f s\n",
-                  seed, countLog(a, kClimb), waited(a), a.time_s, waited(b), b.time_s);
-  }
 }
 
 // On the broad-band sea, seeds 1-8, each flown with a key on and off: both land on every seed,
@@ -873,39 +720,20 @@ TEST(CalmWindowClosedLoop, ApproachRetimedToTheRefreshedWindow) {
   EXPECT_GE(logLinesOnlyWithTheKey(on, off, "final approach retimed"), 1);
 }
 
-TEST(CalmWindowParams, FastFinalSpeedBelowTheFinalSpeedIsRefused) {
-  LandingConfig c;
-  c.calm_window.fast_final_speed_mps = 0.5 * c.calm_window.final_speed_mps;
-  try {
-    c.calm_window.validate();
-    FAIL() << "accepted";
-  } catch (const deckland::InputError& e) {
-    EXPECT_EQ(e.field(), "calm_window.fast_final_speed_mps");
-  }
-  c.calm_window.fast_final_speed_mps = 0.0;  // off
-  EXPECT_NO_THROW(c.calm_window.validate());
-}
-
-// deck_predictor.tilt_model: resonator in the loop: on the broad-band sea the filter's tilt
-// predictions drive the calm window: every seed plans a final approach and lands safely, no
-// faster than allowed (the figures that compare the models are the simulator's campaigns).
+// The resonator tilt model in the loop: on the broad-band sea the filter's tilt predictions
+// drive the calm window: every seed plans a final approach and lands safely, no faster than
+// allowed (the figures that compare the models are the simulator's campaigns).
 TEST(CalmWindowClosedLoop, ResonatorTiltModelLandsOnTheBroadSea) {
   const LandingConfig resonator = config(TouchdownTiming::kCalmWindow);
-  ASSERT_EQ(resonator.deck_predictor.tilt_model, deckland::DeckModel::kResonator);  // the default
-  LandingConfig harmonic = resonator;
-  harmonic.deck_predictor.tilt_model = deckland::DeckModel::kHarmonic;
-  double tilt_r = 0, tilt_h = 0;
+  double tilt_r = 0;
   const int kSeeds = 6;
   for (unsigned seed = 1; seed <= kSeeds; ++seed) {
-    const auto [a, b] = flyBoth(broadSea(), seed, resonator, harmonic);
+    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), broadSea(), Vector2d::Zero(), seed, resonator);
     ASSERT_TRUE(a.landed) << seed;
-    ASSERT_TRUE(b.landed) << seed;
     EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
     EXPECT_LT(std::abs(a.touchdown_rel_vz_mps), resonator.landing.max_touchdown_speed_mps) << seed;
     EXPECT_GE(countLog(a, "calm window: final approach for a touchdown"), 1) << seed;
     tilt_r += tiltAt(a) / kSeeds;
-    tilt_h += tiltAt(b) / kSeeds;
   }
-  closedLoopLog("mean tilt: resonator %.2f deg, harmonic %.2f deg\n", tilt_r * 180 / M_PI,
-                tilt_h * 180 / M_PI);
+  closedLoopLog("mean tilt: resonator %.2f deg\n", tilt_r * 180 / M_PI);
 }

@@ -248,16 +248,9 @@ TEST(DeckPredictor, BeyondTheHorizonOrAfterALongGapNothingIsPredicted) {
   EXPECT_FALSE(p.confident(DeckAxis::kHeave, 0.5));
 }
 
-// --- the linear model (deck_predictor.tilt_model: linear) ---------------------------------------
+// --- a model against the harmonics ---------------------------------------------------------------
 
 namespace {
-DeckPredictorConfig linearConfig() {
-  DeckPredictorConfig c;
-  c.heave_model = deckland::DeckModel::kLinear;
-  c.tilt_model = deckland::DeckModel::kLinear;
-  return c;
-}
-
 // A broad-band sea like the simulator's: 64 components across 0.4-1.3 rad/s, amplitudes from a
 // Pierson-Moskowitz spectrum (10 m/s of wind), random phases; scaled to an RMS of rms.
 std::vector<Sine> broadSea(unsigned seed, double rms) {
@@ -306,97 +299,10 @@ AgainstHarmonics againstHarmonics(const DeckPredictorConfig& c, deckland::DeckMo
 }
 }  // namespace
 
-TEST(LinearModel, PredictsABroadBandSeaBetterThanTheHarmonicModel) {
-  // The rough sea's roll (2 deg RMS) seen through one frame's 1.1 deg of noise: the harmonic
-  // model's few lines cannot follow a broad band locally, the linear predictor learns its
-  // correlation. Same data, same scoring, five seas.
-  const double rms = 0.035, noise = 0.019;
-  const AgainstHarmonics r =
-      againstHarmonics(linearConfig(), deckland::DeckModel::kLinear, rms, noise, 120.0, 30.0);
-  const std::vector<double>& lin = r.model;
-  const std::vector<double>& harm = r.harmonic;
-  for (std::size_t j = 0; j < 4; ++j) {
-    std::printf("horizon %zu: linear %.2f, harmonic %.2f of the RMS\n", j, lin[j] / rms,
-                harm[j] / rms);
-  }
-  // Measured (the defaults): 0.29 / 0.39 / 0.43 / 0.43 of the RMS against 0.36 / 0.44 / 0.46 / 0.63.
-  EXPECT_LT(lin[0], 0.9 * harm[0]) << "0.5 s";
-  EXPECT_LT(lin[1], 0.95 * harm[1]) << "1 s";
-  EXPECT_LT(lin[2], harm[2]) << "2 s";
-  EXPECT_LT(lin[3], 0.8 * harm[3]) << "3 s";
-  EXPECT_LT(lin[2], 0.6 * rms) << "2 s, against predicting the mean";
-}
-
-TEST(LinearModel, PredictsAFewCleanComponentsAndTheirRate) {
-  // A few slow components (periods up to 11 s) need a longer history than the default's 4 s
-  // to be extrapolated from 1 cm of noise: 16 blocks, 8 s.
-  const std::vector<Sine> s = sea(3);
-  DeckPredictorConfig c = linearConfig();
-  c.linear_blocks = 16;
-  DeckChannel p(c, 1000.0, deckland::DeckModel::kLinear);
-  const Scores r = feed(p, s, 3, 0.01, 0.0, 90.0);
-  const double rms = rmsOf(s);
-  EXPECT_LT(r.sq[0], 0.08 * rms) << "0.5 s";
-  EXPECT_LT(r.sq[2], 0.15 * rms) << "2 s";
-  EXPECT_LT(r.sq[3], 0.25 * rms) << "3 s";
-  EXPECT_TRUE(p.confident(2.0));
-  EXPECT_TRUE(p.linearModel().valid);
-  EXPECT_FALSE(p.model().valid);  // the harmonic model is not fitted
-  const double t = p.lastStamp() + 1.0;
-  const deckland::DeckPrediction d = p.predict(t);
-  ASSERT_TRUE(d.valid);
-  EXPECT_NEAR(d.rate, rateOf(s, t), 0.15 * rmsRateOf(s));
-}
-
-TEST(LinearModel, NeedsItsDataAndStopsWhenTheNewestBlockIsEmpty) {
-  const std::vector<Sine> s = sea(4);
-  const DeckPredictorConfig c = linearConfig();
-  DeckChannel p(c, 1000.0, deckland::DeckModel::kLinear);
-  double t = 0.0;
-  // min_window_s of pairs at each horizon, after the 4 s of regressors: a 2 s horizon needs
-  // 10 + 4 + 2 s of data.
-  for (; t < 12.0; t += 1.0 / 30.0) ASSERT_TRUE(p.add(t, 0.5 + sumOf(s, t)));
-  EXPECT_FALSE(p.predict(t + 2.0).valid);
-  for (; t < 30.0; t += 1.0 / 30.0) ASSERT_TRUE(p.add(t, 0.5 + sumOf(s, t)));
-  EXPECT_TRUE(p.predict(t + 2.0).valid);
-  EXPECT_TRUE(p.predict(t + c.max_horizon_s - 0.1).valid);
-  EXPECT_FALSE(p.predict(t + c.max_horizon_s + 0.1).valid);
-  // One sample after a 1 s gap (shorter than max_gap_s, longer than a block): the newest block of
-  // regressors is empty, so no trajectory from it; refilled, predictions come back.
-  t += 1.0;
-  ASSERT_TRUE(p.add(t, 0.5 + sumOf(s, t)));
-  t += 0.1;
-  ASSERT_TRUE(p.add(t, 0.5 + sumOf(s, t)));  // closes the bin before
-  EXPECT_FALSE(p.predict(t + 1.0).valid);
-  for (const double end = t + 5.0; t < end; t += 1.0 / 30.0) ASSERT_TRUE(p.add(t, 0.5 + sumOf(s, t)));
-  const deckland::DeckPrediction d = p.predict(t + 1.0);
-  ASSERT_TRUE(d.valid);
-  EXPECT_NEAR(d.value, 0.5 + sumOf(s, t + 1.0), 0.2 * rmsOf(s));
-}
-
-TEST(LinearModel, BadSettingsAreNamed) {
-  DeckPredictorConfig c;
-  c.linear_blocks = 0;
-  EXPECT_EQ(refusedField(c), "deck_predictor.linear_blocks");
-  c = {};
-  c.linear_block_s = 0.5 * c.sample_period_s;
-  EXPECT_EQ(refusedField(c), "deck_predictor.linear_block_s");
-  c = {};
-  c.linear_ridge = -1.0;
-  EXPECT_EQ(refusedField(c), "deck_predictor.linear_ridge");
-  EXPECT_EQ(deckland::toString(deckland::DeckModel::kLinear), "linear");
-  EXPECT_EQ(deckland::toString(deckland::DeckModel::kHarmonic), "harmonic");
-}
-
-// --- the resonator model (deck_predictor.tilt_model: resonator) ---------------------------------
+// --- the resonator model (roll's and pitch's) ------------------------------------------------------
 
 namespace {
-DeckPredictorConfig resonatorConfig() {
-  DeckPredictorConfig c;
-  c.heave_model = deckland::DeckModel::kResonator;
-  c.tilt_model = deckland::DeckModel::kResonator;
-  return c;
-}
+DeckPredictorConfig resonatorConfig() { return DeckPredictorConfig{}; }
 }  // namespace
 
 TEST(ResonatorModel, PredictsABroadBandSeaBetterThanTheHarmonicModel) {
@@ -469,16 +375,17 @@ TEST(ResonatorModel, FindsTheFrequencyOfANarrowSeaAndItsNoise) {
 TEST(ResonatorModel, NeedsItsWindowAndRestartsAfterAGap) {
   const std::vector<Sine> s = sea(5);
   const DeckPredictorConfig c = resonatorConfig();
-  DeckPredictor p(c);
+  DeckChannel p(c, 1000.0, deckland::DeckModel::kResonator);
   double t = 0.0;
-  for (; t < c.min_window_s - 1.0; t += 1.0 / 30.0) ASSERT_TRUE(p.addHeave(t, 0.5 + sumOf(s, t)));
-  EXPECT_FALSE(p.predict(DeckAxis::kHeave, t + 1.0).valid);
-  for (; t < 30.0; t += 1.0 / 30.0) ASSERT_TRUE(p.addHeave(t, 0.5 + sumOf(s, t)));
-  EXPECT_TRUE(p.predict(DeckAxis::kHeave, t + 1.0).valid);
-  EXPECT_FALSE(p.predict(DeckAxis::kHeave, t + c.max_horizon_s + 0.1).valid);
+  for (; t < c.min_window_s - 1.0; t += 1.0 / 30.0) ASSERT_TRUE(p.add(t, 0.5 + sumOf(s, t)));
+  EXPECT_FALSE(p.predict(t + 1.0).valid);
+  for (; t < 30.0; t += 1.0 / 30.0) ASSERT_TRUE(p.add(t, 0.5 + sumOf(s, t)));
+  EXPECT_TRUE(p.predict(t + 1.0).valid);
+  EXPECT_TRUE(p.resonatorModel().valid);
+  EXPECT_FALSE(p.predict(t + c.max_horizon_s + 0.1).valid);
   const double t2 = t + c.max_gap_s + 1.0;
-  ASSERT_TRUE(p.addHeave(t2, 0.5 + sumOf(s, t2)));
-  EXPECT_FALSE(p.predict(DeckAxis::kHeave, t2 + 0.5).valid);
+  ASSERT_TRUE(p.add(t2, 0.5 + sumOf(s, t2)));
+  EXPECT_FALSE(p.predict(t2 + 0.5).valid);
 }
 
 TEST(ResonatorModel, BadSettingsAreNamed) {
@@ -498,4 +405,5 @@ TEST(ResonatorModel, BadSettingsAreNamed) {
   c.resonator_max_damping = 1.0;
   EXPECT_EQ(refusedField(c), "deck_predictor.resonator_max_damping");
   EXPECT_EQ(deckland::toString(deckland::DeckModel::kResonator), "resonator");
+  EXPECT_EQ(deckland::toString(deckland::DeckModel::kHarmonic), "harmonic");
 }

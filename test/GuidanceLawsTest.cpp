@@ -521,7 +521,6 @@ TEST(GuidanceParams, ShippedFileHoldsTheDefaults) {
   SAME(landing.range_timeout_s);
   SAME(landing.misalign_timeout_s);
   SAME(landing.reacquire_climb);
-  SAME(landing.blind_from_velocity);
   SAME(pad_motion.enabled);
   SAME(pad_motion.accel_noise_mps2);
   SAME(pad_motion.min_pad_std_m);
@@ -531,12 +530,10 @@ TEST(GuidanceParams, ShippedFileHoldsTheDefaults) {
   SAME(pad_motion.gate_chi2);
   SAME(pad_motion.max_outliers);
   SAME(pad_motion.reset_gap_s);
-  SAME(pad_motion.lookahead_s);
   SAME(pad_motion.max_track_std_m);
   SAME(pad_motion.max_ff_speed_mps);
   SAME(pad_motion.turn_window_s);
   SAME(pad_motion.min_turn_rate_dps);
-  SAME(pad_motion.noise_tau_s);
   SAME(pad_motion.search);
   SAME(landing.control_period_max_s);
   SAME(mission.vertical_speed_mps);

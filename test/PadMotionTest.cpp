@@ -55,48 +55,6 @@ TEST(PadMotion, ConvergesToAKnownVelocity) {
   EXPECT_EQ(m.restarts(), 0);
 }
 
-// Observations that reach the world through a noisy position estimate (5 cm white, as the
-// simulator's GPS-like estimate) while they state the camera's 1 cm: with noise_tau_s the track
-// learns the extra noise, and its velocity, and so a prediction 2.5 s ahead (landing's blind end),
-// is steadier than with the stated sigma alone.
-TEST(PadMotion, LearnsTheNoiseItsObservationsDoNotState) {
-  struct Result {
-    double extra_std_m, velocity_rms_mps, ahead_rms_m;
-    int refused;
-  };
-  auto run = [](double noise_tau_s) {
-    PadMotionConfig c;
-    c.noise_tau_s = noise_tau_s;
-    PadMotionEstimator m{c};
-    std::mt19937 rng(5);
-    std::normal_distribution<double> n(0.0, 0.05);
-    double v2 = 0.0, a2 = 0.0;
-    int count = 0, refused = 0;
-    for (double t = 0; t < 30.0; t += 1.0 / 30) {
-      // With the stated sigma alone good observations fail the gate too.
-      if (!m.addPad(t, padAt(t) + Vector2d(n(rng), n(rng)), 0.01)) ++refused;
-      if (t < 10.0) continue;  // converged
-      const PadMotionPrediction p = m.predict(t);
-      v2 += (p.velocity_w - kVel).squaredNorm();
-      a2 += (m.predict(t + 2.5).position_w - padAt(t + 2.5)).squaredNorm();
-      ++count;
-    }
-    return Result{m.extraNoiseStd_m(), std::sqrt(v2 / count), std::sqrt(a2 / count), refused};
-  };
-  const Result off = run(0.0), on = run(2.0);
-  std::cout << "noise_tau_s 0: velocity rms " << off.velocity_rms_mps << " m/s, 2.5 s ahead rms "
-            << off.ahead_rms_m << " m, refused " << off.refused << "; 2 s: " << on.velocity_rms_mps
-            << ", " << on.ahead_rms_m << ", " << on.refused << ", extra sigma " << on.extra_std_m
-            << " m\n";
-  EXPECT_LT(on.refused, off.refused);
-  EXPECT_EQ(off.extra_std_m, 0.0);
-  EXPECT_NEAR(on.extra_std_m, 0.05, 0.015);  // sqrt(0.05^2 - 0.02^2) = 0.046, the floor stated
-  EXPECT_LT(on.velocity_rms_mps, 0.6 * off.velocity_rms_mps)
-      << "on " << on.velocity_rms_mps << " off " << off.velocity_rms_mps;
-  EXPECT_LT(on.ahead_rms_m, 0.6 * off.ahead_rms_m)
-      << "on " << on.ahead_rms_m << " off " << off.ahead_rms_m;
-}
-
 TEST(PadMotion, PredictsThroughATurnFromTheYawRate) {
   // A vessel at 2 m/s turning at 3 deg/s, seen for 10 s, then not for 2.5 s (the final descent).
   const double v = 2.0, w = 3.0 * M_PI / 180;
@@ -220,24 +178,22 @@ void expectPadMotionKeyRefused(const std::string& key, const std::string& value)
 
 TEST(PadMotion, ConfigIsValidatedAndReadStrictly) {
   PadMotionConfig c;
-  c.lookahead_s = 5.0;
+  c.max_ff_speed_mps = 0.0;
   EXPECT_THROW(c.validate(), deckland::InputError);
   c = PadMotionConfig{};
   c.gate_chi2 = kNaN;
   EXPECT_THROW(PadMotionEstimator{c}, deckland::InputError);
   EXPECT_FALSE(deckland::parseLandingConfig("pad_motion: {enabled: false}\n").pad_motion.enabled);
   EXPECT_DOUBLE_EQ(
-      deckland::parseLandingConfig("pad_motion: {lookahead_s: 0.5}\n").pad_motion.lookahead_s, 0.5);
+      deckland::parseLandingConfig("pad_motion: {max_ff_speed_mps: 2.5}\n").pad_motion.max_ff_speed_mps,
+      2.5);
   try {
     deckland::parseLandingConfig("pad_motion:\n  bogus: 1\n", "landing.yaml");
     FAIL() << "unknown key accepted";
   } catch (const deckland::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bogus"), std::string::npos) << e.what();
   }
-  // Read (a value other than the default 0, so that the test can fail).
-  EXPECT_DOUBLE_EQ(
-      deckland::parseLandingConfig("pad_motion: {noise_tau_s: 2.5}\n").pad_motion.noise_tau_s, 2.5);
-  expectPadMotionKeyRefused("noise_tau_s", "61");
+  expectPadMotionKeyRefused("turn_window_s", "31");
   expectPadMotionKeyRefused("max_track_std_m", "-1");
 }
 
@@ -255,11 +211,9 @@ struct MovingRig {
   std::mt19937 rng{11};
   static constexpr double kDt = 0.02, kDeck = 0.5;
 
-  explicit MovingRig(bool pad_motion, PadSearch search = PadSearch::kPredicted,
-                     double lookahead_s = PadMotionConfig{}.lookahead_s) {
+  explicit MovingRig(bool pad_motion, PadSearch search = PadSearch::kPredicted) {
     cfg.pad_motion.enabled = pad_motion;
     cfg.pad_motion.search = search;
-    cfg.pad_motion.lookahead_s = lookahead_s;
     // A kinematic rig: its vehicle speeds up and stops without tilting, which the gust
     // feed-forward would rightly take for a disturbance (GuidanceGust.* and StateMachineGust.*
     // cover it).
@@ -300,9 +254,8 @@ struct Tracking {
   bool descended = false;
 };
 // The mean error over [from_s, 40 s].
-Tracking track(bool pad_motion, double lookahead_s = PadMotionConfig{}.lookahead_s,
-               double from_s = 30.0) {
-  MovingRig r(pad_motion, PadSearch::kPredicted, lookahead_s);
+Tracking track(bool pad_motion, double from_s = 30.0) {
+  MovingRig r(pad_motion, PadSearch::kPredicted);
   Tracking out;
   int n = 0;
   for (int i = 0; i < 2000; ++i) {  // 40 s
@@ -325,21 +278,6 @@ TEST(PadMotionGuidance, AlignsWithAPadMovingAt2mps) {
   // The paper's law trails the pad by more.
   EXPECT_GT(off.mean_error_m, 2.0 * on.mean_error_m);
   EXPECT_GT(off.mean_error_m, LandingConfig{}.landing.align_enter_m);
-}
-
-TEST(PadMotionGuidance, WithTheVelocityFedForwardALookAheadIsAStandingLead) {
-  // The autopilot takes the velocity feed-forward, so it does not trail the pad: a look-ahead
-  // only puts the vehicle ahead of it until the PI's integral takes the lead back, which is
-  // slower than a landing (docs/results.md, session 9: 0.3 s left 5-8 cm at 2 m/s). The default
-  // is none. (This rig, when written: 4 cm of mean error without, 11.5 cm with 0.3 s, over
-  // 10-40 s and over 30-40 s alike: the integral had not taken the lead back after 30 s.)
-  EXPECT_EQ(PadMotionConfig{}.lookahead_s, 0.0);
-  for (const double from_s : {10.0, 30.0}) {
-    const Tracking none = track(true, 0.0, from_s);
-    const Tracking lead = track(true, 0.3, from_s);
-    SCOPED_TRACE(from_s);
-    EXPECT_LT(none.mean_error_m, 0.5 * lead.mean_error_m);
-  }
 }
 
 TEST(PadMotionGuidance, FeedsThePadVelocityForwardAndKeepsTheVerticalOne) {

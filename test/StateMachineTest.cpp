@@ -805,12 +805,6 @@ void expectLandingKeyRefused(const std::string& key, const std::string& value) {
 }
 }  // namespace
 
-TEST(StateMachineParams, BlindFromVelocityIsReadAndRefusedWhenNotABoolean) {
-  EXPECT_TRUE(deckland::parseLandingConfig("landing: {blind_from_velocity: true}\n")
-                  .landing.blind_from_velocity);  // the default is false
-  expectLandingKeyRefused("blind_from_velocity", "maybe");
-}
-
 TEST(StateMachineParams, MisalignTimeoutIsRefusedOutOfItsRange) {
   LandingConfig c;
   c.landing.misalign_timeout_s = -1.0;
@@ -1000,16 +994,13 @@ TEST(StateMachineTransitions, CompensationTimesOut) {
               r.cfg.landing.max_attempt_s, 2 * kDt);
 }
 
-// Landing's blind end (blind_from_velocity): the vehicle's side of eq. (3) is carried by the
-// velocity estimate. A jump of the position estimate (a GPS-like estimate's noise, an EKF reset)
-// with the vehicle at rest does not move the error the cut is checked on; read from the position
-// (false), the same jump takes the quad out of touchdown alignment. A velocity does move it.
+// Landing's blind end: the vehicle's side of eq. (3) is the position estimate at every step. A
+// jump of the position estimate (a GPS-like estimate's noise, an EKF reset) takes the quad out of
+// touchdown alignment; a velocity alone, the position estimate still, does not move the error.
 namespace {
 // A rig in landing 0.2 m above the deck, 0.02 m off the pad, which has just gone out of sight.
-std::unique_ptr<Rig> blindInLanding(bool from_velocity) {
-  LandingConfig c;
-  c.landing.blind_from_velocity = from_velocity;
-  auto r = std::make_unique<Rig>(c);
+std::unique_ptr<Rig> blindInLanding() {
+  auto r = std::make_unique<Rig>(LandingConfig{});
   toLanding(*r);
   r->range(0.2, -0.2);
   r->seeWithError(Vector2d(0.02, 0.0));
@@ -1019,41 +1010,24 @@ std::unique_ptr<Rig> blindInLanding(bool from_velocity) {
 }
 }  // namespace
 
-TEST(StateMachineLanding, BlindTheVehicleIsCarriedByItsVelocityNotByPositionJumps) {
-  for (const bool from_velocity : {false, true}) {
-    SCOPED_TRACE(from_velocity ? "blind_from_velocity" : "position estimate");
-    const std::unique_ptr<Rig> rig = blindInLanding(from_velocity);
+TEST(StateMachineLanding, BlindTheErrorIsReadFromThePositionEstimate) {
+  {
+    const std::unique_ptr<Rig> rig = blindInLanding();
     Rig& r = *rig;
     while (r.t < r.in.pad.stamp_s + r.cfg.landing.pad_timeout_s + 0.1) r.step();
     ASSERT_EQ(r.state(), LandingState::kLanding);
     r.in.vehicle.position_w.x() += 0.2;  // the estimate jumps, the vehicle did not move
     r.step();
-    if (!from_velocity) {
-      EXPECT_EQ(r.state(), LandingState::kCompensation);
-      EXPECT_EQ(r.last().reason.rfind("pad unseen and not aligned for touchdown (0.18 m)", 0), 0u)
-          << r.last().reason;
-      continue;
-    }
-    ASSERT_EQ(r.state(), LandingState::kLanding) << r.last().reason;
-    r.range(0.08, -0.2);
-    r.step();
-    EXPECT_TRUE(r.out.setpoint.motor_cut) << r.last().reason;
-    EXPECT_NE(r.last().reason.find("error 0.02 m"), std::string::npos) << r.last().reason;
+    EXPECT_EQ(r.state(), LandingState::kCompensation);
+    EXPECT_EQ(r.last().reason.rfind("pad unseen and not aligned for touchdown (0.18 m)", 0), 0u)
+        << r.last().reason;
   }
-  // Blind at 0.5 m/s by the velocity estimate, the position estimate still: carried by the
-  // velocity, the quad is out of touchdown alignment once the pad is lost; read from the
-  // position, it is not.
-  for (const bool from_velocity : {false, true}) {
-    SCOPED_TRACE(from_velocity ? "blind_from_velocity, moving" : "position estimate, moving");
-    const std::unique_ptr<Rig> rig = blindInLanding(from_velocity);
+  {
+    // Blind at 0.5 m/s by the velocity estimate, the position estimate still: still aligned.
+    const std::unique_ptr<Rig> rig = blindInLanding();
     Rig& r = *rig;
     r.in.vehicle.velocity_w = Vector3d(0.5, 0.0, 0.0);
-    const bool left = r.runUntilState(LandingState::kCompensation, 1.0);
-    EXPECT_EQ(left, from_velocity);
-    if (left) {
-      EXPECT_EQ(r.last().reason.rfind("pad unseen and not aligned for touchdown (0.2", 0), 0u)
-          << r.last().reason;  // 0.02 - 0.5 m/s x pad_timeout_s: 0.23 m
-    }
+    EXPECT_FALSE(r.runUntilState(LandingState::kCompensation, 1.0)) << r.last().reason;
   }
 }
 
@@ -1156,34 +1130,6 @@ double landingCommandAfter(Rig& r, double h, double s) {
 }
 }  // namespace
 
-// calm_window.wait_ceiling_m: waiting in landing for the calm window (here for a heave model, which
-// a deck seen for a second does not have), a vehicle above landing_height_m + the ceiling is
-// brought back down, no faster than twice final_speed_mps (eq. (5)'s command plus its Kp term),
-// and within the band, or on a range held, it is not; without the key nothing brings it down.
-TEST(StateMachineLanding, WaitCeilingBringsAWaitingVehicleBackDown) {
-  for (const double ceiling : {0.0, 0.15}) {
-    LandingConfig c;
-    c.calm_window.wait_ceiling_m = ceiling;
-    c.calm_window.wait_height_m = 0.0;  // the wait at landing_height_m, whose ceiling this is
-    Rig r(c);
-    toCalmWindowLanding(r);
-    const double drifted = landingCommandAfter(r, 0.8, 1.0);  // 0.45 m above landing_height_m
-    if (ceiling > 0.0) {
-      EXPECT_LT(drifted, -0.5 * c.calm_window.final_speed_mps) << ceiling;
-      EXPECT_GE(drifted, -2.0 * c.calm_window.final_speed_mps - 1e-9) << ceiling;
-    } else {
-      EXPECT_NEAR(drifted, 0.0, 1e-6);
-    }
-    EXPECT_NEAR(landingCommandAfter(r, c.landing.landing_height_m + 0.1, 1.0), 0.0, 1e-6)
-        << ceiling;
-    EXPECT_GT(landingCommandAfter(r, 0.2, 1.0), 0.0) << ceiling;  // below landing_height_m: back up
-    r.noRange();  // the range lost and held on the pad seen: not brought down on it
-    for (double k = 0; k < 0.5; k += kDt) r.step();
-    EXPECT_GE(r.out.setpoint.velocity_ff_w.z(), -1e-6) << ceiling;
-    EXPECT_EQ(r.sm->aborts(), 0);
-  }
-}
-
 // calm_window.wait_height_m: waiting in landing for the calm window with the pad seen steadily
 // (wait_height_settle_s, the error within wait_height_max_error_m), a vehicle above
 // landing_height_m is brought down to the wait height (no faster than twice final_speed_mps: the
@@ -1257,43 +1203,6 @@ TEST(StateMachineLanding, WaitKpVelocityIsTheGainOnTheRelativeVelocityInTheWait)
   EXPECT_NEAR(command[1.0] - command[0.5], 0.05, 1e-6);
 }
 
-// calm_window.ff_bias_tau_s: a state estimate whose height wanders (here it creeps up at 3 cm/s
-// while the vehicle hovers, its velocity estimate saying so) shows a deck that rises with it: in
-// the range's eq. (2) and in the pad seen alike. The heave model learns that rise and, fed
-// forward, would drive the waiting vehicle at it; the deck velocity measured (the vehicle's vz
-// minus the range's relative velocity: zero here) says the deck does not move, and the key takes
-// the model's disagreement with it out of the feed-forward.
-TEST(StateMachineLanding, FeedForwardBiasTakesAnEstimateWanderOutOfTheDeckVelocity) {
-  constexpr double kWanderMps = 0.03;
-  double ff_off = 0.0, ff_on = 0.0;
-  for (const double tau_s : {0.0, 2.0}) {
-    LandingConfig c;
-    c.calm_window.ff_bias_tau_s = tau_s;
-    c.landing.max_attempt_s = 200.0;
-    c.calm_window.wait_height_m = 0.0;  // held at landing_height_m (below): no pull down
-    Rig r(c);
-    toCalmWindowLanding(r);
-    const double z0 = r.in.vehicle.position_w.z(), t0 = r.t;
-    r.range(c.landing.landing_height_m, 0.0);  // at landing_height_m: no pull up or down
-    for (double k = 0; k < 30.0; k += kDt) {
-      const double wander = kWanderMps * (r.t - t0);
-      r.in.vehicle.position_w.z() = z0 + wander;
-      r.pad_z = kDeckZ + wander;
-      // The deck rolled past max_deck_roll_rad: no final approach, the vehicle waits.
-      r.in.pad.deck_roll_rad = r.cfg.landing.max_deck_roll_rad + 0.05;
-      r.step();
-      ASSERT_EQ(r.state(), LandingState::kLanding) << r.last().reason;
-      if (k >= 15.0) {  // the heave model confident from about 13 s: the last 15 s's mean
-        (tau_s > 0.0 ? ff_on : ff_off) += r.out.setpoint.velocity_ff_w.z() * kDt / 15.0;
-      }
-    }
-  }
-  // Measured 0.020 and -0.004 m/s (each refit's rate at the window's end differs a little).
-  EXPECT_GT(ff_off, 0.5 * kWanderMps);  // the wander fed forward as deck motion
-  EXPECT_LT(std::abs(ff_on), 0.4 * kWanderMps);
-  std::printf("feed-forward %.4f m/s without the key, %.4f with it\n", ff_off, ff_on);
-}
-
 // calm_window.max_wait_confident_s: with the heave predicted with confidence (a steady rise the
 // model follows) the wait for a window goes on to max_wait_confident_s; with a heave no model
 // predicts (white noise seen in the deck's height) it ends at max_wait_s. No window is ever quiet
@@ -1338,83 +1247,31 @@ TEST(StateMachineLanding, MaxWaitConfidentWaitsLongerOnlyOnAConfidentHeave) {
   }
 }
 
-// calm_window.wait_per_attempt: the wait for the calm window (max_wait_s) runs from the attempt's
-// first entry into landing, across a re-entry from compensation (misaligned in landing); without
-// the key the re-entry waits max_wait_s anew.
-TEST(StateMachineLanding, WaitPerAttemptKeepsTheWaitAcrossAReEntry) {
-  for (const bool per_attempt : {false, true}) {
-    LandingConfig c;
-    c.calm_window.wait_per_attempt = per_attempt;
-    c.calm_window.max_wait_s = 3.0;
-    Rig r(c);
-    toCalmWindowLanding(r);
-    const double entry_s = r.t;
-    r.range(r.cfg.landing.landing_height_m - 0.05, 0.0);
-    for (double k = 0; k < 1.0; k += kDt) r.step();
-    r.seeWithError(Vector2d(0.5, 0.0));  // a gust: misaligned, back to compensation
-    ASSERT_TRUE(r.runUntilState(LandingState::kCompensation, 0.5)) << per_attempt;
-    for (double k = 0; k < 0.5; k += kDt) r.step();
-    r.see(r.in.vehicle.position_w.head<2>());
-    ASSERT_TRUE(r.runUntilState(LandingState::kLanding, 1.0)) << per_attempt;
-    const double reentry_s = r.t;
-    double ended_s = -1.0;
-    ASSERT_TRUE(r.runUntil(
-        [&] {
-          for (const auto& l : r.sm->log()) {
-            if (l.reason.find("calm window: none within") != std::string::npos) ended_s = l.stamp_s;
-          }
-          return ended_s >= 0.0;
-        },
-        c.calm_window.max_wait_s + 2.0))
-        << per_attempt;
-    EXPECT_NEAR(ended_s - (per_attempt ? entry_s : reentry_s), c.calm_window.max_wait_s, 0.05)
-        << per_attempt;
-  }
-}
-
-// wait_per_attempt with max_wait_confident_s: a re-entry into landing past max_wait_s, but within
-// max_wait_confident_s of the attempt's first entry, goes on waiting when the heave was predicted
-// with confidence as landing was left (the steady rise of
-// MaxWaitConfidentWaitsLongerOnlyOnAConfidentHeave), not ending the wait at the re-entry.
-TEST(StateMachineLanding, WaitPerAttemptKeepsTheConfidentWaitAcrossAReEntry) {
+// The wait for the calm window (max_wait_s) starts anew with each entry into landing: a re-entry
+// from compensation (misaligned in landing) waits max_wait_s from the re-entry.
+TEST(StateMachineLanding, EachEntryIntoLandingWaitsAnew) {
   LandingConfig c;
-  c.calm_window.wait_per_attempt = true;
-  c.calm_window.max_wait_s = 16.0;
-  c.calm_window.max_wait_confident_s = 30.0;
-  c.landing.max_attempt_s = 200.0;
+  c.calm_window.max_wait_s = 3.0;
   Rig r(c);
   toCalmWindowLanding(r);
-  const double z0 = r.in.vehicle.position_w.z(), entry_s = r.t;
-  r.range(c.landing.landing_height_m, 0.0);
-  double reentry_s = -1.0, ended_s = -1.0, waited_s = -1.0;
-  for (double k = 0; k < 40.0 && ended_s < 0.0; k += kDt) {
-    const double heave = 0.03 * (r.t - entry_s);
-    r.in.vehicle.position_w.z() = z0 + heave;  // the range constant: the deck moves with it
-    r.pad_z = kDeckZ + heave;
-    r.in.pad.deck_roll_rad = 0.05 + 0.005 * std::sin(r.t);  // no window quiet enough
-    r.in.pad.deck_pitch_rad = 0.005 * std::sin(1.3 * r.t);
-    const double since_s = r.t - entry_s;
-    if (since_s > 18.0 && reentry_s < 0.0) {
-      // a gust for 0.5 s: misaligned, back to compensation; then aligned again
-      r.seeWithError(since_s < 18.5 ? Vector2d(0.5, 0.0) : Vector2d::Zero());
-    }
-    const LandingState before = r.state();
-    r.step();
-    if (before == LandingState::kCompensation && r.state() == LandingState::kLanding) {
-      reentry_s = r.t;
-    }
-    for (const auto& l : r.sm->log()) {
-      const auto at = l.reason.find("calm window: none within ");
-      if (at != std::string::npos) {
-        ended_s = l.stamp_s;
-        waited_s = std::stod(l.reason.substr(at + 25));
-      }
-    }
-  }
-  ASSERT_GT(reentry_s, entry_s + 18.0);
-  ASSERT_LT(reentry_s, entry_s + 20.0);
-  EXPECT_NEAR(ended_s - entry_s, c.calm_window.max_wait_confident_s, 0.1);
-  EXPECT_DOUBLE_EQ(waited_s, c.calm_window.max_wait_confident_s);
+  r.range(r.cfg.landing.landing_height_m - 0.05, 0.0);
+  for (double k = 0; k < 1.0; k += kDt) r.step();
+  r.seeWithError(Vector2d(0.5, 0.0));  // a gust: misaligned, back to compensation
+  ASSERT_TRUE(r.runUntilState(LandingState::kCompensation, 0.5));
+  for (double k = 0; k < 0.5; k += kDt) r.step();
+  r.see(r.in.vehicle.position_w.head<2>());
+  ASSERT_TRUE(r.runUntilState(LandingState::kLanding, 1.0));
+  const double reentry_s = r.t;
+  double ended_s = -1.0;
+  ASSERT_TRUE(r.runUntil(
+      [&] {
+        for (const auto& l : r.sm->log()) {
+          if (l.reason.find("calm window: none within") != std::string::npos) ended_s = l.stamp_s;
+        }
+        return ended_s >= 0.0;
+      },
+      c.calm_window.max_wait_s + 2.0));
+  EXPECT_NEAR(ended_s - reentry_s, c.calm_window.max_wait_s, 0.05);
 }
 
 // --- stale data in each state: a safe action, never a blind descent

@@ -37,16 +37,6 @@ std::string toString(TouchdownTiming timing) {
   return "unknown";
 }
 
-std::string toString(CalmFallback fallback) {
-  switch (fallback) {
-    case CalmFallback::kPaper:
-      return "paper";
-    case CalmFallback::kShaped:
-      return "shaped";
-  }
-  return "unknown";
-}
-
 std::string toString(TouchdownConfirmation confirmation) {
   switch (confirmation) {
     case TouchdownConfirmation::kRange:
@@ -75,24 +65,17 @@ void CalmWindowParams::validate() const {
   check(in(approach_kp_velocity, 0, 10), s, "approach_kp_velocity", "a value in [0, 10]");
   check(in(measured_ff_max_age_s, 0, 1), s, "measured_ff_max_age_s", "a value in [0, 1] s");
   check(relaxed_replans >= 0 && relaxed_replans <= 10, s, "relaxed_replans", "a count in [0, 10]");
-  check(fast_final_speed_mps == 0.0 || in(fast_final_speed_mps, final_speed_mps, 1), s,
-        "fast_final_speed_mps", "0 (off) or a value in [final_speed_mps, 1] m/s");
-  check(inOpen(fast_tilt_error_rad, 0, 1), s, "fast_tilt_error_rad", "a value in (0, 1] rad");
   check(approach_recheck_until_s == 0.0 || in(approach_recheck_until_s, 0.2, 5), s,
         "approach_recheck_until_s", "0 (off) or a value in [0.2, 5] s");
   check(inOpen(approach_max_cost, 0, 1e6), s, "approach_max_cost", "a value in (0, 1e6]");
   check(approach_retime_until_s == 0.0 || in(approach_retime_until_s, 0.1, 5), s,
         "approach_retime_until_s", "0 (off) or a value in [0.1, 5] s");
-  check(wait_ceiling_m == 0.0 || in(wait_ceiling_m, 0.05, 2), s, "wait_ceiling_m",
-        "0 (off) or a value in [0.05, 2] m");
   check(wait_height_m == 0.0 || inOpen(wait_height_m, 0, 2), s, "wait_height_m",
         "0 (off) or a value in (0, 2] m (and between the cut and landing heights)");
   check(in(wait_kp_velocity, 0, 10), s, "wait_kp_velocity", "a value in [0, 10]");
   check(inOpen(wait_height_max_error_m, 0, 1), s, "wait_height_max_error_m",
         "a value in (0, 1] m");
   check(in(wait_height_settle_s, 0, 10), s, "wait_height_settle_s", "a value in [0, 10] s");
-  check(ff_bias_tau_s == 0.0 || in(ff_bias_tau_s, 0.5, 60), s, "ff_bias_tau_s",
-        "0 (off) or a value in [0.5, 60] s");
   // At or below max_wait_s it changes nothing (max_wait_s ends every wait): a user who raises
   // max_wait_s past the default is not refused for a key not set.
   check(in(max_wait_confident_s, 0, 120), s, "max_wait_confident_s",
@@ -381,8 +364,6 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "range_timeout_s", s.range_timeout_s, "seconds");
     num(r, "misalign_timeout_s", s.misalign_timeout_s, "seconds");
     s.reacquire_climb = r.boolean("reacquire_climb", s.reacquire_climb, "true or false");
-    s.blind_from_velocity =
-        r.boolean("blind_from_velocity", s.blind_from_velocity, "true or false");
     num(r, "control_period_max_s", s.control_period_max_s, "seconds");
     const std::string timing =
         r.string("touchdown_timing", toString(s.touchdown_timing), "immediate or calm_window");
@@ -437,22 +418,6 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "max_error_ratio", d.max_error_ratio, "a ratio");
     num(r, "max_abs_heave_m", d.max_abs_heave_m, "metres");
     num(r, "max_abs_tilt_rad", d.max_abs_tilt_rad, "radians");
-    for (auto [key, model] : {std::pair<const char*, DeckModel*>{"heave_model", &d.heave_model},
-                              std::pair<const char*, DeckModel*>{"tilt_model", &d.tilt_model}}) {
-      const std::string m = r.string(key, toString(*model), "harmonic, linear or resonator");
-      if (m == "harmonic") {
-        *model = DeckModel::kHarmonic;
-      } else if (m == "linear") {
-        *model = DeckModel::kLinear;
-      } else if (m == "resonator") {
-        *model = DeckModel::kResonator;
-      } else {
-        r.fail(key, "expected harmonic, linear or resonator, got '" + m + "'");
-      }
-    }
-    num(r, "linear_block_s", d.linear_block_s, "seconds");
-    integer(r, "linear_blocks", d.linear_blocks, "a count");
-    num(r, "linear_ridge", d.linear_ridge, "a weight");
     integer(r, "resonators", d.resonators, "a count");
     num(r, "resonator_frequency_step_radps", d.resonator_frequency_step_radps, "rad/s");
     num(r, "resonator_min_damping", d.resonator_min_damping, "a damping ratio");
@@ -473,15 +438,6 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     w.deck_velocity_ff = r.boolean("deck_velocity_ff", w.deck_velocity_ff, "true or false");
     num(r, "ff_lead_s", w.ff_lead_s, "seconds");
     num(r, "confidence_wait_s", w.confidence_wait_s, "seconds");
-    const std::string fallback =
-        r.string("fallback_descent", toString(w.fallback_descent), "paper or shaped");
-    if (fallback == "paper") {
-      w.fallback_descent = CalmFallback::kPaper;
-    } else if (fallback == "shaped") {
-      w.fallback_descent = CalmFallback::kShaped;
-    } else {
-      r.fail("fallback_descent", "expected paper or shaped, got '" + fallback + "'");
-    }
     w.measured_deck_velocity_ff =
         r.boolean("measured_deck_velocity_ff", w.measured_deck_velocity_ff, "true or false");
     num(r, "measured_ff_max_age_s", w.measured_ff_max_age_s, "seconds");
@@ -490,8 +446,6 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "max_cost", w.max_cost, "a number");
     num(r, "max_meet_speed_ratio", w.max_meet_speed_ratio, "a number");
     num(r, "approach_kp_velocity", w.approach_kp_velocity, "a number");
-    w.heave_without_confidence =
-        r.boolean("heave_without_confidence", w.heave_without_confidence, "true or false");
     w.best_window_after_wait =
         r.boolean("best_window_after_wait", w.best_window_after_wait, "true or false");
     integer(r, "relaxed_replans", w.relaxed_replans, "a count");
@@ -499,21 +453,14 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     w.recheck_at_start = r.boolean("recheck_at_start", w.recheck_at_start, "true or false");
     w.start_with_pad_seen =
         r.boolean("start_with_pad_seen", w.start_with_pad_seen, "true or false");
-    w.reacquire_while_waiting =
-        r.boolean("reacquire_while_waiting", w.reacquire_while_waiting, "true or false");
-    w.wait_per_attempt = r.boolean("wait_per_attempt", w.wait_per_attempt, "true or false");
-    num(r, "wait_ceiling_m", w.wait_ceiling_m, "metres");
     num(r, "wait_height_m", w.wait_height_m, "metres");
     num(r, "wait_kp_velocity", w.wait_kp_velocity, "a number");
     num(r, "wait_height_max_error_m", w.wait_height_max_error_m, "metres");
     num(r, "wait_height_settle_s", w.wait_height_settle_s, "seconds");
-    num(r, "ff_bias_tau_s", w.ff_bias_tau_s, "seconds");
     num(r, "max_wait_confident_s", w.max_wait_confident_s, "seconds");
     num(r, "approach_recheck_until_s", w.approach_recheck_until_s, "seconds");
     num(r, "approach_max_cost", w.approach_max_cost, "a number");
     num(r, "approach_retime_until_s", w.approach_retime_until_s, "seconds");
-    num(r, "fast_final_speed_mps", w.fast_final_speed_mps, "m/s");
-    num(r, "fast_tilt_error_rad", w.fast_tilt_error_rad, "radians");
     w.meet_at_planned_time =
         r.boolean("meet_at_planned_time", w.meet_at_planned_time, "true or false");
     r.finish();
@@ -565,12 +512,10 @@ LandingConfig readLanding(const YAML::Node& root, const std::string& file) {
     num(r, "gate_chi2", m.gate_chi2, "a squared distance");
     integer(r, "max_outliers", m.max_outliers, "a count");
     num(r, "reset_gap_s", m.reset_gap_s, "seconds");
-    num(r, "lookahead_s", m.lookahead_s, "seconds");
     num(r, "max_track_std_m", m.max_track_std_m, "metres");
     num(r, "max_ff_speed_mps", m.max_ff_speed_mps, "m/s");
     num(r, "turn_window_s", m.turn_window_s, "seconds");
     num(r, "min_turn_rate_dps", m.min_turn_rate_dps, "deg/s");
-    num(r, "noise_tau_s", m.noise_tau_s, "seconds");
     const std::string search = r.string("search", toString(m.search), "predicted or last_seen");
     if (search == "predicted") {
       m.search = PadSearch::kPredicted;

@@ -38,8 +38,6 @@ std::string toString(DeckModel model) {
   switch (model) {
     case DeckModel::kHarmonic:
       return "harmonic";
-    case DeckModel::kLinear:
-      return "linear";
     case DeckModel::kResonator:
       return "resonator";
   }
@@ -67,10 +65,6 @@ void DeckPredictorConfig::validate() const {
   check(inOpen(max_error_ratio, 0.0, 10.0), "max_error_ratio", "a ratio in (0, 10]");
   check(inOpen(max_abs_heave_m, 0.0, 1e5), "max_abs_heave_m", "a height in (0, 1e5] m");
   check(inOpen(max_abs_tilt_rad, 0.0, 1.5), "max_abs_tilt_rad", "an angle in (0, 1.5] rad");
-  check(in(linear_block_s, sample_period_s, 5.0), "linear_block_s",
-        "a duration in [sample_period_s, 5] s");
-  check(linear_blocks >= 1 && linear_blocks <= 64, "linear_blocks", "a count in [1, 64]");
-  check(in(linear_ridge, 0.0, 1.0), "linear_ridge", "a weight in [0, 1]");
   check(resonators >= 1 && resonators <= 4, "resonators", "a count in [1, 4]");
   check(inOpen(resonator_frequency_step_radps, 0.0, 0.5), "resonator_frequency_step_radps",
         "a step in (0, 0.5] rad/s");
@@ -101,29 +95,6 @@ double HarmonicModel::rate(double t_s) const {
   return r;
 }
 
-double LinearModel::value(double t_s) const {
-  if (values.empty()) return kNaN;
-  const double u = (t_s - t_ref_s) / step_s;
-  if (!(u > 0.0)) return values.front();
-  const std::size_t k = static_cast<std::size_t>(u);
-  if (k + 1 >= values.size()) return values.back();
-  const double f = u - static_cast<double>(k);
-  return (1.0 - f) * values[k] + f * values[k + 1];
-}
-
-double LinearModel::rate(double t_s) const {
-  const std::size_t n = values.size();
-  if (n < 2) return 0.0;
-  auto node = [&](std::size_t k) {
-    const std::size_t lo = k == 0 ? 0 : k - 1, hi = std::min(k + 1, n - 1);
-    return (values[hi] - values[lo]) / (static_cast<double>(hi - lo) * step_s);
-  };
-  const double u = std::clamp((t_s - t_ref_s) / step_s, 0.0, static_cast<double>(n - 1));
-  const std::size_t k = std::min(static_cast<std::size_t>(u), n - 2);
-  const double f = u - static_cast<double>(k);
-  return (1.0 - f) * node(k) + f * node(k + 1);
-}
-
 // --- one channel ---------------------------------------------------------------------------------
 
 DeckChannel::DeckChannel(const DeckPredictorConfig& config, double max_abs_value,
@@ -142,10 +113,8 @@ void DeckChannel::reset() {
   last_stamp_s_ = -std::numeric_limits<double>::infinity();
   last_fit_s_ = -std::numeric_limits<double>::infinity();
   model_ = HarmonicModel{};
-  linear_ = LinearModel{};
   resonator_ = ResonatorModel{};
   refits_since_search_ = 0;
-  linear_coef_.clear();
   pending_.clear();
   scored_ms_.assign(horizons_s_.size(), 0.0);
   scored_n_.assign(horizons_s_.size(), 0);
@@ -180,18 +149,12 @@ void DeckChannel::closeBin() {
   score(bin.t_s, bin.value());
   if (bin.t_s - last_fit_s_ >= config_.refit_period_s - 1e-9 &&
       bins_.back().t_s - bins_.front().t_s >= config_.min_window_s) {
-    if (kind_ == DeckModel::kLinear) {
-      refitLinear();
-      updateLinear();
-      if (linear_.valid) pushPending();
-    } else if (kind_ == DeckModel::kResonator) {
+    if (kind_ == DeckModel::kResonator) {
       refitResonator();
     } else {
       refit();
     }
     last_fit_s_ = bin.t_s;
-  } else if (kind_ == DeckModel::kLinear) {
-    updateLinear();  // every bin: the newest samples move the trajectory, not only a refit
   } else if (kind_ == DeckModel::kResonator) {
     updateResonator(bin);  // every bin filtered, not only at a refit
   }
@@ -412,160 +375,6 @@ void DeckChannel::pushPending() {
   }
 }
 
-namespace {
-// The regressors of the linear model at grid index i: the means of `blocks` blocks of `per_block`
-// grid points ending at i (block 0 the newest); false when a block has no sample.
-bool blockMeans(const std::vector<double>& y, const std::vector<char>& has, std::ptrdiff_t i,
-                int blocks, int per_block, double* m) {
-  for (int j = 0; j < blocks; ++j) {
-    double sum = 0.0;
-    int n = 0;
-    for (int q = 0; q < per_block; ++q) {
-      const std::ptrdiff_t at = i - static_cast<std::ptrdiff_t>(j) * per_block - q;
-      if (at < 0) return false;
-      if (has[static_cast<std::size_t>(at)]) {
-        sum += y[static_cast<std::size_t>(at)];
-        ++n;
-      }
-    }
-    if (n == 0) return false;
-    m[j] = sum / n;
-  }
-  return true;
-}
-
-int binsPerBlock(const DeckPredictorConfig& c) {
-  return std::max(1, static_cast<int>(std::lround(c.linear_block_s / c.sample_period_s)));
-}
-}  // namespace
-
-void DeckChannel::refitLinear() {
-  // The bins on a regular grid (gaps are points without a sample).
-  const double dt = config_.sample_period_s;
-  const double t0 = bins_.front().t_s, t_ref = bins_.back().t_s;
-  const std::size_t n = static_cast<std::size_t>(std::lround((t_ref - t0) / dt)) + 1;
-  std::vector<double> y(n, 0.0), wt(n);
-  std::vector<char> has(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {  // each grid point's weight by its age
-    wt[i] = std::exp(-(t_ref - (t0 + static_cast<double>(i) * dt)) / config_.fit_weight_tau_s);
-  }
-  double wsum = 0.0, wy = 0.0, wyy = 0.0;
-  for (const Bin& b : bins_) {
-    const std::size_t i = static_cast<std::size_t>(std::lround((b.t_s - t0) / dt));
-    y[i] = b.value();
-    has[i] = 1;
-    const double w = wt[i];
-    wsum += w;
-    wy += w * y[i];
-    wyy += w * y[i] * y[i];
-  }
-  const int nb = config_.linear_blocks, per = binsPerBlock(config_);
-  const std::size_t p = static_cast<std::size_t>(nb);
-  Eigen::MatrixXd M(n, p);  // row i: the regressors at grid point i
-  std::vector<char> ok(n, 0);
-  std::vector<double> buf(p);
-  for (std::size_t i = 0; i < n; ++i) {
-    ok[i] = blockMeans(y, has, static_cast<std::ptrdiff_t>(i), nb, per, buf.data()) ? 1 : 0;
-    for (std::size_t j = 0; j < p; ++j) M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = buf[j];
-  }
-  // Steps 0 .. the furthest time predict() may be asked (max_horizon_s after the newest sample,
-  // which may be up to a refit period newer than t_ref).
-  const std::size_t steps = static_cast<std::size_t>(
-      std::ceil((config_.max_horizon_s + config_.refit_period_s) / dt)) + 2;
-  linear_coef_.assign(steps, {});
-  double residual_ms = kNaN;
-  for (std::size_t k = 0; k < steps && k < n; ++k) {
-    double sw = 0.0;
-    Eigen::VectorXd xm = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p));
-    double ym = 0.0;
-    std::size_t pairs = 0;
-    for (std::size_t i = 0; i + k < n; ++i) {
-      if (!ok[i] || !has[i + k]) continue;
-      const double w = wt[i + k];  // weighed by the age of the target
-      sw += w;
-      xm += w * M.row(i).transpose();
-      ym += w * y[i + k];
-      ++pairs;
-    }
-    // Too few pairs (fewer than min_window_s of targets, or 3 per coefficient): the trajectory
-    // ends here, and so do the predictions (a far horizon fitted on a few pairs is noise).
-    const double min_pairs = std::max(3.0 * static_cast<double>(p + 1), config_.min_window_s / dt);
-    if (static_cast<double>(pairs) < min_pairs || !(sw > 0.0)) break;
-    xm /= sw;
-    ym /= sw;
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(p),
-                                              static_cast<Eigen::Index>(p));
-    Eigen::VectorXd g = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p));
-    for (std::size_t i = 0; i + k < n; ++i) {
-      if (!ok[i] || !has[i + k]) continue;
-      const double w = wt[i + k];  // weighed by the age of the target
-      const Eigen::VectorXd x = M.row(i).transpose() - xm;
-      A.noalias() += w * x * x.transpose();
-      g += w * x * (y[i + k] - ym);
-    }
-    A /= sw;
-    g /= sw;
-    const double lambda = config_.linear_ridge * A.trace() / static_cast<double>(p);
-    A.diagonal().array() += std::max(lambda, 1e-15);
-    const Eigen::VectorXd gain = A.ldlt().solve(g);
-    if (!gain.allFinite()) break;
-    std::vector<double> coef(p + 1);
-    coef[0] = ym - gain.dot(xm);
-    for (std::size_t j = 0; j < p; ++j) coef[j + 1] = gain[static_cast<Eigen::Index>(j)];
-    if (k == 0) {
-      double rs = 0.0;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!ok[i] || !has[i]) continue;
-        const double w = wt[i];
-        double e = y[i] - coef[0];
-        for (std::size_t j = 0; j < p; ++j) e -= coef[j + 1] * M(i, j);
-        rs += w * e * e;
-      }
-      residual_ms = rs / sw;
-    }
-    linear_coef_[k] = std::move(coef);
-  }
-  while (!linear_coef_.empty() && linear_coef_.back().empty()) linear_coef_.pop_back();
-  linear_.residual_rms = std::isfinite(residual_ms) ? std::sqrt(residual_ms) : 0.0;
-  const double mean = wsum > 0.0 ? wy / wsum : 0.0;
-  linear_.signal_rms = wsum > 0.0 ? std::sqrt(std::max(wyy / wsum - mean * mean, 0.0)) : 0.0;
-  if (linear_coef_.size() < 2) {
-    linear_coef_.clear();
-    linear_.valid = false;
-  }
-}
-
-void DeckChannel::updateLinear() {
-  if (linear_coef_.empty() || bins_.empty()) return;
-  const int nb = config_.linear_blocks, per = binsPerBlock(config_);
-  const double dt = config_.sample_period_s;
-  const double t_ref = bins_.back().t_s;
-  // The newest nb * per grid points, from the bins (newest last).
-  const std::size_t span = static_cast<std::size_t>(nb) * static_cast<std::size_t>(per);
-  std::vector<double> y(span, 0.0);
-  std::vector<char> has(span, 0);
-  for (auto it = bins_.rbegin(); it != bins_.rend(); ++it) {
-    const long back = std::lround((t_ref - it->t_s) / dt);
-    if (back >= static_cast<long>(span)) break;
-    y[span - 1 - static_cast<std::size_t>(back)] = it->value();
-    has[span - 1 - static_cast<std::size_t>(back)] = 1;
-  }
-  std::vector<double> m(static_cast<std::size_t>(nb));
-  if (!blockMeans(y, has, static_cast<std::ptrdiff_t>(span) - 1, nb, per, m.data())) {
-    linear_.valid = false;  // a block without samples: no prediction until it has one
-    return;
-  }
-  linear_.values.resize(linear_coef_.size());
-  for (std::size_t k = 0; k < linear_coef_.size(); ++k) {
-    double v = linear_coef_[k][0];
-    for (std::size_t j = 0; j < m.size(); ++j) v += linear_coef_[k][j + 1] * m[j];
-    linear_.values[k] = v;
-  }
-  linear_.t_ref_s = t_ref;
-  linear_.step_s = dt;
-  linear_.valid = true;
-}
-
 std::size_t DeckChannel::horizonIndex(double horizon_s) const {
   const double k = std::ceil(std::max(horizon_s, kHorizonStep_s) / kHorizonStep_s - 1e-9) - 1.0;
   return std::min(static_cast<std::size_t>(std::max(k, 0.0)), horizons_s_.size() - 1);
@@ -589,8 +398,6 @@ int DeckChannel::checks(double horizon_s) const {
 
 bool DeckChannel::modelValid() const {
   switch (kind_) {
-    case DeckModel::kLinear:
-      return linear_.valid;
     case DeckModel::kResonator:
       return resonator_.valid;
     case DeckModel::kHarmonic:
@@ -601,8 +408,6 @@ bool DeckChannel::modelValid() const {
 
 double DeckChannel::modelValue(double t_s) const {
   switch (kind_) {
-    case DeckModel::kLinear:
-      return linear_.value(t_s);
     case DeckModel::kResonator:
       return resonator_.value(t_s);
     case DeckModel::kHarmonic:
@@ -613,8 +418,6 @@ double DeckChannel::modelValue(double t_s) const {
 
 double DeckChannel::modelRate(double t_s) const {
   switch (kind_) {
-    case DeckModel::kLinear:
-      return linear_.rate(t_s);
     case DeckModel::kResonator:
       return resonator_.rate(t_s);
     case DeckModel::kHarmonic:
@@ -625,8 +428,6 @@ double DeckChannel::modelRate(double t_s) const {
 
 double DeckChannel::signalRms() const {
   switch (kind_) {
-    case DeckModel::kLinear:
-      return linear_.signal_rms;
     case DeckModel::kResonator:
       return resonator_.signal_rms;
     case DeckModel::kHarmonic:
@@ -637,8 +438,6 @@ double DeckChannel::signalRms() const {
 
 double DeckChannel::residualRms() const {
   switch (kind_) {
-    case DeckModel::kLinear:
-      return linear_.residual_rms;
     case DeckModel::kResonator:
       return resonator_.residual_rms;
     case DeckModel::kHarmonic:
@@ -658,13 +457,9 @@ DeckPrediction DeckChannel::predict(double t_s) const {
   DeckPrediction p;
   p.t_s = t_s;
   p.horizon_s = t_s - last_stamp_s_;
-  const bool linear = kind_ == DeckModel::kLinear;
-  const double t_ref = linear ? linear_.t_ref_s
-                              : (kind_ == DeckModel::kResonator ? resonator_.t_ref_s : model_.t_ref_s);
-  const bool beyond_trajectory =
-      linear && t_s > linear_.t_ref_s + linear_.step_s * static_cast<double>(linear_.values.size() - 1) + 1e-9;
+  const double t_ref = kind_ == DeckModel::kResonator ? resonator_.t_ref_s : model_.t_ref_s;
   if (!modelValid() || !std::isfinite(t_s) || p.horizon_s > config_.max_horizon_s ||
-      t_s < t_ref - config_.window_s || beyond_trajectory) {
+      t_s < t_ref - config_.window_s) {
     return p;
   }
   p.valid = true;
@@ -916,7 +711,7 @@ void DeckChannel::refitResonator() {
     // the likelihood. (The Bayesian information criterion, log n for two parameters, never kept a
     // second one on the simulator's seas; kept on a rise of the likelihood, the bench's rough
     // pitch error fell from 0.83 / 1.08 / 1.45 deg to 0.69 / 0.89 / 1.18 deg at 0.5 / 1 / 2 s:
-    // docs/results.md, session 17.)
+    // docs/results.md.)
     for (int k = 0; k < config_.resonators; ++k) {
       ResonatorParams trial_best;
       FilterRun trial_run;
@@ -1001,9 +796,9 @@ const DeckPredictorConfig& validated(const DeckPredictorConfig& c) {
 
 DeckPredictor::DeckPredictor(const DeckPredictorConfig& config)
     : config_(validated(config)),
-      channels_{DeckChannel(config_, config_.max_abs_heave_m, config_.heave_model),
-                DeckChannel(config_, config_.max_abs_tilt_rad, config_.tilt_model),
-                DeckChannel(config_, config_.max_abs_tilt_rad, config_.tilt_model)} {}
+      channels_{DeckChannel(config_, config_.max_abs_heave_m, DeckModel::kHarmonic),
+                DeckChannel(config_, config_.max_abs_tilt_rad, DeckModel::kResonator),
+                DeckChannel(config_, config_.max_abs_tilt_rad, DeckModel::kResonator)} {}
 
 bool DeckPredictor::addHeave(double stamp_s, double deck_z_w_m) {
   return channels_[0].add(stamp_s, deck_z_w_m);

@@ -39,12 +39,10 @@ void PadMotionConfig::validate() const {
   check(inOpen(gate_chi2, 0, 1e4), "gate_chi2", "a value in (0, 1e4]");
   check(max_outliers >= 1 && max_outliers <= 1000, "max_outliers", "an integer in [1, 1000]");
   check(inOpen(reset_gap_s, 0, 600), "reset_gap_s", "a value in (0, 600] s");
-  check(in(lookahead_s, 0, 3), "lookahead_s", "a value in [0, 3] s");
   check(inOpen(max_track_std_m, 0, 100), "max_track_std_m", "a value in (0, 100] m");
   check(inOpen(max_ff_speed_mps, 0, 20), "max_ff_speed_mps", "a value in (0, 20] m/s");
   check(in(turn_window_s, 0.5, 30), "turn_window_s", "a value in [0.5, 30] s");
   check(in(min_turn_rate_dps, 0, 30), "min_turn_rate_dps", "a value in [0, 30] deg/s");
-  check(in(noise_tau_s, 0, 60), "noise_tau_s", "a value in [0, 60] s");
   check(search == PadSearch::kPredicted || search == PadSearch::kLastSeen, "search",
         "predicted or last_seen");
 }
@@ -145,11 +143,6 @@ void PadMotionEstimator::reset() {
   turning_ = false;
   outliers_ = 0;
   restarts_ = 0;
-  extra_var_m2_ = 0.0;
-}
-
-double PadMotionEstimator::extraNoiseStd_m() const {
-  return config_.noise_tau_s > 0.0 ? std::sqrt(std::max(0.0, extra_var_m2_)) : 0.0;
 }
 
 void PadMotionEstimator::startPad(double stamp_s, const Eigen::Vector2d& xy_w, double std_m) {
@@ -174,7 +167,7 @@ bool PadMotionEstimator::addPad(double stamp_s, const Eigen::Vector2d& xy_w,
     return false;
   }
   const double own_std_m = std::max(position_std_m, config_.min_pad_std_m);
-  const double std_m = std::hypot(own_std_m, extraNoiseStd_m());
+  const double std_m = own_std_m;
   if (!pad_.started()) {
     startPad(stamp_s, xy_w, std_m);
     return true;
@@ -194,13 +187,6 @@ bool PadMotionEstimator::addPad(double stamp_s, const Eigen::Vector2d& xy_w,
     return false;
   }
   outliers_ = 0;
-  if (config_.noise_tau_s > 0.0) {  // the covariance matching of the file comment
-    Eigen::Matrix2d P_xy;
-    const Eigen::Vector2d nu = pad_.innovation(stamp_s, xy_w, &P_xy);
-    const double sample_m2 = 0.5 * (nu.squaredNorm() - P_xy.trace()) - own_std_m * own_std_m;
-    const double a = 1.0 - std::exp(-std::max(0.0, stamp_s - pad_.lastStamp()) / config_.noise_tau_s);
-    extra_var_m2_ += a * (sample_m2 - extra_var_m2_);
-  }
   pad_.update(stamp_s, xy_w, std_m);
   return true;
 }

@@ -21,7 +21,7 @@ double yawOf(const Eigen::Quaterniond& q) {
   return std::atan2(R(1, 0), R(0, 0));
 }
 
-// pad_motion.search: predicted (issue 7, part 5) centres ascending and inspection on where the pad
+// pad_motion.search: predicted centres ascending and inspection on where the pad
 // is predicted now; last_seen (or pad_motion off) searches where the paper does.
 bool searchPredicted(const PadMotionConfig& m) {
   return m.enabled && m.search == PadSearch::kPredicted;
@@ -156,7 +156,7 @@ std::string TouchdownCheck::failed() const {
 
 TouchdownCheck touchdownCheck(const Situation& s, const StateMachineParams& p) {
   TouchdownCheck c;
-  // The height at the last reading too (Fault fixes, docs/guidance.md): a prediction over a late
+  // The height at the last reading too (docs/guidance.md): a prediction over a late
   // reading with a lagging velocity (150 ms latency, a sharp deceleration) read 9 cm while the
   // readings said 18 cm, and the motors were cut 5 cm above the deck.
   c.below_cut_height = rangeUsable(s, p) && s.rel_height_m < p.cut_height_m &&
@@ -211,7 +211,6 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   deck_seen_ = false;
   last_pad_stamp_s_ = -1e300;
   error_vehicle_xy_w_ = vehicle.position_w.head<2>();
-  error_vehicle_stamp_s_ = stamp_s;
   sp_xy_ = vehicle.position_w.head<2>();
   sp_z_ = vehicle.position_w.z();
   sp_yaw_ = yawOf(vehicle.q_wb);
@@ -220,12 +219,8 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   tracking_fresh_ = true;
   predictor_.reset();
   plan_ = CalmWindowPlan{};
-  wait_since_s_ = std::numeric_limits<double>::quiet_NaN();
-  wait_heave_confident_ = false;
   heave_offset_m_ = 0.0;
   heave_offset_n_ = 0;
-  ff_bias_mps_ = 0.0;
-  ff_bias_stamp_s_ = -1e300;
   vehicle_history_ = StateHistory(1.0);
   last_range_ok_s_ = -1e300;
   last_blind_climb_s_ = -1e300;
@@ -297,29 +292,10 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
       to == LandingState::kInspection) {
     sp_z_ = std::max(sp_z_, vehicle_z_m_);
   }
-  if (from == LandingState::kLanding && plan_.active) wait_heave_confident_ = plan_.heave_confident;
   plan_ = CalmWindowPlan{};
   plan_.active = to == LandingState::kLanding &&
                  config_.landing.touchdown_timing == TouchdownTiming::kCalmWindow;
   plan_.since_s = sit_.now_s;
-  if (plan_.active &&
-      (config_.calm_window.reacquire_while_waiting || config_.calm_window.wait_per_attempt)) {
-    // The wait counts from the attempt's first entry into landing: back from compensation (the
-    // climb to see the pad, misaligned) it goes on. Past max_wait_s, a relaxed plan is searched
-    // for over search_s from now before the fall-back. The wait is max_wait_confident_s if the
-    // heave was predicted with confidence when landing was left, until the next search says.
-    const CalmWindowParams& cw = config_.calm_window;
-    if (!std::isfinite(wait_since_s_)) {
-      wait_since_s_ = sit_.now_s;
-      wait_heave_confident_ = false;
-    }
-    plan_.heave_confident = wait_heave_confident_;
-    if (sit_.now_s - wait_since_s_ > calmWindowWait(cw, plan_.heave_confident)) {
-      plan_.replan_until_s = sit_.now_s + cw.search_s;
-      plan_.note = "waiting since " + fmt(wait_since_s_) + " s, this attempt";
-    }
-    plan_.since_s = wait_since_s_;
-  }
   switch (to) {
     case LandingState::kHolding: {
       const StateMachineParams& p = config_.landing;
@@ -342,7 +318,6 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
       backoff_pending_ = false;
       if (from != LandingState::kLanding) {  // back from landing (reacquire_climb): same attempt
         attempt_since_s_ = sit_.now_s;
-        wait_since_s_ = std::numeric_limits<double>::quiet_NaN();
         sit_.attempt_s = 0.0;
         misaligned_ = over_exit_ = false;
       }
@@ -405,20 +380,8 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
     }
     last_pad_stamp_s_ = pad.stamp_s;
   }
-  // The vehicle's side of eq. (3): the position estimate at a step with a new observation; with
-  // blind_from_velocity, from there on (between frames, and blind while the observation is
-  // recent) carried by the velocity estimate, so that the position's sample-to-sample noise and
-  // jumps stay out of the error the cut is checked on.
-  const Eigen::Vector2d position_xy = in.vehicle.position_w.head<2>();
-  // (A recent observation that is not new was new at an earlier step, which set the position.)
-  if (p.blind_from_velocity && s.pad_recent && !new_pad &&
-      in.vehicle.velocity_w.head<2>().allFinite()) {
-    error_vehicle_xy_w_ +=
-        in.vehicle.velocity_w.head<2>() * std::max(0.0, in.stamp_s - error_vehicle_stamp_s_);
-  } else {
-    error_vehicle_xy_w_ = position_xy;
-  }
-  error_vehicle_stamp_s_ = in.stamp_s;
+  // The vehicle's side of eq. (3): the position estimate.
+  error_vehicle_xy_w_ = in.vehicle.position_w.head<2>();
   if (s.pad_recent) {  // (pad_seen implies pad_recent)
     s.horizontal_error_m = pad.position_w.head<2>() - error_vehicle_xy_w_;  // eq. (3)
     // pad_motion: eq. (3) against where the pad is now (the observation was captured earlier,
@@ -458,7 +421,6 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
   s.distance_to_target_m = (target - in.vehicle.position_w.head<2>()).norm();
   sit_ = s;
   feedPredictor(in, new_pad);
-  trackFeedForwardBias();
 }
 
 void LandingStateMachine::feedPredictor(const GuidanceInput& in, bool new_pad) {
@@ -482,24 +444,6 @@ void LandingStateMachine::feedPredictor(const GuidanceInput& in, bool new_pad) {
   } else if (new_pad) {
     predictor_.addHeave(pad.stamp_s, pad.position_w.z());
   }
-}
-
-void LandingStateMachine::trackFeedForwardBias() {
-  const double tau_s = config_.calm_window.ff_bias_tau_s;
-  const double t = sit_.rel_velocity_stamp_s;
-  // A new reading over the pad (where the range measures the deck: feedPredictor).
-  if (tau_s <= 0.0 || !sit_.range_ok || !std::isfinite(sit_.rel_velocity_mps) ||
-      !std::isfinite(t) || t <= ff_bias_stamp_s_ || !sit_.pad_recent ||
-      sit_.horizontal_error_m.norm() > config_.landing.align_exit_m) {
-    return;
-  }
-  const auto at = vehicle_history_.at(t);
-  const DeckPrediction d = predictor_.predict(DeckAxis::kHeave, t);
-  if (!at || !d.valid || !std::isfinite(d.rate)) return;
-  const double error = d.rate - (at->velocity_w.z() - sit_.rel_velocity_mps);
-  const double a = 1.0 - std::exp(-(t - ff_bias_stamp_s_) / tau_s);  // 1 at the first reading
-  ff_bias_mps_ += a * (error - ff_bias_mps_);
-  ff_bias_stamp_s_ = t;
 }
 
 bool LandingStateMachine::holdRange(const GuidanceInput& in, std::string* why_not) {
@@ -575,28 +519,11 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
   if (now - w.since_s > deadline_s && !relaxed_plan_pending) {
     w.fallback = true;
     w.note = "no calm window within " + fmt(wait_s) + " s (" + w.note + ")";
-    log_.push_back({now, state_, state_, "calm window: fall-back (" + toString(cw.fallback_descent) +
-                                             "): " + w.note});
+    log_.push_back({now, state_, state_, "calm window: fall-back (shaped): " + w.note});
     return true;
   }
   const double h_above_cut = std::max(0.0, sit_.rel_height_m - p.cut_height_m);
-  if (cw.fast_final_speed_mps > 0.0 && !w.fast) {
-    // fast_final_speed_mps: the tilt predicted worse than fast_tilt_error_rad (scored RMS) over the
-    // approach at final_speed_mps: a shorter approach, a nearer (better predicted) touchdown.
-    const double h_s = std::max(h_above_cut / cw.final_speed_mps, 0.5);
-    const double er = predictor_.channel(DeckAxis::kRoll).scoredRms(h_s);
-    const double ep = predictor_.channel(DeckAxis::kPitch).scoredRms(h_s);
-    const double worst = std::max(std::isfinite(er) ? er : 0.0, std::isfinite(ep) ? ep : 0.0);
-    if (worst > cw.fast_tilt_error_rad) {
-      w.fast = true;
-      w.planned = false;  // planned at the other speed
-      log_.push_back({now, state_, state_,
-                      "calm window: tilt predicted to " + fmt(worst * 180 / M_PI) +
-                          " deg RMS " + fmt(h_s) + " s ahead: final approach at " +
-                          fmt(cw.fast_final_speed_mps) + " m/s"});
-    }
-  }
-  const double t_desc = h_above_cut / (w.fast ? cw.fast_final_speed_mps : cw.final_speed_mps);
+  const double t_desc = h_above_cut / cw.final_speed_mps;
   const double earliest = now + t_desc;
   if (w.planned && earliest > w.first_touchdown_s + cw.refine_s) w.planned = false;  // missed
   const double lo = w.planned ? std::max(earliest, w.first_touchdown_s - cw.refine_s) : earliest;
@@ -607,18 +534,15 @@ bool LandingStateMachine::calmWindowAllowsDescent() {
   auto confidentAt = [&](DeckAxis axis, double t) {
     return predictor_.confident(axis, std::max(t - predictor_.channel(axis).lastStamp(), 0.5));
   };
-  if (!w.relaxed) {
-    w.heave_confident = cw.heave_without_confidence || confidentAt(DeckAxis::kHeave, earliest);
-  }
-  if (!cw.heave_without_confidence && !w.relaxed && !confidentAt(DeckAxis::kHeave, earliest)) {
+  if (!w.relaxed) w.heave_confident = confidentAt(DeckAxis::kHeave, earliest);
+  if (!w.relaxed && !w.heave_confident) {
     w.planned = false;
     w.note = "waiting for the deck predictor (heave, " + fmt(earliest - now) + " s ahead)";
     if (now - w.since_s >= cw.confidence_wait_s) {  // shorter fall-back: no confidence soon
       w.fallback = true;
       w.note = "heave not predicted with confidence " + fmt(earliest - now) + " s ahead after " +
                fmt(cw.confidence_wait_s) + " s";
-      log_.push_back({now, state_, state_,
-                      "calm window: fall-back (" + toString(cw.fallback_descent) + "): " + w.note});
+      log_.push_back({now, state_, state_, "calm window: fall-back (shaped): " + w.note});
       return true;
     }
     return false;
@@ -738,7 +662,7 @@ void LandingStateMachine::retimeApproach() {
   const double now = sit_.now_s;
   if (w.touchdown_s - now < cw.approach_retime_until_s) return;
   const double h = std::max(0.0, sit_.rel_height_m - p.cut_height_m);
-  const double speed = w.fast ? cw.fast_final_speed_mps : cw.final_speed_mps;
+  const double speed = cw.final_speed_mps;
   // The times the approach can meet from here: at its fastest and at its slowest speed.
   const double lo = std::max(now + h / (cw.max_meet_speed_ratio * speed),
                              now + cw.approach_retime_until_s);
@@ -782,7 +706,7 @@ void LandingStateMachine::track(const GuidanceInput& in) {
     pi_.reset();
     tracking_fresh_ = false;
   }
-  // The vehicle's side of eq. (3), as in situate() (blind_from_velocity).
+  // The vehicle's side of eq. (3), as in situate().
   const Eigen::Vector2d vehicle_xy = error_vehicle_xy_w_;
   // pad_motion: the pad's velocity fed forward, eq. (3)-(4) on where the pad is now, and for the
   // PI law the setpoint led by the look-ahead (0 by default: with the feed-forward a lead puts the
@@ -794,8 +718,7 @@ void LandingStateMachine::track(const GuidanceInput& in) {
   if (moving) setHorizontalFf(moving->velocity_w);
   if (config_.landing.horizontal_law == HorizontalLaw::kPi) {
     if (moving) {
-      sp_xy_ = pi_.step(moving->position_w, vehicle_xy, dt_s_) +
-               ff_xy_w_ * config_.pad_motion.lookahead_s;
+      sp_xy_ = pi_.step(moving->position_w, vehicle_xy, dt_s_);
     } else if (sit_.pad_seen) {
       sp_xy_ = pi_.step(in.pad.position_w.head<2>(), vehicle_xy, dt_s_);
     }
@@ -941,17 +864,12 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
   } else {
     steady_since_s_ = std::numeric_limits<double>::quiet_NaN();
   }
-  const bool shaped_fallback = plan_.fallback && cw.fallback_descent == CalmFallback::kShaped;
+  const bool shaped_fallback = plan_.fallback;
   double ff = 0.0;
-  if (plan_.active && (!plan_.fallback || shaped_fallback) && cw.deck_velocity_ff) {
+  if (plan_.active && cw.deck_velocity_ff) {
     const DeckPrediction d = predictor_.predict(DeckAxis::kHeave, sit_.now_s + cw.ff_lead_s);
     if (d.valid && predictor_.confident(DeckAxis::kHeave, std::max(d.horizon_s, 0.5))) {
       ff = d.rate;
-      // ff_bias_tau_s: less the model's recent disagreement with the deck velocity measured.
-      if (cw.ff_bias_tau_s > 0.0 &&
-          sit_.now_s - ff_bias_stamp_s_ <= std::max(1.0, cw.ff_bias_tau_s)) {
-        ff -= ff_bias_mps_;
-      }
     } else if (cw.measured_deck_velocity_ff && std::isfinite(sit_.rel_velocity_mps) &&
                sit_.now_s - sit_.rel_velocity_stamp_s <= cw.measured_ff_max_age_s) {
       if (const auto at = vehicle_history_.at(sit_.rel_velocity_stamp_s)) {
@@ -965,11 +883,7 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
     v = std::clamp(ff - config_.touchdown.press_speed_mps, -vp.max_down_speed_mps,
                    vp.max_up_speed_mps);
   } else if (may_descend && (final_approach || shaped_fallback)) {
-    // The planned approach's speed (fast_final_speed_mps for a tilt predicted badly); the shaped
-    // fall-back's is final_speed_mps.
-    const double speed = plan_.descending && !plan_.fallback && plan_.fast
-                             ? cw.fast_final_speed_mps
-                             : cw.final_speed_mps;
+    const double speed = cw.final_speed_mps;
     double v_desc = -speed;
     // meet_at_planned_time: the speed that brings the relative height to the cut height at t*.
     const double left_s = plan_.touchdown_s - sit_.now_s;
@@ -985,22 +899,19 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
     // Not allowed lower: eq. (5) with the desired relative velocity pulling back up to
     // landing_height_m, or floor_m (or holding the relative height above it).
     double floor = floor_m >= 0.0 ? floor_m : p.landing_height_m;
-    // Waiting in landing for the calm window (calm_window.wait_ceiling_m): above the ceiling the
-    // vehicle is brought back down to it, no faster than the final approach, on a measured range
-    // only. Between landing_height_m and the ceiling it floats, as without the key.
     const bool waiting = state_ == LandingState::kLanding && plan_.active && !plan_.descending;
-    double ceiling = cw.wait_ceiling_m > 0.0 ? p.landing_height_m + cw.wait_ceiling_m
-                                             : std::numeric_limits<double>::infinity();
     // calm_window.wait_height_m: with the pad seen steadily (for wait_height_settle_s, the error
     // within wait_height_max_error_m), the wait is lower (the tilt measured better, the final
-    // approach shorter), held between it and wait_ceiling_m above it. Otherwise the floor is
+    // approach shorter), and above that height the vehicle is brought back down to it (no faster
+    // than the final approach, on a measured range only). Otherwise the floor is
     // landing_height_m, where the view is wider: in gusts and with a wandering state estimate the
     // small view low over the pad loses it.
+    double ceiling = std::numeric_limits<double>::infinity();
     const bool steady = std::isfinite(steady_since_s_) &&
                         sit_.now_s - steady_since_s_ >= cw.wait_height_settle_s - 1e-9;
     if (waiting && cw.wait_height_m > 0.0 && floor_m < 0.0 && steady) {
       floor = cw.wait_height_m;
-      ceiling = cw.wait_height_m + cw.wait_ceiling_m;
+      ceiling = cw.wait_height_m;
     }
     double v_des = vp.descent_gain_per_s * std::max(0.0, floor - sit_.rel_height_m);
     if (waiting && !sit_.range_held && sit_.rel_height_m > ceiling) {
@@ -1130,14 +1041,6 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
                     "pad unseen and not aligned for touchdown (" +
                         fmt(sit_.horizontal_error_m.norm()) + " m): climbing to see it again");
   }
-  // Waiting for the calm window blind: no final approach would start (start_with_pad_seen), and
-  // the wait would end in the pad-lost abort above. Climb to see the pad again, the wait kept.
-  if (p.reacquire_climb && config_.calm_window.reacquire_while_waiting && plan_.active &&
-      !plan_.descending && !plan_.fallback && tr::padLost(sit_, p)) {
-    return switchTo(LandingState::kCompensation,
-                    "pad unseen for " + fmt(sit_.pad_age_s) +
-                        " s while waiting for the calm window: climbing to see it again");
-  }
   std::string why_not;
   if (!tr::rangeUsable(sit_, p) && !holdRange(in, &why_not)) {
     return abort(LandingState::kHolding, rangeLostReason("landing", why_not));
@@ -1149,7 +1052,7 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
   // Above the cut height the final descent goes on while the deck is level and the vehicle
   // aligned for touchdown; otherwise it waits (back at landing_height_m) for both. With the calm
   // window it also waits for the planned moment; an interrupted final approach plans again.
-  // Aligned for touchdown means within touchdown_align_m (Fault fixes, docs/guidance.md): lower
+  // Aligned for touchdown means within touchdown_align_m (docs/guidance.md): lower
   // than landing_height_m with a larger error, a gust pushed the quad onto the deck's edge.
   // The range held (range_timeout_s): back up to landing_height_m, no descent until it is back.
   // A planned final approach (calm_window.level_at_touchdown) is judged on the deck's tilt at its
@@ -1182,7 +1085,7 @@ bool LandingStateMachine::confirmTouchdown(const GuidanceInput& in,
   const TouchdownDetectorConfig& c = config_.touchdown;
   // A spike from before the range's last lift-off is the contact that ended (the quad sat on the
   // deck, was refused the cut and climbed back): it says nothing about this contact, and with
-  // the thrust low as the climb is stopped it would veto a good descent (Fault fixes).
+  // the thrust low as the climb is stopped it would veto a good descent.
   TouchdownEvidence ev = in.touchdown;
   if (ev.spike && std::isfinite(ev.last_spike_s) && ev.last_spike_s <= lift_off_s_) ev.spike = false;
   const TouchdownVerdict verdict = touchdownVerdict(ev, tr::rangeUsable(sit_, p), sit_.rel_height_m, c);

@@ -2,9 +2,9 @@
 /// \file
 /// \brief Online prediction of the deck's heave, roll and pitch, 1-3 s (and more) ahead.
 ///
-/// Beyond the paper (issue 7, part 1). Each of the three signals is modelled over a sliding
-/// window of its recent samples. The harmonic model (the heave's default; roll and pitch use the
-/// resonator model below by default): a mean plus a sum of a few harmonics:
+/// Beyond the paper. Each of the three signals is modelled over a sliding
+/// window of its recent samples. The harmonic model (the heave's; roll and pitch use the resonator
+/// model below): a mean plus a sum of a few harmonics:
 ///
 ///     y(t) ~ c + sum_k a_k cos(w_k t) + b_k sin(w_k t),   k = 1..harmonics
 ///
@@ -15,16 +15,7 @@
 /// so the fit follows the sea's slowly beating envelope). The model is refitted every
 /// refit_period_s and extrapolated to predict; its derivative gives the rates.
 ///
-/// The other model (`heave_model` / `tilt_model: linear`, LinearModel): a direct linear predictor,
-/// y(now + k dt) = c_k + g_k . m(now), m the means of the last linear_blocks blocks of
-/// linear_block_s of bins, c_k and g_k fitted for each step k by weighted ridge regression over the
-/// window's pairs (m(t_i), y(t_i + k dt)); its trajectory is refreshed at every bin. It follows a
-/// broad-band sea better than a few harmonics once it has data (test/DeckPredictorTest.cpp), but
-/// a step k needs min_window_s of pairs after the blocks' span (a 2 s prediction: 16 s of data),
-/// which the simulator's landings seldom give: measured worse in the calm window, not the default
-/// (docs/results.md, session 14). Beyond its fitted steps nothing is predicted (`valid` false).
-///
-/// The third model (`heave_model` / `tilt_model: resonator`, ResonatorModel): the signal as a
+/// The other model (ResonatorModel, roll's and pitch's): the signal as a
 /// mean plus the sum of `resonators` damped oscillators driven by white noise, seen through white
 /// measurement noise, and tracked by a Kalman filter over the bins:
 ///
@@ -38,8 +29,8 @@
 /// every bin updates the filter. A prediction propagates the filtered state (each oscillator's free
 /// decay) and its covariance. What it gains over the harmonic model: the present state is filtered
 /// from all the window's samples under a model of the noise, and the amplitude and phase follow
-/// the sea's beating (docs/results.md, session 17). It is the roll and pitch channels' default
-/// since session 19; the heave stays harmonic (its samples are far less noisy for their size, and
+/// the sea's beating (docs/results.md). It is the roll and pitch channels' model; the heave stays
+/// harmonic (its samples are far less noisy for their size, and
 /// the harmonics extrapolate them better).
 ///
 /// Uncertainty: every refit records the model's predictions at the horizons 0.5, 1.0, ...,
@@ -80,10 +71,9 @@ enum class DeckAxis {
 constexpr std::size_t kDeckAxisCount = 3;
 std::string toString(DeckAxis axis);
 
-/// How a channel models its signal (`deck_predictor.heave_model`, `tilt_model`).
+/// How a channel models its signal: the heave's is harmonic, roll's and pitch's resonator.
 enum class DeckModel {
   kHarmonic,  ///< mean + a few harmonics fitted over the window, extrapolated (the file comment)
-  kLinear,    ///< direct linear prediction from the means of the last few blocks of samples
   kResonator, ///< damped oscillators driven by noise, tracked by a Kalman filter (the file comment)
 };
 std::string toString(DeckModel model);
@@ -106,11 +96,6 @@ struct DeckPredictorConfig {
   double max_error_ratio = 0.7;        ///< confident when scored RMS <= this x signal RMS, (0, 10]
   double max_abs_heave_m = 1000.0;     ///< |deck height| beyond this is refused, m, (0, 1e5]
   double max_abs_tilt_rad = 0.8;       ///< |roll|, |pitch| beyond this is refused, rad, (0, 1.5]
-  DeckModel heave_model = DeckModel::kHarmonic;  ///< the heave channel's model
-  DeckModel tilt_model = DeckModel::kResonator;  ///< the roll and pitch channels' model
-  double linear_block_s = 0.5;  ///< linear: the regressors are means of blocks this long, s, [sample_period_s, 5]
-  int linear_blocks = 8;        ///< linear: this many blocks back from the newest bin, [1, 64]
-  double linear_ridge = 1e-3;   ///< linear: ridge weight, relative to the regressors' mean square, [0, 1]
   int resonators = 2;  ///< resonator: oscillators at most, [1, 4]
   double resonator_frequency_step_radps = 0.05;  ///< resonator: frequency grid step, rad/s, (0, 0.5]
   double resonator_min_damping = 0.03;  ///< resonator: lowest damping ratio searched, (0, max]
@@ -141,25 +126,6 @@ struct HarmonicModel {
   double rate(double t_s) const;
 };
 
-/// The linear model of one signal: the predicted trajectory from the newest bin on,
-///
-///     y(t_ref + k dt) ~ c_k + sum_j g_kj m_j,   k = 0, 1, ...
-///
-/// m_j the means of the last linear_blocks blocks of linear_block_s of bins before t_ref; c_k and
-/// g_k fitted for each k by weighted ridge regression over the window's pairs (m(t_i), y(t_i + k dt)).
-struct LinearModel {
-  bool valid = false;
-  double t_ref_s = 0.0;        ///< the newest bin the trajectory starts from, s
-  double step_s = 0.1;         ///< its grid (sample_period_s), s
-  std::vector<double> values;  ///< predicted at t_ref_s + k step_s
-  double residual_rms = 0.0;   ///< weighted RMS of the fit's residual at k = 0
-  double signal_rms = 0.0;     ///< weighted RMS of the samples about their mean
-  /// Linear between the grid's points, held before the first and after the last.
-  double value(double t_s) const;
-  /// Central differences of the grid, interpolated.
-  double rate(double t_s) const;
-};
-
 /// The resonator model of one signal: the Kalman filter's state at t_ref_s, [y_1, y_1', ...,
 /// y_K, y_K', c], and its covariance; predictions are the oscillators' free decay from it.
 struct ResonatorModel {
@@ -180,9 +146,8 @@ struct ResonatorModel {
   double stddev(double t_s) const;
 };
 
-/// The predictor of one scalar signal (DeckPredictor holds three). Harmonic, linear or resonator.
-/// (Named HarmonicPredictor before session 17, when the harmonics were its only model; that name
-/// is kept as a deprecated alias below.)
+/// The predictor of one scalar signal (DeckPredictor holds three). Harmonic or resonator.
+/// (HarmonicPredictor, its former name, is kept as a deprecated alias below.)
 class DeckChannel {
  public:
   DeckChannel(const DeckPredictorConfig& config, double max_abs_value,
@@ -198,8 +163,6 @@ class DeckChannel {
   bool confident(double horizon_s) const;
   /// The harmonic model (kHarmonic; invalid otherwise).
   const HarmonicModel& model() const { return model_; }
-  /// The linear model (kLinear; invalid otherwise).
-  const LinearModel& linearModel() const { return linear_; }
   /// The resonator model (kResonator; invalid otherwise).
   const ResonatorModel& resonatorModel() const { return resonator_; }
   DeckModel kind() const { return kind_; }
@@ -222,9 +185,6 @@ class DeckChannel {
   };
   void closeBin();
   void refit();
-  void refitLinear();
-  /// The linear trajectory from the newest bin with the fitted coefficients.
-  void updateLinear();
   void refitResonator();
   /// The newest bin into the resonator's filter (between refits).
   void updateResonator(const Bin& bin);
@@ -247,11 +207,8 @@ class DeckChannel {
   double last_stamp_s_;
   double last_fit_s_;
   HarmonicModel model_;
-  LinearModel linear_;
   ResonatorModel resonator_;
   int refits_since_search_ = 0;  ///< resonator: refits since the last full search of the grid
-  /// kLinear: per trajectory step k, [c_k, g_k0, ..., g_k(blocks-1)] (empty: not fitted).
-  std::vector<std::vector<double>> linear_coef_;
   std::deque<Pending> pending_;
   std::vector<double> scored_ms_;
   std::vector<int> scored_n_;

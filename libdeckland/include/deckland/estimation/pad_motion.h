@@ -2,7 +2,7 @@
 /// \file
 /// \brief Horizontal motion of the pad in the world: position and velocity, predicted ahead.
 ///
-/// Beyond the paper (issue 7, parts 3 and 5). The pad of a vessel under way moves; the paper's
+/// Beyond the paper. The pad of a vessel under way moves; the paper's
 /// PI law (eq. (3)-(4)) then trails it. This estimator gives guidance the pad's world x, y and
 /// velocity at any time, with their covariance, for the feed-forward, the intercept point and the
 /// search centre (docs/guidance.md, "Pad motion: feed-forward, intercept, search").
@@ -18,15 +18,6 @@
 ///   exceeds gate_chi2 is refused as an outlier; after max_outliers refused in a row the track
 ///   restarts at the new observation (the track, not the observations, was wrong). A gap longer
 ///   than reset_gap_s since the last accepted observation restarts the track too.
-/// - Observation noise learned online (noise_tau_s): a pad observation reaches the world through
-///   the vehicle's position estimate, whose noise (5 cm white on a GPS-like estimate, unless
-///   something smooths it as LandingPipeline's StateSmoother does) its own sigma (from the camera)
-///   does not hold. With the camera's sigma alone the track follows that noise and its velocity is
-///   off by 0.1 m/s and more, which a blind prediction carries on for seconds.
-///   The extra variance r^2 is the exponentially weighted mean (time constant noise_tau_s) of
-///   (|nu|^2 - trace(P_xy^-)) / 2 - sigma^2 over the accepted innovations nu (the covariance
-///   matching of adaptive Kalman filters), floored at 0; each observation is then used with
-///   sigma^2 + r^2, in the gate too.
 /// - The approximate pad (the vessel's GPS: metre-level, slowly varying error) is tracked by a
 ///   second filter with R = gps_noise_m^2 I. Its position is too coarse to aim with, but its
 ///   velocity seeds the pad track's velocity when the track (re)starts, so that a vessel under way
@@ -65,7 +56,7 @@
 namespace deckland {
 
 /// Where guidance centres the search for a lost pad (ascending, inspection) with pad_motion
-/// enabled (`pad_motion.search`; issue 7, part 5).
+/// enabled (`pad_motion.search`).
 enum class PadSearch {
   /// Where the pad is predicted to be now: the pad track's prediction while it is certain enough
   /// (max_track_std_m), then the approximate pad moved along with its velocity (and that velocity
@@ -81,39 +72,20 @@ std::string toString(PadSearch search);
 
 /// Settings (`pad_motion:` in config/landing.yaml).
 struct PadMotionConfig {
-  /// Guidance uses the estimate (feed-forward, intercept, search centre); false: the paper's law.
-  bool enabled = true;
-  double accel_noise_mps2 = 0.5;  ///< white-acceleration noise of the pad's motion, m/s^2, (0, 20]
-  double min_pad_std_m = 0.02;    ///< floor of an observation's 1-sigma, m, (0, 5]
-  double gps_noise_m = 1.0;       ///< 1-sigma of the approximate pad (vessel GPS), m, (0, 50]
-  double gps_accel_noise_mps2 = 0.2;  ///< its filter's white-acceleration noise, m/s^2, (0, 20]
+  bool enabled = true;                 ///< guidance uses the estimate (feed-forward, intercept, search)
+  double accel_noise_mps2 = 0.5;       ///< white-acceleration noise of the pad's motion, m/s^2, (0, 20]
+  double min_pad_std_m = 0.02;         ///< floor of an observation's 1-sigma, m, (0, 5]
+  double gps_noise_m = 1.0;            ///< 1-sigma of the approximate pad (vessel GPS), m, (0, 50]
+  double gps_accel_noise_mps2 = 0.2;   ///< its filter's white-acceleration noise, m/s^2, (0, 20]
   double initial_speed_std_mps = 3.0;  ///< prior 1-sigma of the velocity with no GPS, m/s, (0, 50]
-  double gate_chi2 = 16.0;        ///< outlier gate on the squared Mahalanobis distance, (0, 1e4]
-  int max_outliers = 5;           ///< refused in a row before the track restarts, [1, 1000]
-  double reset_gap_s = 5.0;       ///< a longer gap between observations restarts the track, s, (0, 600]
-  /// Guidance: the PI law's setpoint leads the pad by its velocity times this, s, [0, 3]. 0 (the
-  /// default since session 9): with the velocity fed forward the autopilot does not trail the
-  /// pad, and a lead stays as an offset ahead of it until the PI's integral takes it back
-  /// (0.3 s left 5-8 cm at 2 m/s at touchdown, docs/results.md). Only for an autopilot that
-  /// ignores the velocity feed-forward.
-  double lookahead_s = 0.0;
-  /// Guidance: the pad track's prediction is used while its horizontal 1-sigma is at most this;
-  /// beyond, the approximate pad (moved along with the GPS velocity) is, m, (0, 100]
-  double max_track_std_m = 1.5;
-  /// Guidance: |velocity fed forward| limit, m/s, (0, 20]
-  double max_ff_speed_mps = 5.0;
-  /// Turn rate: the yaw observations of this window are fitted, s, [0.5, 30]
-  double turn_window_s = 3.0;
-  /// Turn rate: under this |omega| the prediction is the constant-velocity one, deg/s, [0, 30]
-  double min_turn_rate_dps = 0.5;
-  /// The observations' noise beyond their own 1-sigma (the vehicle's position estimate, through
-  /// which an observation reaches the world), learned from the pad track's innovations with this
-  /// time constant and added to each observation's variance; 0: off (each observation's own
-  /// sigma, the behaviour before, and the default: on faults.yaml it measured no better over 200
-  /// seeds, session 7, docs/results.md). s, [0, 60]; 2 s is a sensible value when used.
-  double noise_tau_s = 0.0;
-  /// Guidance: the search centre of ascending and inspection (PadSearch), predicted or last_seen
-  PadSearch search = PadSearch::kPredicted;
+  double gate_chi2 = 16.0;             ///< outlier gate on the squared Mahalanobis distance, (0, 1e4]
+  int max_outliers = 5;                ///< outliers in a row before the track restarts, [1, 1000]
+  double reset_gap_s = 5.0;            ///< a longer gap between observations restarts the track, s, (0, 600]
+  double max_track_std_m = 1.5;        ///< the track's prediction is used while its 1-sigma is under this, m, (0, 100]
+  double max_ff_speed_mps = 5.0;       ///< |velocity fed forward| limit, m/s, (0, 20]
+  double turn_window_s = 3.0;          ///< yaw observations over this give the turn rate, s, [0.5, 30]
+  double min_turn_rate_dps = 0.5;      ///< under this |turn rate| the prediction is constant-velocity, deg/s, [0, 30]
+  PadSearch search = PadSearch::kPredicted;  ///< search centre for a lost pad, predicted or last_seen
   void validate() const;
 };
 
@@ -190,8 +162,6 @@ class PadMotionEstimator {
   double lastPadStamp() const { return pad_.lastStamp(); }
   int outliersInARow() const { return outliers_; }
   int restarts() const { return restarts_; }  ///< track restarts after a gap or outliers
-  /// The observations' learned extra 1-sigma (noise_tau_s; 0 when off or not yet learned), m.
-  double extraNoiseStd_m() const;
   const PadMotionConfig& config() const { return config_; }
 
  private:
@@ -205,7 +175,6 @@ class PadMotionEstimator {
   bool turning_ = false;
   int outliers_ = 0;
   int restarts_ = 0;
-  double extra_var_m2_ = 0.0;  ///< noise_tau_s: the running mean, m^2 (may be negative)
 };
 
 }  // namespace deckland

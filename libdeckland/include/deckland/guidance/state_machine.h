@@ -181,8 +181,7 @@ TouchdownCheck touchdownCheck(const Situation& s, const StateMachineParams& p);
 }  // namespace transitions
 
 /// The calm-window plan of the current landing attempt (landing.touchdown_timing: calm_window;
-/// CalmWindowParams). Reset on each entry into landing; with reacquire_while_waiting or
-/// wait_per_attempt its wait's clock (since_s) only with a new attempt.
+/// CalmWindowParams). Reset on each entry into landing.
 struct CalmWindowPlan {
   bool active = false;      ///< in landing with the calm_window timing
   bool planned = false;     ///< a touchdown time is chosen
@@ -192,7 +191,7 @@ struct CalmWindowPlan {
   /// At the last search, the heave predicted with confidence over the final approach (for
   /// max_wait_confident_s).
   bool heave_confident = false;
-  double since_s = 0.0;     ///< the wait's start: this entry into landing (see above), s
+  double since_s = 0.0;     ///< the wait's start: this entry into landing, s
   double first_touchdown_s = 0.0;  ///< t* when first planned, s
   double touchdown_s = 0.0;        ///< t* now (within refine_s of the first), s
   double cost = 0.0;               ///< J(t*), dimensionless
@@ -200,9 +199,6 @@ struct CalmWindowPlan {
   /// the fall-back, until this time (interruption + search_s; calm_window.relaxed_replans), s.
   double replan_until_s = -1e300;
   int replans = 0;  ///< relaxed approaches planned again so far
-  /// The final approach is flown at fast_final_speed_mps, not final_speed_mps: the tilt was
-  /// predicted worse than fast_tilt_error_rad over the approach (this attempt).
-  bool fast = false;
   /// The planned start found the pad unseen (calm_window.start_with_pad_seen): waiting for it.
   bool waiting_for_pad = false;
   bool use_tilt = false;   ///< the approach's J has the tilt term (as planned)
@@ -287,9 +283,6 @@ class LandingStateMachine {
   void compensate(const GuidanceInput& in, bool may_descend, bool final_approach = false,
                   double floor_m = -1.0, bool press = false);
   void feedPredictor(const GuidanceInput& in, bool new_pad);
-  /// calm_window.ff_bias_tau_s: the heave model's deck velocity against the measured one (the
-  /// vehicle's vz at a reading's time minus the range's relative velocity, over the pad), averaged.
-  void trackFeedForwardBias();
   bool calmWindowAllowsDescent();
   // The calm window's J at t_s from the newest predictions; +inf where t_s is no candidate (the
   // heave not modelled, the tilt over the landing's limits, or with need_tilt not modelled).
@@ -350,13 +343,6 @@ class LandingStateMachine {
   /// relative velocity (calm_window.measured_deck_velocity_ff).
   StateHistory vehicle_history_{1.0};
   double attempt_since_s_ = 0.0;  ///< when compensation was entered
-  /// When this attempt first entered landing: with reacquire_while_waiting or wait_per_attempt
-  /// the calm window's wait (max_wait_s) counts from it across the attempt's re-entries; NaN: not
-  /// yet, s.
-  double wait_since_s_ = std::numeric_limits<double>::quiet_NaN();
-  /// The heave predicted with confidence at the attempt's last search before it left landing:
-  /// a re-entry's wait is max_wait_confident_s on it (CalmWindowPlan::heave_confident).
-  bool wait_heave_confident_ = false;
   double vz_cmd_mps_ = 0.0;       ///< last v*_z of compensation/landing (rate-limited)
   double sp_yaw_ = 0.0;
   Eigen::Vector3d ff_w_ = Eigen::Vector3d::Zero();
@@ -371,8 +357,6 @@ class LandingStateMachine {
   double approx_stamp_s_ = 0.0;  ///< when the approximate pad was last set, s
   Eigen::Vector2d ff_xy_w_ = Eigen::Vector2d::Zero();  ///< horizontal feed-forward of this step, m/s
   double heave_offset_m_ = 0.0;  ///< pad height minus (vehicle z - range height), learned, m
-  double ff_bias_mps_ = 0.0;      ///< predicted minus measured deck velocity, averaged, m/s
-  double ff_bias_stamp_s_ = -1e300;  ///< the reading it last took in, s
   int heave_offset_n_ = 0;
   double last_range_ok_s_ = -1e300;  ///< when the range was last usable, s
   double last_blind_climb_s_ = -1e300;  ///< reacquire_climb: the last step of a blind climb, s
@@ -382,11 +366,8 @@ class LandingStateMachine {
   /// The range's last lift-off: usable, from at most touchdown.range_agree_m to above it, s.
   /// An accelerometer spike before it is the old contact's (confirmTouchdown ignores it).
   double lift_off_s_ = -1e300;
-  /// The vehicle's horizontal position in eq. (3), m: the position estimate; with
-  /// blind_from_velocity, the estimate at the last step with a new pad observation, carried since
-  /// by the velocity estimate while that observation is recent.
+  /// The vehicle's horizontal position in eq. (3): the position estimate, m.
   Eigen::Vector2d error_vehicle_xy_w_ = Eigen::Vector2d::Zero();
-  double error_vehicle_stamp_s_ = 0.0;  ///< its stamp, s
   bool range_low_ = false;  ///< the range was last usable at most touchdown.range_agree_m
   /// misalign_timeout_s: the horizontal error went over align_exit_m in this attempt's
   /// compensation or landing and has not come back within align_enter_m (no descent)...

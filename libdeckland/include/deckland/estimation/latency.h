@@ -50,36 +50,17 @@ namespace deckland {
 
 /// Parameters of the latency compensation (`latency:` of config/landing.yaml).
 struct LatencyConfig {
-  /// Bring the range estimate forward from its last reading to the control time with the vehicle's
-  /// own motion (true), or predict it with the range filter's constant-velocity model (false,
-  /// the paper's chain). Default true since session 24, as measured on every shipped scenario
-  /// (docs/results.md "Session 24"): the relative velocity is then the vehicle's own now minus the
-  /// deck's, so the vehicle's acceleration at the final approach's start is not read late (the
-  /// paper's filter lags it and overshoots a short approach from calm_window.wait_height_m); with
-  /// 150 ms of latency on rough.yaml it cut the |rel vz| p95 by 58 % (docs/results.md "Latency
-  /// compensation"). Session 6's finding against it (the deck-height filter's lag slowing the
-  /// final descent on rough.yaml, aborts "pad lost in landing") no longer shows: rough.yaml seeds
-  /// 1-300 with it, 0 aborts.
-  bool compensation = true;
-  /// Out-of-order readings up to this much older than the newest are re-ordered (the filter is
-  /// replayed); older ones are refused. 0: every out-of-order reading is refused. s, [0, 2].
-  double reorder_window_s = 0.3;
-  /// Longest interval a measurement is brought forward over; beyond it the estimate is the
-  /// filter's own prediction (and soon stale). s, (0, 2].
-  double max_forward_s = 0.5;
+  bool compensation = true;       ///< bring the range estimate to the control time with the vehicle's motion
+  double reorder_window_s = 0.3;  ///< out-of-order readings up to this much older are re-ordered, s, [0, 2]
+  double max_forward_s = 0.5;     ///< longest interval an estimate is brought forward over, s, (0, 2]
   /// Throws InputError naming the first field out of its range.
   void validate() const;
 };
 
 /// Parameters of the state-estimate smoother (`state_estimate:` of config/landing.yaml).
 struct StateSmootherConfig {
-  /// Time constant of the complementary filter on the estimate's position, s, [0, 5]; 0: off (the
-  /// estimate is used as it comes). Default 0.5, as measured (docs/results.md, "faults.yaml and
-  /// the state estimate's white noise").
-  double position_tau_s = 0.5;
-  /// A longer gap between two estimates (or a stamp going backwards) restarts the filter at the
-  /// estimate's own position, s, (0, 10].
-  double max_gap_s = 0.5;
+  double position_tau_s = 0.5;  ///< complementary filter's time constant on the position, s, 0 (off) or (0, 5]
+  double max_gap_s = 0.5;       ///< a longer gap between estimates restarts the filter, s, (0, 10]
   /// Throws InputError naming the first field out of its range.
   void validate() const;
 };

@@ -2,7 +2,7 @@
 /// \file
 /// \brief Touchdown evidence besides the range: the contact's acceleration spike and the fall of
 /// the thrust the vehicle needs (its apparent weight is taken by the deck). Beyond the paper
-/// (issue 7, part 6; docs/guidance.md "Touchdown confirmation").
+/// (docs/guidance.md "Touchdown confirmation").
 ///
 /// Inputs, each with its capture stamp:
 ///  - accelerometer samples: specific force in base_link (what an IMU measures: a_body - g, so
@@ -42,24 +42,10 @@ struct TouchdownDetectorConfig {
   double thrust_window_s = 0.3;        ///< thrust ratio averaged over this, s, (0, 5]
   double contact_thrust_ratio = 0.85;  ///< mean thrust / hover thrust below it: low, (0, 1]
   double max_thrust_age_s = 0.2;       ///< newest thrust sample older: stale, s, (0, 2]
-  /// Contact evidence agrees with a range height up to this (contact); higher: disagreement, m, (0, 2]
-  double range_agree_m = 0.25;
-  /// After the range first says below the cut height, contact evidence must come within this, s,
-  /// (0, 30]; otherwise the cut is vetoed (read by the state machine).
-  double confirm_timeout_s = 2.0;
-  /// After a contact spike with the range at most press_max_height_m and the landing conditions
-  /// holding, the final descent presses down at this speed relative to the deck until the contact
-  /// is confirmed (the thrust falls sooner) or confirm_timeout_s vetoes it (read by the state
-  /// machine). A soft touchdown leaves the thrust near hover for a second or more, and the pad,
-  /// unseen the last decimetres, may age past landing_pad_timeout_s before the thrust says the
-  /// weight is on the deck (faults.yaml: 11 aborts in 200 seeds against 25 without; docs/results.md
-  /// "Session 23"). m/s; 0: off; 0 or (0, 2], and at most landing.max_touchdown_speed_mps (a
-  /// press started by a false spike, a gust, meets the deck at it: LandingConfig::validate)
-  double press_speed_mps = 0.5;
-  /// The range at most this for the press (the sonar's reading on the deck, about its height
-  /// above the feet, plus its noise): higher, a spike is no touchdown to press on, m, (0, 0.5]
-  /// and at most range_agree_m (higher, the press would end in the veto)
-  double press_max_height_m = 0.15;
+  double range_agree_m = 0.25;         ///< contact evidence agrees with a range height up to this, m, (0, 2]
+  double confirm_timeout_s = 2.0;      ///< below the cut height without contact evidence this long: veto, s, (0, 30]
+  double press_speed_mps = 0.5;        ///< press down at this relative speed after a contact spike, m/s, 0 (off) or (0, 2]
+  double press_max_height_m = 0.15;    ///< the range at most this for the press, m, (0, 0.5]
   /// Throws InputError naming the first field out of its range ("touchdown.<field>").
   void validate() const;
 };

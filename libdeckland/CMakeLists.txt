@@ -13,6 +13,7 @@ set(DECKLAND_CORE_SOURCES
 set(DECKLAND_CONFIG_SOURCES
   src/config/yaml_fields.cpp
   src/config/landing_config.cpp
+  src/config/landing_tables.cpp
 )
 set(DECKLAND_PERCEPTION_SOURCES
   src/perception/tag_family.cpp

@@ -84,6 +84,9 @@ deckland_add_gtest(test_perception SyntheticViewTest.cpp TagDetectorTest.cpp Pad
                    PadInWorldTest.cpp)
 
 deckland_add_gtest(test_guidance RangeFilterTest.cpp GuidanceLawsTest.cpp PbvsTest.cpp StateMachineTest.cpp MissionTest.cpp ClosedLoopTest.cpp)
+# config/landing.yaml, the key tables and docs/landing_config.md agree; each range check holds.
+find_package(yaml-cpp REQUIRED)
+deckland_add_gtest(test_landing_config LandingConfigTableTest.cpp LIBS yaml-cpp)
 # The C++ example of docs/guidance.md, extracted so that the test compiles exactly the doc's code.
 set(_deckland_guidance_doc_path ${PROJECT_SOURCE_DIR}/docs/guidance.md)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_deckland_guidance_doc_path})

@@ -16,6 +16,8 @@ function(deckland_add_tool name)
 endfunction()
 
 deckland_add_tool(deckland_pad deckland_pad.cpp LIBS PNG::PNG ${VISP_LIBRARIES})
+# The reference of config/landing.yaml's keys (docs/landing_config.md) from their tables.
+deckland_add_tool(deckland_config_reference deckland_config_reference.cpp)
 
 
 # Perception: deckland_estimate (docs/architecture.md) and deckland_demo_views (scripts/demo's preview).

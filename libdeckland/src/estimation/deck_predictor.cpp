@@ -8,16 +8,12 @@
 #include <limits>
 
 #include "config/config_checks.h"
+#include "config/landing_tables.h"
 #include "deckland/input_error.h"
 
 namespace deckland {
 
 namespace {
-void check(bool ok, const char* field, const std::string& expected) {
-  detail::requireField(ok, "deck_predictor", field, expected);
-}
-using detail::in;
-using detail::inOpen;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kHorizonStep_s = 0.5;
 }  // namespace
@@ -44,35 +40,7 @@ std::string toString(DeckModel model) {
   return "unknown";
 }
 
-void DeckPredictorConfig::validate() const {
-  check(inOpen(sample_period_s, 0.0, 1.0), "sample_period_s", "a period in (0, 1] s");
-  check(in(window_s, 5.0, 600.0), "window_s", "a duration in [5, 600] s");
-  check(in(min_window_s, 2.0, window_s), "min_window_s", "a duration in [2, window_s] s");
-  check(inOpen(refit_period_s, 0.0, 60.0), "refit_period_s", "a period in (0, 60] s");
-  check(inOpen(max_frequency_radps, 0.0, 20.0), "max_frequency_radps",
-        "a frequency in (0, 20] rad/s");
-  check(std::isfinite(min_frequency_radps) && min_frequency_radps > 0.0 &&
-            min_frequency_radps < max_frequency_radps,
-        "min_frequency_radps", "a frequency in (0, max_frequency_radps) rad/s");
-  check(inOpen(frequency_step_radps, 0.0, 1.0), "frequency_step_radps", "a step in (0, 1] rad/s");
-  check(harmonics >= 1 && harmonics <= 32, "harmonics", "a count in [1, 32]");
-  check(inOpen(fit_weight_tau_s, 0.0, 1e4), "fit_weight_tau_s", "a duration in (0, 1e4] s");
-  check(in(max_horizon_s, kHorizonStep_s, 60.0), "max_horizon_s", "a horizon in [0.5, 60] s");
-  check(std::isfinite(max_gap_s) && max_gap_s > sample_period_s && max_gap_s <= 600.0, "max_gap_s",
-        "a duration in (sample_period_s, 600] s");
-  check(inOpen(error_tau_s, 0.0, 1e4), "error_tau_s", "a duration in (0, 1e4] s");
-  check(min_checks >= 1 && min_checks <= 10000, "min_checks", "a count in [1, 10000]");
-  check(inOpen(max_error_ratio, 0.0, 10.0), "max_error_ratio", "a ratio in (0, 10]");
-  check(inOpen(max_abs_heave_m, 0.0, 1e5), "max_abs_heave_m", "a height in (0, 1e5] m");
-  check(inOpen(max_abs_tilt_rad, 0.0, 1.5), "max_abs_tilt_rad", "an angle in (0, 1.5] rad");
-  check(resonators >= 1 && resonators <= 4, "resonators", "a count in [1, 4]");
-  check(inOpen(resonator_frequency_step_radps, 0.0, 0.5), "resonator_frequency_step_radps",
-        "a step in (0, 0.5] rad/s");
-  check(in(resonator_max_damping, 1e-3, 0.9), "resonator_max_damping",
-        "a damping ratio in [0.001, 0.9]");
-  check(in(resonator_min_damping, 1e-3, resonator_max_damping), "resonator_min_damping",
-        "a damping ratio in [0.001, resonator_max_damping]");
-}
+void DeckPredictorConfig::validate() const { detail::checkRanges(*this); }
 
 // --- the model -----------------------------------------------------------------------------------
 

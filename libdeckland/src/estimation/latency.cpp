@@ -6,27 +6,15 @@
 
 #include "deckland/input_error.h"
 
+#include "config/landing_tables.h"
+
 namespace deckland {
 
-void LatencyConfig::validate() const {
-  if (!(reorder_window_s >= 0.0 && reorder_window_s <= 2.0)) {
-    throw InputError("", 0, "latency.reorder_window_s", "expected a value in [0, 2] s");
-  }
-  if (!(max_forward_s > 0.0 && max_forward_s <= 2.0)) {
-    throw InputError("", 0, "latency.max_forward_s", "expected a value in (0, 2] s");
-  }
-}
+void LatencyConfig::validate() const { detail::checkRanges(*this); }
 
 // --- StateSmoother --------------------------------------------------------------------------------
 
-void StateSmootherConfig::validate() const {
-  if (!(position_tau_s >= 0.0 && position_tau_s <= 5.0)) {
-    throw InputError("", 0, "state_estimate.position_tau_s", "expected a value in [0, 5] s");
-  }
-  if (!(max_gap_s > 0.0 && max_gap_s <= 10.0)) {
-    throw InputError("", 0, "state_estimate.max_gap_s", "expected a value in (0, 10] s");
-  }
-}
+void StateSmootherConfig::validate() const { detail::checkRanges(*this); }
 
 StateSmoother::StateSmoother(const StateSmootherConfig& config) : config_(config) {
   config_.validate();

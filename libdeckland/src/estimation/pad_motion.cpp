@@ -6,16 +6,12 @@
 #include <cmath>
 
 #include "config/config_checks.h"
+#include "config/landing_tables.h"
 #include "deckland/input_error.h"
 
 namespace deckland {
 
 namespace {
-void check(bool ok, const char* field, const std::string& expected) {
-  detail::requireField(ok, "pad_motion", field, expected);
-}
-using detail::in;
-using detail::inOpen;
 // Stamps within this of the last update count as the same time (no propagation), s.
 constexpr double kStampEps = 1e-9;
 }  // namespace
@@ -30,22 +26,7 @@ std::string toString(PadSearch search) {
   return "unknown";
 }
 
-void PadMotionConfig::validate() const {
-  check(inOpen(accel_noise_mps2, 0, 20), "accel_noise_mps2", "a value in (0, 20] m/s^2");
-  check(inOpen(min_pad_std_m, 0, 5), "min_pad_std_m", "a value in (0, 5] m");
-  check(inOpen(gps_noise_m, 0, 50), "gps_noise_m", "a value in (0, 50] m");
-  check(inOpen(gps_accel_noise_mps2, 0, 20), "gps_accel_noise_mps2", "a value in (0, 20] m/s^2");
-  check(inOpen(initial_speed_std_mps, 0, 50), "initial_speed_std_mps", "a value in (0, 50] m/s");
-  check(inOpen(gate_chi2, 0, 1e4), "gate_chi2", "a value in (0, 1e4]");
-  check(max_outliers >= 1 && max_outliers <= 1000, "max_outliers", "an integer in [1, 1000]");
-  check(inOpen(reset_gap_s, 0, 600), "reset_gap_s", "a value in (0, 600] s");
-  check(inOpen(max_track_std_m, 0, 100), "max_track_std_m", "a value in (0, 100] m");
-  check(inOpen(max_ff_speed_mps, 0, 20), "max_ff_speed_mps", "a value in (0, 20] m/s");
-  check(in(turn_window_s, 0.5, 30), "turn_window_s", "a value in [0.5, 30] s");
-  check(in(min_turn_rate_dps, 0, 30), "min_turn_rate_dps", "a value in [0, 30] deg/s");
-  check(search == PadSearch::kPredicted || search == PadSearch::kLastSeen, "search",
-        "predicted or last_seen");
-}
+void PadMotionConfig::validate() const { detail::checkRanges(*this); }
 
 double PadMotionPrediction::position_std_m() const {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(position_cov_m2,

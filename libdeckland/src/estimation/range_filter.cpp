@@ -4,36 +4,12 @@
 #include <cmath>
 
 #include "config/config_checks.h"
+#include "config/landing_tables.h"
 #include "deckland/input_error.h"
 
 namespace deckland {
 
-namespace {
-void check(bool ok, const char* field, const std::string& expected) {
-  detail::requireField(ok, "range_filter", field, expected);
-}
-}  // namespace
-
-void RangeFilterConfig::validate() const {
-  check(measurement_std_m > 0 && measurement_std_m <= 1, "measurement_std_m",
-        "a value in (0, 1] m");
-  check(accel_std_mps2 > 0 && accel_std_mps2 <= 50, "accel_std_mps2", "a value in (0, 50] m/s^2");
-  check(initial_velocity_std_mps > 0 && initial_velocity_std_mps <= 20, "initial_velocity_std_mps",
-        "a value in (0, 20] m/s");
-  check(min_range_m >= 0 && min_range_m < max_range_m, "min_range_m",
-        "a value in [0, max_range_m) m");
-  check(max_range_m > min_range_m && max_range_m <= 20, "max_range_m",
-        "a value in (min_range_m, 20] m");
-  check(gate_sigma >= 1 && gate_sigma <= 100, "gate_sigma", "a value in [1, 100]");
-  check(stale_timeout_s > 0 && stale_timeout_s <= 10, "stale_timeout_s", "a value in (0, 10] s");
-  check(reinit_gap_s > 0 && reinit_gap_s <= 60, "reinit_gap_s", "a value in (0, 60] s");
-  check(reinit_after_rejections >= 2 && reinit_after_rejections <= 100, "reinit_after_rejections",
-        "an integer in [2, 100]");
-  check(reinit_spread_m > 0 && reinit_spread_m <= 5, "reinit_spread_m", "a value in (0, 5] m");
-  check(min_updates_for_valid >= 1 && min_updates_for_valid <= 100, "min_updates_for_valid",
-        "an integer in [1, 100]");
-  check(max_tilt_rad > 0 && max_tilt_rad <= 1.4, "max_tilt_rad", "a value in (0, 1.4] rad");
-}
+void RangeFilterConfig::validate() const { detail::checkRanges(*this); }
 
 std::string toString(RangeReject reason) {
   switch (reason) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "config/config_checks.h"
+#include "config/landing_tables.h"
 #include "deckland/input_error.h"
 
 namespace deckland {
@@ -22,19 +23,7 @@ std::string fmt(double v) {
 }  // namespace
 
 void TouchdownDetectorConfig::validate() const {
-  check(std::isfinite(gravity_mps2) && gravity_mps2 >= 9.0 && gravity_mps2 <= 10.5, "gravity_mps2",
-        "a value in [9, 10.5] m/s^2");
-  check(inOpen(spike_mps2, 0, 100), "spike_mps2", "a value in (0, 100] m/s^2");
-  check(inOpen(spike_hold_s, 0, 10), "spike_hold_s", "a value in (0, 10] s");
-  check(inOpen(max_imu_age_s, 0, 2), "max_imu_age_s", "a value in (0, 2] s");
-  check(inOpen(thrust_window_s, 0, 5), "thrust_window_s", "a value in (0, 5] s");
-  check(inOpen(contact_thrust_ratio, 0, 1), "contact_thrust_ratio", "a value in (0, 1]");
-  check(inOpen(max_thrust_age_s, 0, 2), "max_thrust_age_s", "a value in (0, 2] s");
-  check(inOpen(range_agree_m, 0, 2), "range_agree_m", "a value in (0, 2] m");
-  check(inOpen(confirm_timeout_s, 0, 30), "confirm_timeout_s", "a value in (0, 30] s");
-  check(press_speed_mps == 0.0 || inOpen(press_speed_mps, 0, 2), "press_speed_mps",
-        "0 (off) or a value in (0, 2] m/s");
-  check(inOpen(press_max_height_m, 0, 0.5), "press_max_height_m", "a value in (0, 0.5] m");
+  detail::checkRanges(*this);
   // Higher, a press would end in the veto (the range disagreeing with the contact).
   check(press_max_height_m <= range_agree_m, "press_max_height_m", "a value up to range_agree_m");
 }

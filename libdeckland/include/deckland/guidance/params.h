@@ -4,7 +4,8 @@
 ///
 /// Every field has its unit in its name or comment, a default that fits the paper's scenario
 /// (max tracking altitude 4 m, a 70 cm pad, motor cut under 0.10 m, 0.5 m peak-to-peak heave at
-/// 0.4-1.3 rad/s) and a range checked by validate(). `config/landing.yaml` documents each key.
+/// 0.4-1.3 rad/s) and a range checked by validate(). Each key of `config/landing.yaml` is declared
+/// once, in the tables of libdeckland/src/config/landing_tables.cpp (docs/landing_config.md).
 /// Heights called "altitude" here are heights of the body origin above the deck, m.
 
 #include <string>
@@ -35,10 +36,7 @@ std::string toString(TouchdownTiming timing);
 enum class TouchdownConfirmation {
   kRange,        ///< the paper's: the range filter's height under cut_height_m
   kMultiSensor,  ///< range, accelerometer spike and thrust fall agree (TouchdownDetectorConfig)
-  /// multi_sensor once an accelerometer and a thrust sample have both been received (ever), range
-  /// before: an integration that feeds neither flies the paper's cut, one that feeds both is
-  /// protected, and a source that goes stale after it was seen vetoes the cut (no silent fallback).
-  kAuto,
+  kAuto,  ///< multi_sensor once an accelerometer and a thrust sample have both been received, range before
 };
 std::string toString(TouchdownConfirmation confirmation);
 
@@ -194,8 +192,7 @@ struct LandingConfig {
   LatencyConfig latency;  ///< latency compensation of the range (latency.h)
   PadMotionConfig pad_motion;  ///< pad velocity, feed-forward, intercept, search (pad_motion.h)
   StateSmootherConfig state_estimate;  ///< smoothing of the autopilot's position (latency.h)
-  /// Also checks that the calm window's furthest time is within deck_predictor.max_horizon_s.
-  void validate() const;
+  void validate() const;  ///< every section's, and the checks across sections
 };
 
 /// Read `config/landing.yaml` (every key optional, unknown keys refused). Throws InputError.

@@ -137,7 +137,7 @@ calm_window:                     # landing.touchdown_timing: calm_window; t* = a
   max_meet_speed_ratio: 1.0      # upper end of that speed, x final_speed_mps (the lower end is 0.75); [1, 2]
   approach_kp_velocity: 0.5      # Kp of eq. (5) in the final approach and the fall-back; [0, 10]
   best_window_after_wait: true   # after max_wait_s the best reachable touchdown time is taken, whatever its J
-  relaxed_replans: 1             # interrupted approaches so taken planned again before the fall-back; [0, 10]
+  relaxed_replans: 1             # times an interrupted relaxed approach is planned again before the fall-back; [0, 10]
   level_at_touchdown: true       # a planned approach goes on while the deck is predicted level at t*
   recheck_at_start: true         # the approach starts only while the refreshed J(t*) is within max_cost
   start_with_pad_seen: true      # the approach starts only while the pad is seen, not merely recent

@@ -346,7 +346,7 @@ const Section<CalmWindowParams>& calmWindowTable() {
           flag("best_window_after_wait", &S::best_window_after_wait,
                "after max_wait_s the best reachable touchdown time is taken, whatever its J"),
           count("relaxed_replans", &S::relaxed_replans, "[0, 10]",
-                "interrupted approaches so taken planned again before the fall-back"),
+                "times an interrupted relaxed approach is planned again before the fall-back"),
           flag("level_at_touchdown", &S::level_at_touchdown,
                "a planned approach goes on while the deck is predicted level at t*"),
           flag("recheck_at_start", &S::recheck_at_start,

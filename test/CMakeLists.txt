@@ -29,6 +29,9 @@ string(REPLACE ";" " " _check_contracts_sh "${_check_contracts}")
 # --- core & config ----------------------------------------------------------------------------
 # Pad layout, camera model, tag families.
 deckland_add_gtest(test_core PadLayoutTest.cpp CameraModelTest.cpp TagFamilyTest.cpp)
+# config/landing.yaml, the key tables and docs/landing_config.md agree; each range check holds.
+find_package(yaml-cpp REQUIRED)
+deckland_add_gtest(test_landing_config LandingConfigTableTest.cpp LIBS yaml-cpp)
 
 # A separate C++ program finds the library with find_package(deckland), from the build tree and
 # from an install (examples/).

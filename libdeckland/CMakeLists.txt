@@ -26,6 +26,8 @@ set(DECKLAND_PERCEPTION_SOURCES
 set(DECKLAND_ESTIMATION_SOURCES
   src/estimation/range_filter.cpp
   src/estimation/deck_predictor.cpp
+  src/estimation/deck_predictor_harmonic.cpp
+  src/estimation/deck_predictor_resonator.cpp
   src/estimation/latency.cpp
   src/estimation/missing_velocity.cpp
   src/estimation/pad_motion.cpp

@@ -28,6 +28,7 @@ set(DECKLAND_ESTIMATION_SOURCES
   src/estimation/deck_predictor.cpp
   src/estimation/deck_predictor_harmonic.cpp
   src/estimation/deck_predictor_resonator.cpp
+  src/estimation/deck_estimator.cpp
   src/estimation/latency.cpp
   src/estimation/missing_velocity.cpp
   src/estimation/pad_motion.cpp
@@ -37,7 +38,11 @@ set(DECKLAND_ESTIMATION_SOURCES
 set(DECKLAND_GUIDANCE_SOURCES
   src/guidance/laws.cpp
   src/guidance/pbvs.cpp
+  src/guidance/transitions.cpp
   src/guidance/state_machine.cpp
+  src/guidance/state_machine_setpoints.cpp
+  src/guidance/touchdown_confirmation.cpp
+  src/guidance/calm_window_planner.cpp
   src/guidance/mission.cpp
 )
 

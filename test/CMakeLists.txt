@@ -164,7 +164,8 @@ if(DECKLAND_WITH_ROS AND DECKLAND_WITH_SIM)
 endif()
 
 # Deck-motion prediction and calm-window touchdown (issue 7, parts 1 and 2).
-deckland_add_gtest(test_deck_predictor DeckPredictorTest.cpp CalmWindowTest.cpp)
+deckland_add_gtest(test_deck_predictor DeckPredictorTest.cpp CalmWindowTest.cpp DeckEstimatorTest.cpp
+  CalmWindowPlannerTest.cpp)
 
 # Robustness (docs/robustness.md): malformed inputs, and every saved input of the fuzz targets of
 # fuzz/ (seeds, corpus, crash regressions) through the normal build.

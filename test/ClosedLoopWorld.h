@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "LandingRecord.h"
 #include "deckland/guidance/mission.h"
 #include "deckland/guidance/params.h"
 #include "deckland/estimation/range_filter.h"
@@ -114,6 +115,7 @@ struct Outcome {
   std::array<double, deckland::kLandingStateCount> time_in{};
   std::array<bool, deckland::kLandingStateCount> visited{};
   bool gave_up = false;
+  /// Transitions and events merged (an event from its state to itself), as outcome.json lists them.
   std::vector<deckland::Transition> log;
 };
 
@@ -263,7 +265,7 @@ inline Outcome fly(const std::string& mission_path, const Vector3d& start, const
     }
   }
   o.aborts = seq.landing().aborts();
-  o.log = seq.landing().log();
+  o.log = mergedRecord(seq.landing());
   o.time_in = seq.landing().timeInStates();
   o.gave_up = seq.landing().gaveUp();
   for (const auto& tr : seq.landing().log()) o.visited[static_cast<std::size_t>(tr.to)] = true;

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "LandingRecord.h"
 #include "SimTestUtil.h"
 #include "deckland_sim/library_pilot.h"
 #include "deckland/input_error.h"
@@ -32,9 +33,8 @@ class WatchedPilot : public LibraryPilot {
       : LibraryPilot(ctx, landing, ""), seen_(seen) {}
   deckland::Setpoint step(const SensorFrame& in) override {
     const deckland::Setpoint sp = LibraryPilot::step(in);
-    seen_->reason = pipeline().sequencer().landing().log().empty()
-                        ? ""
-                        : pipeline().sequencer().landing().log().back().reason;
+    const auto record = deckland_test::mergedRecord(pipeline().sequencer().landing());
+    seen_->reason = record.empty() ? "" : record.back().reason;
     seen_->imu = pipeline().touchdownDetector().imuCount();
     seen_->thrust = pipeline().touchdownDetector().thrustCount();
     return sp;

@@ -9,6 +9,7 @@
 #include <numeric>
 #include <random>
 
+#include "LandingRecord.h"
 #include "deckland/guidance/state_machine.h"
 #include "deckland/input_error.h"
 
@@ -111,7 +112,9 @@ struct Rig {
     return runUntil([&] { return sm->state() == s; }, max_s);
   }
   LandingState state() const { return sm->state(); }
-  const deckland::Transition& last() const { return sm->log().back(); }
+  /// Transitions and events merged, in order (an event from its state to itself).
+  std::vector<deckland::Transition> record() const { return deckland_test::mergedRecord(*sm); }
+  deckland::Transition last() const { return record().back(); }
 };
 
 // Put a rig in each state, pad aligned, vehicle following.
@@ -369,8 +372,8 @@ TEST(StateMachineTransitions, InitializationToHoldingWhenPadSeen) {
   r.see(Vector2d(-2.5, 2.0));
   r.step();
   EXPECT_EQ(r.state(), LandingState::kHolding);
-  EXPECT_EQ(r.sm->log()[1].from, LandingState::kInitialization);
-  EXPECT_EQ(r.sm->log()[1].reason, "pad seen");
+  EXPECT_EQ(r.record()[1].from, LandingState::kInitialization);
+  EXPECT_EQ(r.record()[1].reason, "pad seen");
 }
 
 TEST(StateMachineTransitions, InspectionCirclesAtFixedHeightUntilSeen) {
@@ -686,7 +689,7 @@ TEST(StateMachineTransitions, RangeLossWithNeitherTheHeaveNorThePadAborts) {
   r.noRange();
   ASSERT_TRUE(r.runUntil([&] { return r.state() != LandingState::kCompensation; }, 1.5));
   // (to holding, and on to ascending in the same step: the pad is lost too)
-  const auto& log = r.sm->log();
+  const auto& log = r.record();
   ASSERT_GE(log.size(), 2u);
   EXPECT_EQ(log[log.size() - 2].to, LandingState::kHolding);
   EXPECT_EQ(log[log.size() - 2].reason,
@@ -747,7 +750,7 @@ TEST(StateMachineTransitions, BlindAndNotAlignedInLandingClimbsToSeeThePadAgain)
     // The attempt began at the first entry into compensation: max_attempt_s from there.
     ASSERT_TRUE(r.runUntil([&] { return r.state() != LandingState::kCompensation; }, 2.0));
     EXPECT_EQ(r.sm->aborts(), 1);
-    EXPECT_EQ(r.sm->log()[r.sm->log().size() - 2].reason.rfind("abort 1: no landing within 3 s", 0), 0u);
+    EXPECT_EQ(r.record()[r.record().size() - 2].reason.rfind("abort 1: no landing within 3 s", 0), 0u);
     EXPECT_NEAR(r.t - attempt_from, c.landing.max_attempt_s, 2 * kDt);
   }
 }
@@ -990,7 +993,7 @@ TEST(StateMachineTransitions, CompensationTimesOut) {
                          r.cfg.landing.max_attempt_s + 1));
   EXPECT_EQ(r.state(), LandingState::kHolding);
   EXPECT_EQ(r.last().reason.rfind("abort 1: no landing within", 0), 0u);
-  EXPECT_NEAR(r.last().stamp_s - r.sm->log()[r.sm->log().size() - 2].stamp_s,
+  EXPECT_NEAR(r.last().stamp_s - r.record()[r.record().size() - 2].stamp_s,
               r.cfg.landing.max_attempt_s, 2 * kDt);
 }
 
@@ -1234,7 +1237,7 @@ TEST(StateMachineLanding, MaxWaitConfidentWaitsLongerOnlyOnAConfidentHeave) {
       r.in.pad.deck_pitch_rad = 0.005 * std::sin(1.3 * r.t);
       r.step();
       ASSERT_EQ(r.state(), LandingState::kLanding) << r.last().reason;
-      for (const auto& l : r.sm->log()) {
+      for (const auto& l : r.record()) {
         const auto at = l.reason.find("calm window: none within ");
         if (at != std::string::npos) {
           ended_s = l.stamp_s - t0;
@@ -1265,7 +1268,7 @@ TEST(StateMachineLanding, EachEntryIntoLandingWaitsAnew) {
   double ended_s = -1.0;
   ASSERT_TRUE(r.runUntil(
       [&] {
-        for (const auto& l : r.sm->log()) {
+        for (const auto& l : r.record()) {
           if (l.reason.find("calm window: none within") != std::string::npos) ended_s = l.stamp_s;
         }
         return ended_s >= 0.0;
@@ -1359,13 +1362,13 @@ TEST(StateMachineStale, InvalidVehicleStateHoldsTheSetpoint) {
   Rig r;
   toDescending(r);
   const Vector3d sp = r.out.setpoint.position_w;
-  const auto n = r.sm->log().size();
+  const auto n = r.record().size();
   r.in.vehicle.position_w.z() = std::nan("");
   r.follow = false;
   r.step();
   EXPECT_FALSE(r.out.input_ok);
   EXPECT_EQ(r.out.setpoint.position_w, sp);
-  EXPECT_EQ(r.sm->log().size(), n);
+  EXPECT_EQ(r.record().size(), n);
   EXPECT_FALSE(r.out.setpoint.motor_cut);
 }
 
@@ -1464,14 +1467,14 @@ TEST(StateMachineAborts, GivesUpAfterMaxAborts) {
   EXPECT_EQ(r.state(), LandingState::kHolding);
   EXPECT_NE(r.last().reason.find("gave up after 3 aborts"), std::string::npos);
   // Perfect conditions from now on: it stays at the safe altitude, no transition, no cut.
-  const auto n = r.sm->log().size();
+  const auto n = r.record().size();
   r.see(r.in.vehicle.position_w.head<2>());
   r.range(0.05, 0.0);
   for (int k = 0; k < 1000; ++k) {
     r.step();
     EXPECT_FALSE(r.out.setpoint.motor_cut);
   }
-  EXPECT_EQ(r.sm->log().size(), n);
+  EXPECT_EQ(r.record().size(), n);
   EXPECT_NEAR(r.altitude(), c.landing.max_tracking_altitude_m, 1e-6);
 }
 
@@ -1486,7 +1489,7 @@ TEST(StateMachineLog, EveryTransitionLoggedAndTimeAccounted) {
   r.runUntilState(LandingState::kDescending, 5);
   r.blind();
   r.runUntilState(LandingState::kAscending, 5);
-  const auto& log = r.sm->log();
+  const auto& log = r.record();
   ASSERT_GE(log.size(), 5u);
   EXPECT_EQ(log[0].from, LandingState::kInitialization);  // the start
   EXPECT_EQ(log[0].to, LandingState::kInitialization);

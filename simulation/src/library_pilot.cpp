@@ -51,8 +51,20 @@ PilotFactory libraryPilotFactory(const std::string& landing_config,
 
 std::vector<std::string> LibraryPilot::transitions() const {
   std::vector<std::string> out;
-  for (const Transition& t : pipeline_->sequencer().landing().log()) {
+  // Transitions and events in the order they happened; an event is written as a line of its
+  // state to itself ("<t> s: <state> -> <state>: <text>"), which campaigns.py and
+  // search_table.py read.
+  const LandingStateMachine& landing = pipeline_->sequencer().landing();
+  for (const RecordEntry& e : landing.record()) {
     char stamp[32];
+    if (e.event) {
+      const Event& ev = landing.events()[e.index];
+      std::snprintf(stamp, sizeof stamp, "%.2f s: ", ev.stamp_s);
+      out.push_back(stamp + std::string(toString(ev.state)) + " -> " + toString(ev.state) + ": " +
+                    ev.text);
+      continue;
+    }
+    const Transition& t = landing.log()[e.index];
     std::snprintf(stamp, sizeof stamp, "%.2f s: ", t.stamp_s);
     out.push_back(stamp + std::string(toString(t.from)) + " -> " + toString(t.to) + ": " + t.reason);
   }

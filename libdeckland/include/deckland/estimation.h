@@ -1,9 +1,10 @@
 #pragma once
 /// \file
 /// \brief Everything estimation: the range filter (eq. (2)), latency compensation and state
-/// smoothing, the deck-motion predictor, the pad's motion and position in the world, and the
-/// touchdown evidence. See docs/guidance.md.
+/// smoothing, the deck-motion predictor, the deck estimator, the pad's motion and position in the
+/// world, and the touchdown evidence. See docs/guidance.md.
 
+#include "deckland/estimation/deck_estimator.h"
 #include "deckland/estimation/deck_predictor.h"
 #include "deckland/estimation/latency.h"
 #include "deckland/estimation/missing_velocity.h"

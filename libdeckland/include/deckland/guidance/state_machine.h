@@ -1,7 +1,9 @@
 #pragma once
 /// \file
 /// \brief The landing state machine of the paper (Sec. II-E, Fig. 7): seven states, one function
-/// per state, every transition a named predicate, every switch logged with time, from, to, reason.
+/// per state, every transition a named predicate, every switch logged with time, from, to, reason,
+/// and what happens within a state (the start, the calm window's notes, the motor cut) recorded
+/// as events.
 ///
 /// Called at a fixed control rate with the latest data and their ages (GuidanceInput); returns a
 /// position setpoint for the autopilot, or a motor-cut request when, and only when, every landing
@@ -11,6 +13,10 @@
 /// latter low-passed from the pad observations (deck_height_tau_s) and, before the pad was ever
 /// seen, `approx_deck_height_m`. The relative height in compensation and landing comes from the
 /// range filter only (the paper: the ultrasonic sensor, at a higher rate than vision).
+///
+/// What is known of the deck (its height, motion, the range's use, the pad's motion) comes from
+/// a DeckEstimator (estimation/deck_estimator.h) updated at each step; the calm-window touchdown
+/// is a CalmWindowPlanner's (calm_window_planner.h), which the landing state asks.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -20,7 +26,9 @@
 #include <string>
 #include <vector>
 
+#include "deckland/estimation/deck_estimator.h"
 #include "deckland/estimation/deck_predictor.h"
+#include "deckland/guidance/calm_window_planner.h"
 #include "deckland/guidance/laws.h"
 #include "deckland/guidance/params.h"
 #include "deckland/estimation/latency.h"
@@ -70,6 +78,21 @@ struct Transition {
   LandingState from = LandingState::kInitialization;
   LandingState to = LandingState::kInitialization;
   std::string reason;
+};
+
+/// Something recorded within a state, not a switch: the start, the calm window's notes
+/// ("calm window: ..."), the motor cut.
+struct Event {
+  double stamp_s = 0.0;
+  LandingState state = LandingState::kInitialization;  ///< the state it happened in
+  std::string text;
+};
+
+/// One entry of the record, in the order things happened: a transition (log()[index]) or an
+/// event (events()[index]).
+struct RecordEntry {
+  bool event = false;
+  std::size_t index = 0;
 };
 
 /// What guidance asks of the autopilot at one step, and why.
@@ -180,35 +203,6 @@ struct TouchdownCheck {
 TouchdownCheck touchdownCheck(const Situation& s, const StateMachineParams& p);
 }  // namespace transitions
 
-/// The calm-window plan of the current landing attempt (landing.touchdown_timing: calm_window;
-/// CalmWindowParams). Reset on each entry into landing.
-struct CalmWindowPlan {
-  bool active = false;      ///< in landing with the calm_window timing
-  bool planned = false;     ///< a touchdown time is chosen
-  bool descending = false;  ///< the final approach has started
-  bool fallback = false;    ///< the paper's descent instead (reason in `note`)
-  bool relaxed = false;     ///< past max_wait_s with best_window_after_wait: any J, any confidence
-  /// At the last search, the heave predicted with confidence over the final approach (for
-  /// max_wait_confident_s).
-  bool heave_confident = false;
-  double since_s = 0.0;     ///< the wait's start: this entry into landing, s
-  double first_touchdown_s = 0.0;  ///< t* when first planned, s
-  double touchdown_s = 0.0;        ///< t* now (within refine_s of the first), s
-  double cost = 0.0;               ///< J(t*), dimensionless
-  /// Relaxed: a final approach interrupted (deck not level, not aligned) is planned again, without
-  /// the fall-back, until this time (interruption + search_s; calm_window.relaxed_replans), s.
-  double replan_until_s = -1e300;
-  int replans = 0;  ///< relaxed approaches planned again so far
-  /// The planned start found the pad unseen (calm_window.start_with_pad_seen): waiting for it.
-  bool waiting_for_pad = false;
-  bool use_tilt = false;   ///< the approach's J has the tilt term (as planned)
-  bool need_tilt = false;  ///< ... and a time without a tilt prediction was no candidate
-  int broken_off = 0;  ///< planned final approaches broken off (approach_recheck_until_s), this landing
-  int retimed = 0;     ///< times t* was moved during a final approach (approach_retime_until_s)
-  double logged_touchdown_s = 0.0;  ///< t* as last logged, s
-  std::string note;
-};
-
 /// The landing procedure. Construct, start(), then step() at the control rate.
 class LandingStateMachine {
  public:
@@ -232,23 +226,32 @@ class LandingStateMachine {
   int aborts() const { return aborts_; }
   bool gaveUp() const { return gave_up_; }
   bool landed() const { return landed_; }
+  /// The transitions (real switches only), in order.
   const std::vector<Transition>& log() const { return log_; }
+  /// The events (start, calm-window notes, motor cut), in order.
+  const std::vector<Event>& events() const { return events_; }
+  /// Transitions and events merged in the order they happened.
+  const std::vector<RecordEntry>& record() const { return record_; }
   /// The gust feed-forward's observer (gust_ff); its offset is in the setpoint when enabled.
   const GustFeedForward& gustFeedForward() const { return gust_; }
   /// Seconds spent in each state, indexed by static_cast<size_t>(LandingState).
   const std::array<double, kLandingStateCount>& timeInStates() const { return time_in_; }
   /// The situation of the last step (what the predicates saw).
   const Situation& situation() const { return sit_; }
-  const std::optional<Eigen::Vector2d>& approximatePad() const { return approx_pad_xy_w_; }
-  double deckHeight() const { return deck_z_w_; }
+  const std::optional<Eigen::Vector2d>& approximatePad() const { return deck_.approximatePad(); }
+  double deckHeight() const { return deck_.state().height_w_m; }
   const LandingConfig& config() const { return config_; }
   /// The deck-motion model, fed at each step from the range filter (vehicle height minus the
   /// relative height, when over the pad) and the pad observations (height, roll, pitch).
-  const DeckPredictor& deckPredictor() const { return predictor_; }
-  const CalmWindowPlan& calmWindowPlan() const { return plan_; }
+  const DeckPredictor& deckPredictor() const { return deck_.predictor(); }
+  const CalmWindowPlan& calmWindowPlan() const { return planner_.plan(); }
+  /// The deck as estimated at the last step.
+  const DeckState& deckState() const { return deck_.state(); }
+  const DeckEstimator& deckEstimator() const { return deck_; }
+  const CalmWindowPlanner& calmWindowPlanner() const { return planner_; }
   /// The pad's horizontal motion (pad_motion.h), fed with the pad observations and the
   /// approximate pad (fed whether or not pad_motion.enabled; used only when it is).
-  const PadMotionEstimator& padMotion() const { return motion_; }
+  const PadMotionEstimator& padMotion() const { return deck_.padMotion(); }
   /// Where the search (ascending, inspection) is centred at stamp_s with pad_motion enabled and
   /// pad_motion.search: predicted: the pad track's prediction while its 1-sigma is at most
   /// max_track_std_m, else the approximate pad moved along with its estimated velocity since its
@@ -256,7 +259,9 @@ class LandingStateMachine {
   /// its setpoint and inspection circles approximatePad() instead.)
   /// `velocity_w`, when given, receives the centre's velocity (m/s).
   std::optional<Eigen::Vector2d> searchCentre(double stamp_s,
-                                              Eigen::Vector2d* velocity_w = nullptr) const;
+                                              Eigen::Vector2d* velocity_w = nullptr) const {
+    return deck_.searchCentre(stamp_s, velocity_w);
+  }
 
  private:
   // One function per state: sets the setpoint and takes at most one transition.
@@ -269,42 +274,29 @@ class LandingStateMachine {
   void runLanding(const GuidanceInput& in);
   void runGaveUp(const GuidanceInput& in);
   // landing.touchdown_confirmation: multi_sensor. True when it took over the step (cut, veto,
-  // refusal, or the gentle descent while waiting for contact evidence).
+  // refusal, or the gentle descent while waiting for contact evidence). touchdown_confirmation.cpp
   bool confirmTouchdown(const GuidanceInput& in, const transitions::TouchdownCheck& check);
 
   void switchTo(LandingState to, const std::string& reason);
+  void note(double stamp_s, const std::string& text);  // an event in the current state
   void abort(LandingState to, const std::string& reason);
   void situate(const GuidanceInput& in);
-  void track(const GuidanceInput& in);                         // horizontal law into sp_xy_
+  // The setpoints (state_machine_setpoints.cpp): the horizontal law into sp_xy_ (track), ...
+  void track(const GuidanceInput& in);
   // eq. (5)-(6) into sp_z_; final_approach: the calm window's constant relative descent. Not
   // allowed to descend, it holds the relative height, pulled back up to floor_m (landing_height_m
   // when negative).
   // press: touchdown.press_speed_mps down relative to the deck instead (after a contact spike).
   void compensate(const GuidanceInput& in, bool may_descend, bool final_approach = false,
                   double floor_m = -1.0, bool press = false);
-  void feedPredictor(const GuidanceInput& in, bool new_pad);
-  bool calmWindowAllowsDescent();
-  // The calm window's J at t_s from the newest predictions; +inf where t_s is no candidate (the
-  // heave not modelled, the tilt over the landing's limits, or with need_tilt not modelled).
-  double windowCost(double t_s, bool use_tilt, bool need_tilt) const;
-  // calm_window.approach_recheck_until_s: a planned final approach whose refreshed J(t*) rose
-  // past approach_max_cost is broken off (the reason logged); false while it goes on.
-  bool approachBrokenOff();
-  // calm_window.approach_retime_until_s: during a planned final approach, t* moved to the best J
-  // the approach can still meet (its speed within [0.75, max_meet_speed_ratio] x its own).
-  void retimeApproach();
-  // The deck's predicted roll and pitch at t_s both valid and within the landing's limits.
-  bool predictedLevel(double t_s) const;
-  // landing.range_timeout_s: with the range unusable, the relative height and velocity from the
-  // deck's predicted heave, or from the pad seen now, into sit_ (range_held). False: no hold (too
-  // long, neither source, or the rangefinder's offset to the pad not learned) with the reason in
-  // why_not, and the caller aborts.
-  bool holdRange(const GuidanceInput& in, std::string* why_not);
-  void rampZ(double target_z_w);
-  // pad_motion: the track's prediction at stamp_s when enabled, valid and within max_track_std_m.
-  std::optional<PadMotionPrediction> trackedPad(double stamp_s) const;
-  void setHorizontalFf(const Eigen::Vector2d& v_w);  // altitude waypoints at vertical_speed_mps
-  double deckZ() const { return deck_z_w_; }
+  // landing.range_timeout_s: with the range unusable, the DeckEstimator's hold (the relative
+  // height and velocity from the deck's predicted heave, or from the pad seen now) into sit_
+  // (range_held). False: no hold (too long, neither source, or the rangefinder's offset to the
+  // pad not learned) with the reason in why_not, and the caller aborts.
+  bool holdRange(std::string* why_not);
+  void rampZ(double target_z_w);  // altitude waypoints at vertical_speed_mps
+  void setHorizontalFf(const Eigen::Vector2d& v_w);
+  double deckZ() const { return deck_.state().height_w_m; }
 
   LandingConfig config_;
   HorizontalPi pi_;
@@ -322,26 +314,21 @@ class LandingStateMachine {
   bool gave_up_ = false;
   bool landed_ = false;
   std::vector<Transition> log_;
+  std::vector<Event> events_;
+  std::vector<RecordEntry> record_;
   std::array<double, kLandingStateCount> time_in_{};
   Situation sit_;
 
-  std::optional<Eigen::Vector2d> approx_pad_xy_w_;
   Eigen::Vector2d init_xy_w_ = Eigen::Vector2d::Zero();  ///< initialization target
   /// The approximate pad's last new value in initialization (its motion carries the setpoint).
   std::optional<Eigen::Vector2d> init_prev_target_xy_w_;
   double init_prev_target_t_s_ = 0.0;                          ///< when it was seen to move, s
   Eigen::Vector2d init_target_vel_w_ = Eigen::Vector2d::Zero();  ///< its velocity estimate, m/s
-  double deck_z_w_ = 0.0;
-  bool deck_seen_ = false;
-  double last_pad_stamp_s_ = -1e300;
   double hold_altitude_m_ = 0.0;  ///< holding: altitude target above the deck
   Eigen::Vector2d sp_xy_ = Eigen::Vector2d::Zero();
   double sp_z_ = 0.0;
   double vehicle_z_m_ = 0.0;      ///< vehicle height at the current step, world, m
   double vehicle_vz_mps_ = 0.0;   ///< vehicle vertical speed at the current step, m/s
-  /// The vehicle's states over the last second: its velocity at the time of a range estimate's
-  /// relative velocity (calm_window.measured_deck_velocity_ff).
-  StateHistory vehicle_history_{1.0};
   double attempt_since_s_ = 0.0;  ///< when compensation was entered
   double vz_cmd_mps_ = 0.0;       ///< last v*_z of compensation/landing (rate-limited)
   double sp_yaw_ = 0.0;
@@ -349,26 +336,17 @@ class LandingStateMachine {
   bool has_ff_ = false;
   bool motor_cut_ = false;
   bool tracking_fresh_ = true;  ///< reset the integrators at the next tracking step
-  DeckPredictor predictor_;
-  CalmWindowPlan plan_;
+  DeckEstimator deck_;         ///< the deck, the range's use, the pad's motion
+  CalmWindowPlanner planner_;  ///< the calm-window touchdown
   bool confirm_waiting_ = false;  ///< multi_sensor: below the cut height, waiting for contact
   double confirm_since_s_ = 0.0;  ///< since when, s
-  PadMotionEstimator motion_;
-  double approx_stamp_s_ = 0.0;  ///< when the approximate pad was last set, s
   Eigen::Vector2d ff_xy_w_ = Eigen::Vector2d::Zero();  ///< horizontal feed-forward of this step, m/s
-  double heave_offset_m_ = 0.0;  ///< pad height minus (vehicle z - range height), learned, m
-  int heave_offset_n_ = 0;
-  double last_range_ok_s_ = -1e300;  ///< when the range was last usable, s
   double last_blind_climb_s_ = -1e300;  ///< reacquire_climb: the last step of a blind climb, s
   /// calm_window.wait_height_m: since when, in landing, the pad has been seen without a break
   /// with the horizontal error within wait_height_max_error_m (NaN: not so now), s.
   double steady_since_s_ = std::numeric_limits<double>::quiet_NaN();
-  /// The range's last lift-off: usable, from at most touchdown.range_agree_m to above it, s.
-  /// An accelerometer spike before it is the old contact's (confirmTouchdown ignores it).
-  double lift_off_s_ = -1e300;
   /// The vehicle's horizontal position in eq. (3): the position estimate, m.
   Eigen::Vector2d error_vehicle_xy_w_ = Eigen::Vector2d::Zero();
-  bool range_low_ = false;  ///< the range was last usable at most touchdown.range_agree_m
   /// misalign_timeout_s: the horizontal error went over align_exit_m in this attempt's
   /// compensation or landing and has not come back within align_enter_m (no descent)...
   bool misaligned_ = false;

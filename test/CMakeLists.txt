@@ -83,7 +83,8 @@ endif()
 deckland_add_gtest(test_perception SyntheticViewTest.cpp TagDetectorTest.cpp PadEstimatorTest.cpp
                    PadInWorldTest.cpp)
 
-deckland_add_gtest(test_guidance RangeFilterTest.cpp GuidanceLawsTest.cpp PbvsTest.cpp StateMachineTest.cpp MissionTest.cpp ClosedLoopTest.cpp)
+deckland_add_gtest(test_guidance RangeFilterTest.cpp GuidanceLawsTest.cpp PbvsTest.cpp StateMachineTransitionsTest.cpp
+  StateMachineLandingTest.cpp CalmWindowWaitTest.cpp TouchdownConfirmationTest.cpp MissionTest.cpp ClosedLoopTest.cpp)
 # The C++ example of docs/guidance.md, extracted so that the test compiles exactly the doc's code.
 set(_deckland_guidance_doc_path ${PROJECT_SOURCE_DIR}/docs/guidance.md)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_deckland_guidance_doc_path})

@@ -152,6 +152,8 @@ TEST(CalmWindowPlanner, PlansTheLeastCostThenStartsTheApproachInTimeForIt) {
   const CalmWindowDecision d = p.decide(started + kDt, deck, h, true);
   EXPECT_TRUE(d.go);
   EXPECT_TRUE(d.final_approach);
+  EXPECT_DOUBLE_EQ(d.touchdown_s, p.plan().touchdown_s);
+  EXPECT_DOUBLE_EQ(d.speed_mps, p.approachSpeed(started + kDt, h));
   // ...until the landing withholds it: the approach is stopped and the plan dropped.
   const CalmWindowDecision stop = p.decide(started + 2 * kDt, deck, h, false);
   EXPECT_FALSE(stop.go);

@@ -73,6 +73,7 @@ CalmWindowDecision CalmWindowPlanner::decide(double now_s, const DeckState& deck
   d.go = may && allowsDescent(now_s, deck, rel_height_m);
   d.final_approach = w.descending && !w.fallback;
   d.touchdown_s = w.touchdown_s;
+  d.speed_mps = approachSpeed(now_s, rel_height_m);
   return d;
 }
 

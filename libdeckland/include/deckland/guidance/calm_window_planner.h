@@ -58,6 +58,9 @@ struct CalmWindowDecision {
   bool go = false;              ///< the descent may go on (final approach, fall-back, or no plan)
   bool final_approach = false;  ///< the planned final approach (not the fall-back) is flown
   double touchdown_s = 0.0;     ///< t* of the plan, s
+  /// The final approach's relative descent speed now (approachSpeed()), m/s; what eq. (5) of the
+  /// final approach and of the fall-back is given.
+  double speed_mps = 0.0;
 };
 
 /// A note of the planner, for the state machine's record.

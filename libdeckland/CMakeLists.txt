@@ -27,6 +27,9 @@ set(DECKLAND_PERCEPTION_SOURCES
 set(DECKLAND_ESTIMATION_SOURCES
   src/estimation/range_filter.cpp
   src/estimation/deck_predictor.cpp
+  src/estimation/deck_predictor_harmonic.cpp
+  src/estimation/deck_predictor_resonator.cpp
+  src/estimation/deck_estimator.cpp
   src/estimation/latency.cpp
   src/estimation/missing_velocity.cpp
   src/estimation/pad_motion.cpp
@@ -36,7 +39,11 @@ set(DECKLAND_ESTIMATION_SOURCES
 set(DECKLAND_GUIDANCE_SOURCES
   src/guidance/laws.cpp
   src/guidance/pbvs.cpp
+  src/guidance/transitions.cpp
   src/guidance/state_machine.cpp
+  src/guidance/state_machine_setpoints.cpp
+  src/guidance/touchdown_confirmation.cpp
+  src/guidance/calm_window_planner.cpp
   src/guidance/mission.cpp
 )
 

@@ -49,19 +49,21 @@ deckland_add_gtest(test_perception SyntheticViewTest.cpp TagDetectorTest.cpp Pad
 deckland_add_gtest(test_range_filter RangeFilterTest.cpp)
 # Latency compensation.
 deckland_add_gtest(test_latency LatencyTest.cpp)
-# Deck-motion prediction.
-deckland_add_gtest(test_deck_predictor DeckPredictorTest.cpp)
+# Deck-motion prediction, and the deck estimator that feeds it and publishes the deck state.
+deckland_add_gtest(test_deck_predictor DeckPredictorTest.cpp DeckEstimatorTest.cpp)
 # Pad motion: the filter, feed-forward, intercept and search.
 deckland_add_gtest(test_pad_motion PadMotionTest.cpp)
 # Touchdown confirmation: the accelerometer/thrust evidence.
 deckland_add_gtest(test_touchdown TouchdownDetectorTest.cpp)
 
 # --- guidance ---------------------------------------------------------------------------------
-# Guidance laws, PBVS, the state machine, missions, the closed loop on a model world.
-deckland_add_gtest(test_guidance GuidanceLawsTest.cpp PbvsTest.cpp StateMachineTest.cpp
+# Guidance laws, PBVS, the state machine (transitions, landing, the calm window's wait, touchdown
+# confirmation), missions, the closed loop on a model world.
+deckland_add_gtest(test_guidance GuidanceLawsTest.cpp PbvsTest.cpp StateMachineTransitionsTest.cpp
+                   StateMachineLandingTest.cpp CalmWindowWaitTest.cpp TouchdownConfirmationTest.cpp
                    MissionTest.cpp ClosedLoopTest.cpp)
-# Calm-window touchdown.
-deckland_add_gtest(test_calm_window CalmWindowTest.cpp)
+# Calm-window touchdown: the planner, and the landings it times.
+deckland_add_gtest(test_calm_window CalmWindowTest.cpp CalmWindowPlannerTest.cpp)
 # The C++ example of docs/guidance.md, extracted so that the test compiles exactly the doc's code.
 set(_deckland_guidance_doc_path ${PROJECT_SOURCE_DIR}/docs/guidance.md)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_deckland_guidance_doc_path})

@@ -469,7 +469,7 @@ TEST(CalmWindowClosedLoop, RelaxedApproachInterruptedIsPlannedAgain) {
 // level_at_touchdown, a steep and fast sea (6° of roll and pitch at 1.3 rad/s: level within 5°
 // for less than the 2 s final approach takes). Judged on the tilt now, the planned approaches
 // are interrupted, the fall-back's slower one too, and 3 of these 4 seeds never land (3 aborts
-// each, session 13, when the calm window became the default); judged on the tilt predicted at
+// each, measured when the calm window became the default); judged on the tilt predicted at
 // the planned touchdown, each seed lands on its first or second planned approach, sooner, on a
 // level deck, without an abort.
 TEST(CalmWindowClosedLoop, PlannedApproachGoesOnWhileTheDeckIsPredictedLevelAtTouchdown) {
@@ -480,8 +480,8 @@ TEST(CalmWindowClosedLoop, PlannedApproachGoesOnWhileTheDeckIsPredictedLevelAtTo
   ASSERT_TRUE(at_touchdown.calm_window.level_at_touchdown);  // the default
   // The final approach from 0.35 m (written out: the premise of this test): 1.9 s, longer than
   // the deck stays level; from 0.25 m it is 1.1 s, and judged on the tilt now it lands as well.
-  // So the wait at landing_height_m too, with its gain of session 13 (not the defaults since
-  // session 24, calm_window.wait_height_m 0.25 and wait_kp_velocity 0.5).
+  // So the wait at landing_height_m too, with the gain of eq. (5) (not the defaults'
+  // calm_window.wait_height_m 0.25 and wait_kp_velocity 0.5).
   at_touchdown.landing.landing_height_m = 0.35;
   at_touchdown.calm_window.wait_height_m = 0.0;
   at_touchdown.calm_window.wait_kp_velocity = 1.0;
@@ -714,7 +714,7 @@ TEST(CalmWindowClosedLoop, ApproachRecheckBreaksOffAnApproachNoLongerQuiet) {
 // on every seed, no faster than the approach allows.
 TEST(CalmWindowClosedLoop, ApproachRetimedToTheRefreshedWindow) {
   const LandingConfig on = config(TouchdownTiming::kCalmWindow);
-  ASSERT_EQ(on.calm_window.approach_retime_until_s, 0.3);  // the default since session 19
+  ASSERT_EQ(on.calm_window.approach_retime_until_s, 0.3);  // the default
   LandingConfig off = on;
   off.calm_window.approach_retime_until_s = 0.0;
   EXPECT_GE(logLinesOnlyWithTheKey(on, off, "final approach retimed"), 1);

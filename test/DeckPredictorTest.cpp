@@ -322,7 +322,7 @@ TEST(ResonatorModel, PredictsABroadBandSeaBetterThanTheHarmonicModel) {
   }
   // Measured (the defaults): 0.26 / 0.37 / 0.49 / 0.50 of the RMS against 0.36 / 0.44 / 0.46 /
   // 0.60. At 2 s these five synthetic seas favour the harmonic model a little; the simulator's
-  // landings do not (docs/results.md, session 17).
+  // landings do not (docs/results.md, "Deck-motion prediction").
   EXPECT_LT(res[0], 0.85 * harm[0]) << "0.5 s";
   EXPECT_LT(res[1], 0.9 * harm[1]) << "1 s";
   EXPECT_LT(res[2], 1.15 * harm[2]) << "2 s";

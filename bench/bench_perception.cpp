@@ -1,7 +1,9 @@
 // Per-frame cost of deckland's perception against the bare AprilTag detector (Debian libapriltag)
-// on the same 640x480 rendered frames, same decimation and threads. Reports figures, asserts nothing.
+// on the same 640x480 rendered frames, same decimation and threads. Reports figures, asserts
+// nothing.
 //
-//   bench_perception [--frames N] [--rounds R] [--decimation D] [--threads T] [--pad P] [--camera C]
+//   bench_perception [--frames N] [--rounds R] [--decimation D] [--threads T] [--pad P] [--camera
+//   C]
 #include <apriltag/apriltag.h>
 #include <apriltag/tag36h11.h>
 #include <apriltag/tag25h9.h>
@@ -46,12 +48,14 @@ int main(int argc, char** argv) {
   app.add_option("--pad", pad_path, "pad layout YAML");
   app.add_option("--camera", cam_path, "camera calibration YAML");
   app.add_option("--frames", frames, "rendered frames")->check(CLI::Range(1, 10000));
-  app.add_option("--rounds", rounds, "timing rounds (the median is reported)")->check(CLI::Range(1, 1000));
+  app.add_option("--rounds", rounds, "timing rounds (the median is reported)")
+      ->check(CLI::Range(1, 1000));
   app.add_option("--decimation", decimation, "AprilTag quad_decimate")->check(CLI::Range(1.0, 8.0));
   app.add_option("--threads", threads, "AprilTag threads")->check(CLI::Range(1, 64));
   app.add_option("--seed", seed, "seed of the views");
   bool clean = false;
-  app.add_flag("--clean", clean, "noise-free, sharp frames on a uniform sea (the cheapest for AprilTag)");
+  app.add_flag("--clean", clean,
+               "noise-free, sharp frames on a uniform sea (the cheapest for AprilTag)");
   CLI11_PARSE(app, argc, argv);
 
   const deckland::PadLayout pad = deckland::loadPadLayout(pad_path);
@@ -107,7 +111,8 @@ int main(int argc, char** argv) {
        }},
       {"ViSP vpDetectorAprilTag::detect only",
        [&](const deckland::GrayImage& im) {
-         vpImage<unsigned char> I(const_cast<unsigned char*>(im.pixels.data()), im.height, im.width, false);
+         vpImage<unsigned char> I(const_cast<unsigned char*>(im.pixels.data()), im.height, im.width,
+                                  false);
          visp.detect(I);
        }},
       {"deckland detection + per-tag poses",
@@ -123,12 +128,12 @@ int main(int argc, char** argv) {
   std::vector<std::vector<deckland::TagDetection>> cached;
   for (const auto& im : images) cached.push_back(detector.detect(im.view()));
   std::size_t frame_index = 0;
-  pipelines.push_back({"(part) joint estimate on cached detections", [&](const deckland::GrayImage&) {
-                         joint.estimate(cached[frame_index], 0.0);
-                       }});
-  pipelines.push_back({"(part) area_weighted estimate on cached dets", [&](const deckland::GrayImage&) {
-                         area.estimate(cached[frame_index], 0.0);
-                       }});
+  pipelines.push_back(
+      {"(part) joint estimate on cached detections",
+       [&](const deckland::GrayImage&) { joint.estimate(cached[frame_index], 0.0); }});
+  pipelines.push_back(
+      {"(part) area_weighted estimate on cached dets",
+       [&](const deckland::GrayImage&) { area.estimate(cached[frame_index], 0.0); }});
   // Interleaved: every pipeline runs on a frame before the next frame, so that the load of a shared
   // machine falls on all pipelines alike; per round, the total time of each over all frames.
   std::vector<std::vector<double>> per_frame_ms(pipelines.size());
@@ -143,7 +148,8 @@ int main(int argc, char** argv) {
         total_ms[p] += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
       }
     }
-    for (std::size_t p = 0; p < pipelines.size(); ++p) per_frame_ms[p].push_back(total_ms[p] / images.size());
+    for (std::size_t p = 0; p < pipelines.size(); ++p)
+      per_frame_ms[p].push_back(total_ms[p] / images.size());
   }
   // vpPose::VIRTUAL_VS on the joint problem of each frame, for reference (not in the pipeline).
   std::vector<double> vvs_us;
@@ -176,24 +182,28 @@ int main(int argc, char** argv) {
     vvs_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / reps);
   }
 
-  std::printf("deckland perception benchmark: %d %sframes %dx%d, decimation %.1f, threads %d, %d rounds\n",
-              frames, clean ? "clean " : "", cam.width_px, cam.height_px, decimation, threads, rounds);
+  std::printf(
+      "deckland perception benchmark: %d %sframes %dx%d, decimation %.1f, threads %d, %d rounds\n",
+      frames, clean ? "clean " : "", cam.width_px, cam.height_px, decimation, threads, rounds);
   std::printf("tags per frame: bare %.2f, deckland %.2f; pad found (joint) in %.1f %% of frames\n",
-              double(bare_tags) / (double(frames) * rounds), double(deckland_tags) / (double(frames) * rounds),
+              double(bare_tags) / (double(frames) * rounds),
+              double(deckland_tags) / (double(frames) * rounds),
               100.0 * found_joint / (double(frames) * rounds));
   // Two robust figures: the median over rounds of (pipeline / bare) within a round, and the ratio
   // of the fastest rounds (the least disturbed by other work on the machine).
-  std::printf("%-46s %10s %10s %12s %12s\n", "pipeline", "median ms", "min ms", "x bare (med)", "x bare (min)");
+  std::printf("%-46s %10s %10s %12s %12s\n", "pipeline", "median ms", "min ms", "x bare (med)",
+              "x bare (min)");
   for (std::size_t p = 0; p < pipelines.size(); ++p) {
     std::vector<double> ratios;
     for (int r = 0; r < rounds; ++r) ratios.push_back(per_frame_ms[p][r] / per_frame_ms[0][r]);
     const double mn = *std::min_element(per_frame_ms[p].begin(), per_frame_ms[p].end());
     const double mn0 = *std::min_element(per_frame_ms[0].begin(), per_frame_ms[0].end());
-    std::printf("%-46s %10.3f %10.3f %12.3f %12.3f\n", pipelines[p].first.c_str(), median(per_frame_ms[p]), mn,
-                median(ratios), mn / mn0);
+    std::printf("%-46s %10.3f %10.3f %12.3f %12.3f\n", pipelines[p].first.c_str(),
+                median(per_frame_ms[p]), mn, median(ratios), mn / mn0);
   }
   if (!vvs_us.empty())
-    std::printf("(reference) vpPose VIRTUAL_VS on the joint problem: %.1f us per call\n", median(vvs_us));
+    std::printf("(reference) vpPose VIRTUAL_VS on the joint problem: %.1f us per call\n",
+                median(vvs_us));
 
   apriltag_detector_destroy(td);
   tag36h11_destroy(family);

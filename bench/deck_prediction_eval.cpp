@@ -30,9 +30,8 @@
 namespace {
 
 constexpr std::array<double, 4> kHorizons{0.5, 1.0, 2.0, 3.0};
-constexpr std::array<deckland::DeckAxis, 3> kAxes{deckland::DeckAxis::kHeave,
-                                                  deckland::DeckAxis::kRoll,
-                                                  deckland::DeckAxis::kPitch};
+constexpr std::array<deckland::DeckAxis, 3> kAxes{
+    deckland::DeckAxis::kHeave, deckland::DeckAxis::kRoll, deckland::DeckAxis::kPitch};
 
 struct TruthSample {
   double t, v[3];
@@ -71,9 +70,10 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenarios, "scenario files")->required();
   app.add_option("--seeds", seeds, "seed range A-B");
   app.add_option("--landing-config", landing_config, "landing.yaml for the pilot");
-  app.add_option("--observations", observations_csv,
-                 "write every pad observation (the deck roll, pitch and height the predictor is fed) "
-                 "beside the truth at its stamp to this CSV");
+  app.add_option(
+      "--observations", observations_csv,
+      "write every pad observation (the deck roll, pitch and height the predictor is fed) "
+      "beside the truth at its stamp to this CSV");
   CLI11_PARSE(app, argc, argv);
   const auto dash = seeds.find('-');
   const unsigned long s0 = std::stoul(seeds.substr(0, dash));
@@ -90,7 +90,9 @@ int main(int argc, char** argv) {
                  "scenario,seed,stamp_s,roll_deg,pitch_deg,pad_z_m,true_roll_deg,true_pitch_deg,"
                  "true_deck_z_m,quad_roll_deg,quad_pitch_deg,tags_used,quad_height_m\n");
   }
-  std::printf("| scenario | axis | horizon | predictions | RMS error | / RMS of the motion | / hold-last-value | confident | RMS when confident |\n");
+  std::printf(
+      "| scenario | axis | horizon | predictions | RMS error | / RMS of the motion | / "
+      "hold-last-value | confident | RMS when confident |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& path : scenarios) {
     std::array<std::array<Acc, kHorizons.size()>, 3> acc{};
@@ -119,7 +121,8 @@ int main(int argc, char** argv) {
         // The pilot's predictions made at its previous step (its state is that of the last step).
         if (pilot) {
           const deckland::PadObservation& o = pilot->pipeline().lastObservation();
-          if (obs_out && o.valid && (observations.empty() || o.stamp_s > observations.back().stamp_s))
+          if (obs_out && o.valid &&
+              (observations.empty() || o.stamp_s > observations.back().stamp_s))
             observations.push_back(o);
           const deckland::DeckPredictor& dp = pilot->pipeline().deckPredictor();
           const double now = truth.empty() ? w.t_s : truth.back().t;
@@ -138,8 +141,7 @@ int main(int argc, char** argv) {
         quad_rp.push_back({qypr[2], qypr[1]});
         quad_height.push_back(w.quad.position_w.z() - w.deck.wMd.translation().z());
       };
-      const deckland::sim::Outcome o =
-          deckland::sim::runLanding(sc, factory, opt);
+      const deckland::sim::Outcome o = deckland::sim::runLanding(sc, factory, opt);
       landed += o.landed;
       for (const deckland::PadObservation& ob : observations) {
         double at[3];
@@ -147,10 +149,11 @@ int main(int argc, char** argv) {
         std::size_t k = 0;
         while (k + 1 < truth.size() && truth[k + 1].t <= ob.stamp_s) ++k;
         constexpr double kDeg = 180.0 / M_PI;
-        std::fprintf(obs_out, "%s,%lu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%zu,%.4f\n", path.c_str(),
-                     seed, ob.stamp_s, ob.deck_roll_rad * kDeg, ob.deck_pitch_rad * kDeg,
-                     ob.position_w.z(), at[1] * kDeg, at[2] * kDeg, at[0], quad_rp[k][0] * kDeg,
-                     quad_rp[k][1] * kDeg, ob.tags_used.size(), quad_height[k]);
+        std::fprintf(obs_out, "%s,%lu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%zu,%.4f\n",
+                     path.c_str(), seed, ob.stamp_s, ob.deck_roll_rad * kDeg,
+                     ob.deck_pitch_rad * kDeg, ob.position_w.z(), at[1] * kDeg, at[2] * kDeg, at[0],
+                     quad_rp[k][0] * kDeg, quad_rp[k][1] * kDeg, ob.tags_used.size(),
+                     quad_height[k]);
       }
       for (const Pred& p : preds) {
         double at_target[3], at_now[3];

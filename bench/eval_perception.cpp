@@ -60,7 +60,7 @@ double biggestWholeTagPx(const deckland::PadLayout& pad, const deckland::CameraM
 
 struct Tally {
   int eligible = 0, found = 0, reliable = 0, flipped_reliable = 0, flipped_any = 0;
-  std::vector<double> pos_near, pos_far, ang;          // reliable estimates
+  std::vector<double> pos_near, pos_far, ang;              // reliable estimates
   std::vector<double> pos_near_all, pos_far_all, ang_all;  // every found estimate
 };
 
@@ -81,7 +81,8 @@ int main(int argc, char** argv) {
   app.add_option("--decimation", decimation, "AprilTag quad_decimate")->check(CLI::Range(1.0, 8.0));
   app.add_option("--json", json_path, "also write the figures as JSON to this file");
   bool list_flipped = false;
-  app.add_flag("--list-flipped", list_flipped, "print every estimate more than 10 deg off, with its view");
+  app.add_flag("--list-flipped", list_flipped,
+               "print every estimate more than 10 deg off, with its view");
   CLI11_PARSE(app, argc, argv);
 
   const deckland::PadLayout pad = deckland::loadPadLayout(pad_path);
@@ -89,7 +90,8 @@ int main(int argc, char** argv) {
   deckland::DetectorConfig dcfg;
   dcfg.decimation = decimation;
   deckland::TagDetector detector(pad, cam, dcfg);
-  const deckland::PadMethod methods[2] = {deckland::PadMethod::kAreaWeighted, deckland::PadMethod::kJoint};
+  const deckland::PadMethod methods[2] = {deckland::PadMethod::kAreaWeighted,
+                                          deckland::PadMethod::kJoint};
   std::vector<deckland::PadEstimator> estimators;
   for (auto m : methods) {
     deckland::PadEstimatorConfig c;
@@ -115,12 +117,15 @@ int main(int argc, char** argv) {
       if (!e.found) continue;
       ++t.found;
       const double pos = (e.cMp.translation() - truth.translation()).norm();
-      const double ang = Eigen::AngleAxisd(e.cMp.linear().transpose() * truth.linear()).angle() * 180.0 / M_PI;
+      const double ang =
+          Eigen::AngleAxisd(e.cMp.linear().transpose() * truth.linear()).angle() * 180.0 / M_PI;
       if (ang > 10.0) ++t.flipped_any;
       if (ang > 10.0 && list_flipped) {
-        std::printf("flipped: view %d %s h=%.2f m tilt=%.1f deg range=%.2f m: %.1f deg off, reliable=%d, tags", view_index,
-                    deckland::toString(methods[k]).c_str(), v.height_m, v.off_nadir_rad * 180 / M_PI, range, ang,
-                    int(e.reliable));
+        std::printf(
+            "flipped: view %d %s h=%.2f m tilt=%.1f deg range=%.2f m: %.1f deg off, reliable=%d, "
+            "tags",
+            view_index, deckland::toString(methods[k]).c_str(), v.height_m,
+            v.off_nadir_rad * 180 / M_PI, range, ang, int(e.reliable));
         for (const auto& d : dets)
           std::printf(" %d(area %.0f, rms %.2f/%.2f%s)", d.id, d.area_px2, d.reprojection_error_px,
                       d.alt_reprojection_error_px, d.ambiguous ? ", ambiguous" : "");
@@ -135,11 +140,13 @@ int main(int argc, char** argv) {
       t.ang.push_back(ang);
     }
   }
-  std::printf("deckland perception evaluation: %d views (seed %u), %d eligible (a tag >= 25 px wholly "
-              "in view), decimation %.1f\n",
-              n, seed, n - ineligible, decimation);
+  std::printf(
+      "deckland perception evaluation: %d views (seed %u), %d eligible (a tag >= 25 px wholly "
+      "in view), decimation %.1f\n",
+      n, seed, n - ineligible, decimation);
   std::printf("%-46s %14s %14s %s\n", "figure", "area_weighted", "joint", "target");
-  auto row = [&](const char* name, double a, double b, const char* target, const char* fmt = "%14.2f") {
+  auto row = [&](const char* name, double a, double b, const char* target,
+                 const char* fmt = "%14.2f") {
     std::printf("%-46s ", name);
     std::printf(fmt, a);
     std::printf(" ");
@@ -147,17 +154,28 @@ int main(int argc, char** argv) {
     std::printf(" %s\n", target);
   };
   auto pct = [](int a, int b) { return b ? 100.0 * a / b : std::nan(""); };
-  row("found, % of eligible views", pct(tally[0].found, tally[0].eligible), pct(tally[1].found, tally[1].eligible), ">= 95");
-  row("reliable, % of eligible views", pct(tally[0].reliable, tally[0].eligible), pct(tally[1].reliable, tally[1].eligible), "");
-  row("p95 position error, range <= 2 m, reliable, cm", 100 * percentile(tally[0].pos_near, 95), 100 * percentile(tally[1].pos_near, 95), "<= 1.0");
-  row("p95 position error, 2 < range <= 4 m, rel., cm", 100 * percentile(tally[0].pos_far, 95), 100 * percentile(tally[1].pos_far, 95), "<= 2.5");
-  row("p95 orientation error, reliable, deg", percentile(tally[0].ang, 95), percentile(tally[1].ang, 95), "<= 1.0");
-  row("p95 position error, range <= 2 m, all found, cm", 100 * percentile(tally[0].pos_near_all, 95), 100 * percentile(tally[1].pos_near_all, 95), "");
-  row("p95 position error, 2 < range <= 4 m, all, cm", 100 * percentile(tally[0].pos_far_all, 95), 100 * percentile(tally[1].pos_far_all, 95), "");
-  row("p95 orientation error, all found, deg", percentile(tally[0].ang_all, 95), percentile(tally[1].ang_all, 95), "");
-  row("flipped (> 10 deg) among all found", tally[0].flipped_any, tally[1].flipped_any, "", "%14.0f");
-  row("flipped (> 10 deg) reported reliable", tally[0].flipped_reliable, tally[1].flipped_reliable, "0", "%14.0f");
-  std::printf("(views with range > 4 m are counted in found and orientation, not in the position bands)\n");
+  row("found, % of eligible views", pct(tally[0].found, tally[0].eligible),
+      pct(tally[1].found, tally[1].eligible), ">= 95");
+  row("reliable, % of eligible views", pct(tally[0].reliable, tally[0].eligible),
+      pct(tally[1].reliable, tally[1].eligible), "");
+  row("p95 position error, range <= 2 m, reliable, cm", 100 * percentile(tally[0].pos_near, 95),
+      100 * percentile(tally[1].pos_near, 95), "<= 1.0");
+  row("p95 position error, 2 < range <= 4 m, rel., cm", 100 * percentile(tally[0].pos_far, 95),
+      100 * percentile(tally[1].pos_far, 95), "<= 2.5");
+  row("p95 orientation error, reliable, deg", percentile(tally[0].ang, 95),
+      percentile(tally[1].ang, 95), "<= 1.0");
+  row("p95 position error, range <= 2 m, all found, cm",
+      100 * percentile(tally[0].pos_near_all, 95), 100 * percentile(tally[1].pos_near_all, 95), "");
+  row("p95 position error, 2 < range <= 4 m, all, cm", 100 * percentile(tally[0].pos_far_all, 95),
+      100 * percentile(tally[1].pos_far_all, 95), "");
+  row("p95 orientation error, all found, deg", percentile(tally[0].ang_all, 95),
+      percentile(tally[1].ang_all, 95), "");
+  row("flipped (> 10 deg) among all found", tally[0].flipped_any, tally[1].flipped_any, "",
+      "%14.0f");
+  row("flipped (> 10 deg) reported reliable", tally[0].flipped_reliable, tally[1].flipped_reliable,
+      "0", "%14.0f");
+  std::printf(
+      "(views with range > 4 m are counted in found and orientation, not in the position bands)\n");
 
   if (!json_path.empty()) {
     nlohmann::json j;

@@ -16,11 +16,12 @@ struct SweepView {
   }
 };
 
-/// `n` views: height uniform in [h_min, h_max] m, off nadir uniform in [0, max_tilt] rad, azimuth and
-/// yaw uniform, the image centre on a pad point within +-aim_m of the centre, noise sigma uniform
-/// in [0, 4] grey levels, blur sigma uniform in [0, 0.8] px.
-inline std::vector<SweepView> sweepViews(int n, unsigned seed, double h_min = 0.3, double h_max = 4.0,
-                                         double max_tilt = 30.0 * M_PI / 180.0, double aim_m = 0.3) {
+/// `n` views: height uniform in [h_min, h_max] m, off nadir uniform in [0, max_tilt] rad, azimuth
+/// and yaw uniform, the image centre on a pad point within +-aim_m of the centre, noise sigma
+/// uniform in [0, 4] grey levels, blur sigma uniform in [0, 0.8] px.
+inline std::vector<SweepView> sweepViews(int n, unsigned seed, double h_min = 0.3,
+                                         double h_max = 4.0, double max_tilt = 30.0 * M_PI / 180.0,
+                                         double aim_m = 0.3) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<SweepView> out;
@@ -40,8 +41,8 @@ inline std::vector<SweepView> sweepViews(int n, unsigned seed, double h_min = 0.
   return out;
 }
 
-inline deckland::GrayImage renderSweepView(const deckland::PadLayout& pad, const deckland::CameraModel& cam,
-                                           const SweepView& v) {
+inline deckland::GrayImage renderSweepView(const deckland::PadLayout& pad,
+                                           const deckland::CameraModel& cam, const SweepView& v) {
   deckland::SyntheticViewConfig cfg;
   cfg.noise_sigma = v.noise;
   cfg.blur_sigma_px = v.blur;

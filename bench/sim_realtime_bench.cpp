@@ -56,17 +56,20 @@ int main(int argc, char** argv) {
       m.frames += o.frames_rendered;
       m.landed += o.landed ? 1 : 0;
     }
-  std::printf("scenario %s, seeds 1-%d, camera %.0f Hz, physics %.0f Hz, control %.0f Hz\n", scenario.c_str(),
-              seeds, base.camera_sim.rate_hz, base.physics_rate_hz, base.control_rate_hz);
-  std::printf("%-9s %7s %9s %9s %9s %10s %10s %8s %13s\n", "mode", "landed", "sim [s]", "wall [s]", "cpu [s]",
-              "RT x wall", "RT x cpu", "vs base", "cpu ms/frame");
+  std::printf("scenario %s, seeds 1-%d, camera %.0f Hz, physics %.0f Hz, control %.0f Hz\n",
+              scenario.c_str(), seeds, base.camera_sim.rate_hz, base.physics_rate_hz,
+              base.control_rate_hz);
+  std::printf("%-9s %7s %9s %9s %9s %10s %10s %8s %13s\n", "mode", "landed", "sim [s]", "wall [s]",
+              "cpu [s]", "RT x wall", "RT x cpu", "vs base", "cpu ms/frame");
   const Mode& b = modes[0];
   for (const Mode& m : modes) {
     char per_frame[32] = "-";
     if (m.frames)
-      std::snprintf(per_frame, sizeof per_frame, "%.2f", (m.cpu - b.cpu / b.sim * m.sim) / m.frames * 1e3);
-    std::printf("%-9s %4d/%-2d %9.1f %9.2f %9.2f %10.1f %10.1f %8.3f %13s\n", m.name, m.landed, seeds, m.sim,
-                m.wall, m.cpu, m.sim / m.wall, m.sim / m.cpu, (m.sim / m.wall) / (b.sim / b.wall), per_frame);
+      std::snprintf(per_frame, sizeof per_frame, "%.2f",
+                    (m.cpu - b.cpu / b.sim * m.sim) / m.frames * 1e3);
+    std::printf("%-9s %4d/%-2d %9.1f %9.2f %9.2f %10.1f %10.1f %8.3f %13s\n", m.name, m.landed,
+                seeds, m.sim, m.wall, m.cpu, m.sim / m.wall, m.sim / m.cpu,
+                (m.sim / m.wall) / (b.sim / b.wall), per_frame);
   }
   return 0;
 }

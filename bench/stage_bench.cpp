@@ -8,7 +8,8 @@
 //   perception   LandingPipeline::addImage(): ViSP AprilTag detection, per-tag poses, pad fusion
 //   range        LandingPipeline::addRange(): the range filter of eq. (2)
 //   state        LandingPipeline::addVehicleState()
-//   guidance     LandingPipeline::step(): pad in the world, the state machine, the laws, the mission
+//   guidance     LandingPipeline::step(): pad in the world, the state machine, the laws, the
+//   mission
 // and, on every frame the pilot receives, the bare libapriltag detector (tag36h11, the same
 // decimation, one thread, as ViSP configures it): the baseline. Then, from the ground truth the
 // runs recorded (RunOptions::on_truth, never given to the pilot), it times the simulator's own
@@ -54,8 +55,8 @@ struct Stage {
 
 struct Stages {
   Stage perception{"perception (addImage)"}, range{"range filter (addRange)"},
-      state{"state input (addVehicleState)"}, guidance{"guidance (step)"}, bare{"bare AprilTag detector"},
-      render{"rendering a frame"}, physics{"physics step"};
+      state{"state input (addVehicleState)"}, guidance{"guidance (step)"},
+      bare{"bare AprilTag detector"}, render{"rendering a frame"}, physics{"physics step"};
 };
 
 template <class F>
@@ -72,7 +73,8 @@ class TimingPilot : public Pilot {
     LandingPipelineConfig config;
     config.bMc = ctx.bMc;
     config.perception.detector.decimation = decimation;
-    pipeline_ = std::make_unique<LandingPipeline>(ctx.pad, ctx.camera, loadMission(ctx.scenario->mission), config);
+    pipeline_ = std::make_unique<LandingPipeline>(ctx.pad, ctx.camera,
+                                                  loadMission(ctx.scenario->mission), config);
     family_ = tag36h11_create();
     td_ = apriltag_detector_create();
     apriltag_detector_add_family_bits(td_, family_, 2);
@@ -87,10 +89,12 @@ class TimingPilot : public Pilot {
   }
   Setpoint step(const SensorFrame& in) override {
     timed(st_->state, [&] { pipeline_->addVehicleState(in.state); });
-    for (const RangeReading& r : in.ranges) timed(st_->range, [&] { pipeline_->addRange(r.stamp_s, r.range_m); });
+    for (const RangeReading& r : in.ranges)
+      timed(st_->range, [&] { pipeline_->addRange(r.stamp_s, r.range_m); });
     for (const CameraFrame& f : in.images) {
       timed(st_->perception, [&] { pipeline_->addImage(f.image.view(), f.stamp_s); });
-      image_u8_t im{f.image.width, f.image.height, f.image.width, const_cast<std::uint8_t*>(f.image.pixels.data())};
+      image_u8_t im{f.image.width, f.image.height, f.image.width,
+                    const_cast<std::uint8_t*>(f.image.pixels.data())};
       timed(st_->bare, [&] { apriltag_detections_destroy(apriltag_detector_detect(td_, &im)); });
     }
     if (in.announced_pad) pipeline_->setApproximatePad(in.announced_pad->position_w);
@@ -137,17 +141,21 @@ int main(int argc, char** argv) {
     RunOptions ro;
     ro.on_truth = [&](const WorldTruth& t) { truths.push_back(t); };
     const Outcome o = runLanding(
-        sc, [&](const PilotContext& c) { return std::make_unique<TimingPilot>(c, &st, decimation); }, ro);
+        sc,
+        [&](const PilotContext& c) { return std::make_unique<TimingPilot>(c, &st, decimation); },
+        ro);
     sim_s += o.sim_time_s;
     landed += o.landed;
   }
-  // The simulator's stages on the recorded states: one frame per control step recorded, at most 1000.
+  // The simulator's stages on the recorded states: one frame per control step recorded, at most
+  // 1000.
   {
     const PadLayout pad = loadPadLayout(base.pad);
     const CameraModel cam = loadCameraModel(base.camera);
     RenderOptions ro;
     Renderer renderer(cam, pad, ro);
-    const Eigen::Isometry3d bMc = downwardCameraMount(base.camera_sim.position_b);  // as runLanding mounts it
+    const Eigen::Isometry3d bMc =
+        downwardCameraMount(base.camera_sim.position_b);  // as runLanding mounts it
     const std::size_t stride = std::max<std::size_t>(1, truths.size() / 1000);
     long checksum = 0;
     for (std::size_t i = 0; i < truths.size(); i += stride) {
@@ -166,16 +174,21 @@ int main(int argc, char** argv) {
     for (int i = 0; i < steps; ++i) timed(st.physics, [&] { world.step(hover); });
     std::printf("(render checksum %ld)\n", checksum);
   }
-  std::printf("scenario %s, seeds 1-%d (%d landed), %.1f s simulated, camera %.0f Hz, physics %.0f Hz, control %.0f Hz\n",
-              scenario.c_str(), seeds, landed, sim_s, base.camera_sim.rate_hz, base.physics_rate_hz, base.control_rate_hz);
+  std::printf(
+      "scenario %s, seeds 1-%d (%d landed), %.1f s simulated, camera %.0f Hz, physics %.0f Hz, "
+      "control %.0f Hz\n",
+      scenario.c_str(), seeds, landed, sim_s, base.camera_sim.rate_hz, base.physics_rate_hz,
+      base.control_rate_hz);
   // Calls per simulated second: the pilot's stages as counted; rendering at the camera rate,
   // physics at the physics rate.
   const double bare_per_s = st.bare.cpu_s / sim_s;
-  std::printf("%-32s %12s %14s %16s %12s\n", "stage", "us per call", "calls per sim s", "cpu ms per sim s", "vs bare det");
+  std::printf("%-32s %12s %14s %16s %12s\n", "stage", "us per call", "calls per sim s",
+              "cpu ms per sim s", "vs bare det");
   auto print = [&](const Stage& s, double calls_per_s) {
     const double us = s.calls ? 1e6 * s.cpu_s / s.calls : 0.0;
     const double per_s = us * 1e-6 * calls_per_s;
-    std::printf("%-32s %12.1f %14.1f %16.3f %12.3f\n", s.name, us, calls_per_s, per_s * 1e3, per_s / bare_per_s);
+    std::printf("%-32s %12.1f %14.1f %16.3f %12.3f\n", s.name, us, calls_per_s, per_s * 1e3,
+                per_s / bare_per_s);
   };
   print(st.bare, st.bare.calls / sim_s);
   print(st.perception, st.perception.calls / sim_s);

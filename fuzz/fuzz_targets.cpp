@@ -34,8 +34,8 @@ namespace {
   std::abort();
 }
 
-#define DECKLAND_FUZZ_CHECK(target, cond) \
-  do {                                    \
+#define DECKLAND_FUZZ_CHECK(target, cond)                 \
+  do {                                                    \
     if (!(cond)) bug(target, "invariant broken: " #cond); \
   } while (0)
 
@@ -127,7 +127,7 @@ void cameraModel(const std::uint8_t* data, std::size_t size) {
     DECKLAND_FUZZ_CHECK(target, std::abs(c.x() - cam.cx) < 1e-6 && std::abs(c.y() - cam.cy) < 1e-6);
     // Undistorting any pixel of the image terminates (its value may be poor for wild lenses).
     for (const Eigen::Vector2d& px : {Eigen::Vector2d(0, 0), Eigen::Vector2d(cam.width_px - 1.0, 0),
-                                     Eigen::Vector2d(cam.width_px - 1.0, cam.height_px - 1.0)}) {
+                                      Eigen::Vector2d(cam.width_px - 1.0, cam.height_px - 1.0)}) {
       (void)cam.undistortToIdealPixel(px);
     }
   });
@@ -139,7 +139,8 @@ void scenario(const std::uint8_t* data, std::size_t size) {
   const std::string name = "<fuzz scenario>";
   const std::string config = std::string(DECKLAND_SOURCE_DIR) + "/config";
   guarded(target, name, [&] {
-    const sim::Scenario s = sim::parseScenario(text(data, size), config + "/scenarios", name, config);
+    const sim::Scenario s =
+        sim::parseScenario(text(data, size), config + "/scenarios", name, config);
     s.validate();
     DECKLAND_FUZZ_CHECK(target, s.time_limit_s > 0 && s.camera_sim.rate_hz > 0);
     DECKLAND_FUZZ_CHECK(target, !s.pad.empty() && !s.camera.empty() && !s.mission.empty());
@@ -198,7 +199,8 @@ void perceptionConfig(const std::uint8_t* data, std::size_t size) {
 
 void padEstimator(const std::uint8_t* data, std::size_t size) {
   const char* target = "pad_estimator";
-  static const PadLayout layout = loadPadLayout(std::string(DECKLAND_SOURCE_DIR) + "/config/pad.yaml");
+  static const PadLayout layout =
+      loadPadLayout(std::string(DECKLAND_SOURCE_DIR) + "/config/pad.yaml");
   static const CameraModel camera =
       loadCameraModel(std::string(DECKLAND_SOURCE_DIR) + "/config/camera.yaml");
   Bytes b(data, size);
@@ -230,11 +232,12 @@ void padEstimator(const std::uint8_t* data, std::size_t size) {
     Eigen::Isometry3d out = M;
     const Eigen::Vector3d axis(b.in(-1, 1), b.in(-1, 1), b.in(-1, 1));
     if (axis.norm() > 1e-6) {
-      out.linear() = M.linear() * Eigen::AngleAxisd(b.in(-angle_rad, angle_rad), axis.normalized())
-                                      .toRotationMatrix();
+      out.linear() =
+          M.linear() *
+          Eigen::AngleAxisd(b.in(-angle_rad, angle_rad), axis.normalized()).toRotationMatrix();
     }
-    out.translation() += Eigen::Vector3d(b.in(-shift_m, shift_m), b.in(-shift_m, shift_m),
-                                         b.in(-shift_m, shift_m));
+    out.translation() +=
+        Eigen::Vector3d(b.in(-shift_m, shift_m), b.in(-shift_m, shift_m), b.in(-shift_m, shift_m));
     return out;
   };
   auto rawPose = [&] {
@@ -271,14 +274,15 @@ void padEstimator(const std::uint8_t* data, std::size_t size) {
       const int roll = b.u8() % 4;
       for (int c = 0; c < 4; ++c) {
         const Eigen::Vector3d p_c = cMp * corners[(c + roll) % 4];
-        const Eigen::Vector2d px = camera.project(p_c) +
-                                   Eigen::Vector2d(b.in(-noise_px, noise_px), b.in(-noise_px, noise_px));
+        const Eigen::Vector2d px = camera.project(p_c) + Eigen::Vector2d(b.in(-noise_px, noise_px),
+                                                                         b.in(-noise_px, noise_px));
         d.corners_px[c] = px;
         d.corners_ideal_px[c] = camera.undistortToIdealPixel(px);
       }
       const auto& q = d.corners_ideal_px;
       double twice_area = 0.0;
-      for (int c = 0; c < 4; ++c) twice_area += q[c].x() * q[(c + 1) % 4].y() - q[(c + 1) % 4].x() * q[c].y();
+      for (int c = 0; c < 4; ++c)
+        twice_area += q[c].x() * q[(c + 1) % 4].y() - q[(c + 1) % 4].x() * q[c].y();
       d.area_px2 = b.flag() ? std::abs(0.5 * twice_area) : b.in(-10, 1e5);
       const Eigen::Isometry3d cMt = cMp * spec->pMt();
       d.cMt = perturbed(cMt, b.in(0, 1.0), b.in(0, 1.0));
@@ -320,7 +324,8 @@ void padEstimator(const std::uint8_t* data, std::size_t size) {
     for (int id : out.tags_used) DECKLAND_FUZZ_CHECK(target, layout.find(id) != nullptr);
   }
   if (out.reliable) {
-    DECKLAND_FUZZ_CHECK(target, out.reprojection_error_px <= estimator.config().max_reprojection_error_px);
+    DECKLAND_FUZZ_CHECK(target,
+                        out.reprojection_error_px <= estimator.config().max_reprojection_error_px);
     const Eigen::Matrix3d R = out.cMp.linear();
     DECKLAND_FUZZ_CHECK(target, (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6);
   }

@@ -1,4 +1,5 @@
-// deckland_sim: one closed-loop landing, or a campaign over seeds (docs/architecture.md's contract).
+// deckland_sim: one closed-loop landing, or a campaign over seeds (docs/architecture.md's
+// contract).
 //
 //   deckland_sim --scenario S.yaml [--seed N] [--out DIR]
 //   deckland_sim --scenario S.yaml --seeds A-B [--jobs J] [--shard i/n] [--resume] --out DIR
@@ -30,7 +31,9 @@ int main(int argc, char** argv) {
   long long seed = -1;
   int jobs = 1, frames = -1;
   bool resume = false, no_plots = false, plots = false, no_render = false;
-  app.add_option("--scenario", scenario_path, "scenario YAML")->required()->check(CLI::ExistingFile);
+  app.add_option("--scenario", scenario_path, "scenario YAML")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--seed", seed, "seed of a single run (default: the scenario's)")
       ->check(CLI::Range(0LL, std::numeric_limits<long long>::max()));
   app.add_option("--out", out_dir, "output folder (default: current folder for one run)");
@@ -40,7 +43,8 @@ int main(int argc, char** argv) {
   app.add_flag("--resume", resume, "campaign: keep the runs already done in --out");
   app.add_flag("--no-plots", no_plots, "single run: no matplotlib plots");
   app.add_flag("--plots", plots, "campaign: plots for every run (slow)");
-  app.add_option("--frames", frames, "camera frames saved as PNG per run (default: 4 single, 0 campaign)");
+  app.add_option("--frames", frames,
+                 "camera frames saved as PNG per run (default: 4 single, 0 campaign)");
   app.add_flag("--no-render", no_render, "no camera images at all (faster; the pilot gets none)");
   std::string pilot_name = "deckland";
   std::string landing_config = deckland::sim::defaultConfigDir() + "/landing.yaml";
@@ -51,15 +55,16 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"deckland", "scripted"}));
   app.add_option("--landing-config", landing_config, "guidance parameters (config/landing.yaml)")
       ->check(CLI::ExistingFile);
-  app.add_option("--perception-config", perception_config, "perception parameters (config/perception.yaml)")
+  app.add_option("--perception-config", perception_config,
+                 "perception parameters (config/perception.yaml)")
       ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   try {
     Scenario sc = loadScenario(scenario_path);
     if (no_render) sc.render = false;
-    const PilotFactory pilot = pilot_name == "scripted"
-                                   ? scriptedPilotFactory()
-                                   : deckland::sim::libraryPilotFactory(landing_config, perception_config);
+    const PilotFactory pilot = pilot_name == "scripted" ? scriptedPilotFactory()
+                                                        : deckland::sim::libraryPilotFactory(
+                                                              landing_config, perception_config);
     if (seeds.empty()) {
       if (seed >= 0) sc.seed = static_cast<std::uint64_t>(seed);
       RunOptions ro;
@@ -67,10 +72,12 @@ int main(int argc, char** argv) {
       ro.plots = !no_plots;
       ro.save_frames = frames;
       const Outcome o = runLanding(sc, pilot, ro);
-      std::printf("seed %llu: %s  landed=%d unsafe=%d  sim %.1f s  wall %.2f s  (%.1fx real time)  -> %s/outcome.json\n",
-                  static_cast<unsigned long long>(o.seed), o.end_reason.c_str(), o.landed, o.unsafe,
-                  o.sim_time_s, o.wall_time_s, o.sim_time_s / std::max(o.wall_time_s, 1e-9),
-                  ro.out_dir.c_str());
+      std::printf(
+          "seed %llu: %s  landed=%d unsafe=%d  sim %.1f s  wall %.2f s  (%.1fx real time)  -> "
+          "%s/outcome.json\n",
+          static_cast<unsigned long long>(o.seed), o.end_reason.c_str(), o.landed, o.unsafe,
+          o.sim_time_s, o.wall_time_s, o.sim_time_s / std::max(o.wall_time_s, 1e-9),
+          ro.out_dir.c_str());
       return 0;
     }
     std::smatch m;
@@ -82,7 +89,8 @@ int main(int argc, char** argv) {
     CampaignOptions co;
     co.first_seed = std::stoull(m[1]);
     co.last_seed = std::stoull(m[2]);
-    if (!std::regex_match(shard, m, shard_re) || std::stoi(m[1]) < 1 || std::stoi(m[1]) > std::stoi(m[2])) {
+    if (!std::regex_match(shard, m, shard_re) || std::stoi(m[1]) < 1 ||
+        std::stoi(m[1]) > std::stoi(m[2])) {
       std::cerr << "deckland_sim: --shard expects i/n with 1 <= i <= n, got '" << shard << "'\n";
       return 2;
     }

@@ -87,9 +87,11 @@ TEST(BadInput, RepeatedKeyIsRefusedWithBothLines) {
 }
 
 TEST(BadInput, NonScalarKeyIsRefused) {
-  EXPECT_EQ(pad(std::string("? [a, b]\n: 1\n") + kTag).rfind("pad.yaml:1: expected a plain key", 0), 0u);
-  EXPECT_NE(landing("landing:\n  {a: 1}: 2\n").find("landing.yaml:2: landing: expected a plain key"),
-            std::string::npos);
+  EXPECT_EQ(pad(std::string("? [a, b]\n: 1\n") + kTag).rfind("pad.yaml:1: expected a plain key", 0),
+            0u);
+  EXPECT_NE(
+      landing("landing:\n  {a: 1}: 2\n").find("landing.yaml:2: landing: expected a plain key"),
+      std::string::npos);
 }
 
 TEST(BadInput, EmptyAndNotAMappingFiles) {
@@ -105,8 +107,11 @@ TEST(BadInput, EmptyAndNotAMappingFiles) {
 }
 
 TEST(BadInput, SyntaxErrorsNameTheLine) {
-  EXPECT_EQ(camera("image_width: 640\ncamera_matrix: {rows: 3\n").rfind("cam.yaml:3: not valid YAML", 0), 0u);
-  EXPECT_EQ(landing("landing:\n  cut_height_m: [0.1\n").rfind("landing.yaml:3: not valid YAML", 0), 0u);
+  EXPECT_EQ(
+      camera("image_width: 640\ncamera_matrix: {rows: 3\n").rfind("cam.yaml:3: not valid YAML", 0),
+      0u);
+  EXPECT_EQ(landing("landing:\n  cut_height_m: [0.1\n").rfind("landing.yaml:3: not valid YAML", 0),
+            0u);
   EXPECT_EQ(perception("detector:\n\t- x\n").rfind("perception.yaml:2: not valid YAML", 0), 0u);
   EXPECT_EQ(pad("tags: {id: 0\n").rfind("pad.yaml:2: not valid YAML", 0), 0u);
 }
@@ -120,17 +125,20 @@ TEST(BadInput, NonFiniteAndOversizedNumbersAreRefused) {
             std::string::npos);
   EXPECT_NE(pad("tags:\n  - {id: 0, size: 1e400, position: [0, 0, 0]}\n").find("tags[0].size"),
             std::string::npos);
-  EXPECT_NE(camera("image_width: 640\nimage_height: 480\n"
-                   "camera_matrix: {rows: 3, cols: 3, data: [.nan, 0, 320, 0, 500, 240, 0, 0, 1]}\n")
-                .find("camera_matrix.data[0]: expected a finite number"),
-            std::string::npos);
+  EXPECT_NE(
+      camera("image_width: 640\nimage_height: 480\n"
+             "camera_matrix: {rows: 3, cols: 3, data: [.nan, 0, 320, 0, 500, 240, 0, 0, 1]}\n")
+          .find("camera_matrix.data[0]: expected a finite number"),
+      std::string::npos);
   EXPECT_NE(landing("vertical:\n  max_descent_mps: -.inf\n").find("vertical.max_descent_mps"),
             std::string::npos);
-  EXPECT_NE(refusal([] { deckland::parseMission("takeoff 1e400\n", "m.mission"); })
-                .find("m.mission:1: expected a height in metres"),
+  EXPECT_NE(refusal([] {
+              deckland::parseMission("takeoff 1e400\n", "m.mission");
+            }).find("m.mission:1: expected a height in metres"),
             std::string::npos);
-  EXPECT_NE(refusal([] { deckland::parseMission("cruise 1 2 inf 1\n", "m.mission"); })
-                .find("m.mission:1: expected a number in metres for Z"),
+  EXPECT_NE(refusal([] {
+              deckland::parseMission("cruise 1 2 inf 1\n", "m.mission");
+            }).find("m.mission:1: expected a number in metres for Z"),
             std::string::npos);
 #ifdef DECKLAND_TEST_SCENARIO
   EXPECT_NE(scenario("seed: -4\n").find("s.yaml:1: seed: expected a non-negative integer"),
@@ -174,7 +182,8 @@ TEST(BadInput, EstimatorNeverReturnsANonFiniteOrUnflaggedPose) {
   const auto cam = deckland::loadCameraModel(kSource + "/config/camera.yaml");
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  for (const deckland::PadMethod method : {deckland::PadMethod::kJoint, deckland::PadMethod::kAreaWeighted}) {
+  for (const deckland::PadMethod method :
+       {deckland::PadMethod::kJoint, deckland::PadMethod::kAreaWeighted}) {
     deckland::PadEstimatorConfig config;
     config.method = method;
     const deckland::PadEstimator estimator(layout, cam, config);
@@ -184,7 +193,8 @@ TEST(BadInput, EstimatorNeverReturnsANonFiniteOrUnflaggedPose) {
     d.area_px2 = 400;
     d.cMt.translation() = Eigen::Vector3d(0, 0, 2);
     for (int c = 0; c < 4; ++c) {
-      d.corners_px[c] = d.corners_ideal_px[c] = Eigen::Vector2d(300 + 20 * (c % 2), 200 + 20 * (c / 2));
+      d.corners_px[c] = d.corners_ideal_px[c] =
+          Eigen::Vector2d(300 + 20 * (c % 2), 200 + 20 * (c / 2));
     }
     // NaN corners, an infinite alternative pose, an infinite area, an id the layout lacks.
     auto nan_corners = d;
@@ -196,7 +206,8 @@ TEST(BadInput, EstimatorNeverReturnsANonFiniteOrUnflaggedPose) {
     auto stranger = d;
     stranger.id = 77;
     std::vector<deckland::TagDetection> many(9, inf_alt);
-    for (std::size_t i = 0; i < many.size(); ++i) many[i].id = layout.tags[i % layout.tags.size()].id;
+    for (std::size_t i = 0; i < many.size(); ++i)
+      many[i].id = layout.tags[i % layout.tags.size()].id;
     for (const auto& dets : std::vector<std::vector<deckland::TagDetection>>{
              {nan_corners}, {inf_alt}, {inf_area}, {stranger}, many, {d, nan_corners, inf_alt}}) {
       const deckland::PadEstimate e = estimator.estimate(dets, 1.0);

@@ -14,8 +14,10 @@ const std::string& cfg() {
   return dir;
 }
 Scenario calmScenario(const std::string& extra = "") {
-  return test::scenarioFromText("sea: {heave_peak_to_peak_m: 0.0, roll_amplitude_deg: 0.0, pitch_amplitude_deg: 0.0}\n" + extra,
-                                cfg());
+  return test::scenarioFromText(
+      "sea: {heave_peak_to_peak_m: 0.0, roll_amplitude_deg: 0.0, pitch_amplitude_deg: 0.0}\n" +
+          extra,
+      cfg());
 }
 Setpoint at(const Eigen::Vector3d& p) {
   Setpoint sp;

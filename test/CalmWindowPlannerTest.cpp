@@ -143,10 +143,10 @@ TEST(CalmWindowPlanner, PlansTheLeastCostThenStartsTheApproachInTimeForIt) {
   // Its speed meets the cut height at t* (within [0.75, max_meet_speed_ratio] x final_speed_mps).
   const double left = p.plan().touchdown_s - started;
   const double meet = (h - c.landing.cut_height_m) / left;
-  EXPECT_NEAR(p.approachSpeed(started, h),
-              std::clamp(meet, 0.75 * cw.final_speed_mps,
-                         cw.max_meet_speed_ratio * cw.final_speed_mps),
-              1e-12);
+  EXPECT_NEAR(
+      p.approachSpeed(started, h),
+      std::clamp(meet, 0.75 * cw.final_speed_mps, cw.max_meet_speed_ratio * cw.final_speed_mps),
+      1e-12);
   EXPECT_DOUBLE_EQ(p.approachSpeed(p.plan().touchdown_s + 1.0, h), cw.final_speed_mps);
   // Descending, the descent stays allowed...
   const CalmWindowDecision d = p.decide(started + kDt, deck, h, true);

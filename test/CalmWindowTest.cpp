@@ -131,15 +131,18 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
     }
     return std::string();
   };
-  EXPECT_NE(refusal("landing:\n  touchdown_timing: later\n")
-                .find("landing.yaml:2: landing.touchdown_timing: expected immediate or calm_window"),
-            std::string::npos);
+  EXPECT_NE(
+      refusal("landing:\n  touchdown_timing: later\n")
+          .find("landing.yaml:2: landing.touchdown_timing: expected immediate or calm_window"),
+      std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  final_speed_mps: 0\n")
                 .find("landing.yaml:2: calm_window.final_speed_mps"),
             std::string::npos);
-  EXPECT_NE(refusal("deck_predictor:\n  harmonics: 0\n").find("landing.yaml:2: deck_predictor.harmonics"),
-            std::string::npos);
-  EXPECT_NE(refusal("deck_predictor:\n  resonators: 9\n").find("landing.yaml:2: deck_predictor.resonators"),
+  EXPECT_NE(
+      refusal("deck_predictor:\n  harmonics: 0\n").find("landing.yaml:2: deck_predictor.harmonics"),
+      std::string::npos);
+  EXPECT_NE(refusal("deck_predictor:\n  resonators: 9\n")
+                .find("landing.yaml:2: deck_predictor.resonators"),
             std::string::npos);
   EXPECT_NE(refusal("deck_predictor:\n  bogus: 1\n").find("deck_predictor.bogus: unknown key"),
             std::string::npos);
@@ -163,9 +166,10 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
   EXPECT_NE(refusal("calm_window:\n  max_cost: 0\n").find("landing.yaml:2: calm_window.max_cost"),
             std::string::npos);
   EXPECT_EQ(refusal("calm_window:\n  confidence_wait_s: 0\n"), "");
-  EXPECT_NE(refusal("calm_window:\n  max_meet_speed_ratio: 0.9\n")
-                .find("landing.yaml:2: calm_window.max_meet_speed_ratio: expected a value in [1, 2]"),
-            std::string::npos);
+  EXPECT_NE(
+      refusal("calm_window:\n  max_meet_speed_ratio: 0.9\n")
+          .find("landing.yaml:2: calm_window.max_meet_speed_ratio: expected a value in [1, 2]"),
+      std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  approach_kp_velocity: -0.1\n")
                 .find("landing.yaml:2: calm_window.approach_kp_velocity"),
             std::string::npos);
@@ -188,18 +192,23 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
                 .find("landing.yaml:2: calm_window.start_with_pad_seen: expected true or false"),
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  approach_retime_until_s: 0.05\n")
-                .find("landing.yaml:2: calm_window.approach_retime_until_s: expected 0 (off) or a value in [0.1, 5] s"),
+                .find("landing.yaml:2: calm_window.approach_retime_until_s: expected 0 (off) or a "
+                      "value in [0.1, 5] s"),
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  max_wait_s: 10\n  max_wait_confident_s: 130\n")
-                .find("landing.yaml:3: calm_window.max_wait_confident_s: expected a value in [0, 120] s (at or below max_wait_s: off)"),
+                .find("landing.yaml:3: calm_window.max_wait_confident_s: expected a value in [0, "
+                      "120] s (at or below max_wait_s: off)"),
             std::string::npos);
-  EXPECT_NE(refusal("calm_window:\n  max_wait_confident_s: -1\n").find("calm_window.max_wait_confident_s"),
+  EXPECT_NE(refusal("calm_window:\n  max_wait_confident_s: -1\n")
+                .find("calm_window.max_wait_confident_s"),
             std::string::npos);
   // A max_wait_s raised past max_wait_confident_s is not refused: the longer wait is then off.
   EXPECT_EQ(refusal("calm_window:\n  max_wait_s: 20\n  max_wait_confident_s: 15\n"), "");
-  EXPECT_NE(refusal("calm_window:\n  wait_height_m: -0.1\n")
-                .find("landing.yaml:2: calm_window.wait_height_m: expected 0 (off) or a value in (0, 2] m"),
-            std::string::npos);
+  EXPECT_NE(
+      refusal("calm_window:\n  wait_height_m: -0.1\n")
+          .find(
+              "landing.yaml:2: calm_window.wait_height_m: expected 0 (off) or a value in (0, 2] m"),
+      std::string::npos);
   // Not between the cut and the landing heights: refused too, naming both.
   for (const char* h : {"0.05", "0.35", "0.5"}) {
     EXPECT_NE(refusal(std::string("calm_window:\n  wait_height_m: ") + h + "\n")
@@ -210,13 +219,15 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
   }
   EXPECT_EQ(refusal("calm_window:\n  wait_height_m: 0.25\n"), "");
   // The default 0.25 m with landing_height_m lowered to it: refused, saying what to do.
-  EXPECT_NE(refusal("landing:\n  landing_height_m: 0.25\n")
-                .find("its default is 0.25 m: a landing_height_m at or below it needs wait_height_m "
-                      "lower, or 0"),
-            std::string::npos);
+  EXPECT_NE(
+      refusal("landing:\n  landing_height_m: 0.25\n")
+          .find("its default is 0.25 m: a landing_height_m at or below it needs wait_height_m "
+                "lower, or 0"),
+      std::string::npos);
   EXPECT_EQ(refusal("landing:\n  landing_height_m: 0.25\ncalm_window:\n  wait_height_m: 0\n"), "");
   EXPECT_NE(refusal("calm_window:\n  approach_recheck_until_s: 0.1\n")
-                .find("landing.yaml:2: calm_window.approach_recheck_until_s: expected 0 (off) or a value in [0.2, 5] s"),
+                .find("landing.yaml:2: calm_window.approach_recheck_until_s: expected 0 (off) or a "
+                      "value in [0.2, 5] s"),
             std::string::npos);
   EXPECT_NE(refusal("calm_window:\n  approach_max_cost: -1\n")
                 .find("landing.yaml:2: calm_window.approach_max_cost"),
@@ -224,9 +235,10 @@ TEST(CalmWindowParams, BadValuesAreRefusedWithTheirLine) {
   EXPECT_NE(refusal("calm_window:\n  relaxed_replans: 11\n")
                 .find("landing.yaml:2: calm_window.relaxed_replans: expected a count in [0, 10]"),
             std::string::npos);
-  EXPECT_NE(refusal("calm_window:\n  measured_ff_max_age_s: 1.5\n")
-                .find("landing.yaml:2: calm_window.measured_ff_max_age_s: expected a value in [0, 1] s"),
-            std::string::npos);
+  EXPECT_NE(
+      refusal("calm_window:\n  measured_ff_max_age_s: 1.5\n")
+          .find("landing.yaml:2: calm_window.measured_ff_max_age_s: expected a value in [0, 1] s"),
+      std::string::npos);
   EXPECT_EQ(refusal("calm_window:\n  max_meet_speed_ratio: 1\n  approach_kp_velocity: 0\n"), "");
 }
 
@@ -246,9 +258,10 @@ TEST(CalmWindowClosedLoop, QuieterTouchdownsThanThePapersLawOnTheSameSeeds) {
     EXPECT_GT(b.min_height_before_cut_m, 0.0) << seed;
     EXPECT_LT(std::abs(b.touchdown_rel_vz_mps), calm.calm_window.final_speed_mps + 0.06) << seed;
     EXPECT_LT(b.touchdown_error_m, calm.landing.touchdown_align_m + 0.03) << seed;
-    closedLoopLog("seed %u: paper |vz| %.3f tilt %.2f deg t %.1f; calm |vz| %.3f tilt %.2f deg t %.1f\n",
-                  seed, std::abs(a.touchdown_rel_vz_mps), a.touchdown_tilt_rad * 180 / M_PI, a.time_s,
-                  std::abs(b.touchdown_rel_vz_mps), b.touchdown_tilt_rad * 180 / M_PI, b.time_s);
+    closedLoopLog(
+        "seed %u: paper |vz| %.3f tilt %.2f deg t %.1f; calm |vz| %.3f tilt %.2f deg t %.1f\n",
+        seed, std::abs(a.touchdown_rel_vz_mps), a.touchdown_tilt_rad * 180 / M_PI, a.time_s,
+        std::abs(b.touchdown_rel_vz_mps), b.touchdown_tilt_rad * 180 / M_PI, b.time_s);
     vz_paper.push_back(std::abs(a.touchdown_rel_vz_mps));
     vz_calm.push_back(std::abs(b.touchdown_rel_vz_mps));
     tilt_paper.push_back(tiltAt(a));
@@ -438,7 +451,7 @@ TEST(CalmWindowClosedLoop, BestWindowAfterWaitInsteadOfTheFallBack) {
 TEST(CalmWindowClosedLoop, RelaxedApproachInterruptedIsPlannedAgain) {
   LandingConfig once = config(TouchdownTiming::kCalmWindow);
   once.calm_window.level_at_touchdown = false;  // the deck tilted now interrupts the approach
-  once.calm_window.max_cost = 1e-9;  // never quiet enough: always the relaxed plan
+  once.calm_window.max_cost = 1e-9;             // never quiet enough: always the relaxed plan
   once.calm_window.best_window_after_wait = true;
   once.landing.max_deck_roll_rad = once.landing.max_deck_pitch_rad = 2.6 * M_PI / 180;  // of 3°
   // The wait at landing_height_m (not the default 0.25 m): a 1.9 s approach, long enough for the
@@ -490,15 +503,15 @@ TEST(CalmWindowClosedLoop, PlannedApproachGoesOnWhileTheDeckIsPredictedLevelAtTo
   int not_landed_now = 0;
   for (unsigned seed = 1; seed <= 4; ++seed) {
     const auto [a, b] = flyBoth(steep, seed, at_touchdown, now);
-    closedLoopLog("seed %u: predicted level: landed %d, %d aborts, %d approaches, %d fall-backs, "
-                  "tilt %.2f deg, landing %.1f s; level now: landed %d, %d aborts, %d approaches, "
-                  "%d fall-backs, landing %.1f s\n",
-                  seed, a.landed, a.aborts, countLog(a, "calm window: final approach for"),
-                  countLog(a, "calm window: fall-back"), tiltAt(a) * 180 / M_PI,
-                  a.time_in[static_cast<std::size_t>(deckland::LandingState::kLanding)], b.landed,
-                  b.aborts, countLog(b, "calm window: final approach for"),
-                  countLog(b, "calm window: fall-back"),
-                  b.time_in[static_cast<std::size_t>(deckland::LandingState::kLanding)]);
+    closedLoopLog(
+        "seed %u: predicted level: landed %d, %d aborts, %d approaches, %d fall-backs, "
+        "tilt %.2f deg, landing %.1f s; level now: landed %d, %d aborts, %d approaches, "
+        "%d fall-backs, landing %.1f s\n",
+        seed, a.landed, a.aborts, countLog(a, "calm window: final approach for"),
+        countLog(a, "calm window: fall-back"), tiltAt(a) * 180 / M_PI,
+        a.time_in[static_cast<std::size_t>(deckland::LandingState::kLanding)], b.landed, b.aborts,
+        countLog(b, "calm window: final approach for"), countLog(b, "calm window: fall-back"),
+        b.time_in[static_cast<std::size_t>(deckland::LandingState::kLanding)]);
     ASSERT_TRUE(a.landed) << seed;
     EXPECT_EQ(a.aborts, 0) << seed;
     EXPECT_EQ(countLog(a, "calm window: fall-back"), 0) << seed;
@@ -609,9 +622,10 @@ TEST(CalmWindowClosedLoop, RecheckAtStartDropsAWindowNoLongerQuiet) {
       ++starts_on;
     }
     for (double j : plannedStartCosts(b)) above_off += j > off.calm_window.max_cost * 1.0001;
-    closedLoopLog("seed %u: recheck: %zu planned starts, tilt %.2f deg; without: %zu, tilt %.2f deg\n",
-                  seed, plannedStartCosts(a).size(), tiltAt(a) * 180 / M_PI,
-                  plannedStartCosts(b).size(), tiltAt(b) * 180 / M_PI);
+    closedLoopLog(
+        "seed %u: recheck: %zu planned starts, tilt %.2f deg; without: %zu, tilt %.2f deg\n", seed,
+        plannedStartCosts(a).size(), tiltAt(a) * 180 / M_PI, plannedStartCosts(b).size(),
+        tiltAt(b) * 180 / M_PI);
   }
   EXPECT_GE(starts_on, 2);
   EXPECT_GE(above_off, 1);
@@ -655,11 +669,11 @@ TEST(CalmWindowClosedLoop, FinalApproachStartsOnlyWithThePadSeen) {
     EXPECT_EQ(countLog(b, "waiting for it"), 0) << seed;
     blind_off += blindStarts(b, s);
     waited += countLog(a, "at the final approach's start: waiting for it");
-    closedLoopLog("seed %u: outage from %.2f s; with the key: %d waits, landed %.1f s; without: "
-                  "%d blind starts, landed %.1f s\n",
-                  seed, a.camera_outage_from_s,
-                  countLog(a, "at the final approach's start: waiting for it"), a.time_s,
-                  blindStarts(b, s), b.time_s);
+    closedLoopLog(
+        "seed %u: outage from %.2f s; with the key: %d waits, landed %.1f s; without: "
+        "%d blind starts, landed %.1f s\n",
+        seed, a.camera_outage_from_s, countLog(a, "at the final approach's start: waiting for it"),
+        a.time_s, blindStarts(b, s), b.time_s);
   }
   EXPECT_GE(blind_off, 1);
   EXPECT_GE(waited, 1);
@@ -686,11 +700,12 @@ int logLinesOnlyWithTheKey(const LandingConfig& on, const LandingConfig& off,
     n += countLog(a, what);
     tilt_on += tiltAt(a) / kSeeds;
     tilt_off += tiltAt(b) / kSeeds;
-    closedLoopLog("seed %u: '%s' %d times, tilt %.2f deg, |rel vz| %.3f m/s, %.1f s; without: "
-                  "tilt %.2f deg, %.3f m/s, %.1f s\n",
-                  seed, what.c_str(), countLog(a, what), tiltAt(a) * 180 / M_PI,
-                  std::abs(a.touchdown_rel_vz_mps), a.time_s, tiltAt(b) * 180 / M_PI,
-                  std::abs(b.touchdown_rel_vz_mps), b.time_s);
+    closedLoopLog(
+        "seed %u: '%s' %d times, tilt %.2f deg, |rel vz| %.3f m/s, %.1f s; without: "
+        "tilt %.2f deg, %.3f m/s, %.1f s\n",
+        seed, what.c_str(), countLog(a, what), tiltAt(a) * 180 / M_PI,
+        std::abs(a.touchdown_rel_vz_mps), a.time_s, tiltAt(b) * 180 / M_PI,
+        std::abs(b.touchdown_rel_vz_mps), b.time_s);
   }
   closedLoopLog("mean tilt %.2f deg against %.2f\n", tilt_on * 180 / M_PI, tilt_off * 180 / M_PI);
   return n;
@@ -728,7 +743,8 @@ TEST(CalmWindowClosedLoop, ResonatorTiltModelLandsOnTheBroadSea) {
   double tilt_r = 0;
   const int kSeeds = 6;
   for (unsigned seed = 1; seed <= kSeeds; ++seed) {
-    const Outcome a = fly(kMission, Vector3d(-6, 4, 0), broadSea(), Vector2d::Zero(), seed, resonator);
+    const Outcome a =
+        fly(kMission, Vector3d(-6, 4, 0), broadSea(), Vector2d::Zero(), seed, resonator);
     ASSERT_TRUE(a.landed) << seed;
     EXPECT_GT(a.min_height_before_cut_m, 0.0) << seed;
     EXPECT_LT(std::abs(a.touchdown_rel_vz_mps), resonator.landing.max_touchdown_speed_mps) << seed;

@@ -36,7 +36,8 @@ TEST(StateMachineLanding, WaitHeightHoldsAWaitingVehicleLowWhileThePadIsSeenStea
     r.seeWithError(Vector2d::Zero());
     const double settling = landingCommandAfter(r, above, 0.5 * c.calm_window.wait_height_settle_s);
     EXPECT_NEAR(settling, 0.0, 1e-6) << wait_m;  // not yet steady long enough
-    const double at_landing_height = landingCommandAfter(r, above, c.calm_window.wait_height_settle_s);
+    const double at_landing_height =
+        landingCommandAfter(r, above, c.calm_window.wait_height_settle_s);
     const double at_wait_height = landingCommandAfter(r, 0.25, 1.0);
     const double below = landingCommandAfter(r, 0.2, 1.0);
     if (wait_m > 0.0) {

@@ -100,8 +100,9 @@ TEST(CameraModel, NoDistortionIsPinhole) {
 TEST(CameraModel, RefusesBadFiles) {
   EXPECT_NE(refusal(replaced(kGood, "image_width: 640\n", "")).find("image_width: missing"),
             std::string::npos);
-  EXPECT_NE(refusal(replaced(kGood, "plumb_bob", "equidistant")).find("cam.yaml:5: distortion_model"),
-            std::string::npos);
+  EXPECT_NE(
+      refusal(replaced(kGood, "plumb_bob", "equidistant")).find("cam.yaml:5: distortion_model"),
+      std::string::npos);
   EXPECT_NE(refusal(replaced(kGood, "data: [500, 0, 320", "data: [-500, 0, 320")).find("focal"),
             std::string::npos);
   EXPECT_NE(refusal(replaced(kGood, "rows: 3, cols: 3, data: [500", "rows: 2, cols: 3, data: [500"))
@@ -112,8 +113,10 @@ TEST(CameraModel, RefusesBadFiles) {
             std::string::npos);
   EXPECT_NE(refusal(std::string(kGood) + "lens: wide\n").find("cam.yaml:9: lens: unknown key"),
             std::string::npos);
-  EXPECT_NE(refusal(replaced(kGood, "image_height: 480", "image_height: tall")).find("image_height"),
-            std::string::npos);
-  EXPECT_NE(refusal(replaced(kGood, "320, 0, 510, 240", "980, 0, 510, 240")).find("principal point"),
-            std::string::npos);
+  EXPECT_NE(
+      refusal(replaced(kGood, "image_height: 480", "image_height: tall")).find("image_height"),
+      std::string::npos);
+  EXPECT_NE(
+      refusal(replaced(kGood, "320, 0, 510, 240", "980, 0, 510, 240")).find("principal point"),
+      std::string::npos);
 }

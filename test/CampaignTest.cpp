@@ -19,9 +19,10 @@ const std::string& cfg() {
 }
 Scenario quickScenario() {
   const std::string mission = test::writeFile(cfg() + "/quick.mission", "takeoff 1.5\nland 0 0\n");
-  return test::scenarioFromText("time_limit_s: 40\nrender: false\nmission: " + mission +
-                                    "\nquad: {start: [-3.0, 2.0, 0.0]}\nvessel: {gps_noise_m: 0.05}\n",
-                                cfg());
+  return test::scenarioFromText(
+      "time_limit_s: 40\nrender: false\nmission: " + mission +
+          "\nquad: {start: [-3.0, 2.0, 0.0]}\nvessel: {gps_noise_m: 0.05}\n",
+      cfg());
 }
 std::string tempDir(const std::string& name) {
   const fs::path d = test::tempPath("campaign_" + name);
@@ -35,8 +36,8 @@ nlohmann::json outcomeOf(const std::string& dir, std::uint64_t seed) {
   return j;
 }
 int check(const std::string& kind, const std::string& path) {
-  const std::string cmd =
-      "/usr/bin/python3 '" DECKLAND_SOURCE_DIR "/tools/check_contracts.py' " + kind + " '" + path + "'";
+  const std::string cmd = "/usr/bin/python3 '" DECKLAND_SOURCE_DIR "/tools/check_contracts.py' " +
+                          kind + " '" + path + "'";
   return std::system(cmd.c_str());
 }
 }  // namespace
@@ -78,7 +79,8 @@ TEST(CampaignTest, OutcomesDoNotDependOnJobsOrShards) {
   EXPECT_FALSE(fs::exists(seedDir(b.out_dir, 11) + "/outcome.json"));
   b.shard_index = 2;
   EXPECT_EQ(runCampaign(quickScenario(), scriptedPilotFactory(), b).ran, 1);  // seed 11
-  for (std::uint64_t k = 10; k <= 12; ++k) EXPECT_EQ(outcomeOf(a.out_dir, k), outcomeOf(b.out_dir, k)) << k;
+  for (std::uint64_t k = 10; k <= 12; ++k)
+    EXPECT_EQ(outcomeOf(a.out_dir, k), outcomeOf(b.out_dir, k)) << k;
   EXPECT_NE(outcomeOf(a.out_dir, 10)["sim_time_s"], nlohmann::json());
 }
 
@@ -107,14 +109,21 @@ TEST(CampaignTest, ResumeFinishesAnInterruptedCampaign) {
 
 TEST(CampaignTest, TheCommandRunsALandingAndACampaign) {
   const std::string exe = std::string(DECKLAND_TOOLS_DIR) + "/deckland_sim";
-  const std::string scen = test::writeFile(cfg() + "/scenarios/cmd.yaml",
-                                           "time_limit_s: 40\nrender: false\nmission: ../quick.mission\n"
-                                           "quad: {start: [-3.0, 2.0, 0.0]}\n");
+  const std::string scen =
+      test::writeFile(cfg() + "/scenarios/cmd.yaml",
+                      "time_limit_s: 40\nrender: false\nmission: ../quick.mission\n"
+                      "quad: {start: [-3.0, 2.0, 0.0]}\n");
   quickScenario();  // writes quick.mission
   const std::string one = tempDir("cmd_one"), many = tempDir("cmd_many");
-  ASSERT_EQ(std::system((exe + " --scenario " + scen + " --seed 2 --no-plots --out " + one + " > /dev/null").c_str()), 0);
+  ASSERT_EQ(std::system(
+                (exe + " --scenario " + scen + " --seed 2 --no-plots --out " + one + " > /dev/null")
+                    .c_str()),
+            0);
   EXPECT_EQ(check("outcome", one), 0);
-  ASSERT_EQ(std::system((exe + " --scenario " + scen + " --seeds 1-3 --jobs 2 --out " + many + " > /dev/null").c_str()), 0);
+  ASSERT_EQ(std::system((exe + " --scenario " + scen + " --seeds 1-3 --jobs 2 --out " + many +
+                         " > /dev/null")
+                            .c_str()),
+            0);
   EXPECT_EQ(check("outcome", many), 0);
   EXPECT_EQ(check("summary", many + "/summary.json"), 0);
   // The single run and the campaign's run of seed 2 agree.
@@ -124,7 +133,9 @@ TEST(CampaignTest, TheCommandRunsALandingAndACampaign) {
   EXPECT_EQ(a, outcomeOf(many, 2));
   // A bad scenario is refused with its key.
   const std::string bad = test::writeFile(cfg() + "/scenarios/bad.yaml", "sea: {heave: 1}\n");
-  EXPECT_NE(std::system((exe + " --scenario " + bad + " --out " + one + " 2> " + one + "/err.txt").c_str()), 0);
+  EXPECT_NE(std::system(
+                (exe + " --scenario " + bad + " --out " + one + " 2> " + one + "/err.txt").c_str()),
+            0);
   std::ifstream err(one + "/err.txt");
   const std::string msg((std::istreambuf_iterator<char>(err)), {});
   EXPECT_NE(msg.find("sea.heave"), std::string::npos) << msg;

@@ -33,7 +33,8 @@ using Eigen::Vector3d;
 #if defined(__GNUC__)
 __attribute__((format(printf, 1, 2)))
 #endif
-inline void closedLoopLog(const char* format, ...) {
+inline void
+closedLoopLog(const char* format, ...) {
   if (!std::getenv("DECKLAND_CLOSED_LOOP_LOG")) return;
   va_list args;
   va_start(args, format);
@@ -175,7 +176,8 @@ inline Outcome fly(const std::string& mission_path, const Vector3d& start, const
     const double h_true = p.z() - deck.z(t);
     const bool over_deck = (p.head<2>() - pad_xy(t)).norm() < 0.35;
     if (over_deck && t > 1) o.min_height_before_cut_m = std::min(o.min_height_before_cut_m, h_true);
-    if (inDropout(t)) o.min_height_in_range_dropout_m = std::min(o.min_height_in_range_dropout_m, h_true);
+    if (inDropout(t))
+      o.min_height_in_range_dropout_m = std::min(o.min_height_in_range_dropout_m, h_true);
 
     // Camera: pad seen from up to ~4.5 m, within a cone of the field of view.
     if (t >= next_camera) {
@@ -246,12 +248,13 @@ inline Outcome fly(const std::string& mission_path, const Vector3d& start, const
       if (compensation_at < 0 && seq.landing().state() == deckland::LandingState::kCompensation) {
         compensation_at = t;
       }
-      if (landing_at < 0 && seq.landing().state() == deckland::LandingState::kLanding) landing_at = t;
+      if (landing_at < 0 && seq.landing().state() == deckland::LandingState::kLanding)
+        landing_at = t;
       sp = out.setpoint.position_w;
       const deckland::CalmWindowPlan& plan = seq.landing().calmWindowPlan();
       if (plan.active && plan.descending && !plan.fallback && out.setpoint.has_velocity_ff) {
-        o.max_approach_command_mps = std::max(o.max_approach_command_mps,
-                                              deck.vz(t) - out.setpoint.velocity_ff_w.z());
+        o.max_approach_command_mps =
+            std::max(o.max_approach_command_mps, deck.vz(t) - out.setpoint.velocity_ff_w.z());
       }
       if (out.setpoint.motor_cut) {
         cut = true;

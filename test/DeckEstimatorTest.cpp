@@ -126,8 +126,7 @@ TEST(DeckEstimator, LearnsTheRangefinderOffsetOverThePadOnly) {
   // Off the pad (1 m away, over_pad_m 0.3): no pairs.
   double t = 0.0;
   for (int k = 0; k < 30; ++k, t += kDt) {
-    e.update(t, vehicleAt(t, Vector3d(1, 0, 3)), padAt(t, Vector3d(0, 0, 0.5)),
-             rangeAt(t, 2.4));
+    e.update(t, vehicleAt(t, Vector3d(1, 0, 3)), padAt(t, Vector3d(0, 0, 0.5)), rangeAt(t, 2.4));
   }
   EXPECT_FALSE(e.state().range_offset_learned);
   EXPECT_DOUBLE_EQ(e.state().range_offset_m, 0.0);
@@ -149,8 +148,8 @@ TEST(DeckEstimator, TheRangeHoldReadsThePadSeenThroughTheLearnedOffset) {
   e.reset(0.0);
   // Before the offset is learned, a lost range is not held.
   double t = hover(e, 0.0, 3, 3.0, 0.5, 0.1);
-  DeckState s = e.update(t, vehicleAt(t, Vector3d(0, 0, 3)), padAt(t, Vector3d(0, 0, 0.5)),
-                         RangeEstimate{});
+  DeckState s =
+      e.update(t, vehicleAt(t, Vector3d(0, 0, 3)), padAt(t, Vector3d(0, 0, 0.5)), RangeEstimate{});
   EXPECT_FALSE(s.range_ok);
   EXPECT_FALSE(s.hold_ok);
   EXPECT_NE(s.hold_why_not.find("offset to the pad not yet learned"), std::string::npos);

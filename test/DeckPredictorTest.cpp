@@ -12,9 +12,9 @@
 #include "deckland/input_error.h"
 
 using deckland::DeckAxis;
+using deckland::DeckChannel;
 using deckland::DeckPredictor;
 using deckland::DeckPredictorConfig;
-using deckland::DeckChannel;
 
 namespace {
 
@@ -59,8 +59,8 @@ struct Scores {
   std::vector<double> sq, n, stds;
 };
 Scores feed(DeckChannel& p, const std::vector<Sine>& s, unsigned seed, double noise_m,
-         double drop_prob, double t1, double gap0 = -1, double gap1 = -1, double offset = 0.5,
-         double warm_up_s = 25.0) {
+            double drop_prob, double t1, double gap0 = -1, double gap1 = -1, double offset = 0.5,
+            double warm_up_s = 25.0) {
   std::mt19937 rng(seed + 1000);
   std::normal_distribution<double> noise(0.0, noise_m);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -219,8 +219,8 @@ TEST(DeckPredictor, RefusesBadSamplesAndKeepsItsModel) {
   EXPECT_FALSE(p.addHeave(t_last + 0.05, nan));
   EXPECT_FALSE(p.addHeave(t_last + 0.05, inf));
   EXPECT_FALSE(p.addHeave(nan, 0.5));
-  EXPECT_FALSE(p.addHeave(t_last - 1.0, 0.5));     // older than the newest
-  EXPECT_FALSE(p.addHeave(t_last + 0.05, 2000.0));  // beyond max_abs_heave_m
+  EXPECT_FALSE(p.addHeave(t_last - 1.0, 0.5));       // older than the newest
+  EXPECT_FALSE(p.addHeave(t_last + 0.05, 2000.0));   // beyond max_abs_heave_m
   EXPECT_FALSE(p.addTilt(t_last + 0.05, 0.9, 0.0));  // beyond max_abs_tilt_rad
   EXPECT_FALSE(p.addTilt(t_last + 0.05, 0.0, nan));
   EXPECT_EQ(p.predict(DeckAxis::kHeave, t_last + 1.0).value, before);
@@ -299,7 +299,8 @@ AgainstHarmonics againstHarmonics(const DeckPredictorConfig& c, deckland::DeckMo
 }
 }  // namespace
 
-// --- the resonator model (roll's and pitch's) ------------------------------------------------------
+// --- the resonator model (roll's and pitch's)
+// ------------------------------------------------------
 
 namespace {
 DeckPredictorConfig resonatorConfig() { return DeckPredictorConfig{}; }

@@ -53,9 +53,8 @@ struct LandingRig {
     in.vehicle.stamp_s = t;
     in.pad.valid = true;
     in.pad.stamp_s = t;
-    in.pad.position_w =
-        Vector3d(in.vehicle.position_w.x() + pad_minus_vehicle.x(),
-                 in.vehicle.position_w.y() + pad_minus_vehicle.y(), kDeckZ);
+    in.pad.position_w = Vector3d(in.vehicle.position_w.x() + pad_minus_vehicle.x(),
+                                 in.vehicle.position_w.y() + pad_minus_vehicle.y(), kDeckZ);
     in.range.valid = true;
     in.range.stale = false;
     in.range.stamp_s = t;

@@ -25,8 +25,9 @@ const std::map<std::string, std::vector<std::string>>& seeds() {
       {"pad_layout", {"config/pad.yaml", "config/pad_real.yaml"}},
       {"camera_model", {"config/camera.yaml"}},
       {"scenario",
-       {"config/scenarios/calm.yaml", "config/scenarios/faults.yaml", "config/scenarios/moving.yaml",
-        "config/scenarios/paper.yaml", "config/scenarios/rough.yaml"}},
+       {"config/scenarios/calm.yaml", "config/scenarios/faults.yaml",
+        "config/scenarios/moving.yaml", "config/scenarios/paper.yaml",
+        "config/scenarios/rough.yaml"}},
       {"mission", {"config/land.mission", "test/ros/land_here.mission"}},
       {"landing_config", {"config/landing.yaml"}},
       {"perception_config", {"config/perception.yaml"}},
@@ -61,14 +62,16 @@ TEST_P(FuzzRegression, EverySavedInputIsHandled) {
     std::ifstream in(f, std::ios::binary);
     ASSERT_TRUE(in) << "cannot read " << f;
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    target.run(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());  // aborts on a bug
+    target.run(reinterpret_cast<const std::uint8_t*>(bytes.data()),
+               bytes.size());  // aborts on a bug
   }
 }
 
 // The seed lists name files that exist (a renamed config file would silently drop its seeds).
 TEST(FuzzRegression, SeedFilesExist) {
   for (const auto& [target, files] : seeds()) {
-    for (const std::string& f : files) EXPECT_TRUE(fs::exists(kSource + "/" + f)) << target << ": " << f;
+    for (const std::string& f : files)
+      EXPECT_TRUE(fs::exists(kSource + "/" + f)) << target << ": " << f;
   }
 }
 

@@ -280,7 +280,7 @@ TEST(GuidanceGust, AnUnexplainedAccelerationIsPushedAgainstThenLeftToTheAutopilo
   EXPECT_LT(r.ff.offset_w().norm(), 0.01);
   // Still observed (the Gauss-Markov model's decay towards zero leaves it a few per cent short).
   EXPECT_NEAR(r.ff.disturbance_mps2().x(), -0.5, 0.05);
-  EXPECT_LT(r.ff.disturbanceStd_mps2(), 0.5);            // and known better than the prior
+  EXPECT_LT(r.ff.disturbanceStd_mps2(), 0.5);  // and known better than the prior
 }
 
 TEST(GuidanceGust, AnAccelerationTheThrustExplainsIsNoDisturbance) {
@@ -352,8 +352,8 @@ TEST(GuidanceGust, ContactsAreClampedAndBadOrGappedStatesRestartIt) {
   g.t += 0.6;
   g.fly(kGustDt, 0.3);
   EXPECT_EQ(g.ff.offset_w(), Eigen::Vector2d::Zero());
-  g.fly(0.5, 0.3);   // primed again, at the tilt it had: the estimate starts from zero
-  g.fly(0.5, 0.0);   // and a tilt change: an offset again
+  g.fly(0.5, 0.3);  // primed again, at the tilt it had: the estimate starts from zero
+  g.fly(0.5, 0.0);  // and a tilt change: an offset again
   ASSERT_GT(g.ff.offset_w().norm(), 0.05);
   g.ff.update(g.t - 1.0, g.p, g.v, pitchedBy(0.0));
   EXPECT_EQ(g.ff.offset_w(), Eigen::Vector2d::Zero());
@@ -440,8 +440,7 @@ TEST(GuidanceGust, ConfigIsReadAndRefusedNamingTheField) {
       deckland::parseLandingConfig("gust_ff:\n  " + key + ": " + value + "\n", "landing.yaml");
       ADD_FAILURE() << "accepted";
     } catch (const deckland::InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("landing.yaml:2: gust_ff." + key),
-                std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("landing.yaml:2: gust_ff." + key), std::string::npos)
           << e.what();
     }
   }

@@ -177,6 +177,7 @@ std::string paramName(const ::testing::TestParamInfo<std::string>& info) {
   return s;
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryNumericKey, RangeCheck, ::testing::ValuesIn(numericKeys()), paramName);
+INSTANTIATE_TEST_SUITE_P(EveryNumericKey, RangeCheck, ::testing::ValuesIn(numericKeys()),
+                         paramName);
 
 }  // namespace

@@ -32,7 +32,8 @@ LandingPipeline makePipeline() {
 }  // namespace
 
 TEST(PerceptionConfig, ShippedFileHoldsTheDefaults) {
-  const deckland::PerceptionConfig file = deckland::loadPerceptionConfig(kConfig + "perception.yaml");
+  const deckland::PerceptionConfig file =
+      deckland::loadPerceptionConfig(kConfig + "perception.yaml");
   const deckland::PerceptionConfig defaults;
   EXPECT_EQ(file.detector.decimation, defaults.detector.decimation);
   EXPECT_EQ(file.detector.threads, defaults.detector.threads);
@@ -54,19 +55,24 @@ TEST(PerceptionConfig, RefusesBadFiles) {
     }
     return "accepted";
   };
-  EXPECT_NE(refusal("estimator:\n  method: average\n").find("p.yaml:2: estimator.method"), std::string::npos);
-  EXPECT_NE(refusal("detector:\n  decimate: 2\n").find("detector.decimate: unknown key"), std::string::npos);
+  EXPECT_NE(refusal("estimator:\n  method: average\n").find("p.yaml:2: estimator.method"),
+            std::string::npos);
+  EXPECT_NE(refusal("detector:\n  decimate: 2\n").find("detector.decimate: unknown key"),
+            std::string::npos);
   EXPECT_NE(refusal("detector:\n  threads: many\n").find("detector.threads"), std::string::npos);
   EXPECT_NE(refusal("detector:\n  decimation: 0\n").find("decimation"), std::string::npos);
-  EXPECT_EQ(deckland::parsePerceptionConfig("estimator: {method: area_weighted}\n").estimator.method,
-            deckland::PadMethod::kAreaWeighted);
+  EXPECT_EQ(
+      deckland::parsePerceptionConfig("estimator: {method: area_weighted}\n").estimator.method,
+      deckland::PadMethod::kAreaWeighted);
 }
 
 TEST(LandingPipeline, DownwardCameraLooksDownWithTheImageTopForward) {
   const Eigen::Isometry3d bMc = deckland::downwardCameraMount(Eigen::Vector3d(0, 0, -0.06));
-  EXPECT_NEAR((bMc.linear() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d(0, 0, -1)).norm(), 0, 1e-12);
+  EXPECT_NEAR((bMc.linear() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d(0, 0, -1)).norm(), 0,
+              1e-12);
   // image "up" (-y of the optical frame) is the body's forward (+x)
-  EXPECT_NEAR((bMc.linear() * -Eigen::Vector3d::UnitY() - Eigen::Vector3d(1, 0, 0)).norm(), 0, 1e-12);
+  EXPECT_NEAR((bMc.linear() * -Eigen::Vector3d::UnitY() - Eigen::Vector3d(1, 0, 0)).norm(), 0,
+              1e-12);
   EXPECT_NEAR(bMc.linear().determinant(), 1.0, 1e-12);
 }
 
@@ -125,7 +131,8 @@ TEST(LandingPipeline, PutsThePadIntoTheWorldAtTheCaptureTimeAndKeepsTheLastValid
   EXPECT_LT((p.lastObservation().position_w - wMp.translation()).norm(), 0.02);
   EXPECT_DOUBLE_EQ(p.lastObservation().stamp_s, 1.0);
   // A frame without the pad does not erase it: guidance judges the observation by its age.
-  const deckland::GrayImage sea = deckland::renderPadView(pad, cam, deckland::lookDownPose(3.0, 30, 0, 0, 0, 0));
+  const deckland::GrayImage sea =
+      deckland::renderPadView(pad, cam, deckland::lookDownPose(3.0, 30, 0, 0, 0, 0));
   EXPECT_FALSE(p.addImage(sea.view(), 1.2).found);
   EXPECT_FALSE(p.lastFrameEstimate().found);
   EXPECT_TRUE(p.lastObservation().valid);

@@ -200,7 +200,8 @@ TEST(LatencyCompensation, OutOfOrderReadingsAreReplayedInStampOrder) {
     return f.update(readings[i].first, readings[i].second, &*s);
   };
   CompensatedRangeFilter in_order(RangeFilterConfig{}, compensated());
-  for (std::size_t i = 0; i < readings.size(); ++i) ASSERT_EQ(feed(in_order, i), RangeReject::kNone);
+  for (std::size_t i = 0; i < readings.size(); ++i)
+    ASSERT_EQ(feed(in_order, i), RangeReject::kNone);
   // The same readings with pairs swapped (each within the re-order window).
   CompensatedRangeFilter swapped(RangeFilterConfig{}, compensated());
   for (std::size_t i = 0; i + 1 < readings.size(); i += 2) {
@@ -338,7 +339,7 @@ TEST(StateSmoother, AveragesWhitePositionNoiseAndFollowsTheMotionWithoutLag) {
   deckland::StateSmoother smoother;  // tau 0.5 s
   std::mt19937_64 rng(7);
   std::normal_distribution<double> noise(0.0, 0.05);  // a GPS fix's scatter, 5 cm
-  const Eigen::Vector3d v(1.0, -0.5, 0.2);             // constant motion, m/s
+  const Eigen::Vector3d v(1.0, -0.5, 0.2);            // constant motion, m/s
   double raw2 = 0, smooth2 = 0, smooth_mean = 0;
   int n = 0;
   for (int k = 0; k <= 1000; ++k) {
@@ -347,7 +348,7 @@ TEST(StateSmoother, AveragesWhitePositionNoiseAndFollowsTheMotionWithoutLag) {
     const Eigen::Vector3d raw = truth + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
     const VehicleState out = smoother.smooth(stateAt(t, raw, v));
     EXPECT_DOUBLE_EQ(out.velocity_w.x(), v.x());  // passed on
-    if (k >= 100) {  // after 4 tau
+    if (k >= 100) {                               // after 4 tau
       raw2 += (raw - truth).squaredNorm();
       smooth2 += (out.position_w - truth).squaredNorm();
       smooth_mean += (out.position_w - truth).x();
@@ -388,9 +389,8 @@ TEST(StateSmoother, FollowsASlowBiasAndRestartsAfterAGap) {
   // reset() (the estimator itself was reset, its position jumped): the next estimate is taken
   // whole, not pulled towards over tau.
   out = smoother.smooth(stateAt(11.06, Eigen::Vector3d(-1.0, 0.0, 0.0), still));
-  const VehicleState pulled =
-      deckland::StateSmoother(smoother).smooth(stateAt(11.08, Eigen::Vector3d(2.0, 0.0, 0.0),
-                                                       still));
+  const VehicleState pulled = deckland::StateSmoother(smoother).smooth(
+      stateAt(11.08, Eigen::Vector3d(2.0, 0.0, 0.0), still));
   EXPECT_LT(pulled.position_w.x(), 0.0);  // without the reset: pulled only a little towards 2 m
   smoother.reset();
   out = smoother.smooth(stateAt(11.08, Eigen::Vector3d(2.0, 0.0, 0.0), still));

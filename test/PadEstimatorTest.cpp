@@ -37,10 +37,12 @@ TagDetection handDetection(const PadLayout& pad, const CameraModel& cam, int id,
   d.area_px2 = area;
   d.covariance = 1e-6 * Eigen::Matrix<double, 6, 6>::Identity();
   const double s = d.size_m;
-  const Eigen::Vector3d obj[4] = {{-s / 2, -s / 2, 0}, {s / 2, -s / 2, 0}, {s / 2, s / 2, 0}, {-s / 2, s / 2, 0}};
+  const Eigen::Vector3d obj[4] = {
+      {-s / 2, -s / 2, 0}, {s / 2, -s / 2, 0}, {s / 2, s / 2, 0}, {-s / 2, s / 2, 0}};
   for (int c = 0; c < 4; ++c) {
     const Eigen::Vector3d p = cMt * obj[c];
-    d.corners_ideal_px[c] = Eigen::Vector2d(cam.fx * p.x() / p.z() + cam.cx, cam.fy * p.y() / p.z() + cam.cy);
+    d.corners_ideal_px[c] =
+        Eigen::Vector2d(cam.fx * p.x() / p.z() + cam.cx, cam.fy * p.y() / p.z() + cam.cy);
     d.corners_px[c] = cam.project(p);
   }
   return d;
@@ -80,7 +82,8 @@ TEST(QuaternionMean, HandComputedWeightedCase) {
   const double lambda = 2.0 + std::sqrt(2.5);
   const double expected = 2.0 * std::atan((lambda - 2.5) / 1.5);
   const Eigen::Quaterniond m = weightedQuaternionMean(
-      {Eigen::Quaterniond::Identity(), Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()))},
+      {Eigen::Quaterniond::Identity(),
+       Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()))},
       {1.0, 3.0});
   const Eigen::AngleAxisd aa(m);
   EXPECT_NEAR(aa.angle(), expected, 1e-12);
@@ -93,17 +96,19 @@ TEST(AreaWeighted, EqualsThePapersFormulaOnHandComputedCases) {
   // Two tags, 0.4 m apart on the pad's x axis; eq. (1) cMp_i = cMt_i * tMp_i with tMp_i = pMt_i^-1.
   const Eigen::Isometry3d tMpA = pose(-0.2, 0, 0);  // tag A at pad (0.2, 0, 0)
   const Eigen::Isometry3d tMpB = pose(0.2, 0, 0);   // tag B at pad (-0.2, 0, 0)
-  // Translations only: cMp_A = (0.25 - 0.2, 0, 2) = (0.05, 0, 2); cMp_B = (-0.15 + 0.2, 0.01, 2.02).
-  const Eigen::Isometry3d a = areaWeightedPadPose({pose(0.25, 0, 2), pose(-0.15, 0.01, 2.02)},
-                                                  {tMpA, tMpB}, {3.0, 1.0});
+  // Translations only: cMp_A = (0.25 - 0.2, 0, 2) = (0.05, 0, 2); cMp_B = (-0.15 + 0.2,
+  // 0.01, 2.02).
+  const Eigen::Isometry3d a =
+      areaWeightedPadPose({pose(0.25, 0, 2), pose(-0.15, 0.01, 2.02)}, {tMpA, tMpB}, {3.0, 1.0});
   EXPECT_NEAR((a.translation() - Eigen::Vector3d(0.05, 0.0025, 2.005)).norm(), 0.0, 1e-12);
   EXPECT_NEAR(Eigen::AngleAxisd(a.linear()).angle(), 0.0, 1e-12);
   // Rotated tag B (0.2 rad about z): cMp_B = cMt_B * tMp_B has its origin at
   // t_B + Rz(0.2) (0.2, 0, 0) = (-0.15 + 0.2 cos 0.2, 0.2 sin 0.2, 2), weights 1 and 1;
   // orientation: the middle, 0.1 rad about z.
-  const Eigen::Isometry3d b = areaWeightedPadPose({pose(0.25, 0, 2), pose(-0.15, 0, 2, 0.2)},
-                                                  {tMpA, tMpB}, {1.0, 1.0});
-  const Eigen::Vector3d expected(0.5 * (0.05 + (-0.15 + 0.2 * std::cos(0.2))), 0.5 * (0.2 * std::sin(0.2)), 2.0);
+  const Eigen::Isometry3d b =
+      areaWeightedPadPose({pose(0.25, 0, 2), pose(-0.15, 0, 2, 0.2)}, {tMpA, tMpB}, {1.0, 1.0});
+  const Eigen::Vector3d expected(0.5 * (0.05 + (-0.15 + 0.2 * std::cos(0.2))),
+                                 0.5 * (0.2 * std::sin(0.2)), 2.0);
   EXPECT_NEAR((b.translation() - expected).norm(), 0.0, 1e-12);
   const Eigen::AngleAxisd ab(b.linear());
   EXPECT_NEAR(ab.angle(), 0.1, 1e-12);
@@ -122,7 +127,9 @@ TEST(AreaWeighted, EstimatorAppliesTheFormulaToDetections) {
   const double areas[] = {900, 1200, 800, 1000, 300};
   for (int id = 0; id < 5; ++id) {
     // Each tag slightly off (as a real detector would be), the offsets different per tag.
-    const Eigen::Isometry3d noisy = cMp * pad.find(id)->pMt() * pose(0.002 * id, -0.001 * id, 0.0, 0.004 * (id - 2), Eigen::Vector3d(1, 1, 0));
+    const Eigen::Isometry3d noisy =
+        cMp * pad.find(id)->pMt() *
+        pose(0.002 * id, -0.001 * id, 0.0, 0.004 * (id - 2), Eigen::Vector3d(1, 1, 0));
     dets.push_back(handDetection(pad, cam, id, noisy, areas[id]));
     cMt.push_back(noisy);
     tMp.push_back(pad.find(id)->pMt().inverse());
@@ -204,8 +211,8 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(RenderedViews, BorderCutViewsLoseTheTagsOutsideTheImage) {
   const PadLayout pad = shippedPad();
   const CameraModel cam = shippedCamera();
-  // The camera 1 m above pad point (0, 0.45): tags 0 and 1 (y = +0.21) in view, tags 2, 3 (y = -0.21)
-  // cut by the image border.
+  // The camera 1 m above pad point (0, 0.45): tags 0 and 1 (y = +0.21) in view, tags 2, 3 (y =
+  // -0.21) cut by the image border.
   const View v{"cut", 1.0, 0.0, 0.45, 0, 0, 0, 2.0, 0.5};
   const auto dets = TagDetector(pad, cam).detect(render(pad, cam, v).view());
   std::vector<int> ids;
@@ -287,8 +294,9 @@ TEST(Ambiguity, SmallHeadOnTagsNeverGiveAReliableFlip) {
   TagDetector detector(pad, cam);
   int detected = 0, ambiguous = 0, reliable = 0;
   for (int i = 0; i < 24; ++i) {
-    const View v{"v", 1.2 + 1.3 * u(rng), 0.3 * (u(rng) - 0.5), 0.3 * (u(rng) - 0.5), 6.0 * u(rng),
-                 360.0 * u(rng), 360.0 * u(rng), 3.0, 0.6};
+    const View v{"v",          1.2 + 1.3 * u(rng), 0.3 * (u(rng) - 0.5), 0.3 * (u(rng) - 0.5),
+                 6.0 * u(rng), 360.0 * u(rng),     360.0 * u(rng),       3.0,
+                 0.6};
     const Eigen::Isometry3d truth = poseOf(v);
     const auto dets = detector.detect(render(pad, cam, v, 100 + i).view());
     if (dets.empty()) continue;

@@ -13,13 +13,15 @@ TEST(PadInWorld, ComposesMountingAttitudeAndEstimate) {
   Eigen::Isometry3d wMp = Eigen::Isometry3d::Identity();
   wMp.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                   Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                  Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX())).toRotationMatrix();
+                  Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                     .toRotationMatrix();
   wMp.translation() = Eigen::Vector3d(3, -2, 0.5);
   // The quad 2 m above, banked; the camera looking down, 10 cm ahead of base_link.
   VehicleState vs;
   vs.stamp_s = 4.0;
   vs.position_w = Eigen::Vector3d(2.8, -1.9, 2.6);
-  vs.q_wb = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX());
+  vs.q_wb = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) *
+            Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX());
   Eigen::Isometry3d bMc = Eigen::Isometry3d::Identity();
   bMc.linear() << 0, -1, 0, -1, 0, 0, 0, 0, -1;  // optical x = -body y, y = -body x, z = -body z
   bMc.translation() = Eigen::Vector3d(0.1, 0, -0.05);
@@ -56,7 +58,8 @@ TEST(PadInWorld, ComposesMountingAttitudeAndEstimate) {
 TEST(PadInWorld, YawPitchRollInvertsZYX) {
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(-2.0, Eigen::Vector3d::UnitZ()) *
                              Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()) *
-                             Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitX())).toRotationMatrix();
+                             Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
   const Eigen::Vector3d ypr = yawPitchRoll(R);
   EXPECT_NEAR(ypr(0), -2.0, 1e-12);
   EXPECT_NEAR(ypr(1), 0.2, 1e-12);

@@ -62,7 +62,8 @@ TEST(PadLayout, TagFrameAndCorners) {
 }
 
 TEST(PadLayout, YawDefaultsToZeroAndFamilyToTag36h11) {
-  const PadLayout pad = deckland::parsePadLayout("tags:\n  - {id: 3, size: 0.1, position: [0, 0, 0]}\n");
+  const PadLayout pad =
+      deckland::parsePadLayout("tags:\n  - {id: 3, size: 0.1, position: [0, 0, 0]}\n");
   EXPECT_EQ(pad.family, "tag36h11");
   EXPECT_EQ(pad.tags[0].yaw_rad, 0.0);
 }
@@ -106,9 +107,10 @@ TEST(PadLayout, RefusesOverlappingTags) {
                 .find("overlaps"),
             std::string::npos);
   // Side by side with white borders touching is fine.
-  EXPECT_NO_THROW(deckland::parsePadLayout("tags:\n"
-                                           "  - {id: 0, size: 0.2, position: [0.0, 0, 0]}\n"
-                                           "  - {id: 1, size: 0.2, position: [0.25, 0, 0]}\n"));
+  EXPECT_NO_THROW(
+      deckland::parsePadLayout("tags:\n"
+                               "  - {id: 0, size: 0.2, position: [0.0, 0, 0]}\n"
+                               "  - {id: 1, size: 0.2, position: [0.25, 0, 0]}\n"));
 }
 
 TEST(PadLayout, RefusesTagsOffThePad) {
@@ -118,7 +120,8 @@ TEST(PadLayout, RefusesTagsOffThePad) {
 }
 
 TEST(PadLayout, RefusesUnknownFamily) {
-  const std::string msg = refusal("family: tag99h1\ntags:\n  - {id: 0, size: 0.1, position: [0, 0, 0]}\n");
+  const std::string msg =
+      refusal("family: tag99h1\ntags:\n  - {id: 0, size: 0.1, position: [0, 0, 0]}\n");
   EXPECT_NE(msg.find("bad.yaml:1:"), std::string::npos) << msg;
   EXPECT_NE(msg.find("unknown AprilTag family 'tag99h1'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("tag36h11"), std::string::npos) << msg;  // lists what is accepted

@@ -52,7 +52,8 @@ TEST(SimTurningVessel, HeadingYawAndVelocityTurn) {
 }
 
 TEST(SimTurningVessel, ScenarioReadsTheTurnRateWithItsRange) {
-  const Scenario sc = test::scenarioFromText("vessel: {speed_mps: 2.0, turn_rate_dps: -4.5}\n", cfg());
+  const Scenario sc =
+      test::scenarioFromText("vessel: {speed_mps: 2.0, turn_rate_dps: -4.5}\n", cfg());
   EXPECT_DOUBLE_EQ(sc.vessel.turn_rate_dps, -4.5);
   EXPECT_DOUBLE_EQ(test::scenarioFromText("", cfg()).vessel.turn_rate_dps, 0.0);
   try {
@@ -62,12 +63,14 @@ TEST(SimTurningVessel, ScenarioReadsTheTurnRateWithItsRange) {
     EXPECT_NE(e.field().find("turn_rate_dps"), std::string::npos) << e.what();
     EXPECT_EQ(e.line(), 2);
   }
-  EXPECT_THROW(test::scenarioFromText("vessel: {turn_rate_dps: .nan}\n", cfg()), deckland::InputError);
+  EXPECT_THROW(test::scenarioFromText("vessel: {turn_rate_dps: .nan}\n", cfg()),
+               deckland::InputError);
 }
 
 TEST(SimTurningVessel, LandsOnAVesselAt2mpsTurning) {
   // The scenario and mission of the campaigns (config/), the guidance of config/landing.yaml.
-  const Scenario sc = loadScenario(std::string(DECKLAND_SOURCE_DIR) + "/config/scenarios/turning.yaml");
+  const Scenario sc =
+      loadScenario(std::string(DECKLAND_SOURCE_DIR) + "/config/scenarios/turning.yaml");
   ASSERT_DOUBLE_EQ(sc.vessel.speed_mps, 2.0);
   ASSERT_GT(std::abs(sc.vessel.turn_rate_dps), 0.0);
   Scenario one = sc;

@@ -184,9 +184,9 @@ TEST(PadMotion, ConfigIsValidatedAndReadStrictly) {
   c.gate_chi2 = kNaN;
   EXPECT_THROW(PadMotionEstimator{c}, deckland::InputError);
   EXPECT_FALSE(deckland::parseLandingConfig("pad_motion: {enabled: false}\n").pad_motion.enabled);
-  EXPECT_DOUBLE_EQ(
-      deckland::parseLandingConfig("pad_motion: {max_ff_speed_mps: 2.5}\n").pad_motion.max_ff_speed_mps,
-      2.5);
+  EXPECT_DOUBLE_EQ(deckland::parseLandingConfig("pad_motion: {max_ff_speed_mps: 2.5}\n")
+                       .pad_motion.max_ff_speed_mps,
+                   2.5);
   try {
     deckland::parseLandingConfig("pad_motion:\n  bogus: 1\n", "landing.yaml");
     FAIL() << "unknown key accepted";
@@ -297,7 +297,7 @@ TEST(PadMotionGuidance, InitializationFeedsTheApproximatePadVelocityForward) {
     MovingRig r(on);
     r.seeing = false;
     r.in.vehicle.position_w.head<2>() += Vector2d(-15.0, 8.0);  // away from the vessel
-    for (int i = 0; i < 250; ++i) r.step();  // 5 s
+    for (int i = 0; i < 250; ++i) r.step();                     // 5 s
     ASSERT_EQ(r.sm->state(), LandingState::kInitialization);
     const Vector2d ff = r.out.setpoint.velocity_ff_w.head<2>();
     if (on) {
@@ -363,8 +363,9 @@ TEST(PadMotion, SearchSwitchIsReadValidatedAndRefused) {
   c.search = static_cast<PadSearch>(7);
   EXPECT_THROW(c.validate(), deckland::InputError);
   // The shipped file spells the default out.
-  EXPECT_EQ(deckland::loadLandingConfig(DECKLAND_SOURCE_DIR "/config/landing.yaml").pad_motion.search,
-            PadMotionConfig{}.search);
+  EXPECT_EQ(
+      deckland::loadLandingConfig(DECKLAND_SOURCE_DIR "/config/landing.yaml").pad_motion.search,
+      PadMotionConfig{}.search);
 }
 
 // pad_motion.search: last_seen keeps the feed-forward of tracking but searches where the paper
@@ -376,7 +377,8 @@ TEST(PadMotionGuidance, SearchLastSeenHoldsWhereThePadWasLostAndCirclesTheApprox
     MovingRig r(true, search);
     for (int i = 0; i < 1000; ++i) r.step();  // 20 s tracking
     ASSERT_TRUE(r.out.setpoint.has_velocity_ff);
-    EXPECT_LT((r.out.setpoint.velocity_ff_w.head<2>() - kVel).norm(), 0.2);  // tracking: fed forward
+    EXPECT_LT((r.out.setpoint.velocity_ff_w.head<2>() - kVel).norm(),
+              0.2);  // tracking: fed forward
     r.seeing = false;
     while (r.sm->state() != LandingState::kAscending && r.t < 22.0) r.step();
     ASSERT_EQ(r.sm->state(), LandingState::kAscending);

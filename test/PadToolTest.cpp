@@ -59,7 +59,10 @@ TEST(PadTool, PngIsToScale) {
   const auto& row = g.rows[300 + 3500];
   int first = -1, last = -1;
   for (int u = 3300; u < 4300; ++u) {
-    if (row[u] == 0) { if (first < 0) first = u; last = u; }
+    if (row[u] == 0) {
+      if (first < 0) first = u;
+      last = u;
+    }
   }
   ASSERT_GE(first, 0);
   EXPECT_NEAR(last - first + 1, 1000, 2);

@@ -44,7 +44,7 @@ inline void PrintTo(const View& v, std::ostream* os) { *os << v.name; }
 
 inline Eigen::Isometry3d poseOf(const View& v) {
   return deckland::aimedPose(v.height_m, v.x_m, v.y_m, rad(v.off_nadir_deg), rad(v.azimuth_deg),
-                                rad(v.yaw_deg));
+                             rad(v.yaw_deg));
 }
 
 inline deckland::GrayImage render(const deckland::PadLayout& pad, const deckland::CameraModel& cam,

@@ -21,7 +21,8 @@ Rangefinder::RayCast plane(double zp) {
 }
 Eigen::Isometry3d bodyAt(double z, double tilt_deg = 0) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(tilt_deg * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  T.linear() =
+      Eigen::AngleAxisd(tilt_deg * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
   T.translation() = Eigen::Vector3d(0, 0, z);
   return T;
 }
@@ -58,7 +59,8 @@ TEST(RangefinderTest, TheNearestEchoInTheConeWins) {
   // With no cone only the axis counts.
   c.cone_deg = 0;
   Rangefinder axis(c, 1);
-  EXPECT_NEAR(axis.trueRange(bodyAt(2.05, 5.0), plane(0)), (2.05 - 0.05 * std::cos(5 * M_PI / 180)) / std::cos(5 * M_PI / 180), 1e-6);
+  EXPECT_NEAR(axis.trueRange(bodyAt(2.05, 5.0), plane(0)),
+              (2.05 - 0.05 * std::cos(5 * M_PI / 180)) / std::cos(5 * M_PI / 180), 1e-6);
 }
 
 TEST(RangefinderTest, NoEchoReadsMaxOrZero) {
@@ -97,7 +99,8 @@ TEST(RangefinderTest, DropoutsAndSpikesHappenAtTheirRates) {
 
 TEST(RangefinderTest, BulletRaysSeeTheDeckAndTheSea) {
   const std::string cfg = test::makeConfigDir("rangefinder");
-  const Scenario s = test::scenarioFromText("sea: {heave_peak_to_peak_m: 0.0, roll_amplitude_deg: 0.0, pitch_amplitude_deg: 0.0}\n", cfg);
+  const Scenario s = test::scenarioFromText(
+      "sea: {heave_peak_to_peak_m: 0.0, roll_amplitude_deg: 0.0, pitch_amplitude_deg: 0.0}\n", cfg);
   SeaMotion sea(s.sea, s.vessel, s.time_limit_s, s.seed);
   World w(s, sea, {0.35, 0.35});
   w.step(deckland::Setpoint{});
@@ -105,13 +108,16 @@ TEST(RangefinderTest, BulletRaysSeeTheDeckAndTheSea) {
   c.position_b = Eigen::Vector3d(0, 0, -0.05);  // the geometry these expectations are written for
   c.noise_m = 0;
   Rangefinder r(c, 1);
-  auto cast = [&w](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return w.rayDistance(a, b); };
+  auto cast = [&w](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return w.rayDistance(a, b);
+  };
   EXPECT_NEAR(r.measure(0, bodyAt(2.05), cast).range_m, 1.5, 1e-3);  // deck top at 0.5 m
   Eigen::Isometry3d sea_side = bodyAt(2.05);
   sea_side.translation().x() = 10;
   EXPECT_NEAR(r.measure(0, sea_side, cast).range_m, 2.0, 1e-3);
   // The quad itself is never seen by its own sensor.
-  EXPECT_NEAR(r.measure(0, Eigen::Isometry3d(Eigen::Translation3d(w.truth().quad.position_w)), cast).range_m,
+  EXPECT_NEAR(r.measure(0, Eigen::Isometry3d(Eigen::Translation3d(w.truth().quad.position_w)), cast)
+                  .range_m,
               w.truth().quad.position_w.z() - 0.05, 1e-3);
 }
 
@@ -121,7 +127,8 @@ TEST(StateEstimatorTest, MocapNoiseAndGpsBias) {
   QuadTruth x;
   x.position_w = Eigen::Vector3d(1, 2, 3);
   double s2 = 0;
-  for (int i = 0; i < 5000; ++i) s2 += (m.measure(i * 0.02, x).position_w - x.position_w).squaredNorm();
+  for (int i = 0; i < 5000; ++i)
+    s2 += (m.measure(i * 0.02, x).position_w - x.position_w).squaredNorm();
   EXPECT_NEAR(std::sqrt(s2 / 5000 / 3), mocap.position_noise_m, 0.0002);
   StateEstimateConfig gps;
   gps.model = "gps";
@@ -171,6 +178,6 @@ TEST(StateEstimatorTest, SecondOrderBiasIsSmoothWithTheConfiguredSpread) {
   EXPECT_NEAR(sigma2, 0.5, 0.15);
   EXPECT_NEAR(sigma1, 0.5, 0.15);
   EXPECT_NEAR(drift1, 0.5 * std::sqrt(2.0 / 30.0), 0.03);  // about 13 cm within 1 s
-  EXPECT_LT(drift2, 0.04);                                   // a few cm within 1 s
+  EXPECT_LT(drift2, 0.04);                                 // a few cm within 1 s
   EXPECT_LT(drift2, drift1 / 3);
 }

@@ -69,7 +69,8 @@ TEST_P(RenderTest, DetectedTagCornersAreWhereTheGroundTruthProjectsThem) {
   Renderer r(cam, pad, RenderOptions{});
   const RenderCase c = GetParam();
   Eigen::Isometry3d wMd = Eigen::Isometry3d::Identity();
-  wMd.linear() = Eigen::AngleAxisd(c.deck_roll_deg * M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  wMd.linear() =
+      Eigen::AngleAxisd(c.deck_roll_deg * M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix();
   wMd.translation() = Eigen::Vector3d(2.0, -1.0, 0.5);
   const Eigen::Isometry3d wMc =
       cameraAbove(wMd.translation() + Eigen::Vector3d(c.dx, c.dy, 0), c.height, c.tilt_deg);
@@ -92,7 +93,8 @@ TEST_P(RenderTest, DetectedTagCornersAreWhereTheGroundTruthProjectsThem) {
     SCOPED_TRACE("tag " + std::to_string(t.id));
     ASSERT_EQ(det.count(t.id), 1u);
     for (int k = 0; k < 4; ++k)
-      EXPECT_LT((det.at(t.id).corners[k] - px[k]).norm(), 1.0) << "corner " << k << " d " << (det.at(t.id).corners[k] - px[k]).transpose();
+      EXPECT_LT((det.at(t.id).corners[k] - px[k]).norm(), 1.0)
+          << "corner " << k << " d " << (det.at(t.id).corners[k] - px[k]).transpose();
   }
   EXPECT_GE(expected_visible, 1);
   EXPECT_EQ(static_cast<int>(det.size()), expected_visible);
@@ -126,7 +128,8 @@ TEST(RenderNoise, NoiseAndBlurChangeTheImageDeterministically) {
   }
   EXPECT_EQ(b.pixels, b2.pixels);
   double diff = 0;
-  for (std::size_t i = 0; i < a.pixels.size(); ++i) diff += std::abs(int(a.pixels[i]) - int(b.pixels[i]));
+  for (std::size_t i = 0; i < a.pixels.size(); ++i)
+    diff += std::abs(int(a.pixels[i]) - int(b.pixels[i]));
   EXPECT_GT(diff / a.pixels.size(), 2.0);
   // Still a detectable pad.
   EXPECT_GE(detect(b).size(), 4u);

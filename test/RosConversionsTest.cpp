@@ -47,7 +47,8 @@ TEST(RosConversions, VehicleStateAndRangeRoundTrip) {
   EXPECT_NEAR(rb.range_m, 1.25, 1e-6);
   EXPECT_NEAR(rb.max_range_m, 4.0, 1e-6);
   const std::uint8_t px[6] = {1, 2, 9, 3, 4, 9};  // 2x2 image with a padded stride of 3
-  const sensor_msgs::Image im = deckland_ros::toMsg(deckland::GrayImageView{px, 2, 2, 3}, 1.0, "cam");
+  const sensor_msgs::Image im =
+      deckland_ros::toMsg(deckland::GrayImageView{px, 2, 2, 3}, 1.0, "cam");
   EXPECT_EQ(im.step, 2u);
   EXPECT_EQ(im.data, (std::vector<std::uint8_t>{1, 2, 3, 4}));
 }
@@ -250,10 +251,12 @@ TEST(RosConversions, LandingStateAsAnRvizText) {
   EXPECT_EQ(m.color.a, 1.0f);
   EXPECT_EQ(m.text, "descending\nh 1.23 m\naborts 2");
   h.stale = true;  // a stale or invalid height is not shown
-  EXPECT_EQ(deckland_ros::toMarker(status, &h, true, "base_link", 0.6).text, "descending\nh --\naborts 2");
+  EXPECT_EQ(deckland_ros::toMarker(status, &h, true, "base_link", 0.6).text,
+            "descending\nh --\naborts 2");
   h.stale = false;
   h.valid = false;
-  EXPECT_EQ(deckland_ros::toMarker(status, &h, true, "base_link", 0.6).text, "descending\nh --\naborts 2");
+  EXPECT_EQ(deckland_ros::toMarker(status, &h, true, "base_link", 0.6).text,
+            "descending\nh --\naborts 2");
   status.state = "ascending";
   const auto lost = deckland_ros::toMarker(status, nullptr, false, "base_link", 0.6);
   EXPECT_EQ(lost.text, "ascending\nh --\naborts 2\nno odometry");

@@ -54,7 +54,8 @@ TEST(ScenarioTest, ShippedScenariosLoadWithTheirFeatures) {
     SCOPED_TRACE(name);
     EXPECT_NO_THROW(loadScenario(cfg() + "/scenarios/" + name + ".yaml", cfg()));
   }
-  EXPECT_DOUBLE_EQ(loadScenario(cfg() + "/scenarios/rough.yaml", cfg()).sea.heave_peak_to_peak_m, 1.0);
+  EXPECT_DOUBLE_EQ(loadScenario(cfg() + "/scenarios/rough.yaml", cfg()).sea.heave_peak_to_peak_m,
+                   1.0);
   EXPECT_DOUBLE_EQ(loadScenario(cfg() + "/scenarios/moving.yaml", cfg()).vessel.speed_mps, 1.5);
   const Scenario f = loadScenario(cfg() + "/scenarios/faults.yaml", cfg());
   EXPECT_GT(f.rangefinder.spike_prob, 0);
@@ -108,7 +109,8 @@ TEST(ScenarioTest, OutOfRangeIsRefused) {
   EXPECT_EQ(errorOf("sea: {band_radps: [1.3, 0.4]}\n").field(), "sea.band_radps");
   EXPECT_EQ(errorOf("\n\ntime_limit_s: -1\n").line(), 3);
   EXPECT_EQ(errorOf("faults: {occlusions_s: [[5, 1]]}\n").field(), "faults.occlusions_s[0]");
-  EXPECT_EQ(errorOf("faults: {range_dropouts_s: [[1, 2], [3]]}\n").field(), "faults.range_dropouts_s[1]");
+  EXPECT_EQ(errorOf("faults: {range_dropouts_s: [[1, 2], [3]]}\n").field(),
+            "faults.range_dropouts_s[1]");
   EXPECT_EQ(errorOf("faults: {range_dropouts_s: 2}\n").field(), "faults.range_dropouts_s");
   EXPECT_EQ(errorOf("state_estimate: {model: sonar}\n").field(), "state_estimate.model");
   EXPECT_EQ(errorOf("state_estimate: {model: gps, bias_model: third_order}\n").field(),

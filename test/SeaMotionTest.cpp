@@ -72,7 +72,8 @@ TEST_P(SeaMotionTest, HeaveSpectrumHasNoEnergyOutsideTheBand) {
   const double T = 600;
   SeaMotion s(sea(), VesselConfig{}, T, GetParam().seed);
   double inside = 0, outside = 0;
-  for (double w = GetParam().lo + 0.05; w < GetParam().hi; w += 0.05) inside = std::max(inside, amplitudeAt(s, w, T));
+  for (double w = GetParam().lo + 0.05; w < GetParam().hi; w += 0.05)
+    inside = std::max(inside, amplitudeAt(s, w, T));
   for (double w : {0.1, 0.2, GetParam().hi + 0.3, GetParam().hi + 0.8, 3.0})
     outside = std::max(outside, amplitudeAt(s, w, T));
   EXPECT_LT(outside, 0.15 * inside);

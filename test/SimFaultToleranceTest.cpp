@@ -25,7 +25,6 @@ Scenario paper() { return loadScenario(kConfig + "/scenarios/paper.yaml", kConfi
 // push the quad off, then giving up; at 120 s such a run may still be in an attempt.
 constexpr double kEndStateTimeLimit_s = 300;
 
-
 // A line of config/landing.yaml to replace: `key` within `section` (any section when empty: the
 // key must then be unique in the file).
 struct Edit {
@@ -101,27 +100,32 @@ TEST(SimRunFaultTolerance, GustsOverTheAlignmentLimitAreRiddenOutInsteadOfAborte
   ro.plots = false;
   // Without the gust feed-forward (see withoutGustFf()): with it, no abort either way on this seed.
   const Edit no_gust_ff{"enabled", "false", "gust_ff"};
-  const Outcome paper_abort = runLanding(
-      sc, libraryPilotFactory(
-              landingWith({{"misalign_timeout_s", "0.0", ""}, no_gust_ff, kPaperDescent}),
-              kConfig + "/perception.yaml"), ro);
-  const Outcome ridden = runLanding(
-      sc, libraryPilotFactory(
-              landingWith({{"misalign_timeout_s", "3.0", ""}, no_gust_ff, kPaperDescent}),
-              kConfig + "/perception.yaml"), ro);
+  const Outcome paper_abort =
+      runLanding(sc,
+                 libraryPilotFactory(
+                     landingWith({{"misalign_timeout_s", "0.0", ""}, no_gust_ff, kPaperDescent}),
+                     kConfig + "/perception.yaml"),
+                 ro);
+  const Outcome ridden =
+      runLanding(sc,
+                 libraryPilotFactory(
+                     landingWith({{"misalign_timeout_s", "3.0", ""}, no_gust_ff, kPaperDescent}),
+                     kConfig + "/perception.yaml"),
+                 ro);
   EXPECT_FALSE(paper_abort.unsafe) << paper_abort.end_reason;
   EXPECT_FALSE(ridden.unsafe) << ridden.end_reason;
   EXPECT_GE(countContaining(paper_abort.transitions, "misaligned in compensation: "), 1);
   EXPECT_EQ(countContaining(ridden.transitions, "misaligned in compensation: "), 0);
   EXPECT_LT(ridden.aborts, paper_abort.aborts);
-  EXPECT_TRUE(ridden.landed || (ridden.final_state == "holding" && ridden.final_height_above_deck_m >= 1.0))
+  EXPECT_TRUE(ridden.landed ||
+              (ridden.final_state == "holding" && ridden.final_height_above_deck_m >= 1.0))
       << ridden.end_reason << " in " << ridden.final_state;
 }
 
 TEST(SimRunFaultTolerance, GustFeedForwardLandsWhereTheSetpointAloneDoesNot) {
-  // gust_ff (the gust feed-forward): 3 m/s gusts, development seed 1001. Without it the gusts push the quad
-  // over the alignment limits, two aborts and no landing in 120 s; with the observer's offset fed
-  // forward it lands in about 26 s without an abort. Neither is unsafe.
+  // gust_ff (the gust feed-forward): 3 m/s gusts, development seed 1001. Without it the gusts push
+  // the quad over the alignment limits, two aborts and no landing in 120 s; with the observer's
+  // offset fed forward it lands in about 26 s without an abort. Neither is unsafe.
   Scenario sc = paper();
   sc.time_limit_s = 60;
   sc.faults.gust_mps = 3.0;
@@ -129,12 +133,15 @@ TEST(SimRunFaultTolerance, GustFeedForwardLandsWhereTheSetpointAloneDoesNot) {
   RunOptions ro;
   ro.plots = false;
   const std::string perception = kConfig + "/perception.yaml";
-  const Outcome off = runLanding(
-      sc, libraryPilotFactory(landingWith({{"enabled", "false", "gust_ff"}, kPaperDescent}),
-                              perception), ro);
+  const Outcome off =
+      runLanding(sc,
+                 libraryPilotFactory(landingWith({{"enabled", "false", "gust_ff"}, kPaperDescent}),
+                                     perception),
+                 ro);
   const Outcome on = runLanding(
-      sc, libraryPilotFactory(landingWith({{"enabled", "true", "gust_ff"}, kPaperDescent}),
-                              perception), ro);
+      sc,
+      libraryPilotFactory(landingWith({{"enabled", "true", "gust_ff"}, kPaperDescent}), perception),
+      ro);
   EXPECT_FALSE(off.unsafe) << off.end_reason;
   EXPECT_FALSE(on.unsafe) << on.end_reason;
   EXPECT_FALSE(off.landed) << off.end_reason;
@@ -145,7 +152,8 @@ TEST(SimRunFaultTolerance, GustFeedForwardLandsWhereTheSetpointAloneDoesNot) {
   }
   // The defaults (the calm window) land too, later: about 87 s.
   sc.time_limit_s = 120;
-  const Outcome calm = runLanding(sc, libraryPilotFactory(kConfig + "/landing.yaml", perception), ro);
+  const Outcome calm =
+      runLanding(sc, libraryPilotFactory(kConfig + "/landing.yaml", perception), ro);
   EXPECT_FALSE(calm.unsafe) << calm.end_reason;
   EXPECT_TRUE(calm.landed) << calm.end_reason << " in " << calm.final_state;
 }

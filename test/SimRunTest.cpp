@@ -22,12 +22,15 @@ const std::string& cfg() {
 }
 // A short landing near the pad; the vessel's GPS is exact so that the placeholder pilot lands.
 std::string shortScenario(bool render) {
-  const std::string mission = test::writeFile(cfg() + "/short.mission", "takeoff 2.0\nland 0.3 -0.2\n");
+  const std::string mission =
+      test::writeFile(cfg() + "/short.mission", "takeoff 2.0\nland 0.3 -0.2\n");
   return std::string("time_limit_s: 60\nmission: ") + mission +
          "\nquad: {start: [-3.0, 2.0, 0.0]}\nvessel: {gps_noise_m: 0.0}\nrender: " +
          (render ? "true" : "false") + "\n";
 }
-nlohmann::json readJson(const std::string& path) { return nlohmann::json::parse(std::ifstream(path)); }
+nlohmann::json readJson(const std::string& path) {
+  return nlohmann::json::parse(std::ifstream(path));
+}
 std::string tempDir(const std::string& name) {
   const fs::path d = test::tempPath("simrun_" + name);
   fs::remove_all(d);
@@ -51,8 +54,8 @@ std::vector<std::map<std::string, std::string>> readCsv(const std::string& path)
   return rows;
 }
 int checkContracts(const std::string& kind, const std::string& path) {
-  const std::string cmd =
-      "/usr/bin/python3 '" DECKLAND_SOURCE_DIR "/tools/check_contracts.py' " + kind + " '" + path + "'";
+  const std::string cmd = "/usr/bin/python3 '" DECKLAND_SOURCE_DIR "/tools/check_contracts.py' " +
+                          kind + " '" + path + "'";
   return std::system(cmd.c_str());
 }
 }  // namespace
@@ -85,7 +88,8 @@ TEST(SimRunTest, ShortLandingOutcomeAgreesWithTheGroundTruthTrajectory) {
   const double dy = std::stod(near->at("y_m")) - std::stod(near->at("deck_y_m"));
   EXPECT_NEAR(*o.touchdown_error_m, std::hypot(dx, dy), 0.03);
   EXPECT_NEAR(*o.touchdown_rel_vz_mps, std::stod(near->at("vz_mps")), 0.5);
-  const double tilt = std::hypot(std::stod(near->at("deck_roll_deg")), std::stod(near->at("deck_pitch_deg")));
+  const double tilt =
+      std::hypot(std::stod(near->at("deck_roll_deg")), std::stod(near->at("deck_pitch_deg")));
   EXPECT_NEAR(*o.touchdown_deck_tilt_deg, tilt, 0.3);
   EXPECT_LT(*o.touchdown_deck_tilt_deg, 3.0 * std::sqrt(2.0) + 0.01);
   EXPECT_NEAR(*o.time_to_land_s, t_td - o.landing_start_s, 1e-9);
@@ -145,11 +149,13 @@ TEST(SimRunTest, MotorCutHighAboveTheDeckIsUnsafe) {
     std::string stateName() const override { return "holding"; }
     int aborts() const override { return 0; }
   };
-  const Scenario sc = test::scenarioFromText("render: false\ntime_limit_s: 30\nquad: {start: [0.0, 0.0, 1.0]}\n", cfg());
+  const Scenario sc = test::scenarioFromText(
+      "render: false\ntime_limit_s: 30\nquad: {start: [0.0, 0.0, 1.0]}\n", cfg());
   RunOptions ro;
   ro.out_dir = tempDir("cut");
   ro.plots = false;
-  const Outcome o = runLanding(sc, [](const PilotContext&) { return std::make_unique<CutPilot>(); }, ro);
+  const Outcome o = runLanding(
+      sc, [](const PilotContext&) { return std::make_unique<CutPilot>(); }, ro);
   EXPECT_TRUE(o.unsafe);
   EXPECT_FALSE(o.landed);
   EXPECT_TRUE(o.touched_deck);
@@ -176,17 +182,21 @@ TEST(SimRunTest, TheAutopilotHoldsSetpointsInTheFrameOfItsOwnEstimate) {
   };
   const Scenario sc = test::scenarioFromText(
       "time_limit_s: 12\nrender: false\nquad: {start: [-6.0, 4.0, 0.0]}\n"
-      "state_estimate: {model: gps, position_noise_m: 0.0, velocity_noise_mps: 0.0, bias_m: 0.5, bias_tau_s: 1000}\n",
+      "state_estimate: {model: gps, position_noise_m: 0.0, velocity_noise_mps: 0.0, bias_m: 0.5, "
+      "bias_tau_s: 1000}\n",
       cfg());
   auto est = std::make_shared<Eigen::Vector3d>();
   Eigen::Vector3d truth_end = Eigen::Vector3d::Zero();
   RunOptions ro;
   ro.on_truth = [&](const WorldTruth& t) { truth_end = t.quad.position_w; };
-  runLanding(sc, [&](const PilotContext&) {
-    auto p = std::make_unique<HoldPilot>();
-    p->last_est = est;
-    return p;
-  }, ro);
+  runLanding(
+      sc,
+      [&](const PilotContext&) {
+        auto p = std::make_unique<HoldPilot>();
+        p->last_est = est;
+        return p;
+      },
+      ro);
   const Eigen::Vector3d sp(-6.0, 4.0, 2.5);
   EXPECT_LT((*est - sp).norm(), 0.1) << "estimate " << est->transpose();
   const Eigen::Vector3d bias = *est - truth_end;
@@ -196,7 +206,8 @@ TEST(SimRunTest, TheAutopilotHoldsSetpointsInTheFrameOfItsOwnEstimate) {
 
 TEST(SimRunTest, FaultsReachThePilot) {
   struct Counts {
-    int images = 0, ranges = 0, occluded_images = 0, max_echo = 0, in_dropout = 0, echo_in_dropout = 0;
+    int images = 0, ranges = 0, occluded_images = 0, max_echo = 0, in_dropout = 0,
+        echo_in_dropout = 0;
     double max_age = 0;
   };
   struct CountingPilot : Pilot {
@@ -225,12 +236,15 @@ TEST(SimRunTest, FaultsReachThePilot) {
     int aborts() const override { return 0; }
   };
   const Scenario sc = test::scenarioFromText(
-      "time_limit_s: 5\nfaults:\n  camera_drop_prob: 0.5\n  occlusions_s: [[2.0, 3.0]]\n  latency_s: 0.1\n"
-      "  range_dropouts_s: [[3.0, 4.0]]\nrangefinder: {dropout_prob: 0.5}\nquad: {start: [0.0, 0.0, 1.0]}\n",
+      "time_limit_s: 5\nfaults:\n  camera_drop_prob: 0.5\n  occlusions_s: [[2.0, 3.0]]\n  "
+      "latency_s: 0.1\n"
+      "  range_dropouts_s: [[3.0, 4.0]]\nrangefinder: {dropout_prob: 0.5}\nquad: {start: [0.0, "
+      "0.0, 1.0]}\n",
       cfg());
   auto seen = std::make_shared<Counts>();
   RunOptions ro;  // no output folder: writes nothing
-  const Outcome o = runLanding(sc, [&](const PilotContext&) { return std::make_unique<CountingPilot>(seen); }, ro);
+  const Outcome o = runLanding(
+      sc, [&](const PilotContext&) { return std::make_unique<CountingPilot>(seen); }, ro);
   EXPECT_EQ(seen->occluded_images, 0);
   EXPECT_GT(seen->images, 0.3 * (o.frames_rendered - 30));
   EXPECT_LT(seen->images, 0.7 * (o.frames_rendered - 30));

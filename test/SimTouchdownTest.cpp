@@ -45,8 +45,9 @@ class WatchedPilot : public LibraryPilot {
 };
 
 Outcome land(const std::string& scenario_text, const std::string& confirmation, Seen* seen) {
-  const std::string landing = test::writeFile(cfg() + "/landing_" + confirmation + ".yaml",
-                                              "landing: {touchdown_confirmation: " + confirmation + "}\n");
+  const std::string landing =
+      test::writeFile(cfg() + "/landing_" + confirmation + ".yaml",
+                      "landing: {touchdown_confirmation: " + confirmation + "}\n");
   const Scenario sc = test::scenarioFromText(scenario_text, cfg());
   RunOptions ro;
   ro.plots = false;
@@ -85,16 +86,19 @@ TEST(SimRunTouchdown, LandsWithMultiSensorConfirmationOnAFixedSeed) {
 }
 
 TEST(SimRunTouchdown, ImuAndRangeGlitchScenarioKeysAreReadAndChecked) {
-  const Scenario sc = loadScenario(std::string(DECKLAND_SOURCE_DIR) + "/config/scenarios/range_glitch.yaml");
+  const Scenario sc =
+      loadScenario(std::string(DECKLAND_SOURCE_DIR) + "/config/scenarios/range_glitch.yaml");
   EXPECT_DOUBLE_EQ(sc.faults.range_glitch_below_m, 0.45);
   EXPECT_DOUBLE_EQ(sc.faults.range_glitch_m, 0.3);
   EXPECT_DOUBLE_EQ(sc.faults.range_glitch_ramp_s, 1.0);
   EXPECT_DOUBLE_EQ(sc.imu.rate_hz, 200.0);  // default
-  const Scenario s = test::scenarioFromText("imu: {rate_hz: 400, noise_mps2: 0.5, bias_mps2: 0.0}\n", cfg());
+  const Scenario s =
+      test::scenarioFromText("imu: {rate_hz: 400, noise_mps2: 0.5, bias_mps2: 0.0}\n", cfg());
   EXPECT_DOUBLE_EQ(s.imu.rate_hz, 400.0);
   EXPECT_DOUBLE_EQ(s.imu.noise_mps2, 0.5);
   EXPECT_DOUBLE_EQ(s.faults.range_glitch_below_m, 0.0);  // off unless asked for
   EXPECT_THROW(test::scenarioFromText("imu: {rate_hz: 0}\n", cfg()), deckland::InputError);
   EXPECT_THROW(test::scenarioFromText("imu: {gyro: 1}\n", cfg()), deckland::InputError);
-  EXPECT_THROW(test::scenarioFromText("faults: {range_glitch_m: -0.1}\n", cfg()), deckland::InputError);
+  EXPECT_THROW(test::scenarioFromText("faults: {range_glitch_m: -0.1}\n", cfg()),
+               deckland::InputError);
 }

@@ -89,7 +89,8 @@ TEST(StateMachineLanding, WaitsForALevelDeckAboveTheCutHeight) {
 
 TEST(StateMachineLanding, MisalignedAboveTheCutHeightAborts) {
   LandingConfig c;
-  c.landing.misalign_timeout_s = 0.0;  // the paper's immediate abort (MisalignmentWithinItsTimeout...)
+  c.landing.misalign_timeout_s =
+      0.0;  // the paper's immediate abort (MisalignmentWithinItsTimeout...)
   Rig r(c);
   toLanding(r);
   r.range(0.2, -0.1);
@@ -143,10 +144,12 @@ TEST(StateMachineLanding, MisalignmentWithinItsTimeoutStopsTheDescentInsteadOfAb
   r.step();
   // Over align_exit_m for longer than the timeout: the paper's abort, saying so.
   const double t0 = r.t;
-  ASSERT_TRUE(r.runUntil([&] {
-    r.seeWithError(off);
-    return r.state() != LandingState::kCompensation;
-  }, 3.0));
+  ASSERT_TRUE(r.runUntil(
+      [&] {
+        r.seeWithError(off);
+        return r.state() != LandingState::kCompensation;
+      },
+      3.0));
   EXPECT_NEAR(r.t - t0, 2.0, 0.1);
   EXPECT_EQ(r.state(), LandingState::kHolding);
   EXPECT_EQ(r.last().reason.rfind("abort 1: misaligned in compensation for over 2 s", 0), 0u)

@@ -189,7 +189,8 @@ TEST(StateMachineTransitions, InitializationCatchesUpWithAVesselAsFastAsTheTrans
         return r.state() == LandingState::kInspection;
       },
       40.0);
-  ASSERT_TRUE(reached) << "still " << (pad - r.in.vehicle.position_w.head<2>()).norm() << " m behind";
+  ASSERT_TRUE(reached) << "still " << (pad - r.in.vehicle.position_w.head<2>()).norm()
+                       << " m behind";
   EXPECT_LE(r.sm->situation().distance_to_target_m, r.cfg.landing.position_tolerance_m);
   EXPECT_LT(r.t, 25.0);  // 10 m closed at about transit_speed_mps, after the climb
 }
@@ -301,7 +302,8 @@ TEST(StateMachineTransitions, AscendingToInspectionAfterTimeout) {
 
 TEST(StateMachineTransitions, HoldingToCompensationAndBack) {
   LandingConfig c;
-  c.landing.misalign_timeout_s = 0.0;  // the paper's immediate abort (MisalignmentWithinItsTimeout...)
+  c.landing.misalign_timeout_s =
+      0.0;  // the paper's immediate abort (MisalignmentWithinItsTimeout...)
   Rig r(c);
   toHolding(r, r.cfg.landing.min_tracking_altitude_m);
   r.seeWithError(Vector2d(0.02, 0.0));
@@ -530,8 +532,8 @@ TEST(StateMachineTransitions, RangeLossWithNeitherTheHeaveNorThePadAborts) {
 
 // landing.reacquire_climb: blind in landing and not aligned for touchdown, back to compensation
 // (not an abort), which climbs while the pad is unseen and descends again once it has been seen
-// for pad_timeout_s; the attempt's clock runs on across the switch. Without it, landing waits blind until
-// landing_pad_timeout_s aborts.
+// for pad_timeout_s; the attempt's clock runs on across the switch. Without it, landing waits blind
+// until landing_pad_timeout_s aborts.
 TEST(StateMachineTransitions, BlindAndNotAlignedInLandingClimbsToSeeThePadAgain) {
   for (const bool climb : {false, true}) {
     SCOPED_TRACE(climb ? "reacquire_climb" : "wait");
@@ -579,7 +581,8 @@ TEST(StateMachineTransitions, BlindAndNotAlignedInLandingClimbsToSeeThePadAgain)
     // The attempt began at the first entry into compensation: max_attempt_s from there.
     ASSERT_TRUE(r.runUntil([&] { return r.state() != LandingState::kCompensation; }, 2.0));
     EXPECT_EQ(r.sm->aborts(), 1);
-    EXPECT_EQ(r.record()[r.record().size() - 2].reason.rfind("abort 1: no landing within 3 s", 0), 0u);
+    EXPECT_EQ(r.record()[r.record().size() - 2].reason.rfind("abort 1: no landing within 3 s", 0),
+              0u);
     EXPECT_NEAR(r.t - attempt_from, c.landing.max_attempt_s, 2 * kDt);
   }
 }
@@ -589,7 +592,8 @@ TEST(StateMachineTransitions, BlindAndNotAlignedInLandingClimbsToSeeThePadAgain)
 // min_tracking_altitude_m + abort_backoff_m and descended again.
 TEST(StateMachineTransitions, AbortBackoffSurvivesAFlickeringPad) {
   LandingConfig c;
-  c.landing.misalign_timeout_s = 0.0;  // the paper's immediate abort (MisalignmentWithinItsTimeout...)
+  c.landing.misalign_timeout_s =
+      0.0;  // the paper's immediate abort (MisalignmentWithinItsTimeout...)
   Rig r(c);
   toCompensation(r);
   r.follow = false;

@@ -32,7 +32,8 @@ TEST(SyntheticView, DrawsTagsPadAndSea) {
   ASSERT_EQ(im.height, cam.height_px);
   auto at = [&](const Eigen::Vector3d& p_pad) {
     const Eigen::Vector2d px = cam.project(cMp * p_pad);
-    return static_cast<int>(im.at(static_cast<int>(std::lround(px.x())), static_cast<int>(std::lround(px.y()))));
+    return static_cast<int>(
+        im.at(static_cast<int>(std::lround(px.x())), static_cast<int>(std::lround(px.y()))));
   };
   const TagSpec& tag0 = *pad.find(0);
   // A point just inside the black square's edge is black; the pad between tags is white; the
@@ -46,7 +47,8 @@ TEST(SyntheticView, NoiseIsSeeded) {
   const PadLayout pad = shippedPad();
   const CameraModel cam = shippedCamera();
   const View v{"n", 1.0, 0, 0, 10, 30, 0, 4.0, 0.6};
-  const GrayImage a = render(pad, cam, v, 3), b = render(pad, cam, v, 3), c = render(pad, cam, v, 4);
+  const GrayImage a = render(pad, cam, v, 3), b = render(pad, cam, v, 3),
+                  c = render(pad, cam, v, 4);
   EXPECT_EQ(a.pixels, b.pixels);
   EXPECT_NE(a.pixels, c.pixels);
 }

@@ -20,8 +20,8 @@ std::vector<int> idsOf(const std::vector<TagDetection>& dets) {
 
 }  // namespace
 
-// The corner order and the tag frame are fixed by docs/architecture.md; hold ViSP's output to them on
-// views whose every corner is known, turned about the optical axis and tilted.
+// The corner order and the tag frame are fixed by docs/architecture.md; hold ViSP's output to them
+// on views whose every corner is known, turned about the optical axis and tilted.
 TEST(TagDetector, CornersAndTagFrameMatchTheLayout) {
   const PadLayout pad = shippedPad();
   const CameraModel cam = shippedCamera();
@@ -46,7 +46,9 @@ TEST(TagDetector, CornersAndTagFrameMatchTheLayout) {
       EXPECT_LT(positionError(d.cMt, cMt_true), 0.01);
       // A lone tag's orientation is the weak part of its pose (the reason for the joint method);
       // when the tag is ambiguous, one of its two solutions is the right one.
-      EXPECT_LT(deg(std::min(angleError(d.cMt, cMt_true), d.ambiguous ? angleError(d.cMt_alt, cMt_true) : 1e9)), 3.0);
+      EXPECT_LT(deg(std::min(angleError(d.cMt, cMt_true),
+                             d.ambiguous ? angleError(d.cMt_alt, cMt_true) : 1e9)),
+                3.0);
       EXPECT_EQ(d.size_m, spec.size_m);
       EXPECT_GT(d.decision_margin, 40.0);
       EXPECT_LT(d.reprojection_error_px, 0.5);
@@ -82,7 +84,8 @@ TEST(TagDetector, DropsTagsNotInTheLayout) {
                   part.tags.end());
   const CameraModel cam = shippedCamera();
   TagDetector detector(part, cam);
-  const auto dets = detector.detect(render(full, cam, View{"v", 1.5, 0, 0, 0, 0, 0, 1.0, 0}).view());
+  const auto dets =
+      detector.detect(render(full, cam, View{"v", 1.5, 0, 0, 0, 0, 0, 1.0, 0}).view());
   EXPECT_EQ(idsOf(dets), (std::vector<int>{0, 1, 3}));
 }
 
@@ -100,7 +103,8 @@ TEST(TagDetector, DropsDetectionsUnderTheDecisionMargin) {
   const auto seen = TagDetector(pad, cam, lenient).detect(im.view());
   ASSERT_FALSE(seen.empty());  // AprilTag does find the faint tags ...
   for (const auto& d : seen) EXPECT_LT(d.decision_margin, DetectorConfig{}.min_decision_margin);
-  EXPECT_TRUE(TagDetector(pad, cam).detect(im.view()).empty());  // ... the default margin drops them
+  EXPECT_TRUE(
+      TagDetector(pad, cam).detect(im.view()).empty());  // ... the default margin drops them
 }
 
 TEST(TagDetector, ReadsPaddedRowsLikePackedOnes) {
@@ -110,7 +114,8 @@ TEST(TagDetector, ReadsPaddedRowsLikePackedOnes) {
   const int stride = im.width + 13;
   std::vector<std::uint8_t> padded(static_cast<std::size_t>(stride) * im.height, 99);
   for (int y = 0; y < im.height; ++y)
-    std::copy_n(&im.pixels[static_cast<std::size_t>(y) * im.width], im.width, &padded[static_cast<std::size_t>(y) * stride]);
+    std::copy_n(&im.pixels[static_cast<std::size_t>(y) * im.width], im.width,
+                &padded[static_cast<std::size_t>(y) * stride]);
   TagDetector detector(pad, cam);
   const auto a = detector.detect(im.view());
   const auto b = detector.detect(GrayImageView{padded.data(), im.width, im.height, stride});

@@ -19,7 +19,7 @@ TEST(TagFamily, BitmapHasBlackBorderInsideWhiteBorder) {
   ASSERT_EQ(w, 10);
   ASSERT_EQ(bmp.size(), 100u);
   for (int i = 0; i < 10; ++i) {
-    EXPECT_EQ(bmp[i], 255);            // top white quiet border
+    EXPECT_EQ(bmp[i], 255);                       // top white quiet border
     EXPECT_EQ(bmp[10 + 1 + i * 0 + (i % 8)], 0);  // black border row 1, columns 1..8
   }
   EXPECT_EQ(bmp[5 * 10 + 1], 0);  // black border column 1

@@ -4,7 +4,8 @@
 
 #include "StateMachineRig.h"
 
-// --- touchdown confirmation (landing.touchdown_confirmation: multi_sensor) ------------------------
+// --- touchdown confirmation (landing.touchdown_confirmation: multi_sensor)
+// ------------------------
 
 namespace {
 deckland::TouchdownEvidence airEvidence() {
@@ -57,7 +58,7 @@ TEST(StateMachineTouchdown, RangeGlitchNearTheDeckCutsWithRangeOnlyAndIsVetoedWi
   }
   ASSERT_TRUE(aborted);
   EXPECT_GE(r.t - t0, r.cfg.touchdown.confirm_timeout_s);  // waited for the contact...
-  EXPECT_LT(lowest_sp, z0);  // ...going on down gently meanwhile
+  EXPECT_LT(lowest_sp, z0);                                // ...going on down gently meanwhile
   EXPECT_EQ(r.state(), LandingState::kHolding);
   EXPECT_EQ(r.sm->aborts(), 1);
   EXPECT_NE(r.last().reason.find("touchdown vetoed"), std::string::npos) << r.last().reason;
@@ -99,7 +100,8 @@ TEST(StateMachineTouchdown, AutoCutsOnTheRangeWithoutTheSourcesAndWaitsForContac
   stale.in.touchdown.thrust_ok = true;
   stale.range(0.06, -0.15);
   const double t0 = stale.t;
-  while (stale.state() == LandingState::kLanding && stale.t - t0 < stale.cfg.touchdown.confirm_timeout_s + 0.5) {
+  while (stale.state() == LandingState::kLanding &&
+         stale.t - t0 < stale.cfg.touchdown.confirm_timeout_s + 0.5) {
     stale.step();
     ASSERT_FALSE(stale.out.setpoint.motor_cut);
   }
@@ -275,7 +277,7 @@ TEST(StateMachineTouchdown, PressSpeedPressesASoftTouchdownUntilTheThrustConfirm
     return lowest;
   };
   const double off = lowestCommand(0.0, 0.11, false);
-  EXPECT_GT(off, -0.5);                                     // eq. (5) so near the cut
+  EXPECT_GT(off, -0.5);                                      // eq. (5) so near the cut
   EXPECT_NEAR(lowestCommand(0.8, 0.11, false), -0.8, 0.02);  // pressed (no deck motion fed forward)
   EXPECT_NEAR(lowestCommand(0.8, 0.2, false), lowestCommand(0.0, 0.2, false), 1e-9);  // too high
   EXPECT_NEAR(lowestCommand(0.8, 0.11, true), lowestCommand(0.0, 0.11, true), 1e-9);  // waiting

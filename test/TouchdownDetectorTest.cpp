@@ -61,8 +61,7 @@ TEST(TouchdownDetector, SpikeAndThrustDropIsContact) {
   // Between the cut height and range_agree_m: the range agrees (a sonar on the deck reads about
   // its height above the feet), contact; above range_agree_m: disagreement.
   EXPECT_EQ(touchdownVerdict(e, true, 0.15, c), TouchdownVerdict::kContact);
-  EXPECT_EQ(touchdownVerdict(e, true, c.range_agree_m + 0.01, c),
-            TouchdownVerdict::kDisagreement);
+  EXPECT_EQ(touchdownVerdict(e, true, c.range_agree_m + 0.01, c), TouchdownVerdict::kDisagreement);
   EXPECT_NE(e.describe().find("spike"), std::string::npos);
   EXPECT_NE(e.describe().find("0.60 of hover"), std::string::npos);
   // The spike is forgotten after spike_hold_s: no contact any more, though the thrust stays low.
@@ -163,13 +162,14 @@ TEST(TouchdownDetector, ConfigValidatedAndReadFromLandingYaml) {
       "landing: {touchdown_confirmation: multi_sensor}\ntouchdown: {spike_mps2: 6.5, "
       "confirm_timeout_s: 3.0}\n");
   EXPECT_EQ(lc.landing.touchdown_confirmation, deckland::TouchdownConfirmation::kMultiSensor);
-  const deckland::LandingConfig press = deckland::parseLandingConfig(
-      "touchdown: {press_speed_mps: 0.5, press_max_height_m: 0.12}\n");
+  const deckland::LandingConfig press =
+      deckland::parseLandingConfig("touchdown: {press_speed_mps: 0.5, press_max_height_m: 0.12}\n");
   EXPECT_DOUBLE_EQ(press.touchdown.press_speed_mps, 0.5);
   EXPECT_DOUBLE_EQ(press.touchdown.press_max_height_m, 0.12);
-  for (const char* bad : {"touchdown: {press_speed_mps: 3}\n", "touchdown: {press_speed_mps: -0.1}\n",
-                          "touchdown: {press_max_height_m: 0.6}\n",
-                          "touchdown: {press_max_height_m: 0.2, range_agree_m: 0.18}\n"}) {
+  for (const char* bad :
+       {"touchdown: {press_speed_mps: 3}\n", "touchdown: {press_speed_mps: -0.1}\n",
+        "touchdown: {press_max_height_m: 0.6}\n",
+        "touchdown: {press_max_height_m: 0.2, range_agree_m: 0.18}\n"}) {
     try {
       deckland::parseLandingConfig(bad, "l.yaml");
       ADD_FAILURE() << "accepted: " << bad;

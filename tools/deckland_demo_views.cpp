@@ -40,7 +40,9 @@ int main(int argc, char** argv) {
   std::string pad_path, camera_path, out_dir;
   double noise = 2.0, blur = 0.5;
   app.add_option("--pad", pad_path, "pad layout YAML")->required()->check(CLI::ExistingFile);
-  app.add_option("--camera", camera_path, "camera calibration YAML")->required()->check(CLI::ExistingFile);
+  app.add_option("--camera", camera_path, "camera calibration YAML")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "output directory (created if missing)")->required();
   app.add_option("--noise", noise, "image noise, grey levels (sigma)")->capture_default_str();
   app.add_option("--blur", blur, "image blur, pixels (sigma)")->capture_default_str();
@@ -73,42 +75,54 @@ int main(int argc, char** argv) {
               "range_m", "pos_err_cm", "angle_err_deg", "");
   try {
     for (const DemoView& v : views) {
-      const Eigen::Isometry3d cMp = deckland::aimedPose(v.height_m, v.aim_x_m, v.aim_y_m, v.off_nadir_deg * kDeg,
-                                                        v.azimuth_deg * kDeg, v.yaw_deg * kDeg);
+      const Eigen::Isometry3d cMp =
+          deckland::aimedPose(v.height_m, v.aim_x_m, v.aim_y_m, v.off_nadir_deg * kDeg,
+                              v.azimuth_deg * kDeg, v.yaw_deg * kDeg);
       deckland::SyntheticViewConfig cfg;
       cfg.noise_sigma = noise;
       cfg.blur_sigma_px = blur;
       const deckland::GrayImage im = deckland::renderPadView(pad, camera, cMp, cfg);
       const std::string png = out_dir + "/" + v.name + ".png";
-      vpImage<unsigned char> I(const_cast<unsigned char*>(im.pixels.data()), im.height, im.width, false);
+      vpImage<unsigned char> I(const_cast<unsigned char*>(im.pixels.data()), im.height, im.width,
+                               false);
       vpImageIo::write(I, png);
-      truth_out << nlohmann::json{{"image", png}, {"view", v.name}, {"what", v.what},
-                                  {"pose", deckland_tools::poseJson(cMp)}}.dump()
+      truth_out << nlohmann::json{{"image", png},
+                                  {"view", v.name},
+                                  {"what", v.what},
+                                  {"pose", deckland_tools::poseJson(cMp)}}
+                       .dump()
                 << "\n";
-      for (deckland::PadMethod m : {deckland::PadMethod::kJoint, deckland::PadMethod::kAreaWeighted}) {
+      for (deckland::PadMethod m :
+           {deckland::PadMethod::kJoint, deckland::PadMethod::kAreaWeighted}) {
         deckland::PadEstimatorConfig ecfg;
         ecfg.method = m;
         deckland::PadPerception perception(pad, camera, {}, ecfg);
         const deckland::PadEstimate est = perception.process(im.view(), 0.0);
-        estimates << deckland_tools::estimateJson(png, perception.lastDetections(), est).dump() << "\n";
+        estimates << deckland_tools::estimateJson(png, perception.lastDetections(), est).dump()
+                  << "\n";
         std::string tags;
-        for (const auto& d : perception.lastDetections()) tags += (tags.empty() ? "" : ",") + std::to_string(d.id);
+        for (const auto& d : perception.lastDetections())
+          tags += (tags.empty() ? "" : ",") + std::to_string(d.id);
         if (!est.found) {
-          std::printf("%-20s %-13s %-11s %-8s %9.2f %9s %10s\n", v.name, deckland::toString(m).c_str(),
-                      tags.empty() ? "-" : tags.c_str(), "-", cMp.translation().norm(), "not found", "");
+          std::printf("%-20s %-13s %-11s %-8s %9.2f %9s %10s\n", v.name,
+                      deckland::toString(m).c_str(), tags.empty() ? "-" : tags.c_str(), "-",
+                      cMp.translation().norm(), "not found", "");
           continue;
         }
         const double pos_cm = 100.0 * (est.cMp.translation() - cMp.translation()).norm();
-        const double ang_deg = Eigen::AngleAxisd(est.cMp.linear().transpose() * cMp.linear()).angle() / kDeg;
-        std::printf("%-20s %-13s %-11s %-8s %9.2f %9.2f %10.2f\n", v.name, deckland::toString(m).c_str(),
-                    tags.c_str(), est.reliable ? "yes" : "no", cMp.translation().norm(), pos_cm, ang_deg);
+        const double ang_deg =
+            Eigen::AngleAxisd(est.cMp.linear().transpose() * cMp.linear()).angle() / kDeg;
+        std::printf("%-20s %-13s %-11s %-8s %9.2f %9.2f %10.2f\n", v.name,
+                    deckland::toString(m).c_str(), tags.c_str(), est.reliable ? "yes" : "no",
+                    cMp.translation().norm(), pos_cm, ang_deg);
       }
     }
   } catch (const std::exception& e) {
     std::cerr << "deckland_demo_views: " << e.what() << "\n";
     return 1;
   }
-  std::printf("views: %s/*.png; estimates: %s/estimates.jsonl; ground truth: %s/ground_truth.jsonl\n",
-              out_dir.c_str(), out_dir.c_str(), out_dir.c_str());
+  std::printf(
+      "views: %s/*.png; estimates: %s/estimates.jsonl; ground truth: %s/ground_truth.jsonl\n",
+      out_dir.c_str(), out_dir.c_str(), out_dir.c_str());
   return 0;
 }

@@ -31,14 +31,17 @@ int main(int argc, char** argv) {
   deckland::DetectorConfig dcfg;
   deckland::PadEstimatorConfig ecfg;
   bool sequence = false;
-  app.add_option("--pad", pad_path, "pad layout YAML (docs/architecture.md)")->required()->check(CLI::ExistingFile);
+  app.add_option("--pad", pad_path, "pad layout YAML (docs/architecture.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--camera", camera_path, "camera calibration YAML (ROS camera_calibration)")
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--method", method_name, "pad-centre estimator")
       ->check(CLI::IsMember({"joint", "area_weighted"}))
       ->capture_default_str();
-  app.add_option("--decimation", dcfg.decimation, "AprilTag quad_decimate (1 .. 8)")->capture_default_str();
+  app.add_option("--decimation", dcfg.decimation, "AprilTag quad_decimate (1 .. 8)")
+      ->capture_default_str();
   app.add_option("--threads", dcfg.threads, "AprilTag worker threads")->capture_default_str();
   app.add_option("--min-margin", dcfg.min_decision_margin,
                  "drop detections under this decision margin, grey levels")
@@ -46,12 +49,15 @@ int main(int argc, char** argv) {
   app.add_option("--max-reprojection-error", ecfg.max_reprojection_error_px,
                  "an estimate above this RMS error (px) is not reliable")
       ->capture_default_str();
-  app.add_flag("--sequence", sequence,
-               "the images are consecutive frames: each estimate may use the previous one to settle "
-               "the planar ambiguity (default: every image on its own)");
-  app.add_option("images", images, "PNG, JPEG or PGM images (colour is converted to grey)")->required();
+  app.add_flag(
+      "--sequence", sequence,
+      "the images are consecutive frames: each estimate may use the previous one to settle "
+      "the planar ambiguity (default: every image on its own)");
+  app.add_option("images", images, "PNG, JPEG or PGM images (colour is converted to grey)")
+      ->required();
   CLI11_PARSE(app, argc, argv);
-  ecfg.method = method_name == "joint" ? deckland::PadMethod::kJoint : deckland::PadMethod::kAreaWeighted;
+  ecfg.method =
+      method_name == "joint" ? deckland::PadMethod::kJoint : deckland::PadMethod::kAreaWeighted;
 
   std::unique_ptr<deckland::PadPerception> perception;
   try {
@@ -83,9 +89,11 @@ int main(int argc, char** argv) {
     if (error.empty()) {
       try {
         const deckland::GrayImageView view{I.bitmap, static_cast<int>(I.getWidth()),
-                                           static_cast<int>(I.getHeight()), static_cast<int>(I.getWidth())};
+                                           static_cast<int>(I.getHeight()),
+                                           static_cast<int>(I.getWidth())};
         const deckland::PadEstimate est = perception->process(view, stamp_s);
-        std::cout << deckland_tools::estimateJson(path, perception->lastDetections(), est).dump() << "\n";
+        std::cout << deckland_tools::estimateJson(path, perception->lastDetections(), est).dump()
+                  << "\n";
       } catch (const deckland::InputError& e) {
         error = e.what();
       }

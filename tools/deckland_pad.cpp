@@ -3,9 +3,9 @@
 //   deckland_pad --pad PAD.yaml --out pad.png|pad.svg [--dpi D]
 //
 // The page shows the pad seen from above: page right is the pad's +x (the bow), page up its +y.
-// A tag with yaw 0 is printed upright, as apriltag_to_image() draws it (docs/architecture.md tag frame).
-// PNG carries its DPI (pHYs chunk) so that printing at 100 % gives the layout's sizes; SVG gives
-// its size in millimetres.
+// A tag with yaw 0 is printed upright, as apriltag_to_image() draws it (docs/architecture.md tag
+// frame). PNG carries its DPI (pHYs chunk) so that printing at 100 % gives the layout's sizes; SVG
+// gives its size in millimetres.
 #include <CLI/CLI.hpp>
 #include <png.h>
 #include <visp3/core/vpFont.h>
@@ -24,12 +24,12 @@
 namespace {
 
 constexpr double kMetresPerInch = 0.0254;
-constexpr double kMarginM = 0.03;        // white margin around the pad on the page
-constexpr double kFooterM = 0.06;        // room under the pad for the scale bar and caption
+constexpr double kMarginM = 0.03;  // white margin around the pad on the page
+constexpr double kFooterM = 0.06;  // room under the pad for the scale bar and caption
 
 struct Page {
-  double pad_x_m, pad_y_m;               // pad extent printed (from the layout, or the tags' extent)
-  double width_m, height_m;              // whole page
+  double pad_x_m, pad_y_m;   // pad extent printed (from the layout, or the tags' extent)
+  double width_m, height_m;  // whole page
   // page coordinates (metres, origin top-left, y down) of pad point (x, y)
   double u(double x) const { return kMarginM + 0.5 * pad_x_m + x; }
   double v(double y) const { return kMarginM + 0.5 * pad_y_m - y; }
@@ -84,11 +84,13 @@ void writePng(const std::string& path, const vpImage<unsigned char>& img, double
   if (std::fclose(fp) != 0) throw std::runtime_error(path + ": writing the file failed");
 }
 
-void renderPng(const deckland::PadLayout& pad, const Page& page, double dpi, const std::string& out) {
+void renderPng(const deckland::PadLayout& pad, const Page& page, double dpi,
+               const std::string& out) {
   const double px_per_m = dpi / kMetresPerInch;
   const auto W = static_cast<unsigned>(std::ceil(page.width_m * px_per_m));
   const auto H = static_cast<unsigned>(std::ceil(page.height_m * px_per_m));
-  if (static_cast<double>(W) * H > 4.0e8) throw std::runtime_error("--dpi too high: the page would exceed 400 Mpx");
+  if (static_cast<double>(W) * H > 4.0e8)
+    throw std::runtime_error("--dpi too high: the page would exceed 400 Mpx");
   vpImage<unsigned char> img(H, W, 255);
 
   // Pad outline (thin grey), so that the pad's edge can be cut along.
@@ -98,10 +100,16 @@ void renderPng(const deckland::PadLayout& pad, const Page& page, double dpi, con
   const int v0 = static_cast<int>(page.v(0.5 * page.pad_y_m) * px_per_m);
   const int v1 = static_cast<int>(page.v(-0.5 * page.pad_y_m) * px_per_m);
   for (int u = u0; u <= u1; ++u) {
-    for (int k = 0; k < line_px; ++k) { img[v0 + k][u] = 160; img[v1 - k][u] = 160; }
+    for (int k = 0; k < line_px; ++k) {
+      img[v0 + k][u] = 160;
+      img[v1 - k][u] = 160;
+    }
   }
   for (int v = v0; v <= v1; ++v) {
-    for (int k = 0; k < line_px; ++k) { img[v][u0 + k] = 160; img[v][u1 - k] = 160; }
+    for (int k = 0; k < line_px; ++k) {
+      img[v][u0 + k] = 160;
+      img[v][u1 - k] = 160;
+    }
   }
 
   // Tags: inverse mapping of every page pixel inside a tag's printed square to its cell.
@@ -114,9 +122,11 @@ void renderPng(const deckland::PadLayout& pad, const Page& page, double dpi, con
     const double c = std::cos(t.yaw_rad), s = std::sin(t.yaw_rad);
     const double reach = half * std::sqrt(2.0);
     const int ua = std::max(0, static_cast<int>((page.u(t.position_m.x() - reach)) * px_per_m));
-    const int ub = std::min<int>(W - 1, static_cast<int>((page.u(t.position_m.x() + reach)) * px_per_m) + 1);
+    const int ub =
+        std::min<int>(W - 1, static_cast<int>((page.u(t.position_m.x() + reach)) * px_per_m) + 1);
     const int va = std::max(0, static_cast<int>((page.v(t.position_m.y() + reach)) * px_per_m));
-    const int vb = std::min<int>(H - 1, static_cast<int>((page.v(t.position_m.y() - reach)) * px_per_m) + 1);
+    const int vb =
+        std::min<int>(H - 1, static_cast<int>((page.v(t.position_m.y() - reach)) * px_per_m) + 1);
     for (int v = va; v <= vb; ++v) {
       for (int u = ua; u <= ub; ++u) {
         // pixel centre -> pad frame -> tag frame (x right, y up)
@@ -132,10 +142,11 @@ void renderPng(const deckland::PadLayout& pad, const Page& page, double dpi, con
     // id under the tag's printed square (outside the quiet border, so it never disturbs detection)
     const std::string label = "id " + std::to_string(t.id);
     const double below = t.position_m.y() - half * (std::abs(c) + std::abs(s));
-    font.drawText(img, label,
-                  vpImagePoint(page.v(below) * px_per_m + 2,
-                               page.u(t.position_m.x()) * px_per_m - font.getMeasure(label).get_u() / 2),
-                  90);
+    font.drawText(
+        img, label,
+        vpImagePoint(page.v(below) * px_per_m + 2,
+                     page.u(t.position_m.x()) * px_per_m - font.getMeasure(label).get_u() / 2),
+        90);
   }
 
   // Scale bar: 10 cm, with ticks every centimetre.
@@ -148,10 +159,12 @@ void renderPng(const deckland::PadLayout& pad, const Page& page, double dpi, con
     for (int u = bx0; u <= bx1 && u < static_cast<int>(W); ++u) img[v][u] = 0;
   for (int k = 0; k <= 10; ++k) {
     const int u = bx0 + static_cast<int>(k * 0.01 * px_per_m);
-    for (int v = by - bh; v < by; ++v) if (u < static_cast<int>(W)) img[v][u] = 0;
+    for (int v = by - bh; v < by; ++v)
+      if (u < static_cast<int>(W)) img[v][u] = 0;
   }
   font.drawText(img, "10 cm", vpImagePoint(by + bh + 2, bx0), 0);
-  font.drawText(img, caption(pad, page), vpImagePoint(by - font.getHeight() / 2.0, bx1 + 0.03 * px_per_m), 0);
+  font.drawText(img, caption(pad, page),
+                vpImagePoint(by - font.getHeight() / 2.0, bx1 + 0.03 * px_per_m), 0);
   writePng(out, img, dpi);
 }
 
@@ -166,46 +179,52 @@ void renderSvg(const deckland::PadLayout& pad, const Page& page, const std::stri
     << page.height_m * mm << "mm\" viewBox=\"0 0 " << page.width_m * mm << " " << page.height_m * mm
     << "\" shape-rendering=\"crispEdges\">\n"
     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << "<rect x=\"" << kMarginM * mm << "\" y=\"" << kMarginM * mm << "\" width=\"" << page.pad_x_m * mm
-    << "\" height=\"" << page.pad_y_m * mm << "\" fill=\"none\" stroke=\"#a0a0a0\" stroke-width=\"0.5\"/>\n";
+    << "<rect x=\"" << kMarginM * mm << "\" y=\"" << kMarginM * mm << "\" width=\""
+    << page.pad_x_m * mm << "\" height=\"" << page.pad_y_m * mm
+    << "\" fill=\"none\" stroke=\"#a0a0a0\" stroke-width=\"0.5\"/>\n";
   for (const auto& t : pad.tags) {
     int cells = 0;
     const auto bmp = deckland::tagBitmap(pad.family, t.id, &cells);
     const double cell = t.size_m / deckland::tagFamilyInfo(pad.family)->width_at_border * mm;
     const double half = 0.5 * cells * cell;
     // Tag frame (x right, y up) to page (y down): translate to the centre, rotate by -yaw.
-    f << "<g id=\"tag" << t.id << "\" transform=\"translate(" << page.u(t.position_m.x()) * mm << ","
-      << page.v(t.position_m.y()) * mm << ") rotate(" << -t.yaw_rad * 180.0 / M_PI << ")\">\n";
+    f << "<g id=\"tag" << t.id << "\" transform=\"translate(" << page.u(t.position_m.x()) * mm
+      << "," << page.v(t.position_m.y()) * mm << ") rotate(" << -t.yaw_rad * 180.0 / M_PI
+      << ")\">\n";
     f << "<rect x=\"" << -half << "\" y=\"" << -half << "\" width=\"" << 2 * half << "\" height=\""
       << 2 * half << "\" fill=\"white\"/>\n";
     for (int r = 0; r < cells; ++r) {
       for (int c = 0; c < cells; ++c) {
         if (bmp[static_cast<std::size_t>(r) * cells + c] != 0) continue;
-        f << "<rect x=\"" << -half + c * cell << "\" y=\"" << -half + r * cell << "\" width=\"" << cell
-          << "\" height=\"" << cell << "\" fill=\"black\"/>\n";
+        f << "<rect x=\"" << -half + c * cell << "\" y=\"" << -half + r * cell << "\" width=\""
+          << cell << "\" height=\"" << cell << "\" fill=\"black\"/>\n";
       }
     }
     f << "</g>\n";
     const double below = half * (std::abs(std::cos(t.yaw_rad)) + std::abs(std::sin(t.yaw_rad)));
-    f << "<text x=\"" << page.u(t.position_m.x()) * mm << "\" y=\"" << page.v(t.position_m.y()) * mm + below + 4.5
+    f << "<text x=\"" << page.u(t.position_m.x()) * mm << "\" y=\""
+      << page.v(t.position_m.y()) * mm + below + 4.5
       << "\" font-family=\"monospace\" font-size=\"5\" text-anchor=\"middle\" fill=\"#5a5a5a\">id "
       << t.id << "</text>\n";
   }
   const double by = (kMarginM + page.pad_y_m + 0.02) * mm;
-  f << "<rect x=\"" << kMarginM * mm << "\" y=\"" << by << "\" width=\"100\" height=\"3\" fill=\"black\"/>\n";
+  f << "<rect x=\"" << kMarginM * mm << "\" y=\"" << by
+    << "\" width=\"100\" height=\"3\" fill=\"black\"/>\n";
   for (int k = 0; k <= 10; ++k) {
-    f << "<rect x=\"" << kMarginM * mm + k * 10 << "\" y=\"" << by - 3 << "\" width=\"0.4\" height=\"3\" fill=\"black\"/>\n";
+    f << "<rect x=\"" << kMarginM * mm + k * 10 << "\" y=\"" << by - 3
+      << "\" width=\"0.4\" height=\"3\" fill=\"black\"/>\n";
   }
   f << "<text x=\"" << kMarginM * mm << "\" y=\"" << by + 9
     << "\" font-family=\"monospace\" font-size=\"5\">10 cm</text>\n"
     << "<text x=\"" << (kMarginM + 0.12) * mm << "\" y=\"" << by + 3
-    << "\" font-family=\"monospace\" font-size=\"5\">" << caption(pad, page).replace(caption(pad, page).size() - 2, 2, "&gt;")
-    << "</text>\n</svg>\n";
+    << "\" font-family=\"monospace\" font-size=\"5\">"
+    << caption(pad, page).replace(caption(pad, page).size() - 2, 2, "&gt;") << "</text>\n</svg>\n";
   if (!f) throw std::runtime_error(out + ": writing the file failed");
 }
 
 bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 }  // namespace
@@ -214,9 +233,13 @@ int main(int argc, char** argv) {
   CLI::App app{"deckland_pad: the printable landing pad, to scale, with tag ids and a scale bar"};
   std::string pad_path, out;
   double dpi = 300;
-  app.add_option("--pad", pad_path, "pad layout YAML (docs/architecture.md)")->required()->check(CLI::ExistingFile);
-  app.add_option("--out", out, "output file: .png (raster at --dpi) or .svg (vector, in mm)")->required();
-  app.add_option("--dpi", dpi, "dots per inch of the PNG (default 300)")->check(CLI::Range(10.0, 2400.0));
+  app.add_option("--pad", pad_path, "pad layout YAML (docs/architecture.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--out", out, "output file: .png (raster at --dpi) or .svg (vector, in mm)")
+      ->required();
+  app.add_option("--dpi", dpi, "dots per inch of the PNG (default 300)")
+      ->check(CLI::Range(10.0, 2400.0));
   CLI11_PARSE(app, argc, argv);
 
   const bool png = endsWith(out, ".png"), svg = endsWith(out, ".svg");
@@ -227,9 +250,14 @@ int main(int argc, char** argv) {
   try {
     const deckland::PadLayout pad = deckland::loadPadLayout(pad_path);
     const Page page = layoutPage(pad);
-    if (png) renderPng(pad, page, dpi, out); else renderSvg(pad, page, out);
-    std::cout << "deckland_pad: wrote " << out << " (" << page.width_m * 100 << " x " << page.height_m * 100
-              << " cm" << (png ? ", " + std::to_string(static_cast<int>(dpi)) + " dpi" : std::string()) << ")\n";
+    if (png)
+      renderPng(pad, page, dpi, out);
+    else
+      renderSvg(pad, page, out);
+    std::cout << "deckland_pad: wrote " << out << " (" << page.width_m * 100 << " x "
+              << page.height_m * 100 << " cm"
+              << (png ? ", " + std::to_string(static_cast<int>(dpi)) + " dpi" : std::string())
+              << ")\n";
   } catch (const deckland::InputError& e) {
     std::cerr << "deckland_pad: " << e.what() << "\n";
     return 1;

@@ -42,8 +42,9 @@ PerceptionConfig readPerception(const YAML::Node& root, const std::string& file)
         d.number("decode_sharpening", x.decode_sharpening, "AprilTag decode_sharpening");
     x.min_decision_margin = d.number("min_decision_margin", x.min_decision_margin,
                                      "smallest decision margin kept, grey levels");
-    x.ambiguity_ratio = d.number("ambiguity_ratio", x.ambiguity_ratio,
-                                 "error ratio of the rival pose that settles a tag's ambiguity, >= 1");
+    x.ambiguity_ratio =
+        d.number("ambiguity_ratio", x.ambiguity_ratio,
+                 "error ratio of the rival pose that settles a tag's ambiguity, >= 1");
     x.ambiguity_margin_px = d.number("ambiguity_margin_px", x.ambiguity_margin_px,
                                      "error margin of the rival pose, px");
     d.finish();
@@ -59,10 +60,12 @@ PerceptionConfig readPerception(const YAML::Node& root, const std::string& file)
     } else {
       e.fail("method", "expected joint or area_weighted, got '" + method + "'");
     }
-    x.max_reprojection_error_px = e.number("max_reprojection_error_px", x.max_reprojection_error_px,
-                                           "largest RMS reprojection error of a reliable estimate, px");
+    x.max_reprojection_error_px =
+        e.number("max_reprojection_error_px", x.max_reprojection_error_px,
+                 "largest RMS reprojection error of a reliable estimate, px");
     x.ambiguity_ratio = e.number("ambiguity_ratio", x.ambiguity_ratio, "rival error ratio, >= 1");
-    x.ambiguity_margin_px = e.number("ambiguity_margin_px", x.ambiguity_margin_px, "rival margin, px");
+    x.ambiguity_margin_px =
+        e.number("ambiguity_margin_px", x.ambiguity_margin_px, "rival margin, px");
     x.max_disagreement_rad = e.number("max_disagreement_rad", x.max_disagreement_rad,
                                       "largest disagreement of a tag with the mean, rad");
     x.prior_max_age_s = e.number("prior_max_age_s", x.prior_max_age_s,
@@ -101,8 +104,7 @@ PerceptionConfig parsePerceptionConfig(const std::string& yaml_text, const std::
 void LandingPipelineConfig::validate() const {
   perception.validate();
   landing.validate();
-  if (!bMc.matrix().allFinite() ||
-      !(bMc.linear().transpose() * bMc.linear()).isIdentity(1e-6) ||
+  if (!bMc.matrix().allFinite() || !(bMc.linear().transpose() * bMc.linear()).isIdentity(1e-6) ||
       std::abs(bMc.linear().determinant() - 1.0) > 1e-6) {
     throw InputError("", 0, "bMc", "expected a rigid transform (rotation with determinant 1)");
   }

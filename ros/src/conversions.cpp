@@ -12,8 +12,7 @@ double toSeconds(const ros::Time& t) { return t.toSec(); }
 ros::Time toRosTime(double seconds) { return ros::Time(std::max(0.0, seconds)); }
 
 bool toGray(const sensor_msgs::Image& msg, std::vector<std::uint8_t>& storage,
-            deckland::GrayImageView* view,
-            std::string* error) {
+            deckland::GrayImageView* view, std::string* error) {
   int channels = 0;
   int r = 0, g = 1, b = 2;
   if (msg.encoding == "mono8") {
@@ -61,7 +60,8 @@ bool toGray(const sensor_msgs::Image& msg, std::vector<std::uint8_t>& storage,
   return true;
 }
 
-bool fromMsg(const sensor_msgs::CameraInfo& msg, deckland::CameraModel* camera, std::string* error) {
+bool fromMsg(const sensor_msgs::CameraInfo& msg, deckland::CameraModel* camera,
+             std::string* error) {
   deckland::CameraModel cam;
   cam.name = msg.header.frame_id;
   cam.width_px = static_cast<int>(msg.width);
@@ -75,7 +75,8 @@ bool fromMsg(const sensor_msgs::CameraInfo& msg, deckland::CameraModel* camera, 
     return false;
   }
   if (!msg.distortion_model.empty() && msg.distortion_model != "plumb_bob") {
-    *error = "camera_info distortion model '" + msg.distortion_model + "' is not supported (plumb_bob)";
+    *error =
+        "camera_info distortion model '" + msg.distortion_model + "' is not supported (plumb_bob)";
     return false;
   }
   if (!msg.D.empty() && msg.D.size() != 5) {
@@ -128,7 +129,8 @@ sensor_msgs::Range toMsg(const RangeReading& reading, const std::string& frame,
   return m;
 }
 
-sensor_msgs::Image toMsg(const deckland::GrayImageView& image, double stamp_s, const std::string& frame) {
+sensor_msgs::Image toMsg(const deckland::GrayImageView& image, double stamp_s,
+                         const std::string& frame) {
   sensor_msgs::Image m;
   m.header.stamp = toRosTime(stamp_s);
   m.header.frame_id = frame;
@@ -256,7 +258,8 @@ geometry_msgs::PoseStamped toPoseMsg(const deckland::Setpoint& sp, const std::st
   return msg;
 }
 
-geometry_msgs::TwistStamped toTwistMsg(const deckland::Setpoint& sp, const std::string& world_frame) {
+geometry_msgs::TwistStamped toTwistMsg(const deckland::Setpoint& sp,
+                                       const std::string& world_frame) {
   geometry_msgs::TwistStamped msg;
   msg.header.stamp = toRosTime(sp.stamp_s);
   msg.header.frame_id = world_frame;

@@ -52,8 +52,8 @@ class RosBridgePilot : public deckland::sim::Pilot {
   struct Options {
     std::string world_frame = "map", base_frame = "base_link", camera_frame = "camera_optical",
                 range_frame = "rangefinder";
-    double speed = 0.0;            ///< 0: as fast as the nodes keep up; s: at most s x real time
-    double step_timeout_s = 1.0;   ///< wall time to wait for a setpoint before reusing the last
+    double speed = 0.0;           ///< 0: as fast as the nodes keep up; s: at most s x real time
+    double step_timeout_s = 1.0;  ///< wall time to wait for a setpoint before reusing the last
   };
 
   RosBridgePilot(ros::NodeHandle nh, const deckland::sim::PilotContext& ctx, Options opt)
@@ -71,10 +71,12 @@ class RosBridgePilot : public deckland::sim::Pilot {
     cut_sub_ = nh_.subscribe("motor_cut", 2, &RosBridgePilot::onCut, this, noDelay());
     state_sub_ = nh_.subscribe("state", 10, &RosBridgePilot::onState, this);
     // Lockstep also waits for perception and the range filter to have taken this step's data.
-    detection_sub_ = nh_.subscribe("pad_detection", 10, &RosBridgePilot::onDetection, this, noDelay());
+    detection_sub_ =
+        nh_.subscribe("pad_detection", 10, &RosBridgePilot::onDetection, this, noDelay());
     height_sub_ = nh_.subscribe("relative_height", 20, &RosBridgePilot::onHeight, this, noDelay());
     camera_info_ = toMsg(ctx.camera, opt_.camera_frame);
-    cone_rad_ = ctx.scenario ? ctx.scenario->rangefinder.cone_deg * M_PI / 180.0 : 15.0 * M_PI / 180.0;
+    cone_rad_ =
+        ctx.scenario ? ctx.scenario->rangefinder.cone_deg * M_PI / 180.0 : 15.0 * M_PI / 180.0;
     setpoint_.position_w = Eigen::Vector3d::Constant(std::nan(""));
     wall_start_ = ros::WallTime::now();
   }
@@ -86,8 +88,8 @@ class RosBridgePilot : public deckland::sim::Pilot {
     clock_pub_.publish(clock);
 
     for (const auto& r : in.ranges) {
-      sensor_msgs::Range m = toMsg(RangeReading{r.stamp_s, r.range_m, r.min_m, r.max_m},
-                                   opt_.range_frame, cone_rad_);
+      sensor_msgs::Range m =
+          toMsg(RangeReading{r.stamp_s, r.range_m, r.min_m, r.max_m}, opt_.range_frame, cone_rad_);
       m.header.stamp = rosTime(r.stamp_s);
       range_pub_.publish(m);
     }
@@ -102,7 +104,7 @@ class RosBridgePilot : public deckland::sim::Pilot {
       sensor_msgs::Imu m;
       m.header.stamp = rosTime(a.stamp_s);
       m.header.frame_id = opt_.base_frame;
-      m.orientation_covariance[0] = -1.0;  // no orientation estimate
+      m.orientation_covariance[0] = -1.0;       // no orientation estimate
       m.angular_velocity_covariance[0] = -1.0;  // no gyro in the model
       m.linear_acceleration.x = a.specific_force_b.x();
       m.linear_acceleration.y = a.specific_force_b.y();
@@ -132,8 +134,10 @@ class RosBridgePilot : public deckland::sim::Pilot {
     const bool detector_up = last_detection_s_ > 0.0;
     const double last_image_s =
         in.images.empty() || !detector_up ? -1 : rosTime(in.images.back().stamp_s).toSec() - 1e-6;
-    const double last_range_s = in.ranges.empty() ? -1 : rosTime(in.ranges.back().stamp_s).toSec() - 1e-6;
-    const ros::WallTime sensors_deadline = ros::WallTime::now() + ros::WallDuration(opt_.step_timeout_s);
+    const double last_range_s =
+        in.ranges.empty() ? -1 : rosTime(in.ranges.back().stamp_s).toSec() - 1e-6;
+    const ros::WallTime sensors_deadline =
+        ros::WallTime::now() + ros::WallDuration(opt_.step_timeout_s);
     while (ros::ok() && (last_detection_s_ < last_image_s || last_height_s_ < last_range_s) &&
            ros::WallTime::now() < sensors_deadline) {
       ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.001));
@@ -179,7 +183,8 @@ class RosBridgePilot : public deckland::sim::Pilot {
     Eigen::Quaterniond q;
     tf2::fromMsg(m->pose.orientation, q);
     tf2::fromMsg(m->pose.position, setpoint_.position_w);
-    setpoint_.yaw_rad = std::atan2(2 * (q.w() * q.z() + q.x() * q.y()), 1 - 2 * (q.y() * q.y() + q.z() * q.z()));
+    setpoint_.yaw_rad =
+        std::atan2(2 * (q.w() * q.z() + q.x() * q.y()), 1 - 2 * (q.y() * q.y() + q.z() * q.z()));
     setpoint_.stamp_s = toSeconds(m->header.stamp) - kEpoch_s;
     last_setpoint_s_ = toSeconds(m->header.stamp);
   }
@@ -202,7 +207,8 @@ class RosBridgePilot : public deckland::sim::Pilot {
   ros::NodeHandle nh_;
   Options opt_;
   deckland::sim::PilotContext ctx_;
-  ros::Publisher clock_pub_, image_pub_, info_pub_, range_pub_, odom_pub_, gps_pub_, imu_pub_, thrust_pub_;
+  ros::Publisher clock_pub_, image_pub_, info_pub_, range_pub_, odom_pub_, gps_pub_, imu_pub_,
+      thrust_pub_;
   ros::Subscriber sp_sub_, ff_sub_, cut_sub_, state_sub_, detection_sub_, height_sub_;
   double last_detection_s_ = 0.0, last_height_s_ = 0.0;  ///< ROS time of their last output, s
   tf2_ros::TransformBroadcaster tf_;
@@ -239,7 +245,8 @@ int main(int argc, char** argv) {
     const double warmup_s = optionalDouble(pnh, "wait_for_nodes_s", 30.0, 0.0, 600.0);
     // Ground truth for displays and evaluation (never to the on-board nodes): the quad's and the
     // pad's true poses in the world.
-    ros::Publisher truth_quad = nh.advertise<geometry_msgs::PoseStamped>("ground_truth/base_link", 10);
+    ros::Publisher truth_quad =
+        nh.advertise<geometry_msgs::PoseStamped>("ground_truth/base_link", 10);
     ros::Publisher truth_pad = nh.advertise<geometry_msgs::PoseStamped>("ground_truth/pad", 10);
     ro.on_truth = [&](const deckland::sim::WorldTruth& truth) {
       geometry_msgs::PoseStamped q, p;
@@ -255,7 +262,8 @@ int main(int argc, char** argv) {
     };
 
     std::shared_ptr<const long> late_steps;  // the pilot's counter (the pilot dies in runLanding)
-    const auto factory = [&](const deckland::sim::PilotContext& ctx) -> std::unique_ptr<deckland::sim::Pilot> {
+    const auto factory =
+        [&](const deckland::sim::PilotContext& ctx) -> std::unique_ptr<deckland::sim::Pilot> {
       auto p = std::make_unique<RosBridgePilot>(nh, ctx, opt);
       late_steps = p->lateSteps();
       // Publish the clock until the landing node listens, so that nobody starts on time 0 alone.
@@ -275,16 +283,18 @@ int main(int argc, char** argv) {
       }
       return p;
     };
-    ROS_INFO("deck_sim: scenario %s, seed %llu", sc.source.c_str(), static_cast<unsigned long long>(sc.seed));
+    ROS_INFO("deck_sim: scenario %s, seed %llu", sc.source.c_str(),
+             static_cast<unsigned long long>(sc.seed));
     const deckland::sim::Outcome o = deckland::sim::runLanding(sc, factory, ro);
-    std::printf("deck_sim: seed %llu: %s  landed=%s unsafe=%s  touchdown error %s m, |rel vz| %s m/s, "
-                "sim %.1f s in %.1f s wall%s%s\n",
-                static_cast<unsigned long long>(o.seed), o.end_reason.c_str(), o.landed ? "yes" : "no",
-                o.unsafe ? "yes" : "no",
-                o.touchdown_error_m ? std::to_string(*o.touchdown_error_m).c_str() : "-",
-                o.touchdown_rel_vz_mps ? std::to_string(std::abs(*o.touchdown_rel_vz_mps)).c_str() : "-",
-                o.sim_time_s, o.wall_time_s, ro.out_dir.empty() ? "" : ", outcome in ",
-                ro.out_dir.empty() ? "" : (ro.out_dir + "/outcome.json").c_str());
+    std::printf(
+        "deck_sim: seed %llu: %s  landed=%s unsafe=%s  touchdown error %s m, |rel vz| %s m/s, "
+        "sim %.1f s in %.1f s wall%s%s\n",
+        static_cast<unsigned long long>(o.seed), o.end_reason.c_str(), o.landed ? "yes" : "no",
+        o.unsafe ? "yes" : "no",
+        o.touchdown_error_m ? std::to_string(*o.touchdown_error_m).c_str() : "-",
+        o.touchdown_rel_vz_mps ? std::to_string(std::abs(*o.touchdown_rel_vz_mps)).c_str() : "-",
+        o.sim_time_s, o.wall_time_s, ro.out_dir.empty() ? "" : ", outcome in ",
+        ro.out_dir.empty() ? "" : (ro.out_dir + "/outcome.json").c_str());
     if (late_steps && *late_steps > 0) {
       ROS_WARN("deck_sim: %ld control steps went without a fresh setpoint", *late_steps);
     }

@@ -1,14 +1,15 @@
 // landing: missions and the landing state machine as a node, at a fixed control rate.
-//   sub  pad_pose (PoseWithCovarianceStamped, camera frame), relative_height (deckland/RelativeHeight),
+//   sub  pad_pose (PoseWithCovarianceStamped, camera frame), relative_height
+//   (deckland/RelativeHeight),
 //        odometry (nav_msgs/Odometry: the autopilot's local pose), approximate_pad
 //        (geometry_msgs/PointStamped, optional: the vessel's GPS position in the world frame),
 //        imu (sensor_msgs/Imu, optional: linear_acceleration = specific force in base_link) and
 //        thrust (geometry_msgs/Vector3Stamped, optional: vector.z = the autopilot's collective
 //        thrust relative to hover), read for landing.touchdown_confirmation: multi_sensor
 //   pub  setpoint (PoseStamped), setpoint_velocity (TwistStamped, feed-forward), state
-//        (deckland/LandingStatus), motor_cut (std_msgs/Bool, true only when the landing conditions hold),
-//        state_marker (visualization_msgs/Marker: the state as text above the quad, in base_link),
-//        track (nav_msgs/Path: the quad's track from the odometry, in the world frame)
+//        (deckland/LandingStatus), motor_cut (std_msgs/Bool, true only when the landing conditions
+//        hold), state_marker (visualization_msgs/Marker: the state as text above the quad, in
+//        base_link), track (nav_msgs/Path: the quad's track from the odometry, in the world frame)
 // tf2 gives the camera mounting (base_link -> camera) and the vehicle's pose at each image's
 // capture time (world -> base_link), so the pad is put into the world where it was seen. With
 // landing.latency.compensation the relative height (stamped by range_filter with its reading's
@@ -60,8 +61,9 @@ class LandingNode {
     track_.header.frame_id = world_frame_;
     // A pad pose waits (without blocking) until tf knows the vehicle's pose at its capture time.
     pad_sub_.subscribe(nh_, "pad_pose", 5);
-    pad_filter_ = std::make_unique<tf2_ros::MessageFilter<geometry_msgs::PoseWithCovarianceStamped>>(
-        pad_sub_, tf_, world_frame_, 10, nh_);
+    pad_filter_ =
+        std::make_unique<tf2_ros::MessageFilter<geometry_msgs::PoseWithCovarianceStamped>>(
+            pad_sub_, tf_, world_frame_, 10, nh_);
     pad_filter_->registerCallback(&LandingNode::onPad, this);
     range_sub_ = nh_.subscribe("relative_height", 10, &LandingNode::onRange, this, noDelay());
     odom_sub_ = nh_.subscribe("odometry", 20, &LandingNode::onOdometry, this, noDelay());
@@ -70,13 +72,15 @@ class LandingNode {
     imu_sub_ = nh_.subscribe("imu", 50, &LandingNode::onImu, this, noDelay());
     thrust_sub_ = nh_.subscribe("thrust", 20, &LandingNode::onThrust, this, noDelay());
     if (config_.landing.touchdown_confirmation == deckland::TouchdownConfirmation::kAuto) {
-      ROS_INFO("landing: touchdown confirmation auto: by range, accelerometer (%s) and thrust (%s) "
-               "once both have been received, by the range alone (the paper's cut) before",
-               imu_sub_.getTopic().c_str(), thrust_sub_.getTopic().c_str());
+      ROS_INFO(
+          "landing: touchdown confirmation auto: by range, accelerometer (%s) and thrust (%s) "
+          "once both have been received, by the range alone (the paper's cut) before",
+          imu_sub_.getTopic().c_str(), thrust_sub_.getTopic().c_str());
     } else if (multiSensor()) {
-      ROS_INFO("landing: touchdown confirmed by range, accelerometer (%s) and thrust (%s); without "
-               "them the motor cut is vetoed",
-               imu_sub_.getTopic().c_str(), thrust_sub_.getTopic().c_str());
+      ROS_INFO(
+          "landing: touchdown confirmed by range, accelerometer (%s) and thrust (%s); without "
+          "them the motor cut is vetoed",
+          imu_sub_.getTopic().c_str(), thrust_sub_.getTopic().c_str());
     }
     if (trigger_ == "timer") {
       timer_ = nh_.createTimer(ros::Duration(1.0 / rate_hz_), &LandingNode::onTimer, this);
@@ -92,7 +96,8 @@ class LandingNode {
   void readParameters() {
     const std::string config_file = optionalString(pnh_, "landing_config", "");
     if (!config_file.empty()) config_ = deckland::loadLandingConfig(config_file);
-    mission_ = deckland::loadMission(requiredFile(pnh_, "mission", "a mission file (docs/architecture.md format)"));
+    mission_ = deckland::loadMission(
+        requiredFile(pnh_, "mission", "a mission file (docs/architecture.md format)"));
     rate_hz_ = optionalDouble(pnh_, "rate_hz", 30.0, 1.0, 500.0);
     vehicle_timeout_s_ = optionalDouble(pnh_, "vehicle_timeout_s", 0.5, 0.01, 10.0);
     // "timer": a control step every 1/rate_hz (the robot). "odometry": one step per odometry
@@ -137,8 +142,8 @@ class LandingNode {
     // pad_detector publishes reliable estimates only.
     const deckland::PadEstimate est = fromMsg(*msg, true);
     try {
-      const Eigen::Isometry3d bMc =
-          tf2::transformToEigen(tf_.lookupTransform(base_frame_, msg->header.frame_id, ros::Time(0)));
+      const Eigen::Isometry3d bMc = tf2::transformToEigen(
+          tf_.lookupTransform(base_frame_, msg->header.frame_id, ros::Time(0)));
       // No timeout: a blocking wait on sim time would stall a lockstep simulator.
       deckland::VehicleState at_capture =
           fromTransform(tf_.lookupTransform(world_frame_, base_frame_, msg->header.stamp));
@@ -154,7 +159,8 @@ class LandingNode {
       bMc_ = bMc;
     } catch (const tf2::TransformException& e) {
       ++tf_failures_;
-      ROS_WARN_THROTTLE(2.0, "landing: cannot place the pad in %s: %s", world_frame_.c_str(), e.what());
+      ROS_WARN_THROTTLE(2.0, "landing: cannot place the pad in %s: %s", world_frame_.c_str(),
+                        e.what());
     }
   }
 
@@ -229,14 +235,17 @@ class LandingNode {
     in.touchdown = touchdown_->evidence(now);
     touchdown_available_ = in.touchdown.available();
     if (multiSensor() && !touchdown_available_) {
-      ROS_WARN_THROTTLE(5.0, "landing: touchdown_confirmation multi_sensor, but %s: a motor cut "
-                             "would be vetoed", in.touchdown.describe().c_str());
+      ROS_WARN_THROTTLE(5.0,
+                        "landing: touchdown_confirmation multi_sensor, but %s: a motor cut "
+                        "would be vetoed",
+                        in.touchdown.describe().c_str());
     }
     const deckland::MissionOutput out = sequencer_->step(in);
     if (smoother_->velocityMissing() || sequencer_->landing().gustFeedForward().velocityMissing()) {
-      ROS_WARN_THROTTLE(5.0, "landing: the odometry's velocity reads exactly zero while its position "
-                             "moves (twist not filled?): the position is not smoothed "
-                             "(state_estimate.position_tau_s) and gust_ff feeds nothing forward");
+      ROS_WARN_THROTTLE(5.0,
+                        "landing: the odometry's velocity reads exactly zero while its position "
+                        "moves (twist not filled?): the position is not smoothed "
+                        "(state_estimate.position_tau_s) and gust_ff feeds nothing forward");
     }
     setpoint_pub_.publish(toPoseMsg(out.setpoint, world_frame_));
     velocity_pub_.publish(toTwistMsg(out.setpoint, world_frame_));
@@ -304,7 +313,8 @@ class LandingNode {
     stat.add("touchdown evidence available (imu and thrust fresh)", touchdown_available_);
     stat.add("imu samples", touchdown_->imuCount());
     stat.add("thrust samples", touchdown_->thrustCount());
-    stat.add("imu/thrust samples refused (NaN, out of order, out of range)", bad_imu_ + bad_thrust_);
+    stat.add("imu/thrust samples refused (NaN, out of order, out of range)",
+             bad_imu_ + bad_thrust_);
     stat.add("steps without fresh odometry", no_vehicle_steps_);
     stat.add("bad odometry messages", bad_odometry_);
     stat.add("pad poses that could not be placed (tf)", tf_failures_);

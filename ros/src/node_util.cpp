@@ -25,7 +25,8 @@ std::string optionalString(const ros::NodeHandle& nh, const std::string& name,
                            const std::string& default_value) {
   if (!nh.hasParam(name)) return default_value;
   std::string v;
-  if (!nh.getParam(name, v)) throw ParameterError("parameter " + full(nh, name) + ": expected a string");
+  if (!nh.getParam(name, v))
+    throw ParameterError("parameter " + full(nh, name) + ": expected a string");
   return v;
 }
 
@@ -35,7 +36,8 @@ double optionalDouble(const ros::NodeHandle& nh, const std::string& name, double
   double v = 0.0;
   if (!nh.getParam(name, v)) {
     int i = 0;
-    if (!nh.getParam(name, i)) throw ParameterError("parameter " + full(nh, name) + ": expected a number");
+    if (!nh.getParam(name, i))
+      throw ParameterError("parameter " + full(nh, name) + ": expected a number");
     v = i;
   }
   if (!(v >= min_value && v <= max_value)) {
@@ -46,11 +48,12 @@ double optionalDouble(const ros::NodeHandle& nh, const std::string& name, double
   return v;
 }
 
-int optionalInt(const ros::NodeHandle& nh, const std::string& name, int default_value, int min_value,
-                int max_value) {
+int optionalInt(const ros::NodeHandle& nh, const std::string& name, int default_value,
+                int min_value, int max_value) {
   if (!nh.hasParam(name)) return default_value;
   int v = 0;
-  if (!nh.getParam(name, v)) throw ParameterError("parameter " + full(nh, name) + ": expected an integer");
+  if (!nh.getParam(name, v))
+    throw ParameterError("parameter " + full(nh, name) + ": expected an integer");
   if (v < min_value || v > max_value) {
     throw ParameterError("parameter " + full(nh, name) + " = " + std::to_string(v) +
                          ": expected an integer in [" + std::to_string(min_value) + ", " +
@@ -62,7 +65,8 @@ int optionalInt(const ros::NodeHandle& nh, const std::string& name, int default_
 bool optionalBool(const ros::NodeHandle& nh, const std::string& name, bool default_value) {
   if (!nh.hasParam(name)) return default_value;
   bool v = false;
-  if (!nh.getParam(name, v)) throw ParameterError("parameter " + full(nh, name) + ": expected true or false");
+  if (!nh.getParam(name, v))
+    throw ParameterError("parameter " + full(nh, name) + ": expected true or false");
   return v;
 }
 
@@ -96,7 +100,8 @@ bool StampGate::accept(const ros::Time& stamp, const ros::Time& now, std::string
   }
   if (!last_.isZero() && stamp < last_ && !allow_out_of_order_) {
     ++out_of_order_;
-    *reason = "out of order (" + std::to_string((last_ - stamp).toSec()) + " s older than the last)";
+    *reason =
+        "out of order (" + std::to_string((last_ - stamp).toSec()) + " s older than the last)";
     return false;
   }
   if (last_.isZero() || stamp > last_) last_ = stamp;

@@ -33,7 +33,8 @@ PadDetector::PadDetector(ros::NodeHandle nh, ros::NodeHandle pnh, const std::str
   diagnostics_.setHardwareID("camera");
   diagnostics_.add(image_freq_);
   diagnostics_.add("pad detector", this, &PadDetector::diagnose);
-  diag_timer_ = nh_.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { diagnostics_.update(); });
+  diag_timer_ = nh_.createTimer(ros::Duration(1.0),
+                                [this](const ros::TimerEvent&) { diagnostics_.update(); });
 }
 
 void PadDetector::readParameters() {
@@ -59,13 +60,15 @@ void PadDetector::onCameraInfo(const sensor_msgs::CameraInfo::ConstPtr& msg) {
   }
   if (perception_ && sameCamera(perception_->detector().camera(), cam)) return;
   perception_.emplace(pad_, cam, perception_config_.detector, perception_config_.estimator);
-  ROS_INFO("pad_detector: camera %dx%d, fx %.1f fy %.1f", cam.width_px, cam.height_px, cam.fx, cam.fy);
+  ROS_INFO("pad_detector: camera %dx%d, fx %.1f fy %.1f", cam.width_px, cam.height_px, cam.fx,
+           cam.fy);
 }
 
 void PadDetector::onImage(const sensor_msgs::Image::ConstPtr& msg) {
   image_freq_.tick();
   if (!perception_) {
-    ROS_WARN_THROTTLE(5.0, "pad_detector: no camera_info yet (or an uncalibrated one): no estimate");
+    ROS_WARN_THROTTLE(5.0,
+                      "pad_detector: no camera_info yet (or an uncalibrated one): no estimate");
     ++no_camera_info_;
     return;
   }
@@ -99,7 +102,8 @@ void PadDetector::onImage(const sensor_msgs::Image::ConstPtr& msg) {
   detection->reprojection_error_px = est.reprojection_error_px;
   if (est.found && est.reliable) {
     ++reliable_;
-    pose_pub_.publish(boost::make_shared<geometry_msgs::PoseWithCovarianceStamped>(toMsg(est, frame)));
+    pose_pub_.publish(
+        boost::make_shared<geometry_msgs::PoseWithCovarianceStamped>(toMsg(est, frame)));
     if (publish_tf_) {
       geometry_msgs::TransformStamped t = tf2::eigenToTransform(est.cMp);
       t.header.stamp = msg->header.stamp;
@@ -117,16 +121,19 @@ void PadDetector::onImage(const sensor_msgs::Image::ConstPtr& msg) {
 // The camera image in gray with each used tag's corners marked: white squares, grey if unreliable.
 void PadDetector::publishDebug(const sensor_msgs::Image& in, const deckland::GrayImageView& view,
                                const deckland::PadEstimate& est) {
-  auto out = boost::make_shared<sensor_msgs::Image>(toMsg(view, toSeconds(in.header.stamp), in.header.frame_id));
+  auto out = boost::make_shared<sensor_msgs::Image>(
+      toMsg(view, toSeconds(in.header.stamp), in.header.frame_id));
   out->header = in.header;
   const std::uint8_t mark = est.reliable ? 255 : 128;
   for (const auto& d : perception_->lastDetections()) {
     for (const auto& c : d.corners_px) {
-      const int cx = static_cast<int>(std::lround(c.x())), cy = static_cast<int>(std::lround(c.y()));
+      const int cx = static_cast<int>(std::lround(c.x())),
+                cy = static_cast<int>(std::lround(c.y()));
       for (int dy = -3; dy <= 3; ++dy) {
         for (int dx = -3; dx <= 3; ++dx) {
           const int x = cx + dx, y = cy + dy;
-          if (x >= 0 && y >= 0 && x < view.width && y < view.height && (std::abs(dx) == 3 || std::abs(dy) == 3)) {
+          if (x >= 0 && y >= 0 && x < view.width && y < view.height &&
+              (std::abs(dx) == 3 || std::abs(dy) == 3)) {
             out->data[static_cast<std::size_t>(y) * view.width + x] = mark;
           }
         }

@@ -9,7 +9,8 @@
 int main(int argc, char** argv) {
   ros::init(argc, argv, "pad_detector");
   try {
-    deckland_ros::PadDetector node(ros::NodeHandle(), ros::NodeHandle("~"), ros::this_node::getName());
+    deckland_ros::PadDetector node(ros::NodeHandle(), ros::NodeHandle("~"),
+                                   ros::this_node::getName());
     ros::spin();
   } catch (const std::exception& e) {
     // A node that cannot start says why on stderr (rosconsole may not be up yet) and exits 1.

@@ -2,9 +2,9 @@
 //   sub  range (sensor_msgs/Range), odometry (nav_msgs/Odometry: the vehicle's state estimate)
 //   pub  relative_height (deckland/RelativeHeight, stamped with the capture time of its reading)
 // Each reading is applied at its header stamp (its capture time) against the vehicle's state then
-// (deckland/estimation/latency.h): with landing.latency.compensation the filter tracks the deck height in the
-// world and publishes the relative height at the capture time, which the landing node brings to
-// its control time; out-of-order readings within latency.reorder_window_s are re-ordered.
+// (deckland/estimation/latency.h): with landing.latency.compensation the filter tracks the deck
+// height in the world and publishes the relative height at the capture time, which the landing node
+// brings to its control time; out-of-order readings within latency.reorder_window_s are re-ordered.
 // Bad readings (NaN, out of range, spikes, stale or out-of-order stamps) are dropped and counted;
 // when readings stop, the published estimate turns stale (the landing node's safe action).
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -37,7 +37,8 @@ class RangeFilterNode {
     pub_ = nh_.advertise<deckland::RelativeHeight>("relative_height", 10);
     sub_ = nh_.subscribe("range", 50, &RangeFilterNode::onRange, this, noDelay());
     odom_sub_ = nh_.subscribe("odometry", 50, &RangeFilterNode::onOdometry, this, noDelay());
-    timer_ = nh_.createTimer(ros::Duration(1.0 / publish_rate_hz_), &RangeFilterNode::onTimer, this);
+    timer_ =
+        nh_.createTimer(ros::Duration(1.0 / publish_rate_hz_), &RangeFilterNode::onTimer, this);
     diagnostics_.setHardwareID("rangefinder");
     diagnostics_.add(range_freq_);
     diagnostics_.add("range filter", this, &RangeFilterNode::diagnose);
@@ -76,7 +77,8 @@ class RangeFilterNode {
     // The vehicle's state at the capture time: from the odometry history when it covers it,
     // else (attitude only, enough without compensation) from tf at the header stamp.
     std::optional<deckland::VehicleState> at_capture;
-    if (!history_.empty() && r.stamp_s >= history_.oldest().stamp_s) at_capture = history_.at(r.stamp_s);
+    if (!history_.empty() && r.stamp_s >= history_.oldest().stamp_s)
+      at_capture = history_.at(r.stamp_s);
     if (!at_capture && !latency_.compensation) {
       try {
         geometry_msgs::TransformStamped wTb =
@@ -101,8 +103,10 @@ class RangeFilterNode {
                         "(latency.compensation needs nav_msgs/Odometry on %s covering the range's "
                         "stamps)",
                         odom_sub_.getTopic().c_str());
-    } else if (reject != deckland::RangeReject::kNone && reject != deckland::RangeReject::kNoState) {
-      ROS_DEBUG("range_filter: reading %.3f m refused: %s", r.range_m, deckland::toString(reject).c_str());
+    } else if (reject != deckland::RangeReject::kNone &&
+               reject != deckland::RangeReject::kNoState) {
+      ROS_DEBUG("range_filter: reading %.3f m refused: %s", r.range_m,
+                deckland::toString(reject).c_str());
     }
     publish(r.stamp_s, msg->header.frame_id);
   }
@@ -126,7 +130,8 @@ class RangeFilterNode {
       stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
                    "stale: the last " + std::to_string(no_state_run_) +
                        " readings refused without a vehicle state (latency.compensation needs "
-                       "odometry on " + odom_sub_.getTopic() + ")");
+                       "odometry on " +
+                       odom_sub_.getTopic() + ")");
     } else if (e.stale) {
       stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "stale: no good range reading");
     } else {

@@ -1,6 +1,7 @@
 // sensor_mounts: the camera's and the rangefinder's mounting on base_link as static tf transforms,
 // from parameters (Debian's ROS has no static_transform_publisher binary).
-//   ~base_frame (base_link), ~mounts: a list of {frame, xyz: [x, y, z] (m), rpy: [roll, pitch, yaw] (rad)}
+//   ~base_frame (base_link), ~mounts: a list of {frame, xyz: [x, y, z] (m), rpy: [roll, pitch, yaw]
+//   (rad)}
 // rpy is the fixed-axis roll-pitch-yaw of the child in base_link (R = Rz(yaw) Ry(pitch) Rx(roll)).
 #include <ros/ros.h>
 #include <tf2_eigen/tf2_eigen.h>
@@ -27,7 +28,8 @@ Eigen::Vector3d triple(XmlRpc::XmlRpcValue& m, const std::string& key, const std
   if (v.getType() != XmlRpc::XmlRpcValue::TypeArray || v.size() != 3) {
     throw ParameterError(where + "." + key + ": expected a list of 3 numbers");
   }
-  return {number(v[0], where + "." + key), number(v[1], where + "." + key), number(v[2], where + "." + key)};
+  return {number(v[0], where + "." + key), number(v[1], where + "." + key),
+          number(v[2], where + "." + key)};
 }
 
 }  // namespace
@@ -54,7 +56,8 @@ class SensorMountsNode {
       bMs.translation() = xyz;
       bMs.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
                       Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                      Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX())).toRotationMatrix();
+                      Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                         .toRotationMatrix();
       geometry_msgs::TransformStamped t = tf2::eigenToTransform(bMs);
       t.header.stamp = ros::Time::now();
       t.header.frame_id = base;

@@ -21,7 +21,8 @@ Wrench Autopilot::step(const Setpoint& sp, const QuadTruth& x, double dt) {
     return out_;
   }
   const double m = quad_.mass_kg;
-  // Position -> velocity setpoint (+ feed-forward), limited like PX4's MPC_XY_VEL_MAX / MPC_Z_VEL_MAX.
+  // Position -> velocity setpoint (+ feed-forward), limited like PX4's MPC_XY_VEL_MAX /
+  // MPC_Z_VEL_MAX.
   const Eigen::Vector3d e_p = sp.position_w - x.position_w;
   Eigen::Vector3d v_sp(g_.pos_p_xy * e_p.x(), g_.pos_p_xy * e_p.y(), g_.pos_p_z * e_p.z());
   if (sp.has_velocity_ff) v_sp += sp.velocity_ff_w;

@@ -30,8 +30,8 @@ void drawProgress(int done, int total, int landed, int unsafe, int failed, doubl
   const int filled = total > 0 ? done * width / total : width;
   const double eta = done > 0 ? elapsed_s / done * (total - done) : 0;
   std::fprintf(stderr, "\r[%s%s] %d/%d  landed %d  unsafe %d  failed %d  %.0f s left ",
-               std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), done, total,
-               landed, unsafe, failed, eta);
+               std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), done,
+               total, landed, unsafe, failed, eta);
   std::fflush(stderr);
 }
 
@@ -190,7 +190,8 @@ CampaignResult runCampaign(const Scenario& base, const PilotFactory& make_pilot,
     } else {
       ++res.failed;
       if (!fs::exists(seedDir(opt.out_dir, seed) + "/error.txt"))
-        std::ofstream(seedDir(opt.out_dir, seed) + "/error.txt") << "the run's process died (status " << status << ")\n";
+        std::ofstream(seedDir(opt.out_dir, seed) + "/error.txt")
+            << "the run's process died (status " << status << ")\n";
     }
     if (opt.progress)
       drawProgress(done, total, landed, unsafe, res.failed,

@@ -66,7 +66,8 @@ std::vector<std::string> LibraryPilot::transitions() const {
     }
     const Transition& t = landing.log()[e.index];
     std::snprintf(stamp, sizeof stamp, "%.2f s: ", t.stamp_s);
-    out.push_back(stamp + std::string(toString(t.from)) + " -> " + toString(t.to) + ": " + t.reason);
+    out.push_back(stamp + std::string(toString(t.from)) + " -> " + toString(t.to) + ": " +
+                  t.reason);
   }
   return out;
 }

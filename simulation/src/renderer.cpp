@@ -17,10 +17,10 @@ namespace deckland::sim {
 
 struct Renderer::Gl {
   OSMesaContext ctx = nullptr;
-  int width = 0, height = 0;       // the ideal canvas
-  int u0 = 0, v0 = 0;              // pixel of the camera image at the canvas' top-left
-  std::vector<std::uint8_t> rgba;  // canvas, OSMesa's buffer (row 0 at the bottom)
-  std::vector<float> map_u, map_v; // per output pixel: where in the canvas to sample
+  int width = 0, height = 0;        // the ideal canvas
+  int u0 = 0, v0 = 0;               // pixel of the camera image at the canvas' top-left
+  std::vector<std::uint8_t> rgba;   // canvas, OSMesa's buffer (row 0 at the bottom)
+  std::vector<float> map_u, map_v;  // per output pixel: where in the canvas to sample
   // The same, precomputed for bilinear sampling of OSMesa's buffer: byte offset of the top-left
   // neighbour's red channel and four 8-bit weights (summing to 256).
   std::vector<std::int32_t> offset;
@@ -93,8 +93,9 @@ Renderer::Renderer(const CameraModel& camera, const PadLayout& pad, const Render
     const int w10 = static_cast<int>(std::lround(256 * a * (1 - b)));
     const int w01 = static_cast<int>(std::lround(256 * (1 - a) * b));
     const int w11 = static_cast<int>(std::lround(256 * a * b));
-    gl_->weight[i] = {static_cast<std::uint16_t>(256 - w10 - w01 - w11), static_cast<std::uint16_t>(w10),
-                      static_cast<std::uint16_t>(w01), static_cast<std::uint16_t>(w11)};
+    gl_->weight[i] = {static_cast<std::uint16_t>(256 - w10 - w01 - w11),
+                      static_cast<std::uint16_t>(w10), static_cast<std::uint16_t>(w01),
+                      static_cast<std::uint16_t>(w11)};
   }
   std::vector<float>().swap(gl_->map_u);
   std::vector<float>().swap(gl_->map_v);
@@ -119,8 +120,10 @@ Renderer::Renderer(const CameraModel& camera, const PadLayout& pad, const Render
     // Row 0 of the bitmap is the top of the printed tag: texture t grows upwards, so flip rows.
     std::vector<std::uint8_t> flipped(bits.size());
     for (int r = 0; r < n; ++r)
-      std::copy_n(bits.begin() + static_cast<long>(r) * n, n, flipped.begin() + static_cast<long>(n - 1 - r) * n);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, n, n, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, flipped.data());
+      std::copy_n(bits.begin() + static_cast<long>(r) * n, n,
+                  flipped.begin() + static_cast<long>(n - 1 - r) * n);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, n, n, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE,
+                 flipped.data());
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -175,7 +178,8 @@ GrayImage Renderer::render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d
   const long ix0 = static_cast<long>(std::floor(cw.x() / cell)) - n_cells / 2;
   const long iy0 = static_cast<long>(std::floor(cw.y() / cell)) - n_cells / 2;
   auto swell = [](long i, long j) {  // deterministic grey in [0.22, 0.36] per grid node
-    std::uint64_t h = static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ULL ^ static_cast<std::uint64_t>(j) * 0xC2B2AE3D27D4EB4FULL;
+    std::uint64_t h = static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ULL ^
+                      static_cast<std::uint64_t>(j) * 0xC2B2AE3D27D4EB4FULL;
     h ^= h >> 29;
     h *= 0xBF58476D1CE4E5B9ULL;
     h ^= h >> 32;
@@ -190,7 +194,8 @@ GrayImage Renderer::render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d
       for (int k = 0; k < 4; ++k) {
         const float gr = swell(ci[k], cj[k]);
         g.sea_rgb.insert(g.sea_rgb.end(), {gr, gr, gr});
-        g.sea_xyz.insert(g.sea_xyz.end(), {static_cast<float>(ci[k] * cell), static_cast<float>(cj[k] * cell), 0.0f});
+        g.sea_xyz.insert(g.sea_xyz.end(), {static_cast<float>(ci[k] * cell),
+                                           static_cast<float>(cj[k] * cell), 0.0f});
       }
     }
   glNormal3d(0, 0, 1);
@@ -202,7 +207,8 @@ GrayImage Renderer::render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d
   glDisableClientState(GL_COLOR_ARRAY);
   glDisableClientState(GL_VERTEX_ARRAY);
   {  // beyond the grid, out to the horizon: flat
-    const double R = 500.0, x0 = ix0 * cell, y0 = iy0 * cell, x1 = x0 + n_cells * cell, y1 = y0 + n_cells * cell;
+    const double R = 500.0, x0 = ix0 * cell, y0 = iy0 * cell, x1 = x0 + n_cells * cell,
+                 y1 = y0 + n_cells * cell;
     glColor3f(0.29f, 0.29f, 0.29f);
     drawQuad(cw.x() - R, cw.y() - R, cw.x() + R, y0, -0.001);
     drawQuad(cw.x() - R, y1, cw.x() + R, cw.y() + R, -0.001);
@@ -231,7 +237,8 @@ GrayImage Renderer::render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d
   if (half.minCoeff() <= 0) {
     half = Eigen::Vector2d::Zero();
     for (const TagSpec& t : pad_.tags)
-      for (const Eigen::Vector3d& c : t.cornersInPad()) half = half.cwiseMax(c.head<2>().cwiseAbs() * 1.3);
+      for (const Eigen::Vector3d& c : t.cornersInPad())
+        half = half.cwiseMax(c.head<2>().cwiseAbs() * 1.3);
   }
   glColor3f(0.95f, 0.95f, 0.95f);
   drawQuad(-half.x(), -half.y(), half.x(), half.y(), -0.001);
@@ -261,7 +268,8 @@ GrayImage Renderer::render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d
   for (std::size_t i = 0; i < n_px; ++i) {
     const std::uint8_t* p = src + offset[i];
     const std::array<std::uint16_t, 4>& w = weight[i];
-    dst[i] = static_cast<std::uint8_t>((w[0] * p[0] + w[1] * p[4] + w[2] * p[down] + w[3] * p[down + 4] + 128) >> 8);
+    dst[i] = static_cast<std::uint8_t>(
+        (w[0] * p[0] + w[1] * p[4] + w[2] * p[down] + w[3] * p[down + 4] + 128) >> 8);
   }
   if (opt_.blur_sigma_px <= 0 && opt_.noise_std <= 0) return out;
   std::vector<float> fimg(out.pixels.begin(), out.pixels.end());
@@ -269,20 +277,23 @@ GrayImage Renderer::render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d
     const int rad = static_cast<int>(std::ceil(3 * opt_.blur_sigma_px));
     std::vector<float> k(2 * rad + 1);
     float ks = 0;
-    for (int i = -rad; i <= rad; ++i) ks += k[i + rad] = std::exp(-0.5f * i * i / float(opt_.blur_sigma_px * opt_.blur_sigma_px));
+    for (int i = -rad; i <= rad; ++i)
+      ks += k[i + rad] = std::exp(-0.5f * i * i / float(opt_.blur_sigma_px * opt_.blur_sigma_px));
     for (float& x : k) x /= ks;
     std::vector<float> tmp(fimg.size());
     const int W = out.width, H = out.height;
     for (int v = 0; v < H; ++v)
       for (int u = 0; u < W; ++u) {
         float s = 0;
-        for (int i = -rad; i <= rad; ++i) s += k[i + rad] * fimg[v * W + std::clamp(u + i, 0, W - 1)];
+        for (int i = -rad; i <= rad; ++i)
+          s += k[i + rad] * fimg[v * W + std::clamp(u + i, 0, W - 1)];
         tmp[v * W + u] = s;
       }
     for (int v = 0; v < H; ++v)
       for (int u = 0; u < W; ++u) {
         float s = 0;
-        for (int i = -rad; i <= rad; ++i) s += k[i + rad] * tmp[std::clamp(v + i, 0, H - 1) * W + u];
+        for (int i = -rad; i <= rad; ++i)
+          s += k[i + rad] * tmp[std::clamp(v + i, 0, H - 1) * W + u];
         fimg[v * W + u] = s;
       }
   }
@@ -310,7 +321,8 @@ void writePng(const std::string& path, const GrayImage& img) {
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   for (int r = 0; r < img.height; ++r)
-    png_write_row(png, const_cast<png_bytep>(img.pixels.data() + static_cast<std::size_t>(r) * img.width));
+    png_write_row(
+        png, const_cast<png_bytep>(img.pixels.data() + static_cast<std::size_t>(r) * img.width));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   std::fclose(fp);

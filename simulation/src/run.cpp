@@ -29,8 +29,9 @@ namespace deckland::sim {
 namespace fs = std::filesystem;
 
 const std::vector<std::string>& outcomeStateNames() {
-  static const std::vector<std::string> names{"initialization", "inspection", "holding", "descending",
-                                              "ascending", "compensation", "landing"};
+  static const std::vector<std::string> names{"initialization", "inspection", "holding",
+                                              "descending",     "ascending",  "compensation",
+                                              "landing"};
   return names;
 }
 
@@ -109,7 +110,8 @@ std::string outcomeJson(const Outcome& o) {
   c["touched_deck"] = o.touched_deck;
   c["error_m"] = o.touched_deck ? nlohmann::json(o.contact_error_m) : nlohmann::json(nullptr);
   c["rel_vz_mps"] = o.touched_deck ? nlohmann::json(o.contact_rel_vz_mps) : nlohmann::json(nullptr);
-  c["deck_tilt_deg"] = o.touched_deck ? nlohmann::json(o.contact_deck_tilt_deg) : nlohmann::json(nullptr);
+  c["deck_tilt_deg"] =
+      o.touched_deck ? nlohmann::json(o.contact_deck_tilt_deg) : nlohmann::json(nullptr);
   j["first_contact"] = c;
   j["frames_rendered"] = o.frames_rendered;
   j["frames_delivered"] = o.frames_delivered;
@@ -129,7 +131,8 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
   if (pad_half.minCoeff() <= 0) {
     pad_half.setZero();
     for (const TagSpec& t : pad.tags)
-      for (const Eigen::Vector3d& c : t.cornersInPad()) pad_half = pad_half.cwiseMax(c.head<2>().cwiseAbs());
+      for (const Eigen::Vector3d& c : t.cornersInPad())
+        pad_half = pad_half.cwiseMax(c.head<2>().cwiseAbs());
   }
   out.pad_half_size_m = pad_half;
   SeaMotion sea(sc.sea, sc.vessel, sc.time_limit_s + 10, streamSeed(sc.seed, 1));
@@ -143,7 +146,8 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
   double glitch_from_s = -1;  // faults.range_glitch_*: when the glitch started
   bool glitch_armed = false;
 
-  // Camera mounting (deckland::downwardCameraMount): optical z along the body's -z, image top towards the body's +x.
+  // Camera mounting (deckland::downwardCameraMount): optical z along the body's -z, image top
+  // towards the body's +x.
   PilotContext ctx;
   ctx.scenario = &sc;
   ctx.pad = pad;
@@ -194,7 +198,9 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
   std::optional<AnnouncedPad> last_gps;
   double cut_time = -1;
   std::string state = "initialization";
-  auto cast = [&world](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return world.rayDistance(a, b); };
+  auto cast = [&world](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return world.rayDistance(a, b);
+  };
   const long steps = static_cast<long>(std::ceil(sc.time_limit_s / dt));
   std::string end = "time_limit";
   long i = 0;
@@ -224,9 +230,10 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
           // The echo of an object above the deck: the reading falls short by an offset that
           // grows over range_glitch_ramp_s (the object comes under the beam), slowly enough for
           // the range filter to follow it.
-          const double ramp = sc.faults.range_glitch_ramp_s > 0
-                                  ? std::min(1.0, (t - glitch_from_s) / sc.faults.range_glitch_ramp_s)
-                                  : 1.0;
+          const double ramp =
+              sc.faults.range_glitch_ramp_s > 0
+                  ? std::min(1.0, (t - glitch_from_s) / sc.faults.range_glitch_ramp_s)
+                  : 1.0;
           if (r.range_m > sc.rangefinder.min_m && r.range_m < sc.rangefinder.max_m)
             r.range_m = std::max(sc.rangefinder.min_m, r.range_m - ramp * sc.faults.range_glitch_m);
         }
@@ -242,8 +249,10 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
       f.stamp_s = t;
       f.image = renderer->render(wMb * ctx.bMc, truth.deck.wMd);
       ++out.frames_rendered;
-      const double h = (truth.deck.wMd.inverse() * truth.quad.position_w).z() - QuadGeometry::kGearDepth_m;
-      if (writing && frames_to_save > 0 && next_save < save_heights.size() && h < save_heights[next_save] &&
+      const double h =
+          (truth.deck.wMd.inverse() * truth.quad.position_w).z() - QuadGeometry::kGearDepth_m;
+      if (writing && frames_to_save > 0 && next_save < save_heights.size() &&
+          h < save_heights[next_save] &&
           (truth.quad.position_w.head<2>() - truth.deck.wMd.translation().head<2>()).norm() < 3.0) {
         char name[64];
         std::snprintf(name, sizeof name, "/frame_%07.3fs_h%.2fm.png", t, h);
@@ -286,12 +295,12 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
             << truth.quad.position_w.z() << ',' << truth.quad.velocity_w.x() << ','
             << truth.quad.velocity_w.y() << ',' << truth.quad.velocity_w.z() << ',' << roll << ','
             << pitch << ',' << yawOf(truth.quad.q_wb) * 180 / M_PI << ','
-            << truth.quad.position_w.z() - QuadGeometry::kGearDepth_m * R(2, 2) << ',' << d.x() << ','
-            << d.y() << ',' << d.z() << ',' << truth.deck.roll_rad * 180 / M_PI << ','
-            << truth.deck.pitch_rad * 180 / M_PI << ',' << sp.position_w.x() << ',' << sp.position_w.y()
-            << ',' << sp.position_w.z() << ',' << in.state.position_w.x() << ','
-            << in.state.position_w.y() << ',' << in.state.position_w.z() << ',' << last_range << ','
-            << (last_gps ? last_gps->position_w.x() : NAN) << ','
+            << truth.quad.position_w.z() - QuadGeometry::kGearDepth_m * R(2, 2) << ',' << d.x()
+            << ',' << d.y() << ',' << d.z() << ',' << truth.deck.roll_rad * 180 / M_PI << ','
+            << truth.deck.pitch_rad * 180 / M_PI << ',' << sp.position_w.x() << ','
+            << sp.position_w.y() << ',' << sp.position_w.z() << ',' << in.state.position_w.x()
+            << ',' << in.state.position_w.y() << ',' << in.state.position_w.z() << ',' << last_range
+            << ',' << (last_gps ? last_gps->position_w.x() : NAN) << ','
             << (last_gps ? last_gps->position_w.y() : NAN) << ',' << state << ','
             << (world.autopilot().motorsCut() ? 1 : 0) << '\n';
       }
@@ -318,7 +327,8 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
   out.final_state = state;
   {
     const WorldTruth end_truth = world.truth();
-    const Eigen::Vector3d pd = end_truth.deck.wMd.inverse() * end_truth.quad.position_w;  // body in the deck frame
+    const Eigen::Vector3d pd =
+        end_truth.deck.wMd.inverse() * end_truth.quad.position_w;  // body in the deck frame
     out.final_height_above_deck_m = pd.z() - QuadGeometry::kGearDepth_m;
     out.final_distance_from_pad_m = pd.head<2>().norm();
   }
@@ -361,7 +371,8 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
       const std::string cmd = "/usr/bin/python3 '" DECKLAND_SIM_SCRIPTS_DIR "/plot_run.py' '" +
                               opt.out_dir + "' > '" + opt.out_dir + "/plots.log' 2>&1";
       if (std::system(cmd.c_str()) != 0)
-        std::fprintf(stderr, "deckland_sim: plotting failed, see %s/plots.log\n", opt.out_dir.c_str());
+        std::fprintf(stderr, "deckland_sim: plotting failed, see %s/plots.log\n",
+                     opt.out_dir.c_str());
       fs::remove(opt.out_dir + "/outcome.partial.json");
     }
     writeFileAtomic(opt.out_dir + "/outcome.json", json);

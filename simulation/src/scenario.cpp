@@ -52,7 +52,8 @@ std::string path(FieldReader& r, const std::string& key, const std::string& def_
   // filesystem_error (found by the scenario fuzz target: a 300-byte mission name).
   std::error_code ec;
   if (!fs::exists(p, ec)) {
-    r.fail(r.has(key) ? key : "", (ec ? "unusable file path (" + ec.message() + "): " : "no such file: ") + p);
+    r.fail(r.has(key) ? key : "",
+           (ec ? "unusable file path (" + ec.message() + "): " : "no such file: ") + p);
   }
   return p;
 }
@@ -146,7 +147,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& dir,
     c.dropout_prob = num(m, "dropout_prob", c.dropout_prob, 0, 1, "a probability");
     c.cone_deg = num(m, "cone_deg", c.cone_deg, 0, 60, "degrees");
     c.no_echo = m.string("no_echo", c.no_echo, "\"max\" or \"zero\"");
-    if (c.no_echo != "max" && c.no_echo != "zero") m.fail("no_echo", "expected \"max\" or \"zero\"");
+    if (c.no_echo != "max" && c.no_echo != "zero")
+      m.fail("no_echo", "expected \"max\" or \"zero\"");
     c.position_b = vec3(m, "position_b", c.position_b, "[x, y, z] m in base_link");
     m.finish();
   }

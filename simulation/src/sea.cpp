@@ -76,18 +76,21 @@ DeckState SeaMotion::at(double t) const {
   if (std::abs(r) * std::max(t, 1.0) < 1e-9) {
     xy = vessel_.pad_start + vessel_.speed_mps * t * dir;
   } else {
-    xy = vessel_.pad_start + vessel_.speed_mps / r *
-                                 Eigen::Vector2d(std::sin(psi) - std::sin(psi0),
-                                                 std::cos(psi0) - std::cos(psi));
+    xy = vessel_.pad_start +
+         vessel_.speed_mps / r *
+             Eigen::Vector2d(std::sin(psi) - std::sin(psi0), std::cos(psi0) - std::cos(psi));
   }
   const Eigen::Matrix3d Rz = Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Matrix3d Rx = Eigen::AngleAxisd(s.roll_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  const Eigen::Matrix3d Ry = Eigen::AngleAxisd(s.pitch_rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d Rx =
+      Eigen::AngleAxisd(s.roll_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d Ry =
+      Eigen::AngleAxisd(s.pitch_rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
   s.wMd.linear() = Rz * Rx * Ry;
   s.wMd.translation() = Eigen::Vector3d(xy.x(), xy.y(), vessel_.deck_height_m + s.heave_m);
   s.velocity_w = Eigen::Vector3d(vessel_.speed_mps * dir.x(), vessel_.speed_mps * dir.y(), dh);
   // R = Rz(psi) Rx(phi) Ry(theta): w = psi' ez + Rz (phi' ex + Rx(phi) theta' ey).
-  s.angular_velocity_w = r * Eigen::Vector3d::UnitZ() +
+  s.angular_velocity_w =
+      r * Eigen::Vector3d::UnitZ() +
       Rz * (droll * Eigen::Vector3d::UnitX() + Rx * (dpitch * Eigen::Vector3d::UnitY()));
   return s;
 }

@@ -7,7 +7,8 @@ namespace deckland::sim {
 
 std::uint64_t streamSeed(std::uint64_t seed, std::uint64_t stream) {
   // splitmix64 of (seed, stream): well-separated streams from consecutive seeds.
-  std::uint64_t z = seed * 0x9E3779B97F4A7C15ULL + stream * 0xD1B54A32D192ED03ULL + 0x632BE59BD9B4E019ULL;
+  std::uint64_t z =
+      seed * 0x9E3779B97F4A7C15ULL + stream * 0xD1B54A32D192ED03ULL + 0x632BE59BD9B4E019ULL;
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
   return z ^ (z >> 31);
@@ -31,7 +32,8 @@ ImuSample Accelerometer::measure(double t_s, const QuadTruth& truth) {
   return s;
 }
 
-Rangefinder::Rangefinder(const RangefinderConfig& cfg, std::uint64_t seed) : cfg_(cfg), rng_(seed) {}
+Rangefinder::Rangefinder(const RangefinderConfig& cfg, std::uint64_t seed)
+    : cfg_(cfg), rng_(seed) {}
 
 double Rangefinder::noEchoValue() const { return cfg_.no_echo == "zero" ? 0.0 : cfg_.max_m; }
 
@@ -42,8 +44,8 @@ double Rangefinder::trueRange(const Eigen::Isometry3d& wMb, const RayCast& cast)
   const double half = 0.5 * cfg_.cone_deg * M_PI / 180;
   double best = -1;
   auto ray = [&](double polar, double azimuth) {
-    const Eigen::Vector3d d_b(std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth),
-                              -std::cos(polar));
+    const Eigen::Vector3d d_b(std::sin(polar) * std::cos(azimuth),
+                              std::sin(polar) * std::sin(azimuth), -std::cos(polar));
     const Eigen::Vector3d to = origin + (R * d_b) * cfg_.max_m;
     const double d = cast(origin, to);
     if (d >= 0 && (best < 0 || d < best)) best = d;
@@ -111,8 +113,8 @@ VehicleState StateEstimator::measure(double t_s, const QuadTruth& x) {
   s.position_w = x.position_w + bias_ + vec(cfg_.position_noise_m);
   s.velocity_w = x.velocity_w + vec(cfg_.velocity_noise_mps);
   const Eigen::Vector3d rot = vec(cfg_.attitude_noise_deg * M_PI / 180);
-  s.q_wb = (x.q_wb * Eigen::Quaterniond(Eigen::AngleAxisd(rot.norm(), rot.norm() > 0 ? rot.normalized()
-                                                                           : Eigen::Vector3d::UnitZ())))
+  s.q_wb = (x.q_wb * Eigen::Quaterniond(Eigen::AngleAxisd(
+                         rot.norm(), rot.norm() > 0 ? rot.normalized() : Eigen::Vector3d::UnitZ())))
                .normalized();
   return s;
 }

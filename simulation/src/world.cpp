@@ -17,8 +17,9 @@ btVector3 bt(const Eigen::Vector3d& v) {
 Eigen::Vector3d eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
 btTransform bt(const Eigen::Isometry3d& T) {
   const Eigen::Quaterniond q(T.linear());
-  return btTransform(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
-                     bt(Eigen::Vector3d(T.translation())));
+  return btTransform(
+      btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
+      bt(Eigen::Vector3d(T.translation())));
 }
 }  // namespace
 
@@ -79,7 +80,8 @@ World::World(const Scenario& scenario, const SeaMotion& sea, const Eigen::Vector
     c.setIdentity();
     b.body_box = std::make_unique<btBoxShape>(btVector3(0.12, 0.12, 0.04));
     b.quad_shape.addChildShape(c, b.body_box.get());
-    b.arms_box = std::make_unique<btBoxShape>(btVector3(G::kArmHalfSpan_m, G::kArmHalfSpan_m, 0.01));
+    b.arms_box =
+        std::make_unique<btBoxShape>(btVector3(G::kArmHalfSpan_m, G::kArmHalfSpan_m, 0.01));
     c.setOrigin(btVector3(0, 0, 0.03));
     b.quad_shape.addChildShape(c, b.arms_box.get());
     b.foot = std::make_unique<btSphereShape>(G::kFootRadius_m);
@@ -139,7 +141,8 @@ void World::step(const Setpoint& sp) {
   if (sc_.faults.gust_mps > 0) {
     std::normal_distribution<double> n01(0.0, 1.0);
     const double tau = 2.0, k = std::sqrt(2 * dt_ / tau) * sc_.faults.gust_mps;
-    for (int i = 0; i < 3; ++i) gust_[i] += -gust_[i] * dt_ / tau + k * (i == 2 ? 0.3 : 1.0) * n01(rng_);
+    for (int i = 0; i < 3; ++i)
+      gust_[i] += -gust_[i] * dt_ / tau + k * (i == 2 ? 0.3 : 1.0) * n01(rng_);
   }
   wind_ = Eigen::Vector3d(sc_.faults.wind_mps.x(), sc_.faults.wind_mps.y(), 0) + gust_;
   const Eigen::Vector3d drag = -sc_.quad.drag_coeff * (x.quad.velocity_w - wind_);
@@ -152,7 +155,8 @@ void World::step(const Setpoint& sp) {
   b.world.stepSimulation(dt_, 0, dt_);
   t_ += dt_;
   deck_now_ = deck_next;
-  if (x.quad.position_w.z() > sc_.quad.start.z() + QuadGeometry::kGearDepth_m + 0.3) lifted_off_ = true;
+  if (x.quad.position_w.z() > sc_.quad.start.z() + QuadGeometry::kGearDepth_m + 0.3)
+    lifted_off_ = true;
   processContacts();
 }
 
@@ -196,10 +200,9 @@ void World::processContacts() {
         report_.touchdown_time_s = t_;
         // The solver has already damped this step's velocity: take the quad's before the step.
         const QuadTruth& q0 = pre_step_.quad;
-        const Eigen::Vector3d vq =
-            q0.velocity_w + (q0.q_wb * q0.omega_b).cross(pw - q0.position_w);
-        const Eigen::Vector3d vd = x.deck.velocity_w +
-                                   x.deck.angular_velocity_w.cross(pw - x.deck.wMd.translation());
+        const Eigen::Vector3d vq = q0.velocity_w + (q0.q_wb * q0.omega_b).cross(pw - q0.position_w);
+        const Eigen::Vector3d vd =
+            x.deck.velocity_w + x.deck.angular_velocity_w.cross(pw - x.deck.wMd.translation());
         report_.touchdown_rel_vz_mps = (vq - vd).z();
         report_.touchdown_error_m = (dMw * x.quad.position_w).head<2>().norm();
         report_.touchdown_deck_tilt_deg =
@@ -231,7 +234,8 @@ void World::placeQuad(const Eigen::Isometry3d& wMb, const Eigen::Vector3d& v) {
   b_->quad_motion.setWorldTransform(bt(wMb));
   b_->quad->setLinearVelocity(bt(v));
   b_->quad->setAngularVelocity(btVector3(0, 0, 0));
-  if (wMb.translation().z() > sc_.quad.start.z() + QuadGeometry::kGearDepth_m + 0.3) lifted_off_ = true;
+  if (wMb.translation().z() > sc_.quad.start.z() + QuadGeometry::kGearDepth_m + 0.3)
+    lifted_off_ = true;
 }
 
 double World::rayDistance(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {

@@ -52,7 +52,7 @@ TEST(Diagnostics, RangeFilterCountsEveryRejection) {
   };
   for (int i = 0; i < 10; ++i) send(1.0f, freshStamp(&last));
   for (float bad : {nan, nan, nan, inf, -inf}) send(bad, freshStamp(&last));  // 5 not finite
-  send(0.0f, freshStamp(&last));  // no echo (HC-SR04 reads 0): below min
+  send(0.0f, freshStamp(&last));   // no echo (HC-SR04 reads 0): below min
   send(0.01f, freshStamp(&last));  // below min
   send(4.5f, freshStamp(&last));   // above max
   for (int i = 0; i < 10; ++i) send(1.0f, freshStamp(&last));
@@ -62,7 +62,9 @@ TEST(Diagnostics, RangeFilterCountsEveryRejection) {
   ASSERT_EQ(sent, 31);
 
   const auto s = diagnostics.waitFor("range_filter: range filter", [](const Status& st) {
-    return st.count("readings") + st.count("dropped stamps too old") + st.count("dropped stamps in the future") >= 31;
+    return st.count("readings") + st.count("dropped stamps too old") +
+               st.count("dropped stamps in the future") >=
+           31;
   });
   ASSERT_TRUE(s) << "range_filter never reported the 31 readings";
   EXPECT_EQ(s->count("readings"), 28);  // what passed the stamp gate
@@ -99,16 +101,16 @@ TEST(Diagnostics, RangeFilterWithCompensationAndNoOdometrySaysSo) {
     pub.publish(r);
     ros::WallDuration(0.01).sleep();  // pacing only
   }
-  const auto s = diagnostics.waitFor("deck/range_filter: range filter",
-                                     [](const Status& st) {
-                                       return st.count("rejected without a vehicle state") >= 5;
-                                     });
+  const auto s = diagnostics.waitFor("deck/range_filter: range filter", [](const Status& st) {
+    return st.count("rejected without a vehicle state") >= 5;
+  });
   ASSERT_TRUE(s) << "deck/range_filter never reported the 5 readings refused";
   EXPECT_EQ(s->values.at("latency compensation"), "on");
   EXPECT_EQ(s->count("rejected without a vehicle state"), 5);
   EXPECT_EQ(s->count("readings"), 0);  // none reached the filter
   EXPECT_EQ(s->level, diagnostic_msgs::DiagnosticStatus::WARN);
-  EXPECT_NE(s->message.find("the last 5 readings refused without a vehicle state"), std::string::npos)
+  EXPECT_NE(s->message.find("the last 5 readings refused without a vehicle state"),
+            std::string::npos)
       << s->message;
   EXPECT_NE(s->message.find("/deck/odometry"), std::string::npos) << s->message;
 }
@@ -124,8 +126,8 @@ class PadDetectorDiagnostics : public ::testing::Test {
     detection_sub_ = nh_.subscribe("pad_detection", 10, &PadDetectorDiagnostics::onDetection, this);
     ASSERT_TRUE(deckland_test::waitForSubscriber(image_pub_));
     ASSERT_TRUE(deckland_test::waitForPublisher(detection_sub_));
-    const deckland::GrayImage img =
-        deckland::renderPadView(pad_, camera_, deckland::lookDownPose(1.5, 0.0, 0.0, 0.0, 0.0, 0.0));
+    const deckland::GrayImage img = deckland::renderPadView(
+        pad_, camera_, deckland::lookDownPose(1.5, 0.0, 0.0, 0.0, 0.0, 0.0));
     good_.header.frame_id = "camera_optical";
     good_.width = img.width;
     good_.height = img.height;
@@ -140,12 +142,14 @@ class PadDetectorDiagnostics : public ::testing::Test {
   bool goodImageThrough() {
     const ros::Time since = ros::Time::now();
     ros::WallTime next;
-    return deckland_test::waitFor([&] { return detection_ && detection_->header.stamp >= since; }, kPatienceS, [&] {
-      if (ros::WallTime::now() < next) return;
-      good_.header.stamp = freshStamp(&last_);
-      image_pub_.publish(good_);
-      next = ros::WallTime::now() + ros::WallDuration(0.2);
-    });
+    return deckland_test::waitFor([&] { return detection_ && detection_->header.stamp >= since; },
+                                  kPatienceS,
+                                  [&] {
+                                    if (ros::WallTime::now() < next) return;
+                                    good_.header.stamp = freshStamp(&last_);
+                                    image_pub_.publish(good_);
+                                    next = ros::WallTime::now() + ros::WallDuration(0.2);
+                                  });
   }
 
   ros::NodeHandle nh_;
@@ -166,7 +170,8 @@ TEST_F(PadDetectorDiagnostics, CountsEveryRejection) {
   // The baseline: a status published after the node had handled every image sent so far (the
   // images the camera_info may have overtaken count as "without camera_info").
   const ros::Time handled = ros::Time::now();
-  const auto base = diagnostics.waitFor(name, [&](const Status& s) { return s.published > handled; });
+  const auto base =
+      diagnostics.waitFor(name, [&](const Status& s) { return s.published > handled; });
   ASSERT_TRUE(base);
   const auto base_input = diagnostics.latest(input);
   ASSERT_TRUE(base_input);
@@ -178,7 +183,8 @@ TEST_F(PadDetectorDiagnostics, CountsEveryRejection) {
     image.header.stamp = stamp;
     const long long before = diagnostics.latest(name)->count(key);
     image_pub_.publish(image);
-    return diagnostics.waitFor(name, [&](const Status& s) { return s.count(key) == before + 1; }).has_value();
+    return diagnostics.waitFor(name, [&](const Status& s) { return s.count(key) == before + 1; })
+        .has_value();
   };
   sensor_msgs::Image wrong = good_;
   wrong.encoding = "16UC1";  // a depth camera's encoding
@@ -187,7 +193,8 @@ TEST_F(PadDetectorDiagnostics, CountsEveryRejection) {
   ASSERT_TRUE(sendAndWait(wrong, freshStamp(&last_), "images refused (encoding, size)"));
   ASSERT_TRUE(sendAndWait(good_, ros::Time::now() - ros::Duration(30.0), "dropped stamps too old"));
   ASSERT_TRUE(sendAndWait(good_, ros::Time::now() - ros::Duration(60.0), "dropped stamps too old"));
-  ASSERT_TRUE(sendAndWait(good_, ros::Time::now() + ros::Duration(30.0), "dropped stamps in the future"));
+  ASSERT_TRUE(
+      sendAndWait(good_, ros::Time::now() + ros::Duration(30.0), "dropped stamps in the future"));
   ASSERT_TRUE(sendAndWait(good_, last_ - ros::Duration(0.05), "dropped stamps out of order"));
   ASSERT_TRUE(goodImageThrough());  // and it goes on with good images
   const ros::Time done = ros::Time::now();

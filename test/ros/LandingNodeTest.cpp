@@ -56,7 +56,9 @@ class LandingNode : public ::testing::Test {
     state_ = *m;
     if (m->reason == "no fresh odometry") no_odometry_.push_back(m->header.stamp);
   }
-  void onSetpoint(const geometry_msgs::PoseStamped::ConstPtr& m) { setpoints_.push_back(m->header.stamp); }
+  void onSetpoint(const geometry_msgs::PoseStamped::ConstPtr& m) {
+    setpoints_.push_back(m->header.stamp);
+  }
   void onMarker(const visualization_msgs::Marker::ConstPtr& m) { marker_ = *m; }
   void onTrack(const nav_msgs::Path::ConstPtr& m) { track_ = *m; }
 
@@ -113,7 +115,9 @@ class LandingNode : public ::testing::Test {
 TEST_F(LandingNode, SafeActionsWhenInputsStopAndTheStateInRviz) {
   // Hovering 4 m above the deck, right over the pad that it sees: it tracks (holding or on its
   // way down), never searching.
-  auto tracking = [this] { return state_ && (state_->state == "holding" || state_->state == "descending"); };
+  auto tracking = [this] {
+    return state_ && (state_->state == "holding" || state_->state == "descending");
+  };
   ASSERT_TRUE(waitFeeding(tracking)) << (state_ ? state_->state : "no state");
   EXPECT_FALSE(setpoints_.empty());
 
@@ -133,7 +137,8 @@ TEST_F(LandingNode, SafeActionsWhenInputsStopAndTheStateInRviz) {
   // The pad poses stop: pad lost -> ascending, and the marker says so.
   pad_ = false;
   ASSERT_TRUE(waitFeeding([&] { return state_->state == "ascending"; })) << state_->state;
-  ASSERT_TRUE(waitFeeding([&] { return marker_->text.rfind("ascending\n", 0) == 0; })) << marker_->text;
+  ASSERT_TRUE(waitFeeding([&] { return marker_->text.rfind("ascending\n", 0) == 0; }))
+      << marker_->text;
 
   // The odometry stops: once the node says it has no fresh odometry, it sends no setpoint for
   // any later step (watched over the next 20 steps).
@@ -143,7 +148,8 @@ TEST_F(LandingNode, SafeActionsWhenInputsStopAndTheStateInRviz) {
   const ros::Time lost = no_odometry_.front();
   ASSERT_TRUE(waitFeeding([&] { return no_odometry_.size() >= 21; }));
   EXPECT_EQ(setpointsSince(lost), 0);
-  ASSERT_TRUE(waitFeeding([&] { return marker_->text.find("no odometry") != std::string::npos; })) << marker_->text;
+  ASSERT_TRUE(waitFeeding([&] { return marker_->text.find("no odometry") != std::string::npos; }))
+      << marker_->text;
 
   // It comes back: setpoints resume.
   const ros::Time last_lost = no_odometry_.back();

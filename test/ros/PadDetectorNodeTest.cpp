@@ -59,15 +59,17 @@ class PadDetectorNode : public ::testing::Test {
 
   // Publishes `image`, freshly stamped, every 0.2 s until `done()` or kPatienceS pass; `since` is
   // the stamp of the first one.
-  bool publishUntil(sensor_msgs::Image image, const std::function<bool(const ros::Time& since)>& done) {
+  bool publishUntil(sensor_msgs::Image image,
+                    const std::function<bool(const ros::Time& since)>& done) {
     const ros::Time since = ros::Time::now();
     ros::WallTime next;
-    return waitFor([&] { return done(since); }, kPatienceS, [&] {
-      if (ros::WallTime::now() < next) return;
-      image.header.stamp = std::max(ros::Time::now(), since);
-      image_pub_.publish(image);
-      next = ros::WallTime::now() + ros::WallDuration(0.2);
-    });
+    return waitFor([&] { return done(since); }, kPatienceS,
+                   [&] {
+                     if (ros::WallTime::now() < next) return;
+                     image.header.stamp = std::max(ros::Time::now(), since);
+                     image_pub_.publish(image);
+                     next = ros::WallTime::now() + ros::WallDuration(0.2);
+                   });
   }
   // ... until a pose of one of these images arrives.
   bool publishUntilPose(const sensor_msgs::Image& image) {
@@ -77,7 +79,9 @@ class PadDetectorNode : public ::testing::Test {
   }
   // ... until the detector reports on one of these images (pad_detection).
   bool publishUntilDetection(const sensor_msgs::Image& image) {
-    return publishUntil(image, [&](const ros::Time& since) { return detection_ && detection_->header.stamp >= since; });
+    return publishUntil(image, [&](const ros::Time& since) {
+      return detection_ && detection_->header.stamp >= since;
+    });
   }
 
   ros::NodeHandle nh_;
@@ -102,10 +106,12 @@ TEST_F(PadDetectorNode, NoEstimateWithoutACalibratedCameraThenTheRightPose) {
   const sensor_msgs::Image image = view(cMp);
   const std::string name = ros::names::resolve("pad_detector").substr(1) + ": pad detector";
   const auto refused = diagnostics.waitFor(
-      name, [](const deckland_test::Status& s) {
+      name,
+      [](const deckland_test::Status& s) {
         return s.count("bad camera_info") >= 1 && s.count("images without camera_info") >= 1;
       },
-      kPatienceS, [&] {
+      kPatienceS,
+      [&] {
         sensor_msgs::Image im = image;
         im.header.stamp = ros::Time::now();
         image_pub_.publish(im);
@@ -133,7 +139,8 @@ TEST_F(PadDetectorNode, NoEstimateWithoutACalibratedCameraThenTheRightPose) {
     return pose_ && deckland_test::notBefore(pose_->header.stamp, since) &&
            tf.canTransform("camera_optical", "pad", ros::Time(0));
   }));
-  const geometry_msgs::TransformStamped t = tf.lookupTransform("camera_optical", "pad", ros::Time(0));
+  const geometry_msgs::TransformStamped t =
+      tf.lookupTransform("camera_optical", "pad", ros::Time(0));
   EXPECT_LT((tf2::transformToEigen(t).translation() - cMp.translation()).norm(), 0.02);
 }
 
@@ -152,12 +159,15 @@ TEST_F(PadDetectorNode, RefusesUnsupportedEncodingsAndKeepsRunning) {
   bad.header.stamp = ros::Time::now();
   image_pub_.publish(bad);  // one, refused and counted
   const auto after = diagnostics.waitFor(name, [&](const deckland_test::Status& s) {
-    return s.count("images refused (encoding, size)") > before->count("images refused (encoding, size)");
+    return s.count("images refused (encoding, size)") >
+           before->count("images refused (encoding, size)");
   });
   ASSERT_TRUE(after);
-  EXPECT_EQ(after->count("images refused (encoding, size)"), before->count("images refused (encoding, size)") + 1);
-  for (const ros::Time& t : pose_stamps_) EXPECT_FALSE(deckland_test::sameStamp(t, bad.header.stamp));  // no pose of it
-  ASSERT_TRUE(publishUntilPose(view(cMp)));  // still alive
+  EXPECT_EQ(after->count("images refused (encoding, size)"),
+            before->count("images refused (encoding, size)") + 1);
+  for (const ros::Time& t : pose_stamps_)
+    EXPECT_FALSE(deckland_test::sameStamp(t, bad.header.stamp));  // no pose of it
+  ASSERT_TRUE(publishUntilPose(view(cMp)));                       // still alive
 }
 
 TEST_F(PadDetectorNode, NoPadNoPose) {

@@ -50,8 +50,10 @@ TEST(RangeFilterNode, FiltersGoodReadingsAndSurvivesBadOnes) {
     ros::spinOnce();
     rate.sleep();
   }
-  // The estimate of the last reading (the node publishes one per reading that passes its stamp gate).
-  ASSERT_TRUE(deckland_test::waitFor([&] { return l.last && deckland_test::sameStamp(l.last->header.stamp, stamp); }));
+  // The estimate of the last reading (the node publishes one per reading that passes its stamp
+  // gate).
+  ASSERT_TRUE(deckland_test::waitFor(
+      [&] { return l.last && deckland_test::sameStamp(l.last->header.stamp, stamp); }));
   EXPECT_GT(l.count, 60);  // one per reading, of 90 (a message, not a rate)
   EXPECT_TRUE(l.last->valid);
   EXPECT_FALSE(l.last->stale);
@@ -77,7 +79,8 @@ TEST(RangeFilterNode, FiltersGoodReadingsAndSurvivesBadOnes) {
   r.range = std::numeric_limits<float>::quiet_NaN();
   pub.publish(r);
   const ros::Time probe = r.header.stamp;
-  ASSERT_TRUE(deckland_test::waitFor([&] { return deckland_test::sameStamp(l.last->header.stamp, probe); }));
+  ASSERT_TRUE(deckland_test::waitFor(
+      [&] { return deckland_test::sameStamp(l.last->header.stamp, probe); }));
   EXPECT_TRUE(l.last->stale);
   EXPECT_FALSE(l.last->valid);
 }

@@ -19,7 +19,9 @@ constexpr double kPatienceS = 60.0;
 
 /// Stamps that went through the library's seconds (a double: about 0.2 us resolution today) come
 /// back within a microsecond, not to the nanosecond.
-inline bool sameStamp(const ros::Time& a, const ros::Time& b) { return std::abs((a - b).toSec()) < 1e-6; }
+inline bool sameStamp(const ros::Time& a, const ros::Time& b) {
+  return std::abs((a - b).toSec()) < 1e-6;
+}
 inline bool notBefore(const ros::Time& a, const ros::Time& since) {
   return a >= since || sameStamp(a, since);
 }
@@ -101,8 +103,10 @@ class DiagnosticsListener {
   }
 
   /// Until the status `name` satisfies `holds`; returns that status (nullopt on timeout).
-  std::optional<Status> waitFor(const std::string& name, const std::function<bool(const Status&)>& holds,
-                                double timeout_s = kPatienceS, const std::function<void()>& each = {}) {
+  std::optional<Status> waitFor(const std::string& name,
+                                const std::function<bool(const Status&)>& holds,
+                                double timeout_s = kPatienceS,
+                                const std::function<void()>& each = {}) {
     std::optional<Status> found;
     deckland_test::waitFor(
         [&] {

@@ -4,9 +4,9 @@
 /// setpoints out. What the simulator runs in one process, and what a C++ application on the robot
 /// can run instead of the ROS nodes (which call the same pieces one per node).
 ///
-///     image --TagDetector/PadEstimator--> PadEstimate (cMp) --padInWorld(bMc, wMb at capture)--> PadObservation
-///     range --RangeFilter (eq. (2))--> RangeEstimate
-///     vehicle state, PadObservation, RangeEstimate --MissionSequencer/LandingStateMachine--> Setpoint
+///     image --TagDetector/PadEstimator--> PadEstimate (cMp) --padInWorld(bMc, wMb at capture)-->
+///     PadObservation range --RangeFilter (eq. (2))--> RangeEstimate vehicle state, PadObservation,
+///     RangeEstimate --MissionSequencer/LandingStateMachine--> Setpoint
 ///
 /// Each measurement is applied with its own capture stamp: the vehicle state used to put a pad
 /// estimate into the world (and the attitude used to tilt-correct a range) is the one at the
@@ -22,7 +22,8 @@
 ///   pipeline.addRange(stamp_s, range_m);        // at the rangefinder's rate
 ///   pipeline.addImage(view, capture_stamp_s);   // at the camera's rate
 ///   if (auto out = pipeline.step(now_s))        // at the control rate
-///     send(out->setpoint);                      // motor_cut only when every landing condition holds
+///     send(out->setpoint);                      // motor_cut only when every landing condition
+///     holds
 /// \endcode
 
 #include <Eigen/Geometry>
@@ -144,11 +145,11 @@ class LandingPipeline {
   CompensatedRangeFilter range_filter_;
   TouchdownDetector touchdown_;
   MissionSequencer sequencer_;
-  StateHistory history_;   ///< the smoothed state estimates
-  StateSmoother smoother_;  ///< landing.state_estimate
-  PadEstimate estimate_;       ///< last valid
+  StateHistory history_;        ///< the smoothed state estimates
+  StateSmoother smoother_;      ///< landing.state_estimate
+  PadEstimate estimate_;        ///< last valid
   PadObservation observation_;  ///< last valid
-  PadEstimate last_;           ///< last frame
+  PadEstimate last_;            ///< last frame
 };
 
 }  // namespace deckland

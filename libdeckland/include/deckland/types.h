@@ -6,9 +6,9 @@
 /// Times are seconds on one monotonic clock chosen by the caller (ROS time, simulation time, ...);
 /// every measurement carries the time it was captured, not the time it was processed.
 ///
-/// Frames (docs/architecture.md): `w` world (map/odom, ENU, m), `b` body base_link (FLU), `c` camera
-/// optical (z forward, x right, y down), `p` pad (origin at the pad centre, z up out of the pad).
-/// A pose `aMb` is frame b expressed in frame a.
+/// Frames (docs/architecture.md): `w` world (map/odom, ENU, m), `b` body base_link (FLU), `c`
+/// camera optical (z forward, x right, y down), `p` pad (origin at the pad centre, z up out of the
+/// pad). A pose `aMb` is frame b expressed in frame a.
 
 #include <Eigen/Geometry>
 
@@ -41,8 +41,8 @@ struct PadEstimate {
 
 /// The pad in the world, from a PadEstimate, the camera mounting and the vehicle's attitude.
 struct PadObservation {
-  double stamp_s = 0.0;  ///< capture time of the image it came from
-  bool valid = false;    ///< found and reliable
+  double stamp_s = 0.0;                                  ///< capture time of the image it came from
+  bool valid = false;                                    ///< found and reliable
   Eigen::Vector3d position_w = Eigen::Vector3d::Zero();  ///< pad centre in the world, m
   double yaw_rad = 0.0;         ///< heading of the pad's x axis (the bow) in the world, rad
   double deck_roll_rad = 0.0;   ///< deck roll about the pad's x axis, rad
@@ -53,11 +53,11 @@ struct PadObservation {
 
 /// The range filter's output (the paper's eq. (2)): the rangefinder's height above the deck.
 struct RangeEstimate {
-  double stamp_s = 0.0;           ///< time of the estimate
-  bool valid = false;             ///< converged and fed with good readings
-  bool stale = true;              ///< no good reading within the filter's timeout
-  double height_m = 0.0;          ///< relative height, m (positive: above the deck)
-  double velocity_mps = 0.0;      ///< d(height)/dt, m/s (negative while closing in)
+  double stamp_s = 0.0;       ///< time of the estimate
+  bool valid = false;         ///< converged and fed with good readings
+  bool stale = true;          ///< no good reading within the filter's timeout
+  double height_m = 0.0;      ///< relative height, m (positive: above the deck)
+  double velocity_mps = 0.0;  ///< d(height)/dt, m/s (negative while closing in)
   double height_var_m2 = 0.0;
   double velocity_var_m2ps2 = 0.0;
   /// The filtered height at the last accepted reading, not predicted forward to stamp_s, m; NaN
@@ -76,8 +76,8 @@ struct RangeEstimate {
 /// The autopilot's own state estimate (PX4 local position), in the world frame.
 struct VehicleState {
   double stamp_s = 0.0;
-  Eigen::Vector3d position_w = Eigen::Vector3d::Zero();  ///< base_link origin in the world, m
-  Eigen::Vector3d velocity_w = Eigen::Vector3d::Zero();  ///< m/s, world frame
+  Eigen::Vector3d position_w = Eigen::Vector3d::Zero();      ///< base_link origin in the world, m
+  Eigen::Vector3d velocity_w = Eigen::Vector3d::Zero();      ///< m/s, world frame
   Eigen::Quaterniond q_wb = Eigen::Quaterniond::Identity();  ///< body attitude in the world
 };
 
@@ -85,7 +85,7 @@ struct VehicleState {
 struct Setpoint {
   double stamp_s = 0.0;
   Eigen::Vector3d position_w = Eigen::Vector3d::Zero();  ///< desired base_link position, m
-  double yaw_rad = 0.0;                                   ///< desired heading, rad (ENU)
+  double yaw_rad = 0.0;                                  ///< desired heading, rad (ENU)
   bool has_velocity_ff = false;
   Eigen::Vector3d velocity_ff_w = Eigen::Vector3d::Zero();  ///< feed-forward velocity, m/s
   bool motor_cut = false;  ///< request to stop the motors (only when the landing conditions hold)

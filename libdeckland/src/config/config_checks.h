@@ -18,8 +18,6 @@ inline void requireField(bool ok, const std::string& section, const char* field,
 /// v finite and in [lo, hi].
 inline bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
 /// v finite and in (lo, hi].
-inline bool inOpen(double v, double lo, double hi) {
-  return std::isfinite(v) && v > lo && v <= hi;
-}
+inline bool inOpen(double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; }
 
 }  // namespace deckland::detail

@@ -64,11 +64,11 @@ template <typename S>
 struct Key {
   std::string name;
   KeyKind kind = KeyKind::kNumber;
-  double S::*number = nullptr;  ///< kNumber
-  int S::*count = nullptr;      ///< kCount
-  bool S::*flag = nullptr;      ///< kFlag
-  std::vector<std::string> choices;          ///< kChoice: the YAML spellings
-  std::function<int(const S&)> get_choice;   ///< index into choices, -1: none
+  double S::*number = nullptr;              ///< kNumber
+  int S::*count = nullptr;                  ///< kCount
+  bool S::*flag = nullptr;                  ///< kFlag
+  std::vector<std::string> choices;         ///< kChoice: the YAML spellings
+  std::function<int(const S&)> get_choice;  ///< index into choices, -1: none
   std::function<void(S&, int)> set_choice;
   std::string unit;  ///< "" when dimensionless
   Interval range;    ///< kNumber, kCount

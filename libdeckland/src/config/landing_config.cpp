@@ -62,7 +62,8 @@ void InspectionParams::validate() const { detail::checkRanges(*this); }
 
 void StateMachineParams::validate() const {
   detail::checkRanges(*this);
-  check(!reacquire_climb || compensation_pad_timeout_s > pad_timeout_s, "landing", "reacquire_climb",
+  check(!reacquire_climb || compensation_pad_timeout_s > pad_timeout_s, "landing",
+        "reacquire_climb",
         "false unless compensation_pad_timeout_s is above pad_timeout_s (the climb to see the pad "
         "again would abort at once)");
 }
@@ -87,19 +88,21 @@ void LandingConfig::validate() const {
   const double furthest_s =
       (landing.landing_height_m - landing.cut_height_m) / calm_window.final_speed_mps +
       calm_window.search_s + calm_window.refine_s;
-  check(calm_window.wait_height_m == 0.0 ||
-            (calm_window.wait_height_m > landing.cut_height_m &&
-             calm_window.wait_height_m < landing.landing_height_m),
-        "calm_window", "wait_height_m",
-        "0 (off) or a value between landing.cut_height_m and landing.landing_height_m (its "
-        "default is " + [] {
-          std::ostringstream s;
-          s << CalmWindowParams{}.wait_height_m;
-          return s.str();
-        }() + " m: a landing_height_m at or below it needs wait_height_m lower, or 0)");
+  check(
+      calm_window.wait_height_m == 0.0 || (calm_window.wait_height_m > landing.cut_height_m &&
+                                           calm_window.wait_height_m < landing.landing_height_m),
+      "calm_window", "wait_height_m",
+      "0 (off) or a value between landing.cut_height_m and landing.landing_height_m (its "
+      "default is " +
+          [] {
+            std::ostringstream s;
+            s << CalmWindowParams{}.wait_height_m;
+            return s.str();
+          }() +
+          " m: a landing_height_m at or below it needs wait_height_m lower, or 0)");
   // A press started by a false spike (a gust) flies at press_speed_mps onto the deck.
-  check(touchdown.press_speed_mps <= landing.max_touchdown_speed_mps, "touchdown", "press_speed_mps",
-        "0 (off) or a value up to landing.max_touchdown_speed_mps");
+  check(touchdown.press_speed_mps <= landing.max_touchdown_speed_mps, "touchdown",
+        "press_speed_mps", "0 (off) or a value up to landing.max_touchdown_speed_mps");
   check(landing.touchdown_timing != TouchdownTiming::kCalmWindow ||
             furthest_s <= deck_predictor.max_horizon_s,
         "calm_window", "search_s",

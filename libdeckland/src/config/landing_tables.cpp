@@ -58,19 +58,18 @@ const Section<RangeFilterConfig>& rangeFilterTable() {
 
 const Section<HorizontalPiParams>& horizontalTable() {
   using S = HorizontalPiParams;
-  static const Section<S> t{
-      "horizontal",
-      "eq. (3)-(4): p* = p_plat + Kp e + Ki int(e)",
-      {
-          number("kp", &S::kp, "", "[0, 5]", "proportional gain"),
-          number("ki_per_s", &S::ki_per_s, "1/s", "[0, 5]", "integral gain"),
-          number("max_correction_m", &S::max_correction_m, "m", "(0, 10]",
-                 "output limit on |Kp e + Ki int e|"),
-          number("max_integral_m", &S::max_integral_m, "m", "[0, 10]",
-                 "anti-windup clamp on |Ki int e|"),
-          number("max_setpoint_offset_m", &S::max_setpoint_offset_m, "m", "(0, 20]",
-                 "limit on |p* - p_vehicle|"),
-      }};
+  static const Section<S> t{"horizontal",
+                            "eq. (3)-(4): p* = p_plat + Kp e + Ki int(e)",
+                            {
+                                number("kp", &S::kp, "", "[0, 5]", "proportional gain"),
+                                number("ki_per_s", &S::ki_per_s, "1/s", "[0, 5]", "integral gain"),
+                                number("max_correction_m", &S::max_correction_m, "m", "(0, 10]",
+                                       "output limit on |Kp e + Ki int e|"),
+                                number("max_integral_m", &S::max_integral_m, "m", "[0, 10]",
+                                       "anti-windup clamp on |Ki int e|"),
+                                number("max_setpoint_offset_m", &S::max_setpoint_offset_m, "m",
+                                       "(0, 20]", "limit on |p* - p_vehicle|"),
+                            }};
   return t;
 }
 
@@ -80,7 +79,8 @@ const Section<GustFeedForwardParams>& gustTable() {
       "gust_ff",
       "gust feed-forward: the disturbance acceleration observed, high-passed, against the setpoint",
       {
-          flag("enabled", &S::enabled, "offset the setpoint against gusts; false: the paper's setpoint"),
+          flag("enabled", &S::enabled,
+               "offset the setpoint against gusts; false: the paper's setpoint"),
           number("compliance_s2", &S::compliance_s2, "s^2", "(0, 10]",
                  "the autopilot's steady position offset per m/s^2 of disturbance"),
           number("velocity_noise_mps", &S::velocity_noise_mps, "m/s", "(0, 5]",
@@ -146,7 +146,8 @@ const Section<InspectionParams>& inspectionTable() {
       "inspection",
       "circles of growing radius around the approximate pad position",
       {
-          number("start_radius_m", &S::start_radius_m, "m", "[0, 50]", "radius of the first circle"),
+          number("start_radius_m", &S::start_radius_m, "m", "[0, 50]",
+                 "radius of the first circle"),
           number("radius_step_m", &S::radius_step_m, "m", "(0, 20]",
                  "growth per revolution (under the camera footprint at max altitude)"),
           number("max_radius_m", &S::max_radius_m, "m", "(start_radius_m, 200]",
@@ -213,8 +214,9 @@ const Section<StateMachineParams>& landingTable() {
           number("compensation_pad_timeout_s", &S::compensation_pad_timeout_s, "s",
                  "[pad_timeout_s, landing_pad_timeout_s]",
                  "in compensation, the pad unseen this long holds the height before the abort"),
-          number("range_timeout_s", &S::range_timeout_s, "s", "[0, 5]",
-                 "in compensation and landing, the range unusable this long holds before the abort"),
+          number(
+              "range_timeout_s", &S::range_timeout_s, "s", "[0, 5]",
+              "in compensation and landing, the range unusable this long holds before the abort"),
           flag("reacquire_climb", &S::reacquire_climb,
                "the pad unseen close to the deck: climb to see it again (needs "
                "compensation_pad_timeout_s > pad_timeout_s)"),
@@ -372,8 +374,7 @@ const Section<CalmWindowParams>& calmWindowTable() {
                  "J(t*) is rechecked in the approach until this long before t*"),
           number("approach_max_cost", &S::approach_max_cost, "", "(0, 1e6]",
                  "above this rechecked J the approach is broken off"),
-          number("approach_retime_until_s", &S::approach_retime_until_s, "s",
-                 "0 (off) or [0.1, 5]",
+          number("approach_retime_until_s", &S::approach_retime_until_s, "s", "0 (off) or [0.1, 5]",
                  "t* moves to the least J in the approach's reach until this long before it"),
       }};
   return t;
@@ -464,8 +465,7 @@ const Section<PadMotionConfig>& padMotionTable() {
           number("gate_chi2", &S::gate_chi2, "", "(0, 1e4]",
                  "an observation further than this squared Mahalanobis distance is an outlier"),
           count("max_outliers", &S::max_outliers, "[1, 1000]",
-                "outliers in a row before the track restarts at the new observation",
-                "an integer"),
+                "outliers in a row before the track restarts at the new observation", "an integer"),
           number("reset_gap_s", &S::reset_gap_s, "s", "(0, 600]",
                  "a longer gap between observations restarts the track"),
           number("max_track_std_m", &S::max_track_std_m, "m", "(0, 100]",
@@ -670,7 +670,8 @@ std::string landingConfigReference() {
 std::string landingConfigYaml() {
   std::ostringstream o;
   o << "# deckland guidance, landing state machine, missions and range filter parameters.\n"
-       "# Every key is optional (its default is the value written here); an unknown key is an error.\n"
+       "# Every key is optional (its default is the value written here); an unknown key is an "
+       "error.\n"
        "# Each comment: meaning; unit; accepted range. Written from the tables of\n"
        "# libdeckland/src/config/landing_tables.cpp (build/bin/deckland_config_reference --yaml).\n"
        "# \"Altitude\" below is the height of the quad's body origin above the deck.\n";

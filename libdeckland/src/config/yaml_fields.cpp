@@ -21,8 +21,7 @@ YAML::Node loadYamlFile(const std::string& path) {
   try {
     return YAML::Load(in);
   } catch (const YAML::Exception& e) {
-    throw InputError(path, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
-                     "not valid YAML: " + e.msg);
+    throw InputError(path, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "not valid YAML: " + e.msg);
   } catch (const std::exception& e) {
     throw InputError(path, 0, "", std::string("cannot read the file: ") + e.what());
   }
@@ -155,7 +154,8 @@ bool FieldReader::boolean(const std::string& key, bool default_value, const std:
   try {
     return n.as<bool>();
   } catch (const YAML::Exception&) {
-    failAt(n, fieldPath(key), "expected true or false (" + expected + "), got '" + n.Scalar() + "'");
+    failAt(n, fieldPath(key),
+           "expected true or false (" + expected + "), got '" + n.Scalar() + "'");
   }
 }
 

@@ -151,8 +151,9 @@ void DeckEstimator::feedPredictor(const VehicleState& vehicle, const PadObservat
   // vehicle's height minus the relative height (eq. (2)), up to the rangefinder's mounting offset,
   // which is learned against the pad's height from vision. Elsewhere, or until the offset is
   // learned, the pad's height from vision feeds the heave.
-  const Eigen::Vector2d error = s.pad_recent ? Eigen::Vector2d(s.pad_xy_w - vehicle.position_w.head<2>())
-                                             : Eigen::Vector2d::Zero();
+  const Eigen::Vector2d error = s.pad_recent
+                                    ? Eigen::Vector2d(s.pad_xy_w - vehicle.position_w.head<2>())
+                                    : Eigen::Vector2d::Zero();
   const bool over_pad = s.pad_recent && error.norm() <= config_.over_pad_m;
   const bool range_heave = s.range_ok && over_pad;
   const double z_range = vehicle.position_w.z() - s.rel_height_m;

@@ -44,8 +44,7 @@ void DeckPredictorConfig::validate() const { detail::checkRanges(*this); }
 
 // --- one channel (the models: deck_predictor_harmonic.cpp, deck_predictor_resonator.cpp) ---------
 
-DeckChannel::DeckChannel(const DeckPredictorConfig& config, double max_abs_value,
-                         DeckModel kind)
+DeckChannel::DeckChannel(const DeckPredictorConfig& config, double max_abs_value, DeckModel kind)
     : config_(config), max_abs_value_(max_abs_value), kind_(kind) {
   for (double h = kHorizonStep_s; h <= config_.max_horizon_s + 1e-9; h += kHorizonStep_s) {
     horizons_s_.push_back(h);
@@ -145,8 +144,7 @@ double DeckChannel::scoredRms(double horizon_s) const {
   const std::size_t hi = horizonIndex(h);
   const std::size_t lo = hi > 0 && horizons_s_[hi] > h + 1e-9 ? hi - 1 : hi;
   if (scored_n_[hi] == 0 || scored_n_[lo] == 0) return kNaN;
-  const double u =
-      hi == lo ? 0.0 : (h - horizons_s_[lo]) / (horizons_s_[hi] - horizons_s_[lo]);
+  const double u = hi == lo ? 0.0 : (h - horizons_s_[lo]) / (horizons_s_[hi] - horizons_s_[lo]);
   return std::sqrt((1.0 - u) * scored_ms_[lo] + u * scored_ms_[hi]);
 }
 

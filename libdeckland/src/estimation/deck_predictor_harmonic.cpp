@@ -32,7 +32,6 @@ double HarmonicModel::rate(double t_s) const {
   return r;
 }
 
-
 namespace {
 // cos and sin of omega * tau_i at bins tau_i = -m_i dt (m_i decreasing with i, last m = 0), by
 // rotation z_m = exp(-i omega m dt): no trigonometric call per bin.

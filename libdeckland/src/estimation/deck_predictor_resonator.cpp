@@ -221,7 +221,8 @@ void DeckChannel::refitResonator() {
       for (double dw : {-step, step}) {
         ResonatorParams c = best;
         c.w[k] += dw;
-        if (c.w[k] < config_.min_frequency_radps - 1e-9 || c.w[k] > config_.max_frequency_radps + 1e-9) {
+        if (c.w[k] < config_.min_frequency_radps - 1e-9 ||
+            c.w[k] > config_.max_frequency_radps + 1e-9) {
           continue;
         }
         FilterRun r = evaluate(c);
@@ -294,7 +295,8 @@ void DeckChannel::refitResonator() {
   m.state.assign(best_run.x.data(), best_run.x.data() + n);
   m.covariance.resize(static_cast<std::size_t>(n * n));
   for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index j = 0; j < n; ++j) m.covariance[static_cast<std::size_t>(i * n + j)] = best_run.P(i, j);
+    for (Eigen::Index j = 0; j < n; ++j)
+      m.covariance[static_cast<std::size_t>(i * n + j)] = best_run.P(i, j);
   }
   m.noise_var = noise_var;
   m.residual_rms = std::sqrt(best_run.innovation_ms);
@@ -311,14 +313,16 @@ void DeckChannel::updateResonator(const Bin& bin) {
   ResMat F, Q;
   transition({m.omega_radps, m.damping}, m.variance, config_.sample_period_s, &F, &Q);
   ResVec x = Eigen::Map<const ResVec>(m.state.data(), n);
-  ResMat P = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      m.covariance.data(), n, n);
+  ResMat P =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          m.covariance.data(), n, n);
   filterBin(F, Q, std::lround((bin.t_s - m.t_ref_s) / config_.sample_period_s), bin.value(), bin.n,
             m.noise_var, &x, &P);
   m.t_ref_s = bin.t_s;
   for (Eigen::Index i = 0; i < n; ++i) {
     m.state[static_cast<std::size_t>(i)] = x[i];
-    for (Eigen::Index j = 0; j < n; ++j) m.covariance[static_cast<std::size_t>(i * n + j)] = P(i, j);
+    for (Eigen::Index j = 0; j < n; ++j)
+      m.covariance[static_cast<std::size_t>(i * n + j)] = P(i, j);
   }
 }
 }  // namespace deckland

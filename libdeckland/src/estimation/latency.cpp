@@ -12,7 +12,8 @@ namespace deckland {
 
 void LatencyConfig::validate() const { detail::checkRanges(*this); }
 
-// --- StateSmoother --------------------------------------------------------------------------------
+// --- StateSmoother
+// --------------------------------------------------------------------------------
 
 void StateSmootherConfig::validate() const { detail::checkRanges(*this); }
 

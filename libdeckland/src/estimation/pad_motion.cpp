@@ -29,8 +29,7 @@ std::string toString(PadSearch search) {
 void PadMotionConfig::validate() const { detail::checkRanges(*this); }
 
 double PadMotionPrediction::position_std_m() const {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(position_cov_m2,
-                                                          Eigen::EigenvaluesOnly);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(position_cov_m2, Eigen::EigenvaluesOnly);
   return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
 }
 
@@ -82,8 +81,7 @@ void ConstantVelocityFilter::update(double stamp_s, const Eigen::Vector2d& xy_w,
   propagate(stamp_s - t_s_, x_, P_);
   t_s_ = std::max(t_s_, stamp_s);
   const Eigen::Vector2d nu = xy_w - x_.head<2>();
-  const Eigen::Matrix2d S =
-      P_.topLeftCorner<2, 2>() + std_m * std_m * Eigen::Matrix2d::Identity();
+  const Eigen::Matrix2d S = P_.topLeftCorner<2, 2>() + std_m * std_m * Eigen::Matrix2d::Identity();
   const Eigen::Matrix<double, 4, 2> K = P_.leftCols<2>() * S.inverse();
   x_ += K * nu;
   // Joseph form keeps P symmetric positive semi-definite.

@@ -182,7 +182,7 @@ RangeEstimate RangeFilter::estimate(double now_s) const {
   e.velocity_mps = x(1);
   e.height_var_m2 = P(0, 0);
   e.velocity_var_m2ps2 = P(1, 1);
-  e.reading_height_m = x_(0);  // at state_stamp_s_, the last accepted reading
+  e.reading_height_m = x_(0);           // at state_stamp_s_, the last accepted reading
   e.velocity_stamp_s = state_stamp_s_;  // x(1) == x_(1): the velocity as of that reading
   e.stale = now_s - last_accept_s_ > config_.stale_timeout_s;
   e.valid = !e.stale && updates_since_start_ >= config_.min_updates_for_valid &&

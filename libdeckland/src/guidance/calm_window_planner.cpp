@@ -110,16 +110,15 @@ bool CalmWindowPlanner::allowsDescent(double now_s, const DeckState& deck, doubl
   const double wait_s = calmWindowWait(cw, w.heave_confident);
   if (now - w.since_s > wait_s && cw.best_window_after_wait && !w.relaxed) {
     w.relaxed = true;
-    note(now,
-                    "calm window: none within " + fmt(wait_s) + " s (" + w.note +
-                        "): the best reachable taken");
+    note(now, "calm window: none within " + fmt(wait_s) + " s (" + w.note +
+                  "): the best reachable taken");
   }
   // Relaxed, a time planned is waited for (until it is missed by more than refine_s), and an
   // interrupted final approach planned again for search_s; the fall-back comes when nothing was
   // admissible over the search_s after max_wait_s or after the interruption.
   const bool relaxed_plan_pending =
-      w.relaxed && ((w.planned && now <= w.first_touchdown_s + cw.refine_s) ||
-                    now <= w.replan_until_s);
+      w.relaxed &&
+      ((w.planned && now <= w.first_touchdown_s + cw.refine_s) || now <= w.replan_until_s);
   const double deadline_s = wait_s + (w.relaxed ? cw.search_s : 0.0);
   if (now - w.since_s > deadline_s && !relaxed_plan_pending) {
     w.fallback = true;
@@ -152,9 +151,8 @@ bool CalmWindowPlanner::allowsDescent(double now_s, const DeckState& deck, doubl
     }
     return false;
   }
-  const bool use_tilt =
-      cw.tilt_without_confidence ||
-      (confidentAt(DeckAxis::kRoll, earliest) && confidentAt(DeckAxis::kPitch, earliest));
+  const bool use_tilt = cw.tilt_without_confidence || (confidentAt(DeckAxis::kRoll, earliest) &&
+                                                       confidentAt(DeckAxis::kPitch, earliest));
   // Where roll and pitch are predicted at the earliest touchdown, a later time whose tilt is not
   // predicted (a model whose horizon is shorter than the search) is no candidate: its J without
   // the tilt term would be lower than any with it.
@@ -197,9 +195,8 @@ bool CalmWindowPlanner::allowsDescent(double now_s, const DeckState& deck, doubl
       // by the state estimate, which drifts. Wait for the pad until t* is missed (refine_s).
       if (!w.waiting_for_pad) {
         w.waiting_for_pad = true;
-        note(now,
-                        "calm window: the pad unseen for " + fmt(deck.pad_age_s) +
-                            " s at the final approach's start: waiting for it");
+        note(now, "calm window: the pad unseen for " + fmt(deck.pad_age_s) +
+                      " s at the final approach's start: waiting for it");
       }
       return false;
     }
@@ -208,9 +205,8 @@ bool CalmWindowPlanner::allowsDescent(double now_s, const DeckState& deck, doubl
     w.logged_touchdown_s = best_t;
     w.use_tilt = use_tilt;
     w.need_tilt = tilt_predicted;
-    note(now,
-                    "calm window: final approach for a touchdown at " + fmt(best_t) + " s (J " +
-                        fmt(best_j) + (use_tilt ? ", heave and tilt" : ", heave only") + ")");
+    note(now, "calm window: final approach for a touchdown at " + fmt(best_t) + " s (J " +
+                  fmt(best_j) + (use_tilt ? ", heave and tilt" : ", heave only") + ")");
     return true;
   }
   return false;
@@ -250,10 +246,10 @@ bool CalmWindowPlanner::approachBrokenOff(double now_s, const DeckState& deck) {
   w.descending = false;
   w.planned = false;
   w.note = "the final approach broken off";
-  note(now_s,
-                  "calm window: final approach broken off " + fmt(left_s) + " s before its touchdown (J " +
-                      (std::isfinite(j) ? fmt(j) : std::string("not admissible")) + " > " +
-                      fmt(cw.approach_max_cost) + ")");
+  note(now_s, "calm window: final approach broken off " + fmt(left_s) +
+                  " s before its touchdown (J " +
+                  (std::isfinite(j) ? fmt(j) : std::string("not admissible")) + " > " +
+                  fmt(cw.approach_max_cost) + ")");
   return true;
 }
 
@@ -270,8 +266,8 @@ void CalmWindowPlanner::retimeApproach(double now_s, const DeckState& deck, doub
   const double h = std::max(0.0, rel_height_m - p.cut_height_m);
   const double speed = cw.final_speed_mps;
   // The times the approach can meet from here: at its fastest and at its slowest speed.
-  const double lo = std::max(now + h / (cw.max_meet_speed_ratio * speed),
-                             now + cw.approach_retime_until_s);
+  const double lo =
+      std::max(now + h / (cw.max_meet_speed_ratio * speed), now + cw.approach_retime_until_s);
   const double hi = now + h / (0.75 * speed);
   double best_t = w.touchdown_s;
   double best_j = windowCost(deck, w.touchdown_s, w.use_tilt, w.need_tilt);
@@ -293,9 +289,8 @@ void CalmWindowPlanner::retimeApproach(double now_s, const DeckState& deck, doub
   w.cost = best_j;
   if (std::abs(best_t - w.logged_touchdown_s) >= cw.search_step_s) {
     w.logged_touchdown_s = best_t;
-    note(now,
-                    "calm window: final approach retimed for a touchdown at " + fmt(best_t) +
-                        " s (J " + fmt(best_j) + ")");
+    note(now, "calm window: final approach retimed for a touchdown at " + fmt(best_t) + " s (J " +
+                  fmt(best_j) + ")");
   }
 }
 

@@ -118,8 +118,9 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
       hold_altitude_m_ =
           std::clamp(sit_.altitude_m, p.min_tracking_altitude_m, p.max_tracking_altitude_m);
       if (backoff_pending_) {  // not back at the minimum before the back-off was flown
-        hold_altitude_m_ = std::max(hold_altitude_m_, std::min(p.min_tracking_altitude_m + p.abort_backoff_m,
-                                                               p.max_tracking_altitude_m));
+        hold_altitude_m_ = std::max(
+            hold_altitude_m_,
+            std::min(p.min_tracking_altitude_m + p.abort_backoff_m, p.max_tracking_altitude_m));
       }
       if (from == LandingState::kInitialization || from == LandingState::kInspection ||
           from == LandingState::kAscending) {
@@ -238,7 +239,7 @@ void LandingStateMachine::runInitialization(const GuidanceInput&) {
   // this a vessel as fast as transit_speed_mps is never caught up with. A fix implying more than
   // kMaxVesselSpeed is a jump (a new source, a correction), not a speed; and a position that stops
   // changing for kUpdateTimeout_s stands still.
-  constexpr double kGain = 0.2;            // per update: about 1 s of a vessel GPS at 5 Hz
+  constexpr double kGain = 0.2;             // per update: about 1 s of a vessel GPS at 5 Hz
   constexpr double kMaxVesselSpeed = 10.0;  // m/s
   constexpr double kUpdateTimeout_s = 2.0;
   if (approx) {
@@ -247,7 +248,8 @@ void LandingStateMachine::runInitialization(const GuidanceInput&) {
       init_prev_target_t_s_ = sit_.now_s;
     } else if ((*approx - *init_prev_target_xy_w_).squaredNorm() > 0 &&
                sit_.now_s > init_prev_target_t_s_) {
-      const Eigen::Vector2d v = (*approx - *init_prev_target_xy_w_) / (sit_.now_s - init_prev_target_t_s_);
+      const Eigen::Vector2d v =
+          (*approx - *init_prev_target_xy_w_) / (sit_.now_s - init_prev_target_t_s_);
       if (v.norm() <= kMaxVesselSpeed) init_target_vel_w_ += kGain * (v - init_target_vel_w_);
       init_prev_target_xy_w_ = approx;
       init_prev_target_t_s_ = sit_.now_s;
@@ -334,10 +336,10 @@ void LandingStateMachine::runCompensation(const GuidanceInput& in) {
   // or predicted too far off, the paper's abort.
   const bool blind = tr::padLost(sit_, p);
   if (blind && !(sit_.pad_recent && sit_.pad_age_s <= p.compensation_pad_timeout_s)) {
-    return abort(LandingState::kAscending,
-                 p.compensation_pad_timeout_s > p.pad_timeout_s
-                     ? "pad lost in compensation for over " + fmt(p.compensation_pad_timeout_s) + " s"
-                     : std::string("pad lost in compensation"));
+    return abort(LandingState::kAscending, p.compensation_pad_timeout_s > p.pad_timeout_s
+                                               ? "pad lost in compensation for over " +
+                                                     fmt(p.compensation_pad_timeout_s) + " s"
+                                               : std::string("pad lost in compensation"));
   }
   // Over align_exit_m (blind: the pad's last or predicted position): the paper's abort, or with
   // misalign_timeout_s (a gust's excursion) no descent until the error is back within
@@ -357,8 +359,8 @@ void LandingStateMachine::runCompensation(const GuidanceInput& in) {
         return abort(LandingState::kAscending,
                      "pad lost in compensation, predicted " + fmt(err_m) + " m off" + lasted);
       }
-      return abort(LandingState::kHolding,
-                   "misaligned in compensation" + lasted + ": horizontal error " + fmt(err_m) + " m");
+      return abort(LandingState::kHolding, "misaligned in compensation" + lasted +
+                                               ": horizontal error " + fmt(err_m) + " m");
     }
   } else {
     over_exit_ = false;
@@ -411,8 +413,8 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
     return abort(LandingState::kHolding, "touchdown refused: " + check.failed());
   }
   if (!tr::padRecent(sit_, p)) {
-    return abort(LandingState::kAscending, "pad lost in landing for over " +
-                                               fmt(p.landing_pad_timeout_s) + " s");
+    return abort(LandingState::kAscending,
+                 "pad lost in landing for over " + fmt(p.landing_pad_timeout_s) + " s");
   }
   if (sit_.horizontal_error_m.norm() > p.align_exit_m) {
     if (p.misalign_timeout_s > 0.0) {  // not an abort: compensation holds until realigned
@@ -427,9 +429,9 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
   }
   if (p.reacquire_climb && tr::padLost(sit_, p) &&
       sit_.horizontal_error_m.norm() > p.touchdown_align_m) {
-    return switchTo(LandingState::kCompensation,
-                    "pad unseen and not aligned for touchdown (" +
-                        fmt(sit_.horizontal_error_m.norm()) + " m): climbing to see it again");
+    return switchTo(LandingState::kCompensation, "pad unseen and not aligned for touchdown (" +
+                                                     fmt(sit_.horizontal_error_m.norm()) +
+                                                     " m): climbing to see it again");
   }
   std::string why_not;
   if (!tr::rangeUsable(sit_, p) && !holdRange(&why_not)) {
@@ -448,8 +450,7 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
   // A planned final approach (calm_window.level_at_touchdown) is judged on the deck's tilt at its
   // touchdown time, what it was planned for: on a steep, fast sea the deck is level for less than
   // the approach takes. The cut below still needs the deck seen level.
-  const bool level =
-      tr::deckLevel(sit_, p) || planner_.levelAtTouchdown(deck_.state(), sit_.now_s);
+  const bool level = tr::deckLevel(sit_, p) || planner_.levelAtTouchdown(deck_.state(), sit_.now_s);
   const bool may =
       level && sit_.horizontal_error_m.norm() <= p.touchdown_align_m && !sit_.range_held;
   if (!planner_.plan().active) return compensate(in, may);
@@ -518,7 +519,8 @@ GuidanceOutput LandingStateMachine::step(const GuidanceInput& in) {
     time_in_[static_cast<std::size_t>(before)] += dt_s_;
     // gust_ff: observed from the first step after initialization's transit, over the pad.
     if (config_.gust_ff.enabled && state_ != LandingState::kInitialization) {
-      gust_.update(in.vehicle.stamp_s, in.vehicle.position_w, in.vehicle.velocity_w, in.vehicle.q_wb);
+      gust_.update(in.vehicle.stamp_s, in.vehicle.position_w, in.vehicle.velocity_w,
+                   in.vehicle.q_wb);
     } else {
       gust_.reset();
     }

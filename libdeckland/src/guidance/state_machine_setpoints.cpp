@@ -67,8 +67,8 @@ void LandingStateMachine::track(const GuidanceInput& in) {
   sp_xy_ = pbvs_.step(e.cMp, in.bMc, in.vehicle.q_wb, vehicle_xy);
 }
 
-void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend,
-                                     bool final_approach, double floor_m, bool press) {
+void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend, bool final_approach,
+                                     double floor_m, bool press) {
   const StateMachineParams& p = config_.landing;
   const VerticalParams& vp = config_.vertical;
   // Calm window (not fallen back): the predicted deck vertical velocity fed forward, so that the

@@ -25,11 +25,12 @@ bool LandingStateMachine::confirmTouchdown(const GuidanceInput& in,
   if (ev.spike && std::isfinite(ev.last_spike_s) && ev.last_spike_s <= deck_.state().lift_off_s) {
     ev.spike = false;
   }
-  const TouchdownVerdict verdict = touchdownVerdict(ev, tr::rangeUsable(sit_, p), sit_.rel_height_m, c);
+  const TouchdownVerdict verdict =
+      touchdownVerdict(ev, tr::rangeUsable(sit_, p), sit_.rel_height_m, c);
   if (verdict == TouchdownVerdict::kDisagreement) {
     confirm_waiting_ = false;
-    abort(LandingState::kHolding, "touchdown vetoed: " + ev.describe() +
-                                      " but the range says " + fmt(sit_.rel_height_m) + " m");
+    abort(LandingState::kHolding, "touchdown vetoed: " + ev.describe() + " but the range says " +
+                                      fmt(sit_.rel_height_m) + " m");
     return true;
   }
   const bool contact = verdict == TouchdownVerdict::kContact;

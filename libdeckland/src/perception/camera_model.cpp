@@ -36,7 +36,8 @@ Eigen::Vector2d CameraModel::undistortNormalized(const Eigen::Vector2d& xd) cons
 }
 
 Eigen::Vector2d CameraModel::project(const Eigen::Vector3d& p_c) const {
-  const Eigen::Vector2d xd = distortNormalized(Eigen::Vector2d(p_c.x() / p_c.z(), p_c.y() / p_c.z()));
+  const Eigen::Vector2d xd =
+      distortNormalized(Eigen::Vector2d(p_c.x() / p_c.z(), p_c.y() / p_c.z()));
   return {fx * xd.x() + cx, fy * xd.y() + cy};
 }
 
@@ -60,7 +61,8 @@ void CameraModel::validate() const {
   auto bad = [&](const std::string& field, const std::string& msg) {
     throw InputError("", 0, field, msg);
   };
-  if (width_px <= 0 || height_px <= 0) bad("image_width", "expected a positive image size in pixels");
+  if (width_px <= 0 || height_px <= 0)
+    bad("image_width", "expected a positive image size in pixels");
   if (!(fx > 0) || !(fy > 0) || !std::isfinite(fx) || !std::isfinite(fy))
     bad("camera_matrix", "expected positive focal lengths fx, fy");
   if (!(cx >= 0 && cx < width_px && cy >= 0 && cy < height_px))
@@ -107,11 +109,11 @@ CameraModel readCamera(const YAML::Node& root, const std::string& file) {
   }
   const auto D = readMatrix(r, "distortion_coefficients", 1, 0, false);
   if (!D.empty() && D.size() != 5) {
-    r.fail("distortion_coefficients", "plumb_bob needs 5 coefficients k1 k2 p1 p2 k3, got " +
-                                          std::to_string(D.size()));
+    r.fail("distortion_coefficients",
+           "plumb_bob needs 5 coefficients k1 k2 p1 p2 k3, got " + std::to_string(D.size()));
   }
   readMatrix(r, "rectification_matrix", 3, 3, false);  // monocular: identity, not needed
-  readMatrix(r, "projection_matrix", 3, 4, false);      // monocular: K | 0, not needed
+  readMatrix(r, "projection_matrix", 3, 4, false);     // monocular: K | 0, not needed
   r.finish();
 
   cam.fx = K[0];

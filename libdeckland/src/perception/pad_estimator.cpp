@@ -17,7 +17,8 @@ void PadEstimatorConfig::validate() const {
     throw InputError("", 0, field, msg);
   };
   if (!(max_reprojection_error_px > 0.0)) bad("max_reprojection_error_px", "expected > 0 pixels");
-  if (!(ambiguity_ratio >= 1.0 && ambiguity_ratio <= 100.0)) bad("ambiguity_ratio", "expected 1 .. 100");
+  if (!(ambiguity_ratio >= 1.0 && ambiguity_ratio <= 100.0))
+    bad("ambiguity_ratio", "expected 1 .. 100");
   if (!(ambiguity_margin_px >= 0.0)) bad("ambiguity_margin_px", "expected >= 0 pixels");
   if (!(max_disagreement_rad > 0.0 && max_disagreement_rad <= M_PI))
     bad("max_disagreement_rad", "expected 0 .. pi");
@@ -75,8 +76,8 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
 }
 
 // The corners of the used tags, in the pad frame, with their undistorted images.
-std::vector<detail::Correspondence> padCorrespondences(const PadLayout& layout,
-                                                       const std::vector<const TagDetection*>& dets) {
+std::vector<detail::Correspondence> padCorrespondences(
+    const PadLayout& layout, const std::vector<const TagDetection*>& dets) {
   std::vector<detail::Correspondence> pts;
   for (const TagDetection* d : dets) {
     const TagSpec* spec = layout.find(d->id);
@@ -117,7 +118,7 @@ PadEstimate PadEstimator::estimate(const std::vector<TagDetection>& detections, 
   PadEstimate out;
   if (!usable.empty()) {
     out = config_.method == PadMethod::kAreaWeighted ? areaWeighted(usable, prior)
-                                                      : joint(usable, prior);
+                                                     : joint(usable, prior);
   }
   out.method = config_.method;
   out.stamp_s = stamp_s;
@@ -164,9 +165,9 @@ PadEstimate PadEstimator::areaWeighted(const std::vector<TagDetection>& dets,
     if (!q.empty()) {
       ref = weightedQuaternionMean(q, w).toRotationMatrix();
     } else {
-      const auto largest = std::max_element(cands.begin(), cands.end(), [](const Cand& x, const Cand& y) {
-        return x.det->area_px2 < y.det->area_px2;
-      });
+      const auto largest = std::max_element(
+          cands.begin(), cands.end(),
+          [](const Cand& x, const Cand& y) { return x.det->area_px2 < y.det->area_px2; });
       ref = largest->a.linear();
     }
   }
@@ -211,7 +212,8 @@ PadEstimate PadEstimator::areaWeighted(const std::vector<TagDetection>& dets,
     A.block<3, 3>(0, 3) = -skew(cMt[i].linear() * tMp[i].translation());
     cov += area[i] * area[i] * (A * used[i]->covariance * A.transpose());
     total += area[i];
-    worst_angle = std::max(worst_angle, detail::rotationAngle(pad_poses[i].linear(), out.cMp.linear()));
+    worst_angle =
+        std::max(worst_angle, detail::rotationAngle(pad_poses[i].linear(), out.cMp.linear()));
   }
   out.covariance = cov / (total * total);
   const auto pts = padCorrespondences(layout_, used);
@@ -291,7 +293,8 @@ PadEstimator::JointResult PadEstimator::jointSolve(const std::vector<TagDetectio
   return res;
 }
 
-PadEstimate PadEstimator::joint(const std::vector<TagDetection>& dets, const PadEstimate* prior) const {
+PadEstimate PadEstimator::joint(const std::vector<TagDetection>& dets,
+                                const PadEstimate* prior) const {
   PadEstimate out;
   const JointResult res = jointSolve(dets, prior);
   if (!res.ok) return out;

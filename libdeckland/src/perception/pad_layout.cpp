@@ -51,8 +51,14 @@ bool overlaps(const Square& a, const Square& b) {
       const Eigen::Vector2d e = (*s)[(i + 1) % 4] - (*s)[i];
       const Eigen::Vector2d axis(-e.y(), e.x());
       double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
-      for (const auto& p : a) { amin = std::min(amin, axis.dot(p)); amax = std::max(amax, axis.dot(p)); }
-      for (const auto& p : b) { bmin = std::min(bmin, axis.dot(p)); bmax = std::max(bmax, axis.dot(p)); }
+      for (const auto& p : a) {
+        amin = std::min(amin, axis.dot(p));
+        amax = std::max(amax, axis.dot(p));
+      }
+      for (const auto& p : b) {
+        bmin = std::min(bmin, axis.dot(p));
+        bmax = std::max(bmax, axis.dot(p));
+      }
       if (amax <= bmin + kTouch * axis.norm() || bmax <= amin + kTouch * axis.norm()) return false;
     }
   }
@@ -76,25 +82,27 @@ std::vector<Problem> findProblems(const PadLayout& pad) {
   if (!info) {
     std::string known;
     for (const auto& f : knownTagFamilies()) known += (known.empty() ? "" : ", ") + f;
-    out.push_back({std::string::npos, "family", "unknown AprilTag family '" + pad.family +
-                                                     "'; expected one of: " + known});
+    out.push_back({std::string::npos, "family",
+                   "unknown AprilTag family '" + pad.family + "'; expected one of: " + known});
     return out;
   }
   if (pad.tags.empty()) out.push_back({std::string::npos, "tags", "expected at least one tag"});
   if (pad.size_m.x() < 0 || pad.size_m.y() < 0)
-    out.push_back({std::string::npos, "size", "expected a non-negative pad extent [x, y] in metres"});
+    out.push_back(
+        {std::string::npos, "size", "expected a non-negative pad extent [x, y] in metres"});
   std::map<int, std::size_t> seen;
   for (std::size_t i = 0; i < pad.tags.size(); ++i) {
     const TagSpec& t = pad.tags[i];
     if (t.id < 0 || t.id >= info->code_count) {
-      out.push_back({i, "id", "expected an id of " + pad.family + " (0.." +
-                                  std::to_string(info->code_count - 1) + "), got " +
-                                  std::to_string(t.id)});
+      out.push_back({i, "id",
+                     "expected an id of " + pad.family + " (0.." +
+                         std::to_string(info->code_count - 1) + "), got " + std::to_string(t.id)});
     }
     auto [it, inserted] = seen.emplace(t.id, i);
     if (!inserted) {
-      out.push_back({i, "id", "duplicate id " + std::to_string(t.id) + " (also tags[" +
-                                  std::to_string(it->second) + "]); every tag needs its own id"});
+      out.push_back({i, "id",
+                     "duplicate id " + std::to_string(t.id) + " (also tags[" +
+                         std::to_string(it->second) + "]); every tag needs its own id"});
     }
     if (!(t.size_m > 0.0) || !std::isfinite(t.size_m)) {
       out.push_back({i, "size", "expected a positive edge length in metres"});
@@ -116,9 +124,10 @@ std::vector<Problem> findProblems(const PadLayout& pad) {
       // black square: the detector would no longer see that square's edges.
       if (overlaps(a_print, squareInPad(b, b.size_m)) ||
           overlaps(squareInPad(b, b.size_m * printed), a_black)) {
-        out.push_back({j, "position", where(pad, j) + " overlaps " + where(pad, i) +
-                                          " (printed tags with their white border must not "
-                                          "cover another tag's black square)"});
+        out.push_back({j, "position",
+                       where(pad, j) + " overlaps " + where(pad, i) +
+                           " (printed tags with their white border must not "
+                           "cover another tag's black square)"});
       }
     }
     if (pad.size_m.x() > 0 && pad.size_m.y() > 0) {
@@ -148,7 +157,8 @@ PadLayout readPad(const YAML::Node& root, const std::string& file,
   if (!tags.IsSequence()) r.fail("tags", "expected a list of tags, each {id, size, position, yaw}");
   for (std::size_t i = 0; i < tags.size(); ++i) {
     FieldReader t(tags[i], file, "tags[" + std::to_string(i) + "]");
-    if (!tags[i].IsMap()) t.failAt(tags[i], t.path(), "expected a mapping {id, size, position, yaw}");
+    if (!tags[i].IsMap())
+      t.failAt(tags[i], t.path(), "expected a mapping {id, size, position, yaw}");
     TagSpec spec;
     spec.id = t.integer("id", "the tag's id in its family");
     spec.size_m = t.number("size", "edge of the tag's outer black square, metres");

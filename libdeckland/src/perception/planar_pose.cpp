@@ -91,8 +91,7 @@ PoseFit homographyPose(const std::vector<Correspondence>& pts, const Intrinsics&
   const Eigen::Vector3d t_norm = H.col(2) * lambda;
   // Undo the normalisation: X_norm = (X - mean) / scale  =>  p = R X / scale + t - R mean / scale.
   fit.cMo.linear() = R;
-  fit.cMo.translation() =
-      t_norm * scale - R * Eigen::Vector3d(mean.x(), mean.y(), 0.0);
+  fit.cMo.translation() = t_norm * scale - R * Eigen::Vector3d(mean.x(), mean.y(), 0.0);
   // The homography's t is in units of the normalised frame: scale it back.
   fit.rms_px = reprojectionRms(pts, k, fit.cMo);
   fit.ok = std::isfinite(fit.rms_px);
@@ -148,9 +147,8 @@ PoseFit refinePose(const std::vector<Correspondence>& pts, const Intrinsics& k,
       if (!delta.allFinite()) break;
       const Eigen::Vector3d w = delta.tail<3>();
       const double angle = w.norm();
-      const Eigen::Matrix3d dR =
-          angle > 0 ? Eigen::AngleAxisd(angle, w / angle).toRotationMatrix()
-                    : Eigen::Matrix3d::Identity();
+      const Eigen::Matrix3d dR = angle > 0 ? Eigen::AngleAxisd(angle, w / angle).toRotationMatrix()
+                                           : Eigen::Matrix3d::Identity();
       const Eigen::Matrix3d R2 = dR * R;
       const Eigen::Vector3d t2 = dR * t + delta.head<3>();
       const double sse2 = sseOf(R2, t2);
@@ -191,7 +189,8 @@ PoseFit refinePose(const std::vector<Correspondence>& pts, const Intrinsics& k,
   }
   const int dof = std::max(1, 2 * n - 6);
   const double sigma2 = std::max(sse / dof, 0.05 * 0.05);
-  Eigen::Matrix<double, 6, 6> cov_vw = sigma2 * JtJ.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
+  Eigen::Matrix<double, 6, 6> cov_vw =
+      sigma2 * JtJ.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
   Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Identity();
   A.block<3, 3>(0, 3) = -skew(t);
   fit.covariance = A * cov_vw * A.transpose();
@@ -242,7 +241,8 @@ PoseFit rivalPose(const std::vector<Correspondence>& pts, const Intrinsics& k, c
   for (const Eigen::Vector3d& axis : {a1, a2}) {
     for (double deg : {15.0, -15.0}) {
       Eigen::Isometry3d start = best.cMo;
-      start.linear() = Eigen::AngleAxisd(deg * M_PI / 180.0, axis).toRotationMatrix() * best.cMo.linear();
+      start.linear() =
+          Eigen::AngleAxisd(deg * M_PI / 180.0, axis).toRotationMatrix() * best.cMo.linear();
       start.translation() = c - start.linear() * centre_o;
       consider(start);
     }

@@ -11,8 +11,8 @@ namespace deckland {
 namespace detail {
 
 struct Correspondence {
-  Eigen::Vector3d object;     // point in the object frame (tag or pad), m
-  Eigen::Vector2d ideal_px;   // its image in the distortion-free camera, pixels
+  Eigen::Vector3d object;    // point in the object frame (tag or pad), m
+  Eigen::Vector2d ideal_px;  // its image in the distortion-free camera, pixels
 };
 
 struct Intrinsics {
@@ -35,7 +35,8 @@ PoseFit homographyPose(const std::vector<Correspondence>& pts, const Intrinsics&
 /// Refine cMo by damped Gauss-Newton (at most `iterations` steps); fills rms, ok and covariance.
 /// `with_covariance` = false skips the covariance (left as identity) for trial starts.
 PoseFit refinePose(const std::vector<Correspondence>& pts, const Intrinsics& k,
-                   const Eigen::Isometry3d& cMo_init, int iterations = 30, bool with_covariance = true);
+                   const Eigen::Isometry3d& cMo_init, int iterations = 30,
+                   bool with_covariance = true);
 
 /// RMS reprojection error of cMo, pixels (infinity when a point is behind the camera).
 double reprojectionRms(const std::vector<Correspondence>& pts, const Intrinsics& k,

@@ -74,7 +74,8 @@ GrayImage renderPadView(const PadLayout& layout, const CameraModel& camera,
   camera.validate();
   config.validate();
   const auto info = tagFamilyInfo(layout.family);
-  if (!info) throw InputError(layout.source, 0, "family", "unknown AprilTag family " + layout.family);
+  if (!info)
+    throw InputError(layout.source, 0, "family", "unknown AprilTag family " + layout.family);
 
   std::vector<TagRaster> tags;
   Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
@@ -121,19 +122,20 @@ GrayImage renderPadView(const PadLayout& layout, const CameraModel& camera,
       for (const TagRaster& t : tags) {
         const Eigen::Vector2d q = t.R_tp * hit + t.t_tp;
         if (std::abs(q.x()) < t.half_printed_m && std::abs(q.y()) < t.half_printed_m) {
-          const int col = std::clamp(static_cast<int>((q.x() + t.half_printed_m) / t.cell_m), 0,
-                                     t.cells - 1);
-          const int row = std::clamp(static_cast<int>((t.half_printed_m - q.y()) / t.cell_m), 0,
-                                     t.cells - 1);
+          const int col =
+              std::clamp(static_cast<int>((q.x() + t.half_printed_m) / t.cell_m), 0, t.cells - 1);
+          const int row =
+              std::clamp(static_cast<int>((t.half_printed_m - q.y()) / t.cell_m), 0, t.cells - 1);
           return t.bitmap[static_cast<std::size_t>(row) * t.cells + col] ? config.white_level
-                                                                          : config.black_level;
+                                                                         : config.black_level;
         }
       }
       return config.white_level;
     }
     // A smooth, cheap pattern on the sea: the product of two triangle waves (periods ~0.9, 1.3 m).
     auto tri = [](double a) { return 2.0 * std::abs(a - std::floor(a) - 0.5) * 2.0 - 1.0; };
-    return config.sea_level + config.sea_texture * tri(1.1 * hit.x() + 0.2) * tri(0.8 * hit.y() + 0.1);
+    return config.sea_level +
+           config.sea_texture * tri(1.1 * hit.x() + 0.2) * tri(0.8 * hit.y() + 0.1);
   };
 
   // Undistort the pixel-corner lattice once (corners at half-integer pixel coordinates) and
@@ -158,7 +160,8 @@ GrayImage renderPadView(const PadLayout& layout, const CameraModel& camera,
         for (int sx = 0; sx < ss; ++sx) {
           // Pixel centres are at integer coordinates (ROS / OpenCV convention).
           const double ax = (sx + 0.5) / ss;
-          const Eigen::Vector2d xn = (1 - ay) * ((1 - ax) * c00 + ax * c10) + ay * ((1 - ax) * c01 + ax * c11);
+          const Eigen::Vector2d xn =
+              (1 - ay) * ((1 - ax) * c00 + ax * c10) + ay * ((1 - ax) * c01 + ax * c11);
           sum += shade(xn);
         }
       }

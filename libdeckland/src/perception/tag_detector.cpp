@@ -96,8 +96,8 @@ Eigen::Matrix3d cornerHomography(const std::array<Eigen::Vector3d, 4>& obj,
 double decisionMargin(const GrayImageView& im, const TagModel& model,
                       const std::array<Eigen::Vector2d, 4>& corners_px) {
   const double s = model.spec->size_m;
-  const std::array<Eigen::Vector3d, 4> obj{{{-s / 2, -s / 2, 0}, {s / 2, -s / 2, 0},
-                                            {s / 2, s / 2, 0}, {-s / 2, s / 2, 0}}};
+  const std::array<Eigen::Vector3d, 4> obj{
+      {{-s / 2, -s / 2, 0}, {s / 2, -s / 2, 0}, {s / 2, s / 2, 0}, {-s / 2, s / 2, 0}}};
   const Eigen::Matrix3d H = cornerHomography(obj, corners_px);
   const int n = model.cells;
   const double half = 0.5 * n * model.cell_m;
@@ -157,7 +157,10 @@ struct TagDetector::Impl {
   std::map<int, TagModel> models;
 
   Impl(PadLayout l, CameraModel c, DetectorConfig cfg)
-      : layout(std::move(l)), camera(std::move(c)), config(cfg), detector(vispFamily(layout.family)) {}
+      : layout(std::move(l)),
+        camera(std::move(c)),
+        config(cfg),
+        detector(vispFamily(layout.family)) {}
 };
 
 TagDetector::TagDetector(PadLayout layout, CameraModel camera, DetectorConfig config) {
@@ -179,8 +182,9 @@ TagDetector::TagDetector(PadLayout layout, CameraModel camera, DetectorConfig co
     model.bitmap = tagBitmap(m.layout.family, spec.id, &model.cells);
     model.cell_m = spec.size_m / info->width_at_border;
     const double s = spec.size_m;
-    for (const Eigen::Vector3d& o : {Eigen::Vector3d(-s / 2, -s / 2, 0), Eigen::Vector3d(s / 2, -s / 2, 0),
-                                     Eigen::Vector3d(s / 2, s / 2, 0), Eigen::Vector3d(-s / 2, s / 2, 0)}) {
+    for (const Eigen::Vector3d& o :
+         {Eigen::Vector3d(-s / 2, -s / 2, 0), Eigen::Vector3d(s / 2, -s / 2, 0),
+          Eigen::Vector3d(s / 2, s / 2, 0), Eigen::Vector3d(-s / 2, s / 2, 0)}) {
       model.corners.push_back({o, Eigen::Vector2d::Zero()});
     }
     m.models.emplace(spec.id, std::move(model));
@@ -199,18 +203,21 @@ std::vector<TagDetection> TagDetector::detect(const GrayImageView& image) {
   Impl& m = *impl_;
   if (image.empty()) throw InputError("", 0, "image", "empty image (no data or zero size)");
   if (image.stride < image.width)
-    throw InputError("", 0, "image", "stride " + std::to_string(image.stride) +
-                                         " is smaller than the width " + std::to_string(image.width));
+    throw InputError("", 0, "image",
+                     "stride " + std::to_string(image.stride) + " is smaller than the width " +
+                         std::to_string(image.width));
   if (image.width != m.camera.width_px || image.height != m.camera.height_px) {
     throw InputError("", 0, "image",
-                     "image is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
-                         " but camera '" + m.camera.name + "' is calibrated for " +
-                         std::to_string(m.camera.width_px) + "x" + std::to_string(m.camera.height_px));
+                     "image is " + std::to_string(image.width) + "x" +
+                         std::to_string(image.height) + " but camera '" + m.camera.name +
+                         "' is calibrated for " + std::to_string(m.camera.width_px) + "x" +
+                         std::to_string(m.camera.height_px));
   }
   // vpDetectorAprilTag reads rows of `width` bytes: wrap the caller's buffer when it is packed
   // (no copy, the vpImage does not own it), copy the rows otherwise.
   if (image.stride == image.width) {
-    vpImage<unsigned char> I(const_cast<unsigned char*>(image.data), image.height, image.width, false);
+    vpImage<unsigned char> I(const_cast<unsigned char*>(image.data), image.height, image.width,
+                             false);
     m.detector.detect(I);
   } else {
     vpImage<unsigned char> I(image.height, image.width);
@@ -245,7 +252,8 @@ std::vector<TagDetection> TagDetector::detect(const GrayImageView& image) {
     const detail::PoseFit fit = detail::refinePose(model.corners, m.k, init.cMo);
     if (!fit.ok) continue;
     constexpr double kDistinctRad = 1.0 * M_PI / 180.0;
-    detail::PoseFit alt = detail::rivalPose(model.corners, m.k, fit, Eigen::Vector3d::Zero(), kDistinctRad);
+    detail::PoseFit alt =
+        detail::rivalPose(model.corners, m.k, fit, Eigen::Vector3d::Zero(), kDistinctRad);
     const bool has_rival = alt.ok;
     if (!has_rival) alt = fit;
     const bool swap = alt.rms_px < fit.rms_px;
@@ -257,9 +265,8 @@ std::vector<TagDetection> TagDetector::detect(const GrayImageView& image) {
     d.cMt_alt = second.cMo;
     d.alt_reprojection_error_px = second.rms_px;
     // No other minimum within +-20 deg: the pose stands. Otherwise it must fit clearly better.
-    d.ambiguous = has_rival &&
-                  !(second.rms_px > m.config.ambiguity_ratio * first.rms_px &&
-                    second.rms_px > first.rms_px + m.config.ambiguity_margin_px);
+    d.ambiguous = has_rival && !(second.rms_px > m.config.ambiguity_ratio * first.rms_px &&
+                                 second.rms_px > first.rms_px + m.config.ambiguity_margin_px);
     auto [pos, inserted] = best.emplace(d.id, d);
     if (!inserted && d.decision_margin > pos->second.decision_margin) pos->second = d;
   }

@@ -79,7 +79,8 @@ std::vector<std::uint8_t> tagBitmap(const std::string& family, int id, int* tota
   const int w = im->width;
   std::vector<std::uint8_t> out(static_cast<std::size_t>(w) * im->height);
   for (int r = 0; r < im->height; ++r) {
-    for (int c = 0; c < w; ++c) out[static_cast<std::size_t>(r) * w + c] = im->buf[r * im->stride + c];
+    for (int c = 0; c < w; ++c)
+      out[static_cast<std::size_t>(r) * w + c] = im->buf[r * im->stride + c];
   }
   // Debian's libapriltag does not export image_u8_destroy(); the image is two calloc'ed blocks.
   std::free(im->buf);

@@ -34,11 +34,11 @@ double toSeconds(const ros::Time& t);
 ros::Time toRosTime(double seconds);
 
 /// The image as an 8-bit gray view: mono8 is used in place (no copy), rgb8/bgr8 are converted
-/// into `storage`; the view is valid while the message and `storage` live. Encodings mono8, rgb8, bgr8 (and rgba8/bgra8); anything else, or a
-/// message whose size does not match its step and encoding, returns false with `error` naming it.
+/// into `storage`; the view is valid while the message and `storage` live. Encodings mono8, rgb8,
+/// bgr8 (and rgba8/bgra8); anything else, or a message whose size does not match its step and
+/// encoding, returns false with `error` naming it.
 bool toGray(const sensor_msgs::Image& msg, std::vector<std::uint8_t>& storage,
-            deckland::GrayImageView* view,
-            std::string* error);
+            deckland::GrayImageView* view, std::string* error);
 
 /// CameraInfo to the library's camera model (K and plumb_bob D). An all-zero or missing K, an
 /// empty image size or another distortion model returns false with `error` saying which.
@@ -57,10 +57,12 @@ struct RangeReading {
 RangeReading fromMsg(const sensor_msgs::Range& msg);
 /// Inverse of fromMsg(Range): an ultrasonic reading in `frame` (x along the beam), full cone angle
 /// `field_of_view_rad`.
-sensor_msgs::Range toMsg(const RangeReading& reading, const std::string& frame, double field_of_view_rad);
+sensor_msgs::Range toMsg(const RangeReading& reading, const std::string& frame,
+                         double field_of_view_rad);
 
 /// An 8-bit gray image as a mono8 message (copied) stamped `stamp_s` in `frame`.
-sensor_msgs::Image toMsg(const deckland::GrayImageView& image, double stamp_s, const std::string& frame);
+sensor_msgs::Image toMsg(const deckland::GrayImageView& image, double stamp_s,
+                         const std::string& frame);
 
 /// The autopilot's local pose and velocity. The twist is in `child_frame_id` (body) per the
 /// nav_msgs/Odometry convention and is rotated into the world frame.
@@ -94,7 +96,8 @@ deckland::RangeEstimate fromMsg(const deckland::RelativeHeight& msg);
 /// The position/yaw setpoint for MAVROS's setpoint_position/local, in `world_frame`.
 geometry_msgs::PoseStamped toPoseMsg(const deckland::Setpoint& sp, const std::string& world_frame);
 /// The setpoint's velocity feed-forward (zero when it has none), in `world_frame`.
-geometry_msgs::TwistStamped toTwistMsg(const deckland::Setpoint& sp, const std::string& world_frame);
+geometry_msgs::TwistStamped toTwistMsg(const deckland::Setpoint& sp,
+                                       const std::string& world_frame);
 
 /// The landing state for rviz: a TEXT_VIEW_FACING marker in `base_frame`, `above_m` metres over
 /// its origin (frame-locked, stamp zero: drawn with the latest base_link pose), text of three

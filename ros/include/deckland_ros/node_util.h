@@ -26,8 +26,8 @@ std::string optionalString(const ros::NodeHandle& nh, const std::string& name,
                            const std::string& default_value);
 double optionalDouble(const ros::NodeHandle& nh, const std::string& name, double default_value,
                       double min_value, double max_value);
-int optionalInt(const ros::NodeHandle& nh, const std::string& name, int default_value, int min_value,
-                int max_value);
+int optionalInt(const ros::NodeHandle& nh, const std::string& name, int default_value,
+                int min_value, int max_value);
 bool optionalBool(const ros::NodeHandle& nh, const std::string& name, bool default_value);
 /// A file path parameter: the file must exist (ParameterError otherwise).
 std::string requiredFile(const ros::NodeHandle& nh, const std::string& name,
@@ -40,7 +40,8 @@ std::string requiredFile(const ros::NodeHandle& nh, const std::string& name,
 /// future), or older than the previous accepted one (out of order).
 class StampGate {
  public:
-  StampGate(double max_age_s, double max_future_s) : max_age_s_(max_age_s), max_future_s_(max_future_s) {}
+  StampGate(double max_age_s, double max_future_s)
+      : max_age_s_(max_age_s), max_future_s_(max_future_s) {}
   /// true: use the message. `reason` says why not.
   bool accept(const ros::Time& stamp, const ros::Time& now, std::string* reason);
   std::uint64_t accepted() const { return accepted_; }

@@ -53,8 +53,8 @@ class PadDetector {
   bool publish_tf_ = true;
   StampGate gate_;
   std::vector<std::uint8_t> gray_storage_;
-  std::uint64_t processed_ = 0, reliable_ = 0, unreliable_ = 0, bad_images_ = 0, no_camera_info_ = 0,
-                bad_camera_info_ = 0;
+  std::uint64_t processed_ = 0, reliable_ = 0, unreliable_ = 0, bad_images_ = 0,
+                no_camera_info_ = 0, bad_camera_info_ = 0;
   ros::Publisher pose_pub_, debug_pub_, detection_pub_;
   ros::Subscriber info_sub_, image_sub_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;

@@ -2,8 +2,8 @@
 /// \file
 /// \brief A model of PX4's multicopter controllers, standing in for the real autopilot.
 ///
-/// Cascade (as PX4's mc_pos_control / mc_att_control): position error -> velocity setpoint (plus the
-/// optional feed-forward of the Setpoint, limited) -> acceleration (PID) -> thrust vector, tilt
+/// Cascade (as PX4's mc_pos_control / mc_att_control): position error -> velocity setpoint (plus
+/// the optional feed-forward of the Setpoint, limited) -> acceleration (PID) -> thrust vector, tilt
 /// limited -> attitude error (geometric, on SO(3)) -> body-rate setpoint -> body torques, then a
 /// first-order motor lag and the thrust limits. No Bullet here: it maps a state to wrenches.
 
@@ -16,14 +16,14 @@ namespace deckland::sim {
 
 /// Gains of the model (PX4-like defaults), units in the names.
 struct AutopilotGains {
-  double pos_p_xy = 0.95, pos_p_z = 1.0;           ///< 1/s
-  double vel_p_xy = 1.8, vel_i_xy = 0.4;           ///< 1/s, 1/s^2
-  double vel_p_z = 4.0, vel_i_z = 2.0;             ///< 1/s, 1/s^2
+  double pos_p_xy = 0.95, pos_p_z = 1.0;  ///< 1/s
+  double vel_p_xy = 1.8, vel_i_xy = 0.4;  ///< 1/s, 1/s^2
+  double vel_p_z = 4.0, vel_i_z = 2.0;    ///< 1/s, 1/s^2
   double max_vel_up_mps = 3.0, max_vel_down_mps = 1.5;
-  double att_p = 6.5;                              ///< 1/s, attitude error -> body rate
-  double rate_p = 20.0;                            ///< 1/s, rate error -> angular acceleration
+  double att_p = 6.5;    ///< 1/s, attitude error -> body rate
+  double rate_p = 20.0;  ///< 1/s, rate error -> angular acceleration
   double max_rate_radps = 4.0;
-  double max_torque_nm = 2.0;                      ///< per axis
+  double max_torque_nm = 2.0;  ///< per axis
 };
 
 /// Ground truth the autopilot's own estimator would give it (the model flies on truth).
@@ -31,7 +31,7 @@ struct QuadTruth {
   Eigen::Vector3d position_w = Eigen::Vector3d::Zero();  ///< base_link, m
   Eigen::Vector3d velocity_w = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_wb = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d omega_b = Eigen::Vector3d::Zero();    ///< body rates, rad/s, base_link
+  Eigen::Vector3d omega_b = Eigen::Vector3d::Zero();  ///< body rates, rad/s, base_link
 };
 
 /// Collective thrust along body z (N) and body torques (N m, base_link), after the motor lag.

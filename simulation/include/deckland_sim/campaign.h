@@ -20,8 +20,9 @@ struct CampaignOptions {
   std::string out_dir;
   std::uint64_t first_seed = 1, last_seed = 1;  ///< inclusive
   int jobs = 1;                                 ///< worker processes at a time, >= 1
-  int shard_index = 1, shard_count = 1;         ///< this process runs seeds with (k % n) == i - 1, k the seed's rank
-  bool resume = false;  ///< skip seeds whose outcome.json exists
+  int shard_index = 1,
+      shard_count = 1;    ///< this process runs seeds with (k % n) == i - 1, k the seed's rank
+  bool resume = false;    ///< skip seeds whose outcome.json exists
   bool progress = false;  ///< draw a progress bar on stderr
   bool plots = false;     ///< per-run plots (slow: one Python process a run)
   int save_frames = 0;    ///< camera frames saved per run
@@ -41,7 +42,7 @@ CampaignResult runCampaign(const Scenario& scenario, const PilotFactory& make_pi
 
 /// Write out_dir/summary.json over the outcome.json files of seeds first..last found in out_dir;
 /// returns the JSON text.
-std::string writeSummary(const std::string& out_dir, std::uint64_t first_seed, std::uint64_t last_seed,
-                         const std::string& scenario_path);
+std::string writeSummary(const std::string& out_dir, std::uint64_t first_seed,
+                         std::uint64_t last_seed, const std::string& scenario_path);
 
 }  // namespace deckland::sim

@@ -36,12 +36,12 @@ struct CameraFrame {
 
 /// Everything that reached the on-board computer since the previous control step.
 struct SensorFrame {
-  double t_s = 0;                        ///< now (simulation clock)
-  VehicleState state;                    ///< the latest autopilot state estimate
-  std::vector<CameraFrame> images;       ///< frames delivered since the last step, oldest first
-  std::vector<RangeReading> ranges;      ///< readings delivered since the last step, oldest first
-  std::vector<ImuSample> imu;            ///< accelerometer samples since the last step, oldest first
-  std::vector<ThrustSample> thrust;      ///< the autopilot's thrust reports since the last step
+  double t_s = 0;                    ///< now (simulation clock)
+  VehicleState state;                ///< the latest autopilot state estimate
+  std::vector<CameraFrame> images;   ///< frames delivered since the last step, oldest first
+  std::vector<RangeReading> ranges;  ///< readings delivered since the last step, oldest first
+  std::vector<ImuSample> imu;        ///< accelerometer samples since the last step, oldest first
+  std::vector<ThrustSample> thrust;  ///< the autopilot's thrust reports since the last step
   std::optional<AnnouncedPad> announced_pad;  ///< the latest vessel GPS fix, if any yet
 };
 
@@ -50,7 +50,7 @@ struct PilotContext {
   const Scenario* scenario = nullptr;  ///< for its file paths (pad, camera, mission) and rates
   PadLayout pad;
   CameraModel camera;
-  Eigen::Isometry3d bMc = Eigen::Isometry3d::Identity();  ///< camera_optical in base_link
+  Eigen::Isometry3d bMc = Eigen::Isometry3d::Identity();    ///< camera_optical in base_link
   Eigen::Vector3d rangefinder_b = Eigen::Vector3d::Zero();  ///< rangefinder in base_link, m
   double gear_depth_m = 0.12;  ///< base_link to the bottom of the landing gear, m
 };

@@ -1,10 +1,10 @@
 #pragma once
 /// \file
-/// \brief Offscreen camera (OSMesa, fixed-function OpenGL): 8-bit grey frames of the pad on its deck
-/// on the sea, with the intrinsics and plumb_bob distortion of the camera YAML.
+/// \brief Offscreen camera (OSMesa, fixed-function OpenGL): 8-bit grey frames of the pad on its
+/// deck on the sea, with the intrinsics and plumb_bob distortion of the camera YAML.
 ///
-/// The scene is rendered through an ideal pinhole camera with the same K (glFrustum from fx, fy, cx,
-/// cy, on a canvas large enough to hold every distorted pixel), then remapped through
+/// The scene is rendered through an ideal pinhole camera with the same K (glFrustum from fx, fy,
+/// cx, cy, on a canvas large enough to hold every distorted pixel), then remapped through
 /// CameraModel::undistortToIdealPixel() with bilinear sampling: pixel (u, v) of the output is what
 /// the real, distorting lens shows. Tags are textured with deckland::tagBitmap() (nearest
 /// neighbour), so the detector sees the real codes. One OSMesa context a renderer; create
@@ -39,7 +39,8 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  /// The frame (deckland::GrayImage, row 0 on top) seen by a camera at wMc (camera_optical in the world) with the deck at wMd.
+  /// The frame (deckland::GrayImage, row 0 on top) seen by a camera at wMc (camera_optical in the
+  /// world) with the deck at wMd.
   GrayImage render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d& wMd);
 
   const CameraModel& camera() const { return camera_; }

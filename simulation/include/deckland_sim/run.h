@@ -1,8 +1,8 @@
 #pragma once
 /// \file
 /// \brief One closed-loop landing: the world, the sensors at their rates and the pilot at the
-/// control rate, on one fixed-step clock; its outcome (docs/architecture.md's outcome.json), trajectory
-/// CSV, camera frames and plots.
+/// control rate, on one fixed-step clock; its outcome (docs/architecture.md's outcome.json),
+/// trajectory CSV, camera frames and plots.
 
 #include <functional>
 #include <map>
@@ -27,7 +27,7 @@ struct Outcome {
   int aborts = 0;
   std::map<std::string, double> states;  ///< seconds in each state
   double sim_time_s = 0, wall_time_s = 0;
-  std::string end_reason;  ///< landed, unsafe, time_limit
+  std::string end_reason;   ///< landed, unsafe, time_limit
   std::string final_state;  ///< the pilot's state at the end of the run
   /// Ground truth at the end of the run: the landing gear's height above the deck surface (m) and
   /// the body's horizontal distance from the pad centre (m); with final_state, how a run that did
@@ -42,7 +42,8 @@ struct Outcome {
   double landing_start_s = -1;  ///< first control step in a state other than initialization
   int frames_rendered = 0, frames_delivered = 0, ranges_delivered = 0;
   std::string scenario;
-  Eigen::Vector2d pad_half_size_m = Eigen::Vector2d::Zero();  ///< the pad's extent / 2 (off-pad test)
+  Eigen::Vector2d pad_half_size_m =
+      Eigen::Vector2d::Zero();  ///< the pad's extent / 2 (off-pad test)
 };
 
 /// Limits that make a touchdown unsafe.
@@ -53,10 +54,10 @@ struct SafetyLimits {
 struct WorldTruth;  // world.h
 
 struct RunOptions {
-  std::string out_dir;        ///< "" writes nothing
+  std::string out_dir;  ///< "" writes nothing
   bool write_trajectory = true;
-  bool plots = true;          ///< run the matplotlib script (Debian's /usr/bin/python3)
-  int save_frames = -1;       ///< camera frames saved as PNG (-1: the scenario's camera_sim.save_frames)
+  bool plots = true;     ///< run the matplotlib script (Debian's /usr/bin/python3)
+  int save_frames = -1;  ///< camera frames saved as PNG (-1: the scenario's camera_sim.save_frames)
   SafetyLimits limits;
   /// Called with the ground truth at every control step, before the pilot's step (for displays
   /// and the ROS node's ground-truth topics; never passed to the pilot).
@@ -64,7 +65,8 @@ struct RunOptions {
 };
 
 /// Fly one landing of `scenario` (its seed) with the pilot `make_pilot` builds.
-Outcome runLanding(const Scenario& scenario, const PilotFactory& make_pilot, const RunOptions& options);
+Outcome runLanding(const Scenario& scenario, const PilotFactory& make_pilot,
+                   const RunOptions& options);
 
 /// The outcome as the JSON text of outcome.json.
 std::string outcomeJson(const Outcome& o);

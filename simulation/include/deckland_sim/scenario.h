@@ -18,39 +18,42 @@ namespace deckland::sim {
 
 /// Sea state driving the deck (Pierson-Moskowitz spectrum, band-limited).
 struct SeaConfig {
-  double wind_speed_mps = 7.0;              ///< wind at 19.5 m, m/s, (0, 40]
+  double wind_speed_mps = 7.0;                   ///< wind at 19.5 m, m/s, (0, 40]
   std::array<double, 2> band_radps{{0.4, 1.3}};  ///< frequencies kept, rad/s, 0 < lo < hi <= 10
-  double heave_peak_to_peak_m = 0.5;        ///< highest minus lowest heave over the run, m, [0, 10]
-  double roll_amplitude_deg = 3.0;          ///< peak roll over the run, deg, [0, 30]
-  double pitch_amplitude_deg = 3.0;         ///< peak pitch over the run, deg, [0, 30]
-  int components = 64;                      ///< sinusoids in the sum, [1, 4096]
+  double heave_peak_to_peak_m = 0.5;  ///< highest minus lowest heave over the run, m, [0, 10]
+  double roll_amplitude_deg = 3.0;    ///< peak roll over the run, deg, [0, 30]
+  double pitch_amplitude_deg = 3.0;   ///< peak pitch over the run, deg, [0, 30]
+  int components = 64;                ///< sinusoids in the sum, [1, 4096]
 };
 
 /// The vessel carrying the pad.
 struct VesselConfig {
-  double speed_mps = 0.0;        ///< forward speed along its heading, m/s, [0, 20]
-  double heading_deg = 0.0;      ///< heading of the bow (pad x axis), deg from map x (ENU), counter-clockwise
+  double speed_mps = 0.0;  ///< forward speed along its heading, m/s, [0, 20]
+  double heading_deg =
+      0.0;  ///< heading of the bow (pad x axis), deg from map x (ENU), counter-clockwise
   /// Rate of turn, deg/s, [-30, 30] (positive: counter-clockwise): the heading, the pad's yaw and
   /// its velocity turn at it and the pad runs along a circle of radius speed / rate (the GPS too).
   double turn_rate_dps = 0.0;
   Eigen::Vector2d pad_start{0.0, 0.0};  ///< pad centre in the map frame at t = 0, m
-  double deck_height_m = 0.5;    ///< mean height of the pad surface above the map origin, m, [0.05, 20]
+  double deck_height_m =
+      0.5;  ///< mean height of the pad surface above the map origin, m, [0.05, 20]
   Eigen::Vector2d deck_size_m{4.0, 3.0};  ///< deck extent around the pad (x bow, y port), m
-  double gps_noise_m = 1.0;      ///< 1-sigma of the announced pad position (vessel GPS), m, [0, 20]
-  double gps_rate_hz = 5.0;      ///< rate of the announced pad position, Hz, (0, 100]
+  double gps_noise_m = 1.0;  ///< 1-sigma of the announced pad position (vessel GPS), m, [0, 20]
+  double gps_rate_hz = 5.0;  ///< rate of the announced pad position, Hz, (0, 100]
   /// Constant error of the announced position (e.g. the GPS antenna is not at the pad), m.
   Eigen::Vector2d pad_offset_m{0.0, 0.0};
 };
 
 /// Ultrasonic rangefinder (HC-SR04-like), looking down along the body's -z.
 struct RangefinderConfig {
-  double rate_hz = 30.0;       ///< (0, 1000]
-  double noise_m = 0.01;       ///< 1-sigma Gaussian noise, m, [0, 1]
-  double min_m = 0.02;         ///< readings below are reported as min_m, m
-  double max_m = 4.0;          ///< farthest echo, m; no echo reads `no_echo_m`
-  double spike_prob = 0.0;     ///< probability that a reading is a spike (uniform in [min, max]), [0, 1]
-  double dropout_prob = 0.0;   ///< probability that a reading has no echo, [0, 1]
-  double cone_deg = 15.0;      ///< full opening angle of the beam, deg, [0, 60]
+  double rate_hz = 30.0;  ///< (0, 1000]
+  double noise_m = 0.01;  ///< 1-sigma Gaussian noise, m, [0, 1]
+  double min_m = 0.02;    ///< readings below are reported as min_m, m
+  double max_m = 4.0;     ///< farthest echo, m; no echo reads `no_echo_m`
+  double spike_prob =
+      0.0;  ///< probability that a reading is a spike (uniform in [min, max]), [0, 1]
+  double dropout_prob = 0.0;  ///< probability that a reading has no echo, [0, 1]
+  double cone_deg = 15.0;     ///< full opening angle of the beam, deg, [0, 60]
   /// The reading when there is no echo: "max" (max_m, HC-SR04 timeout) or "zero".
   std::string no_echo = "max";
   /// Sensor in base_link, m: under the body, 0.10 m above the bottom of the landing gear, so that
@@ -60,7 +63,7 @@ struct RangefinderConfig {
 
 /// The downward camera: intrinsics from the camera YAML, mounting and image effects here.
 struct CameraSimConfig {
-  double rate_hz = 30.0;       ///< camera_rate_hz, (0, 240]
+  double rate_hz = 30.0;  ///< camera_rate_hz, (0, 240]
   /// camera_optical origin in base_link, m: under the body's centre, so that the centre tag stays
   /// in view as long as possible on the final descent.
   Eigen::Vector3d position_b{0.0, 0.0, -0.06};
@@ -95,47 +98,48 @@ struct StateEstimateConfig {
 struct QuadConfig {
   Eigen::Vector3d start{-6.0, 4.0, 0.0};  ///< base of the landing gear at t = 0, map frame, m
   double start_yaw_deg = 0.0;
-  double mass_kg = 1.5;          ///< [0.1, 20]
-  double max_thrust_n = 30.0;    ///< all motors together, N (thrust to weight ~2), > m g
-  double motor_tau_s = 0.03;     ///< first-order motor lag, s, [0, 1]
-  double drag_coeff = 0.25;      ///< linear drag, N per m/s of air speed, [0, 10]
-  double max_speed_mps = 3.0;    ///< horizontal speed limit of the position controller, m/s
-  double max_tilt_deg = 30.0;    ///< attitude limit of the position controller, deg
+  double mass_kg = 1.5;        ///< [0.1, 20]
+  double max_thrust_n = 30.0;  ///< all motors together, N (thrust to weight ~2), > m g
+  double motor_tau_s = 0.03;   ///< first-order motor lag, s, [0, 1]
+  double drag_coeff = 0.25;    ///< linear drag, N per m/s of air speed, [0, 10]
+  double max_speed_mps = 3.0;  ///< horizontal speed limit of the position controller, m/s
+  double max_tilt_deg = 30.0;  ///< attitude limit of the position controller, deg
 };
 
 /// The accelerometer of the autopilot's IMU (touchdown confirmation, docs/simulation.md): the
 /// specific force in base_link from the Bullet body's velocity change over each sample period
 /// (so a contact shows as a spike), plus a constant bias and white noise per axis.
 struct ImuConfig {
-  double rate_hz = 200.0;     ///< (0, 2000]
-  double noise_mps2 = 0.2;    ///< 1-sigma white noise per axis, m/s^2, [0, 10]
-  double bias_mps2 = 0.1;     ///< 1-sigma of the constant bias per axis (drawn per run), m/s^2, [0, 5]
+  double rate_hz = 200.0;   ///< (0, 2000]
+  double noise_mps2 = 0.2;  ///< 1-sigma white noise per axis, m/s^2, [0, 10]
+  double bias_mps2 = 0.1;  ///< 1-sigma of the constant bias per axis (drawn per run), m/s^2, [0, 5]
   double thrust_rate_hz = 50.0;  ///< rate of the autopilot's thrust reports, Hz, (0, 1000]
 };
 
 /// Failures of the sensors and the weather.
 struct FaultsConfig {
-  double camera_drop_prob = 0.0;                   ///< probability a frame is lost, [0, 1]
-  std::vector<std::array<double, 2>> occlusions_s;  ///< [[t0, t1], ...], s: no image reaches the pilot
+  double camera_drop_prob = 0.0;  ///< probability a frame is lost, [0, 1]
+  std::vector<std::array<double, 2>>
+      occlusions_s;  ///< [[t0, t1], ...], s: no image reaches the pilot
   /// [[t0, t1], ...], s: the rangefinder hears no echo (reads its `no_echo` value) in these windows
   std::vector<std::array<double, 2>> range_dropouts_s;
-  double latency_s = 0.0;                          ///< delay of camera and rangefinder data, s, [0, 2]
-  double gust_mps = 0.0;                           ///< 1-sigma of gusts around the wind, m/s, [0, 20]
-  Eigen::Vector2d wind_mps{0.0, 0.0};              ///< steady wind at the quad, m/s (map x, y)
+  double latency_s = 0.0;              ///< delay of camera and rangefinder data, s, [0, 2]
+  double gust_mps = 0.0;               ///< 1-sigma of gusts around the wind, m/s, [0, 20]
+  Eigen::Vector2d wind_mps{0.0, 0.0};  ///< steady wind at the quad, m/s (map x, y)
   /// A range glitch near the deck (the echo of an object above it under the sonar: a rope, a
   /// net, a railing): the first time the true range falls under range_glitch_below_m (after
   /// having been over twice it), for range_glitch_s seconds the readings fall short by
   /// range_glitch_m, the offset growing linearly over range_glitch_ramp_s. 0: off. m, [0, 10]
   double range_glitch_below_m = 0.0;
-  double range_glitch_s = 2.0;        ///< s, (0, 30]
-  double range_glitch_m = 0.3;        ///< m, [0, 5]
-  double range_glitch_ramp_s = 0.4;   ///< s, [0, 10]
+  double range_glitch_s = 2.0;       ///< s, (0, 30]
+  double range_glitch_m = 0.3;       ///< m, [0, 5]
+  double range_glitch_ramp_s = 0.4;  ///< s, [0, 10]
 };
 
 /// One scenario file, resolved: paths are absolute, every value validated.
 struct Scenario {
-  std::uint64_t seed = 1;       ///< every random draw of the run derives from it
-  double time_limit_s = 240.0;  ///< (0, 36000]
+  std::uint64_t seed = 1;          ///< every random draw of the run derives from it
+  double time_limit_s = 240.0;     ///< (0, 36000]
   double physics_rate_hz = 400.0;  ///< fixed Bullet step, Hz, [100, 5000]
   double control_rate_hz = 30.0;   ///< pilot steps (setpoints), Hz, (0, 1000]
   SeaConfig sea;
@@ -144,13 +148,13 @@ struct Scenario {
   std::string camera;   ///< absolute path of the camera YAML (default: config/camera.yaml)
   std::string mission;  ///< absolute path of the mission (default: config/land.mission)
   CameraSimConfig camera_sim;
-  bool render = true;   ///< false: no images at all (faster, for pilots that do not need them)
+  bool render = true;  ///< false: no images at all (faster, for pilots that do not need them)
   RangefinderConfig rangefinder;
   StateEstimateConfig state_estimate;
   QuadConfig quad;
   ImuConfig imu;
   FaultsConfig faults;
-  std::string source;   ///< the scenario file ("" when built in code)
+  std::string source;  ///< the scenario file ("" when built in code)
 
   /// Ranges and consistency (also run by the loaders). Throws InputError naming the key.
   void validate() const;

@@ -3,16 +3,17 @@
 /// \brief Wave-driven motion of the deck: heave, roll and pitch from a band-limited
 /// Pierson-Moskowitz sea, and the vessel's forward motion.
 ///
-/// Heave h(t) = s * sum_i a_i cos(w_i t + phi_i), a_i = sqrt(2 S(w_i) dw) with the Pierson-Moskowitz
-/// spectrum S(w) = alpha g^2 / w^5 exp(-beta (w0 / w)^4), alpha = 8.1e-3, beta = 0.74,
-/// w0 = g / U (U the wind speed), w_i in the kept band with a random jitter inside each bin and
-/// phi_i uniform, both from the seed. The scale s makes max h - min h over [0, duration] equal to the
-/// scenario's peak to peak (on a 20 ms grid). Roll and pitch are sums over the same components with
-/// their own random phases, scaled so that their largest magnitude is the scenario's amplitude.
+/// Heave h(t) = s * sum_i a_i cos(w_i t + phi_i), a_i = sqrt(2 S(w_i) dw) with the
+/// Pierson-Moskowitz spectrum S(w) = alpha g^2 / w^5 exp(-beta (w0 / w)^4), alpha = 8.1e-3, beta =
+/// 0.74, w0 = g / U (U the wind speed), w_i in the kept band with a random jitter inside each bin
+/// and phi_i uniform, both from the seed. The scale s makes max h - min h over [0, duration] equal
+/// to the scenario's peak to peak (on a 20 ms grid). Roll and pitch are sums over the same
+/// components with their own random phases, scaled so that their largest magnitude is the
+/// scenario's amplitude.
 ///
-/// Frames: `d` (deck) is the pad frame of docs/architecture.md (origin at the pad centre on its surface,
-/// x towards the bow, z up). wMd = [Rz(heading) Rx(roll) Ry(pitch) | p(t)], p(t) = (pad_start +
-/// speed t (cos heading, sin heading), deck_height + h(t)).
+/// Frames: `d` (deck) is the pad frame of docs/architecture.md (origin at the pad centre on its
+/// surface, x towards the bow, z up). wMd = [Rz(heading) Rx(roll) Ry(pitch) | p(t)], p(t) =
+/// (pad_start + speed t (cos heading, sin heading), deck_height + h(t)).
 
 #include <Eigen/Geometry>
 

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// \brief Sensor models: the ultrasonic rangefinder, the autopilot's state estimate and the vessel's
-/// GPS (the announced pad position). Each has its own random stream derived from the run's seed.
+/// \brief Sensor models: the ultrasonic rangefinder, the autopilot's state estimate and the
+/// vessel's GPS (the announced pad position). Each has its own random stream derived from the run's
+/// seed.
 
 #include <Eigen/Geometry>
 

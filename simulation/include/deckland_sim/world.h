@@ -4,9 +4,9 @@
 /// SeaMotion) and the quad (a dynamic rigid body flown by the Autopilot model), with touchdown and
 /// crash detection from Bullet's contacts.
 ///
-/// Fixed physics step (Scenario::physics_rate_hz), independent of the camera, rangefinder and control
-/// rates: the caller steps the world and samples sensors at their own times. Bodies are created in
-/// order (sea, deck, quad) and destroyed in reverse.
+/// Fixed physics step (Scenario::physics_rate_hz), independent of the camera, rangefinder and
+/// control rates: the caller steps the world and samples sensors at their own times. Bodies are
+/// created in order (sea, deck, quad) and destroyed in reverse.
 
 #include <Eigen/Geometry>
 
@@ -22,8 +22,8 @@ namespace deckland::sim {
 
 /// Geometry of the IRIS-class quad: base_link at the centre of the body.
 struct QuadGeometry {
-  static constexpr double kGearDepth_m = 0.12;    ///< base_link to the bottom of the feet
-  static constexpr double kGearHalfSpan_m = 0.10; ///< feet at (+-span, +-span)
+  static constexpr double kGearDepth_m = 0.12;     ///< base_link to the bottom of the feet
+  static constexpr double kGearHalfSpan_m = 0.10;  ///< feet at (+-span, +-span)
   static constexpr double kFootRadius_m = 0.015;
   static constexpr double kArmHalfSpan_m = 0.25;  ///< rotors' extent
   /// 3DR IRIS inertia (PX4's iris model), kg m^2.
@@ -32,18 +32,18 @@ struct QuadGeometry {
 
 /// What the contacts between the quad and the world told, ground truth.
 struct ContactReport {
-  bool touched_deck = false;          ///< a first contact with the deck happened
-  double touchdown_time_s = 0;        ///< time of that first contact
-  double touchdown_rel_vz_mps = 0;    ///< quad minus deck vertical velocity at the contact points
-  double touchdown_error_m = 0;       ///< horizontal distance base_link - pad centre (pad frame)
-  double touchdown_deck_tilt_deg = 0; ///< angle between the deck normal and the world's up
-  bool touchdown_off_pad = false;     ///< a foot touched outside the pad extent
+  bool touched_deck = false;           ///< a first contact with the deck happened
+  double touchdown_time_s = 0;         ///< time of that first contact
+  double touchdown_rel_vz_mps = 0;     ///< quad minus deck vertical velocity at the contact points
+  double touchdown_error_m = 0;        ///< horizontal distance base_link - pad centre (pad frame)
+  double touchdown_deck_tilt_deg = 0;  ///< angle between the deck normal and the world's up
+  bool touchdown_off_pad = false;      ///< a foot touched outside the pad extent
   bool motors_cut_at_touchdown = false;
-  bool hard_contact = false;          ///< something other than a foot touched the deck
-  bool tipped = false;                ///< in contact with the deck while tilted over 45 deg
-  bool hit_sea = false;               ///< touched the sea / ground after lift-off
-  double first_problem_time_s = -1;   ///< when the first unsafe event happened (-1: none)
-  bool on_deck_now = false;           ///< feet in contact with the deck at the last step
+  bool hard_contact = false;         ///< something other than a foot touched the deck
+  bool tipped = false;               ///< in contact with the deck while tilted over 45 deg
+  bool hit_sea = false;              ///< touched the sea / ground after lift-off
+  double first_problem_time_s = -1;  ///< when the first unsafe event happened (-1: none)
+  bool on_deck_now = false;          ///< feet in contact with the deck at the last step
   bool on_ground_now = false;
 };
 

@@ -47,7 +47,8 @@ struct LandingConfigSection {
 /// Every section, in file order.
 const std::vector<LandingConfigSection>& landingConfigTable();
 
-/// Markdown: for every section `## <section>` and a table | key | default | unit | range | meaning |.
+/// Markdown: for every section `## <section>` and a table | key | default | unit | range | meaning
+/// |.
 std::string landingConfigReference();
 
 /// config/landing.yaml: every key at its default, one comment each (meaning; unit; range).

@@ -47,9 +47,11 @@ class FieldReader {
                      const std::string& expected);
   bool boolean(const std::string& key, bool default_value, const std::string& expected);
   /// A list of exactly `count` finite numbers (count 0: any length).
-  std::vector<double> numbers(const std::string& key, std::size_t count, const std::string& expected);
   std::vector<double> numbers(const std::string& key, std::size_t count,
-                              const std::vector<double>& default_value, const std::string& expected);
+                              const std::string& expected);
+  std::vector<double> numbers(const std::string& key, std::size_t count,
+                              const std::vector<double>& default_value,
+                              const std::string& expected);
   /// A nested mapping (optional: absent gives an empty mapping whose keys all default).
   FieldReader map(const std::string& key);
 

@@ -33,12 +33,13 @@ struct DeckEstimatorConfig {
   double landing_pad_timeout_s = 2.5;  ///< landing: an observation this old is still recent, s
   /// landing.align_exit_m: the range measures the deck when the pad is this close horizontally, m
   double over_pad_m = 0.30;
-  double range_timeout_s = 1.5;        ///< landing: the range unusable this long is held, s (0: never)
-  double range_stale_timeout_s = 0.3;  ///< range_filter.stale_timeout_s: an older estimate is unusable, s
-  double lift_off_height_m = 0.25;     ///< touchdown.range_agree_m: the range's lift-off height, m
-  double history_s = 1.0;              ///< span of the vehicle-state history, s
-  DeckPredictorConfig predictor;       ///< deck_predictor
-  PadMotionConfig pad_motion;          ///< pad_motion
+  double range_timeout_s = 1.5;  ///< landing: the range unusable this long is held, s (0: never)
+  double range_stale_timeout_s =
+      0.3;  ///< range_filter.stale_timeout_s: an older estimate is unusable, s
+  double lift_off_height_m = 0.25;  ///< touchdown.range_agree_m: the range's lift-off height, m
+  double history_s = 1.0;           ///< span of the vehicle-state history, s
+  DeckPredictorConfig predictor;    ///< deck_predictor
+  PadMotionConfig pad_motion;       ///< pad_motion
 };
 
 /// The deck as estimated at one control step.
@@ -54,7 +55,7 @@ struct DeckState {
   /// landing_pad_timeout_s (recent; seen implies recent).
   bool pad_seen = false;
   bool pad_recent = false;
-  bool new_pad = false;   ///< a pad observation not seen before, seen this step
+  bool new_pad = false;    ///< a pad observation not seen before, seen this step
   double pad_age_s = 0.0;  ///< the step's time minus the observation's capture, s
   /// Where the pad is now (valid when pad_recent): the pad track's prediction with pad_motion
   /// enabled and confident, else the observation's position. World, m
@@ -64,18 +65,19 @@ struct DeckState {
   double pitch_rad = std::numeric_limits<double>::quiet_NaN();
 
   /// The range as guidance uses it: measured (range_ok), or held (range_held).
-  bool range_ok = false;           ///< the range estimate valid, not stale, finite, not too old
-  double rel_height_m = 0.0;       ///< vehicle above the deck by the range (held: predicted), m
-  double rel_height_at_reading_m = std::numeric_limits<double>::quiet_NaN();  ///< at the last reading, m
-  double rel_velocity_mps = 0.0;   ///< relative vertical velocity, m/s
-  double rel_velocity_stamp_s = 0.0;  ///< the time rel_velocity_mps is of, s
-  double range_lost_s = 0.0;       ///< time since the range was last usable, s (0 while it is)
+  bool range_ok = false;      ///< the range estimate valid, not stale, finite, not too old
+  double rel_height_m = 0.0;  ///< vehicle above the deck by the range (held: predicted), m
+  double rel_height_at_reading_m =
+      std::numeric_limits<double>::quiet_NaN();  ///< at the last reading, m
+  double rel_velocity_mps = 0.0;                 ///< relative vertical velocity, m/s
+  double rel_velocity_stamp_s = 0.0;             ///< the time rel_velocity_mps is of, s
+  double range_lost_s = 0.0;  ///< time since the range was last usable, s (0 while it is)
   /// The range unusable: the hold's relative height and velocity from the deck's predicted
   /// heave or the pad seen now, eq. (2) in reverse (hold_ok), or why there is none (hold_why_not;
   /// empty with range_timeout_s 0). Not copied into rel_* : guidance decides where it holds.
   bool hold_ok = false;
-  double held_height_m = 0.0;       ///< m
-  double held_velocity_mps = 0.0;   ///< m/s
+  double held_height_m = 0.0;      ///< m
+  double held_velocity_mps = 0.0;  ///< m/s
   std::string hold_why_not;
   /// The range's last lift-off: usable, from at most lift_off_height_m to above it, s.
   double lift_off_s = -1e300;

@@ -11,9 +11,9 @@
 /// The frequencies w_k are found in the window by matching pursuit over a frequency grid
 /// [min_frequency_radps, max_frequency_radps] (at each pass the frequency whose sinusoid removes
 /// the most of the weighted residual, refined by a parabola through the grid's neighbours), and
-/// c, a_k, b_k are then fitted jointly by weighted least squares (weights exp(-age/fit_weight_tau_s),
-/// so the fit follows the sea's slowly beating envelope). The model is refitted every
-/// refit_period_s and extrapolated to predict; its derivative gives the rates.
+/// c, a_k, b_k are then fitted jointly by weighted least squares (weights
+/// exp(-age/fit_weight_tau_s), so the fit follows the sea's slowly beating envelope). The model is
+/// refitted every refit_period_s and extrapolated to predict; its derivative gives the rates.
 ///
 /// The other model (ResonatorModel, roll's and pitch's): the signal as a
 /// mean plus the sum of `resonators` damped oscillators driven by white noise, seen through white
@@ -51,7 +51,8 @@
 ///   predictor.addHeave(t, vehicle_z - range.height_m);       // at the range rate
 ///   predictor.addTilt(obs.stamp_s, obs.deck_roll_rad, obs.deck_pitch_rad);  // per pad observation
 ///   const auto p = predictor.predict(deckland::DeckAxis::kHeave, t + 2.0);
-///   if (p.valid && predictor.confident(deckland::DeckAxis::kHeave, 2.0)) use(p.value, p.rate, p.std);
+///   if (p.valid && predictor.confident(deckland::DeckAxis::kHeave, 2.0)) use(p.value, p.rate,
+///   p.std);
 /// \endcode
 
 #include <array>
@@ -73,8 +74,9 @@ std::string toString(DeckAxis axis);
 
 /// How a channel models its signal: the heave's is harmonic, roll's and pitch's resonator.
 enum class DeckModel {
-  kHarmonic,  ///< mean + a few harmonics fitted over the window, extrapolated (the file comment)
-  kResonator, ///< damped oscillators driven by noise, tracked by a Kalman filter (the file comment)
+  kHarmonic,   ///< mean + a few harmonics fitted over the window, extrapolated (the file comment)
+  kResonator,  ///< damped oscillators driven by noise, tracked by a Kalman filter (the file
+               ///< comment)
 };
 std::string toString(DeckModel model);
 
@@ -90,14 +92,15 @@ struct DeckPredictorConfig {
   int harmonics = 6;                   ///< harmonics fitted, [1, 32]
   double fit_weight_tau_s = 20.0;      ///< age at which a sample's weight falls to 1/e, s, (0, 1e4]
   double max_horizon_s = 6.0;          ///< furthest prediction, s, [0.5, 60]
-  double max_gap_s = 5.0;              ///< a longer gap restarts the channel, s, (sample_period_s, 600]
-  double error_tau_s = 30.0;           ///< memory of the scored prediction errors, s, (0, 1e4]
-  int min_checks = 5;                  ///< scored predictions at a horizon before confident, [1, 10000]
-  double max_error_ratio = 0.7;        ///< confident when scored RMS <= this x signal RMS, (0, 10]
-  double max_abs_heave_m = 1000.0;     ///< |deck height| beyond this is refused, m, (0, 1e5]
-  double max_abs_tilt_rad = 0.8;       ///< |roll|, |pitch| beyond this is refused, rad, (0, 1.5]
-  int resonators = 2;  ///< resonator: oscillators at most, [1, 4]
-  double resonator_frequency_step_radps = 0.05;  ///< resonator: frequency grid step, rad/s, (0, 0.5]
+  double max_gap_s = 5.0;        ///< a longer gap restarts the channel, s, (sample_period_s, 600]
+  double error_tau_s = 30.0;     ///< memory of the scored prediction errors, s, (0, 1e4]
+  int min_checks = 5;            ///< scored predictions at a horizon before confident, [1, 10000]
+  double max_error_ratio = 0.7;  ///< confident when scored RMS <= this x signal RMS, (0, 10]
+  double max_abs_heave_m = 1000.0;  ///< |deck height| beyond this is refused, m, (0, 1e5]
+  double max_abs_tilt_rad = 0.8;    ///< |roll|, |pitch| beyond this is refused, rad, (0, 1.5]
+  int resonators = 2;               ///< resonator: oscillators at most, [1, 4]
+  double resonator_frequency_step_radps =
+      0.05;                             ///< resonator: frequency grid step, rad/s, (0, 0.5]
   double resonator_min_damping = 0.03;  ///< resonator: lowest damping ratio searched, (0, max]
   double resonator_max_damping = 0.15;  ///< resonator: highest damping ratio searched, [min, 0.9]
   /// Throws InputError naming the first field out of its range.
@@ -106,11 +109,11 @@ struct DeckPredictorConfig {
 
 /// One prediction of one signal at one time.
 struct DeckPrediction {
-  bool valid = false;   ///< a model exists and the time is within max_horizon_s of the data
-  double t_s = 0.0;     ///< the time predicted, s
-  double value = 0.0;   ///< m (heave) or rad (roll, pitch)
-  double rate = 0.0;    ///< its time derivative, m/s or rad/s
-  double std = 0.0;     ///< 1-sigma uncertainty of value (see the file comment)
+  bool valid = false;      ///< a model exists and the time is within max_horizon_s of the data
+  double t_s = 0.0;        ///< the time predicted, s
+  double value = 0.0;      ///< m (heave) or rad (roll, pitch)
+  double rate = 0.0;       ///< its time derivative, m/s or rad/s
+  double std = 0.0;        ///< 1-sigma uncertainty of value (see the file comment)
   double horizon_s = 0.0;  ///< t_s minus the newest sample's time, s
 };
 
@@ -120,8 +123,8 @@ struct HarmonicModel {
   double t_ref_s = 0.0;  ///< the model's time origin, s
   double mean = 0.0;
   std::vector<double> omega_radps, a, b;  ///< y = mean + sum a cos(w (t - t_ref)) + b sin(...)
-  double residual_rms = 0.0;  ///< weighted RMS of the fit's residual
-  double signal_rms = 0.0;    ///< weighted RMS of the samples about their mean
+  double residual_rms = 0.0;              ///< weighted RMS of the fit's residual
+  double signal_rms = 0.0;                ///< weighted RMS of the samples about their mean
   double value(double t_s) const;
   double rate(double t_s) const;
 };
@@ -130,16 +133,16 @@ struct HarmonicModel {
 /// y_K, y_K', c], and its covariance; predictions are the oscillators' free decay from it.
 struct ResonatorModel {
   bool valid = false;
-  double t_ref_s = 0.0;                    ///< the newest bin filtered, s
-  std::vector<double> omega_radps;         ///< undamped natural frequencies w_k, rad/s
-  std::vector<double> damping;             ///< damping ratios zeta_k
-  std::vector<double> variance;            ///< each oscillator's stationary variance of y_k
-  std::vector<double> state;               ///< 2K + 1
-  std::vector<double> covariance;          ///< (2K + 1)^2, row-major
-  double noise_var = 0.0;    ///< one sample's measurement noise variance (within-bin spread)
-  double residual_rms = 0.0; ///< RMS of the filter's innovations over the window
-  double signal_rms = 0.0;   ///< RMS of the samples about their mean
-  double log_likelihood = 0.0;  ///< of the window's bins under the chosen parameters
+  double t_ref_s = 0.0;             ///< the newest bin filtered, s
+  std::vector<double> omega_radps;  ///< undamped natural frequencies w_k, rad/s
+  std::vector<double> damping;      ///< damping ratios zeta_k
+  std::vector<double> variance;     ///< each oscillator's stationary variance of y_k
+  std::vector<double> state;        ///< 2K + 1
+  std::vector<double> covariance;   ///< (2K + 1)^2, row-major
+  double noise_var = 0.0;           ///< one sample's measurement noise variance (within-bin spread)
+  double residual_rms = 0.0;        ///< RMS of the filter's innovations over the window
+  double signal_rms = 0.0;          ///< RMS of the samples about their mean
+  double log_likelihood = 0.0;      ///< of the window's bins under the chosen parameters
   double value(double t_s) const;
   double rate(double t_s) const;
   /// 1-sigma of value(t_s): the state's covariance propagated, plus the noise driven since.

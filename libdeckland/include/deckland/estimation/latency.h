@@ -50,17 +50,20 @@ namespace deckland {
 
 /// Parameters of the latency compensation (`latency:` of config/landing.yaml).
 struct LatencyConfig {
-  bool compensation = true;       ///< bring the range estimate to the control time with the vehicle's motion
-  double reorder_window_s = 0.3;  ///< out-of-order readings up to this much older are re-ordered, s, [0, 2]
-  double max_forward_s = 0.5;     ///< longest interval an estimate is brought forward over, s, (0, 2]
+  bool compensation =
+      true;  ///< bring the range estimate to the control time with the vehicle's motion
+  double reorder_window_s =
+      0.3;  ///< out-of-order readings up to this much older are re-ordered, s, [0, 2]
+  double max_forward_s = 0.5;  ///< longest interval an estimate is brought forward over, s, (0, 2]
   /// Throws InputError naming the first field out of its range.
   void validate() const;
 };
 
 /// Parameters of the state-estimate smoother (`state_estimate:` of config/landing.yaml).
 struct StateSmootherConfig {
-  double position_tau_s = 0.5;  ///< complementary filter's time constant on the position, s, 0 (off) or (0, 5]
-  double max_gap_s = 0.5;       ///< a longer gap between estimates restarts the filter, s, (0, 10]
+  double position_tau_s =
+      0.5;  ///< complementary filter's time constant on the position, s, 0 (off) or (0, 5]
+  double max_gap_s = 0.5;  ///< a longer gap between estimates restarts the filter, s, (0, 10]
   /// Throws InputError naming the first field out of its range.
   void validate() const;
 };
@@ -119,7 +122,7 @@ class StateHistory {
   /// after it. Nothing when empty.
   std::optional<VehicleState> at(double t) const;
   bool empty() const { return states_.empty(); }
-  const VehicleState& newest() const { return states_.back(); }  ///< not when empty()
+  const VehicleState& newest() const { return states_.back(); }   ///< not when empty()
   const VehicleState& oldest() const { return states_.front(); }  ///< not when empty()
   std::size_t size() const { return states_.size(); }
 

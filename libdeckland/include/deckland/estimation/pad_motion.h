@@ -31,7 +31,8 @@
 ///   at 2 m/s and 3 deg/s):
 ///
 ///       v(t0 + dt) = R(omega dt) v(t0),
-///       p(t0 + dt) = p(t0) + (1/omega) [sin(omega dt), cos(omega dt) - 1; 1 - cos(omega dt), sin(omega dt)] v(t0)
+///       p(t0 + dt) = p(t0) + (1/omega) [sin(omega dt), cos(omega dt) - 1; 1 - cos(omega dt),
+///       sin(omega dt)] v(t0)
 ///
 ///   The covariance stays the constant-velocity one. Under the threshold (a drifting deck, whose
 ///   yaw only wanders) the prediction is the constant-velocity one, unchanged.
@@ -72,20 +73,23 @@ std::string toString(PadSearch search);
 
 /// Settings (`pad_motion:` in config/landing.yaml).
 struct PadMotionConfig {
-  bool enabled = true;                 ///< guidance uses the estimate (feed-forward, intercept, search)
-  double accel_noise_mps2 = 0.5;       ///< white-acceleration noise of the pad's motion, m/s^2, (0, 20]
-  double min_pad_std_m = 0.02;         ///< floor of an observation's 1-sigma, m, (0, 5]
-  double gps_noise_m = 1.0;            ///< 1-sigma of the approximate pad (vessel GPS), m, (0, 50]
+  bool enabled = true;            ///< guidance uses the estimate (feed-forward, intercept, search)
+  double accel_noise_mps2 = 0.5;  ///< white-acceleration noise of the pad's motion, m/s^2, (0, 20]
+  double min_pad_std_m = 0.02;    ///< floor of an observation's 1-sigma, m, (0, 5]
+  double gps_noise_m = 1.0;       ///< 1-sigma of the approximate pad (vessel GPS), m, (0, 50]
   double gps_accel_noise_mps2 = 0.2;   ///< its filter's white-acceleration noise, m/s^2, (0, 20]
   double initial_speed_std_mps = 3.0;  ///< prior 1-sigma of the velocity with no GPS, m/s, (0, 50]
-  double gate_chi2 = 16.0;             ///< outlier gate on the squared Mahalanobis distance, (0, 1e4]
-  int max_outliers = 5;                ///< outliers in a row before the track restarts, [1, 1000]
-  double reset_gap_s = 5.0;            ///< a longer gap between observations restarts the track, s, (0, 600]
-  double max_track_std_m = 1.5;        ///< the track's prediction is used while its 1-sigma is under this, m, (0, 100]
-  double max_ff_speed_mps = 5.0;       ///< |velocity fed forward| limit, m/s, (0, 20]
-  double turn_window_s = 3.0;          ///< yaw observations over this give the turn rate, s, [0.5, 30]
-  double min_turn_rate_dps = 0.5;      ///< under this |turn rate| the prediction is constant-velocity, deg/s, [0, 30]
-  PadSearch search = PadSearch::kPredicted;  ///< search centre for a lost pad, predicted or last_seen
+  double gate_chi2 = 16.0;   ///< outlier gate on the squared Mahalanobis distance, (0, 1e4]
+  int max_outliers = 5;      ///< outliers in a row before the track restarts, [1, 1000]
+  double reset_gap_s = 5.0;  ///< a longer gap between observations restarts the track, s, (0, 600]
+  double max_track_std_m =
+      1.5;  ///< the track's prediction is used while its 1-sigma is under this, m, (0, 100]
+  double max_ff_speed_mps = 5.0;  ///< |velocity fed forward| limit, m/s, (0, 20]
+  double turn_window_s = 3.0;     ///< yaw observations over this give the turn rate, s, [0.5, 30]
+  double min_turn_rate_dps =
+      0.5;  ///< under this |turn rate| the prediction is constant-velocity, deg/s, [0, 30]
+  PadSearch search =
+      PadSearch::kPredicted;  ///< search centre for a lost pad, predicted or last_seen
   void validate() const;
 };
 

@@ -61,12 +61,13 @@ struct RangeFilterConfig {
   double max_range_m = 4.0;               ///< readings >= this are refused, m, (min_range_m, 20]
   double gate_sigma = 4.0;                ///< innovation gate, Mahalanobis distance, [1, 100]
   double stale_timeout_s = 0.3;           ///< no accepted reading for longer: stale, s, (0, 10]
-  double reinit_gap_s = 1.0;              ///< gap after which a reading restarts the filter, s, (0, 60]
-  int reinit_after_rejections = 5;        ///< consecutive consistent gate refusals before restart, [2, 100]
-  double reinit_spread_m = 0.25;          ///< max spread of those refused readings, m, (0, 5]
-  int min_updates_for_valid = 3;          ///< accepted readings after a restart before valid, [1, 100]
-  bool tilt_correction = true;            ///< with the attitude given, use range * cos(tilt)
-  double max_tilt_rad = 0.6;              ///< readings at a larger body tilt are refused, rad, (0, 1.4]
+  double reinit_gap_s = 1.0;  ///< gap after which a reading restarts the filter, s, (0, 60]
+  int reinit_after_rejections =
+      5;                          ///< consecutive consistent gate refusals before restart, [2, 100]
+  double reinit_spread_m = 0.25;  ///< max spread of those refused readings, m, (0, 5]
+  int min_updates_for_valid = 3;  ///< accepted readings after a restart before valid, [1, 100]
+  bool tilt_correction = true;    ///< with the attitude given, use range * cos(tilt)
+  double max_tilt_rad = 0.6;      ///< readings at a larger body tilt are refused, rad, (0, 1.4]
 
   /// Throws InputError naming the first field out of its range.
   void validate() const;

@@ -14,7 +14,8 @@
 /// Evidence at time t:
 ///  - spike: some accelerometer sample of the last spike_hold_s has | |f| - g | > spike_mps2
 ///    (a contact stops the relative descent within a few milliseconds: a large, short spike);
-///  - thrust low: the mean thrust ratio over the last thrust_window_s is below contact_thrust_ratio.
+///  - thrust low: the mean thrust ratio over the last thrust_window_s is below
+///  contact_thrust_ratio.
 /// Contact evidence is both together. NaN or Inf samples and samples whose stamp goes backwards
 /// are refused; evidence is unavailable when the newest sample of a source is older than its
 /// max age (stale) or there was never one.
@@ -42,26 +43,29 @@ struct TouchdownDetectorConfig {
   double thrust_window_s = 0.3;        ///< thrust ratio averaged over this, s, (0, 5]
   double contact_thrust_ratio = 0.85;  ///< mean thrust / hover thrust below it: low, (0, 1]
   double max_thrust_age_s = 0.2;       ///< newest thrust sample older: stale, s, (0, 2]
-  double range_agree_m = 0.25;         ///< contact evidence agrees with a range height up to this, m, (0, 2]
-  double confirm_timeout_s = 2.0;      ///< below the cut height without contact evidence this long: veto, s, (0, 30]
-  double press_speed_mps = 0.5;        ///< press down at this relative speed after a contact spike, m/s, 0 (off) or (0, 2]
-  double press_max_height_m = 0.15;    ///< the range at most this for the press, m, (0, 0.5]
+  double range_agree_m =
+      0.25;  ///< contact evidence agrees with a range height up to this, m, (0, 2]
+  double confirm_timeout_s =
+      2.0;  ///< below the cut height without contact evidence this long: veto, s, (0, 30]
+  double press_speed_mps =
+      0.5;  ///< press down at this relative speed after a contact spike, m/s, 0 (off) or (0, 2]
+  double press_max_height_m = 0.15;  ///< the range at most this for the press, m, (0, 0.5]
   /// Throws InputError naming the first field out of its range ("touchdown.<field>").
   void validate() const;
 };
 
 /// The evidence at one time (what GuidanceInput carries).
 struct TouchdownEvidence {
-  bool imu_ok = false;     ///< an accelerometer sample no older than max_imu_age_s
-  bool thrust_ok = false;  ///< a thrust sample no older than max_thrust_age_s
-  bool spike = false;      ///< imu_ok and a spike within spike_hold_s
-  bool thrust_low = false; ///< thrust_ok and the mean ratio below contact_thrust_ratio
+  bool imu_ok = false;           ///< an accelerometer sample no older than max_imu_age_s
+  bool thrust_ok = false;        ///< a thrust sample no older than max_thrust_age_s
+  bool spike = false;            ///< imu_ok and a spike within spike_hold_s
+  bool thrust_low = false;       ///< thrust_ok and the mean ratio below contact_thrust_ratio
   double peak_spike_mps2 = 0.0;  ///< largest | |f| - g | within spike_hold_s, m/s^2
   /// Stamp of the newest sample above spike_mps2 within spike_hold_s, s; NaN when there is none
   /// (or the evidence was built without it). The state machine ignores a spike older than a
   /// lift-off the range has seen since: it belongs to the contact that ended.
   double last_spike_s = std::numeric_limits<double>::quiet_NaN();
-  double thrust_ratio = 1.0;     ///< mean thrust / hover over thrust_window_s
+  double thrust_ratio = 1.0;  ///< mean thrust / hover over thrust_window_s
   /// An accelerometer and a thrust sample have both been accepted at least once (the sources are
   /// wired in); what landing.touchdown_confirmation: auto decides on.
   bool wired = false;

@@ -35,7 +35,7 @@ struct CalmWindowPlan {
   /// At the last search, the heave predicted with confidence over the final approach (for
   /// max_wait_confident_s).
   bool heave_confident = false;
-  double since_s = 0.0;     ///< the wait's start: this entry into landing, s
+  double since_s = 0.0;            ///< the wait's start: this entry into landing, s
   double first_touchdown_s = 0.0;  ///< t* when first planned, s
   double touchdown_s = 0.0;        ///< t* now (within refine_s of the first), s
   double cost = 0.0;               ///< J(t*), dimensionless
@@ -47,8 +47,9 @@ struct CalmWindowPlan {
   bool waiting_for_pad = false;
   bool use_tilt = false;   ///< the approach's J has the tilt term (as planned)
   bool need_tilt = false;  ///< ... and a time without a tilt prediction was no candidate
-  int broken_off = 0;  ///< planned final approaches broken off (approach_recheck_until_s), this landing
-  int retimed = 0;     ///< times t* was moved during a final approach (approach_retime_until_s)
+  int broken_off =
+      0;  ///< planned final approaches broken off (approach_recheck_until_s), this landing
+  int retimed = 0;  ///< times t* was moved during a final approach (approach_retime_until_s)
   double logged_touchdown_s = 0.0;  ///< t* as last logged, s
   std::string note;
 };

@@ -52,8 +52,8 @@ class HorizontalPi {
 /// Gust feed-forward (beyond the paper): a disturbance observer on the autopilot's state estimate.
 /// A multirotor's thrust points along its body z, so the horizontal acceleration the tilt does not
 /// explain is the external force per unit mass (wind, drag, a rope). Per horizontal axis a Kalman
-/// filter on [v, d] (velocity, disturbance acceleration) takes the thrust's acceleration as its input
-/// and the velocity estimate as its measurement:
+/// filter on [v, d] (velocity, disturbance acceleration) takes the thrust's acceleration as its
+/// input and the velocity estimate as its measurement:
 ///
 ///     u_xy    = (g + a_z) z_b,xy / z_b,z                      thrust acceleration, z_b = R_wb e_z
 ///     v(k+1)  = v(k) + dt (u(k) + d(k))
@@ -62,10 +62,10 @@ class HorizontalPi {
 ///     v_meas  = v + n,  Var(n) = velocity_noise_mps^2
 ///
 /// (a_z: the vertical acceleration, low-passed from the velocity estimate). The velocity's noise is
-/// not differentiated: d is inferred from the innovations of the velocity predicted with the thrust.
-/// Its estimate is high-passed (washout_tau_s: the autopilot's own velocity integrator takes a
-/// steady disturbance, and feeding that forward as well would push twice) and turned into the
-/// position-setpoint offset a cascaded position controller needs to produce the opposite
+/// not differentiated: d is inferred from the innovations of the velocity predicted with the
+/// thrust. Its estimate is high-passed (washout_tau_s: the autopilot's own velocity integrator
+/// takes a steady disturbance, and feeding that forward as well would push twice) and turned into
+/// the position-setpoint offset a cascaded position controller needs to produce the opposite
 /// acceleration at once:
 ///
 ///     offset_xy = -compliance_s2 * highpass(d_xy),  |offset| <= max_offset_m
@@ -115,7 +115,7 @@ class GustFeedForward {
   Eigen::Vector2d d_ = Eigen::Vector2d::Zero();  ///< the filter's disturbance, m/s^2
   Eigen::Matrix2d P_ = Eigen::Matrix2d::Zero();  ///< covariance of [v, d], the same for x and y
   Eigen::Vector2d u_ = Eigen::Vector2d::Zero();  ///< thrust acceleration of the last state, m/s^2
-  double az_lp1_ = 0.0, az_lp2_ = 0.0;            ///< vertical acceleration, two low-pass stages
+  double az_lp1_ = 0.0, az_lp2_ = 0.0;           ///< vertical acceleration, two low-pass stages
   Eigen::Vector2d slow_ = Eigen::Vector2d::Zero();  ///< the washout's low-pass of d
   Eigen::Vector2d offset_w_ = Eigen::Vector2d::Zero();
   MissingVelocityCheck missing_velocity_;

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// \brief Missions: the text format of docs/architecture.md, its strict parser, and the sequencer that
-/// flies the tasks through the same setpoint interface as the landing state machine.
+/// \brief Missions: the text format of docs/architecture.md, its strict parser, and the sequencer
+/// that flies the tasks through the same setpoint interface as the landing state machine.
 ///
 /// Format: one task a line, `#` starts a comment, blank lines ignored; heights and positions in
 /// the world (map) frame, metres; speeds m/s.

@@ -119,9 +119,9 @@ struct Situation {
   bool pad_recent = false;
   double pad_age_s = 0.0;
   Eigen::Vector2d horizontal_error_m = Eigen::Vector2d::Zero();  ///< pad - vehicle, eq. (3)
-  double altitude_m = 0.0;        ///< vehicle above the deck (low-passed deck height), m
-  bool range_ok = false;          ///< range valid, not stale, finite
-  double rel_height_m = 0.0;      ///< range filter height, m
+  double altitude_m = 0.0;    ///< vehicle above the deck (low-passed deck height), m
+  bool range_ok = false;      ///< range valid, not stale, finite
+  double rel_height_m = 0.0;  ///< range filter height, m
   /// range filter height at its last accepted reading (RangeEstimate::reading_height_m), m; NaN:
   /// not given, the motor cut then reads rel_height_m alone
   double rel_height_at_reading_m = std::numeric_limits<double>::quiet_NaN();
@@ -322,7 +322,7 @@ class LandingStateMachine {
   Eigen::Vector2d init_xy_w_ = Eigen::Vector2d::Zero();  ///< initialization target
   /// The approximate pad's last new value in initialization (its motion carries the setpoint).
   std::optional<Eigen::Vector2d> init_prev_target_xy_w_;
-  double init_prev_target_t_s_ = 0.0;                          ///< when it was seen to move, s
+  double init_prev_target_t_s_ = 0.0;                            ///< when it was seen to move, s
   Eigen::Vector2d init_target_vel_w_ = Eigen::Vector2d::Zero();  ///< its velocity estimate, m/s
   double hold_altitude_m_ = 0.0;  ///< holding: altitude target above the deck
   Eigen::Vector2d sp_xy_ = Eigen::Vector2d::Zero();
@@ -335,12 +335,13 @@ class LandingStateMachine {
   Eigen::Vector3d ff_w_ = Eigen::Vector3d::Zero();
   bool has_ff_ = false;
   bool motor_cut_ = false;
-  bool tracking_fresh_ = true;  ///< reset the integrators at the next tracking step
-  DeckEstimator deck_;         ///< the deck, the range's use, the pad's motion
-  CalmWindowPlanner planner_;  ///< the calm-window touchdown
+  bool tracking_fresh_ = true;    ///< reset the integrators at the next tracking step
+  DeckEstimator deck_;            ///< the deck, the range's use, the pad's motion
+  CalmWindowPlanner planner_;     ///< the calm-window touchdown
   bool confirm_waiting_ = false;  ///< multi_sensor: below the cut height, waiting for contact
   double confirm_since_s_ = 0.0;  ///< since when, s
-  Eigen::Vector2d ff_xy_w_ = Eigen::Vector2d::Zero();  ///< horizontal feed-forward of this step, m/s
+  Eigen::Vector2d ff_xy_w_ =
+      Eigen::Vector2d::Zero();          ///< horizontal feed-forward of this step, m/s
   double last_blind_climb_s_ = -1e300;  ///< reacquire_climb: the last step of a blind climb, s
   /// calm_window.wait_height_m: since when, in landing, the pad has been seen without a break
   /// with the horizontal error within wait_height_max_error_m (NaN: not so now), s.

@@ -4,7 +4,8 @@
 ///
 /// Points are in the REP-103 optical frame `camera_optical` (z along the optical axis, x right,
 /// y down in the image). Pixels have their origin at the centre of the top-left pixel, as in ROS
-/// and OpenCV. The distortion is OpenCV's / ROS's plumb_bob: radial k1, k2, k3 and tangential p1, p2.
+/// and OpenCV. The distortion is OpenCV's / ROS's plumb_bob: radial k1, k2, k3 and tangential p1,
+/// p2.
 
 #include <Eigen/Core>
 

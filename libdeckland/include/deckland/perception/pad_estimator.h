@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// \brief The pad-centre estimate from the detected tags: the paper's area-weighted average or one
-/// joint pose from every corner, behind one interface (PadMethod), with the planar ambiguity handled.
+/// joint pose from every corner, behind one interface (PadMethod), with the planar ambiguity
+/// handled.
 ///
 /// Area-weighted (the paper's, PadMethod::kAreaWeighted): every tag's pose gives one pad pose by
 /// eq. (1), `cMp_i = cMt_i * tMp_i` with `tMp_i = pMt_i^-1` fixed by the layout; positions are
@@ -88,7 +89,8 @@ class PadEstimator {
     Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
     double rms_px = 0.0;
   };
-  JointResult jointSolve(const std::vector<TagDetection>& detections, const PadEstimate* prior) const;
+  JointResult jointSolve(const std::vector<TagDetection>& detections,
+                         const PadEstimate* prior) const;
 
   PadLayout layout_;
   CameraModel camera_;

@@ -21,14 +21,14 @@ namespace deckland {
 
 /// How a synthetic view looks. Intensities are 8-bit grey levels.
 struct SyntheticViewConfig {
-  int supersampling = 3;          ///< sub-pixels per pixel edge (1: no anti-aliasing)
-  double black_level = 25.0;      ///< tag black cells
-  double white_level = 230.0;     ///< tag white cells and the pad surface
-  double sea_level = 70.0;        ///< background outside the pad (and behind the camera)
-  double sea_texture = 15.0;      ///< amplitude of a smooth pattern on the sea (0: uniform)
-  double blur_sigma_px = 0.0;     ///< Gaussian blur after sampling, pixels (0: none)
-  double noise_sigma = 0.0;       ///< additive Gaussian noise, grey levels (0: none)
-  std::uint32_t seed = 1;         ///< seed of the noise
+  int supersampling = 3;       ///< sub-pixels per pixel edge (1: no anti-aliasing)
+  double black_level = 25.0;   ///< tag black cells
+  double white_level = 230.0;  ///< tag white cells and the pad surface
+  double sea_level = 70.0;     ///< background outside the pad (and behind the camera)
+  double sea_texture = 15.0;   ///< amplitude of a smooth pattern on the sea (0: uniform)
+  double blur_sigma_px = 0.0;  ///< Gaussian blur after sampling, pixels (0: none)
+  double noise_sigma = 0.0;    ///< additive Gaussian noise, grey levels (0: none)
+  std::uint32_t seed = 1;      ///< seed of the noise
 
   /// Positive supersampling (<= 8), levels in [0, 255], non-negative blur and noise.
   /// Throws InputError.

@@ -48,13 +48,14 @@ struct DetectorConfig {
   double quad_sigma = 0.0;          ///< Gaussian blur before quad detection, pixels (0: none)
   bool refine_edges = true;         ///< AprilTag refine_edges
   double decode_sharpening = 0.25;  ///< AprilTag decode_sharpening
-  /// Detections whose decision margin (see the file comment) is below this are dropped, grey levels.
-  /// With 12, the 26 px tags of a 4 m view (contrast 205 grey levels, blurred by 1.5 px: margin
-  /// ~30) and sharp tags of contrast >= ~30 pass; faint quads whose cells barely clear the
+  /// Detections whose decision margin (see the file comment) is below this are dropped, grey
+  /// levels. With 12, the 26 px tags of a 4 m view (contrast 205 grey levels, blurred by 1.5 px:
+  /// margin ~30) and sharp tags of contrast >= ~30 pass; faint quads whose cells barely clear the
   /// threshold do not.
   double min_decision_margin = 12.0;
   /// The second pose of the planar ambiguity counts as a rival (TagDetection::ambiguous) unless
-  /// its RMS reprojection error exceeds both ambiguity_ratio x and ambiguity_margin_px + the best's.
+  /// its RMS reprojection error exceeds both ambiguity_ratio x and ambiguity_margin_px + the
+  /// best's.
   double ambiguity_ratio = 2.0;
   double ambiguity_margin_px = 0.3;
 

@@ -15,9 +15,10 @@ struct TagFamilyInfo {
   int width_at_border = 0;  ///< cells across the outer black square (the tag "size" spans these)
   int total_width = 0;      ///< cells across the whole printed tag, white quiet border included
   bool reversed_border = false;  ///< true for families whose border is white inside black
-  int code_count = 0;       ///< how many ids the family has (ids are 0 .. code_count-1)
+  int code_count = 0;            ///< how many ids the family has (ids are 0 .. code_count-1)
 
-  /// Printed edge (quiet border included) over the black-square edge: total_width / width_at_border.
+  /// Printed edge (quiet border included) over the black-square edge: total_width /
+  /// width_at_border.
   double printedOverBlack() const { return double(total_width) / double(width_at_border); }
 };
 

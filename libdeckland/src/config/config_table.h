@@ -233,7 +233,11 @@ void readKeys(FieldReader& r, const Section<S>& t, S& s) {
         for (std::size_t i = 0; i < k.choices.size(); ++i) {
           if (k.choices[i] == v) found = static_cast<int>(i);
         }
-        if (found < 0) r.fail(key, "expected " + expected + ", got '" + v + "'");
+        if (found < 0) {
+          std::string what = "expected ";
+          what.append(expected).append(", got '").append(v).append("'");
+          r.fail(key, what);
+        }
         k.set_choice(s, found);
         break;
       }

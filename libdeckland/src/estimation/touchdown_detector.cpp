@@ -14,7 +14,6 @@ namespace {
 void check(bool ok, const char* field, const std::string& expected) {
   detail::requireField(ok, "touchdown", field, expected);
 }
-using detail::inOpen;
 std::string fmt(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.2f", v);

@@ -7,11 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "guidance/format.h"
-
 namespace deckland {
-
-using detail::fmt;
 
 namespace tr = transitions;
 

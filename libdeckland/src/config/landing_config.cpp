@@ -141,4 +141,21 @@ LandingConfig parseLandingConfig(const std::string& yaml_text, const std::string
   return readLanding(root, name);
 }
 
+DeckEstimatorConfig deckEstimatorConfig(const LandingConfig& config) {
+  const StateMachineParams& p = config.landing;
+  DeckEstimatorConfig c;
+  c.approx_deck_height_m = p.approx_deck_height_m;
+  c.deck_height_tau_s = p.deck_height_tau_s;
+  c.pad_timeout_s = p.pad_timeout_s;
+  c.landing_pad_timeout_s = p.landing_pad_timeout_s;
+  c.over_pad_m = p.align_exit_m;
+  c.range_timeout_s = p.range_timeout_s;
+  c.range_stale_timeout_s = config.range_filter.stale_timeout_s;
+  c.lift_off_height_m = config.touchdown.range_agree_m;
+  c.history_s = 1.0;
+  c.predictor = config.deck_predictor;
+  c.pad_motion = config.pad_motion;
+  return c;
+}
+
 }  // namespace deckland

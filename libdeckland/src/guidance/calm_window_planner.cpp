@@ -19,23 +19,6 @@ double calmWindowWait(const CalmWindowParams& cw, bool heave_confident) {
 }
 }  // namespace
 
-DeckEstimatorConfig deckEstimatorConfig(const LandingConfig& config) {
-  const StateMachineParams& p = config.landing;
-  DeckEstimatorConfig c;
-  c.approx_deck_height_m = p.approx_deck_height_m;
-  c.deck_height_tau_s = p.deck_height_tau_s;
-  c.pad_timeout_s = p.pad_timeout_s;
-  c.landing_pad_timeout_s = p.landing_pad_timeout_s;
-  c.over_pad_m = p.align_exit_m;
-  c.range_timeout_s = p.range_timeout_s;
-  c.range_stale_timeout_s = config.range_filter.stale_timeout_s;
-  c.lift_off_height_m = config.touchdown.range_agree_m;
-  c.history_s = 1.0;
-  c.predictor = config.deck_predictor;
-  c.pad_motion = config.pad_motion;
-  return c;
-}
-
 namespace transitions {
 bool withinDeckLimits(double roll_rad, double pitch_rad, const StateMachineParams& p) {
   return std::abs(roll_rad) <= p.max_deck_roll_rad && std::abs(pitch_rad) <= p.max_deck_pitch_rad;

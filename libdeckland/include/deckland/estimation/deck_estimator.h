@@ -11,7 +11,7 @@
 ///
 /// The estimation layer does not depend on guidance: DeckEstimatorConfig holds the few landing
 /// parameters it reads, and guidance builds it from its LandingConfig (deckEstimatorConfig(),
-/// guidance/calm_window_planner.h).
+/// guidance/params.h).
 
 #include <Eigen/Core>
 #include <limits>

@@ -16,10 +16,6 @@
 
 namespace deckland {
 
-/// The DeckEstimator's parameters from the landing config's sections (landing, range_filter,
-/// touchdown, deck_predictor, pad_motion).
-DeckEstimatorConfig deckEstimatorConfig(const LandingConfig& config);
-
 namespace transitions {
 /// Roll and pitch within the landing's limits (NaN: unknown, never within).
 bool withinDeckLimits(double roll_rad, double pitch_rad, const StateMachineParams& p);

@@ -10,6 +10,7 @@
 
 #include <string>
 
+#include "deckland/estimation/deck_estimator.h"
 #include "deckland/estimation/deck_predictor.h"
 #include "deckland/estimation/latency.h"
 #include "deckland/estimation/pad_motion.h"
@@ -239,5 +240,9 @@ LandingConfig loadLandingConfig(const std::string& path);
 /// The same from YAML text; `name` stands for the file name in messages.
 LandingConfig parseLandingConfig(const std::string& yaml_text,
                                  const std::string& name = "<landing>");
+
+/// The DeckEstimator's parameters from the landing config's sections (landing, range_filter,
+/// touchdown, deck_predictor, pad_motion).
+DeckEstimatorConfig deckEstimatorConfig(const LandingConfig& config);
 
 }  // namespace deckland

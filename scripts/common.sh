@@ -44,6 +44,27 @@ deckland_ensure_packages() {
   $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
+# A free TCP port for a ROS master of our own (never the user's roscore): a random one below the
+# kernel's ephemeral range (32768 and up by default, where the local ports of open connections and
+# of sockets still closing are taken), tried with a bind before it is given.
+deckland_free_port() {
+  /usr/bin/python3 - <<'PY'
+import random, socket, sys
+for _ in range(200):
+    port = random.randint(20000, 32000)
+    s = socket.socket()
+    try:
+        s.bind(("", port))
+    except OSError:
+        continue
+    finally:
+        s.close()
+    print(port)
+    sys.exit(0)
+sys.exit("no free port found in 20000-32000")
+PY
+}
+
 # Configure (once) and build. Extra arguments go to the configure step.
 deckland_build() {
   local jobs

@@ -4,7 +4,8 @@ set -uo pipefail
 build="$1"; src="$2"
 set +u; source "$build/devel/setup.bash"; set -u
 export ROS_HOME="$build/test_results/ros_home"; mkdir -p "$ROS_HOME"
-port=$((20000 + RANDOM % 20000))
+source "$src/scripts/common.sh"
+port="$(deckland_free_port)"
 export ROS_MASTER_URI="http://127.0.0.1:$port"
 rosmaster --core -p "$port" >/dev/null 2>&1 &
 master=$!

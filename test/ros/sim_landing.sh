@@ -9,7 +9,8 @@ export ROS_HOME="$build/test_results/ros_home"; mkdir -p "$ROS_HOME"
 out="$build/test/sim_launch_out"; nodelet=false
 if [ "$variant" = nodelet ]; then out="$build/test/sim_launch_nodelet_out"; nodelet=true; fi
 rm -rf "$out"; mkdir -p "$out"
-port=$((20000 + RANDOM % 20000))
+source "$src/scripts/common.sh"
+port="$(deckland_free_port)"
 timeout 600 roslaunch -p "$port" deckland sim_landing.launch out_dir:="$out" nodelet:="$nodelet" > "$out/roslaunch.log" 2>&1 || true
 grep -E "deck_sim: seed" "$out/roslaunch.log" || { tail -30 "$out/roslaunch.log"; exit 1; }
 /usr/bin/python3 "$src/tools/check_contracts.py" outcome "$out/outcome.json"

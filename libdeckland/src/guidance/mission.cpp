@@ -191,6 +191,10 @@ void MissionSequencer::setApproximatePad(const Eigen::Vector2d& xy_w) {
   if (landing_.started()) landing_.setApproximatePad(xy_w);
 }
 
+void MissionSequencer::resumeAfterInterruption(const std::string& reason) {
+  if (landing_.started()) landing_.resumeAfterInterruption(reason);
+}
+
 void MissionSequencer::beginTask(const GuidanceInput& in) {
   if (!have_setpoint_) {
     sp_w_ = in.vehicle.position_w;

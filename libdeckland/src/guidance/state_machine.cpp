@@ -153,6 +153,28 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
   }
 }
 
+void LandingStateMachine::resumeAfterInterruption(const std::string& reason) {
+  resume_reason_ = reason;
+}
+
+void LandingStateMachine::resumeSafely(const std::string& reason) {
+  sp_z_ = vehicle_z_m_;  // wherever the pilot left the vehicle
+  sp_xy_ = error_vehicle_xy_w_;
+  const StateMachineParams& p = config_.landing;
+  switch (state_) {
+    case LandingState::kDescending:
+    case LandingState::kCompensation:
+    case LandingState::kLanding:
+      return switchTo(LandingState::kHolding, reason + ": holding at the current height");
+    case LandingState::kHolding:
+      hold_altitude_m_ =
+          std::clamp(sit_.altitude_m, p.min_tracking_altitude_m, p.max_tracking_altitude_m);
+      return note(sit_.now_s, reason + ": holding at the current height");
+    default:
+      return note(sit_.now_s, reason);
+  }
+}
+
 void LandingStateMachine::note(double stamp_s, const std::string& text) {
   record_.push_back({true, events_.size()});
   events_.push_back({stamp_s, state_, text});
@@ -481,6 +503,10 @@ GuidanceOutput LandingStateMachine::step(const GuidanceInput& in) {
     ff_xy_w_.setZero();  // set again by the states that track or search this step
     const LandingState before = state_;
     situate(in);
+    if (resume_reason_) {
+      resumeSafely(*resume_reason_);
+      resume_reason_.reset();
+    }
     if (gave_up_) {
       runGaveUp(in);
     } else {

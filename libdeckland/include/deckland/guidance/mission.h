@@ -80,6 +80,10 @@ class MissionSequencer {
   /// and, once landing runs, moves the state machine's initialization target and search centre.
   void setApproximatePad(const Eigen::Vector2d& xy_w);
 
+  /// The autopilot follows the setpoints again after it stopped (LandingStateMachine::
+  /// resumeAfterInterruption): the landing resumes from a safe state; the other tasks carry on.
+  void resumeAfterInterruption(const std::string& reason);
+
   const Mission& mission() const { return mission_; }
   const LandingStateMachine& landing() const { return landing_; }
   std::size_t taskIndex() const { return task_; }

@@ -218,6 +218,16 @@ class LandingStateMachine {
   /// feeds the approximate pad's velocity estimate, stamped with the last step's time.
   void setApproximatePad(const Eigen::Vector2d& xy_w);
 
+  /// The autopilot stopped following the setpoints (the pilot took over, or it left offboard
+  /// mode) and follows them again from the next step(): the landing must not carry on from where
+  /// it was. At that step the setpoint starts from where the vehicle is; a descent, compensation
+  /// or final approach becomes holding at the current height above the deck (not an abort: no
+  /// attempt is counted), holding holds the current height, and the other states carry on. The
+  /// switch (or an event) is recorded with `reason`. Call it instead of stepping while the
+  /// autopilot does not follow: steps against a vehicle that ignores them would run the landing
+  /// on in the air.
+  void resumeAfterInterruption(const std::string& reason);
+
   /// One control step. Must follow start(); stamps must not go backwards.
   GuidanceOutput step(const GuidanceInput& input);
 
@@ -278,6 +288,7 @@ class LandingStateMachine {
   bool confirmTouchdown(const GuidanceInput& in, const transitions::TouchdownCheck& check);
 
   void switchTo(LandingState to, const std::string& reason);
+  void resumeSafely(const std::string& reason);  // at the step after resumeAfterInterruption()
   void note(double stamp_s, const std::string& text);  // an event in the current state
   void abort(LandingState to, const std::string& reason);
   void situate(const GuidanceInput& in);
@@ -327,10 +338,11 @@ class LandingStateMachine {
   double hold_altitude_m_ = 0.0;  ///< holding: altitude target above the deck
   Eigen::Vector2d sp_xy_ = Eigen::Vector2d::Zero();
   double sp_z_ = 0.0;
-  double vehicle_z_m_ = 0.0;      ///< vehicle height at the current step, world, m
-  double vehicle_vz_mps_ = 0.0;   ///< vehicle vertical speed at the current step, m/s
-  double attempt_since_s_ = 0.0;  ///< when compensation was entered
-  double vz_cmd_mps_ = 0.0;       ///< last v*_z of compensation/landing (rate-limited)
+  std::optional<std::string> resume_reason_;  ///< set by resumeAfterInterruption()
+  double vehicle_z_m_ = 0.0;                  ///< vehicle height at the current step, world, m
+  double vehicle_vz_mps_ = 0.0;               ///< vehicle vertical speed at the current step, m/s
+  double attempt_since_s_ = 0.0;              ///< when compensation was entered
+  double vz_cmd_mps_ = 0.0;                   ///< last v*_z of compensation/landing (rate-limited)
   double sp_yaw_ = 0.0;
   Eigen::Vector3d ff_w_ = Eigen::Vector3d::Zero();
   bool has_ff_ = false;

@@ -15,6 +15,8 @@
   <!-- landing's control step: "timer" at its rate (robot), or one per odometry message (lockstep
        with deck_sim) -->
   <arg name="trigger" default="timer"/>
+  <!-- landing publishes tf world_frame -> base_frame from the odometry (when nothing else does) -->
+  <arg name="publish_tf" default="false"/>
   <!-- pad_detector as a node (false) or as the nodelet deckland/PadDetectorNodelet (true), loaded
        into `manager`: give the camera driver's nodelet manager for zero-copy images, or leave it
        empty to start one (deckland_manager) -->
@@ -44,14 +46,13 @@
 
   <node pkg="deckland" type="range_filter" name="range_filter" required="$(arg required)">
     <param name="landing_config" value="$(arg landing_config)"/>
-    <param name="world_frame" value="$(arg world_frame)"/>
-    <param name="base_frame" value="$(arg base_frame)"/>
   </node>
 
   <node pkg="deckland" type="landing" name="landing" required="$(arg required)">
     <param name="landing_config" value="$(arg landing_config)"/>
     <param name="mission" value="$(arg mission)"/>
     <param name="trigger" value="$(arg trigger)"/>
+    <param name="publish_tf" value="$(arg publish_tf)"/>
     <param name="world_frame" value="$(arg world_frame)"/>
     <param name="base_frame" value="$(arg base_frame)"/>
   </node>

@@ -9,6 +9,7 @@ set(DECKLAND_CORE_SOURCES
   src/input_error.cpp
   src/types.cpp
   src/landing_pipeline.cpp
+  src/guidance_chain.cpp
 )
 set(DECKLAND_CONFIG_SOURCES
   src/config/yaml_fields.cpp
@@ -31,6 +32,8 @@ set(DECKLAND_ESTIMATION_SOURCES
   src/estimation/deck_predictor_resonator.cpp
   src/estimation/deck_estimator.cpp
   src/estimation/latency.cpp
+  src/estimation/vehicle_track.cpp
+  src/estimation/range_stage.cpp
   src/estimation/missing_velocity.cpp
   src/estimation/pad_motion.cpp
   src/estimation/pad_in_world.cpp

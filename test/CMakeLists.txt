@@ -60,7 +60,8 @@ deckland_add_gtest(test_touchdown TouchdownDetectorTest.cpp)
 # Guidance laws, PBVS, the state machine (transitions, landing, the calm window's wait, touchdown
 # confirmation), missions, the closed loop on a model world.
 deckland_add_gtest(test_guidance GuidanceLawsTest.cpp PbvsTest.cpp StateMachineTransitionsTest.cpp
-                   StateMachineLandingTest.cpp CalmWindowWaitTest.cpp TouchdownConfirmationTest.cpp
+                   StateMachineLandingTest.cpp StateMachineResumeTest.cpp CalmWindowWaitTest.cpp
+                   TouchdownConfirmationTest.cpp
                    MissionTest.cpp ClosedLoopTest.cpp)
 # Calm-window touchdown: the planner, and the landings it times.
 deckland_add_gtest(test_calm_window CalmWindowTest.cpp CalmWindowPlannerTest.cpp)
@@ -78,8 +79,9 @@ deckland_add_gtest(test_guidance_example GuidanceExampleTest.cpp)
 target_include_directories(test_guidance_example PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 
 # --- pipeline ---------------------------------------------------------------------------------
-# The whole on-board chain in one object (libdeckland's LandingPipeline).
-deckland_add_gtest(test_pipeline LandingPipelineTest.cpp)
+# The whole on-board chain in one object (LandingPipeline) and its stages (GuidanceChain,
+# RangeStage, VehicleTrack).
+deckland_add_gtest(test_pipeline LandingPipelineTest.cpp GuidanceChainTest.cpp)
 
 # --- simulator --------------------------------------------------------------------------------
 if(DECKLAND_WITH_SIM)

@@ -4,7 +4,6 @@
 
 #include "deckland/config/yaml_fields.h"
 #include "deckland/input_error.h"
-#include "deckland/estimation/pad_in_world.h"
 
 namespace deckland {
 
@@ -123,67 +122,54 @@ const LandingPipelineConfig& validated(const LandingPipelineConfig& c) {
 }
 }  // namespace
 
+namespace {
+GuidanceChainConfig chainConfig(const LandingPipelineConfig& c) {
+  GuidanceChainConfig g;
+  g.landing = c.landing;
+  g.state_history_s = c.state_history_s;
+  g.vehicle_timeout_s = c.vehicle_timeout_s;
+  return g;
+}
+}  // namespace
+
 LandingPipeline::LandingPipeline(PadLayout layout, CameraModel camera, Mission mission,
                                  LandingPipelineConfig config)
     : config_(validated(config)),
       perception_(layout, camera, config_.perception.detector, config_.perception.estimator),
-      range_filter_(config_.landing.range_filter, config_.landing.latency),
-      touchdown_(config_.landing.touchdown),
-      sequencer_(std::move(mission), config_.landing),
-      history_(config_.state_history_s),
-      smoother_(config_.landing.state_estimate) {}
+      range_(config_.landing, config_.state_history_s),
+      chain_(std::move(mission), chainConfig(config_)) {}
 
 bool LandingPipeline::addVehicleState(const VehicleState& state) {
-  // Refused before it reaches the smoother: a stamp going backwards (or NaN) would restart it.
-  if (!history_.empty() && !(state.stamp_s >= history_.newest().stamp_s)) return false;
-  return history_.add(smoother_.smooth(state));
+  // Both stages keep their own track of the same estimates, as the two ROS nodes do.
+  range_.addVehicleState(state);
+  return chain_.addVehicleState(state) == StateReject::kNone;
 }
-
-std::optional<VehicleState> LandingPipeline::stateAt(double t) const { return history_.at(t); }
 
 const PadEstimate& LandingPipeline::addImage(const GrayImageView& image, double capture_stamp_s) {
   last_ = perception_.process(image, capture_stamp_s);
-  const auto state = stateAt(capture_stamp_s);
-  if (!state || !last_.found || !last_.reliable) return last_;  // keep the last valid observation
-  const PadObservation obs = padInWorld(last_, config_.bMc, *state);
-  if (obs.valid) {
-    estimate_ = last_;
-    observation_ = obs;
-  }
+  chain_.addPadEstimate(last_, config_.bMc);  // what pad_detector publishes, landing places
   return last_;
 }
 
 RangeReject LandingPipeline::addRange(double capture_stamp_s, double range_m) {
-  const auto state = stateAt(capture_stamp_s);
-  return range_filter_.update(capture_stamp_s, range_m, state ? &*state : nullptr);
+  const RangeReject reject = range_.addRange(capture_stamp_s, range_m);
+  // What range_filter publishes at each reading, landing takes.
+  chain_.addRelativeHeight(range_.estimateAt(capture_stamp_s));
+  return reject;
 }
 
 bool LandingPipeline::addImu(double capture_stamp_s, const Eigen::Vector3d& specific_force_b) {
-  return touchdown_.addImu(capture_stamp_s, specific_force_b);
+  return chain_.addImu(capture_stamp_s, specific_force_b);
 }
 
 bool LandingPipeline::addThrust(double stamp_s, double thrust_ratio) {
-  return touchdown_.addThrust(stamp_s, thrust_ratio);
+  return chain_.addThrust(stamp_s, thrust_ratio);
 }
 
 void LandingPipeline::setApproximatePad(const Eigen::Vector2d& xy_w) {
-  sequencer_.setApproximatePad(xy_w);
+  chain_.setApproximatePad(xy_w);
 }
 
-std::optional<MissionOutput> LandingPipeline::step(double now_s) {
-  if (history_.empty() || !std::isfinite(now_s) ||
-      now_s - history_.newest().stamp_s > config_.vehicle_timeout_s) {
-    return std::nullopt;
-  }
-  GuidanceInput in;
-  in.stamp_s = now_s;
-  in.vehicle = history_.newest();
-  in.pad = observation_;
-  if (estimate_.found) in.pad_camera = estimate_;
-  in.bMc = config_.bMc;
-  in.range = range_filter_.estimate(now_s, history_);
-  in.touchdown = touchdown_.evidence(now_s);
-  return sequencer_.step(in);
-}
+std::optional<MissionOutput> LandingPipeline::step(double now_s) { return chain_.step(now_s); }
 
 }  // namespace deckland

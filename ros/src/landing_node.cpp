@@ -10,14 +10,15 @@
 //        (deckland/LandingStatus), motor_cut (std_msgs/Bool, true only when the landing conditions
 //        hold), state_marker (visualization_msgs/Marker: the state as text above the quad, in
 //        base_link), track (nav_msgs/Path: the quad's track from the odometry, in the world frame)
-// tf2 gives the camera mounting (base_link -> camera) and the vehicle's pose at each image's
-// capture time (world -> base_link), so the pad is put into the world where it was seen. With
-// landing.latency.compensation the relative height (stamped by range_filter with its reading's
-// capture time) is brought to the control time with the vehicle's motion since then, from a
-// history of the odometry (deckland::bringForward, deckland/estimation/latency.h).
+// The node is deckland::GuidanceChain (deckland/guidance_chain.h), the same object LandingPipeline
+// runs in-process: the odometry is smoothed and kept in its history (landing.state_estimate), each
+// pad pose is put into the world with the vehicle's pose at the image's capture time from that
+// history, and each relative height (stamped by range_filter with its reading's capture time) is
+// brought to the control time with the vehicle's motion since then (landing.latency.compensation).
+// tf gives only the camera's mounting (base_link -> the pad pose's frame, static); with
+// ~publish_tf the node publishes world -> base_link from the odometry for rviz and other nodes.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PointStamped.h>
-#include <message_filters/subscriber.h>
 #include <geometry_msgs/Vector3Stamped.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
@@ -25,7 +26,7 @@
 #include <std_msgs/Bool.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
-#include <tf2_ros/message_filter.h>
+#include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 
 #include <boost/make_shared.hpp>
@@ -37,9 +38,7 @@
 #include "deckland/LandingStatus.h"
 #include "deckland/guidance/mission.h"
 #include "deckland/guidance/params.h"
-#include "deckland/estimation/latency.h"
-#include "deckland/estimation/pad_in_world.h"
-#include "deckland/estimation/touchdown_detector.h"
+#include "deckland/guidance_chain.h"
 #include "deckland_ros/conversions.h"
 #include "deckland_ros/node_util.h"
 
@@ -48,10 +47,16 @@ namespace deckland_ros {
 class LandingNode {
  public:
   LandingNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : nh_(nh), pnh_(pnh), pad_gate_(1.0, 0.2), range_gate_(1.0, 0.2), tf_listener_(tf_) {
+      : nh_(nh),
+        pnh_(pnh),
+        pad_gate_(1.0, 0.2),
+        range_gate_(1.0, 0.2),
+        odom_gate_(1.0, 0.2),
+        imu_gate_(1.0, 0.2),
+        thrust_gate_(1.0, 0.2),
+        tf_listener_(tf_) {
     readParameters();
-    sequencer_ = std::make_unique<deckland::MissionSequencer>(mission_, config_);
-    smoother_ = std::make_unique<deckland::StateSmoother>(config_.state_estimate);
+    chain_ = std::make_unique<deckland::GuidanceChain>(mission_, chain_config_);
     setpoint_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("setpoint", 10);
     velocity_pub_ = nh_.advertise<geometry_msgs::TwistStamped>("setpoint_velocity", 10);
     state_pub_ = nh_.advertise<deckland::LandingStatus>("state", 10, true);
@@ -59,19 +64,13 @@ class LandingNode {
     marker_pub_ = nh_.advertise<visualization_msgs::Marker>("state_marker", 2);
     track_pub_ = nh_.advertise<nav_msgs::Path>("track", 1);
     track_.header.frame_id = world_frame_;
-    // A pad pose waits (without blocking) until tf knows the vehicle's pose at its capture time.
-    pad_sub_.subscribe(nh_, "pad_pose", 5);
-    pad_filter_ =
-        std::make_unique<tf2_ros::MessageFilter<geometry_msgs::PoseWithCovarianceStamped>>(
-            pad_sub_, tf_, world_frame_, 10, nh_);
-    pad_filter_->registerCallback(&LandingNode::onPad, this);
+    pad_sub_ = nh_.subscribe("pad_pose", 5, &LandingNode::onPad, this);
     range_sub_ = nh_.subscribe("relative_height", 10, &LandingNode::onRange, this, noDelay());
     odom_sub_ = nh_.subscribe("odometry", 20, &LandingNode::onOdometry, this, noDelay());
     approx_sub_ = nh_.subscribe("approximate_pad", 2, &LandingNode::onApproximatePad, this);
-    touchdown_ = std::make_unique<deckland::TouchdownDetector>(config_.touchdown);
     imu_sub_ = nh_.subscribe("imu", 50, &LandingNode::onImu, this, noDelay());
     thrust_sub_ = nh_.subscribe("thrust", 20, &LandingNode::onThrust, this, noDelay());
-    if (config_.landing.touchdown_confirmation == deckland::TouchdownConfirmation::kAuto) {
+    if (landingConfig().landing.touchdown_confirmation == deckland::TouchdownConfirmation::kAuto) {
       ROS_INFO(
           "landing: touchdown confirmation auto: by range, accelerometer (%s) and thrust (%s) "
           "once both have been received, by the range alone (the paper's cut) before",
@@ -93,13 +92,15 @@ class LandingNode {
   }
 
  private:
+  const deckland::LandingConfig& landingConfig() const { return chain_config_.landing; }
+
   void readParameters() {
     const std::string config_file = optionalString(pnh_, "landing_config", "");
-    if (!config_file.empty()) config_ = deckland::loadLandingConfig(config_file);
+    if (!config_file.empty()) chain_config_.landing = deckland::loadLandingConfig(config_file);
     mission_ = deckland::loadMission(
         requiredFile(pnh_, "mission", "a mission file (docs/architecture.md format)"));
     rate_hz_ = optionalDouble(pnh_, "rate_hz", 30.0, 1.0, 500.0);
-    vehicle_timeout_s_ = optionalDouble(pnh_, "vehicle_timeout_s", 0.5, 0.01, 10.0);
+    chain_config_.vehicle_timeout_s = optionalDouble(pnh_, "vehicle_timeout_s", 0.5, 0.01, 10.0);
     // "timer": a control step every 1/rate_hz (the robot). "odometry": one step per odometry
     // message (lockstep with a simulator that publishes one odometry per control step).
     trigger_ = optionalString(pnh_, "trigger", "timer");
@@ -109,88 +110,83 @@ class LandingNode {
     }
     world_frame_ = optionalString(pnh_, "world_frame", "map");
     base_frame_ = optionalString(pnh_, "base_frame", "base_link");
+    publish_tf_ = optionalBool(pnh_, "publish_tf", false);
     marker_height_m_ = optionalDouble(pnh_, "marker_height_m", 0.6, 0.0, 10.0);
     track_max_poses_ = optionalInt(pnh_, "track_max_poses", 3000, 0, 1000000);
     track_min_step_m_ = optionalDouble(pnh_, "track_min_step_m", 0.05, 0.0, 10.0);
-    config_.validate();
+    chain_config_.validate();
+  }
+
+  // Every input passes a stamp gate against this node's clock (too old, from the future, out of
+  // order: dropped and counted) before it reaches the chain.
+  bool gate(StampGate& g, const ros::Time& stamp, const char* what) {
+    std::string why;
+    if (g.accept(stamp, ros::Time::now(), &why)) return true;
+    ROS_WARN_THROTTLE(2.0, "landing: dropped %s: %s", what, why.c_str());
+    return false;
   }
 
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
-    const deckland::VehicleState s = fromMsg(*msg);
-    if (!s.position_w.allFinite() || !s.velocity_w.allFinite() || !s.q_wb.coeffs().allFinite()) {
-      ++bad_odometry_;
-      return;
+    if (!gate(odom_gate_, msg->header.stamp, "an odometry")) return;
+    if (chain_->addVehicleState(fromMsg(*msg)) != deckland::StateReject::kNone) return;
+    if (publish_tf_) {
+      tf_broadcaster_.sendTransform(
+          toTransform(chain_->vehicle().newest(), world_frame_, base_frame_));
     }
-    // Smoothed (landing.state_estimate) before anything uses it; an older stamp is dropped.
-    if (!history_.empty() && !(s.stamp_s >= history_.newest().stamp_s)) {
-      ++bad_odometry_;
-      return;
-    }
-    const deckland::VehicleState smoothed = smoother_->smooth(s);
-    vehicle_ = smoothed;
-    history_.add(smoothed);
     extendTrack(*msg);
     if (trigger_ == "odometry") control(msg->header.stamp);
   }
 
   void onPad(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
-    std::string why;
-    if (!pad_gate_.accept(msg->header.stamp, ros::Time::now(), &why)) {
-      ROS_WARN_THROTTLE(2.0, "landing: dropped a pad pose: %s", why.c_str());
+    if (!gate(pad_gate_, msg->header.stamp, "a pad pose")) return;
+    // The camera's mounting: static, so the latest transform serves every image.
+    Eigen::Isometry3d bMc;
+    try {
+      bMc = tf2::transformToEigen(
+          tf_.lookupTransform(base_frame_, msg->header.frame_id, ros::Time(0)));
+    } catch (const tf2::TransformException& e) {
+      ++pads_without_mounting_;
+      ROS_WARN_THROTTLE(2.0, "landing: cannot place the pad: no camera mounting %s -> %s: %s",
+                        base_frame_.c_str(), msg->header.frame_id.c_str(), e.what());
       return;
     }
     // pad_detector publishes reliable estimates only.
-    const deckland::PadEstimate est = fromMsg(*msg, true);
-    try {
-      const Eigen::Isometry3d bMc = tf2::transformToEigen(
-          tf_.lookupTransform(base_frame_, msg->header.frame_id, ros::Time(0)));
-      // No timeout: a blocking wait on sim time would stall a lockstep simulator.
-      deckland::VehicleState at_capture =
-          fromTransform(tf_.lookupTransform(world_frame_, base_frame_, msg->header.stamp));
-      // The position from the smoothed odometry when it covers the capture (the same estimate
-      // the tf carries, without its sample-to-sample noise): pad and vehicle in one frame.
-      const double capture_s = msg->header.stamp.toSec();
-      if (config_.state_estimate.position_tau_s > 0.0 && !history_.empty() &&
-          capture_s >= history_.oldest().stamp_s && capture_s <= history_.newest().stamp_s) {
-        if (const auto h = history_.at(capture_s)) at_capture.position_w = h->position_w;
-      }
-      pad_ = deckland::padInWorld(est, bMc, at_capture);
-      pad_camera_ = est;
-      bMc_ = bMc;
-    } catch (const tf2::TransformException& e) {
-      ++tf_failures_;
+    const deckland::PadPlacement placed = chain_->addPadEstimate(fromMsg(*msg, true), bMc);
+    if (placed != deckland::PadPlacement::kPlaced) {
       ROS_WARN_THROTTLE(2.0, "landing: cannot place the pad in %s: %s", world_frame_.c_str(),
-                        e.what());
+                        deckland::toString(placed).c_str());
     }
   }
 
   void onRange(const deckland::RelativeHeight::ConstPtr& msg) {
-    std::string why;
-    if (!range_gate_.accept(msg->header.stamp, ros::Time::now(), &why)) {
-      ROS_WARN_THROTTLE(2.0, "landing: dropped a relative height: %s", why.c_str());
-      return;
-    }
-    range_ = fromMsg(*msg);
+    if (!gate(range_gate_, msg->header.stamp, "a relative height")) return;
+    chain_->addRelativeHeight(fromMsg(*msg));
   }
 
   void onApproximatePad(const geometry_msgs::PointStamped::ConstPtr& msg) {
-    if (!std::isfinite(msg->point.x) || !std::isfinite(msg->point.y)) return;
-    sequencer_->setApproximatePad(Eigen::Vector2d(msg->point.x, msg->point.y));
+    if (!std::isfinite(msg->point.x) || !std::isfinite(msg->point.y)) {
+      ++bad_approximate_pad_;
+      return;
+    }
+    chain_->setApproximatePad(Eigen::Vector2d(msg->point.x, msg->point.y));
   }
 
   bool multiSensor() const {
-    const auto mode = config_.landing.touchdown_confirmation;
+    const auto mode = landingConfig().landing.touchdown_confirmation;
+    const auto& td = chain_->touchdownDetector();
     return mode == deckland::TouchdownConfirmation::kMultiSensor ||
-           (mode == deckland::TouchdownConfirmation::kAuto && touchdown_->imuCount() > 0 &&
-            touchdown_->thrustCount() > 0);
+           (mode == deckland::TouchdownConfirmation::kAuto && td.imuCount() > 0 &&
+            td.thrustCount() > 0);
   }
   void onImu(const sensor_msgs::Imu::ConstPtr& msg) {
+    if (!gate(imu_gate_, msg->header.stamp, "an IMU sample")) return;
     const Eigen::Vector3d f(msg->linear_acceleration.x, msg->linear_acceleration.y,
                             msg->linear_acceleration.z);
-    if (!touchdown_->addImu(toSeconds(msg->header.stamp), f)) ++bad_imu_;
+    if (!chain_->addImu(toSeconds(msg->header.stamp), f)) ++bad_imu_;
   }
   void onThrust(const geometry_msgs::Vector3Stamped::ConstPtr& msg) {
-    if (!touchdown_->addThrust(toSeconds(msg->header.stamp), msg->vector.z)) ++bad_thrust_;
+    if (!gate(thrust_gate_, msg->header.stamp, "a thrust")) return;
+    if (!chain_->addThrust(toSeconds(msg->header.stamp), msg->vector.z)) ++bad_thrust_;
   }
 
   void onTimer(const ros::TimerEvent&) { control(ros::Time::now()); }
@@ -203,10 +199,10 @@ class LandingNode {
     diagnostics_.update();
     deckland::LandingStatus state_msg;
     state_msg.header.stamp = now_ros;
-    if (!vehicle_ || now - vehicle_->stamp_s > vehicle_timeout_s_) {
+    const std::optional<deckland::MissionOutput> out = chain_->step(now);
+    if (!out) {
       // Without a fresh state estimate the vehicle must not be steered: no setpoint goes out, so
       // the autopilot falls back to its own hold (PX4's offboard-loss failsafe).
-      ++no_vehicle_steps_;
       ROS_WARN_THROTTLE(2.0, "landing: no fresh odometry: not sending setpoints");
       state_msg.state = last_state_.empty() ? "waiting" : last_state_;
       state_msg.reason = "no fresh odometry";
@@ -214,63 +210,46 @@ class LandingNode {
       publishMarker(state_msg, now, false);
       return;
     }
-    deckland::GuidanceInput in;
-    in.stamp_s = now;
-    in.vehicle = *vehicle_;
-    in.pad = pad_;
-    in.pad_camera = pad_camera_;
-    in.bMc = bMc_;
-    in.range = range_;
-    if (now - range_.stamp_s > config_.range_filter.stale_timeout_s) {
-      in.range.stale = true;  // the range filter's last word is too old to vouch for
-      in.range.valid = false;
-    } else if (config_.latency.compensation) {
-      const auto at_capture = history_.at(range_.stamp_s);
-      const auto at_now = history_.at(now);
-      if (at_capture && at_now && range_.stamp_s >= history_.oldest().stamp_s) {
-        in.range = deckland::bringForward(in.range, *at_capture, *at_now, now,
-                                          config_.latency.max_forward_s);
-      }
-    }
-    in.touchdown = touchdown_->evidence(now);
-    touchdown_available_ = in.touchdown.available();
+    touchdown_available_ = chain_->touchdownDetector().evidence(now).available();
     if (multiSensor() && !touchdown_available_) {
       ROS_WARN_THROTTLE(5.0,
                         "landing: touchdown_confirmation multi_sensor, but %s: a motor cut "
                         "would be vetoed",
-                        in.touchdown.describe().c_str());
+                        chain_->touchdownDetector().evidence(now).describe().c_str());
     }
-    const deckland::MissionOutput out = sequencer_->step(in);
-    if (smoother_->velocityMissing() || sequencer_->landing().gustFeedForward().velocityMissing()) {
+    if (chain_->vehicleVelocityMissing()) {
       ROS_WARN_THROTTLE(5.0,
                         "landing: the odometry's velocity reads exactly zero while its position "
                         "moves (twist not filled?): the position is not smoothed "
                         "(state_estimate.position_tau_s) and gust_ff feeds nothing forward");
     }
-    setpoint_pub_.publish(toPoseMsg(out.setpoint, world_frame_));
-    velocity_pub_.publish(toTwistMsg(out.setpoint, world_frame_));
-    if (out.setpoint.motor_cut && !cut_sent_) {
+    publishSetpoint(out->setpoint, now_ros);
+    if (out->setpoint.motor_cut && !cut_sent_) {
       std_msgs::Bool cut;
       cut.data = true;
       cut_pub_.publish(cut);
       cut_sent_ = true;
       ROS_INFO("landing: motor cut requested");
     }
-    state_msg.state = out.phase;
-    state_msg.reason = out.landing ? out.guidance.reason : "mission task " + out.phase;
-    state_msg.since_s = out.landing ? out.guidance.since_s : 0.0;
-    state_msg.aborts = out.landing ? out.guidance.aborts : 0;
-    state_msg.gave_up = out.landing && out.guidance.gave_up;
-    last_state_ = out.phase;
+    state_msg.state = out->phase;
+    state_msg.reason = out->landing ? out->guidance.reason : "mission task " + out->phase;
+    state_msg.since_s = out->landing ? out->guidance.since_s : 0.0;
+    state_msg.aborts = out->landing ? out->guidance.aborts : 0;
+    state_msg.gave_up = out->landing && out->guidance.gave_up;
+    last_state_ = out->phase;
     state_pub_.publish(state_msg);
     publishMarker(state_msg, now, true);
+  }
+
+  void publishSetpoint(const deckland::Setpoint& sp, const ros::Time&) {
+    setpoint_pub_.publish(toPoseMsg(sp, world_frame_));
+    velocity_pub_.publish(toTwistMsg(sp, world_frame_));
   }
 
   // The state for rviz: text above the quad in base_link (state, relative height, aborts).
   void publishMarker(const deckland::LandingStatus& status, double now, bool steering) {
     if (marker_pub_.getNumSubscribers() == 0) return;
-    deckland::RangeEstimate height = range_;
-    if (now - range_.stamp_s > config_.range_filter.stale_timeout_s) height.stale = true;
+    const deckland::RangeEstimate height = chain_->rangeAt(now);
     marker_pub_.publish(boost::make_shared<visualization_msgs::Marker>(
         toMarker(status, &height, steering, base_frame_, marker_height_m_)));
   }
@@ -305,51 +284,54 @@ class LandingNode {
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     const bool touchdown_warn = multiSensor() && !touchdown_available_;
-    stat.summary(no_vehicle_steps_ > 0 || touchdown_warn ? diagnostic_msgs::DiagnosticStatus::WARN
-                                                         : diagnostic_msgs::DiagnosticStatus::OK,
+    const deckland::GuidanceChainCounters& c = chain_->counters();
+    const std::uint64_t pads_not_placed =
+        pads_without_mounting_ + c.pads_without_state + c.pads_invalid;
+    stat.summary(c.steps_without_state > 0 || touchdown_warn || pads_not_placed > 0
+                     ? diagnostic_msgs::DiagnosticStatus::WARN
+                     : diagnostic_msgs::DiagnosticStatus::OK,
                  last_state_.empty() ? "waiting" : last_state_);
-    stat.add("touchdown confirmation", deckland::toString(config_.landing.touchdown_confirmation));
+    stat.add("touchdown confirmation",
+             deckland::toString(landingConfig().landing.touchdown_confirmation));
     stat.add("touchdown confirmed by", multiSensor() ? "range, accelerometer and thrust" : "range");
     stat.add("touchdown evidence available (imu and thrust fresh)", touchdown_available_);
-    stat.add("imu samples", touchdown_->imuCount());
-    stat.add("thrust samples", touchdown_->thrustCount());
+    stat.add("imu samples", chain_->touchdownDetector().imuCount());
+    stat.add("thrust samples", chain_->touchdownDetector().thrustCount());
     stat.add("imu/thrust samples refused (NaN, out of order, out of range)",
              bad_imu_ + bad_thrust_);
-    stat.add("steps without fresh odometry", no_vehicle_steps_);
-    stat.add("bad odometry messages", bad_odometry_);
-    stat.add("pad poses that could not be placed (tf)", tf_failures_);
+    stat.add("steps without fresh odometry", c.steps_without_state);
+    stat.add("odometry refused (not finite, out of order)", c.states_refused);
+    stat.add("pad poses not placed: no camera mounting (tf)", pads_without_mounting_);
+    stat.add("pad poses not placed: no odometry at their capture time", c.pads_without_state);
+    stat.add("pad poses not placed: not finite", c.pads_invalid);
+    stat.add("relative heights refused (older than the last)", c.heights_refused);
+    stat.add("approximate pad positions refused (not finite)", bad_approximate_pad_);
     stat.add("pad poses dropped (stamps)", pad_gate_.rejected());
     stat.add("relative heights dropped (stamps)", range_gate_.rejected());
+    stat.add("odometry dropped (stamps)", odom_gate_.rejected());
+    stat.add("imu/thrust dropped (stamps)", imu_gate_.rejected() + thrust_gate_.rejected());
   }
 
   ros::NodeHandle nh_, pnh_;
-  deckland::LandingConfig config_;
+  deckland::GuidanceChainConfig chain_config_;
   deckland::Mission mission_;
-  std::unique_ptr<deckland::MissionSequencer> sequencer_;
-  double rate_hz_ = 30.0, vehicle_timeout_s_ = 0.5;
+  std::unique_ptr<deckland::GuidanceChain> chain_;
+  double rate_hz_ = 30.0;
   std::string trigger_ = "timer", world_frame_, base_frame_, last_state_;
+  bool publish_tf_ = false;
   double marker_height_m_ = 0.6, track_min_step_m_ = 0.05;
   int track_max_poses_ = 3000;
   nav_msgs::Path track_;
-  std::optional<deckland::VehicleState> vehicle_;
-  deckland::StateHistory history_{2.0};  ///< odometry, to bring measurements to the control time
-  std::unique_ptr<deckland::StateSmoother> smoother_;  ///< landing.state_estimate
-  deckland::PadObservation pad_;
-  std::optional<deckland::PadEstimate> pad_camera_;
-  Eigen::Isometry3d bMc_ = Eigen::Isometry3d::Identity();
-  deckland::RangeEstimate range_;
   bool cut_sent_ = false;
-  StampGate pad_gate_, range_gate_;
-  std::uint64_t no_vehicle_steps_ = 0, bad_odometry_ = 0, tf_failures_ = 0;
+  StampGate pad_gate_, range_gate_, odom_gate_, imu_gate_, thrust_gate_;
+  std::uint64_t pads_without_mounting_ = 0, bad_approximate_pad_ = 0;
+  std::uint64_t bad_imu_ = 0, bad_thrust_ = 0;
+  bool touchdown_available_ = false;
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener tf_listener_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
   ros::Publisher setpoint_pub_, velocity_pub_, state_pub_, cut_pub_, marker_pub_, track_pub_;
-  message_filters::Subscriber<geometry_msgs::PoseWithCovarianceStamped> pad_sub_;
-  std::unique_ptr<tf2_ros::MessageFilter<geometry_msgs::PoseWithCovarianceStamped>> pad_filter_;
-  ros::Subscriber range_sub_, odom_sub_, approx_sub_, imu_sub_, thrust_sub_;
-  std::unique_ptr<deckland::TouchdownDetector> touchdown_;
-  bool touchdown_available_ = false;
-  std::uint64_t bad_imu_ = 0, bad_thrust_ = 0;
+  ros::Subscriber pad_sub_, range_sub_, odom_sub_, approx_sub_, imu_sub_, thrust_sub_;
   ros::Timer timer_;
   diagnostic_updater::Updater diagnostics_;
 };

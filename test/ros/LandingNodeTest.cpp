@@ -8,7 +8,8 @@
 #include <ros/ros.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/static_transform_broadcaster.h>
-#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/Marker.h>
 
 #include <optional>
@@ -62,7 +63,7 @@ class LandingNode : public ::testing::Test {
   void onMarker(const visualization_msgs::Marker::ConstPtr& m) { marker_ = *m; }
   void onTrack(const nav_msgs::Path::ConstPtr& m) { track_ = *m; }
 
-  // The inputs, at about 30 Hz of wall time: odometry and tf of a quad hovering at wMb_, and pad
+  // The inputs, at about 30 Hz of wall time: odometry of a quad hovering at wMb_, and pad
   // poses of the pad at wMp_ while `pad_`. Called between the polls of a wait.
   void feed() {
     if (ros::WallTime::now() < next_feed_) return;
@@ -74,8 +75,7 @@ class LandingNode : public ::testing::Test {
       o.header.frame_id = "map";
       o.child_frame_id = "base_link";
       o.pose.pose = tf2::toMsg(wMb_);
-      odom_pub_.publish(o);
-      tf_.sendTransform(deckland_ros::toTransform(deckland_ros::fromMsg(o), "map", "base_link"));
+      odom_pub_.publish(o);  // no tf map -> base_link: the node places the pad with the odometry
     }
     if (pad_) {
       deckland::PadEstimate est;
@@ -99,7 +99,6 @@ class LandingNode : public ::testing::Test {
   ros::NodeHandle nh_;
   ros::Publisher odom_pub_, pad_pub_;
   ros::Subscriber state_sub_, sp_sub_, marker_sub_, track_sub_;
-  tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
   Eigen::Isometry3d bMc_ = downwardCamera();
   Eigen::Isometry3d wMb_ = Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, 4.5));
@@ -155,6 +154,31 @@ TEST_F(LandingNode, SafeActionsWhenInputsStopAndTheStateInRviz) {
   const ros::Time last_lost = no_odometry_.back();
   odometry_ = true;
   ASSERT_TRUE(waitFeeding([&] { return setpointsSince(last_lost + ros::Duration(1e-3)) >= 10; }));
+}
+
+// With ~publish_tf (landing.test sets it) the node publishes map -> base_link from the odometry.
+TEST_F(LandingNode, PublishesTheVehiclePoseAsTfOnRequest) {
+  tf2_ros::Buffer buffer;
+  tf2_ros::TransformListener listener(buffer);
+  ASSERT_TRUE(waitFeeding([&] { return buffer.canTransform("map", "base_link", ros::Time(0)); }));
+  const auto wTb = buffer.lookupTransform("map", "base_link", ros::Time(0));
+  EXPECT_NEAR(wTb.transform.translation.z, 4.5, 1e-6);
+}
+
+// One odometry stamped far in the future is dropped by the stamp gate: it must not make every
+// later odometry look older and stop the setpoints.
+TEST_F(LandingNode, AnOdometryFromTheFutureDoesNotStopTheOthers) {
+  ASSERT_TRUE(waitFeeding([&] { return !setpoints_.empty(); }));
+  nav_msgs::Odometry future;
+  future.header.stamp = ros::Time::now() + ros::Duration(30.0);
+  future.header.frame_id = "map";
+  future.child_frame_id = "base_link";
+  future.pose.pose = tf2::toMsg(wMb_);
+  odom_pub_.publish(future);
+  const ros::Time sent = ros::Time::now() + ros::Duration(0.5);
+  no_odometry_.clear();
+  ASSERT_TRUE(waitFeeding([&] { return setpointsSince(sent) >= 30; }));
+  EXPECT_TRUE(no_odometry_.empty());
 }
 
 }  // namespace

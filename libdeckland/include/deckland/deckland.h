@@ -5,5 +5,6 @@
 
 #include "deckland/estimation.h"
 #include "deckland/guidance.h"
+#include "deckland/guidance_chain.h"
 #include "deckland/landing_pipeline.h"
 #include "deckland/perception.h"

@@ -11,4 +11,6 @@
 #include "deckland/estimation/pad_in_world.h"
 #include "deckland/estimation/pad_motion.h"
 #include "deckland/estimation/range_filter.h"
+#include "deckland/estimation/range_stage.h"
 #include "deckland/estimation/touchdown_detector.h"
+#include "deckland/estimation/vehicle_track.h"

@@ -36,11 +36,13 @@
 #include "deckland/perception/camera_model.h"
 #include "deckland/guidance/mission.h"
 #include "deckland/guidance/params.h"
+#include "deckland/guidance_chain.h"
 #include "deckland/image.h"
 #include "deckland/estimation/latency.h"
 #include "deckland/perception/pad_estimator.h"
 #include "deckland/perception/pad_layout.h"
 #include "deckland/estimation/range_filter.h"
+#include "deckland/estimation/range_stage.h"
 #include "deckland/perception/tag_detector.h"
 #include "deckland/estimation/touchdown_detector.h"
 #include "deckland/types.h"
@@ -78,7 +80,9 @@ struct LandingPipelineConfig {
   void validate() const;
 };
 
-/// The on-board chain. Not thread-safe: call it from one thread (or guard it).
+/// The on-board chain: PadPerception, RangeStage and GuidanceChain wired together, each fed the
+/// same inputs as the ROS nodes feed them (pad_detector, range_filter, landing). Not thread-safe:
+/// call it from one thread (or guard it).
 class LandingPipeline {
  public:
   /// Validates everything (InputError).
@@ -110,46 +114,42 @@ class LandingPipeline {
   /// The approximate pad position (e.g. the vessel's GPS), a live input for a vessel under way.
   void setApproximatePad(const Eigen::Vector2d& xy_w);
 
-  /// One control step at `now_s` with the latest data and their ages. Nothing (no setpoint) when
-  /// there is no vehicle state estimate no older than `vehicle_timeout_s`: without knowing where
-  /// it is the vehicle must not be steered; the caller stops streaming setpoints, so that the
-  /// autopilot falls back to its own hold (PX4's offboard-loss failsafe).
+  /// One control step at `now_s` (GuidanceChain::step): nothing when the state estimate is stale.
   std::optional<MissionOutput> step(double now_s);
 
   /// True while the vehicle states' velocity reads exactly zero although their position moves
   /// (an odometry without its twist): the position smoother and the gust feed-forward are then
   /// off (StateSmoother, GustFeedForward), and the user should be told.
-  bool vehicleVelocityMissing() const { return smoother_.velocityMissing(); }
+  bool vehicleVelocityMissing() const { return chain_.vehicle().velocityMissing(); }
 
   /// The vehicle state at time t from the history (interpolated; the nearest end outside it).
-  std::optional<VehicleState> stateAt(double t) const;
+  std::optional<VehicleState> stateAt(double t) const { return chain_.vehicle().at(t); }
 
   /// The last valid estimate and its observation in the world (what guidance gets).
-  const PadEstimate& lastEstimate() const { return estimate_; }
-  const PadObservation& lastObservation() const { return observation_; }
+  const PadEstimate& lastEstimate() const { return chain_.lastEstimate(); }
+  const PadObservation& lastObservation() const { return chain_.lastObservation(); }
   /// The estimate of the last frame, valid or not.
   const PadEstimate& lastFrameEstimate() const { return last_; }
-  const RangeFilter& rangeFilter() const { return range_filter_.filter(); }
+  const RangeFilter& rangeFilter() const { return range_.filter().filter(); }
   /// The range filter with its re-ordering and latency compensation.
-  const CompensatedRangeFilter& compensatedRange() const { return range_filter_; }
-  const TouchdownDetector& touchdownDetector() const { return touchdown_; }
-  const MissionSequencer& sequencer() const { return sequencer_; }
+  const CompensatedRangeFilter& compensatedRange() const { return range_.filter(); }
+  const RangeStage& rangeStage() const { return range_; }
+  const GuidanceChain& guidance() const { return chain_; }
+  const TouchdownDetector& touchdownDetector() const { return chain_.touchdownDetector(); }
+  const MissionSequencer& sequencer() const { return chain_.sequencer(); }
   /// The deck-motion predictor of the landing procedure (read only; fed while `land` runs).
-  const DeckPredictor& deckPredictor() const { return sequencer_.landing().deckPredictor(); }
+  const DeckPredictor& deckPredictor() const {
+    return chain_.sequencer().landing().deckPredictor();
+  }
   PadPerception& perception() { return perception_; }
   const LandingPipelineConfig& config() const { return config_; }
 
  private:
   LandingPipelineConfig config_;
   PadPerception perception_;
-  CompensatedRangeFilter range_filter_;
-  TouchdownDetector touchdown_;
-  MissionSequencer sequencer_;
-  StateHistory history_;        ///< the smoothed state estimates
-  StateSmoother smoother_;      ///< landing.state_estimate
-  PadEstimate estimate_;        ///< last valid
-  PadObservation observation_;  ///< last valid
-  PadEstimate last_;            ///< last frame
+  RangeStage range_;
+  GuidanceChain chain_;
+  PadEstimate last_;  ///< last frame
 };
 
 }  // namespace deckland

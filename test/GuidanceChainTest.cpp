@@ -1,0 +1,207 @@
+// The chain after perception and the range filter (what the ROS landing node runs): pads placed
+// with the vehicle's pose at their capture time, relative heights brought to the control time,
+// and what it refuses.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "deckland/guidance_chain.h"
+#include "deckland/input_error.h"
+#include "deckland/landing_pipeline.h"
+
+using deckland::GuidanceChain;
+using deckland::GuidanceChainConfig;
+using deckland::PadPlacement;
+
+namespace {
+
+deckland::VehicleState moving(double t, const Eigen::Vector3d& p0, const Eigen::Vector3d& v) {
+  deckland::VehicleState s;
+  s.stamp_s = t;
+  s.position_w = p0 + v * t;
+  s.velocity_w = v;
+  return s;
+}
+
+// The pad 2 m straight below a level camera mounted looking down.
+deckland::PadEstimate padBelow(double t) {
+  deckland::PadEstimate e;
+  e.stamp_s = t;
+  e.found = true;
+  e.reliable = true;
+  e.cMp.translation() = Eigen::Vector3d(0, 0, 2.0);
+  e.covariance = Eigen::Matrix<double, 6, 6>::Identity() * 1e-4;
+  return e;
+}
+
+GuidanceChainConfig noSmoothing() {
+  GuidanceChainConfig c;
+  c.landing.state_estimate.position_tau_s = 0.0;  // the states as given
+  return c;
+}
+
+GuidanceChain makeChain(const GuidanceChainConfig& c = noSmoothing()) {
+  return GuidanceChain(deckland::parseMission("land 0 0\n"), c);
+}
+
+const Eigen::Isometry3d kDown = deckland::downwardCameraMount(Eigen::Vector3d::Zero());
+
+}  // namespace
+
+TEST(GuidanceChain, PlacesThePadWithTheVehiclePoseAtTheCaptureTime) {
+  GuidanceChain chain = makeChain();
+  const Eigen::Vector3d v(1.0, 0.0, 0.0);
+  for (int k = 0; k <= 10; ++k) chain.addVehicleState(moving(0.1 * k, Eigen::Vector3d(0, 0, 5), v));
+  // Captured at 0.5 s, when the vehicle was at x = 0.5 m (it is at 1.0 m now).
+  ASSERT_EQ(chain.addPadEstimate(padBelow(0.5), kDown), PadPlacement::kPlaced);
+  EXPECT_NEAR(chain.lastObservation().position_w.x(), 0.5, 1e-9);
+  EXPECT_NEAR(chain.lastObservation().position_w.z(), 3.0, 1e-9);
+  EXPECT_DOUBLE_EQ(chain.lastObservation().stamp_s, 0.5);
+}
+
+TEST(GuidanceChain, RefusesAPadItCannotPlaceAndKeepsTheLastOne) {
+  GuidanceChain chain = makeChain();
+  EXPECT_EQ(chain.addPadEstimate(padBelow(0.0), kDown), PadPlacement::kNoState);  // no odometry
+  for (int k = 10; k <= 30; ++k) {
+    chain.addVehicleState(moving(0.1 * k, Eigen::Vector3d(0, 0, 5), Eigen::Vector3d::Zero()));
+  }
+  ASSERT_EQ(chain.addPadEstimate(padBelow(2.0), kDown), PadPlacement::kPlaced);
+  // Before the track, and ahead of it by more than its extrapolation.
+  EXPECT_EQ(chain.addPadEstimate(padBelow(0.5), kDown), PadPlacement::kNoState);
+  EXPECT_EQ(chain.addPadEstimate(padBelow(3.5), kDown), PadPlacement::kNoState);
+  deckland::PadEstimate nan = padBelow(2.5);
+  nan.cMp.translation().x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(chain.addPadEstimate(nan, kDown), PadPlacement::kInvalid);
+  Eigen::Isometry3d sheared = kDown;
+  sheared.linear()(0, 1) += 0.5;
+  EXPECT_EQ(chain.addPadEstimate(padBelow(2.5), sheared), PadPlacement::kInvalid);
+  deckland::PadEstimate doubtful = padBelow(2.5);
+  doubtful.reliable = false;
+  EXPECT_EQ(chain.addPadEstimate(doubtful, kDown), PadPlacement::kNotReliable);
+  EXPECT_DOUBLE_EQ(chain.lastObservation().stamp_s, 2.0);
+  EXPECT_EQ(chain.counters().pads_without_state, 3u);
+  EXPECT_EQ(chain.counters().pads_invalid, 2u);
+}
+
+TEST(GuidanceChain, BringsTheRelativeHeightToTheControlTime) {
+  GuidanceChain chain = makeChain();
+  // Descending at 1 m/s over a still deck at z = 0.
+  const Eigen::Vector3d v(0, 0, -1.0);
+  for (int k = 0; k <= 10; ++k)
+    chain.addVehicleState(moving(0.02 * k, Eigen::Vector3d(0, 0, 3), v));
+  deckland::RangeEstimate at_capture;
+  at_capture.stamp_s = 0.1;
+  at_capture.valid = true;
+  at_capture.stale = false;
+  at_capture.height_m = 2.9;
+  at_capture.velocity_mps = -1.0;
+  ASSERT_TRUE(chain.addRelativeHeight(at_capture));
+  const deckland::RangeEstimate now = chain.rangeAt(0.2);
+  EXPECT_TRUE(now.valid);
+  EXPECT_NEAR(now.height_m, 2.8, 1e-9);
+  EXPECT_NEAR(now.velocity_mps, -1.0, 1e-9);
+  EXPECT_DOUBLE_EQ(now.stamp_s, 0.2);
+  // Older than the one held: refused.
+  at_capture.stamp_s = 0.05;
+  EXPECT_FALSE(chain.addRelativeHeight(at_capture));
+  EXPECT_EQ(chain.counters().heights_refused, 1u);
+  // Older than range_filter.stale_timeout_s at the control time: stale, not valid.
+  const double timeout = noSmoothing().landing.range_filter.stale_timeout_s;
+  const deckland::RangeEstimate old = chain.rangeAt(0.1 + timeout + 0.01);
+  EXPECT_TRUE(old.stale);
+  EXPECT_FALSE(old.valid);
+}
+
+TEST(GuidanceChain, WithoutCompensationTheHeightIsTakenAsItCame) {
+  GuidanceChainConfig c = noSmoothing();
+  c.landing.latency.compensation = false;
+  GuidanceChain chain = makeChain(c);
+  const Eigen::Vector3d v(0, 0, -1.0);
+  for (int k = 0; k <= 10; ++k)
+    chain.addVehicleState(moving(0.02 * k, Eigen::Vector3d(0, 0, 3), v));
+  deckland::RangeEstimate e;
+  e.stamp_s = 0.1;
+  e.valid = true;
+  e.stale = false;
+  e.height_m = 2.9;
+  chain.addRelativeHeight(e);
+  EXPECT_DOUBLE_EQ(chain.rangeAt(0.2).height_m, 2.9);
+}
+
+TEST(GuidanceChain, NoSetpointWithoutAFreshStateEstimate) {
+  GuidanceChain chain = makeChain();
+  EXPECT_FALSE(chain.step(0.0));
+  chain.addVehicleState(moving(1.0, Eigen::Vector3d(0, 0, 5), Eigen::Vector3d::Zero()));
+  EXPECT_TRUE(chain.step(1.1));
+  EXPECT_FALSE(chain.step(1.0 + noSmoothing().vehicle_timeout_s + 0.01));
+  EXPECT_FALSE(chain.step(std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_EQ(chain.counters().steps_without_state, 3u);
+}
+
+TEST(GuidanceChain, RefusesStatesGoingBackOrNotFinite) {
+  GuidanceChain chain = makeChain();
+  EXPECT_EQ(chain.addVehicleState(moving(1.0, Eigen::Vector3d(0, 0, 5), Eigen::Vector3d::Zero())),
+            deckland::StateReject::kNone);
+  EXPECT_EQ(chain.addVehicleState(moving(0.5, Eigen::Vector3d(0, 0, 5), Eigen::Vector3d::Zero())),
+            deckland::StateReject::kOutOfOrder);
+  deckland::VehicleState bad = moving(1.5, Eigen::Vector3d(0, 0, 5), Eigen::Vector3d::Zero());
+  bad.q_wb.coeffs().setZero();  // a zero quaternion is no attitude
+  EXPECT_EQ(chain.addVehicleState(bad), deckland::StateReject::kNotFinite);
+  EXPECT_DOUBLE_EQ(chain.vehicle().newest().stamp_s, 1.0);
+  EXPECT_EQ(chain.counters().states_refused, 2u);
+}
+
+TEST(GuidanceChain, RefusesABadConfig) {
+  GuidanceChainConfig c;
+  c.vehicle_timeout_s = 0.0;
+  EXPECT_THROW(makeChain(c), deckland::InputError);
+  c = GuidanceChainConfig{};
+  c.state_history_s = -1.0;
+  EXPECT_THROW(makeChain(c), deckland::InputError);
+}
+
+// The range stage is the compensated filter fed with its own track of the vehicle's states.
+TEST(RangeStage, IsTheCompensatedFilterWithItsOwnStates) {
+  const deckland::LandingConfig config;
+  deckland::RangeStage stage(config, 2.0);
+  deckland::CompensatedRangeFilter filter(config.range_filter, config.latency);
+  deckland::VehicleTrack track(config.state_estimate, 2.0);
+  const Eigen::Vector3d v(0, 0, -0.5);
+  for (int k = 0; k < 40; ++k) {
+    const double t = 0.05 * k;
+    if (k == 0) {  // the first reading before the first state: refused by both
+      stage.addVehicleState(moving(t, Eigen::Vector3d(0, 0, 3), v));
+      track.add(moving(t, Eigen::Vector3d(0, 0, 3), v));
+      EXPECT_EQ(stage.addRange(t - 0.02, 3.0), deckland::RangeReject::kNoState);
+      continue;
+    }
+    const deckland::VehicleState s = moving(t, Eigen::Vector3d(0, 0, 3), v);
+    stage.addVehicleState(s);
+    track.add(s);
+    const double range_m = s.position_w.z() - 0.2 * std::sin(t);
+    const auto at = track.at(t - 0.02);
+    EXPECT_EQ(stage.addRange(t - 0.02, range_m), filter.update(t - 0.02, range_m, &*at));
+    const deckland::RangeEstimate a = stage.estimateAt(t);
+    const deckland::RangeEstimate b = filter.estimate(t, track.history());
+    EXPECT_EQ(a.valid, b.valid);
+    EXPECT_DOUBLE_EQ(a.height_m, b.height_m);
+  }
+  // With compensation and no state at the capture, a reading is refused.
+  deckland::RangeStage empty(config, 2.0);
+  EXPECT_EQ(empty.addRange(0.0, 2.0), deckland::RangeReject::kNoState);
+}
+
+TEST(VehicleTrack, CoversFromItsOldestStateToShortlyAfterItsNewest) {
+  deckland::VehicleTrack track(deckland::StateSmootherConfig{}, 1.0);
+  EXPECT_FALSE(track.covers(0.0));
+  for (int k = 0; k <= 30; ++k) {
+    track.add(moving(0.1 * k, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()));
+  }
+  EXPECT_FALSE(track.covers(1.5));  // dropped: more than 1 s before the newest
+  EXPECT_TRUE(track.covers(2.5));
+  EXPECT_TRUE(track.covers(3.05));
+  EXPECT_FALSE(track.covers(3.2));
+  EXPECT_FALSE(track.covers(std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_EQ(deckland::toString(deckland::StateReject::kOutOfOrder), "older than the newest state");
+}

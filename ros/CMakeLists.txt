@@ -1,11 +1,14 @@
 # ROS 1 nodes: thin wrappers that convert messages, call libdeckland and publish.
 # deckland_ros: the conversions (one file of free functions) shared by every node.
+# Its users (every node) get the headers generated from msg/ and mavros_msgs (ros/messages.cmake)
+# built before them.
 add_library(deckland_ros STATIC src/conversions.cpp)
-target_include_directories(deckland_ros PUBLIC include ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                        SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_include_directories(deckland_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(deckland_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
+                           ${DECKLAND_MAVROS_MSGS_INCLUDE_DIRS})
 target_link_libraries(deckland_ros PUBLIC deckland::deckland ${catkin_LIBRARIES})
 target_compile_options(deckland_ros PRIVATE -Wall -Wextra)
-add_dependencies(deckland_ros ${PROJECT_NAME}_generate_messages_cpp)
+add_dependencies(deckland_ros ${PROJECT_NAME}_generate_messages_cpp mavros_msgs_generate_messages_cpp)
 target_sources(deckland_ros PRIVATE src/node_util.cpp)
 
 # deckland_add_node(name source): a node in devel/lib/deckland (rosrun deckland <name>).

@@ -197,6 +197,8 @@ if(DECKLAND_WITH_ROS)
            COMMAND bash -c "source '${CMAKE_BINARY_DIR}/devel/setup.bash' && test \"$(rospack find deckland)\" = '${PROJECT_SOURCE_DIR}' && rosmsg show deckland/RelativeHeight | grep -q height_m")
   # Messages <-> library types, node utilities.
   deckland_add_gtest(test_ros_conversions RosConversionsTest.cpp RosNodeUtilTest.cpp LIBS deckland_ros)
+  # mavros_msgs (MAVROS's or ros/mavros_msgs): the MD5 sums of MAVROS's messages and services.
+  deckland_add_gtest(test_ros_mavros_msgs ros/MavrosMsgsTest.cpp LIBS deckland_ros)
 
   # Rostests, each on its own master, run by ctest.
   # deckland_add_rostest(name test_file source): the test node goes to devel/lib/deckland, where

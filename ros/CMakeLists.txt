@@ -28,29 +28,67 @@ target_link_libraries(pad_detector PRIVATE deckland_pad_detector)
 
 # Nodelets: devel/lib/libdeckland_nodelets.so, declared in nodelet_plugins.xml (exported in
 # package.xml), so `rosrun nodelet nodelet standalone deckland/PadDetectorNodelet` finds it.
-# Debian's nodelet and pluginlib come with ament-based CMake configs whose find_package() needs
-# ament's Python modules, so the few libraries and headers are found directly.
-find_library(DECKLAND_NODELET_LIB nodeletlib)
-find_library(DECKLAND_CLASS_LOADER_LIB class_loader)
-find_library(DECKLAND_CONSOLE_BRIDGE_LIB console_bridge)
-# pluginlib's class_list_macros.hpp only (PLUGINLIB_EXPORT_CLASS is class_loader's registration).
-find_path(DECKLAND_PLUGINLIB_INCLUDE_DIR pluginlib/class_list_macros.hpp PATH_SUFFIXES pluginlib)
-find_path(DECKLAND_CLASS_LOADER_INCLUDE_DIR class_loader/class_loader.hpp PATH_SUFFIXES class_loader)
-find_path(DECKLAND_RCPPUTILS_INCLUDE_DIR rcpputils/shared_library.hpp PATH_SUFFIXES rcpputils)
-find_path(DECKLAND_RCUTILS_INCLUDE_DIR rcutils/shared_library.h PATH_SUFFIXES rcutils)
-foreach(_v DECKLAND_NODELET_LIB DECKLAND_CLASS_LOADER_LIB DECKLAND_CONSOLE_BRIDGE_LIB
-           DECKLAND_PLUGINLIB_INCLUDE_DIR DECKLAND_CLASS_LOADER_INCLUDE_DIR
-           DECKLAND_RCPPUTILS_INCLUDE_DIR DECKLAND_RCUTILS_INCLUDE_DIR)
-  if(NOT ${_v})
-    message(FATAL_ERROR "${_v} not found (Debian packages libnodeletlib-dev, pluginlib-dev, libclass-loader-dev)")
+#
+# nodelet and pluginlib the catkin way (ROS Noetic's packages), unless pluginlib's CMake config is
+# ament's: Debian's nodelet and pluginlib come with ament-based configs whose find_package() needs
+# ament's Python modules in the interpreter CMake picks (and then fails the configure, past any
+# QUIET), so there the few libraries and headers are found directly.
+function(deckland_find_nodelet_catkin)
+  set(_pluginlib_config "")
+  foreach(_prefix ${CMAKE_PREFIX_PATH} ${CMAKE_SYSTEM_PREFIX_PATH})
+    foreach(_dir share/pluginlib/cmake lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/pluginlib lib/cmake/pluginlib)
+      if(NOT _pluginlib_config AND EXISTS ${_prefix}/${_dir}/pluginlibConfig.cmake)
+        set(_pluginlib_config ${_prefix}/${_dir}/pluginlibConfig.cmake)
+      endif()
+    endforeach()
+  endforeach()
+  set(DECKLAND_NODELET_FOUND FALSE PARENT_SCOPE)
+  if(NOT _pluginlib_config)
+    return()
   endif()
-endforeach()
+  file(READ ${_pluginlib_config} _config)
+  if(_config MATCHES "ament_cmake")
+    return()
+  endif()
+  find_package(catkin QUIET COMPONENTS nodelet pluginlib)
+  if(catkin_FOUND)
+    set(DECKLAND_NODELET_FOUND TRUE PARENT_SCOPE)
+    set(DECKLAND_NODELET_INCLUDE_DIRS ${catkin_INCLUDE_DIRS} PARENT_SCOPE)
+    set(DECKLAND_NODELET_LIBRARIES ${catkin_LIBRARIES} PARENT_SCOPE)
+  endif()
+endfunction()
+deckland_find_nodelet_catkin()
+if(DECKLAND_NODELET_FOUND)
+  message(STATUS "deckland: nodelet and pluginlib found with catkin")
+else()
+  message(STATUS "deckland: nodelet and pluginlib: Debian's layout")
+  find_library(DECKLAND_NODELET_LIB nodeletlib)
+  find_library(DECKLAND_CLASS_LOADER_LIB class_loader)
+  find_library(DECKLAND_CONSOLE_BRIDGE_LIB console_bridge)
+  # pluginlib's class_list_macros.hpp only (PLUGINLIB_EXPORT_CLASS is class_loader's registration).
+  find_path(DECKLAND_PLUGINLIB_INCLUDE_DIR pluginlib/class_list_macros.hpp PATH_SUFFIXES pluginlib)
+  find_path(DECKLAND_CLASS_LOADER_INCLUDE_DIR class_loader/class_loader.hpp PATH_SUFFIXES class_loader)
+  foreach(_v DECKLAND_NODELET_LIB DECKLAND_CLASS_LOADER_LIB DECKLAND_CONSOLE_BRIDGE_LIB
+             DECKLAND_PLUGINLIB_INCLUDE_DIR DECKLAND_CLASS_LOADER_INCLUDE_DIR)
+    if(NOT ${_v})
+      message(FATAL_ERROR "${_v} not found (Debian packages libnodeletlib-dev, pluginlib-dev, libclass-loader-dev)")
+    endif()
+  endforeach()
+  set(DECKLAND_NODELET_INCLUDE_DIRS ${DECKLAND_PLUGINLIB_INCLUDE_DIR} ${DECKLAND_CLASS_LOADER_INCLUDE_DIR})
+  # Debian's class_loader and pluginlib headers include rcpputils and rcutils, where installed.
+  find_path(DECKLAND_RCPPUTILS_INCLUDE_DIR rcpputils/shared_library.hpp PATH_SUFFIXES rcpputils)
+  find_path(DECKLAND_RCUTILS_INCLUDE_DIR rcutils/shared_library.h PATH_SUFFIXES rcutils)
+  foreach(_v DECKLAND_RCPPUTILS_INCLUDE_DIR DECKLAND_RCUTILS_INCLUDE_DIR)
+    if(${_v})
+      list(APPEND DECKLAND_NODELET_INCLUDE_DIRS ${${_v}})
+    endif()
+  endforeach()
+  set(DECKLAND_NODELET_LIBRARIES ${DECKLAND_NODELET_LIB} ${DECKLAND_CLASS_LOADER_LIB}
+                                 ${DECKLAND_CONSOLE_BRIDGE_LIB})
+endif()
 add_library(deckland_nodelets SHARED src/pad_detector_nodelet.cpp)
-target_include_directories(deckland_nodelets SYSTEM PRIVATE ${DECKLAND_PLUGINLIB_INCLUDE_DIR}
-                           ${DECKLAND_CLASS_LOADER_INCLUDE_DIR} ${DECKLAND_RCPPUTILS_INCLUDE_DIR}
-                           ${DECKLAND_RCUTILS_INCLUDE_DIR})
-target_link_libraries(deckland_nodelets PRIVATE deckland_pad_detector ${DECKLAND_NODELET_LIB}
-                      ${DECKLAND_CLASS_LOADER_LIB} ${DECKLAND_CONSOLE_BRIDGE_LIB})
+target_include_directories(deckland_nodelets SYSTEM PRIVATE ${DECKLAND_NODELET_INCLUDE_DIRS})
+target_link_libraries(deckland_nodelets PRIVATE deckland_pad_detector ${DECKLAND_NODELET_LIBRARIES})
 target_compile_options(deckland_nodelets PRIVATE -Wall -Wextra)
 install(TARGETS deckland_nodelets LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/ros)

@@ -14,6 +14,7 @@ add_library(deckland_sim_core STATIC
   src/scenario.cpp
   src/sea.cpp
   src/autopilot.cpp
+  src/flight_modes.cpp
   src/world.cpp
   src/sensors.cpp
   src/renderer.cpp

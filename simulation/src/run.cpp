@@ -117,6 +117,25 @@ std::string outcomeJson(const Outcome& o) {
   j["frames_delivered"] = o.frames_delivered;
   j["ranges_delivered"] = o.ranges_delivered;
   j["pad_half_size_m"] = {o.pad_half_size_m.x(), o.pad_half_size_m.y()};
+  if (o.autopilot) {
+    const AutopilotReport& a = *o.autopilot;
+    nlohmann::ordered_json events = nlohmann::json::array();
+    for (const AutopilotEvent& e : a.events) events.push_back({{"t_s", e.t_s}, {"text", e.text}});
+    j["autopilot_events"] = events;
+    nlohmann::ordered_json r;
+    r["interface"] = a.interface;
+    r["motors_stopped_by"] =
+        a.motors_stopped_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.motors_stopped_by);
+    r["motor_cut_by_disarm_command"] = a.motors_stopped_by == "disarm_command";
+    r["disarm_true_height_m"] = optNum(a.disarm_true_height_m);
+    r["offboard_setpoints"] = a.offboard_setpoints;
+    r["offboard_setpoints_ignored"] = a.offboard_setpoints_ignored;
+    r["offboard_setpoints_followed_outside_offboard"] =
+        a.offboard_setpoints_followed_outside_offboard;
+    r["max_ignored_setpoint_offset_m"] = a.max_ignored_setpoint_offset_m;
+    r["time_outside_offboard_s"] = a.time_outside_offboard_s;
+    j["autopilot"] = r;
+  }
   return j.dump(2) + "\n";
 }
 
@@ -357,6 +376,7 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
   out.end_reason = out.landed ? "landed" : out.unsafe ? "unsafe" : end;
   out.aborts = pilot->aborts();
   out.transitions = pilot->transitions();
+  out.autopilot = pilot->autopilotReport();
   for (const std::string& n : outcomeStateNames()) out.states.emplace(n, 0.0);
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (writing) {

@@ -55,6 +55,29 @@ struct PilotContext {
   double gear_depth_m = 0.12;  ///< base_link to the bottom of the landing gear, m
 };
 
+/// What a simulated autopilot interface (MAVROS's, flight_modes.h) saw and did: it goes to
+/// outcome.json's `autopilot_events` and `autopilot`.
+struct AutopilotEvent {
+  double t_s = 0;
+  std::string text;  ///< a mode change, a service call and its answer
+};
+struct AutopilotReport {
+  std::string interface = "mavros";
+  std::vector<AutopilotEvent> events;
+  /// How the motors stopped: "" (they did not), "disarm_command" (cmd/command or cmd/arming),
+  /// "land_detector" (AUTO.LAND on the deck).
+  std::string motors_stopped_by;
+  std::optional<double> disarm_true_height_m;  ///< the gear above the deck then (ground truth), m
+  long offboard_setpoints = 0;                 ///< setpoint_raw messages received
+  long offboard_setpoints_ignored = 0;         ///< of those, outside OFFBOARD (not followed)
+  long offboard_setpoints_followed_outside_offboard = 0;  ///< always 0: the model's guarantee
+  /// The largest distance of an ignored setpoint's position from the vehicle's estimate (from a
+  /// short grace after leaving OFFBOARD on), m: how well the sender held the vehicle where it was
+  /// while not in control.
+  double max_ignored_setpoint_offset_m = 0;
+  double time_outside_offboard_s = 0;  ///< after the first OFFBOARD, armed, s
+};
+
 class Pilot {
  public:
   virtual ~Pilot() = default;
@@ -67,6 +90,8 @@ class Pilot {
   /// The pilot's logged state switches so far, one line each ("t s: from -> to: reason"); they go
   /// to outcome.json's `transitions`. Empty for a pilot that logs none.
   virtual std::vector<std::string> transitions() const { return {}; }
+  /// The simulated autopilot interface's report, for a pilot behind one (none by default).
+  virtual std::optional<AutopilotReport> autopilotReport() const { return std::nullopt; }
 };
 
 using PilotFactory = std::function<std::unique_ptr<Pilot>(const PilotContext&)>;

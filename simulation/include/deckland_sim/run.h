@@ -36,6 +36,9 @@ struct Outcome {
   std::vector<std::string> problems;  ///< why it is unsafe
   /// The pilot's state switches with their reasons (Pilot::transitions()).
   std::vector<std::string> transitions;
+  /// The simulated autopilot interface's report (deck_sim's `~autopilot: mavros`), when there is
+  /// one: outcome.json's `autopilot_events` and `autopilot`.
+  std::optional<AutopilotReport> autopilot;
   // First contact with the deck, whether or not the landing succeeded.
   bool touched_deck = false;
   double contact_error_m = 0, contact_rel_vz_mps = 0, contact_deck_tilt_deg = 0;

@@ -98,5 +98,8 @@ deckland_add_node(sensor_mounts src/sensor_mounts_node.cpp)
 
 if(DECKLAND_WITH_SIM)
   deckland_add_node(deck_sim src/deck_sim_node.cpp)
+  target_sources(deck_sim PRIVATE src/sim_mavros.cpp)
   target_link_libraries(deck_sim PRIVATE deckland_sim_core)
+  # The pilot at the ground station for deck_sim's MAVROS interface (sim.launch autopilot:=mavros).
+  deckland_add_node(sim_ground_station src/sim_ground_station_node.cpp)
 endif()

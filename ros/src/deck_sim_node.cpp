@@ -6,12 +6,17 @@
 //        ground_truth/base_link and ground_truth/pad (PoseStamped, map frame: for displays and
 //        evaluation only, no on-board node reads them)
 //   sub  setpoint (PoseStamped), setpoint_velocity (TwistStamped), motor_cut (Bool), state
+// With ~autopilot mavros it speaks MAVROS's interface instead of odometry, imu, tf and the three
+// setpoint topics (sim_mavros.h): mavros/state, mavros/local_position/odom, mavros/imu/data,
+// mavros/setpoint_raw/local and the services mavros/set_mode, mavros/cmd/arming and
+// mavros/cmd/command, with PX4's flight modes modelled (deckland_sim/flight_modes.h).
 // When the episode ends (landed, crashed, time limit) it prints and writes the outcome and shuts
 // down; launch it with required="true" so that the whole launch ends with it.
 //
 // Lockstep: at each control step the simulator publishes what its sensors delivered and the
 // clock, then waits (up to ~step_timeout_s of wall time) for the landing node's setpoint of that
-// step. `~speed` 0 runs as fast as the nodes keep up; s > 0 runs at most s times real time.
+// step (with ~autopilot mavros: its setpoint_raw). `~speed` 0 runs as fast as the nodes keep up; s
+// > 0 runs at most s times real time.
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/Vector3Stamped.h>
 #include <sensor_msgs/Imu.h>
@@ -26,6 +31,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 
 #include "deckland/LandingStatus.h"
 #include "deckland/PadDetection.h"
@@ -37,6 +43,7 @@
 #include "deckland_sim/run.h"
 #include "deckland_sim/scenario.h"
 #include "deckland_sim/world.h"
+#include "sim_mavros.h"
 
 namespace deckland_ros {
 
@@ -54,6 +61,11 @@ class RosBridgePilot : public deckland::sim::Pilot {
                 range_frame = "rangefinder";
     double speed = 0.0;           ///< 0: as fast as the nodes keep up; s: at most s x real time
     double step_timeout_s = 1.0;  ///< wall time to wait for a setpoint before reusing the last
+    bool mavros = false;          ///< MAVROS's interface (SimMavros) instead of the direct one
+    SimMavros::Options mavros_options;
+    /// The gear's height above the deck now (ground truth, set by the run's on_truth): only for
+    /// the simulated autopilot's land detector and its report, never published.
+    std::shared_ptr<const double> true_height_m;
   };
 
   RosBridgePilot(ros::NodeHandle nh, const deckland::sim::PilotContext& ctx, Options opt)
@@ -62,13 +74,18 @@ class RosBridgePilot : public deckland::sim::Pilot {
     image_pub_ = nh_.advertise<sensor_msgs::Image>("image", 5);
     info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("camera_info", 5);
     range_pub_ = nh_.advertise<sensor_msgs::Range>("range", 20);
-    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odometry", 20);
     gps_pub_ = nh_.advertise<geometry_msgs::PointStamped>("approximate_pad", 5);
-    imu_pub_ = nh_.advertise<sensor_msgs::Imu>("imu", 100);
     thrust_pub_ = nh_.advertise<geometry_msgs::Vector3Stamped>("thrust", 20);
-    sp_sub_ = nh_.subscribe("setpoint", 10, &RosBridgePilot::onSetpoint, this, noDelay());
-    ff_sub_ = nh_.subscribe("setpoint_velocity", 10, &RosBridgePilot::onVelocity, this, noDelay());
-    cut_sub_ = nh_.subscribe("motor_cut", 2, &RosBridgePilot::onCut, this, noDelay());
+    if (opt_.mavros) {
+      mavros_ = std::make_unique<SimMavros>(nh_, kEpoch_s, opt_.mavros_options);
+    } else {
+      odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odometry", 20);
+      imu_pub_ = nh_.advertise<sensor_msgs::Imu>("imu", 100);
+      sp_sub_ = nh_.subscribe("setpoint", 10, &RosBridgePilot::onSetpoint, this, noDelay());
+      ff_sub_ =
+          nh_.subscribe("setpoint_velocity", 10, &RosBridgePilot::onVelocity, this, noDelay());
+      cut_sub_ = nh_.subscribe("motor_cut", 2, &RosBridgePilot::onCut, this, noDelay());
+    }
     state_sub_ = nh_.subscribe("state", 10, &RosBridgePilot::onState, this);
     // Lockstep also waits for perception and the range filter to have taken this step's data.
     detection_sub_ =
@@ -101,6 +118,7 @@ class RosBridgePilot : public deckland::sim::Pilot {
       image_pub_.publish(m);
     }
     for (const auto& a : in.imu) {
+      if (mavros_) break;  // mavros/imu/data: SimMavros
       sensor_msgs::Imu m;
       m.header.stamp = rosTime(a.stamp_s);
       m.header.frame_id = opt_.base_frame;
@@ -142,6 +160,7 @@ class RosBridgePilot : public deckland::sim::Pilot {
            ros::WallTime::now() < sensors_deadline) {
       ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.001));
     }
+    if (mavros_) return mavrosStep(in);
     // The odometry goes last: in lockstep it triggers the landing node's control step.
     nav_msgs::Odometry odom = toMsg(in.state, opt_.world_frame, opt_.base_frame);
     odom.header.stamp = rosTime(in.state.stamp_s);
@@ -174,11 +193,34 @@ class RosBridgePilot : public deckland::sim::Pilot {
 
   std::string stateName() const override { return state_; }
   int aborts() const override { return aborts_; }
+  std::optional<deckland::sim::AutopilotReport> autopilotReport() const override {
+    if (!mavros_) return std::nullopt;
+    return mavros_->report();
+  }
   /// Control steps that went without a fresh setpoint; shared, so that it outlives the pilot
   /// (runLanding() destroys it before returning).
   std::shared_ptr<const long> lateSteps() const { return late_steps_; }
 
  private:
+  /// The rest of a step through MAVROS's interface: the estimate (it triggers the landing node's
+  /// step), the wait for that step's setpoint_raw, and what the simulated autopilot flies.
+  deckland::Setpoint mavrosStep(const deckland::sim::SensorFrame& in) {
+    mavros_->publish(in);
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(opt_.step_timeout_s);
+    const double wanted_s = rosTime(in.state.stamp_s).toSec() - 1e-6;
+    while (ros::ok() && mavros_->lastSetpointStamp() < wanted_s &&
+           ros::WallTime::now() < deadline) {
+      ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.001));
+    }
+    ros::getGlobalCallbackQueue()->callAvailable();
+    if (mavros_->lastSetpointStamp() < wanted_s) ++*late_steps_;
+    if (opt_.speed > 0) {
+      const ros::WallTime due = wall_start_ + ros::WallDuration(in.t_s / opt_.speed);
+      if (ros::WallTime::now() < due) (due - ros::WallTime::now()).sleep();
+    }
+    return mavros_->fly(in, opt_.true_height_m ? *opt_.true_height_m : 0.0);
+  }
+
   void onSetpoint(const geometry_msgs::PoseStamped::ConstPtr& m) {
     Eigen::Quaterniond q;
     tf2::fromMsg(m->pose.orientation, q);
@@ -221,6 +263,7 @@ class RosBridgePilot : public deckland::sim::Pilot {
   int aborts_ = 0;
   std::shared_ptr<long> late_steps_ = std::make_shared<long>(0);
   ros::WallTime wall_start_;
+  std::unique_ptr<SimMavros> mavros_;
 };
 
 }  // namespace deckland_ros
@@ -239,6 +282,17 @@ int main(int argc, char** argv) {
     opt.step_timeout_s = optionalDouble(pnh, "step_timeout_s", 1.0, 0.01, 60.0);
     opt.world_frame = optionalString(pnh, "world_frame", "map");
     opt.base_frame = optionalString(pnh, "base_frame", "base_link");
+    const std::string autopilot = optionalString(pnh, "autopilot", "direct");
+    if (autopilot != "direct" && autopilot != "mavros") {
+      throw std::invalid_argument("parameter ~autopilot: \"" + autopilot +
+                                  "\" (expected direct or mavros)");
+    }
+    opt.mavros = autopilot == "mavros";
+    opt.mavros_options.world_frame = opt.world_frame;
+    opt.mavros_options.base_frame = opt.base_frame;
+    opt.mavros_options.initial_mode = optionalString(pnh, "initial_mode", "POSCTL");
+    auto true_height = std::make_shared<double>(0.0);
+    opt.true_height_m = true_height;
     deckland::sim::RunOptions ro;
     ro.out_dir = optionalString(pnh, "out_dir", "");
     ro.plots = optionalBool(pnh, "plots", true);
@@ -257,6 +311,8 @@ int main(int argc, char** argv) {
       wMb.translation() = truth.quad.position_w;
       q.pose = tf2::toMsg(wMb);
       p.pose = tf2::toMsg(truth.deck.wMd);
+      *true_height = (truth.deck.wMd.inverse() * truth.quad.position_w).z() -
+                     deckland::sim::QuadGeometry::kGearDepth_m;
       truth_quad.publish(q);
       truth_pad.publish(p);
     };
@@ -277,14 +333,16 @@ int main(int argc, char** argv) {
         ros::master::V_TopicInfo topics;
         ros::master::getTopics(topics);
         bool ready = false;
-        for (const auto& t : topics) ready = ready || t.name == nh.resolveName("setpoint");
+        const std::string wanted =
+            nh.resolveName(opt.mavros ? "mavros/setpoint_raw/local" : "setpoint");
+        for (const auto& t : topics) ready = ready || t.name == wanted;
         if (ready) break;
         ros::WallDuration(0.1).sleep();
       }
       return p;
     };
-    ROS_INFO("deck_sim: scenario %s, seed %llu", sc.source.c_str(),
-             static_cast<unsigned long long>(sc.seed));
+    ROS_INFO("deck_sim: scenario %s, seed %llu, autopilot interface %s", sc.source.c_str(),
+             static_cast<unsigned long long>(sc.seed), autopilot.c_str());
     const deckland::sim::Outcome o = deckland::sim::runLanding(sc, factory, ro);
     std::printf(
         "deck_sim: seed %llu: %s  landed=%s unsafe=%s  touchdown error %s m, |rel vz| %s m/s, "

@@ -20,6 +20,14 @@
        empty to start one (deckland_manager) -->
   <arg name="nodelet" default="false"/>
   <arg name="manager" default=""/>
+  <!-- the autopilot interface of landing: "direct" (setpoint, setpoint_velocity, motor_cut) or
+       "mavros" (also setpoint_raw, mavros_state, set_mode, cmd/command: see docs/ros.md) -->
+  <arg name="autopilot" default="direct"/>
+  <!-- landing publishes tf world_frame -> base_frame from its odometry (where nothing else does,
+       e.g. MAVROS with local_position/tf/send false) -->
+  <arg name="publish_tf" default="false"/>
+  <!-- landing's ~motor_cut_action ("": the node's default; "disarm": cmd/command on the deck) -->
+  <arg name="motor_cut_action" default=""/>
 
   <node pkg="deckland" type="sensor_mounts" name="sensor_mounts" required="$(arg required)">
     <rosparam command="load" file="$(arg mounts)"/>
@@ -54,5 +62,9 @@
     <param name="trigger" value="$(arg trigger)"/>
     <param name="world_frame" value="$(arg world_frame)"/>
     <param name="base_frame" value="$(arg base_frame)"/>
+    <param name="autopilot" value="$(arg autopilot)"/>
+    <param name="publish_tf" value="$(arg publish_tf)"/>
+    <param if="$(eval motor_cut_action != '')" name="motor_cut_action"
+           value="$(arg motor_cut_action)"/>
   </node>
 </launch>

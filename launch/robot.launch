@@ -1,13 +1,26 @@
 <?xml version="1.0"?>
 <!-- deckland on a real quad, next to a camera driver, a rangefinder driver and MAVROS (PX4).
      roslaunch deckland robot.launch image:=/camera/image_raw camera_info:=/camera/camera_info
-     See docs/ros.md for offboard mode, the setpoint stream and the motor cut. -->
+     See docs/ros.md for offboard mode, the setpoint stream and the motor cut. sim.launch
+     autopilot:=mavros runs this same file against deck_sim's MAVROS interface. -->
 <launch>
   <arg name="image" default="/camera/image_raw"/>
   <arg name="camera_info" default="/camera/camera_info"/>
   <arg name="range" default="/rangefinder/range"/>
   <arg name="odometry" default="/mavros/local_position/odom"/>
   <arg name="setpoint" default="/mavros/setpoint_position/local"/>
+  <!-- the autopilot interface: "mavros" (setpoint_raw, state, set_mode, the disarm command) or
+       "direct" (setpoint, setpoint_velocity and motor_cut only) -->
+  <arg name="autopilot" default="mavros"/>
+  <arg name="setpoint_raw" default="/mavros/setpoint_raw/local"/>
+  <arg name="mavros_state" default="/mavros/state"/>
+  <arg name="set_mode" default="/mavros/set_mode"/>
+  <arg name="cmd_arming" default="/mavros/cmd/arming"/>
+  <arg name="cmd_command" default="/mavros/cmd/command"/>
+  <!-- the motor cut through the autopilot: disarm (cmd/command, forced, only on the deck) -->
+  <arg name="motor_cut_action" default="disarm"/>
+  <!-- landing publishes tf map -> base_link from the odometry (MAVROS's px4 config sends none) -->
+  <arg name="publish_tf" default="true"/>
   <arg name="approximate_pad" default="/vessel/pad_position"/>
   <!-- touchdown confirmation (landing.touchdown_confirmation: multi_sensor): the autopilot's IMU
        (sensor_msgs/Imu, specific force in base_link) and its collective thrust relative to hover
@@ -24,6 +37,9 @@
   <!-- pad_detector as a nodelet in `manager` (e.g. the camera driver's, for zero-copy images) -->
   <arg name="nodelet" default="false"/>
   <arg name="manager" default=""/>
+  <!-- landing's step: "timer" (robot), or one per odometry message (lockstep with deck_sim) -->
+  <arg name="trigger" default="timer"/>
+  <arg name="required" default="false"/>
 
   <group ns="deckland">
     <remap from="image" to="$(arg image)"/>
@@ -34,6 +50,11 @@
     <remap from="approximate_pad" to="$(arg approximate_pad)"/>
     <remap from="imu" to="$(arg imu)"/>
     <remap from="thrust" to="$(arg thrust)"/>
+    <remap from="setpoint_raw" to="$(arg setpoint_raw)"/>
+    <remap from="mavros_state" to="$(arg mavros_state)"/>
+    <remap from="set_mode" to="$(arg set_mode)"/>
+    <remap from="cmd/arming" to="$(arg cmd_arming)"/>
+    <remap from="cmd/command" to="$(arg cmd_command)"/>
     <include file="$(find deckland)/launch/onboard.launch">
       <arg name="pad" value="$(arg pad)"/>
       <arg name="mission" value="$(arg mission)"/>
@@ -44,6 +65,11 @@
       <arg name="base_frame" value="$(arg base_frame)"/>
       <arg name="nodelet" value="$(arg nodelet)"/>
       <arg name="manager" value="$(arg manager)"/>
+      <arg name="trigger" value="$(arg trigger)"/>
+      <arg name="required" value="$(arg required)"/>
+      <arg name="autopilot" value="$(arg autopilot)"/>
+      <arg name="publish_tf" value="$(arg publish_tf)"/>
+      <arg name="motor_cut_action" value="$(eval motor_cut_action if autopilot == 'mavros' else '')"/>
     </include>
   </group>
 </launch>

@@ -238,6 +238,15 @@ if(DECKLAND_WITH_ROS)
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/sim_landing.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                      nodelet)
     set_tests_properties(rostest_sim_launch_lands_nodelet PROPERTIES TIMEOUT 900 RESOURCE_LOCK ros_master)
+    # The same loop through MAVROS's interface (sim.launch autopilot:=mavros): it lands; a pilot's
+    # takeover mid-descent; the give-up action through set_mode; the disarm only on the deck.
+    foreach(_variant lands takeover give_up disarm)
+      add_test(NAME rostest_sim_mavros_${_variant}
+               COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/sim_mavros.sh ${CMAKE_BINARY_DIR}
+                       ${PROJECT_SOURCE_DIR} ${_variant})
+      set_tests_properties(rostest_sim_mavros_${_variant} PROPERTIES TIMEOUT 900
+                           RESOURCE_LOCK ros_master)
+    endforeach()
   else()
     deckland_add_skipped(rostest_sim_launch_not_run
       "rostest_sim_launch_lands not run: the simulator is not built (DECKLAND_WITH_SIM=OFF)")

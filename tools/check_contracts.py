@@ -231,6 +231,25 @@ class Checker:
                     if present and touched is not None and (c[key] is None) == touched:
                         self.problem(path, f"`first_contact.{key}` should be null exactly when "
                                            f"the deck was not touched")
+        if "autopilot_events" in o or "autopilot" in o:
+            _, events = self.field(path, o, "autopilot_events", "array")
+            for e in events or []:
+                if not (isinstance(e, dict) and self.is_number(e.get("t_s"))
+                        and isinstance(e.get("text"), str)):
+                    self.problem(path, f"`autopilot_events` has {json.dumps(e)}, not "
+                                       f"{{\"t_s\": seconds, \"text\": a string}}")
+            _, a = self.field(path, o, "autopilot", "object")
+            if a is not None:
+                _, by = self.field(path + " autopilot", a, "motors_stopped_by", "string",
+                                   nullable=True)
+                if by not in (None, "disarm_command", "land_detector"):
+                    self.problem(path, f"`autopilot.motors_stopped_by` is {json.dumps(by)}")
+                self.field(path + " autopilot", a, "disarm_true_height_m", "number", nullable=True)
+                for key in ("offboard_setpoints", "offboard_setpoints_ignored",
+                            "offboard_setpoints_followed_outside_offboard"):
+                    _, n = self.field(path + " autopilot", a, key, "int")
+                    if n is not None and n < 0:
+                        self.problem(path, f"`autopilot.{key}` is negative")
         return o
 
     # --- a campaign's summary.json ------------------------------------------------------------

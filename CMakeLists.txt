@@ -18,9 +18,21 @@ if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
-option(DECKLAND_WITH_ROS "Build the ROS 1 nodes (needs Debian's catkin and roscpp)" ON)
-option(DECKLAND_WITH_SIM "Build the simulator (needs Bullet and OSMesa)" ON)
-option(DECKLAND_BUILD_TESTS "Build the test suites" ON)
+# Built as one package of a catkin workspace (catkin_make, catkin build) rather than on its own.
+if(CATKIN_TOPLEVEL OR DEFINED CATKIN_DEVEL_PREFIX)
+  set(DECKLAND_IN_CATKIN_WORKSPACE ON)
+else()
+  set(DECKLAND_IN_CATKIN_WORKSPACE OFF)
+endif()
+
+option(DECKLAND_WITH_ROS "Build the ROS 1 nodes (needs catkin and roscpp)" ON)
+option(DECKLAND_WITH_SIM "Build the simulator and the benchmarks (needs Bullet and OSMesa)" ON)
+# In a workspace the test suites are built only when asked for (-DDECKLAND_BUILD_TESTS=ON).
+if(DECKLAND_IN_CATKIN_WORKSPACE)
+  option(DECKLAND_BUILD_TESTS "Build the test suites" OFF)
+else()
+  option(DECKLAND_BUILD_TESTS "Build the test suites" ON)
+endif()
 option(DECKLAND_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DECKLAND_FUZZ "Add the libFuzzer targets of fuzz/ (clang; build --target deckland_fuzzers)" OFF)
 
@@ -54,18 +66,20 @@ if(DECKLAND_WITH_ROS)
   catkin_package(SKIP_CMAKE_CONFIG_GENERATION SKIP_PKG_CONFIG_GENERATION
                  CATKIN_DEPENDS message_runtime roscpp std_msgs sensor_msgs geometry_msgs nav_msgs)
 else()
-  set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
-  set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
-  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+  set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endif()
-# Where the command-line tools land in the build tree (catkin puts them in devel/lib/deckland).
-set(DECKLAND_TOOLS_DIR ${CMAKE_BINARY_DIR}/bin)
+# Where the command-line tools land in the build tree: build/bin (the ROS nodes go to catkin's
+# devel/lib/deckland, where the tools get a link each, see below).
+set(DECKLAND_TOOLS_DIR ${PROJECT_BINARY_DIR}/bin)
 
 # --- the layers ----------------------------------------------------------------------------------
 add_subdirectory(libdeckland)
 add_subdirectory(tools)
 if(DECKLAND_WITH_SIM)
   add_subdirectory(simulation)
+  set_property(GLOBAL APPEND PROPERTY DECKLAND_TOOLS deckland_sim)
 endif()
 if(DECKLAND_WITH_ROS)
   add_subdirectory(ros)
@@ -74,7 +88,10 @@ if(DECKLAND_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
 endif()
-add_subdirectory(bench)
+# The benchmarks fly simulated landings or compare with them: not part of an on-board build.
+if(DECKLAND_WITH_SIM)
+  add_subdirectory(bench)
+endif()
 if(DECKLAND_FUZZ)
   add_subdirectory(fuzz)
 endif()
@@ -83,13 +100,39 @@ endif()
 include(CMakePackageConfigHelpers)
 set(DECKLAND_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/deckland)
 configure_package_config_file(cmake/decklandConfig.cmake.in
-  ${CMAKE_BINARY_DIR}/decklandConfig.cmake
+  ${PROJECT_BINARY_DIR}/decklandConfig.cmake
   INSTALL_DESTINATION ${DECKLAND_CMAKE_INSTALL_DIR})
-write_basic_package_version_file(${CMAKE_BINARY_DIR}/decklandConfigVersion.cmake
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/decklandConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
-export(EXPORT decklandTargets NAMESPACE deckland:: FILE ${CMAKE_BINARY_DIR}/decklandTargets.cmake)
+export(EXPORT decklandTargets NAMESPACE deckland:: FILE ${PROJECT_BINARY_DIR}/decklandTargets.cmake)
 install(EXPORT decklandTargets NAMESPACE deckland:: DESTINATION ${DECKLAND_CMAKE_INSTALL_DIR})
-install(FILES ${CMAKE_BINARY_DIR}/decklandConfig.cmake ${CMAKE_BINARY_DIR}/decklandConfigVersion.cmake
+install(FILES ${PROJECT_BINARY_DIR}/decklandConfig.cmake ${PROJECT_BINARY_DIR}/decklandConfigVersion.cmake
         DESTINATION ${DECKLAND_CMAKE_INSTALL_DIR})
-install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/deckland/config)
-install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/deckland)
+
+# --- data, launch files, tools: found from an install as from the source tree -------------------
+# With ROS: the package's share and lib directories of catkin ($(find deckland)/config/...,
+# `rosrun deckland <tool>`, roslaunch deckland <file>); catkin installs package.xml itself.
+if(DECKLAND_WITH_ROS)
+  set(DECKLAND_SHARE_DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+else()
+  set(DECKLAND_SHARE_DESTINATION ${CMAKE_INSTALL_DATADIR}/deckland)
+  install(FILES package.xml DESTINATION ${DECKLAND_SHARE_DESTINATION})
+endif()
+install(DIRECTORY config/ DESTINATION ${DECKLAND_SHARE_DESTINATION}/config)
+if(DECKLAND_WITH_ROS)
+  install(DIRECTORY launch/ DESTINATION ${DECKLAND_SHARE_DESTINATION}/launch)
+  # Each command-line tool (build/bin) also in the package's lib directory, for rosrun: a link in
+  # the devel space, a copy in the install space (besides the one in bin/).
+  get_property(_deckland_tools GLOBAL PROPERTY DECKLAND_TOOLS)
+  set(_deckland_devel_bin ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  file(MAKE_DIRECTORY ${_deckland_devel_bin})
+  foreach(_tool ${_deckland_tools})
+    get_target_property(_tool_dir ${_tool} RUNTIME_OUTPUT_DIRECTORY)
+    file(CREATE_LINK ${_tool_dir}/${_tool} ${_deckland_devel_bin}/${_tool} SYMBOLIC)
+    install(TARGETS ${_tool} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  endforeach()
+  # The Python programs users run: campaigns, plots, the contract checker.
+  install(PROGRAMS simulation/scripts/campaigns.py simulation/scripts/plot_run.py
+                   simulation/scripts/search_table.py tools/check_contracts.py
+          DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()

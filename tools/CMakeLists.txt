@@ -4,7 +4,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(PNG REQUIRED)
 find_package(VISP REQUIRED COMPONENTS visp_core visp_io visp_detection visp_vision)
 
-# deckland_add_tool(name source... [LIBS lib...]): a program in build/bin, installed to bin/.
+# deckland_add_tool(name source... [LIBS lib...]): a program in build/bin, installed to bin/ (and,
+# with ROS, to the package's lib directory for rosrun: the top CMakeLists.txt, DECKLAND_TOOLS).
 function(deckland_add_tool name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
@@ -13,6 +14,7 @@ function(deckland_add_tool name)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${DECKLAND_TOOLS_DIR})
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  set_property(GLOBAL APPEND PROPERTY DECKLAND_TOOLS ${name})
 endfunction()
 
 deckland_add_tool(deckland_pad deckland_pad.cpp LIBS PNG::PNG ${VISP_LIBRARIES})

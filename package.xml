@@ -26,18 +26,26 @@
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>visualization_msgs</depend>
+  <!-- MAVROS's mavros_msgs where installed; otherwise deckland builds the wire-compatible subset
+       of ros/mavros_msgs (same name, same MD5 sums) itself. -->
+  <depend>mavros_msgs</depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
 
+  <!-- rosdep keys (rosdistro's rosdep/base.yaml and python.yaml, or ROS packages) -->
   <depend>visp</depend>
   <depend>apriltag</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
-  <build_depend>libbullet-dev</build_depend>
-  <build_depend>libosmesa6-dev</build_depend>
+  <depend>libpng-dev</depend>
   <build_depend>cli11</build_depend>
-  <build_depend>nlohmann-json3-dev</build_depend>
+  <build_depend>nlohmann-json-dev</build_depend>
+  <!-- the simulator only (-DDECKLAND_WITH_SIM=OFF builds without them) -->
+  <depend>bullet</depend>
+  <depend>libosmesa6-dev</depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>

@@ -199,6 +199,8 @@ if(DECKLAND_WITH_ROS)
            COMMAND bash -c "source '${CMAKE_BINARY_DIR}/devel/setup.bash' && test \"$(rospack find deckland)\" = '${PROJECT_SOURCE_DIR}' && rosmsg show deckland/RelativeHeight | grep -q height_m")
   # Messages <-> library types, node utilities.
   deckland_add_gtest(test_ros_conversions RosConversionsTest.cpp RosNodeUtilTest.cpp LIBS deckland_ros)
+  # mavros_msgs (MAVROS's or ros/mavros_msgs): the MD5 sums of MAVROS's messages and services.
+  deckland_add_gtest(test_ros_mavros_msgs ros/MavrosMsgsTest.cpp LIBS deckland_ros)
 
   # Rostests, each on its own master, run by ctest.
   # deckland_add_rostest(name test_file source): the test node goes to devel/lib/deckland, where
@@ -238,6 +240,15 @@ if(DECKLAND_WITH_ROS)
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/sim_landing.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                      nodelet)
     set_tests_properties(rostest_sim_launch_lands_nodelet PROPERTIES TIMEOUT 900 RESOURCE_LOCK ros_master)
+    # The same loop through MAVROS's interface (sim.launch autopilot:=mavros): it lands; a pilot's
+    # takeover mid-descent; the give-up action through set_mode; the disarm only on the deck.
+    foreach(_variant lands takeover give_up disarm)
+      add_test(NAME rostest_sim_mavros_${_variant}
+               COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/sim_mavros.sh ${CMAKE_BINARY_DIR}
+                       ${PROJECT_SOURCE_DIR} ${_variant})
+      set_tests_properties(rostest_sim_mavros_${_variant} PROPERTIES TIMEOUT 900
+                           RESOURCE_LOCK ros_master)
+    endforeach()
   else()
     deckland_add_skipped(rostest_sim_launch_not_run
       "rostest_sim_launch_lands not run: the simulator is not built (DECKLAND_WITH_SIM=OFF)")

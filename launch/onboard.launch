@@ -15,8 +15,6 @@
   <!-- landing's control step: "timer" at its rate (robot), or one per odometry message (lockstep
        with deck_sim) -->
   <arg name="trigger" default="timer"/>
-  <!-- landing publishes tf world_frame -> base_frame from the odometry (when nothing else does) -->
-  <arg name="publish_tf" default="false"/>
   <!-- pad_detector as a node (false) or as the nodelet deckland/PadDetectorNodelet (true), loaded
        into `manager`: give the camera driver's nodelet manager for zero-copy images, or leave it
        empty to start one (deckland_manager) -->
@@ -30,6 +28,11 @@
   <arg name="publish_tf" default="false"/>
   <!-- landing's ~motor_cut_action ("": the node's default; "disarm": cmd/command on the deck) -->
   <arg name="motor_cut_action" default=""/>
+  <!-- landing's ~setpoint_output with MAVROS: "raw" (setpoint_raw carries the feed-forward) or
+       "position" (setpoint only: the node warns that the feed-forward is lost) -->
+  <arg name="setpoint_output" default="raw"/>
+  <!-- landing also publishes the pad's pose in the world on landing_target (for PX4's precland) -->
+  <arg name="landing_target" default="false"/>
 
   <node pkg="deckland" type="sensor_mounts" name="sensor_mounts" required="$(arg required)">
     <rosparam command="load" file="$(arg mounts)"/>
@@ -60,11 +63,12 @@
     <param name="landing_config" value="$(arg landing_config)"/>
     <param name="mission" value="$(arg mission)"/>
     <param name="trigger" value="$(arg trigger)"/>
-    <param name="publish_tf" value="$(arg publish_tf)"/>
     <param name="world_frame" value="$(arg world_frame)"/>
     <param name="base_frame" value="$(arg base_frame)"/>
     <param name="autopilot" value="$(arg autopilot)"/>
     <param name="publish_tf" value="$(arg publish_tf)"/>
+    <param name="setpoint_output" value="$(arg setpoint_output)"/>
+    <param name="landing_target" value="$(arg landing_target)"/>
     <param if="$(eval motor_cut_action != '')" name="motor_cut_action"
            value="$(arg motor_cut_action)"/>
   </node>

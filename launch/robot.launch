@@ -8,19 +8,28 @@
   <arg name="camera_info" default="/camera/camera_info"/>
   <arg name="range" default="/rangefinder/range"/>
   <arg name="odometry" default="/mavros/local_position/odom"/>
-  <arg name="setpoint" default="/mavros/setpoint_position/local"/>
+  <!-- with MAVROS, which setpoint goes to the autopilot: "raw" (setpoint_raw: position, velocity
+       feed-forward and yaw to /mavros/setpoint_raw/local) or "position" (setpoint to
+       /mavros/setpoint_position/local: the feed-forward is lost, and the node warns) -->
+  <arg name="setpoint_output" default="raw"/>
+  <!-- true: the pad's pose also goes to /mavros/landing_target/pose (LANDING_TARGET), so that PX4's
+       precision landing can land on deckland's perception (docs/ros.md) -->
+  <arg name="landing_target" default="false"/>
+  <arg name="setpoint" default="$(eval '/mavros/setpoint_position/local' if setpoint_output == 'position' else 'setpoint')"/>
   <!-- the autopilot interface: "mavros" (setpoint_raw, state, set_mode, the disarm command) or
        "direct" (setpoint, setpoint_velocity and motor_cut only) -->
   <arg name="autopilot" default="mavros"/>
-  <arg name="setpoint_raw" default="/mavros/setpoint_raw/local"/>
+  <arg name="setpoint_raw" default="$(eval '/mavros/setpoint_raw/local' if setpoint_output == 'raw' else 'setpoint_raw')"/>
   <arg name="mavros_state" default="/mavros/state"/>
   <arg name="set_mode" default="/mavros/set_mode"/>
   <arg name="cmd_arming" default="/mavros/cmd/arming"/>
   <arg name="cmd_command" default="/mavros/cmd/command"/>
-  <!-- the motor cut through the autopilot: disarm (cmd/command, forced, only on the deck) -->
-  <arg name="motor_cut_action" default="disarm"/>
-  <!-- landing publishes tf map -> base_link from the odometry (MAVROS's px4 config sends none) -->
-  <arg name="publish_tf" default="true"/>
+  <!-- the motor cut through the autopilot: none (the motor_cut topic only: the node says so),
+       disarm (cmd/command, forced, only when the landing conditions hold) or land_mode (AUTO.LAND) -->
+  <arg name="motor_cut_action" default="none"/>
+  <!-- landing publishes tf map -> base_link from the odometry, for rviz (MAVROS's px4 config sends
+       none); the on-board nodes do not need it -->
+  <arg name="publish_tf" default="false"/>
   <arg name="approximate_pad" default="/vessel/pad_position"/>
   <!-- touchdown confirmation (landing.touchdown_confirmation: multi_sensor): the autopilot's IMU
        (sensor_msgs/Imu, specific force in base_link) and its collective thrust relative to hover
@@ -51,6 +60,7 @@
     <remap from="imu" to="$(arg imu)"/>
     <remap from="thrust" to="$(arg thrust)"/>
     <remap from="setpoint_raw" to="$(arg setpoint_raw)"/>
+    <remap from="landing_target" to="/mavros/landing_target/pose"/>
     <remap from="mavros_state" to="$(arg mavros_state)"/>
     <remap from="set_mode" to="$(arg set_mode)"/>
     <remap from="cmd/arming" to="$(arg cmd_arming)"/>
@@ -70,6 +80,8 @@
       <arg name="autopilot" value="$(arg autopilot)"/>
       <arg name="publish_tf" value="$(arg publish_tf)"/>
       <arg name="motor_cut_action" value="$(eval motor_cut_action if autopilot == 'mavros' else '')"/>
+      <arg name="setpoint_output" value="$(arg setpoint_output)"/>
+      <arg name="landing_target" value="$(arg landing_target)"/>
     </include>
   </group>
 </launch>

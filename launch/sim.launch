@@ -68,6 +68,9 @@
       <arg name="landing_config" value="$(arg landing_config)"/>
       <arg name="trigger" value="odometry"/>
       <arg name="nodelet" value="$(arg nodelet)"/>
+      <!-- the simulated PX4 stops its motors through the disarm command, as a real one would -->
+      <arg name="motor_cut_action" value="disarm"/>
+      <arg name="publish_tf" value="true"/>
     </include>
     <node pkg="deckland" type="sim_ground_station" name="sim_ground_station" output="screen">
       <param name="takeover_state" value="$(arg takeover_state)"/>

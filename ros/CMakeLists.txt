@@ -9,7 +9,7 @@ target_include_directories(deckland_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
 target_link_libraries(deckland_ros PUBLIC deckland::deckland ${catkin_LIBRARIES})
 target_compile_options(deckland_ros PRIVATE -Wall -Wextra)
 add_dependencies(deckland_ros ${PROJECT_NAME}_generate_messages_cpp mavros_msgs_generate_messages_cpp)
-target_sources(deckland_ros PRIVATE src/node_util.cpp)
+target_sources(deckland_ros PRIVATE src/node_util.cpp src/offboard_gate.cpp)
 
 # deckland_add_node(name source): a node in devel/lib/deckland (rosrun deckland <name>).
 function(deckland_add_node name source)
@@ -93,7 +93,12 @@ target_compile_options(deckland_nodelets PRIVATE -Wall -Wextra)
 install(TARGETS deckland_nodelets LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/ros)
 deckland_add_node(range_filter src/range_filter_node.cpp)
+# landing's side of MAVROS: setpoint_raw, the flight mode, the hand-back and the motor cut.
+add_library(deckland_mavros_link STATIC src/mavros_link.cpp)
+target_link_libraries(deckland_mavros_link PUBLIC deckland_ros)
+target_compile_options(deckland_mavros_link PRIVATE -Wall -Wextra)
 deckland_add_node(landing src/landing_node.cpp)
+target_link_libraries(landing PRIVATE deckland_mavros_link)
 deckland_add_node(sensor_mounts src/sensor_mounts_node.cpp)
 
 if(DECKLAND_WITH_SIM)

@@ -201,6 +201,8 @@ if(DECKLAND_WITH_ROS)
   deckland_add_gtest(test_ros_conversions RosConversionsTest.cpp RosNodeUtilTest.cpp LIBS deckland_ros)
   # mavros_msgs (MAVROS's or ros/mavros_msgs): the MD5 sums of MAVROS's messages and services.
   deckland_add_gtest(test_ros_mavros_msgs ros/MavrosMsgsTest.cpp LIBS deckland_ros)
+  # landing's side of MAVROS: the flight-mode gate and the PositionTarget setpoint.
+  deckland_add_gtest(test_ros_mavros_link ros/MavrosLinkTest.cpp LIBS deckland_mavros_link)
 
   # Rostests, each on its own master, run by ctest.
   # deckland_add_rostest(name test_file source): the test node goes to devel/lib/deckland, where

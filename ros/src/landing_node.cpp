@@ -10,6 +10,9 @@
 //        (deckland/LandingStatus), motor_cut (std_msgs/Bool, true only when the landing conditions
 //        hold), state_marker (visualization_msgs/Marker: the state as text above the quad, in
 //        base_link), track (nav_msgs/Path: the quad's track from the odometry, in the world frame)
+//   with ~autopilot mavros also (deckland_ros/mavros_link.h): pub setpoint_raw
+//        (mavros_msgs/PositionTarget), sub mavros_state (mavros_msgs/State), srv set_mode,
+//        cmd/arming, cmd/command; the mission runs only in OFFBOARD and armed
 // The node is deckland::GuidanceChain (deckland/guidance_chain.h), the same object LandingPipeline
 // runs in-process: the odometry is smoothed and kept in its history (landing.state_estimate), each
 // pad pose is put into the world with the vehicle's pose at the image's capture time from that
@@ -40,6 +43,7 @@
 #include "deckland/guidance/params.h"
 #include "deckland/guidance_chain.h"
 #include "deckland_ros/conversions.h"
+#include "deckland_ros/mavros_link.h"
 #include "deckland_ros/node_util.h"
 
 namespace deckland_ros {
@@ -57,12 +61,28 @@ class LandingNode {
         tf_listener_(tf_) {
     readParameters();
     chain_ = std::make_unique<deckland::GuidanceChain>(mission_, chain_config_);
+    if (autopilot_ == "mavros") {
+      link_ = std::make_unique<MavrosLink>(nh_, pnh_);
+      const std::string output = optionalString(pnh_, "setpoint_output", "raw");
+      if (output == "position") {
+        ROS_WARN(
+            "landing: setpoint_output position: the autopilot gets the position setpoint only; "
+            "the velocity feed-forward of heave compensation, pad tracking and the calm window is "
+            "lost (setpoint_raw carries it)");
+      } else if (output != "raw") {
+        throw ParameterError("parameter " + pnh_.resolveName("setpoint_output") + " = '" + output +
+                             "': expected raw or position");
+      }
+    }
     setpoint_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("setpoint", 10);
     velocity_pub_ = nh_.advertise<geometry_msgs::TwistStamped>("setpoint_velocity", 10);
     state_pub_ = nh_.advertise<deckland::LandingStatus>("state", 10, true);
     cut_pub_ = nh_.advertise<std_msgs::Bool>("motor_cut", 1, true);
     marker_pub_ = nh_.advertise<visualization_msgs::Marker>("state_marker", 2);
     track_pub_ = nh_.advertise<nav_msgs::Path>("track", 1);
+    if (landing_target_) {
+      target_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("landing_target", 5);
+    }
     track_.header.frame_id = world_frame_;
     pad_sub_ = nh_.subscribe("pad_pose", 5, &LandingNode::onPad, this);
     range_sub_ = nh_.subscribe("relative_height", 10, &LandingNode::onRange, this, noDelay());
@@ -111,6 +131,15 @@ class LandingNode {
     world_frame_ = optionalString(pnh_, "world_frame", "map");
     base_frame_ = optionalString(pnh_, "base_frame", "base_link");
     publish_tf_ = optionalBool(pnh_, "publish_tf", false);
+    // The pad's pose in the world for PX4's precision landing (MAVROS's landing_target plugin).
+    landing_target_ = optionalBool(pnh_, "landing_target", false);
+    // "direct": setpoints always (a simulator or an autopilot bridge that follows them);
+    // "mavros": also setpoint_raw, and only commanding in OFFBOARD and armed (mavros_link.h).
+    autopilot_ = optionalString(pnh_, "autopilot", "direct");
+    if (autopilot_ != "direct" && autopilot_ != "mavros") {
+      throw ParameterError("parameter " + pnh_.resolveName("autopilot") + " = '" + autopilot_ +
+                           "': expected direct or mavros");
+    }
     marker_height_m_ = optionalDouble(pnh_, "marker_height_m", 0.6, 0.0, 10.0);
     track_max_poses_ = optionalInt(pnh_, "track_max_poses", 3000, 0, 1000000);
     track_min_step_m_ = optionalDouble(pnh_, "track_min_step_m", 0.05, 0.0, 10.0);
@@ -152,6 +181,18 @@ class LandingNode {
     }
     // pad_detector publishes reliable estimates only.
     const deckland::PadPlacement placed = chain_->addPadEstimate(fromMsg(*msg, true), bMc);
+    if (placed == deckland::PadPlacement::kPlaced && landing_target_) {
+      const deckland::PadObservation& o = chain_->lastObservation();
+      geometry_msgs::PoseStamped target;
+      target.header.stamp = msg->header.stamp;  // the image's capture
+      target.header.frame_id = world_frame_;
+      target.pose.position.x = o.position_w.x();
+      target.pose.position.y = o.position_w.y();
+      target.pose.position.z = o.position_w.z();
+      target.pose.orientation.z = std::sin(0.5 * o.yaw_rad);
+      target.pose.orientation.w = std::cos(0.5 * o.yaw_rad);
+      target_pub_.publish(target);
+    }
     if (placed != deckland::PadPlacement::kPlaced) {
       ROS_WARN_THROTTLE(2.0, "landing: cannot place the pad in %s: %s", world_frame_.c_str(),
                         deckland::toString(placed).c_str());
@@ -199,6 +240,7 @@ class LandingNode {
     diagnostics_.update();
     deckland::LandingStatus state_msg;
     state_msg.header.stamp = now_ros;
+    if (link_ && !commanding(now, now_ros, state_msg)) return;
     const std::optional<deckland::MissionOutput> out = chain_->step(now);
     if (!out) {
       // Without a fresh state estimate the vehicle must not be steered: no setpoint goes out, so
@@ -230,7 +272,9 @@ class LandingNode {
       cut_pub_.publish(cut);
       cut_sent_ = true;
       ROS_INFO("landing: motor cut requested");
+      if (link_) link_->cutMotors();
     }
+    if (link_ && out->landing && out->guidance.gave_up) link_->giveUp(out->guidance.reason);
     state_msg.state = out->phase;
     state_msg.reason = out->landing ? out->guidance.reason : "mission task " + out->phase;
     state_msg.since_s = out->landing ? out->guidance.since_s : 0.0;
@@ -241,9 +285,40 @@ class LandingNode {
     publishMarker(state_msg, now, true);
   }
 
-  void publishSetpoint(const deckland::Setpoint& sp, const ros::Time&) {
+  void publishSetpoint(const deckland::Setpoint& sp, const ros::Time& stamp) {
     setpoint_pub_.publish(toPoseMsg(sp, world_frame_));
     velocity_pub_.publish(toTwistMsg(sp, world_frame_));
+    if (link_) link_->publish(sp, stamp);
+  }
+
+  // With MAVROS: true when the autopilot follows (OFFBOARD, armed). Otherwise the mission does
+  // not step: a hold setpoint at the vehicle's pose streams (PX4 takes OFFBOARD only over a
+  // stream, and the pilot can hand back to it), and the state says waiting or paused. Back in
+  // OFFBOARD after a pause, the landing resumes from a safe state.
+  bool commanding(double now, const ros::Time& now_ros, deckland::LandingStatus& state_msg) {
+    const Authority a = link_->update(now);
+    if (a == Authority::kCommanding) {
+      if (link_->gate().resumed()) {
+        chain_->resumeAfterInterruption("offboard mode entered again");
+      }
+      return true;
+    }
+    const deckland::VehicleTrack& track = chain_->vehicle();
+    const bool fresh =
+        !track.empty() && now - track.newest().stamp_s <= chain_config_.vehicle_timeout_s;
+    if (fresh) {
+      deckland::Setpoint hold;
+      hold.stamp_s = now;
+      hold.position_w = track.newest().position_w;
+      const Eigen::Vector3d x_w = track.newest().q_wb * Eigen::Vector3d::UnitX();
+      hold.yaw_rad = std::atan2(x_w.y(), x_w.x());
+      publishSetpoint(hold, now_ros);
+    }
+    state_msg.state = toString(a);
+    state_msg.reason = fresh ? link_->gate().why() : "no fresh odometry";
+    state_pub_.publish(state_msg);
+    publishMarker(state_msg, now, false);
+    return false;
   }
 
   // The state for rviz: text above the quad in base_link (state, relative height, aborts).
@@ -310,6 +385,13 @@ class LandingNode {
     stat.add("relative heights dropped (stamps)", range_gate_.rejected());
     stat.add("odometry dropped (stamps)", odom_gate_.rejected());
     stat.add("imu/thrust dropped (stamps)", imu_gate_.rejected() + thrust_gate_.rejected());
+    if (link_) {
+      stat.add("autopilot", link_->gate().haveStatus() ? link_->gate().status().mode : "unknown");
+      stat.add("commanding", toString(link_->gate().authority()));
+      stat.add("not commanding because", link_->gate().why());
+      stat.add("last request to the autopilot", link_->lastRequest());
+      stat.add("requests refused or unanswered", link_->serviceFailures());
+    }
   }
 
   ros::NodeHandle nh_, pnh_;
@@ -318,7 +400,10 @@ class LandingNode {
   std::unique_ptr<deckland::GuidanceChain> chain_;
   double rate_hz_ = 30.0;
   std::string trigger_ = "timer", world_frame_, base_frame_, last_state_;
-  bool publish_tf_ = false;
+  bool publish_tf_ = false, landing_target_ = false;
+  ros::Publisher target_pub_;
+  std::string autopilot_ = "direct";
+  std::unique_ptr<MavrosLink> link_;  ///< with autopilot mavros
   double marker_height_m_ = 0.6, track_min_step_m_ = 0.05;
   int track_max_poses_ = 3000;
   nav_msgs::Path track_;

@@ -6,7 +6,7 @@ target_include_directories(deckland_ros PUBLIC include ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(deckland_ros PUBLIC deckland::deckland ${catkin_LIBRARIES})
 target_compile_options(deckland_ros PRIVATE -Wall -Wextra)
 add_dependencies(deckland_ros ${PROJECT_NAME}_generate_messages_cpp)
-target_sources(deckland_ros PRIVATE src/node_util.cpp)
+target_sources(deckland_ros PRIVATE src/node_util.cpp src/sensor_conversions.cpp)
 
 # deckland_add_node(name source): a node in devel/lib/deckland (rosrun deckland <name>).
 function(deckland_add_node name source)

@@ -262,3 +262,340 @@ TEST(RosConversions, LandingStateAsAnRvizText) {
   EXPECT_EQ(lost.text, "ascending\nh --\naborts 2\nno odometry");
   EXPECT_LT(lost.color.b, lost.color.r);  // amber
 }
+
+// --- images off the wire: every size in 64 bits, held against the data -------------------------
+
+namespace {
+using deckland_ros::ImageProblem;
+
+ImageProblem problemOf(const sensor_msgs::Image& img, std::string* error) {
+  std::vector<std::uint8_t> storage;
+  deckland::GrayImageView view;
+  ImageProblem problem = ImageProblem::kNone;
+  const bool ok = deckland_ros::toGray(img, storage, &view, error, &problem);
+  EXPECT_EQ(ok, problem == ImageProblem::kNone);
+  EXPECT_EQ(deckland_ros::checkImage(img, nullptr), problem);  // the same verdict alone
+  return problem;
+}
+
+sensor_msgs::Image sized(const std::string& encoding, std::uint32_t width, std::uint32_t height,
+                         std::uint32_t step, std::size_t bytes) {
+  sensor_msgs::Image img;
+  img.encoding = encoding;
+  img.width = width;
+  img.height = height;
+  img.step = step;
+  img.data.assign(bytes, 0);
+  return img;
+}
+}  // namespace
+
+// width * 3 wraps to 2 in 32 bits: this message passed the check and the conversion then read
+// 4 GiB past its 2 bytes.
+TEST(RosConversions, WidthTimesChannelsDoesNotWrap) {
+  std::string error;
+  EXPECT_EQ(problemOf(sized("rgb8", 0x55555556u, 1, 2, 2), &error), ImageProblem::kTooLarge);
+  EXPECT_NE(error.find("too large"), std::string::npos) << error;
+  EXPECT_NE(error.find("1431655766x1"), std::string::npos) << error;  // the message's own numbers
+  // ... and with 4 channels (0x40000001 * 4 wraps to 4)
+  EXPECT_EQ(problemOf(sized("bgra8", 0x40000001u, 1, 4, 4), &error), ImageProblem::kTooLarge);
+}
+
+// step * height wraps to 0 in 32 bits (0x10000000 * 16): refused as truncated, not accepted.
+TEST(RosConversions, StepTimesHeightDoesNotWrap) {
+  std::string error;
+  EXPECT_EQ(problemOf(sized("mono8", 1, 16, 0x10000000u, 0), &error), ImageProblem::kTruncated);
+  EXPECT_NE(error.find("4294967296"), std::string::npos) << error;  // step x height, in 64 bits
+}
+
+TEST(RosConversions, StepShorterThanARowIsRefused) {
+  std::string error;
+  EXPECT_EQ(problemOf(sized("rgb8", 10, 2, 29, 58), &error), ImageProblem::kStepTooShort);
+  EXPECT_NE(error.find("30 bytes"), std::string::npos) << error;
+  EXPECT_EQ(problemOf(sized("rgb8", 10, 2, 30, 60), &error), ImageProblem::kNone) << error;
+}
+
+TEST(RosConversions, DataShorterThanStepTimesHeightIsRefused) {
+  std::string error;
+  EXPECT_EQ(problemOf(sized("mono8", 10, 3, 12, 35), &error), ImageProblem::kTruncated);
+  EXPECT_NE(error.find("expected 36 bytes"), std::string::npos) << error;
+  // More data than step x height is harmless: used as far as the rows go.
+  EXPECT_EQ(problemOf(sized("mono8", 10, 3, 12, 40), &error), ImageProblem::kNone) << error;
+}
+
+TEST(RosConversions, UnknownEncodingsAreRefused) {
+  std::string error;
+  for (const char* e : {"", "16UC1", "mono16", "yuv422", "bayer_rggb8", "MONO8", "32FC1"}) {
+    EXPECT_EQ(problemOf(sized(e, 4, 4, 16, 64), &error), ImageProblem::kEncoding) << e;
+    EXPECT_NE(error.find("unsupported image encoding"), std::string::npos) << error;
+  }
+}
+
+TEST(RosConversions, ZeroSizesAreRefused) {
+  std::string error;
+  EXPECT_EQ(problemOf(sized("mono8", 0, 4, 0, 0), &error), ImageProblem::kEmpty);
+  EXPECT_EQ(problemOf(sized("mono8", 4, 0, 4, 0), &error), ImageProblem::kEmpty);
+  EXPECT_EQ(problemOf(sized("rgb8", 0, 0, 0, 0), &error), ImageProblem::kEmpty);
+  EXPECT_NE(error.find("empty"), std::string::npos) << error;
+}
+
+TEST(RosConversions, HugeSizesAreRefusedBeforeAnyAllocation) {
+  std::string error;
+  const std::uint32_t side = deckland_ros::kMaxImageSidePx;
+  // One past the side limit, one past the pixel limit, a step over 2 GiB: no byte of data needed.
+  EXPECT_EQ(problemOf(sized("mono8", side + 1, 1, side + 1, 0), &error), ImageProblem::kTooLarge);
+  EXPECT_EQ(problemOf(sized("mono8", 1, side + 1, 1, 0), &error), ImageProblem::kTooLarge);
+  EXPECT_EQ(problemOf(sized("mono8", side, side, side, 0), &error), ImageProblem::kTooLarge);
+  EXPECT_EQ(problemOf(sized("mono8", 1, 1, 0x80000000u, 0), &error), ImageProblem::kTooLarge);
+  // At the side limit with a small height: accepted once the data is there.
+  EXPECT_EQ(problemOf(sized("mono8", side, 2, side, 2 * side), &error), ImageProblem::kNone)
+      << error;
+}
+
+TEST(RosConversions, ImageProblemsHaveNames) {
+  EXPECT_STREQ(deckland_ros::toString(ImageProblem::kTruncated), "truncated");
+  EXPECT_STREQ(deckland_ros::toString(ImageProblem::kStepTooShort), "step too short");
+}
+
+// --- camera_info ---------------------------------------------------------------------------------
+
+namespace {
+sensor_msgs::CameraInfo calibrated() {
+  sensor_msgs::CameraInfo info;
+  info.header.frame_id = "camera_optical";
+  info.width = 640;
+  info.height = 480;
+  info.K = {530, 0, 319.5, 0, 531, 239.5, 0, 0, 1};
+  info.distortion_model = "plumb_bob";
+  info.D = {0.1, -0.1, 0, 0, 0};
+  info.P = {520, 0, 318, 0, 0, 521, 238, 0, 0, 0, 1, 0};
+  return info;
+}
+}  // namespace
+
+TEST(RosConversions, CameraInfoRefusesWhatCannotBeACamera) {
+  deckland::CameraModel cam;
+  std::string error;
+  auto info = calibrated();
+  info.K[0] = std::nan("");
+  EXPECT_FALSE(deckland_ros::fromMsg(info, &cam, &error));
+  EXPECT_NE(error.find("not finite"), std::string::npos) << error;
+  info = calibrated();
+  info.D[2] = INFINITY;
+  EXPECT_FALSE(deckland_ros::fromMsg(info, &cam, &error));
+  info = calibrated();
+  info.width = 0x80000000u;  // an int of -2^31 once cast
+  EXPECT_FALSE(deckland_ros::fromMsg(info, &cam, &error));
+  EXPECT_NE(error.find("image size"), std::string::npos) << error;
+  info = calibrated();
+  info.K[4] = -531;
+  EXPECT_FALSE(deckland_ros::fromMsg(info, &cam, &error));
+  info = calibrated();
+  info.D.resize(8);  // rational_polynomial's length under plumb_bob
+  EXPECT_FALSE(deckland_ros::fromMsg(info, &cam, &error));
+  EXPECT_NE(error.find("5 coefficients"), std::string::npos) << error;
+}
+
+// The fisheye model is not modelled: the error says what to do instead.
+TEST(RosConversions, EquidistantOnTheRawImageSaysToRectify) {
+  deckland::CameraModel cam;
+  std::string error;
+  auto info = calibrated();
+  info.distortion_model = "equidistant";
+  info.D = {0.01, -0.002, 0.0005, 0.0};
+  EXPECT_FALSE(deckland_ros::fromMsg(info, &cam, &error));
+  EXPECT_NE(error.find("image_proc"), std::string::npos) << error;
+  EXPECT_NE(error.find("image_rect"), std::string::npos) << error;
+  // ... and the rectified image of the same camera is accepted.
+  ASSERT_TRUE(deckland_ros::rectifiedFromMsg(info, &cam, &error)) << error;
+  EXPECT_FALSE(cam.hasDistortion());
+}
+
+// image_rect: the intrinsics are P's, the distortion none, whatever D says.
+TEST(RosConversions, RectifiedCameraComesFromP) {
+  deckland::CameraModel cam;
+  std::string error;
+  ASSERT_TRUE(deckland_ros::rectifiedFromMsg(calibrated(), &cam, &error)) << error;
+  EXPECT_DOUBLE_EQ(cam.fx, 520);
+  EXPECT_DOUBLE_EQ(cam.fy, 521);
+  EXPECT_DOUBLE_EQ(cam.cx, 318);
+  EXPECT_DOUBLE_EQ(cam.cy, 238);
+  EXPECT_FALSE(cam.hasDistortion());
+  EXPECT_EQ(cam.name, "camera_optical");
+  // A rectified image with zero distortion in camera_info is also fine as a raw one.
+  auto zero_d = calibrated();
+  zero_d.D = {0, 0, 0, 0, 0};
+  ASSERT_TRUE(deckland_ros::fromMsg(zero_d, &cam, &error)) << error;
+  EXPECT_FALSE(cam.hasDistortion());
+  auto no_p = calibrated();
+  no_p.P = {};
+  EXPECT_FALSE(deckland_ros::rectifiedFromMsg(no_p, &cam, &error));
+  EXPECT_NE(error.find("needs P"), std::string::npos) << error;
+  EXPECT_FALSE(deckland_ros::rectifiedFromMsg(sensor_msgs::CameraInfo(), &cam, &error));
+  EXPECT_NE(error.find("all-zero"), std::string::npos) << error;
+}
+
+// --- quaternions ---------------------------------------------------------------------------------
+
+namespace {
+geometry_msgs::Quaternion quaternion(double x, double y, double z, double w) {
+  geometry_msgs::Quaternion q;
+  q.x = x;
+  q.y = y;
+  q.z = z;
+  q.w = w;
+  return q;
+}
+}  // namespace
+
+TEST(RosConversions, QuaternionsNearUnitAreNormalisedOthersRefused) {
+  using deckland_ros::QuaternionProblem;
+  Eigen::Quaterniond q;
+  std::string error;
+  const double s = std::sqrt(0.5);
+  EXPECT_EQ(deckland_ros::toUnitQuaternion(quaternion(0, 0, s, s), &q, &error),
+            QuaternionProblem::kNone);
+  EXPECT_NEAR(q.norm(), 1.0, 1e-15);
+  // 0.05 % long: normalised
+  EXPECT_EQ(deckland_ros::toUnitQuaternion(quaternion(0, 0, 0, 1.0005), &q, &error),
+            QuaternionProblem::kNone);
+  EXPECT_NEAR(q.w(), 1.0, 1e-15);
+  // 0.2 % long, and half: refused
+  EXPECT_EQ(deckland_ros::toUnitQuaternion(quaternion(0, 0, 0, 1.002), &q, &error),
+            QuaternionProblem::kNotUnit);
+  EXPECT_NE(error.find("norm 1.002"), std::string::npos) << error;
+  EXPECT_EQ(deckland_ros::toUnitQuaternion(quaternion(0, 0, 0, 0.5), &q, &error),
+            QuaternionProblem::kNotUnit);
+  EXPECT_EQ(deckland_ros::toUnitQuaternion(quaternion(0, 0, 0, 0), &q, &error),
+            QuaternionProblem::kZero);
+  EXPECT_NE(error.find("zero quaternion"), std::string::npos) << error;
+  EXPECT_EQ(deckland_ros::toUnitQuaternion(quaternion(NAN, 0, 0, 1), &q, &error),
+            QuaternionProblem::kNotFinite);
+  EXPECT_EQ(deckland_ros::toUnitQuaternion(quaternion(0, INFINITY, 0, 1), &q, &error),
+            QuaternionProblem::kNotFinite);
+  // Finite components whose norm overflows
+  EXPECT_EQ(deckland_ros::toUnitQuaternion(quaternion(1e300, 1e300, 0, 0), &q, &error),
+            QuaternionProblem::kNotUnit);
+}
+
+// A default-constructed Odometry has the zero quaternion: it used to read as a level vehicle.
+TEST(RosConversions, CheckedOdometryRefusesZeroQuaternionAndNonFinite) {
+  deckland::VehicleState s;
+  std::string error;
+  deckland_ros::QuaternionProblem problem{};
+  nav_msgs::Odometry odom;
+  EXPECT_FALSE(deckland_ros::fromMsg(odom, &s, &error, &problem));
+  EXPECT_EQ(problem, deckland_ros::QuaternionProblem::kZero);
+  EXPECT_NE(error.find("odometry orientation"), std::string::npos) << error;
+  odom.pose.pose.orientation.w = 1.0;
+  odom.pose.pose.position.z = 2.0;
+  odom.twist.twist.linear.x = 0.5;
+  ASSERT_TRUE(deckland_ros::fromMsg(odom, &s, &error, &problem)) << error;
+  EXPECT_EQ(problem, deckland_ros::QuaternionProblem::kNone);
+  EXPECT_DOUBLE_EQ(s.position_w.z(), 2.0);
+  EXPECT_DOUBLE_EQ(s.velocity_w.x(), 0.5);
+  odom.pose.pose.position.x = NAN;
+  EXPECT_FALSE(deckland_ros::fromMsg(odom, &s, &error));
+  EXPECT_NE(error.find("position"), std::string::npos) << error;
+  odom.pose.pose.position.x = 0.0;
+  odom.twist.twist.linear.y = -INFINITY;
+  EXPECT_FALSE(deckland_ros::fromMsg(odom, &s, &error));
+  EXPECT_NE(error.find("velocity"), std::string::npos) << error;
+  odom.twist.twist.linear.y = 0.0;
+  odom.pose.pose.orientation.w = 1.01;  // 1 % long
+  EXPECT_FALSE(deckland_ros::fromMsg(odom, &s, &error, &problem));
+  EXPECT_EQ(problem, deckland_ros::QuaternionProblem::kNotUnit);
+}
+
+TEST(RosConversions, CheckedTransformRefusesBadRotations) {
+  deckland::VehicleState s;
+  std::string error;
+  geometry_msgs::TransformStamped wTb;
+  EXPECT_FALSE(deckland_ros::fromTransform(wTb, Eigen::Vector3d::Zero(), &s, &error));
+  EXPECT_NE(error.find("transform rotation"), std::string::npos) << error;
+  wTb.transform.rotation.z = 1.0;
+  wTb.transform.translation.x = 4.0;
+  ASSERT_TRUE(deckland_ros::fromTransform(wTb, Eigen::Vector3d(1, 0, 0), &s, &error)) << error;
+  EXPECT_NEAR((s.q_wb * Eigen::Vector3d::UnitX() - Eigen::Vector3d(-1, 0, 0)).norm(), 0, 1e-12);
+  EXPECT_FALSE(deckland_ros::fromTransform(wTb, Eigen::Vector3d(NAN, 0, 0), &s, &error));
+  wTb.transform.translation.y = INFINITY;
+  EXPECT_FALSE(deckland_ros::fromTransform(wTb, Eigen::Vector3d::Zero(), &s, &error));
+}
+
+TEST(RosConversions, CheckedPadPoseRefusesBadQuaternionAndCovariance) {
+  deckland::PadEstimate est;
+  deckland::PadEstimate good;
+  good.cMp = Eigen::Translation3d(0.1, 0.2, 2.0) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ());
+  good.covariance = 0.01 * Eigen::Matrix<double, 6, 6>::Identity();
+  std::string error;
+  auto msg = toMsg(good, "camera_optical");
+  ASSERT_TRUE(deckland_ros::fromMsg(msg, true, &est, &error)) << error;
+  EXPECT_TRUE(est.cMp.isApprox(good.cMp, 1e-12));
+  EXPECT_TRUE(est.reliable);
+  auto bad = msg;
+  bad.pose.pose.orientation = quaternion(0, 0, 0, 0);  // would read as a level deck
+  EXPECT_FALSE(deckland_ros::fromMsg(bad, true, &est, &error));
+  EXPECT_NE(error.find("zero quaternion"), std::string::npos) << error;
+  bad = msg;
+  bad.pose.pose.position.z = NAN;
+  EXPECT_FALSE(deckland_ros::fromMsg(bad, true, &est, &error));
+  bad = msg;
+  bad.pose.covariance[7] = -0.01;
+  EXPECT_FALSE(deckland_ros::fromMsg(bad, true, &est, &error));
+  EXPECT_NE(error.find("negative variance"), std::string::npos) << error;
+  bad = msg;
+  bad.pose.covariance[3] = INFINITY;
+  EXPECT_FALSE(deckland_ros::fromMsg(bad, true, &est, &error));
+}
+
+TEST(RosConversions, CheckedImuFollowsRep145AndRefusesBadOrientation) {
+  deckland_ros::ImuReading r;
+  std::string error;
+  sensor_msgs::Imu imu;
+  imu.header.stamp = ros::Time(5.0);
+  imu.orientation_covariance[0] = -1;  // no orientation: its zero quaternion is not read
+  imu.linear_acceleration.z = 9.81;
+  imu.angular_velocity.x = 0.1;
+  ASSERT_TRUE(deckland_ros::fromMsg(imu, &r, &error)) << error;
+  EXPECT_FALSE(r.has_orientation);
+  EXPECT_TRUE(r.has_linear_acceleration);
+  EXPECT_DOUBLE_EQ(r.linear_acceleration_b.z(), 9.81);
+  EXPECT_DOUBLE_EQ(r.angular_velocity_b.x(), 0.1);
+  EXPECT_DOUBLE_EQ(r.stamp_s, 5.0);
+  imu.orientation_covariance[0] = 0.0;  // now it claims one: the zero quaternion is refused
+  deckland_ros::QuaternionProblem problem{};
+  EXPECT_FALSE(deckland_ros::fromMsg(imu, &r, &error, &problem));
+  EXPECT_EQ(problem, deckland_ros::QuaternionProblem::kZero);
+  imu.orientation.w = 1.0;
+  ASSERT_TRUE(deckland_ros::fromMsg(imu, &r, &error)) << error;
+  EXPECT_TRUE(r.has_orientation);
+  imu.linear_acceleration.x = NAN;
+  EXPECT_FALSE(deckland_ros::fromMsg(imu, &r, &error));
+  EXPECT_NE(error.find("linear acceleration"), std::string::npos) << error;
+  imu.linear_acceleration_covariance[0] = -1;  // not provided: not read
+  EXPECT_TRUE(deckland_ros::fromMsg(imu, &r, &error)) << error;
+}
+
+TEST(RosConversions, CheckedRangeRefusesUnusableLimits) {
+  deckland_ros::RangeReading r;
+  std::string error;
+  sensor_msgs::Range m;
+  m.min_range = 0.02f;
+  m.max_range = 4.0f;
+  m.range = INFINITY;  // REP-117 "too far": passed on for the filter to count
+  ASSERT_TRUE(deckland_ros::fromMsg(m, &r, &error)) << error;
+  EXPECT_TRUE(std::isinf(r.range_m));
+  m.max_range = NAN;
+  EXPECT_FALSE(deckland_ros::fromMsg(m, &r, &error));
+  m.max_range = 0.01f;  // below min
+  EXPECT_FALSE(deckland_ros::fromMsg(m, &r, &error));
+  EXPECT_NE(error.find("min < max"), std::string::npos) << error;
+}
+
+TEST(RosConversions, TimesOutOfRangeAreClamped) {
+  EXPECT_TRUE(deckland_ros::toRosTime(-5.0).isZero());
+  EXPECT_TRUE(deckland_ros::toRosTime(NAN).isZero());
+  EXPECT_EQ(deckland_ros::toRosTime(1e12).sec, 4294967295u);  // ros::Time would throw
+  EXPECT_EQ(deckland_ros::toRosTime(INFINITY).sec, 4294967295u);
+  EXPECT_DOUBLE_EQ(deckland_ros::toRosTime(12.5).toSec(), 12.5);
+}

@@ -83,28 +83,37 @@ bool StampGate::accept(const ros::Time& stamp, const ros::Time& now, std::string
   // Age first: a message from the past is "too old" whatever came before it; "out of order" is
   // left for a recent message that overtook another one.
   if (stamp.isZero()) {
-    ++out_of_order_;
-    *reason = "zero time stamp";
+    ++zero_;
+    *reason = "zero time stamp (the publisher did not stamp the message)";
     return false;
   }
-  const double age = (now - stamp).toSec();
+  const double age = now.toSec() - stamp.toSec();  // in doubles: no ros::Duration overflow
   if (age > max_age_s_) {
     ++too_old_;
-    *reason = "from the past (" + std::to_string(age) + " s old)";
+    *reason = "from the past (" + std::to_string(age) + " s old, at most " +
+              std::to_string(max_age_s_) + " s)";
     return false;
   }
   if (-age > max_future_s_) {
     ++in_future_;
-    *reason = "from the future (" + std::to_string(-age) + " s ahead)";
+    *reason = "from the future (" + std::to_string(-age) + " s ahead of the clock, at most " +
+              std::to_string(max_future_s_) + " s)";
     return false;
   }
-  if (!last_.isZero() && stamp < last_ && !allow_out_of_order_) {
-    ++out_of_order_;
-    *reason =
-        "out of order (" + std::to_string((last_ - stamp).toSec()) + " s older than the last)";
-    return false;
+  if (!newest_.isZero() && newest_.toSec() - now.toSec() > max_future_s_) {
+    ++clock_resets_;  // the clock went back: what came before says nothing of the order now
+    newest_ = ros::Time();
   }
-  if (last_.isZero() || stamp > last_) last_ = stamp;
+  if (!newest_.isZero() && stamp < newest_ && !allow_out_of_order_) {
+    const double behind = newest_.toSec() - stamp.toSec();
+    if (behind > reorder_tolerance_s_) {
+      ++out_of_order_;
+      *reason = "out of order (" + std::to_string(behind) + " s older than the newest)";
+      return false;
+    }
+  }
+  const ros::Time clamped = stamp > now ? now : stamp;
+  if (clamped > newest_) newest_ = clamped;
   ++accepted_;
   return true;
 }

@@ -35,9 +35,20 @@ std::string requiredFile(const ros::NodeHandle& nh, const std::string& name,
 
 /// \brief Drops messages whose stamps cannot be trusted, and counts them.
 ///
-/// A stamp is refused, in this order of checks, when it is zero (counted out of order), more than
-/// `max_age_s` in the past (too old), more than `max_future_s` ahead of the node's clock (in the
-/// future), or older than the previous accepted one (out of order).
+/// A stamp is refused, in this order of checks, when it is
+///  - zero (ros::Time(0): the publisher did not stamp it): counted as zero;
+///  - more than `max_age_s` before the node's clock (too old);
+///  - more than `max_future_s` after the node's clock (in the future);
+///  - older than the newest accepted stamp by more than the reorder tolerance (out of order; the
+///    tolerance is 0 by default: any older stamp is refused; setReorderTolerance() widens it and
+///    allowOutOfOrder(true) lets through any stamp that passed the age check).
+///
+/// The newest stamp the order is judged against never runs ahead of the node's clock: an
+/// accepted stamp in the future (within `max_future_s`) is remembered as the clock's time, so
+/// that one publisher a little ahead, or a forged stamp, cannot make the messages that follow,
+/// stamped by the clock, look older than it. And when the node's clock goes back (a bag played
+/// again, a simulator restarted: the newest stamp is more than `max_future_s` ahead of it), the
+/// order starts anew from the next message (counted in clockResets()).
 class StampGate {
  public:
   StampGate(double max_age_s, double max_future_s)
@@ -45,20 +56,30 @@ class StampGate {
   /// true: use the message. `reason` says why not.
   bool accept(const ros::Time& stamp, const ros::Time& now, std::string* reason);
   std::uint64_t accepted() const { return accepted_; }
+  std::uint64_t zero() const { return zero_; }
   std::uint64_t tooOld() const { return too_old_; }
   std::uint64_t inFuture() const { return in_future_; }
   std::uint64_t outOfOrder() const { return out_of_order_; }
-  std::uint64_t rejected() const { return too_old_ + in_future_ + out_of_order_; }
-  /// Let through a recent stamp older than the previous one (for a consumer that re-orders
+  std::uint64_t rejected() const { return zero_ + too_old_ + in_future_ + out_of_order_; }
+  /// Times the order started anew because the node's clock went back.
+  std::uint64_t clockResets() const { return clock_resets_; }
+  /// Let through a recent stamp older than the newest one (for a consumer that re-orders
   /// them itself and counts what it cannot, e.g. deckland::CompensatedRangeFilter).
   void allowOutOfOrder(bool allow) { allow_out_of_order_ = allow; }
+  /// Let through a stamp up to `seconds` older than the newest one (two cameras, or a driver
+  /// that delivers frames a little out of order). 0 (the default): none.
+  void setReorderTolerance(double seconds) { reorder_tolerance_s_ = seconds; }
+  /// The newest stamp accepted (clamped to the clock at its arrival); zero before the first.
+  const ros::Time& newest() const { return newest_; }
 
  private:
   double max_age_s_;
   double max_future_s_;
+  double reorder_tolerance_s_ = 0.0;
   bool allow_out_of_order_ = false;
-  ros::Time last_;
-  std::uint64_t accepted_ = 0, too_old_ = 0, in_future_ = 0, out_of_order_ = 0;
+  ros::Time newest_;
+  std::uint64_t accepted_ = 0, zero_ = 0, too_old_ = 0, in_future_ = 0, out_of_order_ = 0,
+                clock_resets_ = 0;
 };
 
 /// Transport hints of the control loop's small, frequent messages (odometry, range, IMU, thrust,

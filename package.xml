@@ -23,6 +23,7 @@
   <depend>tf2_eigen</depend>
   <depend>diagnostic_updater</depend>
   <depend>message_filters</depend>
+  <depend>image_transport</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>visualization_msgs</depend>

@@ -18,7 +18,8 @@ endfunction()
 
 # pad_detector: one class (PadDetector) for the node and the nodelet deckland/PadDetectorNodelet.
 add_library(deckland_pad_detector STATIC src/pad_detector.cpp)
-target_link_libraries(deckland_pad_detector PUBLIC deckland_ros)
+find_library(DECKLAND_IMAGE_TRANSPORT_LIB image_transport REQUIRED)  # libimage-transport-dev
+target_link_libraries(deckland_pad_detector PUBLIC deckland_ros ${DECKLAND_IMAGE_TRANSPORT_LIB})
 target_compile_options(deckland_pad_detector PRIVATE -Wall -Wextra)
 deckland_add_node(pad_detector src/pad_detector_node.cpp)
 target_link_libraries(pad_detector PRIVATE deckland_pad_detector)

@@ -16,6 +16,7 @@ DECKLAND_PACKAGES=(
   ros-base-dev libroscpp-dev libtf2-ros-dev libtf2-geometry-msgs-dev libtf2-eigen-dev ros-tf2-msgs libpng-dev
   libdiagnostic-updater-dev libnodeletlib-dev libnodeletlib-tools pluginlib-dev libclass-loader-dev
   libvisualization-msgs-dev rosbash
+  libimage-transport-dev  # pad_detector subscribes through image_transport (raw; others as plugins)
   ros-message-generation ros-message-runtime ros-std-msgs ros-sensor-msgs ros-geometry-msgs
   ros-nav-msgs ros-diagnostic-msgs
   catkin python3-catkin-pkg python3-rostest librostest-dev python3-rospy python3-matplotlib

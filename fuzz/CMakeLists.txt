@@ -52,3 +52,35 @@ foreach(entry ${DECKLAND_FUZZ_TARGETS})
   set_target_properties(deckland_fuzz_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
   add_dependencies(deckland_fuzzers deckland_fuzz_${name})
 endforeach()
+
+# deckland_fuzz_ros_messages: the ROS message conversions (ros/src/sensor_conversions.cpp, no node,
+# no deckland message) on deserialised bytes (ros_fuzz_targets.h), with roscpp's serialisation and
+# time libraries from Debian; deckland_fuzz_ros_messages_seeds writes its seeds.
+find_path(DECKLAND_FUZZ_ROS_INCLUDE_DIR ros/serialization.h)
+find_library(DECKLAND_FUZZ_ROSCPP_SERIALIZATION_LIB roscpp_serialization)
+find_library(DECKLAND_FUZZ_ROSTIME_LIB rostime)
+find_library(DECKLAND_FUZZ_CPP_COMMON_LIB cpp_common)
+foreach(_v DECKLAND_FUZZ_ROS_INCLUDE_DIR DECKLAND_FUZZ_ROSCPP_SERIALIZATION_LIB DECKLAND_FUZZ_ROSTIME_LIB
+           DECKLAND_FUZZ_CPP_COMMON_LIB)
+  if(NOT ${_v})
+    message(FATAL_ERROR "${_v} not found (Debian packages ros-base-dev, libroscpp-dev)")
+  endif()
+endforeach()
+add_library(deckland_fuzz_ros STATIC EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/ros/src/sensor_conversions.cpp
+            ros_fuzz_targets.cpp)
+target_include_directories(deckland_fuzz_ros PUBLIC ${PROJECT_SOURCE_DIR}/ros/include)
+target_include_directories(deckland_fuzz_ros SYSTEM PUBLIC ${DECKLAND_FUZZ_ROS_INCLUDE_DIR})
+target_compile_options(deckland_fuzz_ros PRIVATE ${DECKLAND_FUZZ_FLAGS} -Wall -Wextra)
+target_link_libraries(deckland_fuzz_ros PUBLIC deckland_fuzz_lib ${DECKLAND_FUZZ_ROSCPP_SERIALIZATION_LIB}
+                      ${DECKLAND_FUZZ_ROSTIME_LIB} ${DECKLAND_FUZZ_CPP_COMMON_LIB})
+add_executable(deckland_fuzz_ros_messages EXCLUDE_FROM_ALL fuzz_main.cpp)
+target_compile_definitions(deckland_fuzz_ros_messages PRIVATE DECKLAND_FUZZ_BODY=rosMessages DECKLAND_FUZZ_ROS)
+target_compile_options(deckland_fuzz_ros_messages PRIVATE ${DECKLAND_FUZZ_FLAGS} -Wall -Wextra)
+target_link_libraries(deckland_fuzz_ros_messages PRIVATE deckland_fuzz_ros)
+target_link_options(deckland_fuzz_ros_messages PRIVATE -fsanitize=fuzzer,address,undefined)
+add_executable(deckland_fuzz_ros_messages_seeds EXCLUDE_FROM_ALL ros_fuzz_seeds.cpp)
+target_link_libraries(deckland_fuzz_ros_messages_seeds PRIVATE deckland_fuzz_ros)
+target_link_options(deckland_fuzz_ros_messages_seeds PRIVATE -fsanitize=address,undefined)
+set_target_properties(deckland_fuzz_ros_messages deckland_fuzz_ros_messages_seeds PROPERTIES
+                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+add_dependencies(deckland_fuzzers deckland_fuzz_ros_messages deckland_fuzz_ros_messages_seeds)

@@ -3,6 +3,9 @@
 #include <cstdint>
 
 #include "fuzz_targets.h"
+#ifdef DECKLAND_FUZZ_ROS
+#include "ros_fuzz_targets.h"
+#endif
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   deckland::fuzz::DECKLAND_FUZZ_BODY(data, size);

@@ -147,6 +147,7 @@ DECKLAND_FUZZ_SEEDS=(
   "landing_config:config/landing.yaml"
   "perception_config:config/perception.yaml"
   "pad_estimator:"
+  "ros_messages:"  # seeds written by build-fuzz/fuzz/deckland_fuzz_ros_messages_seeds
 )
 
 # Build the fuzz targets with clang in build-fuzz/ (only them and the library sources they need).
@@ -179,6 +180,10 @@ deckland_fuzz() {
     local corpus="$DECKLAND_FUZZ_BUILD/corpus/$name"
     mkdir -p "$corpus"
     for f in $seeds; do cp "$DECKLAND_ROOT/$f" "$corpus/"; done
+    # A target whose seeds are made by a program (serialised messages) has it beside the target.
+    if [ -x "$DECKLAND_FUZZ_BUILD/fuzz/deckland_fuzz_${name}_seeds" ]; then
+      "$DECKLAND_FUZZ_BUILD/fuzz/deckland_fuzz_${name}_seeds" "$corpus"
+    fi
     local args=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
                 -artifact_prefix="$DECKLAND_FUZZ_BUILD/artifacts/$name-")
     [ -f "$DECKLAND_ROOT/fuzz/dict/$name.dict" ] && args+=(-dict="$DECKLAND_ROOT/fuzz/dict/$name.dict")

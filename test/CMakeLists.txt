@@ -197,6 +197,11 @@ if(DECKLAND_WITH_ROS)
            COMMAND bash -c "source '${CMAKE_BINARY_DIR}/devel/setup.bash' && test \"$(rospack find deckland)\" = '${PROJECT_SOURCE_DIR}' && rosmsg show deckland/RelativeHeight | grep -q height_m")
   # Messages <-> library types, node utilities.
   deckland_add_gtest(test_ros_conversions RosConversionsTest.cpp RosNodeUtilTest.cpp LIBS deckland_ros)
+  # The fuzz target over the message conversions (fuzz/ros_fuzz_targets.cpp): seeds and saved inputs.
+  deckland_add_gtest(test_ros_fuzz_regression RosFuzzRegressionTest.cpp
+                     ${PROJECT_SOURCE_DIR}/fuzz/ros_fuzz_targets.cpp LIBS deckland_ros)
+  target_include_directories(test_ros_fuzz_regression PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+  target_compile_options(test_ros_fuzz_regression PRIVATE -Wall -Wextra)
 
   # Rostests, each on its own master, run by ctest.
   # deckland_add_rostest(name test_file source): the test node goes to devel/lib/deckland, where

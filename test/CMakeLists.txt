@@ -223,6 +223,17 @@ if(DECKLAND_WITH_ROS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_rostest.sh ${CMAKE_BINARY_DIR}
                    ${CMAKE_CURRENT_SOURCE_DIR}/ros/pad_detector_nodelet.test)
   set_tests_properties(rostest_pad_detector_nodelet PROPERTIES TIMEOUT 300 RESOURCE_LOCK ros_master)
+  # pad_detector fed hostile input (sizes that wrap, zero stamps, a camera_info from the future),
+  # as the node and as the nodelet; and its ~image_transport parameter.
+  deckland_add_rostest(pad_detector_wire pad_detector_wire.test ros/PadDetectorWireTest.cpp)
+  add_test(NAME rostest_pad_detector_wire_nodelet
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_rostest.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/ros/pad_detector_wire_nodelet.test)
+  set_tests_properties(rostest_pad_detector_wire_nodelet PROPERTIES TIMEOUT 300 RESOURCE_LOCK ros_master)
+  add_test(NAME ros_pad_detector_image_transport
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/pad_detector_transport.sh ${CMAKE_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(ros_pad_detector_image_transport PROPERTIES TIMEOUT 300)
   # range_filter and pad_detector fed known bad inputs: /diagnostics reports the exact counts.
   deckland_add_rostest(diagnostics diagnostics.test ros/DiagnosticsTest.cpp)
   add_test(NAME ros_nodes_refuse_bad_parameters

@@ -170,6 +170,35 @@ TEST_F(PadDetectorNode, RefusesUnsupportedEncodingsAndKeepsRunning) {
   ASSERT_TRUE(publishUntilPose(view(cMp)));                       // still alive
 }
 
+// debug_image: the gray image in rgb8 with the tags' ids (yellow) and the pad's axes (x red, y
+// green) drawn; pure colours only come from the drawing, the input being gray.
+TEST_F(PadDetectorNode, DebugImageShowsTagIdsAndThePadsAxes) {
+  info_pub_.publish(deckland_ros::toMsg(camera_, "camera_optical"));
+  std::optional<sensor_msgs::Image> debug;
+  ros::Subscriber sub = nh_.subscribe<sensor_msgs::Image>(
+      "debug_image", 1, [&](const sensor_msgs::Image::ConstPtr& m) { debug = *m; });
+  ASSERT_TRUE(deckland_test::waitForPublisher(sub));
+  const Eigen::Isometry3d cMp = deckland::lookDownPose(1.5, 0.0, 0.0, 0.3, 0.0, 0.0);
+  ASSERT_TRUE(publishUntil(view(cMp), [&](const ros::Time& since) {
+    return debug && deckland_test::notBefore(debug->header.stamp, since) && pose_ &&
+           deckland_test::notBefore(pose_->header.stamp, since);
+  }));
+  EXPECT_EQ(debug->encoding, "rgb8");
+  EXPECT_EQ(debug->width, static_cast<unsigned>(camera_.width_px));
+  EXPECT_EQ(debug->height, static_cast<unsigned>(camera_.height_px));
+  ASSERT_EQ(debug->data.size(), static_cast<std::size_t>(debug->step) * debug->height);
+  int red = 0, green = 0, yellow = 0;
+  for (std::size_t i = 0; i + 2 < debug->data.size(); i += 3) {
+    const int r = debug->data[i], g = debug->data[i + 1], b = debug->data[i + 2];
+    red += r == 255 && g == 0 && b == 0;
+    green += r == 0 && g == 255 && b == 0;
+    yellow += r == 255 && g == 220 && b == 0;
+  }
+  EXPECT_GT(red, 50);     // the x axis, a 3 px wide line
+  EXPECT_GT(green, 50);   // the y axis
+  EXPECT_GT(yellow, 20);  // the ids' digits
+}
+
 TEST_F(PadDetectorNode, NoPadNoPose) {
   info_pub_.publish(deckland_ros::toMsg(camera_, "camera_optical"));
   ASSERT_TRUE(publishUntilPose(view(deckland::lookDownPose(2.0, 0.0, 0.0, 0.0, 0.0, 0.0))));

@@ -2,6 +2,7 @@
 
 #include <ros/serialization.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -59,8 +60,11 @@ struct CheckedIStream : ros::serialization::IStream {
 
 template <typename M>
 bool deserialise(const std::uint8_t* data, std::size_t size, M* msg) {
-  std::vector<std::uint8_t> bytes(data, data + size);
-  CheckedIStream in(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+  // One byte more than the message: never a null buffer, even for an empty message (roscpp's
+  // receive buffer is never null; stream arithmetic on a null pointer is undefined).
+  std::vector<std::uint8_t> bytes(size + 1, 0);
+  std::copy(data, data + size, bytes.begin());
+  CheckedIStream in(bytes.data(), static_cast<std::uint32_t>(size));
   try {
     ros::serialization::Serializer<M>::read(in, *msg);
   } catch (const ros::serialization::StreamOverrunException&) {

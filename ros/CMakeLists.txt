@@ -9,7 +9,7 @@ target_include_directories(deckland_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
 target_link_libraries(deckland_ros PUBLIC deckland::deckland ${catkin_LIBRARIES})
 target_compile_options(deckland_ros PRIVATE -Wall -Wextra)
 add_dependencies(deckland_ros ${PROJECT_NAME}_generate_messages_cpp mavros_msgs_generate_messages_cpp)
-target_sources(deckland_ros PRIVATE src/node_util.cpp src/offboard_gate.cpp)
+target_sources(deckland_ros PRIVATE src/node_util.cpp src/sensor_conversions.cpp src/offboard_gate.cpp)
 
 # deckland_add_node(name source): a node in devel/lib/deckland (rosrun deckland <name>).
 function(deckland_add_node name source)
@@ -21,7 +21,8 @@ endfunction()
 
 # pad_detector: one class (PadDetector) for the node and the nodelet deckland/PadDetectorNodelet.
 add_library(deckland_pad_detector STATIC src/pad_detector.cpp)
-target_link_libraries(deckland_pad_detector PUBLIC deckland_ros)
+find_library(DECKLAND_IMAGE_TRANSPORT_LIB image_transport REQUIRED)  # libimage-transport-dev
+target_link_libraries(deckland_pad_detector PUBLIC deckland_ros ${DECKLAND_IMAGE_TRANSPORT_LIB})
 target_compile_options(deckland_pad_detector PRIVATE -Wall -Wextra)
 deckland_add_node(pad_detector src/pad_detector_node.cpp)
 target_link_libraries(pad_detector PRIVATE deckland_pad_detector)

@@ -187,3 +187,13 @@ pad_motion:                      # the pad's horizontal motion (constant-velocit
   turn_window_s: 3.0             # the pad's yaw observations over this give the turn rate; s; [0.5, 30]
   min_turn_rate_dps: 0.5         # from this turn rate on, predictions follow a coordinated turn; deg/s; [0, 30]
   search: predicted              # centre of the search for a lost pad: predicted or last_seen (the paper's); predicted or last_seen
+
+height_check:                    # the range's relative height against the camera's and the odometry's height above the pad: a disagreement vetoes the entry into landing and the motor cut
+  enabled: true                  # the check on; false: the range alone (the paper)
+  tolerance_m: 0.1               # largest disagreement of range and reference, before the deck's motion since the reference's capture is added; m; (0, 2]
+  range_offset_m: 0.0            # what the range reads minus the body origin's height above the pad (a rangefinder below base_link: negative); m; [-1, 1]
+  camera_max_age_s: 0.3          # a reliable camera estimate up to this old is a reference; s; (0, 5]
+  pad_max_age_s: 2.5             # the pad's last observed height up to this old is the odometry's reference; s; (0, 10]
+  max_deck_speed_mps: 1.0        # the deck's vertical speed at most: the allowance grows with the reference's age by this; m/s; [0, 10]
+  heave_window_s: 20.0           # the span of the pad heights seen over this bounds that allowance (the heave seen); s; 0 (off) or [2, 120]
+  agreement_hold_s: 1.0          # without a reference the last verdict stands this long; after it: veto; s; [0, 10]

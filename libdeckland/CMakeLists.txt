@@ -14,6 +14,7 @@ set(DECKLAND_CONFIG_SOURCES
   src/config/yaml_fields.cpp
   src/config/landing_config.cpp
   src/config/landing_tables.cpp
+  src/config/height_check_table.cpp
 )
 set(DECKLAND_PERCEPTION_SOURCES
   src/perception/tag_family.cpp
@@ -43,6 +44,7 @@ set(DECKLAND_GUIDANCE_SOURCES
   src/guidance/state_machine.cpp
   src/guidance/state_machine_setpoints.cpp
   src/guidance/touchdown_confirmation.cpp
+  src/guidance/height_check.cpp
   src/guidance/calm_window_planner.cpp
   src/guidance/mission.cpp
 )

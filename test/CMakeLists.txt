@@ -61,7 +61,7 @@ deckland_add_gtest(test_touchdown TouchdownDetectorTest.cpp)
 # confirmation), missions, the closed loop on a model world.
 deckland_add_gtest(test_guidance GuidanceLawsTest.cpp PbvsTest.cpp StateMachineTransitionsTest.cpp
                    StateMachineLandingTest.cpp CalmWindowWaitTest.cpp TouchdownConfirmationTest.cpp
-                   MissionTest.cpp ClosedLoopTest.cpp)
+                   MissionTest.cpp ClosedLoopTest.cpp HeightConsistencyTest.cpp)
 # Calm-window touchdown: the planner, and the landings it times.
 deckland_add_gtest(test_calm_window CalmWindowTest.cpp CalmWindowPlannerTest.cpp)
 # The C++ example of docs/guidance.md, extracted so that the test compiles exactly the doc's code.

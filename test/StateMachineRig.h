@@ -49,6 +49,9 @@ struct Rig {
   explicit Rig(const LandingConfig& c = LandingConfig{}) : cfg(c) {
     cfg.pad_motion.enabled = false;
     cfg.landing.touchdown_timing = deckland::TouchdownTiming::kImmediate;
+    // The range is scripted apart from the vehicle's height, which the height check would veto;
+    // HeightConsistencyTest.cpp covers height_check.enabled.
+    cfg.height_check.enabled = false;
   }
 
   // Start at vehicle position p with the approximate pad at the origin.

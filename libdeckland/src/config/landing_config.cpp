@@ -60,6 +60,8 @@ void VerticalParams::validate() const { detail::checkRanges(*this); }
 
 void InspectionParams::validate() const { detail::checkRanges(*this); }
 
+void HeightCheckParams::validate() const { detail::checkRanges(*this); }
+
 void StateMachineParams::validate() const {
   detail::checkRanges(*this);
   check(!reacquire_climb || compensation_pad_timeout_s > pad_timeout_s, "landing",
@@ -85,6 +87,7 @@ void LandingConfig::validate() const {
   latency.validate();
   state_estimate.validate();
   pad_motion.validate();
+  height_check.validate();
   const double furthest_s =
       (landing.landing_height_m - landing.cut_height_m) / calm_window.final_speed_mps +
       calm_window.search_s + calm_window.refine_s;

@@ -17,6 +17,8 @@
 
 namespace deckland::detail {
 
+const Section<HeightCheckParams>& heightCheckTable();  // height_check_table.cpp
+
 namespace {
 
 const Section<RangeFilterConfig>& rangeFilterTable() {
@@ -500,6 +502,7 @@ void forEachSection(F&& f) {
   f(latencyTable(), &LandingConfig::latency);
   f(stateEstimateTable(), &LandingConfig::state_estimate);
   f(padMotionTable(), &LandingConfig::pad_motion);
+  f(heightCheckTable(), &LandingConfig::height_check);
 }
 
 // validate() of a section, re-thrown at the file and line of the offending key.

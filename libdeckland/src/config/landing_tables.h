@@ -18,6 +18,7 @@ struct TouchdownDetectorConfig;
 struct LatencyConfig;
 struct StateSmootherConfig;
 struct PadMotionConfig;
+struct HeightCheckParams;
 struct LandingConfig;
 }  // namespace deckland
 
@@ -40,6 +41,7 @@ void checkRanges(const TouchdownDetectorConfig& s);
 void checkRanges(const LatencyConfig& s);
 void checkRanges(const StateSmootherConfig& s);
 void checkRanges(const PadMotionConfig& s);
+void checkRanges(const HeightCheckParams& s);
 
 /// Every section of the root mapping `top` into c, each validated at its file and line.
 void readLandingSections(FieldReader& top, LandingConfig& c);

@@ -41,7 +41,8 @@ LandingStateMachine::LandingStateMachine(const LandingConfig& config)
       pbvs_(config.pbvs),
       inspection_(config.inspection),
       deck_(deckEstimatorConfig(config)),
-      planner_(config) {
+      planner_(config),
+      height_(config.height_check) {
   config_.validate();
 }
 
@@ -79,6 +80,8 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   tracking_fresh_ = true;
   deck_.reset(stamp_s);  // the deck, the range's use, the pad's motion (fed the approximate pad)
   planner_.reset(false, 0.0);
+  height_.reset();
+  height_note_s_ = std::numeric_limits<double>::quiet_NaN();
   last_blind_climb_s_ = -1e300;
   steady_since_s_ = std::numeric_limits<double>::quiet_NaN();
   misaligned_ = over_exit_ = false;
@@ -179,6 +182,7 @@ void LandingStateMachine::abort(LandingState to, const std::string& reason) {
 
 void LandingStateMachine::situate(const GuidanceInput& in) {
   const DeckState& d = deck_.update(in.stamp_s, in.vehicle, in.pad, in.range);
+  height_.update(in.stamp_s, in.vehicle, in.pad, in.pad_camera, in.bMc, d.range_ok, d.rel_height_m);
   Situation s;
   s.now_s = in.stamp_s;
   s.pad_age_s = d.pad_age_s;
@@ -374,7 +378,11 @@ void LandingStateMachine::runCompensation(const GuidanceInput& in) {
     return abort(LandingState::kHolding,
                  "no landing within " + fmt(p.max_attempt_s) + " s in compensation");
   }
-  if (tr::compensationToLanding(sit_, p)) {
+  // height_check: a range the camera and the odometry do not vouch for neither lands nor descends.
+  bool noted = false;
+  const bool height_ok = heightAgrees("no descent, no landing", &noted);
+  if (noted) return;  // the state runs again after the event
+  if (height_ok && tr::compensationToLanding(sit_, p)) {
     return switchTo(LandingState::kLanding, "close to the deck, deck level, aligned");
   }
   track(in);
@@ -387,13 +395,17 @@ void LandingStateMachine::runCompensation(const GuidanceInput& in) {
   if (blind && p.reacquire_climb) last_blind_climb_s_ = sit_.now_s;
   const bool settled = sit_.now_s - last_blind_climb_s_ >= p.pad_timeout_s;
   compensate(in,
-             !blind && settled && !misaligned_ && !sit_.range_held &&
+             height_ok && !blind && settled && !misaligned_ && !sit_.range_held &&
                  sit_.rel_height_m > p.landing_height_m,
              false, blind && p.reacquire_climb ? p.min_tracking_altitude_m : -1.0);
 }
 
 void LandingStateMachine::runLanding(const GuidanceInput& in) {
   const StateMachineParams& p = config_.landing;
+  // height_check: no motor cut, no final descent on a range not vouched for (the abort says why).
+  if (!heightAgrees("no motor cut", nullptr)) {
+    return abort(LandingState::kHolding, "height check: " + height_.verdict().why);
+  }
   const tr::TouchdownCheck check = tr::touchdownCheck(sit_, p);
   const bool multi_sensor =
       p.touchdown_confirmation == TouchdownConfirmation::kMultiSensor ||
@@ -544,6 +556,8 @@ GuidanceOutput LandingStateMachine::step(const GuidanceInput& in) {
   out.aborts = aborts_;
   out.gave_up = gave_up_;
   out.landed = landed_;
+  const HeightCheckVerdict& hv = height_.verdict();
+  if (hv.judged && !hv.consistent) out.height_veto = hv.why;
   return out;
 }
 

@@ -1,5 +1,6 @@
 // LandingStateMachine: the motor cut confirmed by contact evidence
-// (landing.touchdown_confirmation: multi_sensor; TouchdownDetector).
+// (landing.touchdown_confirmation: multi_sensor; TouchdownDetector), and the height check's
+// veto of the landing (height_check.h).
 #include "deckland/guidance/state_machine.h"
 
 #include <algorithm>
@@ -87,6 +88,17 @@ bool LandingStateMachine::confirmTouchdown(const GuidanceInput& in,
   track(in);
   compensate(in, true, false, -1.0, press);  // press: below the cut height as above it
   return true;
+}
+
+bool LandingStateMachine::heightAgrees(const char* what, bool* noted) {
+  const HeightCheckVerdict& v = height_.verdict();
+  if (!v.judged || v.consistent) return true;
+  if (noted && height_.vetoStarted() && !(height_note_s_ == sit_.now_s)) {
+    height_note_s_ = sit_.now_s;
+    note(sit_.now_s, std::string("height check: ") + what + ": " + v.why);
+    *noted = true;
+  }
+  return false;
 }
 
 }  // namespace deckland

@@ -16,6 +16,7 @@
 #include "deckland/estimation/pad_motion.h"
 #include "deckland/estimation/range_filter.h"
 #include "deckland/estimation/touchdown_detector.h"
+#include "deckland/guidance/height_check.h"
 
 namespace deckland {
 
@@ -232,6 +233,7 @@ struct LandingConfig {
   LatencyConfig latency;              ///< latency compensation of the range (latency.h)
   PadMotionConfig pad_motion;  ///< pad velocity, feed-forward, intercept, search (pad_motion.h)
   StateSmootherConfig state_estimate;  ///< smoothing of the autopilot's position (latency.h)
+  HeightCheckParams height_check;      ///< the range against camera and odometry (height_check.h)
   void validate() const;               ///< every section's, and the checks across sections
 };
 

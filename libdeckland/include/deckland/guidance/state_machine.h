@@ -29,6 +29,7 @@
 #include "deckland/estimation/deck_estimator.h"
 #include "deckland/estimation/deck_predictor.h"
 #include "deckland/guidance/calm_window_planner.h"
+#include "deckland/guidance/height_check.h"
 #include "deckland/guidance/laws.h"
 #include "deckland/guidance/params.h"
 #include "deckland/estimation/latency.h"
@@ -107,6 +108,9 @@ struct GuidanceOutput {
   /// false: the vehicle state was unusable (NaN, zero quaternion, time going backwards, or older
   /// than control_period_max_s): the last setpoint is held and nothing else happens.
   bool input_ok = true;
+  /// height_check: why the range is not vouched for this step ("" when it is, or not judged); a
+  /// disagreement holds compensation's descent, keeps it from landing and aborts landing.
+  std::string height_veto;
 };
 
 /// Quantities derived from one GuidanceInput that the transition predicates read.
@@ -249,6 +253,8 @@ class LandingStateMachine {
   const DeckState& deckState() const { return deck_.state(); }
   const DeckEstimator& deckEstimator() const { return deck_; }
   const CalmWindowPlanner& calmWindowPlanner() const { return planner_; }
+  /// The height-consistency check (height_check.h): its last verdict and its counters.
+  const HeightConsistencyCheck& heightCheck() const { return height_; }
   /// The pad's horizontal motion (pad_motion.h), fed with the pad observations and the
   /// approximate pad (fed whether or not pad_motion.enabled; used only when it is).
   const PadMotionEstimator& padMotion() const { return deck_.padMotion(); }
@@ -276,6 +282,11 @@ class LandingStateMachine {
   // landing.touchdown_confirmation: multi_sensor. True when it took over the step (cut, veto,
   // refusal, or the gentle descent while waiting for contact evidence). touchdown_confirmation.cpp
   bool confirmTouchdown(const GuidanceInput& in, const transitions::TouchdownCheck& check);
+  // height_check: true when the range is vouched for (or not judged). The first step of a
+  // disagreement is an event naming `what` it stops (with `noted` given; *noted says that one
+  // was recorded now).
+  // touchdown_confirmation.cpp
+  bool heightAgrees(const char* what, bool* noted);
 
   void switchTo(LandingState to, const std::string& reason);
   void note(double stamp_s, const std::string& text);  // an event in the current state
@@ -335,9 +346,11 @@ class LandingStateMachine {
   Eigen::Vector3d ff_w_ = Eigen::Vector3d::Zero();
   bool has_ff_ = false;
   bool motor_cut_ = false;
-  bool tracking_fresh_ = true;    ///< reset the integrators at the next tracking step
-  DeckEstimator deck_;            ///< the deck, the range's use, the pad's motion
-  CalmWindowPlanner planner_;     ///< the calm-window touchdown
+  bool tracking_fresh_ = true;     ///< reset the integrators at the next tracking step
+  DeckEstimator deck_;             ///< the deck, the range's use, the pad's motion
+  CalmWindowPlanner planner_;      ///< the calm-window touchdown
+  HeightConsistencyCheck height_;  ///< height_check: the range against camera and odometry
+  double height_note_s_ = std::numeric_limits<double>::quiet_NaN();  ///< its last event, s
   bool confirm_waiting_ = false;  ///< multi_sensor: below the cut height, waiting for contact
   double confirm_since_s_ = 0.0;  ///< since when, s
   Eigen::Vector2d ff_xy_w_ =

@@ -222,6 +222,10 @@ class Checker:
                                        f"({want})")
         if "seed" in o:
             self.field(path, o, "seed", "int")
+        if "cut_true_height_m" in o:
+            present, v = self.field(path, o, "cut_true_height_m", "number", nullable=True)
+            if present and landed is True and v is None:
+                self.problem(path, "`cut_true_height_m` is null although the run landed (a cut)")
         if "first_contact" in o:
             _, c = self.field(path, o, "first_contact", "object")
             if c is not None:

@@ -5,12 +5,29 @@
 #include "deckland/guidance/params.h"
 #include "deckland_sim/scenario.h"
 
+#include <yaml-cpp/yaml.h>
+
 namespace deckland::sim {
+
+namespace {
+// The landing config file (defaults when "") with the scenario's `landing_config:` keys set
+// over it.
+LandingConfig landingConfigFor(const std::string& file, const std::string& overrides) {
+  if (overrides.empty()) return file.empty() ? LandingConfig{} : loadLandingConfig(file);
+  YAML::Node base = file.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::LoadFile(file);
+  if (base.IsNull()) base = YAML::Node(YAML::NodeType::Map);
+  for (const auto& section : YAML::Load(overrides)) {
+    YAML::Node into = base[section.first.as<std::string>()];
+    for (const auto& key : section.second) into[key.first.as<std::string>()] = key.second;
+  }
+  return parseLandingConfig(YAML::Dump(base), file + " with the scenario's landing keys");
+}
+}  // namespace
 
 LibraryPilot::LibraryPilot(const PilotContext& ctx, const std::string& landing_config,
                            const std::string& perception_config) {
   LandingPipelineConfig config;
-  if (!landing_config.empty()) config.landing = loadLandingConfig(landing_config);
+  config.landing = landingConfigFor(landing_config, ctx.scenario->landing_overrides);
   if (!perception_config.empty()) config.perception = loadPerceptionConfig(perception_config);
   config.bMc = ctx.bMc;
   pipeline_ = std::make_unique<LandingPipeline>(ctx.pad, ctx.camera,

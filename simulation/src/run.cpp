@@ -106,6 +106,7 @@ std::string outcomeJson(const Outcome& o) {
   j["transitions"] = o.transitions;
   j["touchdown_time_s"] = optNum(o.touchdown_time_s);
   j["landing_start_s"] = o.landing_start_s;
+  j["cut_true_height_m"] = optNum(o.cut_true_height_m);
   nlohmann::ordered_json c;
   c["touched_deck"] = o.touched_deck;
   c["error_m"] = o.touched_deck ? nlohmann::json(o.contact_error_m) : nlohmann::json(nullptr);
@@ -145,6 +146,8 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
   Accelerometer accelerometer(sc.imu, streamSeed(sc.seed, 7));
   double glitch_from_s = -1;  // faults.range_glitch_*: when the glitch started
   bool glitch_armed = false;
+  double echo_from_s = -1;  // faults.false_echo_*: when the false echo starts
+  bool echo_armed = false;
 
   // Camera mounting (deckland::downwardCameraMount): optical z along the body's -z, image top
   // towards the body's +x.
@@ -238,6 +241,33 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
             r.range_m = std::max(sc.rangefinder.min_m, r.range_m - ramp * sc.faults.range_glitch_m);
         }
       }
+      const FaultsConfig& f = sc.faults;
+      if (f.false_echo_m > 0) {
+        const double true_range = rangefinder.trueRange(wMb, cast);
+        if (echo_from_s < 0) {
+          bool fire = false;
+          if (!f.false_echo_state.empty()) {
+            fire = state == f.false_echo_state;  // the pilot's state at its last step
+          } else if (f.false_echo_at_s >= 0) {
+            fire = t >= f.false_echo_at_s;
+          } else {  // armed once the quad has flown higher than twice the trigger, as the glitch
+            if (true_range > 2.0 * f.false_echo_below_m) echo_armed = true;
+            fire = echo_armed && true_range >= 0 && true_range < f.false_echo_below_m;
+          }
+          if (fire) echo_from_s = t + f.false_echo_delay_s;
+        }
+        // The echo keeps the reading's noise and spikes; a reading without echo stays one.
+        if (echo_from_s >= 0 && t >= echo_from_s && t < echo_from_s + f.false_echo_s &&
+            true_range >= 0 && r.range_m > sc.rangefinder.min_m &&
+            r.range_m < sc.rangefinder.max_m) {
+          if (f.false_echo_from == "fixed") {
+            r.range_m = std::clamp(f.false_echo_m + (r.range_m - true_range), sc.rangefinder.min_m,
+                                   sc.rangefinder.max_m);
+          } else if (r.range_m - f.false_echo_m > sc.rangefinder.min_m) {
+            r.range_m -= f.false_echo_m;  // an object false_echo_m above the deck, under the beam
+          }
+        }
+      }
       last_range = r.range_m;
       range_queue.emplace_back(t + sc.faults.latency_s, r);
     }
@@ -285,7 +315,11 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
       sp = pilot->step(in);
       state = pilot->stateName();
       if (out.landing_start_s < 0 && state != "initialization") out.landing_start_s = t;
-      if (sp.motor_cut && cut_time < 0) cut_time = t;
+      if (sp.motor_cut && cut_time < 0) {
+        cut_time = t;
+        out.cut_true_height_m =
+            (truth.deck.wMd.inverse() * truth.quad.position_w).z() - QuadGeometry::kGearDepth_m;
+      }
       if (csv.is_open()) {
         const Eigen::Matrix3d R = truth.quad.q_wb.toRotationMatrix();
         const double roll = std::atan2(R(2, 1), R(2, 2)) * 180 / M_PI;

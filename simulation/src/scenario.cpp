@@ -7,6 +7,8 @@
 #include <system_error>
 
 #include "deckland/config/yaml_fields.h"
+#include "deckland/guidance/params.h"
+#include "deckland/guidance/state_machine.h"
 #include "deckland/input_error.h"
 
 #ifndef DECKLAND_CONFIG_DIR
@@ -226,7 +228,35 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& dir,
     c.range_glitch_s = num(m, "range_glitch_s", c.range_glitch_s, 0, 30, "s", true);
     c.range_glitch_m = num(m, "range_glitch_m", c.range_glitch_m, 0, 5, "m");
     c.range_glitch_ramp_s = num(m, "range_glitch_ramp_s", c.range_glitch_ramp_s, 0, 10, "s");
+    c.false_echo_m = num(m, "false_echo_m", c.false_echo_m, 0, 10, "m");
+    c.false_echo_s = num(m, "false_echo_s", c.false_echo_s, 0, 30, "s", true);
+    c.false_echo_from = m.string("false_echo_from", c.false_echo_from, "fixed or deck");
+    if (c.false_echo_from != "fixed" && c.false_echo_from != "deck")
+      m.fail("false_echo_from", "expected fixed or deck, got '" + c.false_echo_from + "'");
+    c.false_echo_state = m.string("false_echo_state", c.false_echo_state, "a landing state name");
+    if (!c.false_echo_state.empty() && !landingStateFromString(c.false_echo_state))
+      m.fail("false_echo_state",
+             "expected a landing state (initialization, inspection, holding, "
+             "descending, ascending, compensation, landing), got '" +
+                 c.false_echo_state + "'");
+    c.false_echo_at_s = m.number("false_echo_at_s", c.false_echo_at_s, "seconds");
+    if (!(c.false_echo_at_s == -1.0 || (c.false_echo_at_s >= 0 && c.false_echo_at_s <= 36000)))
+      m.fail("false_echo_at_s", "expected -1 (none) or a time in [0, 36000] s");
+    c.false_echo_below_m = num(m, "false_echo_below_m", c.false_echo_below_m, 0, 10, "m");
+    c.false_echo_delay_s = num(m, "false_echo_delay_s", c.false_echo_delay_s, 0, 60, "s");
+    const int triggers = (c.false_echo_state.empty() ? 0 : 1) + (c.false_echo_at_s >= 0 ? 1 : 0) +
+                         (c.false_echo_below_m > 0 ? 1 : 0);
+    if (c.false_echo_m > 0 && triggers != 1)
+      m.fail("false_echo_m",
+             "expected exactly one trigger: false_echo_state, false_echo_at_s or "
+             "false_echo_below_m");
     m.finish();
+  }
+  if (const YAML::Node l = r.optional("landing_config"); l && !l.IsNull()) {
+    if (!l.IsMap()) r.fail("landing_config", "expected a mapping of config/landing.yaml sections");
+    s.landing_overrides = YAML::Dump(l);
+    // Refused here when a key is unknown or out of range, not when the pilot starts.
+    parseLandingConfig(s.landing_overrides, name + ": landing_config");
   }
   r.finish();
   s.validate();

@@ -24,6 +24,9 @@ struct Outcome {
   bool unsafe = false;  ///< too fast, off the pad, tipped over, hit the sea or a non-gear contact
   std::optional<double> touchdown_error_m, touchdown_rel_vz_mps, touchdown_deck_tilt_deg,
       time_to_land_s, touchdown_time_s;
+  /// Ground truth at the motor cut (the first control step the pilot asked for it): the landing
+  /// gear's height above the deck, m; null without a cut.
+  std::optional<double> cut_true_height_m;
   int aborts = 0;
   std::map<std::string, double> states;  ///< seconds in each state
   double sim_time_s = 0, wall_time_s = 0;

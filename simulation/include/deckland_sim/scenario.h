@@ -134,6 +134,20 @@ struct FaultsConfig {
   double range_glitch_s = 2.0;       ///< s, (0, 30]
   double range_glitch_m = 0.3;       ///< m, [0, 5]
   double range_glitch_ramp_s = 0.4;  ///< s, [0, 10]
+  /// A false echo held (a rope, a tether, a railing under the sonar; docs/simulation.md): from its
+  /// trigger plus false_echo_delay_s, for false_echo_s seconds, every reading with an echo reads
+  /// false_echo_m (false_echo_from: fixed), or the range of an object false_echo_m above the deck,
+  /// true range - false_echo_m while that is above min_m (deck). 0: off. m, [0, 10]
+  double false_echo_m = 0.0;
+  double false_echo_s = 3.0;              ///< s, (0, 30]
+  std::string false_echo_from = "fixed";  ///< fixed or deck
+  /// The trigger, exactly one with false_echo_m > 0: the first control step the pilot reports
+  /// this state (e.g. compensation), a time (s, >= 0; -1: none), or the first time the true range
+  /// falls under false_echo_below_m after having been over twice it (m; 0: none).
+  std::string false_echo_state;
+  double false_echo_at_s = -1.0;
+  double false_echo_below_m = 0.0;
+  double false_echo_delay_s = 0.0;  ///< after the trigger, s, [0, 60]
 };
 
 /// One scenario file, resolved: paths are absolute, every value validated.
@@ -154,6 +168,11 @@ struct Scenario {
   QuadConfig quad;
   ImuConfig imu;
   FaultsConfig faults;
+  /// `landing_config:` (optional): keys of config/landing.yaml, by section, set over the landing
+  /// config the in-process pilot is given (e.g. {landing: {touchdown_confirmation: range}}), as
+  /// YAML text;
+  /// "" when none. The ROS landing node reads its own config.
+  std::string landing_overrides;
   std::string source;  ///< the scenario file ("" when built in code)
 
   /// Ranges and consistency (also run by the loaders). Throws InputError naming the key.

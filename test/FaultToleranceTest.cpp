@@ -38,6 +38,9 @@ Situation landingSituation(const StateMachineParams& p) {
 LandingConfig paperDescent() {
   LandingConfig c;
   c.landing.touchdown_timing = deckland::TouchdownTiming::kImmediate;
+  // The rig scripts the range apart from the vehicle's height (HeightConsistencyTest.cpp covers
+  // the height check).
+  c.height_check.enabled = false;
   return c;
 }
 struct LandingRig {

@@ -157,7 +157,14 @@ class LandingNode {
 
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
     if (!gate(odom_gate_, msg->header.stamp, "an odometry")) return;
-    if (chain_->addVehicleState(fromMsg(*msg)) != deckland::StateReject::kNone) return;
+    deckland::VehicleState state;
+    std::string error;
+    if (!fromMsg(*msg, &state, &error)) {
+      ++bad_messages_;
+      ROS_WARN_THROTTLE(2.0, "landing: refused an odometry: %s", error.c_str());
+      return;
+    }
+    if (chain_->addVehicleState(state) != deckland::StateReject::kNone) return;
     if (publish_tf_) {
       tf_broadcaster_.sendTransform(
           toTransform(chain_->vehicle().newest(), world_frame_, base_frame_));
@@ -180,7 +187,14 @@ class LandingNode {
       return;
     }
     // pad_detector publishes reliable estimates only.
-    const deckland::PadPlacement placed = chain_->addPadEstimate(fromMsg(*msg, true), bMc);
+    deckland::PadEstimate estimate;
+    std::string error;
+    if (!fromMsg(*msg, true, &estimate, &error)) {
+      ++bad_messages_;
+      ROS_WARN_THROTTLE(2.0, "landing: refused a pad pose: %s", error.c_str());
+      return;
+    }
+    const deckland::PadPlacement placed = chain_->addPadEstimate(estimate, bMc);
     if (placed == deckland::PadPlacement::kPlaced && landing_target_) {
       const deckland::PadObservation& o = chain_->lastObservation();
       geometry_msgs::PoseStamped target;
@@ -201,7 +215,12 @@ class LandingNode {
 
   void onRange(const deckland::RelativeHeight::ConstPtr& msg) {
     if (!gate(range_gate_, msg->header.stamp, "a relative height")) return;
-    chain_->addRelativeHeight(fromMsg(*msg));
+    const deckland::RangeEstimate height = fromMsg(*msg);
+    if (!std::isfinite(height.height_m) || !std::isfinite(height.velocity_mps)) {
+      ++bad_messages_;  // a valid estimate is finite; an invalid one is taken as such
+      if (height.valid) return;
+    }
+    chain_->addRelativeHeight(height);
   }
 
   void onApproximatePad(const geometry_msgs::PointStamped::ConstPtr& msg) {
@@ -381,6 +400,7 @@ class LandingNode {
     stat.add("pad poses not placed: not finite", c.pads_invalid);
     stat.add("relative heights refused (older than the last)", c.heights_refused);
     stat.add("approximate pad positions refused (not finite)", bad_approximate_pad_);
+    stat.add("messages refused (not finite, bad quaternion or covariance)", bad_messages_);
     stat.add("pad poses dropped (stamps)", pad_gate_.rejected());
     stat.add("relative heights dropped (stamps)", range_gate_.rejected());
     stat.add("odometry dropped (stamps)", odom_gate_.rejected());
@@ -409,7 +429,7 @@ class LandingNode {
   nav_msgs::Path track_;
   bool cut_sent_ = false;
   StampGate pad_gate_, range_gate_, odom_gate_, imu_gate_, thrust_gate_;
-  std::uint64_t pads_without_mounting_ = 0, bad_approximate_pad_ = 0;
+  std::uint64_t pads_without_mounting_ = 0, bad_approximate_pad_ = 0, bad_messages_ = 0;
   std::uint64_t bad_imu_ = 0, bad_thrust_ = 0;
   bool touchdown_available_ = false;
   tf2_ros::Buffer tf_;

@@ -60,7 +60,12 @@ class RangeFilterNode {
       ROS_WARN_THROTTLE(2.0, "range_filter: dropped an odometry: %s", why.c_str());
       return;
     }
-    if (stage_->addVehicleState(fromMsg(*msg)) != deckland::StateReject::kNone) ++bad_odometry_;
+    deckland::VehicleState state;
+    std::string error;
+    if (!fromMsg(*msg, &state, &error) ||
+        stage_->addVehicleState(state) != deckland::StateReject::kNone) {
+      ++bad_odometry_;
+    }
   }
 
   void onRange(const sensor_msgs::Range::ConstPtr& msg) {
@@ -126,11 +131,12 @@ class RangeFilterNode {
     stat.add("rejected out of order", c.out_of_order + gate_.outOfOrder());
     stat.add("dropped stamps too old", gate_.tooOld());
     stat.add("dropped stamps in the future", gate_.inFuture());
+    stat.add("dropped stamps zero", gate_.zero());
     stat.add("latency compensation", config_.latency.compensation ? "on" : "off");
     stat.add("re-ordered readings", stage_->filter().counters().reordered);
     stat.add("rejected too late to re-order", stage_->filter().counters().too_late);
     stat.add("rejected without a vehicle state", stage_->filter().counters().no_state);
-    stat.add("bad odometry (not finite, out of order)", bad_odometry_);
+    stat.add("bad odometry (not finite, bad quaternion, out of order)", bad_odometry_);
     stat.add("odometry dropped (stamps)", odom_gate_.rejected());
   }
 

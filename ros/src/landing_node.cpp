@@ -58,6 +58,7 @@ class LandingNode {
         odom_gate_(1.0, 0.2),
         imu_gate_(1.0, 0.2),
         thrust_gate_(1.0, 0.2),
+        approx_gate_(5.0, 0.2),
         tf_listener_(tf_) {
     readParameters();
     chain_ = std::make_unique<deckland::GuidanceChain>(mission_, chain_config_);
@@ -224,6 +225,7 @@ class LandingNode {
   }
 
   void onApproximatePad(const geometry_msgs::PointStamped::ConstPtr& msg) {
+    if (!gate(approx_gate_, msg->header.stamp, "an approximate pad position")) return;
     if (!std::isfinite(msg->point.x) || !std::isfinite(msg->point.y)) {
       ++bad_approximate_pad_;
       return;
@@ -405,6 +407,7 @@ class LandingNode {
     stat.add("relative heights dropped (stamps)", range_gate_.rejected());
     stat.add("odometry dropped (stamps)", odom_gate_.rejected());
     stat.add("imu/thrust dropped (stamps)", imu_gate_.rejected() + thrust_gate_.rejected());
+    stat.add("approximate pad positions dropped (stamps)", approx_gate_.rejected());
     if (link_) {
       stat.add("autopilot", link_->gate().haveStatus() ? link_->gate().status().mode : "unknown");
       stat.add("commanding", toString(link_->gate().authority()));
@@ -428,7 +431,7 @@ class LandingNode {
   int track_max_poses_ = 3000;
   nav_msgs::Path track_;
   bool cut_sent_ = false;
-  StampGate pad_gate_, range_gate_, odom_gate_, imu_gate_, thrust_gate_;
+  StampGate pad_gate_, range_gate_, odom_gate_, imu_gate_, thrust_gate_, approx_gate_;
   std::uint64_t pads_without_mounting_ = 0, bad_approximate_pad_ = 0, bad_messages_ = 0;
   std::uint64_t bad_imu_ = 0, bad_thrust_ = 0;
   bool touchdown_available_ = false;

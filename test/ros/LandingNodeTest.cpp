@@ -165,6 +165,18 @@ TEST_F(LandingNode, PublishesTheVehiclePoseAsTfOnRequest) {
   EXPECT_NEAR(wTb.transform.translation.z, 4.5, 1e-6);
 }
 
+// With ~landing_target (landing.test sets it) each placed pad goes out in the world frame, for
+// PX4's precision landing.
+TEST_F(LandingNode, PublishesThePadForPx4sPrecisionLandingOnRequest) {
+  std::optional<geometry_msgs::PoseStamped> target;
+  ros::Subscriber sub = nh_.subscribe<geometry_msgs::PoseStamped>(
+      "landing_target", 5, [&](const geometry_msgs::PoseStamped::ConstPtr& m) { target = *m; });
+  ASSERT_TRUE(waitFeeding([&] { return target.has_value(); }));
+  EXPECT_EQ(target->header.frame_id, "map");
+  EXPECT_NEAR(target->pose.position.z, wMp_.translation().z(), 1e-6);
+  EXPECT_NEAR(target->pose.position.x, wMp_.translation().x(), 1e-6);
+}
+
 // One odometry stamped far in the future is dropped by the stamp gate: it must not make every
 // later odometry look older and stop the setpoints.
 TEST_F(LandingNode, AnOdometryFromTheFutureDoesNotStopTheOthers) {

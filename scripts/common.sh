@@ -9,7 +9,7 @@ export LP_NUM_THREADS="${LP_NUM_THREADS:-0}"
 
 # Everything deckland needs from Debian 12 (bookworm); nothing is downloaded from elsewhere.
 DECKLAND_PACKAGES=(
-  build-essential cmake ccache pkg-config
+  build-essential cmake ccache pkg-config git
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev
   libvisp-dev libapriltag-dev
   libbullet-dev libosmesa6-dev

@@ -226,6 +226,13 @@ if(DECKLAND_WITH_ROS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/refuses_bad_parameters.sh ${CMAKE_BINARY_DIR}
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(ros_nodes_refuse_bad_parameters PROPERTIES TIMEOUT 300)
+  # The package built by catkin_make in a new workspace (on-board: without the simulator, Bullet,
+  # OSMesa, the benchmarks) and used from its devel and install spaces. A full build of its own
+  # (ccache makes the next ones quicker): label `catkin`, `ctest -LE catkin` leaves it out.
+  add_test(NAME catkin_workspace_build
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/catkin_workspace.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(catkin_workspace_build PROPERTIES TIMEOUT 3600 LABELS catkin
+                       RESOURCE_LOCK ros_master)
 
   # The main job: sim.launch lands through the ROS nodes, its topics at their rates, its outcome
   # held to the contract.
@@ -244,5 +251,5 @@ if(DECKLAND_WITH_ROS)
   endif()
 else()
   deckland_add_skipped(rostests_not_run
-    "rostests not run: the ROS nodes are not built (DECKLAND_WITH_ROS=OFF): ros_package_found, test_ros_conversions, rostest_*, ros_nodes_refuse_bad_parameters")
+    "rostests not run: the ROS nodes are not built (DECKLAND_WITH_ROS=OFF): ros_package_found, test_ros_conversions, test_ros_mavros_msgs, catkin_workspace_build, rostest_*, ros_nodes_refuse_bad_parameters")
 endif()

@@ -4,10 +4,13 @@
 # benchmarks), then used from the devel space and, after `catkin_make install`, from the install
 # space: rospack, roslaunch --files, rosrun of a node and of a tool, the nodelet plugin, the config
 # files, mavros_msgs (ours, as no MAVROS is installed here) from C++ headers and Python.
-#   test/catkin_workspace.sh SOURCE_DIR WORK_DIR
+#   test/catkin_workspace.sh SOURCE_DIR WORK_DIR    (WORK_DIR: the build tree, for the log)
 set -uo pipefail
 src="$1"; work="$2"
-ws="$work/catkin_ws"
+# The workspace outside the source tree (roslaunch and rospack search all of the package's folder:
+# a second copy there would make its launch files ambiguous), at the same path for the same build
+# tree so that ccache finds the objects of the last run; removed when the test passes.
+ws="${TMPDIR:-/tmp}/deckland_catkin_ws.$(printf '%s' "$work" | md5sum | cut -c1-12)"
 source "$src/scripts/common.sh"
 
 # Nothing of the caller's ROS environment (a sourced devel space would offer its mavros_msgs).
@@ -129,5 +132,11 @@ space_checks "$ws/install/setup.bash" "$ws/install/share/deckland"
   exit $fail
 ) || fail=1
 
-[ "$fail" -eq 0 ] && echo "the catkin workspace builds and its package is found from devel and install"
+if [ "$fail" -eq 0 ]; then
+  echo "the catkin workspace builds and its package is found from devel and install"
+  kill "$master" 2>/dev/null; wait "$master" 2>/dev/null
+  rm -rf "$ws"
+else
+  echo "the workspace is left in $ws"
+fi
 exit $fail

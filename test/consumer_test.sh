@@ -5,6 +5,10 @@ set -euo pipefail
 src="$1"; build="$2"
 work="$build/consumer_test"
 rm -rf "$work"; mkdir -p "$work"
+# The install prefix outside the package's tree: an installed launch/ inside it would give
+# roslaunch two files of each name in package deckland.
+prefix="$(mktemp -d)"
+trap 'rm -rf "$prefix"' EXIT
 
 check_output() {
   local out="$1"
@@ -19,13 +23,13 @@ out=$("$work/from_build/pad_summary" "$src/config/pad.yaml" "$src/config/camera.
 echo "$out"; check_output "$out"
 
 echo "== against an install"
-cmake --install "$build" --prefix "$work/prefix" >/dev/null
-test -f "$work/prefix/lib/cmake/deckland/decklandConfig.cmake"
-test -f "$work/prefix/include/deckland/perception/pad_layout.h"
-cmake -S "$src/examples" -B "$work/from_install" -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
+cmake --install "$build" --prefix "$prefix" >/dev/null
+test -f "$prefix/lib/cmake/deckland/decklandConfig.cmake"
+test -f "$prefix/include/deckland/perception/pad_layout.h"
+cmake -S "$src/examples" -B "$work/from_install" -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
 cmake --build "$work/from_install" -j2 >/dev/null
-grep -q "$work/prefix" "$work/from_install/CMakeCache.txt"
-out=$("$work/from_install/pad_summary" "$work/prefix/share/deckland/config/pad.yaml" \
-                                       "$work/prefix/share/deckland/config/camera.yaml")
+grep -q "$prefix" "$work/from_install/CMakeCache.txt"
+out=$("$work/from_install/pad_summary" "$prefix/share/deckland/config/pad.yaml" \
+                                       "$prefix/share/deckland/config/camera.yaml")
 echo "$out"; check_output "$out"
 echo "find_package(deckland) works from the build tree and from an install"

@@ -295,7 +295,7 @@ TEST(HeightConsistencyStateMachine, AFalseEchoOneMetreUpIsVetoedThenTheLandingGo
   EXPECT_LT(r.altitude(), 0.15);
 }
 
-TEST(HeightConsistencyStateMachine, AnEchoAppearingInLandingAbortsInsteadOfCutting) {
+TEST(HeightConsistencyStateMachine, AnEchoAppearingInLandingHoldsInsteadOfCutting) {
   Rig r;
   rangeOnly(r, true);
   compensating(r);
@@ -305,11 +305,22 @@ TEST(HeightConsistencyStateMachine, AnEchoAppearingInLandingAbortsInsteadOfCutti
         return r.state() == LandingState::kLanding;
       },
       20.0));
-  const double h = r.altitude();
   r.range(0.05);  // below the cut height at once, the vehicle still at landing height
-  r.step();
-  EXPECT_FALSE(r.out.setpoint.motor_cut);
-  EXPECT_EQ(r.state(), LandingState::kHolding);
-  EXPECT_NE(r.last().reason.find("height check: the range says 0.05 m"), std::string::npos)
-      << r.last().reason << " at " << h << " m";
+  for (int i = 0; i < 50; ++i) {
+    r.step();
+    ASSERT_FALSE(r.out.setpoint.motor_cut);
+    ASSERT_EQ(r.state(), LandingState::kLanding);  // no cut, no abort: it holds
+  }
+  EXPECT_GT(r.altitude(), 0.3);
+  EXPECT_NE(r.last().reason.find("height check: no motor cut, no descent: the range says 0.05 m"),
+            std::string::npos)
+      << r.last().reason;
+  EXPECT_EQ(r.sm->heightCheck().counters().vetoes, 1);
+  ASSERT_TRUE(r.runUntil(  // the echo gone: the landing goes on
+      [&] {
+        r.range(r.altitude());
+        return r.out.setpoint.motor_cut;
+      },
+      20.0));
+  EXPECT_LT(r.altitude(), 0.15);
 }

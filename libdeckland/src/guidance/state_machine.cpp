@@ -402,15 +402,18 @@ void LandingStateMachine::runCompensation(const GuidanceInput& in) {
 
 void LandingStateMachine::runLanding(const GuidanceInput& in) {
   const StateMachineParams& p = config_.landing;
-  // height_check: no motor cut, no final descent on a range not vouched for (the abort says why).
-  if (!heightAgrees("no motor cut", nullptr)) {
-    return abort(LandingState::kHolding, "height check: " + height_.verdict().why);
-  }
+  // height_check: no motor cut and no final descent on a range not vouched for; the other exits
+  // (the pad lost, misaligned, the range lost, the attempt's time) still apply.
+  bool noted = false;
+  const bool height_ok = heightAgrees("no motor cut, no descent", &noted);
+  if (noted) return;  // the state runs again after the event
   const tr::TouchdownCheck check = tr::touchdownCheck(sit_, p);
   const bool multi_sensor =
       p.touchdown_confirmation == TouchdownConfirmation::kMultiSensor ||
       (p.touchdown_confirmation == TouchdownConfirmation::kAuto && in.touchdown.wired);
-  if (multi_sensor) {
+  if (!height_ok) {
+    confirm_waiting_ = false;
+  } else if (multi_sensor) {
     if (confirmTouchdown(in, check)) return;
   } else if (check.below_cut_height) {
     if (check.all()) {
@@ -463,8 +466,8 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
   // touchdown time, what it was planned for: on a steep, fast sea the deck is level for less than
   // the approach takes. The cut below still needs the deck seen level.
   const bool level = tr::deckLevel(sit_, p) || planner_.levelAtTouchdown(deck_.state(), sit_.now_s);
-  const bool may =
-      level && sit_.horizontal_error_m.norm() <= p.touchdown_align_m && !sit_.range_held;
+  const bool may = height_ok && level && sit_.horizontal_error_m.norm() <= p.touchdown_align_m &&
+                   !sit_.range_held;
   if (!planner_.plan().active) return compensate(in, may);
   const CalmWindowDecision d = planner_.decide(sit_.now_s, deck_.state(), sit_.rel_height_m, may);
   for (const CalmWindowEvent& e : planner_.takeEvents()) note(e.stamp_s, e.text);

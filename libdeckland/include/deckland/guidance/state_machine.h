@@ -109,7 +109,7 @@ struct GuidanceOutput {
   /// than control_period_max_s): the last setpoint is held and nothing else happens.
   bool input_ok = true;
   /// height_check: why the range is not vouched for this step ("" when it is, or not judged); a
-  /// disagreement holds compensation's descent, keeps it from landing and aborts landing.
+  /// disagreement holds the descent, keeps compensation from landing and landing from the cut.
   std::string height_veto;
 };
 

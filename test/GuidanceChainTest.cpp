@@ -60,6 +60,27 @@ TEST(GuidanceChain, PlacesThePadWithTheVehiclePoseAtTheCaptureTime) {
   EXPECT_DOUBLE_EQ(chain.lastObservation().stamp_s, 0.5);
 }
 
+// A pad pose can arrive before the odometry of its capture (two processes): it waits for it,
+// rather than being placed with the previous state's attitude.
+TEST(GuidanceChain, APadCapturedAfterTheNewestStateWaitsForItsState) {
+  GuidanceChain chain = makeChain();
+  chain.addVehicleState(moving(0.0, Eigen::Vector3d(0, 0, 5), Eigen::Vector3d::Zero()));
+  ASSERT_EQ(chain.addPadEstimate(padBelow(0.1), kDown), PadPlacement::kPending);
+  EXPECT_FALSE(chain.lastObservation().valid);
+  // The state at the capture: tilted 0.1 rad about x (roll), 1 m further along x.
+  deckland::VehicleState tilted = moving(0.1, Eigen::Vector3d(1, 0, 5), Eigen::Vector3d::Zero());
+  tilted.q_wb = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX());
+  chain.addVehicleState(tilted);
+  ASSERT_TRUE(chain.lastObservation().valid);
+  EXPECT_DOUBLE_EQ(chain.lastObservation().stamp_s, 0.1);
+  const Eigen::Vector3d expected =
+      tilted.position_w + tilted.q_wb * (kDown * Eigen::Vector3d(0, 0, 2));
+  EXPECT_NEAR((chain.lastObservation().position_w - expected).norm(), 0.0, 1e-9);
+  // Further ahead than pad_wait_s: no state will vouch for it.
+  EXPECT_EQ(chain.addPadEstimate(padBelow(0.1 + noSmoothing().pad_wait_s + 0.05), kDown),
+            PadPlacement::kNoState);
+}
+
 TEST(GuidanceChain, RefusesAPadItCannotPlaceAndKeepsTheLastOne) {
   GuidanceChain chain = makeChain();
   EXPECT_EQ(chain.addPadEstimate(padBelow(0.0), kDown), PadPlacement::kNoState);  // no odometry
@@ -69,7 +90,7 @@ TEST(GuidanceChain, RefusesAPadItCannotPlaceAndKeepsTheLastOne) {
   ASSERT_EQ(chain.addPadEstimate(padBelow(2.0), kDown), PadPlacement::kPlaced);
   // Before the track, and ahead of it by more than its extrapolation.
   EXPECT_EQ(chain.addPadEstimate(padBelow(0.5), kDown), PadPlacement::kNoState);
-  EXPECT_EQ(chain.addPadEstimate(padBelow(3.5), kDown), PadPlacement::kNoState);
+  EXPECT_EQ(chain.addPadEstimate(padBelow(3.6), kDown), PadPlacement::kNoState);
   deckland::PadEstimate nan = padBelow(2.5);
   nan.cMp.translation().x() = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(chain.addPadEstimate(nan, kDown), PadPlacement::kInvalid);

@@ -14,6 +14,8 @@ std::string toString(PadPlacement placement) {
       return "placed";
     case PadPlacement::kNotReliable:
       return "not found or not reliable";
+    case PadPlacement::kPending:
+      return "waiting for the vehicle state at its capture time";
     case PadPlacement::kNoState:
       return "no vehicle state at its capture time";
     case PadPlacement::kInvalid:
@@ -29,6 +31,9 @@ void GuidanceChainConfig::validate() const {
   }
   if (!(vehicle_timeout_s > 0.0 && vehicle_timeout_s <= 10.0)) {
     throw InputError("", 0, "vehicle_timeout_s", "expected a duration in (0, 10] s");
+  }
+  if (!(pad_wait_s >= 0.0 && pad_wait_s <= 2.0)) {
+    throw InputError("", 0, "pad_wait_s", "expected a duration in [0, 2] s");
   }
 }
 
@@ -53,6 +58,11 @@ GuidanceChain::GuidanceChain(Mission mission, GuidanceChainConfig config)
 StateReject GuidanceChain::addVehicleState(const VehicleState& state) {
   const StateReject reject = track_.add(state);
   if (reject != StateReject::kNone) ++counters_.states_refused;
+  if (waiting_ && waiting_->first.stamp_s <= track_.newest().stamp_s) {
+    const auto [estimate, bMc] = *waiting_;
+    waiting_.reset();
+    place(estimate, bMc);
+  }
   return reject;
 }
 
@@ -63,6 +73,16 @@ PadPlacement GuidanceChain::addPadEstimate(const PadEstimate& estimate,
     ++counters_.pads_invalid;
     return PadPlacement::kInvalid;
   }
+  if (!track_.empty() && estimate.stamp_s > track_.newest().stamp_s &&
+      estimate.stamp_s <= track_.newest().stamp_s + config_.pad_wait_s) {
+    if (waiting_) ++counters_.pads_without_state;  // overtaken before its state came
+    waiting_ = std::make_pair(estimate, bMc);
+    return PadPlacement::kPending;
+  }
+  return place(estimate, bMc);
+}
+
+PadPlacement GuidanceChain::place(const PadEstimate& estimate, const Eigen::Isometry3d& bMc) {
   if (!track_.covers(estimate.stamp_s)) {
     ++counters_.pads_without_state;
     return PadPlacement::kNoState;

@@ -166,6 +166,7 @@ class LandingNode {
       return;
     }
     if (chain_->addVehicleState(state) != deckland::StateReject::kNone) return;
+    publishLandingTarget();  // a pad pose that waited for this odometry may be placed now
     if (publish_tf_) {
       tf_broadcaster_.sendTransform(
           toTransform(chain_->vehicle().newest(), world_frame_, base_frame_));
@@ -196,22 +197,27 @@ class LandingNode {
       return;
     }
     const deckland::PadPlacement placed = chain_->addPadEstimate(estimate, bMc);
-    if (placed == deckland::PadPlacement::kPlaced && landing_target_) {
-      const deckland::PadObservation& o = chain_->lastObservation();
-      geometry_msgs::PoseStamped target;
-      target.header.stamp = msg->header.stamp;  // the image's capture
-      target.header.frame_id = world_frame_;
-      target.pose.position.x = o.position_w.x();
-      target.pose.position.y = o.position_w.y();
-      target.pose.position.z = o.position_w.z();
-      target.pose.orientation.z = std::sin(0.5 * o.yaw_rad);
-      target.pose.orientation.w = std::cos(0.5 * o.yaw_rad);
-      target_pub_.publish(target);
-    }
-    if (placed != deckland::PadPlacement::kPlaced) {
+    publishLandingTarget();
+    if (placed != deckland::PadPlacement::kPlaced && placed != deckland::PadPlacement::kPending) {
       ROS_WARN_THROTTLE(2.0, "landing: cannot place the pad in %s: %s", world_frame_.c_str(),
                         deckland::toString(placed).c_str());
     }
+  }
+
+  // Each newly placed pad in the world for PX4's precision landing (~landing_target).
+  void publishLandingTarget() {
+    const deckland::PadObservation& o = chain_->lastObservation();
+    if (!landing_target_ || !o.valid || o.stamp_s <= last_target_stamp_s_) return;
+    last_target_stamp_s_ = o.stamp_s;
+    geometry_msgs::PoseStamped target;
+    target.header.stamp = toRosTime(o.stamp_s);  // the image's capture
+    target.header.frame_id = world_frame_;
+    target.pose.position.x = o.position_w.x();
+    target.pose.position.y = o.position_w.y();
+    target.pose.position.z = o.position_w.z();
+    target.pose.orientation.z = std::sin(0.5 * o.yaw_rad);
+    target.pose.orientation.w = std::cos(0.5 * o.yaw_rad);
+    target_pub_.publish(target);
   }
 
   void onRange(const deckland::RelativeHeight::ConstPtr& msg) {
@@ -425,6 +431,7 @@ class LandingNode {
   std::string trigger_ = "timer", world_frame_, base_frame_, last_state_;
   bool publish_tf_ = false, landing_target_ = false;
   ros::Publisher target_pub_;
+  double last_target_stamp_s_ = -1e9;
   std::string autopilot_ = "direct";
   std::unique_ptr<MavrosLink> link_;  ///< with autopilot mavros
   double marker_height_m_ = 0.6, track_min_step_m_ = 0.05;

@@ -43,6 +43,8 @@ struct GuidanceChainConfig {
   double state_history_s = 2.0;
   /// A vehicle state estimate older than this at a control step is stale: no setpoint, s.
   double vehicle_timeout_s = 0.5;
+  /// How far after the newest state a pad estimate's capture may lie and wait for its state, s.
+  double pad_wait_s = 0.5;
   /// Throws InputError naming the first field out of its range.
   void validate() const;
 };
@@ -51,7 +53,8 @@ struct GuidanceChainConfig {
 enum class PadPlacement {
   kPlaced,       ///< in the world: guidance gets it
   kNotReliable,  ///< not found or not reliable (the last placed one is kept)
-  kNoState,      ///< no vehicle state at its capture time (older than the track, or ahead of it)
+  kPending,      ///< captured after the newest state: placed when a state at or after it arrives
+  kNoState,      ///< no vehicle state at its capture time (older than the track, or too far ahead)
   kInvalid,      ///< a number not finite, or a mounting that is not a rigid transform
 };
 std::string toString(PadPlacement placement);
@@ -59,7 +62,7 @@ std::string toString(PadPlacement placement);
 /// Counters of what the chain refused, for diagnostics.
 struct GuidanceChainCounters {
   std::uint64_t states_refused = 0;       ///< not finite or out of order
-  std::uint64_t pads_without_state = 0;   ///< PadPlacement::kNoState
+  std::uint64_t pads_without_state = 0;   ///< PadPlacement::kNoState (and waiting ones replaced)
   std::uint64_t pads_invalid = 0;         ///< PadPlacement::kInvalid
   std::uint64_t heights_refused = 0;      ///< stamp not finite or older than the one held
   std::uint64_t steps_without_state = 0;  ///< control steps without a fresh state estimate
@@ -77,7 +80,10 @@ class GuidanceChain {
 
   /// A pad estimate in the camera frame (its stamp the image's capture time) and the camera's
   /// mounting bMc (camera optical frame in base_link): placed in the world with the vehicle state
-  /// at the capture time. Guidance keeps the last placed one.
+  /// at the capture time. Guidance keeps the last placed one. One captured after the newest state
+  /// (its odometry not yet arrived: the pose of another process can overtake it) waits, up to
+  /// `pad_wait_s`, for the state that covers it (kPending), instead of being placed with an
+  /// extrapolated attitude; the newest waiting one replaces an older one.
   PadPlacement addPadEstimate(const PadEstimate& estimate, const Eigen::Isometry3d& bMc);
 
   /// A relative height at its capture time (RangeStage::estimateAt): kept until a newer one
@@ -129,8 +135,11 @@ class GuidanceChain {
   VehicleTrack track_;
   TouchdownDetector touchdown_;
   MissionSequencer sequencer_;
-  PadEstimate estimate_;        ///< last placed
-  PadObservation observation_;  ///< last placed
+  PadPlacement place(const PadEstimate& estimate, const Eigen::Isometry3d& bMc);
+
+  std::optional<std::pair<PadEstimate, Eigen::Isometry3d>> waiting_;  ///< kPending
+  PadEstimate estimate_;                                              ///< last placed
+  PadObservation observation_;                                        ///< last placed
   Eigen::Isometry3d bMc_ = Eigen::Isometry3d::Identity();
   std::optional<RangeEstimate> height_;  ///< the last relative height, at its capture time
   GuidanceChainCounters counters_;

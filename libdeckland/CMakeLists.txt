@@ -46,6 +46,7 @@ set(DECKLAND_GUIDANCE_SOURCES
   src/guidance/transitions.cpp
   src/guidance/state_machine.cpp
   src/guidance/state_machine_setpoints.cpp
+  src/guidance/state_machine_authority.cpp
   src/guidance/touchdown_confirmation.cpp
   src/guidance/height_check.cpp
   src/guidance/calm_window_planner.cpp

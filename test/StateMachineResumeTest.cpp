@@ -1,5 +1,6 @@
-// The landing after the autopilot stopped following its setpoints (a pilot's takeover): it
-// resumes from a safe state, never in the middle of a final approach.
+// The landing and the autopilot's authority: after the autopilot stopped following its setpoints
+// (a pilot's takeover) the landing resumes from a safe state, never in the middle of a final
+// approach; and it asks for the hand-back when it cannot go on by itself.
 #include <gtest/gtest.h>
 
 #include "StateMachineRig.h"
@@ -63,4 +64,49 @@ TEST(StateMachineResume, HoldingHoldsTheCurrentHeightAndOtherStatesCarryOn) {
   a.step();
   EXPECT_EQ(a.state(), LandingState::kAscending);
   EXPECT_EQ(a.last().reason, "resumed");
+}
+
+TEST(StateMachineHandBack, ThePadLostPastTheAscentsTimeoutAsksForIt) {
+  Rig r;
+  toAscending(r);
+  EXPECT_EQ(r.out.hand_back, deckland::HandBack::kNone);
+  bool asked = false;
+  ASSERT_TRUE(r.runUntil(
+      [&] {
+        asked = asked || r.out.hand_back == deckland::HandBack::kPadLost;
+        return r.state() == LandingState::kInspection;
+      },
+      r.cfg.landing.ascend_timeout_s + 2.0));
+  EXPECT_TRUE(asked);
+  r.step();
+  EXPECT_EQ(r.out.hand_back, deckland::HandBack::kNone);  // once, at the switch
+}
+
+TEST(StateMachineHandBack, TheRangeLostInTheFinalApproachAsksForIt) {
+  Rig r;
+  toLanding(r);
+  r.noRange();
+  bool asked = false;
+  ASSERT_TRUE(r.runUntil(
+      [&] {
+        asked = asked || r.out.hand_back == deckland::HandBack::kRangeLost;
+        return r.state() != LandingState::kLanding;
+      },
+      5.0));
+  EXPECT_TRUE(asked);
+}
+
+TEST(StateMachineHandBack, GivingUpAsksForItOnce) {
+  LandingConfig c;
+  c.landing.max_aborts = 1;
+  Rig r(c);
+  toLanding(r);
+  r.noRange();
+  int asked = 0;
+  for (int k = 0; k < 200; ++k) {
+    r.step();
+    asked += r.out.hand_back == deckland::HandBack::kGaveUp ? 1 : 0;
+  }
+  EXPECT_TRUE(r.sm->gaveUp());
+  EXPECT_EQ(asked, 1);
 }

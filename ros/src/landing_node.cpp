@@ -301,7 +301,10 @@ class LandingNode {
       ROS_INFO("landing: motor cut requested");
       if (link_) link_->cutMotors();
     }
-    if (link_ && out->landing && out->guidance.gave_up) link_->giveUp(out->guidance.reason);
+    if (link_ && out->landing && out->guidance.hand_back != deckland::HandBack::kNone) {
+      link_->handBack(std::string(deckland::toString(out->guidance.hand_back)) + ": " +
+                      out->guidance.reason);
+    }
     state_msg.state = out->phase;
     state_msg.reason = out->landing ? out->guidance.reason : "mission task " + out->phase;
     state_msg.since_s = out->landing ? out->guidance.since_s : 0.0;

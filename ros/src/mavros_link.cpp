@@ -127,12 +127,10 @@ void MavrosLink::publish(const deckland::Setpoint& sp, const ros::Time& stamp) {
   raw_pub_.publish(toPositionTarget(sp, stamp));
 }
 
-void MavrosLink::giveUp(const std::string& why) {
-  if (gave_up_) return;
-  gave_up_ = true;
-  ROS_WARN("landing: gave up (%s): handing back to the autopilot, %s", why.c_str(),
+void MavrosLink::handBack(const std::string& why) {
+  ROS_WARN("landing: %s: handing the vehicle back to the autopilot, %s", why.c_str(),
            modeOf(give_up_));
-  setMode(modeOf(give_up_), "give up");
+  setMode(modeOf(give_up_), "hand-back");
 }
 
 void MavrosLink::cutMotors() {

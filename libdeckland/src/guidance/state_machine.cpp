@@ -58,6 +58,8 @@ void LandingStateMachine::start(double stamp_s, const VehicleState& vehicle,
   dt_s_ = 0.0;
   aborts_ = 0;
   gave_up_ = false;
+  gave_up_reported_ = false;
+  hand_back_ = HandBack::kNone;
   landed_ = false;
   motor_cut_ = false;
   log_.clear();
@@ -153,28 +155,6 @@ void LandingStateMachine::switchTo(LandingState to, const std::string& reason) {
     }
     default:
       break;
-  }
-}
-
-void LandingStateMachine::resumeAfterInterruption(const std::string& reason) {
-  resume_reason_ = reason;
-}
-
-void LandingStateMachine::resumeSafely(const std::string& reason) {
-  sp_z_ = vehicle_z_m_;  // wherever the pilot left the vehicle
-  sp_xy_ = error_vehicle_xy_w_;
-  const StateMachineParams& p = config_.landing;
-  switch (state_) {
-    case LandingState::kDescending:
-    case LandingState::kCompensation:
-    case LandingState::kLanding:
-      return switchTo(LandingState::kHolding, reason + ": holding at the current height");
-    case LandingState::kHolding:
-      hold_altitude_m_ =
-          std::clamp(sit_.altitude_m, p.min_tracking_altitude_m, p.max_tracking_altitude_m);
-      return note(sit_.now_s, reason + ": holding at the current height");
-    default:
-      return note(sit_.now_s, reason);
   }
 }
 
@@ -340,6 +320,7 @@ void LandingStateMachine::runAscending(const GuidanceInput&) {
   const StateMachineParams& p = config_.landing;
   if (tr::padSeen(sit_, p)) return switchTo(LandingState::kHolding, "pad seen again");
   if (tr::ascendTimedOut(sit_, p)) {
+    hand_back_ = HandBack::kPadLost;
     return switchTo(LandingState::kInspection,
                     "pad still lost after " + fmt(p.ascend_timeout_s) + " s");
   }
@@ -472,6 +453,7 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
   }
   std::string why_not;
   if (!tr::rangeUsable(sit_, p) && !holdRange(&why_not)) {
+    hand_back_ = HandBack::kRangeLost;
     return abort(LandingState::kHolding, rangeLostReason("landing", why_not));
   }
   if (tr::attemptTimedOut(sit_, p)) {
@@ -584,6 +566,12 @@ GuidanceOutput LandingStateMachine::step(const GuidanceInput& in) {
   out.since_s = std::max(0.0, last_stamp_s_ - state_since_s_);
   out.aborts = aborts_;
   out.gave_up = gave_up_;
+  if (gave_up_ && !gave_up_reported_) {
+    hand_back_ = HandBack::kGaveUp;
+    gave_up_reported_ = true;
+  }
+  out.hand_back = hand_back_;
+  hand_back_ = HandBack::kNone;
   out.landed = landed_;
   const HeightCheckVerdict& hv = height_.verdict();
   if (hv.judged && !hv.consistent) out.height_veto = hv.why;

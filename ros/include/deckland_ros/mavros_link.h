@@ -30,7 +30,8 @@ namespace deckland_ros {
 /// when none) and yaw; accelerations and the yaw rate ignored (type_mask).
 mavros_msgs::PositionTarget toPositionTarget(const deckland::Setpoint& sp, const ros::Time& stamp);
 
-/// What the node asks of the autopilot when the landing gives up: PX4's hold (AUTO.LOITER), land
+/// What the node asks of the autopilot when the landing hands the vehicle back (it gave up, the
+/// pad stayed lost, the range was lost in the final approach): PX4's hold (AUTO.LOITER), land
 /// (AUTO.LAND) or return (AUTO.RTL).
 enum class GiveUpAction { kHold, kLand, kRtl };
 /// How the motor cut reaches the motors: not at all (the `motor_cut` topic only), PX4's forced
@@ -53,8 +54,9 @@ class MavrosLink {
 
   void publish(const deckland::Setpoint& sp, const ros::Time& stamp);
 
-  /// The landing gave up: the hand-back (once).
-  void giveUp(const std::string& why);
+  /// The landing cannot go on by itself (it gave up, the pad stayed lost, the range was lost in
+  /// the final approach: deckland::HandBack): the vehicle back to the autopilot, ~give_up_action.
+  void handBack(const std::string& why);
   /// The landing conditions hold: the cut through the autopilot (once).
   void cutMotors();
 
@@ -73,7 +75,7 @@ class MavrosLink {
   GiveUpAction give_up_ = GiveUpAction::kHold;
   MotorCutAction cut_ = MotorCutAction::kNone;
   bool request_offboard_ = false;
-  bool gave_up_ = false, cut_sent_ = false;
+  bool cut_sent_ = false;
   double streaming_since_s_ = -1.0, last_request_s_ = -1e9;
   ros::Publisher raw_pub_;
   ros::Subscriber state_sub_;

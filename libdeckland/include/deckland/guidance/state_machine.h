@@ -96,6 +96,12 @@ struct RecordEntry {
   std::size_t index = 0;
 };
 
+/// Why the landing asks, at one step, to hand the vehicle back to its autopilot (a ROS node maps
+/// it to `~give_up_action`): it gave up, the pad stayed lost past the ascent's timeout (the search
+/// begins), or the range was lost in the final approach.
+enum class HandBack { kNone, kGaveUp, kPadLost, kRangeLost };
+const char* toString(HandBack hand_back);
+
 /// What guidance asks of the autopilot at one step, and why.
 struct GuidanceOutput {
   Setpoint setpoint;  ///< position + yaw (+ velocity feed-forward); motor_cut when landing
@@ -111,6 +117,8 @@ struct GuidanceOutput {
   /// height_check: why the range is not vouched for this step ("" when it is, or not judged); a
   /// disagreement holds the descent, keeps compensation from landing and landing from the cut.
   std::string height_veto;
+  /// Set at the step where the landing can no longer go on by itself (kNone otherwise).
+  HandBack hand_back = HandBack::kNone;
 };
 
 /// Quantities derived from one GuidanceInput that the transition predicates read.
@@ -350,10 +358,12 @@ class LandingStateMachine {
   Eigen::Vector2d sp_xy_ = Eigen::Vector2d::Zero();
   double sp_z_ = 0.0;
   std::optional<std::string> resume_reason_;  ///< set by resumeAfterInterruption()
-  double vehicle_z_m_ = 0.0;                  ///< vehicle height at the current step, world, m
-  double vehicle_vz_mps_ = 0.0;               ///< vehicle vertical speed at the current step, m/s
-  double attempt_since_s_ = 0.0;              ///< when compensation was entered
-  double vz_cmd_mps_ = 0.0;                   ///< last v*_z of compensation/landing (rate-limited)
+  HandBack hand_back_ = HandBack::kNone;      ///< of this step
+  bool gave_up_reported_ = false;
+  double vehicle_z_m_ = 0.0;      ///< vehicle height at the current step, world, m
+  double vehicle_vz_mps_ = 0.0;   ///< vehicle vertical speed at the current step, m/s
+  double attempt_since_s_ = 0.0;  ///< when compensation was entered
+  double vz_cmd_mps_ = 0.0;       ///< last v*_z of compensation/landing (rate-limited)
   double sp_yaw_ = 0.0;
   Eigen::Vector3d ff_w_ = Eigen::Vector3d::Zero();
   bool has_ff_ = false;

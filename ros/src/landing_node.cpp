@@ -267,7 +267,8 @@ class LandingNode {
     diagnostics_.update();
     deckland::LandingStatus state_msg;
     state_msg.header.stamp = now_ros;
-    if (link_ && !commanding(now, now_ros, state_msg)) return;
+    // (After the motor cut the landing is over: a disarmed vehicle is not a pilot's takeover.)
+    if (link_ && !cut_sent_ && !commanding(now, now_ros, state_msg)) return;
     const std::optional<deckland::MissionOutput> out = chain_->step(now);
     if (!out) {
       // Without a fresh state estimate the vehicle must not be steered: no setpoint goes out, so

@@ -81,7 +81,7 @@ target_include_directories(test_guidance_example PRIVATE ${CMAKE_CURRENT_BINARY_
 # --- pipeline ---------------------------------------------------------------------------------
 # The whole on-board chain in one object (LandingPipeline) and its stages (GuidanceChain,
 # RangeStage, VehicleTrack).
-deckland_add_gtest(test_pipeline LandingPipelineTest.cpp GuidanceChainTest.cpp)
+deckland_add_gtest(test_pipeline LandingPipelineTest.cpp GuidanceChainTest.cpp RangeStageTest.cpp)
 
 # --- simulator --------------------------------------------------------------------------------
 if(DECKLAND_WITH_SIM)

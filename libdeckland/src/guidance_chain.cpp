@@ -42,11 +42,6 @@ const GuidanceChainConfig& validated(const GuidanceChainConfig& c) {
   c.validate();
   return c;
 }
-
-bool isRigid(const Eigen::Isometry3d& M) {
-  return M.matrix().allFinite() && (M.linear().transpose() * M.linear()).isIdentity(1e-6) &&
-         std::abs(M.linear().determinant() - 1.0) <= 1e-6;
-}
 }  // namespace
 
 GuidanceChain::GuidanceChain(Mission mission, GuidanceChainConfig config)
@@ -69,7 +64,7 @@ StateReject GuidanceChain::addVehicleState(const VehicleState& state) {
 PadPlacement GuidanceChain::addPadEstimate(const PadEstimate& estimate,
                                            const Eigen::Isometry3d& bMc) {
   if (!estimate.found || !estimate.reliable) return PadPlacement::kNotReliable;
-  if (!isRigid(bMc) || !std::isfinite(estimate.stamp_s)) {
+  if (!isRigidTransform(bMc) || !std::isfinite(estimate.stamp_s)) {
     ++counters_.pads_invalid;
     return PadPlacement::kInvalid;
   }

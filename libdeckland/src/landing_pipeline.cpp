@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "deckland/config/yaml_fields.h"
+#include "deckland/estimation/pad_in_world.h"
 #include "deckland/input_error.h"
 
 namespace deckland {
@@ -103,8 +104,7 @@ PerceptionConfig parsePerceptionConfig(const std::string& yaml_text, const std::
 void LandingPipelineConfig::validate() const {
   perception.validate();
   landing.validate();
-  if (!bMc.matrix().allFinite() || !(bMc.linear().transpose() * bMc.linear()).isIdentity(1e-6) ||
-      std::abs(bMc.linear().determinant() - 1.0) > 1e-6) {
+  if (!isRigidTransform(bMc)) {
     throw InputError("", 0, "bMc", "expected a rigid transform (rotation with determinant 1)");
   }
   if (!(state_history_s > 0.0 && state_history_s <= 60.0)) {

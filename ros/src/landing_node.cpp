@@ -223,9 +223,10 @@ class LandingNode {
   void onRange(const deckland::RelativeHeight::ConstPtr& msg) {
     if (!gate(range_gate_, msg->header.stamp, "a relative height")) return;
     const deckland::RangeEstimate height = fromMsg(*msg);
-    if (!std::isfinite(height.height_m) || !std::isfinite(height.velocity_mps)) {
-      ++bad_messages_;  // a valid estimate is finite; an invalid one is taken as such
-      if (height.valid) return;
+    // A valid estimate is finite; an invalid one is taken as it came (it says the range is out).
+    if (height.valid && (!std::isfinite(height.height_m) || !std::isfinite(height.velocity_mps))) {
+      ++bad_messages_;
+      return;
     }
     chain_->addRelativeHeight(height);
   }

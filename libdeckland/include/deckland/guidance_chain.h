@@ -124,7 +124,6 @@ class GuidanceChain {
   /// The last placed estimate and its observation in the world (what guidance gets).
   const PadEstimate& lastEstimate() const { return estimate_; }
   const PadObservation& lastObservation() const { return observation_; }
-  const Eigen::Isometry3d& lastMounting() const { return bMc_; }
   const TouchdownDetector& touchdownDetector() const { return touchdown_; }
   const MissionSequencer& sequencer() const { return sequencer_; }
   const GuidanceChainConfig& config() const { return config_; }

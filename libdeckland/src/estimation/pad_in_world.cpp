@@ -14,6 +14,11 @@ Eigen::Vector3d yawPitchRoll(const Eigen::Matrix3d& R) {
   return {yaw, pitch, roll};
 }
 
+bool isRigidTransform(const Eigen::Isometry3d& M) {
+  return M.matrix().allFinite() && (M.linear().transpose() * M.linear()).isIdentity(1e-6) &&
+         std::abs(M.linear().determinant() - 1.0) <= 1e-6;
+}
+
 PadObservation padInWorld(const PadEstimate& estimate, const Eigen::Isometry3d& bMc,
                           const VehicleState& vehicle) {
   PadObservation obs;

@@ -24,6 +24,10 @@ namespace deckland {
 PadObservation padInWorld(const PadEstimate& estimate, const Eigen::Isometry3d& bMc,
                           const VehicleState& vehicle);
 
+/// True when M is a rigid transform: finite, its rotation orthonormal with determinant 1 (to 1e-6).
+/// A camera mounting bMc must be one.
+bool isRigidTransform(const Eigen::Isometry3d& M);
+
 /// The ZYX angles of a rotation: returns (yaw, pitch, roll), rad, R = Rz(yaw) Ry(pitch) Rx(roll).
 Eigen::Vector3d yawPitchRoll(const Eigen::Matrix3d& R);
 

@@ -192,6 +192,7 @@ class RosBridgePilot : public deckland::sim::Pilot {
   }
 
   std::string stateName() const override { return state_; }
+  std::vector<std::string> transitions() const override { return transitions_; }
   int aborts() const override { return aborts_; }
   std::optional<deckland::sim::AutopilotReport> autopilotReport() const override {
     if (!mavros_) return std::nullopt;
@@ -242,6 +243,16 @@ class RosBridgePilot : public deckland::sim::Pilot {
     last_height_s_ = std::max(last_height_s_, m->header.stamp.toSec());
   }
   void onState(const deckland::LandingStatus::ConstPtr& m) {
+    // A new state or reason is a transition or an event of the landing node, logged as the
+    // library's own record is ("t s: from -> to: reason", simulated time) for outcome.json's
+    // transitions.
+    if (!m->state.empty() && m->state != "waiting" && !m->reason.empty() &&
+        (m->state != state_ || m->reason != last_reason_)) {
+      char stamp[32];
+      std::snprintf(stamp, sizeof stamp, "%.2f s: ", toSeconds(m->header.stamp) - kEpoch_s);
+      transitions_.push_back(stamp + state_ + " -> " + m->state + ": " + m->reason);
+      last_reason_ = m->reason;
+    }
     if (!m->state.empty() && m->state != "waiting") state_ = m->state;
     aborts_ = static_cast<int>(m->aborts);
   }
@@ -260,6 +271,8 @@ class RosBridgePilot : public deckland::sim::Pilot {
   double last_setpoint_s_ = 0.0;  ///< ROS time of the last setpoint, s
   bool cut_ = false;
   std::string state_ = "initialization";
+  std::string last_reason_;
+  std::vector<std::string> transitions_;
   int aborts_ = 0;
   std::shared_ptr<long> late_steps_ = std::make_shared<long>(0);
   ros::WallTime wall_start_;

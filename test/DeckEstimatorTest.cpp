@@ -1,6 +1,6 @@
-// DeckEstimator: the deck height's low-pass, the pad's age, the rangefinder's offset learned
-// against vision, the range hold (from the pad seen, from the predicted heave), the lift-off, the
-// measured deck velocity, the search centre.
+// DeckEstimator: the deck height's low-pass, the pad's age and position uncertainty, the
+// rangefinder's offset learned against vision, the range hold (from the pad seen, from the
+// predicted heave), the lift-off, the measured deck velocity, the search centre.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -117,6 +117,33 @@ TEST(DeckEstimator, ThePadIsSeenThenRecentThenUnknownByItsAge) {
   pad.stamp_s = 4.0;
   pad.deck_roll_rad = std::nan("");
   EXPECT_FALSE(e.update(4.0, v, pad, RangeEstimate{}).pad_recent);
+}
+
+// pad_xy_std_m: the observation's 1-sigma without the pad's track; with it, the prediction's,
+// which grows with the observation's age; unknown (NaN) once the pad is not recent.
+TEST(DeckEstimator, ThePadPositionsUncertaintyGrowsWithItsAge) {
+  for (const bool tracked : {false, true}) {
+    SCOPED_TRACE(tracked ? "pad_motion" : "no pad_motion");
+    DeckEstimatorConfig c;
+    c.pad_motion.enabled = tracked;
+    DeckEstimator e(c);
+    e.reset(0.0);
+    const VehicleState v = vehicleAt(1.0, Vector3d(0, 0, 3));
+    double t = 1.0;
+    for (; t < 2.0; t += kDt) e.update(t, v, padAt(t, Vector3d(1, 2, 0.5)), RangeEstimate{});
+    const PadObservation last = padAt(t, Vector3d(1, 2, 0.5));
+    const double seen = e.update(t, v, last, RangeEstimate{}).pad_xy_std_m;
+    const double later = e.update(t + 1.0, v, last, RangeEstimate{}).pad_xy_std_m;
+    if (tracked) {
+      EXPECT_GE(seen, c.pad_motion.min_pad_std_m * 0.5);
+      EXPECT_GT(later, 2.0 * seen);
+    } else {
+      EXPECT_DOUBLE_EQ(seen, last.position_std_m);
+      EXPECT_DOUBLE_EQ(later, last.position_std_m);
+    }
+    EXPECT_TRUE(std::isnan(e.update(t + c.landing_pad_timeout_s + 0.1, v, last, RangeEstimate{})
+                               .pad_xy_std_m));
+  }
 }
 
 TEST(DeckEstimator, LearnsTheRangefinderOffsetOverThePadOnly) {

@@ -3,6 +3,8 @@
 // giving up, the record (transitions and events), the live approximate pad.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "StateMachineRig.h"
 
 // --- the motor cut and its conditions
@@ -55,6 +57,12 @@ INSTANTIATE_TEST_SUITE_P(
                 [](Rig& r) {
                   r.blind();  // the last observation is older than landing uses
                   r.in.pad.stamp_s = r.t - r.cfg.landing.landing_pad_timeout_s - 0.01;
+                },
+                LandingState::kAscending},
+        CutCase{"pad_not_fresh",
+                [](Rig& r) {
+                  r.blind();  // recent for landing, too old for the cut
+                  r.in.pad.stamp_s = r.t - r.cfg.landing.touchdown_pad_age_s - 0.01;
                 },
                 LandingState::kAscending},
         CutCase{"pad_invalid",
@@ -217,6 +225,47 @@ TEST(StateMachineLanding, BlindTheErrorIsReadFromThePositionEstimate) {
     Rig& r = *rig;
     r.in.vehicle.velocity_w = Vector3d(0.5, 0.0, 0.0);
     EXPECT_FALSE(r.runUntilState(LandingState::kCompensation, 1.0)) << r.last().reason;
+  }
+}
+
+// landing.touchdown_pad_age_s: blind longer than it, aligned by the estimate, the final descent
+// stops. With reacquire_climb, back to compensation (not an abort), which climbs to see the pad;
+// without it, landing holds above the deck, and the cut is refused on the old observation.
+TEST(StateMachineLanding, BlindPastTheTouchdownPadAgeNeverDescendsFurther) {
+  {
+    const std::unique_ptr<Rig> rig = blindInLanding();
+    Rig& r = *rig;
+    const double blind_from = r.in.pad.stamp_s;
+    ASSERT_TRUE(r.runUntilState(LandingState::kCompensation, r.cfg.landing.touchdown_pad_age_s + 0.5));
+    EXPECT_FALSE(r.out.setpoint.motor_cut);
+    EXPECT_NEAR(r.t - blind_from, r.cfg.landing.touchdown_pad_age_s, 2 * kDt);
+    EXPECT_EQ(r.last().reason.rfind("pad unseen for 1.5", 0), 0u) << r.last().reason;
+    EXPECT_NE(r.last().reason.find("over touchdown_pad_age_s"), std::string::npos);
+    EXPECT_EQ(r.sm->aborts(), 0);
+  }
+  {
+    LandingConfig c;
+    c.landing.reacquire_climb = false;
+    Rig r(c);
+    toLanding(r);
+    r.range(0.2, 0.0);
+    r.seeWithError(Vector2d(0.02, 0.0));
+    for (int k = 0; k < 5; ++k) r.step();
+    r.blind();
+    const double blind_from = r.in.pad.stamp_s;
+    while (r.t < blind_from + c.landing.touchdown_pad_age_s + 0.5) {
+      r.step();
+      ASSERT_EQ(r.state(), LandingState::kLanding);
+    }
+    EXPECT_GE(r.out.setpoint.velocity_ff_w.z(), -1e-9);  // no descent on the old observation
+    r.range(0.07, -0.2);                                  // below the cut height
+    r.step();
+    EXPECT_FALSE(r.out.setpoint.motor_cut);
+    EXPECT_EQ(r.sm->aborts(), 1);
+    const auto& record = r.record();
+    EXPECT_TRUE(std::any_of(record.begin(), record.end(), [](const auto& e) {
+      return e.reason.find("touchdown refused: pad unseen for") != std::string::npos;
+    }));
   }
 }
 

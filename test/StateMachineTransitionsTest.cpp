@@ -106,12 +106,20 @@ TEST(StateMachinePredicates, LandingAndTouchdown) {
   s.rel_velocity_mps = -p.max_touchdown_speed_mps - 0.01;
   EXPECT_FALSE(tr::touchdownCheck(s, p).all());
   EXPECT_EQ(tr::touchdownCheck(s, p).failed(), "too fast");
-  // The last observation counts while recent, even when no longer seen ...
+  // The last observation counts while no older than touchdown_pad_age_s, even when no longer
+  // seen ...
   s.rel_velocity_mps = -0.2;
   s.pad_seen = false;
+  s.pad_age_s = p.touchdown_pad_age_s;
   EXPECT_TRUE(tr::touchdownCheck(s, p).all());
-  // ... but not once it is older than landing_pad_timeout_s: the refusal names the pad's age,
-  // not the alignment and the tilt, which cannot be judged on a lost pad.
+  EXPECT_TRUE(tr::padFreshForTouchdown(s, p));
+  // ... but not once it is older (recent for landing, too old for the cut) nor once older than
+  // landing_pad_timeout_s: the refusal names the pad's age, not the alignment and the tilt,
+  // which cannot be judged on a lost pad.
+  s.pad_age_s = p.touchdown_pad_age_s + 0.1;
+  EXPECT_FALSE(tr::padFreshForTouchdown(s, p));
+  EXPECT_FALSE(tr::touchdownCheck(s, p).all());
+  EXPECT_EQ(tr::touchdownCheck(s, p).failed(), "pad unseen for 1.6 s");
   s.pad_recent = false;
   s.pad_age_s = p.landing_pad_timeout_s + 0.4;
   EXPECT_FALSE(tr::touchdownCheck(s, p).all());
@@ -122,6 +130,7 @@ TEST(StateMachinePredicates, LandingAndTouchdown) {
   EXPECT_EQ(tr::touchdownCheck(s, p).failed(), "pad unseen, too fast");
   // Recent again, off the pad and on a tilted deck: both named.
   s.pad_recent = true;
+  s.pad_age_s = 0.0;
   s.rel_velocity_mps = -0.2;
   s.horizontal_error_m = Eigen::Vector2d(p.touchdown_align_m + 0.01, 0.0);
   s.deck_roll_rad = p.max_deck_roll_rad + 0.01;
@@ -143,19 +152,40 @@ TEST(StateMachineTransitions, LandingGoesOnOnTheLastObservationWhenTheCameraIsTo
   EXPECT_TRUE(r.out.setpoint.motor_cut) << r.last().reason;
 }
 
+// Lost in landing: with reacquire_climb, back to compensation after touchdown_pad_age_s, whose
+// own timeout aborts; without it, landing waits until landing_pad_timeout_s aborts.
 TEST(StateMachineTransitions, LandingAbortsWhenThePadStaysLostTooLong) {
-  Rig r;
-  toLanding(r);
-  r.blind();
-  const double seen_at = r.in.pad.stamp_s;
-  r.range(0.25, -0.1);
-  while (r.t + kDt <= seen_at + r.cfg.landing.landing_pad_timeout_s) r.step();
-  EXPECT_EQ(r.state(), LandingState::kLanding);
-  r.step();
-  r.step();
-  EXPECT_EQ(r.state(), LandingState::kAscending);
-  EXPECT_NE(r.last().reason.find("pad lost in landing"), std::string::npos) << r.last().reason;
-  EXPECT_FALSE(r.out.setpoint.motor_cut);
+  for (const bool climb : {false, true}) {
+    SCOPED_TRACE(climb ? "reacquire_climb" : "wait");
+    LandingConfig c;
+    c.landing.reacquire_climb = climb;
+    Rig r(c);
+    toLanding(r);
+    r.follow = false;
+    r.blind();
+    const double seen_at = r.in.pad.stamp_s;
+    r.range(0.25, -0.1);
+    const double landing_until =
+        seen_at + (climb ? c.landing.touchdown_pad_age_s : c.landing.landing_pad_timeout_s);
+    while (r.t + kDt <= landing_until) {
+      r.step();
+      ASSERT_EQ(r.state(), LandingState::kLanding) << "at " << r.t - seen_at << " s blind";
+    }
+    if (climb) {
+      r.step();
+      r.step();
+      EXPECT_EQ(r.state(), LandingState::kCompensation);
+      while (r.t + kDt <= seen_at + c.landing.compensation_pad_timeout_s) r.step();
+    }
+    r.step();
+    r.step();
+    EXPECT_EQ(r.state(), LandingState::kAscending);
+    EXPECT_NE(r.last().reason.find(climb ? "pad lost in compensation" : "pad lost in landing"),
+              std::string::npos)
+        << r.last().reason;
+    EXPECT_FALSE(r.out.setpoint.motor_cut);
+    EXPECT_EQ(r.sm->aborts(), 1);
+  }
 }
 
 // --- transitions, through the machine

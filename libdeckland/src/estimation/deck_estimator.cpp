@@ -110,9 +110,13 @@ const DeckState& DeckEstimator::update(double stamp_s, const VehicleState& vehic
   }
   if (s.pad_recent) {  // (pad_seen implies pad_recent)
     s.pad_xy_w = pad.position_w.head<2>();
+    s.pad_xy_std_m = pad.position_std_m;
     // pad_motion: where the pad is now (the observation was captured earlier, and in landing it
     // may be seconds old while the vessel moves on).
-    if (const auto now = trackedPad(stamp_s)) s.pad_xy_w = now->position_w;
+    if (const auto now = trackedPad(stamp_s)) {
+      s.pad_xy_w = now->position_w;
+      s.pad_xy_std_m = now->position_std_m();
+    }
     s.roll_rad = pad.deck_roll_rad;
     s.pitch_rad = pad.deck_pitch_rad;
   }

@@ -188,6 +188,7 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
   Situation s;
   s.now_s = in.stamp_s;
   s.pad_age_s = d.pad_age_s;
+  s.pad_xy_std_m = d.pad_xy_std_m;
   s.pad_seen = d.pad_seen;
   s.pad_recent = d.pad_recent;
   // The vehicle's side of eq. (3): the position estimate.
@@ -424,7 +425,7 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
       motor_cut_ = true;
       reason_ = "motor cut: relative height " + fmt(sit_.rel_height_m) + " m, error " +
                 fmt(sit_.horizontal_error_m.norm()) + " m, relative speed " +
-                fmt(sit_.rel_velocity_mps) + " m/s, pad seen " + fmt(sit_.pad_age_s) + " s before";
+                fmt(sit_.rel_velocity_mps) + " m/s, pad seen " + fmt(sit_.pad_age_s) + " s before (1-sigma " + fmt(sit_.pad_xy_std_m) + " m)";
       note(sit_.now_s, reason_);
       return;
     }
@@ -451,6 +452,12 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
                                                      fmt(sit_.horizontal_error_m.norm()) +
                                                      " m): climbing to see it again");
   }
+  const bool fresh = tr::padFreshForTouchdown(sit_, p);
+  if (p.reacquire_climb && !fresh) {
+    return switchTo(LandingState::kCompensation,
+                    "pad unseen for " + fmt(sit_.pad_age_s) + " s, over touchdown_pad_age_s (" +
+                        fmt(p.touchdown_pad_age_s) + " s): climbing to see it again");
+  }
   std::string why_not;
   if (!tr::rangeUsable(sit_, p) && !holdRange(&why_not)) {
     hand_back_ = HandBack::kRangeLost;
@@ -460,8 +467,9 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
     return abort(LandingState::kHolding, "no landing within " + fmt(p.max_attempt_s) + " s");
   }
   track(in);
-  // Above the cut height the final descent goes on while the deck is level and the vehicle
-  // aligned for touchdown; otherwise it waits (back at landing_height_m) for both. With the calm
+  // Above the cut height the final descent goes on while the deck is level, the vehicle aligned
+  // for touchdown and the pad seen within touchdown_pad_age_s; otherwise it waits (back at
+  // landing_height_m) for them. With the calm
   // window it also waits for the planned moment; an interrupted final approach plans again.
   // Aligned for touchdown means within touchdown_align_m (docs/guidance.md): lower
   // than landing_height_m with a larger error, a gust pushed the quad onto the deck's edge.
@@ -470,8 +478,8 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
   // touchdown time, what it was planned for: on a steep, fast sea the deck is level for less than
   // the approach takes. The cut below still needs the deck seen level.
   const bool level = tr::deckLevel(sit_, p) || planner_.levelAtTouchdown(deck_.state(), sit_.now_s);
-  const bool may = height_ok && level && sit_.horizontal_error_m.norm() <= p.touchdown_align_m &&
-                   !sit_.range_held;
+  const bool may = height_ok && fresh && level &&
+                   sit_.horizontal_error_m.norm() <= p.touchdown_align_m && !sit_.range_held;
   if (!planner_.plan().active) return compensate(in, may);
   const CalmWindowDecision d = planner_.decide(sit_.now_s, deck_.state(), sit_.rel_height_m, may);
   for (const CalmWindowEvent& e : planner_.takeEvents()) note(e.stamp_s, e.text);

@@ -50,6 +50,9 @@ namespace transitions {
 bool padSeen(const Situation& s, const StateMachineParams&) { return s.pad_seen; }
 bool padLost(const Situation& s, const StateMachineParams& p) { return !padSeen(s, p); }
 bool padRecent(const Situation& s, const StateMachineParams&) { return s.pad_recent; }
+bool padFreshForTouchdown(const Situation& s, const StateMachineParams& p) {
+  return s.pad_recent && s.pad_age_s <= p.touchdown_pad_age_s;
+}
 bool aligned(const Situation& s, const StateMachineParams& p) {
   return s.pad_seen && s.horizontal_error_m.norm() <= p.align_enter_m;
 }
@@ -103,7 +106,7 @@ std::string TouchdownCheck::failed() const {
     out += what;
   };
   add(below_cut_height, "not below the cut height");
-  if (pad_recent) {
+  if (pad_fresh) {
     add(aligned, "not aligned");
     add(deck_level, "deck not level");
   } else {
@@ -121,11 +124,13 @@ TouchdownCheck touchdownCheck(const Situation& s, const StateMachineParams& p) {
   // readings said 18 cm, and the motors were cut 5 cm above the deck.
   c.below_cut_height = rangeUsable(s, p) && s.rel_height_m < p.cut_height_m &&
                        !(s.rel_height_at_reading_m >= p.cut_height_m);
-  // Touchdown is checked in landing, where the last observation counts (padRecent).
-  c.pad_recent = s.pad_recent;
+  // Touchdown is checked in landing, where the last observation counts for a while (padRecent),
+  // but the cut needs a fresher one (padFreshForTouchdown): blind, the error is the last
+  // observation's carried by the state estimate, which drifts, and by the pad's predicted motion.
+  c.pad_fresh = padFreshForTouchdown(s, p);
   c.pad_age_s = s.pad_age_s;
-  c.aligned = s.pad_recent && s.horizontal_error_m.norm() <= p.touchdown_align_m;
-  c.deck_level = s.pad_recent && deckLevel(s, p);
+  c.aligned = c.pad_fresh && s.horizontal_error_m.norm() <= p.touchdown_align_m;
+  c.deck_level = c.pad_fresh && deckLevel(s, p);
   c.slow = rangeUsable(s, p) && std::abs(s.rel_velocity_mps) <= p.max_touchdown_speed_mps;
   return c;
 }

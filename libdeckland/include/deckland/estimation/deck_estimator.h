@@ -60,6 +60,8 @@ struct DeckState {
   /// Where the pad is now (valid when pad_recent): the pad track's prediction with pad_motion
   /// enabled and confident, else the observation's position. World, m
   Eigen::Vector2d pad_xy_w = Eigen::Vector2d::Zero();
+  /// 1-sigma of pad_xy_w (pad_recent): the track's prediction's, else the observation's. m
+  double pad_xy_std_m = std::numeric_limits<double>::quiet_NaN();
   /// The deck's roll and pitch from vision (pad_recent); NaN otherwise (unknown). rad
   double roll_rad = std::numeric_limits<double>::quiet_NaN();
   double pitch_rad = std::numeric_limits<double>::quiet_NaN();

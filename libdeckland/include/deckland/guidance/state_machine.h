@@ -130,6 +130,7 @@ struct Situation {
   /// this last observation when the pad is recent but not seen.
   bool pad_recent = false;
   double pad_age_s = 0.0;
+  double pad_xy_std_m = 0.0;  ///< 1-sigma of the pad's position now (DeckState::pad_xy_std_m), m
   Eigen::Vector2d horizontal_error_m = Eigen::Vector2d::Zero();  ///< pad - vehicle, eq. (3)
   double altitude_m = 0.0;    ///< vehicle above the deck (low-passed deck height), m
   bool range_ok = false;      ///< range valid, not stale, finite
@@ -164,6 +165,9 @@ bool padSeen(const Situation& s, const StateMachineParams& p);
 bool padLost(const Situation& s, const StateMachineParams& p);
 /// Landing: the last valid observation is no older than landing_pad_timeout_s.
 bool padRecent(const Situation& s, const StateMachineParams& p);
+/// Landing: the last valid observation is no older than touchdown_pad_age_s, what the final
+/// descent and the motor cut need.
+bool padFreshForTouchdown(const Situation& s, const StateMachineParams& p);
 /// Aligned: pad seen and |e_xy| <= align_enter_m.
 bool aligned(const Situation& s, const StateMachineParams& p);
 /// Misaligned: pad seen and |e_xy| > align_exit_m (hysteresis with aligned).
@@ -202,13 +206,13 @@ bool compensationToLanding(const Situation& s, const StateMachineParams& p);
 /// The motor-cut conditions, each on its own, so that a refusal can name what failed.
 struct TouchdownCheck {
   bool below_cut_height = false;  ///< range usable and relative height < cut_height_m
-  bool pad_recent = false;        ///< the pad seen within landing_pad_timeout_s
-  double pad_age_s = 0.0;         ///< age of the last pad observation, s (named when not recent)
-  bool aligned = false;           ///< pad recent and |e_xy| <= touchdown_align_m
-  bool deck_level = false;        ///< pad recent and deckLevel
+  bool pad_fresh = false;         ///< the pad seen within touchdown_pad_age_s
+  double pad_age_s = 0.0;         ///< age of the last pad observation, s (named when not fresh)
+  bool aligned = false;           ///< pad fresh and |e_xy| <= touchdown_align_m
+  bool deck_level = false;        ///< pad fresh and deckLevel
   bool slow = false;              ///< |relative vertical velocity| <= max_touchdown_speed_mps
   bool all() const { return below_cut_height && aligned && deck_level && slow; }
-  /// Names of the failed conditions, comma separated ("" when all hold). With the pad not recent,
+  /// Names of the failed conditions, comma separated ("" when all hold). With the pad not fresh,
   /// "pad unseen for N s" stands for the alignment and the deck's tilt, which cannot be judged.
   std::string failed() const;
 };

@@ -77,7 +77,7 @@ landing:                         # the state machine
   max_deck_roll_rad: 0.087       # deck roll limit for landing and touchdown; rad; (0, 0.8]
   max_deck_pitch_rad: 0.087      # deck pitch limit for landing and touchdown; rad; (0, 0.8]
   touchdown_align_m: 0.12        # horizontal error limit at the motor cut; m; (0, 1]
-  touchdown_pad_age_s: 1.5       # the final descent and the motor cut need the pad seen within this; s; (0, landing_pad_timeout_s]
+  touchdown_pad_age_s: 1.5       # the final descent above the cut height needs the pad seen within this; s; (0, landing_pad_timeout_s]
   max_touchdown_speed_mps: 0.6   # |relative vertical speed| limit at the motor cut; m/s; (0, 3]
   abort_backoff_m: 0.5           # after an abort, hold at min_tracking_altitude_m + this; m; [0, 5]
   max_aborts: 3                  # aborts before giving up (hold at max_tracking_altitude_m for good); [1, 100]

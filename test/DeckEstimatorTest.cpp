@@ -141,8 +141,8 @@ TEST(DeckEstimator, ThePadPositionsUncertaintyGrowsWithItsAge) {
       EXPECT_DOUBLE_EQ(seen, last.position_std_m);
       EXPECT_DOUBLE_EQ(later, last.position_std_m);
     }
-    EXPECT_TRUE(std::isnan(e.update(t + c.landing_pad_timeout_s + 0.1, v, last, RangeEstimate{})
-                               .pad_xy_std_m));
+    EXPECT_TRUE(std::isnan(
+        e.update(t + c.landing_pad_timeout_s + 0.1, v, last, RangeEstimate{}).pad_xy_std_m));
   }
 }
 

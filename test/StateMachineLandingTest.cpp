@@ -3,8 +3,6 @@
 // giving up, the record (transitions and events), the live approximate pad.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-
 #include "StateMachineRig.h"
 
 // --- the motor cut and its conditions
@@ -57,12 +55,6 @@ INSTANTIATE_TEST_SUITE_P(
                 [](Rig& r) {
                   r.blind();  // the last observation is older than landing uses
                   r.in.pad.stamp_s = r.t - r.cfg.landing.landing_pad_timeout_s - 0.01;
-                },
-                LandingState::kAscending},
-        CutCase{"pad_not_fresh",
-                [](Rig& r) {
-                  r.blind();  // recent for landing, too old for the cut
-                  r.in.pad.stamp_s = r.t - r.cfg.landing.touchdown_pad_age_s - 0.01;
                 },
                 LandingState::kAscending},
         CutCase{"pad_invalid",
@@ -230,13 +222,15 @@ TEST(StateMachineLanding, BlindTheErrorIsReadFromThePositionEstimate) {
 
 // landing.touchdown_pad_age_s: blind longer than it, aligned by the estimate, the final descent
 // stops. With reacquire_climb, back to compensation (not an abort), which climbs to see the pad;
-// without it, landing holds above the deck, and the cut is refused on the old observation.
+// without it, landing holds above the deck. Below the cut height (the deck heaving up to the
+// vehicle) the cut still comes on the last observation: on the deck the cut is the safe end.
 TEST(StateMachineLanding, BlindPastTheTouchdownPadAgeNeverDescendsFurther) {
   {
     const std::unique_ptr<Rig> rig = blindInLanding();
     Rig& r = *rig;
     const double blind_from = r.in.pad.stamp_s;
-    ASSERT_TRUE(r.runUntilState(LandingState::kCompensation, r.cfg.landing.touchdown_pad_age_s + 0.5));
+    ASSERT_TRUE(
+        r.runUntilState(LandingState::kCompensation, r.cfg.landing.touchdown_pad_age_s + 0.5));
     EXPECT_FALSE(r.out.setpoint.motor_cut);
     EXPECT_NEAR(r.t - blind_from, r.cfg.landing.touchdown_pad_age_s, 2 * kDt);
     EXPECT_EQ(r.last().reason.rfind("pad unseen for 1.5", 0), 0u) << r.last().reason;
@@ -258,14 +252,10 @@ TEST(StateMachineLanding, BlindPastTheTouchdownPadAgeNeverDescendsFurther) {
       ASSERT_EQ(r.state(), LandingState::kLanding);
     }
     EXPECT_GE(r.out.setpoint.velocity_ff_w.z(), -1e-9);  // no descent on the old observation
-    r.range(0.07, -0.2);                                  // below the cut height
+    r.range(0.07, -0.2);                                 // below the cut height
     r.step();
-    EXPECT_FALSE(r.out.setpoint.motor_cut);
-    EXPECT_EQ(r.sm->aborts(), 1);
-    const auto& record = r.record();
-    EXPECT_TRUE(std::any_of(record.begin(), record.end(), [](const auto& e) {
-      return e.reason.find("touchdown refused: pad unseen for") != std::string::npos;
-    }));
+    EXPECT_TRUE(r.out.setpoint.motor_cut) << r.last().reason;
+    EXPECT_EQ(r.sm->aborts(), 0);
   }
 }
 

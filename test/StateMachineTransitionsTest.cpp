@@ -106,20 +106,17 @@ TEST(StateMachinePredicates, LandingAndTouchdown) {
   s.rel_velocity_mps = -p.max_touchdown_speed_mps - 0.01;
   EXPECT_FALSE(tr::touchdownCheck(s, p).all());
   EXPECT_EQ(tr::touchdownCheck(s, p).failed(), "too fast");
-  // The last observation counts while no older than touchdown_pad_age_s, even when no longer
-  // seen ...
+  // The last observation counts while recent, even when no longer seen, and older than the
+  // final descent takes it (touchdown_pad_age_s): on the deck, the cut is the safe end ...
   s.rel_velocity_mps = -0.2;
   s.pad_seen = false;
   s.pad_age_s = p.touchdown_pad_age_s;
-  EXPECT_TRUE(tr::touchdownCheck(s, p).all());
   EXPECT_TRUE(tr::padFreshForTouchdown(s, p));
-  // ... but not once it is older (recent for landing, too old for the cut) nor once older than
-  // landing_pad_timeout_s: the refusal names the pad's age, not the alignment and the tilt,
-  // which cannot be judged on a lost pad.
   s.pad_age_s = p.touchdown_pad_age_s + 0.1;
   EXPECT_FALSE(tr::padFreshForTouchdown(s, p));
-  EXPECT_FALSE(tr::touchdownCheck(s, p).all());
-  EXPECT_EQ(tr::touchdownCheck(s, p).failed(), "pad unseen for 1.6 s");
+  EXPECT_TRUE(tr::touchdownCheck(s, p).all());
+  // ... but not once it is older than landing_pad_timeout_s: the refusal names the pad's age,
+  // not the alignment and the tilt, which cannot be judged on a lost pad.
   s.pad_recent = false;
   s.pad_age_s = p.landing_pad_timeout_s + 0.4;
   EXPECT_FALSE(tr::touchdownCheck(s, p).all());

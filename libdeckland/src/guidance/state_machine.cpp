@@ -425,7 +425,8 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
       motor_cut_ = true;
       reason_ = "motor cut: relative height " + fmt(sit_.rel_height_m) + " m, error " +
                 fmt(sit_.horizontal_error_m.norm()) + " m, relative speed " +
-                fmt(sit_.rel_velocity_mps) + " m/s, pad seen " + fmt(sit_.pad_age_s) + " s before (1-sigma " + fmt(sit_.pad_xy_std_m) + " m)";
+                fmt(sit_.rel_velocity_mps) + " m/s, pad seen " + fmt(sit_.pad_age_s) +
+                " s before (1-sigma " + fmt(sit_.pad_xy_std_m) + " m)";
       note(sit_.now_s, reason_);
       return;
     }
@@ -452,6 +453,8 @@ void LandingStateMachine::runLanding(const GuidanceInput& in) {
                                                      fmt(sit_.horizontal_error_m.norm()) +
                                                      " m): climbing to see it again");
   }
+  // Above the cut height (below it, or in contact, the touchdown was judged above), blind for
+  // over touchdown_pad_age_s: no further descent; the climb to see the pad again.
   const bool fresh = tr::padFreshForTouchdown(sit_, p);
   if (p.reacquire_climb && !fresh) {
     return switchTo(LandingState::kCompensation,

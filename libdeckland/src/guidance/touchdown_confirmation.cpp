@@ -68,7 +68,8 @@ bool LandingStateMachine::confirmTouchdown(const GuidanceInput& in,
     reason_ = "motor cut: relative height " + fmt(sit_.rel_height_m) + " m, error " +
               fmt(sit_.horizontal_error_m.norm()) + " m, relative speed " +
               fmt(sit_.rel_velocity_mps) + " m/s, pad seen " + fmt(sit_.pad_age_s) +
-              " s before (1-sigma " + fmt(sit_.pad_xy_std_m) + " m), contact confirmed: " + ev.describe();
+              " s before (1-sigma " + fmt(sit_.pad_xy_std_m) +
+              " m), contact confirmed: " + ev.describe();
     note(sit_.now_s, reason_);
     return true;
   }

@@ -106,7 +106,7 @@ std::string TouchdownCheck::failed() const {
     out += what;
   };
   add(below_cut_height, "not below the cut height");
-  if (pad_fresh) {
+  if (pad_recent) {
     add(aligned, "not aligned");
     add(deck_level, "deck not level");
   } else {
@@ -124,13 +124,12 @@ TouchdownCheck touchdownCheck(const Situation& s, const StateMachineParams& p) {
   // readings said 18 cm, and the motors were cut 5 cm above the deck.
   c.below_cut_height = rangeUsable(s, p) && s.rel_height_m < p.cut_height_m &&
                        !(s.rel_height_at_reading_m >= p.cut_height_m);
-  // Touchdown is checked in landing, where the last observation counts for a while (padRecent),
-  // but the cut needs a fresher one (padFreshForTouchdown): blind, the error is the last
-  // observation's carried by the state estimate, which drifts, and by the pad's predicted motion.
-  c.pad_fresh = padFreshForTouchdown(s, p);
+  // Touchdown is checked in landing, where the last observation counts (padRecent): the final
+  // descent needed a fresher one (padFreshForTouchdown), and on the deck the cut is the safe end.
+  c.pad_recent = s.pad_recent;
   c.pad_age_s = s.pad_age_s;
-  c.aligned = c.pad_fresh && s.horizontal_error_m.norm() <= p.touchdown_align_m;
-  c.deck_level = c.pad_fresh && deckLevel(s, p);
+  c.aligned = s.pad_recent && s.horizontal_error_m.norm() <= p.touchdown_align_m;
+  c.deck_level = s.pad_recent && deckLevel(s, p);
   c.slow = rangeUsable(s, p) && std::abs(s.rel_velocity_mps) <= p.max_touchdown_speed_mps;
   return c;
 }

@@ -185,8 +185,9 @@ struct StateMachineParams {
   double max_deck_roll_rad = 0.087;   ///< deck roll limit for landing (5 deg), rad, (0, 0.8]
   double max_deck_pitch_rad = 0.087;  ///< deck pitch limit for landing (5 deg), rad, (0, 0.8]
   double touchdown_align_m = 0.12;    ///< horizontal error limit at the motor cut, m, (0, 1]
-  /// The final descent and the motor cut need the pad seen within this (the error is otherwise
-  /// the last observation's carried by a drifting state estimate), s, (0, landing_pad_timeout_s]
+  /// The final descent above the cut height needs the pad seen within this (the error is
+  /// otherwise the last observation's carried by a drifting state estimate), s,
+  /// (0, landing_pad_timeout_s]
   double touchdown_pad_age_s = 1.5;
   double max_touchdown_speed_mps =
       0.6;  ///< |relative vertical speed| limit at the cut, m/s, (0, 3]

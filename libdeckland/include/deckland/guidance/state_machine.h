@@ -166,7 +166,7 @@ bool padLost(const Situation& s, const StateMachineParams& p);
 /// Landing: the last valid observation is no older than landing_pad_timeout_s.
 bool padRecent(const Situation& s, const StateMachineParams& p);
 /// Landing: the last valid observation is no older than touchdown_pad_age_s, what the final
-/// descent and the motor cut need.
+/// descent above the cut height needs.
 bool padFreshForTouchdown(const Situation& s, const StateMachineParams& p);
 /// Aligned: pad seen and |e_xy| <= align_enter_m.
 bool aligned(const Situation& s, const StateMachineParams& p);
@@ -206,13 +206,13 @@ bool compensationToLanding(const Situation& s, const StateMachineParams& p);
 /// The motor-cut conditions, each on its own, so that a refusal can name what failed.
 struct TouchdownCheck {
   bool below_cut_height = false;  ///< range usable and relative height < cut_height_m
-  bool pad_fresh = false;         ///< the pad seen within touchdown_pad_age_s
-  double pad_age_s = 0.0;         ///< age of the last pad observation, s (named when not fresh)
-  bool aligned = false;           ///< pad fresh and |e_xy| <= touchdown_align_m
-  bool deck_level = false;        ///< pad fresh and deckLevel
+  bool pad_recent = false;        ///< the pad seen within landing_pad_timeout_s
+  double pad_age_s = 0.0;         ///< age of the last pad observation, s (named when not recent)
+  bool aligned = false;           ///< pad recent and |e_xy| <= touchdown_align_m
+  bool deck_level = false;        ///< pad recent and deckLevel
   bool slow = false;              ///< |relative vertical velocity| <= max_touchdown_speed_mps
   bool all() const { return below_cut_height && aligned && deck_level && slow; }
-  /// Names of the failed conditions, comma separated ("" when all hold). With the pad not fresh,
+  /// Names of the failed conditions, comma separated ("" when all hold). With the pad not recent,
   /// "pad unseen for N s" stands for the alignment and the deck's tilt, which cannot be judged.
   std::string failed() const;
 };

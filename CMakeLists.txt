@@ -74,6 +74,17 @@ endif()
 # devel/lib/deckland, where the tools get a link each, see below).
 set(DECKLAND_TOOLS_DIR ${PROJECT_BINARY_DIR}/bin)
 
+# Where config/ and the Python programs go. With ROS: the package's share and lib directories of
+# catkin ($(find deckland)/config/..., `rosrun deckland <tool>`, roslaunch deckland <file>);
+# catkin installs package.xml itself.
+if(DECKLAND_WITH_ROS)
+  set(DECKLAND_SHARE_DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+  set(DECKLAND_SCRIPTS_DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+else()
+  set(DECKLAND_SHARE_DESTINATION ${CMAKE_INSTALL_DATADIR}/deckland)
+  set(DECKLAND_SCRIPTS_DESTINATION ${CMAKE_INSTALL_DATADIR}/deckland/scripts)
+endif()
+
 # --- the layers ----------------------------------------------------------------------------------
 add_subdirectory(libdeckland)
 add_subdirectory(tools)
@@ -110,12 +121,8 @@ install(FILES ${PROJECT_BINARY_DIR}/decklandConfig.cmake ${PROJECT_BINARY_DIR}/d
         DESTINATION ${DECKLAND_CMAKE_INSTALL_DIR})
 
 # --- data, launch files, tools: found from an install as from the source tree -------------------
-# With ROS: the package's share and lib directories of catkin ($(find deckland)/config/...,
-# `rosrun deckland <tool>`, roslaunch deckland <file>); catkin installs package.xml itself.
-if(DECKLAND_WITH_ROS)
-  set(DECKLAND_SHARE_DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-else()
-  set(DECKLAND_SHARE_DESTINATION ${CMAKE_INSTALL_DATADIR}/deckland)
+# (The destinations are set before the subdirectories, whose programs find their data there.)
+if(NOT DECKLAND_WITH_ROS)
   install(FILES package.xml DESTINATION ${DECKLAND_SHARE_DESTINATION})
 endif()
 install(DIRECTORY config/ DESTINATION ${DECKLAND_SHARE_DESTINATION}/config)
@@ -131,8 +138,8 @@ if(DECKLAND_WITH_ROS)
     file(CREATE_LINK ${_tool_dir}/${_tool} ${_deckland_devel_bin}/${_tool} SYMBOLIC)
     install(TARGETS ${_tool} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   endforeach()
-  # The Python programs users run: campaigns, plots, the contract checker.
-  install(PROGRAMS simulation/scripts/campaigns.py simulation/scripts/plot_run.py
-                   simulation/scripts/search_table.py tools/check_contracts.py
-          DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
+# The Python programs users run: campaigns, plots, the contract checker.
+install(PROGRAMS simulation/scripts/campaigns.py simulation/scripts/plot_run.py
+                 simulation/scripts/search_table.py tools/check_contracts.py
+        DESTINATION ${DECKLAND_SCRIPTS_DESTINATION})

@@ -18,13 +18,17 @@ add_library(deckland_sim_core STATIC
   src/world.cpp
   src/sensors.cpp
   src/renderer.cpp
+  src/data_dirs.cpp
 )
 target_include_directories(deckland_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(deckland_sim_core SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR})
 target_compile_options(deckland_sim_core PRIVATE -Wall -Wextra)
 target_compile_definitions(deckland_sim_core PRIVATE
   DECKLAND_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
-  DECKLAND_SIM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
+  DECKLAND_SIM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts"
+  DECKLAND_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  DECKLAND_SHARE_DESTINATION="${DECKLAND_SHARE_DESTINATION}"
+  DECKLAND_SCRIPTS_DESTINATION="${DECKLAND_SCRIPTS_DESTINATION}")
 target_link_libraries(deckland_sim_core
   PUBLIC deckland::deckland
   PRIVATE yaml-cpp PkgConfig::BULLET ${OSMESA_LIBRARY} PNG::PNG nlohmann_json::nlohmann_json)

@@ -54,10 +54,12 @@ int main(int argc, char** argv) {
                  "placeholder that flies on GPS and range only)")
       ->check(CLI::IsMember({"deckland", "scripted"}));
   app.add_option("--landing-config", landing_config, "guidance parameters (config/landing.yaml)")
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   app.add_option("--perception-config", perception_config,
                  "perception parameters (config/perception.yaml)")
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     Scenario sc = loadScenario(scenario_path);

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds examples/ as a separate project against deckland: from the build tree (deckland_DIR) and
-# from a `cmake --install` prefix (CMAKE_PREFIX_PATH), and runs the program each time.
+# from a `cmake --install` prefix (CMAKE_PREFIX_PATH), and runs the program each time; runs the
+# installed simulator on the installed config.
 set -euo pipefail
 src="$1"; build="$2"
 work="$build/consumer_test"
@@ -32,4 +33,16 @@ grep -q "$prefix" "$work/from_install/CMakeCache.txt"
 out=$("$work/from_install/pad_summary" "$prefix/share/deckland/config/pad.yaml" \
                                        "$prefix/share/deckland/config/camera.yaml")
 echo "$out"; check_output "$out"
+# The installed simulator reads the installed config/, not the source tree's.
+if [ -x "$prefix/bin/deckland_sim" ]; then
+  export LD_LIBRARY_PATH="$prefix/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+  help=$("$prefix/bin/deckland_sim" --help)
+  grep -qF "$prefix/share/deckland/config/landing.yaml" <<<"$help" \
+    || { echo "installed deckland_sim does not default to the installed config: $help"; exit 1; }
+  "$prefix/bin/deckland_sim" --scenario "$prefix/share/deckland/config/scenarios/paper.yaml" \
+    --no-render --no-plots --out "$work/installed_run" >/dev/null
+  test -f "$work/installed_run/outcome.json"
+  test -x "$prefix/lib/deckland/plot_run.py" || test -x "$prefix/share/deckland/scripts/plot_run.py"
+  echo "the installed deckland_sim flies from the installed config"
+fi
 echo "find_package(deckland) works from the build tree and from an install"

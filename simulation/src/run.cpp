@@ -21,10 +21,6 @@
 #include "deckland_sim/sensors.h"
 #include "deckland_sim/world.h"
 
-#ifndef DECKLAND_SIM_SCRIPTS_DIR
-#define DECKLAND_SIM_SCRIPTS_DIR "simulation/scripts"
-#endif
-
 namespace deckland::sim {
 namespace fs = std::filesystem;
 
@@ -422,7 +418,7 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
     const std::string json = outcomeJson(out);
     if (opt.plots && opt.write_trajectory) {
       writeFileAtomic(opt.out_dir + "/outcome.partial.json", json);
-      const std::string cmd = "/usr/bin/python3 '" DECKLAND_SIM_SCRIPTS_DIR "/plot_run.py' '" +
+      const std::string cmd = "/usr/bin/python3 '" + scriptsDir() + "/plot_run.py' '" +
                               opt.out_dir + "' > '" + opt.out_dir + "/plots.log' 2>&1";
       if (std::system(cmd.c_str()) != 0)
         std::fprintf(stderr, "deckland_sim: plotting failed, see %s/plots.log\n",

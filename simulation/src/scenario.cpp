@@ -11,15 +11,9 @@
 #include "deckland/guidance/state_machine.h"
 #include "deckland/input_error.h"
 
-#ifndef DECKLAND_CONFIG_DIR
-#define DECKLAND_CONFIG_DIR "config"
-#endif
-
 namespace deckland::sim {
 namespace fs = std::filesystem;
 using detail::FieldReader;
-
-std::string defaultConfigDir() { return DECKLAND_CONFIG_DIR; }
 
 namespace {
 

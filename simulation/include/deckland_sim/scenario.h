@@ -179,8 +179,12 @@ struct Scenario {
   void validate() const;
 };
 
-/// The folder holding deckland's config/ (the source tree at build time).
+/// The folder holding deckland's config/: the install's (share/deckland/config) for an installed
+/// program, the source tree's for one run from its build tree.
 std::string defaultConfigDir();
+/// The folder holding the simulator's Python scripts (plot_run.py, campaigns.py), chosen the same
+/// way.
+std::string scriptsDir();
 
 /// Read a scenario file; relative paths resolve against its folder; the pad, camera and mission
 /// default to pad.yaml, camera.yaml and land.mission in `config_dir`. Throws InputError.

@@ -23,7 +23,8 @@ target_compile_options(sim_realtime_bench PRIVATE -Wall -Wextra)
 set_target_properties(sim_realtime_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${_bench_dir})
 # Per-stage cost of a closed-loop landing against the bare AprilTag detector (docs/perf.md).
 add_executable(stage_bench stage_bench.cpp)
-target_link_libraries(stage_bench PRIVATE deckland_sim_core apriltag::apriltag CLI11::CLI11)
+target_link_libraries(stage_bench PRIVATE deckland_sim_core apriltag::apriltag CLI11::CLI11
+                                          ${OSMESA_LIBRARY})
 target_compile_options(stage_bench PRIVATE -Wall -Wextra)
 set_target_properties(stage_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${_bench_dir})
 

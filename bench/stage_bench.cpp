@@ -21,14 +21,18 @@
 #include <apriltag/apriltag.h>
 #include <apriltag/tag36h11.h>
 
+#include <GL/osmesa.h>
+#include <GL/gl.h>
 #include <time.h>
 
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "deckland/guidance/mission.h"
 #include "deckland/landing_pipeline.h"
+#include "deckland_sim/pad_scene.h"
 #include "deckland_sim/pilot.h"
 #include "deckland_sim/renderer.h"
 #include "deckland_sim/run.h"
@@ -120,6 +124,68 @@ class TimingPilot : public Pilot {
   std::string state_ = "initialization";
 };
 
+// render/floor: the simulator's frame (Renderer::render: the canvas, the distortion remap, the
+// grey read-back, noise and blur if the scenario has them) against a bare OSMesa render of the same
+// scene (PadScene) with the same settings (llvmpipe's threads, the camera's K) straight into
+// OSMesa's own RGBA buffer at the camera's size, undistorted: what OSMesa alone costs for the
+// frame. On the recorded states of the landings (at most 1000), in blocks of 20 frames taking
+// turns, so that the machine's load falls on both alike.
+struct RenderFloor {
+  double frame_s = 0, bare_s = 0;
+  long frames = 0;
+};
+
+RenderFloor renderFloor(const Scenario& sc, const std::vector<WorldTruth>& truths, Stage* frame) {
+  const PadLayout pad = loadPadLayout(sc.pad);
+  const CameraModel cam = loadCameraModel(sc.camera);
+  RenderOptions ro;
+  ro.deck_size_m = sc.vessel.deck_size_m;
+  ro.noise_std = sc.camera_sim.noise_std;
+  ro.blur_sigma_px = sc.camera_sim.blur_sigma_px;
+  Renderer renderer(cam, pad, ro);  // (sets LP_NUM_THREADS for both, as in the simulator)
+  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(cam.width_px) * cam.height_px * 4);
+  OSMesaContext bare = OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, nullptr);
+  if (!bare || !OSMesaMakeCurrent(bare, rgba.data(), GL_UNSIGNED_BYTE, cam.width_px, cam.height_px))
+    throw std::runtime_error("OSMesa: cannot create a context");
+  auto scene = std::make_unique<PadScene>(pad, sc.vessel.deck_size_m);
+  PadScene::setProjection(cam, 0, 0, cam.width_px, cam.height_px, false);
+  const Eigen::Isometry3d bMc = downwardCameraMount(sc.camera_sim.position_b);
+  std::vector<std::pair<Eigen::Isometry3d, Eigen::Isometry3d>> views;  // (wMc, wMd)
+  const std::size_t stride = std::max<std::size_t>(1, truths.size() / 1000);
+  for (std::size_t i = 0; i < truths.size(); i += stride) {
+    Eigen::Isometry3d wMb = Eigen::Isometry3d::Identity();
+    wMb.linear() = truths[i].quad.q_wb.toRotationMatrix();
+    wMb.translation() = truths[i].quad.position_w;
+    views.emplace_back(wMb * bMc, truths[i].deck.wMd);
+  }
+  RenderFloor r;
+  long checksum = 0;
+  const std::size_t block = 20;
+  for (std::size_t b = 0; b < views.size(); b += block) {
+    const std::size_t e = std::min(views.size(), b + block);
+    for (std::size_t i = b; i < e; ++i) {
+      GrayImage img;
+      const double t0 = threadCpuS();
+      timed(*frame, [&] { img = renderer.render(views[i].first, views[i].second); });
+      r.frame_s += threadCpuS() - t0;
+      checksum += img.pixels[img.pixels.size() / 2];
+    }
+    OSMesaMakeCurrent(bare, rgba.data(), GL_UNSIGNED_BYTE, cam.width_px, cam.height_px);
+    for (std::size_t i = b; i < e; ++i) {
+      const double t0 = threadCpuS();
+      scene->draw(views[i].first, views[i].second);
+      glFinish();
+      r.bare_s += threadCpuS() - t0;
+      checksum += rgba[rgba.size() / 2];
+    }
+    r.frames += static_cast<long>(e - b);
+  }
+  scene.reset();
+  OSMesaDestroyContext(bare);
+  std::printf("(render checksum %ld)\n", checksum);
+  return r;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -132,6 +198,7 @@ int main(int argc, char** argv) {
   const Scenario base = loadScenario(scenario);
   const double decimation = PerceptionConfig{}.detector.decimation;
   Stages st;
+  RenderFloor floor;
   double sim_s = 0;
   int landed = 0;
   std::vector<WorldTruth> truths;
@@ -151,28 +218,13 @@ int main(int argc, char** argv) {
   // 1000.
   {
     const PadLayout pad = loadPadLayout(base.pad);
-    const CameraModel cam = loadCameraModel(base.camera);
-    RenderOptions ro;
-    Renderer renderer(cam, pad, ro);
-    const Eigen::Isometry3d bMc =
-        downwardCameraMount(base.camera_sim.position_b);  // as runLanding mounts it
-    const std::size_t stride = std::max<std::size_t>(1, truths.size() / 1000);
-    long checksum = 0;
-    for (std::size_t i = 0; i < truths.size(); i += stride) {
-      Eigen::Isometry3d wMb = Eigen::Isometry3d::Identity();
-      wMb.linear() = truths[i].quad.q_wb.toRotationMatrix();
-      wMb.translation() = truths[i].quad.position_w;
-      GrayImage img;
-      timed(st.render, [&] { img = renderer.render(wMb * bMc, truths[i].deck.wMd); });
-      checksum += img.pixels[img.pixels.size() / 2];
-    }
+    floor = renderFloor(base, truths, &st.render);
     SeaMotion sea(base.sea, base.vessel, base.time_limit_s + 10, 1);
     World world(base, sea, pad.size_m / 2);
     Setpoint hover;
     hover.position_w = base.quad.start + Eigen::Vector3d(0, 0, 3);
     const int steps = static_cast<int>(20.0 * base.physics_rate_hz);
     for (int i = 0; i < steps; ++i) timed(st.physics, [&] { world.step(hover); });
-    std::printf("(render checksum %ld)\n", checksum);
   }
   std::printf(
       "scenario %s, seeds 1-%d (%d landed), %.1f s simulated, camera %.0f Hz, physics %.0f Hz, "
@@ -197,5 +249,10 @@ int main(int argc, char** argv) {
   print(st.guidance, st.guidance.calls / sim_s);
   print(st.render, base.camera_sim.rate_hz);
   print(st.physics, base.physics_rate_hz);
+  std::printf(
+      "render/floor %.3f  (the simulator's frame %.3f ms, a bare OSMesa render %.3f ms, %ld "
+      "frames each, interleaved)\n",
+      floor.frame_s / floor.bare_s, 1e3 * floor.frame_s / floor.frames,
+      1e3 * floor.bare_s / floor.frames, floor.frames);
   return 0;
 }

@@ -17,6 +17,8 @@ add_library(deckland_sim_core STATIC
   src/flight_modes.cpp
   src/world.cpp
   src/sensors.cpp
+  src/pad_scene.cpp
+  src/distortion_map.cpp
   src/renderer.cpp
 )
 target_include_directories(deckland_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -18,14 +18,14 @@
 #include "deckland/input_error.h"
 #include "deckland_sim/campaign.h"
 #include "deckland_sim/library_pilot.h"
+#include "deckland_sim/renderer.h"
 #include "deckland_sim/run.h"
 #include "deckland_sim/scenario.h"
 
 using namespace deckland::sim;
 
 int main(int argc, char** argv) {
-  // llvmpipe's worker threads cost more than they give on a 640x480 frame (docs/architecture.md).
-  setenv("LP_NUM_THREADS", "0", 0);
+  setLlvmpipeThreads();  // one rendering thread a process, unless LP_NUM_THREADS says otherwise
   CLI::App app{"deckland_sim: closed-loop landings on a simulated moving deck"};
   std::string scenario_path, out_dir, seeds, shard = "1/1";
   long long seed = -1;

@@ -90,7 +90,8 @@ if(DECKLAND_WITH_SIM)
   endif()
   # Scenario, sea, Bullet world, sensors, renderer.
   deckland_add_gtest(test_sim ScenarioTest.cpp SeaMotionTest.cpp BulletWorldTest.cpp
-                     RangefinderTest.cpp RenderTest.cpp LIBS deckland_sim_core apriltag::apriltag)
+                     RangefinderTest.cpp RenderTest.cpp DistortionMapTest.cpp
+                     LIBS deckland_sim_core apriltag::apriltag ${OSMESA_LIBRARY})
   # Runs and campaigns, their outputs held to the contracts.
   find_package(nlohmann_json REQUIRED)
   deckland_add_gtest(test_sim_run SimRunTest.cpp CampaignTest.cpp

@@ -3,13 +3,15 @@
 /// \brief Offscreen camera (OSMesa, fixed-function OpenGL): 8-bit grey frames of the pad on its
 /// deck on the sea, with the intrinsics and plumb_bob distortion of the camera YAML.
 ///
-/// The scene is rendered through an ideal pinhole camera with the same K (glFrustum from fx, fy,
-/// cx, cy, on a canvas large enough to hold every distorted pixel), then remapped through
-/// CameraModel::undistortToIdealPixel() with bilinear sampling: pixel (u, v) of the output is what
-/// the real, distorting lens shows. Tags are textured with deckland::tagBitmap() (nearest
-/// neighbour), so the detector sees the real codes. One OSMesa context a renderer; create
-/// renderers after fork(), never share one across processes. The first renderer sets
-/// LP_NUM_THREADS=0 (single-threaded llvmpipe, faster here) unless the environment already has it.
+/// The scene (PadScene) is rendered through an ideal pinhole camera with the same K (glFrustum from
+/// fx, fy, cx, cy, on a canvas large enough to hold every distorted pixel) into an 8-bit
+/// single-channel framebuffer, read back as it is, then remapped through the camera's
+/// DistortionMap (CameraModel::undistortToIdealPixel() at every pixel, precomputed; bilinear,
+/// fixed-point): pixel (u, v) of the output is what the real, distorting lens shows. Tags are
+/// textured with deckland::tagBitmap() (nearest neighbour), so the detector sees the real codes.
+/// The context, the framebuffer, the textures and the map are made once, in the constructor. One
+/// OSMesa context a renderer; create renderers after fork(), never share one across processes.
+/// The first renderer calls setLlvmpipeThreads().
 
 #include <Eigen/Geometry>
 
@@ -31,6 +33,12 @@ struct RenderOptions {
   double blur_sigma_px = 0.0;             ///< Gaussian blur, pixels
   std::uint64_t seed = 1;                 ///< noise stream
 };
+
+/// Sets LP_NUM_THREADS=0 unless the environment already has it: llvmpipe then rasterises on the
+/// calling thread, without worker threads, which is fastest for these frames (docs/perf.md) and
+/// gives each campaign worker process one rendering thread. Takes effect only before the process'
+/// first OSMesa context.
+void setLlvmpipeThreads();
 
 class Renderer {
  public:

@@ -14,6 +14,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "deckland/perception/camera_model.h"
+#include "deckland_sim/distortion_map.h"
+
 namespace deckland::sim {
 namespace fs = std::filesystem;
 
@@ -138,6 +141,14 @@ CampaignResult runCampaign(const Scenario& base, const PilotFactory& make_pilot,
     todo.push_back(s);
   }
   const int total = static_cast<int>(todo.size());
+  if (base.render && total > 0) {
+    // The camera's distortion map, made once here: every worker inherits it.
+    try {
+      distortionMap(loadCameraModel(base.camera));
+    } catch (const std::exception&) {
+      // A camera file that cannot be read fails each run, with its error.
+    }
+  }
   int landed = 0, unsafe = 0, done = 0;
   const auto t0 = std::chrono::steady_clock::now();
   std::map<pid_t, std::uint64_t> running;

@@ -51,12 +51,17 @@ SeaMotion::SeaMotion(const SeaConfig& sea, const VesselConfig& vessel, double du
 double SeaMotion::sum(const std::vector<double>& phase, double scale, double t,
                       double* rate) const {
   double v = 0, dv = 0;
+  if (!rate) {  // the value alone (the scales over the run): no sine
+    for (std::size_t i = 0; i < omega_.size(); ++i)
+      v += amp_[i] * std::cos(omega_[i] * t + phase[i]);
+    return scale * v;
+  }
   for (std::size_t i = 0; i < omega_.size(); ++i) {
     const double arg = omega_[i] * t + phase[i];
     v += amp_[i] * std::cos(arg);
     dv -= amp_[i] * omega_[i] * std::sin(arg);
   }
-  if (rate) *rate = scale * dv;
+  *rate = scale * dv;
   return scale * v;
 }
 

@@ -30,6 +30,7 @@ struct Renderer::Gl {
   std::shared_ptr<const DistortionMap> map;      // the canvas' size and the taps into it
   std::vector<std::uint8_t> grey;                // the canvas read back (row 0 on top)
   std::unique_ptr<PadScene> scene;
+  std::vector<float> blur_in, blur_tmp;  // noise and blur: the frame in floating point
 };
 
 Renderer::Renderer(const CameraModel& camera, const PadLayout& pad, const RenderOptions& options)
@@ -75,30 +76,46 @@ GrayImage Renderer::render(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d
   GrayImage out(camera_.width_px, camera_.height_px);
   m.remap(g.grey.data(), out.pixels.data());
   if (opt_.blur_sigma_px <= 0 && opt_.noise_std <= 0) return out;
-  std::vector<float> fimg(out.pixels.begin(), out.pixels.end());
-  if (opt_.blur_sigma_px > 0) {  // separable Gaussian
+  // Scratch images kept from frame to frame: no allocation, no page to clear, per frame.
+  std::vector<float>& fimg = g.blur_in;
+  fimg.assign(out.pixels.begin(), out.pixels.end());
+  if (opt_.blur_sigma_px > 0) {  // separable Gaussian, the taps summed in order from -rad
     const int rad = static_cast<int>(std::ceil(3 * opt_.blur_sigma_px));
     std::vector<float> k(2 * rad + 1);
     float ks = 0;
     for (int i = -rad; i <= rad; ++i)
       ks += k[i + rad] = std::exp(-0.5f * i * i / float(opt_.blur_sigma_px * opt_.blur_sigma_px));
     for (float& x : k) x /= ks;
-    std::vector<float> tmp(fimg.size());
+    std::vector<float>& tmp = g.blur_tmp;
+    tmp.resize(fimg.size());
     const int W = out.width, H = out.height;
-    for (int v = 0; v < H; ++v)
-      for (int u = 0; u < W; ++u) {
+    for (int v = 0; v < H; ++v) {
+      const float* __restrict row = fimg.data() + static_cast<std::size_t>(v) * W;
+      float* __restrict dst = tmp.data() + static_cast<std::size_t>(v) * W;
+      auto clamped = [&](int u) {
         float s = 0;
-        for (int i = -rad; i <= rad; ++i)
-          s += k[i + rad] * fimg[v * W + std::clamp(u + i, 0, W - 1)];
-        tmp[v * W + u] = s;
-      }
-    for (int v = 0; v < H; ++v)
-      for (int u = 0; u < W; ++u) {
+        for (int i = -rad; i <= rad; ++i) s += k[i + rad] * row[std::clamp(u + i, 0, W - 1)];
+        return s;
+      };
+      int u = 0;
+      for (; u < std::min(rad, W); ++u) dst[u] = clamped(u);
+      for (; u < W - rad; ++u) {
         float s = 0;
-        for (int i = -rad; i <= rad; ++i)
-          s += k[i + rad] * tmp[std::clamp(v + i, 0, H - 1) * W + u];
-        fimg[v * W + u] = s;
+        for (int i = -rad; i <= rad; ++i) s += k[i + rad] * row[u + i];
+        dst[u] = s;
       }
+      for (; u < W; ++u) dst[u] = clamped(u);
+    }
+    for (int v = 0; v < H; ++v) {
+      float* __restrict dst = fimg.data() + static_cast<std::size_t>(v) * W;
+      std::fill(dst, dst + W, 0.0f);
+      for (int i = -rad; i <= rad; ++i) {
+        const float* __restrict src =
+            tmp.data() + static_cast<std::size_t>(std::clamp(v + i, 0, H - 1)) * W;
+        const float ki = k[i + rad];
+        for (int u = 0; u < W; ++u) dst[u] += ki * src[u];
+      }
+    }
   }
   std::normal_distribution<float> n01(0.0f, 1.0f);
   const float ns = static_cast<float>(opt_.noise_std);

@@ -16,7 +16,8 @@
 // stages on the same states: rendering a frame (OSMesa + distortion remap) and one physics step
 // (Bullet world, autopilot model, contacts) with a hover setpoint.
 // Prints microseconds per call, calls per simulated second, and each stage's cost per simulated
-// second as a ratio to the bare detector's.
+// second as a ratio to the bare detector's; last, render/floor: the simulator's frame against a
+// bare OSMesa render of the same scene (renderFloor below).
 #include <CLI/CLI.hpp>
 #include <apriltag/apriltag.h>
 #include <apriltag/tag36h11.h>
@@ -48,6 +49,13 @@ namespace {
 double threadCpuS() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+// The process' CPU time: with LP_NUM_THREADS > 0 llvmpipe rasterises in worker threads.
+double processCpuS() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
@@ -129,7 +137,8 @@ class TimingPilot : public Pilot {
 // scene (PadScene) with the same settings (llvmpipe's threads, the camera's K) straight into
 // OSMesa's own RGBA buffer at the camera's size, undistorted: what OSMesa alone costs for the
 // frame. On the recorded states of the landings (at most 1000), in blocks of 20 frames taking
-// turns, so that the machine's load falls on both alike.
+// turns, so that the machine's load falls on both alike; timed with the process' CPU clock, which
+// counts llvmpipe's worker threads when LP_NUM_THREADS asks for them.
 struct RenderFloor {
   double frame_s = 0, bare_s = 0;
   long frames = 0;
@@ -164,18 +173,20 @@ RenderFloor renderFloor(const Scenario& sc, const std::vector<WorldTruth>& truth
   for (std::size_t b = 0; b < views.size(); b += block) {
     const std::size_t e = std::min(views.size(), b + block);
     for (std::size_t i = b; i < e; ++i) {
-      GrayImage img;
-      const double t0 = threadCpuS();
-      timed(*frame, [&] { img = renderer.render(views[i].first, views[i].second); });
-      r.frame_s += threadCpuS() - t0;
+      const double t0 = processCpuS();
+      const GrayImage img = renderer.render(views[i].first, views[i].second);
+      const double dt = processCpuS() - t0;
+      r.frame_s += dt;
+      frame->cpu_s += dt;
+      ++frame->calls;
       checksum += img.pixels[img.pixels.size() / 2];
     }
     OSMesaMakeCurrent(bare, rgba.data(), GL_UNSIGNED_BYTE, cam.width_px, cam.height_px);
     for (std::size_t i = b; i < e; ++i) {
-      const double t0 = threadCpuS();
+      const double t0 = processCpuS();
       scene->draw(views[i].first, views[i].second);
       glFinish();
-      r.bare_s += threadCpuS() - t0;
+      r.bare_s += processCpuS() - t0;
       checksum += rgba[rgba.size() / 2];
     }
     r.frames += static_cast<long>(e - b);

@@ -28,12 +28,13 @@ target_compile_definitions(deckland_sim_core PRIVATE
 target_link_libraries(deckland_sim_core
   PUBLIC deckland::deckland
   PRIVATE yaml-cpp PkgConfig::BULLET ${OSMESA_LIBRARY} PNG::PNG nlohmann_json::nlohmann_json)
-target_sources(deckland_sim_core PRIVATE src/scripted_pilot.cpp src/run.cpp src/campaign.cpp
+target_sources(deckland_sim_core PRIVATE src/scripted_pilot.cpp src/run.cpp src/campaign.cpp src/claim.cpp
+                                         src/campaign_files.cpp
                                          src/library_pilot.cpp)
 
 # deckland_sim: the command of docs/architecture.md, beside the other tools.
 add_executable(deckland_sim deckland_sim_main.cpp)
-target_link_libraries(deckland_sim PRIVATE deckland_sim_core CLI11::CLI11)
+target_link_libraries(deckland_sim PRIVATE deckland_sim_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(deckland_sim PRIVATE -Wall -Wextra)
 set_target_properties(deckland_sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${DECKLAND_TOOLS_DIR})
 install(TARGETS deckland_sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -93,7 +93,8 @@ if(DECKLAND_WITH_SIM)
                      RangefinderTest.cpp RenderTest.cpp LIBS deckland_sim_core apriltag::apriltag)
   # Runs and campaigns, their outputs held to the contracts.
   find_package(nlohmann_json REQUIRED)
-  deckland_add_gtest(test_sim_run SimRunTest.cpp CampaignTest.cpp
+  deckland_add_gtest(test_sim_run SimRunTest.cpp CampaignTest.cpp CampaignClaimTest.cpp
+                     CampaignOutputsTest.cpp
                      LIBS deckland_sim_core nlohmann_json::nlohmann_json)
   add_dependencies(test_sim_run deckland_sim)
   # Touchdown confirmation in the simulated world.
@@ -114,9 +115,14 @@ if(DECKLAND_WITH_SIM)
   add_test(NAME campaigns_script
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaigns_script.sh ${PROJECT_SOURCE_DIR} ${DECKLAND_TOOLS_DIR}/deckland_sim)
   set_tests_properties(campaigns_script PROPERTIES TIMEOUT 600)
+  # Campaigns stopped by SIGTERM and SIGINT (no process left, no half-written run, the counts,
+  # --resume finishes them), and two campaigns writing into one folder at once.
+  add_test(NAME campaign_preemption
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_preemption.sh ${PROJECT_SOURCE_DIR} ${DECKLAND_TOOLS_DIR}/deckland_sim)
+  set_tests_properties(campaign_preemption PROPERTIES TIMEOUT 600)
 else()
   deckland_add_skipped(sim_tests_not_run
-    "simulator tests not run: the simulator is not built (DECKLAND_WITH_SIM=OFF): test_sim, test_sim_run, test_sim_touchdown, test_pad_motion_sim, test_sim_fault_tolerance, sim_paper_landing, campaigns_script, tool_bad_input, and the scenario inputs of test_robustness")
+    "simulator tests not run: the simulator is not built (DECKLAND_WITH_SIM=OFF): test_sim, test_sim_run, test_sim_touchdown, test_pad_motion_sim, test_sim_fault_tolerance, sim_paper_landing, campaigns_script, campaign_preemption, tool_bad_input, and the scenario inputs of test_robustness")
 endif()
 
 # --- tools ------------------------------------------------------------------------------------

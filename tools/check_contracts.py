@@ -265,7 +265,7 @@ class Checker:
             self.problem(path, "not a JSON object")
             return
         ints = {}
-        for key in ("runs", "landed", "unsafe_count", "aborts", "missing", "failed"):
+        for key in ("runs", "landed", "unsafe_count", "aborts", "missing", "failed", "running"):
             required = key in ("runs", "landed", "unsafe_count")
             if required or key in s:
                 _, v = self.field(path, s, key, "int")
@@ -305,8 +305,9 @@ class Checker:
                     if last < first:
                         self.problem(path, f"`seeds.last` ({last}) is before `seeds.first` ({first})")
                     elif None not in (runs, ints.get("missing"), ints.get("failed")) and \
-                            runs + ints["missing"] + ints["failed"] != last - first + 1:
-                        self.problem(path, "runs + missing + failed is not the number of seeds")
+                            runs + ints["missing"] + ints["failed"] + (ints.get("running") or 0) \
+                            != last - first + 1:
+                        self.problem(path, "runs + missing + failed + running is not the number of seeds")
         # Percentiles of the touchdown figures.
         stats = {}
         for key in ("touchdown_error_m", "abs_touchdown_rel_vz_mps", "touchdown_deck_tilt_deg",

@@ -52,6 +52,17 @@ void writeFileAtomic(const std::string& path, const std::string& text) {
 
 namespace {
 
+// The files of a run but its outcome: trajectory, camera frames, plots.
+void removeRunFiles(const std::string& dir) {
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    const bool frame = name.rfind("frame_", 0) == 0 && e.path().extension() == ".png";
+    if (frame || name == "trajectory.csv" || name == "height.png" || name == "track.png" ||
+        name == "states.png" || name == "plots.log")
+      fs::remove(e.path());
+  }
+}
+
 // Event clock on integer physics steps: a sensor of rate r fires at steps round(k * rate_step).
 class Ticker {
  public:
@@ -192,7 +203,8 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
   const bool writing = !opt.out_dir.empty();
   if (writing) fs::create_directories(opt.out_dir);
   std::ofstream csv;
-  if (writing && opt.write_trajectory) {
+  const bool trajectory = opt.write_trajectory && opt.keep != Keep::outcome;
+  if (writing && trajectory) {
     csv.open(opt.out_dir + "/trajectory.csv.tmp");
     csv << "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,roll_deg,pitch_deg,yaw_deg,gear_z_m,"
            "deck_x_m,deck_y_m,deck_z_m,deck_roll_deg,deck_pitch_deg,sp_x_m,sp_y_m,sp_z_m,"
@@ -200,6 +212,7 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
     csv << std::setprecision(6) << std::fixed;
   }
   int frames_to_save = opt.save_frames >= 0 ? opt.save_frames : sc.camera_sim.save_frames;
+  if (opt.keep == Keep::outcome) frames_to_save = 0;
   const std::vector<double> save_heights{4.0, 2.5, 1.5, 1.0, 0.6, 0.35, 0.2, 0.1};
   std::size_t next_save = 0;
 
@@ -420,7 +433,7 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
     }
     // outcome.json last: its presence means the run is complete (campaign --resume).
     const std::string json = outcomeJson(out);
-    if (opt.plots && opt.write_trajectory) {
+    if (opt.plots && trajectory) {
       writeFileAtomic(opt.out_dir + "/outcome.partial.json", json);
       const std::string cmd = "/usr/bin/python3 '" DECKLAND_SIM_SCRIPTS_DIR "/plot_run.py' '" +
                               opt.out_dir + "' > '" + opt.out_dir + "/plots.log' 2>&1";
@@ -429,6 +442,7 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
                      opt.out_dir.c_str());
       fs::remove(opt.out_dir + "/outcome.partial.json");
     }
+    if (opt.keep == Keep::failed && out.landed && !out.unsafe) removeRunFiles(opt.out_dir);
     writeFileAtomic(opt.out_dir + "/outcome.json", json);
   }
   return out;

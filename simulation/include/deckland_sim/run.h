@@ -59,11 +59,16 @@ struct SafetyLimits {
 
 struct WorldTruth;  // world.h
 
+/// What a run keeps besides outcome.json: everything (trajectory, frames, plots), nothing, or
+/// everything only when it did not land or was unsafe.
+enum class Keep { all, outcome, failed };
+
 struct RunOptions {
   std::string out_dir;  ///< "" writes nothing
   bool write_trajectory = true;
   bool plots = true;     ///< run the matplotlib script (Debian's /usr/bin/python3)
   int save_frames = -1;  ///< camera frames saved as PNG (-1: the scenario's camera_sim.save_frames)
+  Keep keep = Keep::all;  ///< outcome: no trajectory, frames or plots; failed: removed if landed
   SafetyLimits limits;
   /// Called with the ground truth at every control step, before the pilot's step (for displays
   /// and the ROS node's ground-truth topics; never passed to the pilot).

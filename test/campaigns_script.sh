@@ -42,6 +42,18 @@ out=$(/usr/bin/python3 "$script" report "$tmp/camp")
 echo "$out"
 echo "$out" | grep -F "| c | 3 | 2 (66.7 %) | 0 | 3 | 25.0 / 25.9 | 2.0 / 2.9 / 3.0 | 0.30 / 0.39 / 0.40 |"
 echo "$out" | grep -F "1 time_limit in holding, >= 1 m above the deck"
+# The same table from DIR/outcomes.jsonl alone (deckland_sim --collect), the seed folders gone; an
+# outcomes.jsonl older than summary.json is not read (the folders are).
+/usr/bin/python3 -c 'import json,sys; [print(json.dumps(json.load(open(f)))) for f in sys.argv[1:]]' \
+  "$tmp"/camp/c/seed_*/outcome.json > "$tmp/camp/c/outcomes.jsonl"
+mkdir "$tmp/aside" && mv "$tmp"/camp/c/seed_* "$tmp/aside/"
+/usr/bin/python3 "$script" report "$tmp/camp" | grep -F "| c | 3 | 2 (66.7 %) | 0 | 3 | 25.0 / 25.9 | 2.0 / 2.9 / 3.0 | 0.30 / 0.39 / 0.40 |"
+mv "$tmp"/aside/seed_* "$tmp/camp/c/"
+head -n 2 "$tmp/camp/c/outcomes.jsonl" > "$tmp/camp/c/two.jsonl" && mv "$tmp/camp/c/two.jsonl" "$tmp/camp/c/outcomes.jsonl"
+/usr/bin/python3 "$script" report "$tmp/camp" | grep -F "| c | 2 | 2 (100.0 %) |"
+touch -d '1 hour ago' "$tmp/camp/c/outcomes.jsonl"
+/usr/bin/python3 "$script" report "$tmp/camp" | grep -F "| c | 3 | 2 (66.7 %) |"
+rm "$tmp/camp/c/outcomes.jsonl"
 # --mm gives the touchdown distance in mm, two decimals.
 /usr/bin/python3 "$script" report "$tmp/camp" --mm | grep -F "| 25.0 / 25.9 | 20.00 / 29.00 / 30.00 | 0.30 / 0.39 / 0.40 |"
 /usr/bin/python3 "$script" report "$tmp/camp" --mm | grep -F "touchdown distance p50 / p95 / max [mm]"

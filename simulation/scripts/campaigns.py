@@ -31,7 +31,8 @@ distances are within --tolerance-m; a different touchdown time or order of state
 does not count. Exit 1 when a run differs or is missing.
 
 `report` reads the campaigns in the folders given (DIR/summary.json, or DIR/*/summary.json) and
-their runs' outcome.json files (with --seeds, only those seeds) and prints markdown tables
+their runs' outcome.json files, or DIR/outcomes.jsonl (deckland_sim --collect; with --seeds, only
+those seeds) and prints markdown tables
 (per campaign: landed, unsafe, aborts, time to land, touchdown distance, |relative vertical velocity|
 and deck tilt percentiles, and how the runs that did not land ended); with --figures it also writes
 histograms of the touchdown figures and, for the sea set, success against heave.
@@ -48,6 +49,8 @@ import subprocess
 import sys
 
 import yaml
+
+from campaign_outcomes import has_runs, load_campaign
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(os.path.dirname(HERE))
@@ -213,15 +216,6 @@ def cmd_run(a):
 def pct(values, q):
     import numpy as np
     return float(np.percentile(values, q)) if values else float("nan")
-
-
-def load_campaign(d):
-    runs = []
-    for f in sorted(glob.glob(os.path.join(d, "seed_*", "outcome.json"))):
-        with open(f) as fh:
-            runs.append(json.load(fh))
-        runs[-1]["_dir"] = os.path.dirname(f)  # the run's folder (trajectory.csv)
-    return runs
 
 
 def not_landed_summary(runs):
@@ -584,10 +578,9 @@ def figures(out, data):
 
 def campaigns_in(root):
     """{name: folder} of the campaigns in root: root itself when it holds runs, else its subfolders."""
-    if glob.glob(os.path.join(root, "seed_*", "outcome.json")):
+    if has_runs(root):
         return {os.path.basename(os.path.normpath(root)): root}
-    return {os.path.basename(d): d for d in sorted(glob.glob(os.path.join(root, "*")))
-            if glob.glob(os.path.join(d, "seed_*", "outcome.json"))}
+    return {os.path.basename(d): d for d in sorted(glob.glob(os.path.join(root, "*"))) if has_runs(d)}
 
 
 def state_path(o):

@@ -3,7 +3,7 @@
 
     search_table.py DIR... [--seeds A-B] [--after T]
 
-Reads DIR/seed_*/outcome.json and prints one markdown row per campaign: runs, landed, unsafe,
+Reads DIR/seed_*/outcome.json (or DIR/outcomes.jsonl) and prints one markdown row per campaign: runs, landed, unsafe,
 aborts, time to land p50 / p95 (s, landed runs), how many runs lost the pad (a transition into
 ascending at or after T s, default 0: the first such one is "the loss"), in which state the pad was
 found again (ascending: "pad seen again", inspection: "pad seen"), the time from the loss to that
@@ -12,11 +12,11 @@ seconds spent in ascending and inspection p50 (all runs). From the `transitions`
 outcome.json ("41.50 s: descending -> ascending: pad lost").
 """
 import argparse
-import glob
-import json
 import math
 import os
 import re
+
+from campaign_outcomes import load_campaign
 
 TRANSITION = re.compile(r"^\s*([-+0-9.eE]+) s: (\w+) -> (\w+): (.*)$")
 
@@ -59,12 +59,7 @@ def main():
           "| ascending / inspection p50 [s] |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for d in args.dirs:
-        runs = []
-        for f in sorted(glob.glob(os.path.join(d, "seed_*", "outcome.json"))):
-            with open(f) as fh:
-                o = json.load(fh)
-            if lo <= o.get("seed", -1) <= hi:
-                runs.append(o)
+        runs = [o for o in load_campaign(d) if lo <= o.get("seed", -1) <= hi]
         landed = [o for o in runs if o.get("landed")]
         ttl = [o["time_to_land_s"] for o in landed if o.get("time_to_land_s") is not None]
         losses = [loss_and_reacquisition(o.get("transitions", []), args.after) for o in runs]

@@ -24,6 +24,7 @@ DECKLAND_PACKAGES=(
   python3-numpy python3-yaml
   clang libclang-rt-14-dev  # the libFuzzer targets of fuzz/ (build-fuzz/)
   clang-format clang-tidy   # (14) the format check of scripts/test, scripts/format, scripts/test --lint
+  parallel slurm-wlm munge  # campaigns spread by GNU parallel and Slurm (test/campaign_parallel.sh, campaign_slurm.sh)
 )
 
 deckland_log() { printf '\033[1m[deckland]\033[0m %s\n' "$*" >&2; }

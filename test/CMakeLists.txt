@@ -120,9 +120,17 @@ if(DECKLAND_WITH_SIM)
   add_test(NAME campaign_preemption
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_preemption.sh ${PROJECT_SOURCE_DIR} ${DECKLAND_TOOLS_DIR}/deckland_sim)
   set_tests_properties(campaign_preemption PROPERTIES TIMEOUT 600)
+  # A campaign's shards through GNU parallel on localhost, stopped and finished.
+  add_test(NAME campaign_parallel
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_parallel.sh ${PROJECT_SOURCE_DIR} ${DECKLAND_TOOLS_DIR}/deckland_sim)
+  set_tests_properties(campaign_parallel PROPERTIES TIMEOUT 600)
+  # simulation/scripts/slurm_campaign.sh on a single-node Slurm started on localhost (as root).
+  add_test(NAME campaign_slurm
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_slurm.sh ${PROJECT_SOURCE_DIR} ${DECKLAND_TOOLS_DIR}/deckland_sim)
+  set_tests_properties(campaign_slurm PROPERTIES TIMEOUT 900)
 else()
   deckland_add_skipped(sim_tests_not_run
-    "simulator tests not run: the simulator is not built (DECKLAND_WITH_SIM=OFF): test_sim, test_sim_run, test_sim_touchdown, test_pad_motion_sim, test_sim_fault_tolerance, sim_paper_landing, campaigns_script, campaign_preemption, tool_bad_input, and the scenario inputs of test_robustness")
+    "simulator tests not run: the simulator is not built (DECKLAND_WITH_SIM=OFF): test_sim, test_sim_run, test_sim_touchdown, test_pad_motion_sim, test_sim_fault_tolerance, sim_paper_landing, campaigns_script, campaign_preemption, campaign_parallel, campaign_slurm, tool_bad_input, and the scenario inputs of test_robustness")
 endif()
 
 # --- tools ------------------------------------------------------------------------------------

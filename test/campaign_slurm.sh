@@ -102,7 +102,9 @@ export DECKLAND_SIM="$sim"
 submit="$src/simulation/scripts/slurm_campaign.sh"
 
 # One machine.
+t0=$(date +%s.%N)
 "$sim" --scenario "$scen" --seeds 1-8 --jobs 2 --no-render --out "$tmp/one" > /dev/null
+t1=$(date +%s.%N)
 # The same through Slurm: 4 shards and the merge.
 line=$("$submit" "$scen" 1-8 4 "$tmp/slurm" "${opts[@]}")
 echo "$line"
@@ -110,7 +112,10 @@ array=$(sed -nE 's/^array job ([0-9]+), merge job ([0-9]+)$/\1/p' <<<"$line")
 merge=$(sed -nE 's/^array job ([0-9]+), merge job ([0-9]+)$/\2/p' <<<"$line")
 [ -n "$array" ] && [ -n "$merge" ] || fail "slurm_campaign.sh did not print the jobs: $line"
 wait_gone "$array" "$merge"
+t2=$(date +%s.%N)
 [ "$(state "$merge")" = COMPLETED ] || fail "merge job $(state "$merge"): $(cat "$tmp/slurm/slurm/"*.log)"
+# (printed for docs/perf.md, not tested)
+awk -v a="$t0" -v b="$t1" -v c="$t2" 'BEGIN { printf "wall time: one machine (--jobs 2) %.1f s; Slurm, 4 shards of 1 CPU and the merge, from the submission to the end of the merge %.1f s\n", b - a, c - b }'
 cat "$tmp/slurm/slurm/merge.log"
 [ "$(field "$tmp/slurm/summary.json" runs)" -eq 8 ] || fail "the merged summary does not count 8 runs"
 [ "$(wc -l < "$tmp/slurm/outcomes.jsonl")" -eq 8 ] || fail "outcomes.jsonl does not hold 8 outcomes"

@@ -99,7 +99,9 @@ taken() { local t; t=$(sed -nE 's/.* ([0-9]+) taken by another campaign.*/\1/p' 
 for l in "$tmp/a.log" "$tmp/b.log"; do
   grep -F " 0 failed" "$l" || fail "$l: failed runs"
   [ $(( $(ran "$l") + $(kept_before "$l") + $(taken "$l") )) -eq 8 ] || fail "$l: counts do not add up to 8"
-  grep -F "summary.json (8 runs, 0 failed, 0 running, 0 missing)" "$l" || fail "$l: summary"
+  # The summary when it ended: the other's runs still in flight count as running.
+  sum=$(sed -nE 's/.*summary.json \(([0-9]+) runs, 0 failed, ([0-9]+) running, 0 missing\)$/\1 + \2/p' "$l")
+  [ -n "$sum" ] && [ $((sum)) -eq 8 ] || fail "$l: the summary's runs and running are not the 8 seeds"
 done
 [ $(( $(ran "$tmp/a.log") + $(ran "$tmp/b.log") )) -eq 8 ] || fail "a seed ran twice or never"
 [ "$(field "$tmp/both/summary.json" runs)" -eq 8 ]

@@ -143,3 +143,4 @@ endif()
 install(PROGRAMS simulation/scripts/campaigns.py simulation/scripts/plot_run.py
                  simulation/scripts/search_table.py tools/check_contracts.py
         DESTINATION ${DECKLAND_SCRIPTS_DESTINATION})
+install(FILES simulation/scripts/campaign_outcomes.py DESTINATION ${DECKLAND_SCRIPTS_DESTINATION})

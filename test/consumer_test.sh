@@ -40,9 +40,13 @@ if [ -x "$prefix/bin/deckland_sim" ]; then
   grep -qF "$prefix/share/deckland/config/landing.yaml" <<<"$help" \
     || { echo "installed deckland_sim does not default to the installed config: $help"; exit 1; }
   "$prefix/bin/deckland_sim" --scenario "$prefix/share/deckland/config/scenarios/paper.yaml" \
-    --no-render --no-plots --out "$work/installed_run" >/dev/null
-  test -f "$work/installed_run/outcome.json"
-  test -x "$prefix/lib/deckland/plot_run.py" || test -x "$prefix/share/deckland/scripts/plot_run.py"
+    --no-render --seeds 1-1 --out "$work/installed_run" >/dev/null
+  test -f "$work/installed_run/seed_000001/outcome.json"
+  scripts="$prefix/lib/deckland"; [ -x "$scripts/plot_run.py" ] || scripts="$prefix/share/deckland/scripts"
+  test -x "$scripts/plot_run.py"
+  # campaigns.py with its module, from the install, on the installed run's outcome.
+  /usr/bin/python3 "$scripts/campaigns.py" report "$work/installed_run" >/dev/null \
+    || { echo "installed campaigns.py does not run"; exit 1; }
   echo "the installed deckland_sim flies from the installed config"
 fi
 echo "find_package(deckland) works from the build tree and from an install"

@@ -17,3 +17,11 @@ estimator:
   max_disagreement_rad: 0.1745    # area_weighted: a tag further than this from the mean is dropped, rad
   prior_max_age_s: 0.5       # the previous estimate resolves the ambiguity when at most this old, s
   prior_max_angle_rad: 0.1745     # ... and a solution agrees with it within this angle, rad
+tracking:                    # where each frame is searched (deckland::TrackingConfig, pad_tracker.h)
+  enabled: true              # search the region where the pad is predicted, not every frame whole
+  full_search_every: 15      # the whole frame is searched at least every this many frames, [1, 1000]
+  max_prediction_age_s: 0.2  # a last estimate older than this predicts nothing (whole frame), s, (0, 10]
+  roi_margin_px: 16.0        # the region: the predicted tags' box widened by this on each side, px, [0, 10000]
+  roi_margin_fraction: 0.15  # ... plus this fraction of the box's larger side, [0, 10]
+  min_decimated_tag_px: 10.0 # a region's decimation keeps the smallest found tag at least this wide, px, [4, 1000]
+  max_decimation: 4.0        # largest decimation of a region, [1, 8]

@@ -24,6 +24,7 @@ set(DECKLAND_PERCEPTION_SOURCES
   src/perception/planar_pose.cpp
   src/perception/tag_detector.cpp
   src/perception/pad_estimator.cpp
+  src/perception/pad_tracker.cpp
   src/perception/synthetic_view.cpp
 )
 set(DECKLAND_ESTIMATION_SOURCES

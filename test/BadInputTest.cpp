@@ -224,3 +224,20 @@ TEST(BadInput, EstimatorNeverReturnsANonFiniteOrUnflaggedPose) {
     EXPECT_FALSE(estimator.estimate({stranger}, 1.0).found);
   }
 }
+
+TEST(BadInput, TrackingKeysOfThePerceptionConfig) {
+  EXPECT_EQ(perception("tracking:\n  enabled: false\n  full_search_every: 30\n"), "accepted");
+  EXPECT_EQ(deckland::parsePerceptionConfig("tracking:\n  enabled: false\n").tracking.enabled,
+            false);
+  EXPECT_EQ(deckland::parsePerceptionConfig("tracking:\n  full_search_every: 7\n")
+                .tracking.full_search_every,
+            7);
+  const std::string big = perception("tracking:\n  max_decimation: 9\n");
+  EXPECT_NE(big.find("perception.yaml"), std::string::npos) << big;
+  EXPECT_NE(big.find("max_decimation"), std::string::npos) << big;
+  const std::string never = perception("tracking:\n  full_search_every: 0\n");
+  EXPECT_NE(never.find("full_search_every"), std::string::npos) << never;
+  const std::string unknown = perception("tracking:\n  roi_margin: 3\n");
+  EXPECT_NE(unknown.find("roi_margin"), std::string::npos) << unknown;
+  EXPECT_NE(unknown, "accepted");
+}

@@ -42,6 +42,7 @@ set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
 # --- perception -------------------------------------------------------------------------------
 # Detection, pad-centre estimators, synthetic views.
 deckland_add_gtest(test_perception SyntheticViewTest.cpp TagDetectorTest.cpp PadEstimatorTest.cpp
+                   PadTrackerTest.cpp PadPerceptionTest.cpp
                    PadInWorldTest.cpp)
 
 # --- estimation -------------------------------------------------------------------------------

@@ -24,6 +24,7 @@ Eigen::Isometry3d downwardCameraMount(const Eigen::Vector3d& position_b) {
 void PerceptionConfig::validate() const {
   detector.validate();
   estimator.validate();
+  tracking.validate();
 }
 
 namespace {
@@ -73,6 +74,26 @@ PerceptionConfig readPerception(const YAML::Node& root, const std::string& file)
     x.prior_max_angle_rad = e.number("prior_max_angle_rad", x.prior_max_angle_rad,
                                      "agreement with the previous estimate, rad");
     e.finish();
+  }
+  {
+    detail::FieldReader t = r.map("tracking");
+    TrackingConfig& x = c.tracking;
+    x.enabled =
+        t.boolean("enabled", x.enabled, "search the predicted region, not every frame whole");
+    x.full_search_every =
+        t.integer("full_search_every", x.full_search_every,
+                  "a whole-frame search at least every this many frames, [1, 1000]");
+    x.max_prediction_age_s = t.number("max_prediction_age_s", x.max_prediction_age_s,
+                                      "oldest last estimate that predicts the region, s");
+    x.roi_margin_px =
+        t.number("roi_margin_px", x.roi_margin_px, "margin around the predicted tags, px");
+    x.roi_margin_fraction = t.number("roi_margin_fraction", x.roi_margin_fraction,
+                                     "margin as a fraction of the predicted box's larger side");
+    x.min_decimated_tag_px = t.number("min_decimated_tag_px", x.min_decimated_tag_px,
+                                      "smallest tag edge after decimation in a region, px");
+    x.max_decimation =
+        t.number("max_decimation", x.max_decimation, "largest decimation of a region, [1, 8]");
+    t.finish();
   }
   r.finish();
   try {
@@ -135,7 +156,8 @@ GuidanceChainConfig chainConfig(const LandingPipelineConfig& c) {
 LandingPipeline::LandingPipeline(PadLayout layout, CameraModel camera, Mission mission,
                                  LandingPipelineConfig config)
     : config_(validated(config)),
-      perception_(layout, camera, config_.perception.detector, config_.perception.estimator),
+      perception_(layout, camera, config_.perception.detector, config_.perception.estimator,
+                  config_.perception.tracking),
       range_(config_.landing, config_.state_history_s),
       chain_(std::move(mission), chainConfig(config_)) {}
 

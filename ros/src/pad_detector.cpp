@@ -186,7 +186,8 @@ void PadDetector::onCameraInfo(const sensor_msgs::CameraInfo::ConstPtr& msg) {
     return;
   }
   if (perception_ && sameCamera(perception_->detector().camera(), cam)) return;
-  perception_.emplace(pad_, cam, perception_config_.detector, perception_config_.estimator);
+  perception_.emplace(pad_, cam, perception_config_.detector, perception_config_.estimator,
+                      perception_config_.tracking);
   ROS_INFO("pad_detector: camera %dx%d, fx %.1f fy %.1f", cam.width_px, cam.height_px, cam.fx,
            cam.fy);
 }

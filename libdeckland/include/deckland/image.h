@@ -20,6 +20,16 @@ struct GrayImageView {
   bool empty() const { return data == nullptr || width <= 0 || height <= 0; }
 };
 
+/// A rectangle of an image: columns [x, x + width), rows [y, y + height), pixels.
+struct ImageRegion {
+  int x = 0;
+  int y = 0;
+  int width = 0;
+  int height = 0;
+
+  bool empty() const { return width <= 0 || height <= 0; }
+};
+
 /// An owning 8-bit grayscale image (stride == width).
 struct GrayImage {
   int width = 0;

@@ -41,6 +41,7 @@
 #include "deckland/estimation/latency.h"
 #include "deckland/perception/pad_estimator.h"
 #include "deckland/perception/pad_layout.h"
+#include "deckland/perception/pad_tracker.h"
 #include "deckland/estimation/range_filter.h"
 #include "deckland/estimation/range_stage.h"
 #include "deckland/perception/tag_detector.h"
@@ -58,6 +59,7 @@ Eigen::Isometry3d downwardCameraMount(const Eigen::Vector3d& position_b);
 struct PerceptionConfig {
   DetectorConfig detector;
   PadEstimatorConfig estimator;
+  TrackingConfig tracking;  ///< where each frame is searched (pad_tracker.h)
   void validate() const;
 };
 

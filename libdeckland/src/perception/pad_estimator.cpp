@@ -310,13 +310,28 @@ PadEstimate PadEstimator::joint(const std::vector<TagDetection>& dets,
 }
 
 PadPerception::PadPerception(const PadLayout& layout, const CameraModel& camera,
-                             DetectorConfig detector, PadEstimatorConfig estimator)
-    : detector_(layout, camera, detector), estimator_(layout, camera, estimator) {}
+                             DetectorConfig detector, PadEstimatorConfig estimator,
+                             TrackingConfig tracking)
+    : detector_(layout, camera, detector),
+      estimator_(layout, camera, estimator),
+      tracker_(layout, camera, tracking, detector.decimation) {}
 
 PadEstimate PadPerception::process(const GrayImageView& image, double stamp_s) {
-  detections_ = detector_.detect(image);
+  plan_ = tracker_.plan(stamp_s);
+  searches_ = 1;
+  detections_ = detector_.detectInRegion(image, plan_.region, plan_.decimation);
+  if (!plan_.full_frame && detections_.empty()) {
+    // The region gave nothing: the pad moved more than predicted, or is gone. Search it all now.
+    plan_ = SearchPlan{};
+    plan_.reason = SearchReason::kRegionGaveNone;
+    plan_.region = {0, 0, image.width, image.height};
+    plan_.decimation = detector_.config().decimation;
+    detections_ = detector_.detectInRegion(image, plan_.region, plan_.decimation);
+    searches_ = 2;
+  }
   PadEstimate est = estimator_.estimate(detections_, stamp_s, previous_ ? &*previous_ : nullptr);
   if (est.found && est.reliable) previous_ = est;
+  tracker_.update(plan_, detections_, est, stamp_s);
   return est;
 }
 

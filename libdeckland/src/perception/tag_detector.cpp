@@ -155,6 +155,7 @@ struct TagDetector::Impl {
   detail::Intrinsics k{};
   vpDetectorAprilTag detector;
   std::map<int, TagModel> models;
+  vpImage<unsigned char> region;  // the searched region's rows, when they are copied
 
   Impl(PadLayout l, CameraModel c, DetectorConfig cfg)
       : layout(std::move(l)),
@@ -200,6 +201,12 @@ const CameraModel& TagDetector::camera() const { return impl_->camera; }
 const DetectorConfig& TagDetector::config() const { return impl_->config; }
 
 std::vector<TagDetection> TagDetector::detect(const GrayImageView& image) {
+  return detectInRegion(image, {0, 0, image.width, image.height}, impl_->config.decimation);
+}
+
+std::vector<TagDetection> TagDetector::detectInRegion(const GrayImageView& image,
+                                                      const ImageRegion& region,
+                                                      double decimation) {
   Impl& m = *impl_;
   if (image.empty()) throw InputError("", 0, "image", "empty image (no data or zero size)");
   if (image.stride < image.width)
@@ -213,17 +220,30 @@ std::vector<TagDetection> TagDetector::detect(const GrayImageView& image) {
                          "' is calibrated for " + std::to_string(m.camera.width_px) + "x" +
                          std::to_string(m.camera.height_px));
   }
-  // vpDetectorAprilTag reads rows of `width` bytes: wrap the caller's buffer when it is packed
-  // (no copy, the vpImage does not own it), copy the rows otherwise.
-  if (image.stride == image.width) {
+  if (!(decimation >= 1.0 && decimation <= 8.0))
+    throw InputError("", 0, "decimation", "expected 1 .. 8");
+  const int x0 = std::clamp(region.x, 0, image.width);
+  const int y0 = std::clamp(region.y, 0, image.height);
+  const int x1 = std::clamp(region.x + std::max(region.width, 0), x0, image.width);
+  const int y1 = std::clamp(region.y + std::max(region.height, 0), y0, image.height);
+  if (x1 - x0 < 8 || y1 - y0 < 8) return {};
+  m.detector.setAprilTagQuadDecimate(static_cast<float>(decimation));
+  // vpDetectorAprilTag reads rows of `width` bytes: wrap the caller's buffer when the region is the
+  // whole of a packed image (no copy, the vpImage does not own it), copy the region's rows
+  // otherwise (into a buffer kept between frames).
+  const bool whole = x0 == 0 && y0 == 0 && x1 == image.width && y1 == image.height;
+  if (whole && image.stride == image.width) {
     vpImage<unsigned char> I(const_cast<unsigned char*>(image.data), image.height, image.width,
                              false);
     m.detector.detect(I);
   } else {
-    vpImage<unsigned char> I(image.height, image.width);
-    for (int y = 0; y < image.height; ++y)
-      std::copy_n(image.data + static_cast<std::size_t>(y) * image.stride, image.width, I[y]);
-    m.detector.detect(I);
+    const int w = x1 - x0, h = y1 - y0;
+    if (static_cast<int>(m.region.getWidth()) != w || static_cast<int>(m.region.getHeight()) != h)
+      m.region.resize(static_cast<unsigned>(h), static_cast<unsigned>(w));
+    for (int y = 0; y < h; ++y)
+      std::copy_n(image.data + static_cast<std::size_t>(y + y0) * image.stride + x0, w,
+                  m.region[y]);
+    m.detector.detect(m.region);
   }
   const std::vector<int> ids = m.detector.getTagsId();
   const std::vector<std::vector<vpImagePoint>> polys = m.detector.getTagsCorners();
@@ -239,7 +259,8 @@ std::vector<TagDetection> TagDetector::detect(const GrayImageView& image) {
     for (int c = 0; c < 4; ++c) {
       // AprilTag puts pixel centres at +0.5 (the top-left pixel spans [0, 1]); deckland, ROS and
       // OpenCV put them at integer coordinates.
-      d.corners_px[c] = Eigen::Vector2d(polys[i][c].get_u() - 0.5, polys[i][c].get_v() - 0.5);
+      d.corners_px[c] =
+          Eigen::Vector2d(polys[i][c].get_u() - 0.5 + x0, polys[i][c].get_v() - 0.5 + y0);
       d.corners_ideal_px[c] = m.camera.undistortToIdealPixel(d.corners_px[c]);
       model.corners[c].ideal_px = d.corners_ideal_px[c];
     }

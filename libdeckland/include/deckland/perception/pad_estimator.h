@@ -33,6 +33,7 @@
 
 #include "deckland/perception/camera_model.h"
 #include "deckland/perception/pad_layout.h"
+#include "deckland/perception/pad_tracker.h"
 #include "deckland/perception/tag_detector.h"
 #include "deckland/types.h"
 
@@ -115,26 +116,49 @@ Eigen::Quaterniond weightedQuaternionMean(const std::vector<Eigen::Quaterniond>&
 
 /// \brief Detection and estimate of a stream of images, keeping the previous estimate for the
 /// planar ambiguity: what a node or the simulator runs for each camera frame.
+///
+/// With tracking enabled (TrackingConfig, pad_tracker.h), a frame is searched in the region where
+/// the pad is predicted and the whole frame when PadTracker says so; when the region gives no tag,
+/// the whole frame is searched again at once.
 class PadPerception {
  public:
   PadPerception(const PadLayout& layout, const CameraModel& camera, DetectorConfig detector = {},
-                PadEstimatorConfig estimator = {});
+                PadEstimatorConfig estimator = {}, TrackingConfig tracking = untracked());
 
   /// Detect and estimate; the estimate is remembered for the next frame. InputError on a bad image.
   PadEstimate process(const GrayImageView& image, double stamp_s);
   /// The detections of the last process() call.
   const std::vector<TagDetection>& lastDetections() const { return detections_; }
-  /// Forget the previous estimate (e.g. for unrelated still images).
-  void reset() { previous_.reset(); }
+  /// How the last frame was searched (after the whole-frame search again, if it was needed).
+  const SearchPlan& lastPlan() const { return plan_; }
+  /// Detector runs of the last process() call: 1, or 2 when the region gave no tag and the whole
+  /// frame was searched again.
+  int lastSearches() const { return searches_; }
+  /// Forget the previous estimate and the track (e.g. for unrelated still images).
+  void reset() {
+    previous_.reset();
+    tracker_.reset();
+  }
 
   TagDetector& detector() { return detector_; }
   const PadEstimator& estimator() const { return estimator_; }
+  const PadTracker& tracker() const { return tracker_; }
+
+  /// A TrackingConfig with tracking off (every frame searched whole).
+  static TrackingConfig untracked() {
+    TrackingConfig t;
+    t.enabled = false;
+    return t;
+  }
 
  private:
   TagDetector detector_;
   PadEstimator estimator_;
+  PadTracker tracker_;
   std::vector<TagDetection> detections_;
   std::optional<PadEstimate> previous_;
+  SearchPlan plan_;
+  int searches_ = 0;
 };
 
 }  // namespace deckland

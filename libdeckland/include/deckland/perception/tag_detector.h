@@ -110,6 +110,14 @@ class TagDetector {
   /// the camera's (a pose from a wrongly sized image would be silently wrong).
   std::vector<TagDetection> detect(const GrayImageView& image);
 
+  /// \brief The same, searching only `region` of `image` (clipped to it; a region under 8 px on a
+  /// side gives nothing) at the quad decimation `decimation` [1, 8] for this call. Corners and
+  /// poses are in the whole image's pixels, as detect() gives them; with the region's origin on a
+  /// multiple of 4 x decimation, tags well inside it come out as detect() finds them at that
+  /// decimation.
+  std::vector<TagDetection> detectInRegion(const GrayImageView& image, const ImageRegion& region,
+                                           double decimation);
+
   const PadLayout& layout() const;
   const CameraModel& camera() const;
   const DetectorConfig& config() const;

@@ -1,0 +1,113 @@
+// PadPerception with tracking: the same pose as the whole-frame search, and the track recovered
+// after a loss.
+#include <gtest/gtest.h>
+
+#include "PerceptionTestUtil.h"
+#include "deckland/perception/pad_estimator.h"
+
+using namespace deckland;
+using namespace deckland_test;
+
+namespace {
+
+// `im` moved `dx` px to the right (uncovered pixels: the sea's grey).
+GrayImage shifted(const GrayImage& im, int dx) {
+  GrayImage out(im.width, im.height, 70);
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x)
+      if (x - dx >= 0 && x - dx < im.width) out.at(x, y) = im.at(x - dx, y);
+  return out;
+}
+
+TrackingConfig tracking(double max_decimation) {
+  TrackingConfig t;
+  t.enabled = true;
+  t.max_decimation = max_decimation;
+  return t;
+}
+
+}  // namespace
+
+TEST(PadPerception, RegionAtTheSameDecimationGivesThePoseOfTheWholeFrame) {
+  const PadLayout pad = shippedPad();
+  const CameraModel cam = shippedCamera();
+  // Regions at decimation 2 only (as the whole-frame search): the same corners and pose, to
+  // AprilTag's single-precision arithmetic (a region at another decimation moves corners by
+  // hundredths of a pixel).
+  TrackingConfig t = tracking(2.0);
+  t.min_decimated_tag_px = 4.0;
+  PadPerception tracked(pad, cam, {}, {}, t);
+  PadPerception whole(pad, cam);
+  const View views[] = {{"2.5 m", 2.5, 0.1, 0.05, 10, 30, 20, 2.0, 0.3},
+                        {"2.4 m", 2.4, 0.1, 0.05, 10, 30, 21, 2.0, 0.3},
+                        {"2.3 m", 2.3, 0.1, 0.05, 10, 30, 22, 2.0, 0.3}};
+  double stamp = 0.0;
+  int regions = 0;
+  for (const View& v : views) {
+    const GrayImage im = render(pad, cam, v);
+    const PadEstimate a = tracked.process(im.view(), stamp);
+    const PadEstimate b = whole.process(im.view(), stamp);
+    stamp += 1.0 / 30;
+    ASSERT_TRUE(a.found && b.found) << v.name;
+    regions += tracked.lastPlan().full_frame ? 0 : 1;
+    ASSERT_EQ(tracked.lastDetections().size(), whole.lastDetections().size()) << v.name;
+    for (std::size_t i = 0; i < whole.lastDetections().size(); ++i)
+      for (int c = 0; c < 4; ++c)
+        EXPECT_LT(
+            (tracked.lastDetections()[i].corners_px[c] - whole.lastDetections()[i].corners_px[c])
+                .norm(),
+            1e-3);
+    EXPECT_LT(positionError(a.cMp, b.cMp), 1e-6) << v.name;
+    EXPECT_LT(angleError(a.cMp, b.cMp), 1e-5) << v.name;
+    EXPECT_EQ(a.reliable, b.reliable);
+  }
+  EXPECT_EQ(regions, 2);  // frames 2 and 3 were searched in the region
+}
+
+TEST(PadPerception, TrackedDescentStaysInTheRegionAndCloseToTheTruth) {
+  const PadLayout pad = shippedPad();
+  const CameraModel cam = shippedCamera();
+  PadPerception perception(pad, cam, {}, {}, tracking(4.0));
+  int regions = 0;
+  for (int i = 0; i < 10; ++i) {
+    const View v{"descent", 3.0 - 0.15 * i, 0.05 * i, -0.02 * i, 8, 20, 3.0 * i, 1.5, 0.3};
+    const PadEstimate e = perception.process(render(pad, cam, v, 11 + i).view(), i / 30.0);
+    ASSERT_TRUE(e.found) << i;
+    EXPECT_LT(positionError(e.cMp, poseOf(v)), 0.01) << i;
+    EXPECT_LT(deg(angleError(e.cMp, poseOf(v))), 1.0) << i;
+    regions += perception.lastPlan().full_frame ? 0 : 1;
+  }
+  EXPECT_GE(regions, 8);
+}
+
+TEST(PadPerception, TrackRecoversWithinThreeFramesOfALoss) {
+  const PadLayout pad = shippedPad();
+  const CameraModel cam = shippedCamera();
+  PadPerception perception(pad, cam, {}, {}, tracking(4.0));
+  const View here{"here", 2.0, 0.0, 0.0, 5, 0, 0, 1.0, 0.2};
+  const GrayImage centred = render(pad, cam, here);
+  double t = 0.0;
+  for (int i = 0; i < 3; ++i, t += 1.0 / 30)
+    ASSERT_TRUE(perception.process(centred.view(), t).found);
+  ASSERT_FALSE(perception.lastPlan().full_frame);
+  // A frame without the pad loses the track.
+  EXPECT_FALSE(perception.process(GrayImage(640, 480, 70).view(), t).found);
+  EXPECT_FALSE(perception.tracker().tracking());
+  t += 1.0 / 30;
+  // The pad shows again elsewhere in the image: found at once by the whole-frame search, and
+  // tracked in its region from the next frame.
+  const GrayImage moved = shifted(centred, 150);
+  int frames_to_recover = -1;
+  for (int i = 0; i < 3; ++i, t += 1.0 / 30) {
+    const PadEstimate e = perception.process(moved.view(), t);
+    if (e.found && frames_to_recover < 0) frames_to_recover = i;
+  }
+  EXPECT_EQ(frames_to_recover, 0);
+  EXPECT_FALSE(perception.lastPlan().full_frame);
+  // The pad jumps 300 px (a jolt of the vehicle), beyond the region: the region gives nothing, and
+  // the whole frame is searched again in the same frame.
+  const PadEstimate e = perception.process(shifted(centred, -150).view(), t);
+  EXPECT_TRUE(e.found);
+  EXPECT_EQ(perception.lastSearches(), 2);
+  EXPECT_EQ(perception.lastPlan().reason, SearchReason::kRegionGaveNone);
+}

@@ -53,6 +53,11 @@ int main(int argc, char** argv) {
   app.add_option("--decimation", decimation, "AprilTag quad_decimate")->check(CLI::Range(1.0, 8.0));
   app.add_option("--threads", threads, "AprilTag threads")->check(CLI::Range(1, 64));
   app.add_option("--seed", seed, "seed of the views");
+  double quad_sigma = 0.0;
+  bool no_refine = false;
+  app.add_option("--quad-sigma", quad_sigma, "AprilTag quad_sigma (every pipeline), px")
+      ->check(CLI::Range(0.0, 10.0));
+  app.add_flag("--no-refine-edges", no_refine, "AprilTag refine_edges off (every pipeline)");
   bool clean = false;
   app.add_flag("--clean", clean,
                "noise-free, sharp frames on a uniform sea (the cheapest for AprilTag)");
@@ -82,14 +87,16 @@ int main(int argc, char** argv) {
   apriltag_detector_t* td = apriltag_detector_create();
   apriltag_detector_add_family_bits(td, family, 2);
   td->quad_decimate = static_cast<float>(decimation);
-  td->quad_sigma = 0.0f;
+  td->quad_sigma = static_cast<float>(quad_sigma);
   td->nthreads = threads;
-  td->refine_edges = 1;
+  td->refine_edges = !no_refine;
   td->decode_sharpening = 0.25;
 
   deckland::DetectorConfig dcfg;
   dcfg.decimation = decimation;
   dcfg.threads = threads;
+  dcfg.quad_sigma = quad_sigma;
+  dcfg.refine_edges = !no_refine;
   deckland::TagDetector detector(pad, cam, dcfg);
   deckland::PadEstimatorConfig jcfg, acfg;
   jcfg.method = deckland::PadMethod::kJoint;
@@ -99,6 +106,8 @@ int main(int argc, char** argv) {
   vpDetectorAprilTag visp(vpDetectorAprilTag::TAG_36h11);
   visp.setAprilTagQuadDecimate(static_cast<float>(decimation));
   visp.setAprilTagNbThreads(threads);
+  visp.setAprilTagQuadSigma(static_cast<float>(quad_sigma));
+  visp.setAprilTagRefineEdges(!no_refine);
 
   long bare_tags = 0, deckland_tags = 0, found_joint = 0;
   std::vector<std::pair<std::string, std::function<void(const deckland::GrayImage&)>>> pipelines{

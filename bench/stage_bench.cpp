@@ -1,7 +1,8 @@
 // stage_bench: the cost of each stage of a closed-loop landing, as ratios to the bare AprilTag
 // detector on the same frames.
 //
-//   stage_bench --scenario S.yaml [--seeds N]
+//   stage_bench --scenario S.yaml [--seeds N] [--camera-noise SIGMA] [--camera-blur PX]
+//               [--no-tracking] [--perception perception.yaml] [--camera camera.yaml]
 //
 // Flies N landings of the scenario with the library's pipeline (as LibraryPilot does) and times,
 // with the thread's CPU clock, each call the pilot makes:
@@ -16,13 +17,19 @@
 // stages on the same states: rendering a frame (OSMesa + distortion remap) and one physics step
 // (Bullet world, autopilot model, contacts) with a hover setpoint.
 // Prints microseconds per call, calls per simulated second, and each stage's cost per simulated
-// second as a ratio to the bare detector's.
+// second as a ratio to the bare detector's. Last, `perception/bare R`: the pipeline's perception
+// (addImage) against the bare full-frame detector on the same frames, with the found rate and the
+// poses of the pipeline's perception compared with a whole-frame search of every frame
+// (PerceptionCheck). --camera-noise and --camera-blur set the scenario's camera noise and blur;
+// --no-tracking searches every frame whole.
 #include <CLI/CLI.hpp>
 #include <apriltag/apriltag.h>
 #include <apriltag/tag36h11.h>
 
 #include <time.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <vector>
@@ -67,21 +74,96 @@ void timed(Stage& s, F&& f) {
   ++s.calls;
 }
 
+// The pipeline's estimate of each frame against a whole-frame search of the same frame (untimed):
+// found rates, pose differences, frames flipped (> 10 deg apart), and the longest run of frames
+// that the whole-frame search found and the pipeline did not.
+class PerceptionCheck {
+ public:
+  void begin(const PilotContext& ctx, const DetectorConfig& detector,
+             const PadEstimatorConfig& estimator) {
+    full_ = std::make_unique<PadPerception>(ctx.pad, ctx.camera, detector, estimator);
+    run_ = 0;
+  }
+  void frame(const GrayImageView& image, double stamp_s, const PadEstimate& pipeline,
+             const PadPerception& tracked, double cpu_s, double bare_s) {
+    const PadEstimate full = full_->process(image, stamp_s);
+    const int k = !tracked.lastPlan().full_frame ? 0 : (full.found ? 1 : 2);
+    kind_s_[k] += cpu_s;
+    kind_bare_s_[k] += bare_s;
+    ++kind_n_[k];
+    ++frames_;
+    found_full_ += full.found;
+    found_pipeline_ += pipeline.found;
+    regions_ += tracked.lastPlan().full_frame ? 0 : 1;
+    second_searches_ += tracked.lastSearches() == 2;
+    if (full.found && !pipeline.found) {
+      longest_miss_ = std::max(longest_miss_, ++run_);
+    } else {
+      run_ = 0;
+    }
+    if (full.found && pipeline.found) {
+      const double dp = (full.cMp.translation() - pipeline.cMp.translation()).norm();
+      const double da =
+          Eigen::AngleAxisd(full.cMp.linear().transpose() * pipeline.cMp.linear()).angle();
+      dpos_m_.push_back(dp);
+      dang_rad_.push_back(da);
+      flips_ += da > 10.0 * M_PI / 180.0;
+    }
+  }
+  void print(double perception_s, double bare_s, const char* frames_kind) const {
+    auto p95 = [](std::vector<double> v) {
+      if (v.empty()) return 0.0;
+      std::sort(v.begin(), v.end());
+      return v[static_cast<std::size_t>(0.95 * (v.size() - 1))];
+    };
+    std::printf(
+        "%ld frames (%s): found %.2f %% (whole-frame search %.2f %%), searched in the region %.1f "
+        "%%, searched again whole %.1f %%; against the whole-frame search: p95 position %.3f mm, "
+        "p95 rotation %.4f deg, flipped %d, longest run of frames it found and the pipeline did "
+        "not %d\n",
+        frames_, frames_kind, 100.0 * found_pipeline_ / std::max(1L, frames_),
+        100.0 * found_full_ / std::max(1L, frames_), 100.0 * regions_ / std::max(1L, frames_),
+        100.0 * second_searches_ / std::max(1L, frames_), 1e3 * p95(dpos_m_),
+        p95(dang_rad_) * 180.0 / M_PI, flips_, longest_miss_);
+    const char* names[3] = {"searched in the region", "searched whole, pad found",
+                            "searched whole, no pad"};
+    for (int k = 0; k < 3; ++k)
+      std::printf("  %-28s %6ld frames, %8.1f us a frame, %.3f x the bare detector on them\n",
+                  names[k], kind_n_[k], 1e6 * kind_s_[k] / std::max(1L, kind_n_[k]),
+                  kind_s_[k] / std::max(1e-12, kind_bare_s_[k]));
+    std::printf("perception/bare %.3f\n", perception_s / bare_s);
+  }
+
+ private:
+  std::unique_ptr<PadPerception> full_;
+  long frames_ = 0, found_full_ = 0, found_pipeline_ = 0, regions_ = 0, second_searches_ = 0;
+  int flips_ = 0, longest_miss_ = 0, run_ = 0;
+  double kind_s_[3] = {0, 0, 0}, kind_bare_s_[3] = {0, 0, 0};
+  long kind_n_[3] = {0, 0, 0};
+  std::vector<double> dpos_m_, dang_rad_;
+};
+
 class TimingPilot : public Pilot {
  public:
-  TimingPilot(const PilotContext& ctx, Stages* st, double decimation) : st_(st) {
+  TimingPilot(const PilotContext& ctx, Stages* st, const PerceptionConfig& perception,
+              PerceptionCheck* check)
+      : st_(st), check_(check) {
     LandingPipelineConfig config;
     config.bMc = ctx.bMc;
-    config.perception.detector.decimation = decimation;
+    config.perception = perception;
     pipeline_ = std::make_unique<LandingPipeline>(ctx.pad, ctx.camera,
                                                   loadMission(ctx.scenario->mission), config);
+    check_->begin(ctx, perception.detector, perception.estimator);
+    // The bare detector with the settings the pipeline's detector has.
+    const DetectorConfig& d = perception.detector;
     family_ = tag36h11_create();
     td_ = apriltag_detector_create();
     apriltag_detector_add_family_bits(td_, family_, 2);
-    td_->quad_decimate = static_cast<float>(decimation);
-    td_->nthreads = 1;
-    td_->refine_edges = 1;
-    td_->decode_sharpening = 0.25;
+    td_->quad_decimate = static_cast<float>(d.decimation);
+    td_->quad_sigma = static_cast<float>(d.quad_sigma);
+    td_->nthreads = d.threads;
+    td_->refine_edges = d.refine_edges;
+    td_->decode_sharpening = d.decode_sharpening;
   }
   ~TimingPilot() override {
     apriltag_detector_destroy(td_);
@@ -92,10 +174,13 @@ class TimingPilot : public Pilot {
     for (const RangeReading& r : in.ranges)
       timed(st_->range, [&] { pipeline_->addRange(r.stamp_s, r.range_m); });
     for (const CameraFrame& f : in.images) {
+      const double p0 = st_->perception.cpu_s, b0 = st_->bare.cpu_s;
       timed(st_->perception, [&] { pipeline_->addImage(f.image.view(), f.stamp_s); });
       image_u8_t im{f.image.width, f.image.height, f.image.width,
                     const_cast<std::uint8_t*>(f.image.pixels.data())};
       timed(st_->bare, [&] { apriltag_detections_destroy(apriltag_detector_detect(td_, &im)); });
+      check_->frame(f.image.view(), f.stamp_s, pipeline_->lastFrameEstimate(),
+                    pipeline_->perception(), st_->perception.cpu_s - p0, st_->bare.cpu_s - b0);
     }
     if (in.announced_pad) pipeline_->setApproximatePad(in.announced_pad->position_w);
     std::optional<MissionOutput> out;
@@ -113,6 +198,7 @@ class TimingPilot : public Pilot {
 
  private:
   Stages* st_;
+  PerceptionCheck* check_;
   std::unique_ptr<LandingPipeline> pipeline_;
   apriltag_family_t* family_;
   apriltag_detector_t* td_;
@@ -128,9 +214,27 @@ int main(int argc, char** argv) {
   int seeds = 2;
   app.add_option("--scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
   app.add_option("--seeds", seeds, "seeds 1..N")->check(CLI::PositiveNumber);
+  double camera_noise = -1, camera_blur = -1;
+  bool no_tracking = false;
+  app.add_option("--camera-noise", camera_noise, "camera pixel noise sigma, grey levels")
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--camera-blur", camera_blur, "camera blur sigma, px")
+      ->check(CLI::Range(0.0, 10.0));
+  app.add_flag("--no-tracking", no_tracking, "search every frame whole");
+  std::string perception_path, camera_path;
+  app.add_option("--camera", camera_path, "camera calibration instead of the scenario's")
+      ->check(CLI::ExistingFile);
+  app.add_option("--perception", perception_path, "perception config (default: the defaults)")
+      ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
-  const Scenario base = loadScenario(scenario);
-  const double decimation = PerceptionConfig{}.detector.decimation;
+  Scenario base = loadScenario(scenario);
+  if (!camera_path.empty()) base.camera = camera_path;
+  if (camera_noise >= 0) base.camera_sim.noise_std = camera_noise;
+  if (camera_blur >= 0) base.camera_sim.blur_sigma_px = camera_blur;
+  PerceptionConfig perception =
+      perception_path.empty() ? PerceptionConfig{} : loadPerceptionConfig(perception_path);
+  perception.tracking.enabled = perception.tracking.enabled && !no_tracking;
+  PerceptionCheck check;
   Stages st;
   double sim_s = 0;
   int landed = 0;
@@ -142,7 +246,9 @@ int main(int argc, char** argv) {
     ro.on_truth = [&](const WorldTruth& t) { truths.push_back(t); };
     const Outcome o = runLanding(
         sc,
-        [&](const PilotContext& c) { return std::make_unique<TimingPilot>(c, &st, decimation); },
+        [&](const PilotContext& c) {
+          return std::make_unique<TimingPilot>(c, &st, perception, &check);
+        },
         ro);
     sim_s += o.sim_time_s;
     landed += o.landed;
@@ -197,5 +303,10 @@ int main(int argc, char** argv) {
   print(st.guidance, st.guidance.calls / sim_s);
   print(st.render, base.camera_sim.rate_hz);
   print(st.physics, base.physics_rate_hz);
+  char kind[96];
+  std::snprintf(kind, sizeof kind, "camera noise %.1f, blur %.1f px, tracking %s",
+                base.camera_sim.noise_std, base.camera_sim.blur_sigma_px,
+                perception.tracking.enabled ? "on" : "off");
+  check.print(st.perception.cpu_s, st.bare.cpu_s, kind);
   return 0;
 }

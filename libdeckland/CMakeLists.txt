@@ -16,6 +16,7 @@ set(DECKLAND_CONFIG_SOURCES
   src/config/landing_config.cpp
   src/config/landing_tables.cpp
   src/config/height_check_table.cpp
+  src/config/estimation_tables.cpp
 )
 set(DECKLAND_PERCEPTION_SOURCES
   src/perception/tag_family.cpp

@@ -10,19 +10,15 @@
 #include "deckland/input_error.h"
 #include "deckland/landing_pipeline.h"
 
+#include "VehicleMotion.h"
+
 using deckland::GuidanceChain;
 using deckland::GuidanceChainConfig;
 using deckland::PadPlacement;
 
 namespace {
 
-deckland::VehicleState moving(double t, const Eigen::Vector3d& p0, const Eigen::Vector3d& v) {
-  deckland::VehicleState s;
-  s.stamp_s = t;
-  s.position_w = p0 + v * t;
-  s.velocity_w = v;
-  return s;
-}
+using deckland::test::moving;
 
 // The pad 2 m straight below a level camera mounted looking down.
 deckland::PadEstimate padBelow(double t) {

@@ -7,17 +7,9 @@
 #include "deckland/estimation/range_stage.h"
 #include "deckland/estimation/vehicle_track.h"
 
-namespace {
+#include "VehicleMotion.h"
 
-deckland::VehicleState moving(double t, const Eigen::Vector3d& p0, const Eigen::Vector3d& v) {
-  deckland::VehicleState s;
-  s.stamp_s = t;
-  s.position_w = p0 + v * t;
-  s.velocity_w = v;
-  return s;
-}
-
-}  // namespace
+using deckland::test::moving;
 
 // The range stage is the compensated filter fed with its own track of the vehicle's states.
 TEST(RangeStage, IsTheCompensatedFilterWithItsOwnStates) {

@@ -5,24 +5,12 @@
 # and no half-written run, and the same command again finishes the campaign.
 set -euo pipefail
 src="$1"; sim="$2"
+source "$src/test/campaign_test_util.sh"
 fail() { echo "FAIL: $*"; exit 1; }
 command -v parallel > /dev/null || fail "parallel not found: install Debian's parallel (scripts/test does)"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 scen="$src/config/scenarios/paper.yaml"
-field() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$1" "$2"; }
-same_outcomes() {
-  /usr/bin/python3 - "$1" "$2" <<'PY'
-import json, sys
-for seed in range(1, 9):
-    a, b = (json.load(open("%s/seed_%06d/outcome.json" % (d, seed))) for d in sys.argv[1:3])
-    for o in (a, b):
-        o.pop("wall_time_s"); o.pop("real_time_factor")
-    if a != b:
-        sys.exit("seed %d differs: %s" % (seed, sorted(k for k in a if a[k] != b.get(k))))
-print("8 outcomes identical but for the wall time")
-PY
-}
 # The 4 shards through parallel, 2 at a time, into OUT; on SIGTERM parallel sends its jobs one
 # SIGTERM and gives them 20 s (the campaigns' grace is 10 s) before SIGKILL; the jobs write
 # straight to its output (--ungroup), so that the lines of jobs it stopped are not lost.

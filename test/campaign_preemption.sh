@@ -5,12 +5,12 @@
 # runs once, and the seeds the other one ran are counted as taken, not failed.
 set -euo pipefail
 src="$1"; sim="$2"
+source "$src/test/campaign_test_util.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 scen="$src/config/scenarios/paper.yaml"
 run=(--scenario "$scen" --no-render --pilot deckland)
 fail() { echo "FAIL: $*"; exit 1; }
-field() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$1" "$2"; }
 outcomes() { find "$1" -name outcome.json 2> /dev/null | wc -l; }
 
 # stop_campaign OUT SIGNAL GRACE: start seeds 1-8 with 2 jobs, send SIGNAL once a run is in flight

@@ -7,6 +7,7 @@
 # the campaign. Where the daemons cannot start, the test says why and fails.
 set -euo pipefail
 src="$1"; sim="$2"
+source "$src/test/campaign_test_util.sh"
 fail() { echo "FAIL: $*"; exit 1; }
 for c in munged slurmctld slurmd sbatch squeue scontrol scancel; do
   command -v "$c" > /dev/null || fail "$c not found: install Debian's slurm-wlm and munge (scripts/test does)"
@@ -95,7 +96,6 @@ wait_gone() {
     while squeue -h -j "$j" 2>/dev/null | grep -q .; do sleep 0.5; done
   done
 }
-field() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$1" "$2"; }
 scen="$src/config/scenarios/paper.yaml"
 opts=(-- --no-render)
 export DECKLAND_SIM="$sim"
@@ -121,18 +121,6 @@ cat "$tmp/slurm/slurm/merge.log"
 [ "$(wc -l < "$tmp/slurm/outcomes.jsonl")" -eq 8 ] || fail "outcomes.jsonl does not hold 8 outcomes"
 grep -F "| slurm | 8 |" "$tmp/slurm/report.md" || fail "report.md has no row of the 8 runs"
 # Seed for seed: outcome.json identical but for the wall time.
-same_outcomes() {
-  /usr/bin/python3 - "$1" "$2" <<'PY'
-import json, sys
-for seed in range(1, 9):
-    a, b = (json.load(open("%s/seed_%06d/outcome.json" % (d, seed))) for d in sys.argv[1:3])
-    for o in (a, b):
-        o.pop("wall_time_s"); o.pop("real_time_factor")
-    if a != b:
-        sys.exit("seed %d differs: %s" % (seed, sorted(k for k in a if a[k] != b.get(k))))
-print("8 outcomes identical but for the wall time")
-PY
-}
 same_outcomes "$tmp/one" "$tmp/slurm" || fail "Slurm's campaign differs from one machine's"
 
 # Pre-emption: shard 2 of a new campaign signalled once a run of it is in flight.

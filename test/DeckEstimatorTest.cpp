@@ -1,6 +1,7 @@
 // DeckEstimator: the deck height's low-pass, the pad's age and position uncertainty, the
-// rangefinder's offset learned against vision, the range hold (from the pad seen, from the
-// predicted heave), the lift-off, the measured deck velocity, the search centre.
+// rangefinder's offset learned against vision from the range's deck datum, the datum of an
+// estimate without it, the range hold (from the pad seen, from the predicted heave), the lift-off,
+// the search centre.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -38,13 +39,18 @@ PadObservation padAt(double t, const Vector3d& p) {
   return o;
 }
 
-RangeEstimate rangeAt(double t, double h, double v = 0.0) {
+// A range estimate at the control time as GuidanceChain::rangeAt hands it in: the relative
+// height and rate and the deck datum (the deck under the rangefinder in the world; NaN: none).
+RangeEstimate rangeAt(double t, double h, double v = 0.0, double deck_z = std::nan(""),
+                      double deck_vz = std::nan("")) {
   RangeEstimate r;
   r.stamp_s = t;
   r.valid = true;
   r.stale = false;
   r.height_m = h;
   r.velocity_mps = v;
+  r.deck_height_w_m = deck_z;
+  r.deck_velocity_w_mps = deck_vz;
   return r;
 }
 
@@ -53,7 +59,7 @@ RangeEstimate rangeAt(double t, double h, double v = 0.0) {
 double hover(DeckEstimator& e, double t, int n, double z, double deck_z, double offset) {
   for (int k = 0; k < n; ++k, t += kDt) {
     e.update(t, vehicleAt(t, Vector3d(0, 0, z)), padAt(t, Vector3d(0, 0, deck_z)),
-             rangeAt(t, z - deck_z - offset));
+             rangeAt(t, z - deck_z - offset, 0.0, deck_z + offset, 0.0));
   }
   return t;
 }
@@ -153,7 +159,8 @@ TEST(DeckEstimator, LearnsTheRangefinderOffsetOverThePadOnly) {
   // Off the pad (1 m away, over_pad_m 0.3): no pairs.
   double t = 0.0;
   for (int k = 0; k < 30; ++k, t += kDt) {
-    e.update(t, vehicleAt(t, Vector3d(1, 0, 3)), padAt(t, Vector3d(0, 0, 0.5)), rangeAt(t, 2.4));
+    e.update(t, vehicleAt(t, Vector3d(1, 0, 3)), padAt(t, Vector3d(0, 0, 0.5)),
+             rangeAt(t, 2.4, 0.0, 0.6, 0.0));
   }
   EXPECT_FALSE(e.state().range_offset_learned);
   EXPECT_DOUBLE_EQ(e.state().range_offset_m, 0.0);
@@ -189,6 +196,7 @@ TEST(DeckEstimator, TheRangeHoldReadsThePadSeenThroughTheLearnedOffset) {
   ASSERT_TRUE(s.hold_ok) << s.hold_why_not;
   EXPECT_NEAR(s.held_height_m, 2.0 - 0.6 - 0.1, 1e-9);
   EXPECT_NEAR(s.held_velocity_mps, -0.3, 1e-12);
+  EXPECT_DOUBLE_EQ(s.held_deck_velocity_w_mps, 0.0);  // no model: the pad as seen
   // The measured values stay what the range said: guidance decides where it holds.
   EXPECT_DOUBLE_EQ(s.rel_height_m, 0.0);
   // Neither the pad nor a model: no hold.
@@ -224,7 +232,7 @@ TEST(DeckEstimator, TheRangeHoldReadsThePredictedHeaveWhenConfident) {
   double t = 0.0;
   for (; t < 80.0; t += kDt) {
     e.update(t, vehicleAt(t, Vector3d(0, 0, 3)), padAt(t, Vector3d(0, 0, deck(t))),
-             rangeAt(t, 3.0 - deck(t) - 0.1, -deck_vz(t)));
+             rangeAt(t, 3.0 - deck(t) - 0.1, -deck_vz(t), deck(t) + 0.1, deck_vz(t)));
   }
   ASSERT_TRUE(e.state().range_offset_learned);
   EXPECT_NEAR(e.state().range_offset_m, -0.1, 0.01);
@@ -238,6 +246,7 @@ TEST(DeckEstimator, TheRangeHoldReadsThePredictedHeaveWhenConfident) {
   EXPECT_NEAR(s.held_height_m, 2.0 - (d.value - s.range_offset_m), 1e-9);
   EXPECT_NEAR(s.held_height_m, 2.0 - deck(t) - 0.1, 0.02);
   EXPECT_NEAR(s.held_velocity_mps, -0.1 - deck_vz(t), 0.02);
+  EXPECT_NEAR(s.held_deck_velocity_w_mps, deck_vz(t), 0.02);
 }
 
 TEST(DeckEstimator, LiftOffIsTheRangeLeavingTheDeck) {
@@ -261,17 +270,42 @@ TEST(DeckEstimator, LiftOffIsTheRangeLeavingTheDeck) {
   EXPECT_DOUBLE_EQ(e.state().range_lost_s, 1.0);
 }
 
-TEST(DeckEstimator, TheMeasuredDeckVelocityTakesTheVehicleVelocityOfTheRangesTime) {
+TEST(DeckEstimator, TheHeaveAndTheOffsetReadTheRangesDeckDatumNotTheVehicleMinusTheRange) {
   DeckEstimator e{DeckEstimatorConfig{}};
   e.reset(0.0);
-  EXPECT_FALSE(e.measuredDeckVelocity(0.0, 0.0).has_value());
-  for (double t = 0.0; t < 0.5; t += kDt) {
-    e.update(t, vehicleAt(t, Vector3d(0, 0, 2), -1.0 * t), PadObservation{}, RangeEstimate{});
+  // The estimate brought to the control time while the step's vehicle state is an older one
+  // (3.0 m, where the vehicle was; at the control time it is 3.02 m): the deck datum says the
+  // deck is at 0.62 m, the vehicle's height minus the range would say 0.60 m.
+  double t = 0.0;
+  for (int k = 0; k < DeckEstimator::kMinOffsetPairs + 5; ++k, t += kDt) {
+    const DeckState& s = e.update(t, vehicleAt(t, Vector3d(0, 0, 3)), padAt(t, Vector3d(0, 0, 0.5)),
+                                  rangeAt(t, 2.4, -0.1, 0.62, 0.05));
+    EXPECT_DOUBLE_EQ(s.range_deck_height_w_m, 0.62);
+    EXPECT_DOUBLE_EQ(s.range_deck_velocity_w_mps, 0.05);
+    EXPECT_DOUBLE_EQ(s.rel_height_m, 2.4);  // guidance's relative height, as handed in
   }
-  // vz(0.2) = -0.2 m/s; the range closing at 0.5 m/s then: the deck rises at 0.3 m/s.
-  const auto v = e.measuredDeckVelocity(0.2, -0.5);
-  ASSERT_TRUE(v.has_value());
-  EXPECT_NEAR(*v, 0.3, 1e-9);
+  ASSERT_TRUE(e.state().range_offset_learned);
+  EXPECT_NEAR(e.state().range_offset_m, 0.5 - 0.62, 1e-12);
+}
+
+TEST(DeckEstimator, AnEstimateWithoutItsDeckDatumGetsItByEq2WithTheVehicleOfItsTimes) {
+  DeckEstimator e{DeckEstimatorConfig{}};
+  e.reset(0.0);
+  // The vehicle descending, vz(t) = -t: at 0.2 s it is at 2.0 - 0.02 m and sinks at 0.2 m/s.
+  double t = 0.0;
+  for (; t < 0.5; t += kDt) {
+    e.update(t, vehicleAt(t, Vector3d(0, 0, 2.0 - 0.5 * t * t), -1.0 * t), PadObservation{},
+             RangeEstimate{});
+  }
+  // The paper's filter: predicted to 0.4 s, its velocity that of its last reading at 0.2 s,
+  // closing at 0.5 m/s then: the deck rises at -0.2 + 0.5 = 0.3 m/s.
+  RangeEstimate r = rangeAt(0.4, 1.5, -0.5);
+  r.velocity_stamp_s = 0.2;
+  const DeckState& s =
+      e.update(t, vehicleAt(t, Vector3d(0, 0, 2.0 - 0.5 * t * t), -t), PadObservation{}, r);
+  EXPECT_NEAR(s.range_deck_velocity_w_mps, 0.3, 1e-9);
+  EXPECT_NEAR(s.range_deck_height_w_m, (2.0 - 0.5 * 0.4 * 0.4) - 1.5, 1e-4);
+  EXPECT_DOUBLE_EQ(s.rel_height_m, 1.5);  // guidance's relative height, as handed in
 }
 
 TEST(DeckEstimator, TheSearchCentreIsTheApproximatePadWithoutATrack) {

@@ -119,6 +119,11 @@ TEST(GuidanceChain, BringsTheRelativeHeightToTheControlTime) {
   EXPECT_NEAR(now.height_m, 2.8, 1e-9);
   EXPECT_NEAR(now.velocity_mps, -1.0, 1e-9);
   EXPECT_DOUBLE_EQ(now.stamp_s, 0.2);
+  // Received without its deck datum (as over the relative_height topic): derived at the capture
+  // with the vehicle's state then (z 2.9 m at 0.1 s, 2.9 m above it: the still deck at 0 m) and
+  // carried forward.
+  EXPECT_NEAR(now.deck_height_w_m, 0.0, 1e-9);
+  EXPECT_NEAR(now.deck_velocity_w_mps, 0.0, 1e-9);
   // Older than the one held: refused.
   at_capture.stamp_s = 0.05;
   EXPECT_FALSE(chain.addRelativeHeight(at_capture));
@@ -143,7 +148,10 @@ TEST(GuidanceChain, WithoutCompensationTheHeightIsTakenAsItCame) {
   e.stale = false;
   e.height_m = 2.9;
   chain.addRelativeHeight(e);
-  EXPECT_DOUBLE_EQ(chain.rangeAt(0.2).height_m, 2.9);
+  const deckland::RangeEstimate now = chain.rangeAt(0.2);
+  EXPECT_DOUBLE_EQ(now.height_m, 2.9);
+  EXPECT_DOUBLE_EQ(now.stamp_s, 0.1);
+  EXPECT_TRUE(std::isnan(now.deck_height_w_m));  // the DeckEstimator derives it
 }
 
 TEST(GuidanceChain, NoSetpointWithoutAFreshStateEstimate) {

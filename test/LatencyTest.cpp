@@ -141,9 +141,21 @@ TEST(LatencyCompensation, BringForwardFollowsTheEquations) {
   EXPECT_NEAR(e.height_m, 2.95 - (2.0 + 0.1 * 0.2), 1e-12);
   EXPECT_NEAR(e.velocity_mps, 0.0 - 0.1, 1e-12);
   EXPECT_NEAR(e.height_var_m2, 1e-4 + 0.04 * 0.01, 1e-15);
+  // Its deck datum: derived at the capture (none was given), carried forward at its rate.
+  EXPECT_NEAR(e.deck_height_w_m, 2.0 + 0.1 * 0.2, 1e-12);
+  EXPECT_NEAR(e.deck_velocity_w_mps, 0.1, 1e-12);
   EXPECT_DOUBLE_EQ(e.stamp_s, 10.2);
   EXPECT_DOUBLE_EQ(e.velocity_stamp_s, 10.2);  // the vehicle's velocity now is in it
   EXPECT_TRUE(e.valid);
+  // A deck datum given with the estimate (the compensated filter's own) is the one carried
+  // forward: the vehicle's state at the capture is not used for it.
+  RangeEstimate with_datum = at_capture;
+  with_datum.deck_height_w_m = 2.05;
+  with_datum.deck_velocity_w_mps = 0.2;
+  const RangeEstimate d = deckland::bringForward(with_datum, then, now, 10.2, 0.5);
+  EXPECT_NEAR(d.deck_height_w_m, 2.05 + 0.2 * 0.2, 1e-12);
+  EXPECT_NEAR(d.height_m, 2.95 - (2.05 + 0.2 * 0.2), 1e-12);
+  EXPECT_NEAR(d.velocity_mps, 0.0 - 0.2, 1e-12);
   // Beyond max_forward_s, backwards in time, or with a NaN state: unchanged, its stamp too.
   EXPECT_DOUBLE_EQ(deckland::bringForward(at_capture, then, now, 10.2, 0.1).stamp_s, 10.0);
   EXPECT_DOUBLE_EQ(deckland::bringForward(at_capture, then, now, 9.9, 0.5).height_m, 1.0);
@@ -182,6 +194,11 @@ TEST(LatencyCompensation, RelayedThroughBringForwardEqualsTheDirectEstimate) {
   // vehicle's height at that reading minus the deck's, not the filter's world state.
   EXPECT_NEAR(direct.reading_height_m, vehicleZ(tc) - deckZ(tc), 0.01);
   EXPECT_NEAR(direct.height_m, vehicleZ(now) - deckZ(now), 0.01);
+  // The deck datum is the filter's own state, in the world, relayed or not.
+  EXPECT_NEAR(direct.deck_height_w_m, deckZ(now), 0.01);
+  EXPECT_NEAR(relayed.deck_height_w_m, direct.deck_height_w_m, 1e-9);
+  EXPECT_NEAR(relayed.deck_velocity_w_mps, direct.deck_velocity_w_mps, 1e-9);
+  EXPECT_NEAR(direct.height_m, history.at(now)->position_w.z() - direct.deck_height_w_m, 1e-12);
 }
 
 TEST(LatencyCompensation, OutOfOrderReadingsAreReplayedInStampOrder) {

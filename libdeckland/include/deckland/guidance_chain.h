@@ -107,7 +107,8 @@ class GuidanceChain {
 
   /// The relative height guidance gets at now_s: the last one brought forward from its capture
   /// time with the vehicle's motion (latency compensation), or marked stale (and not valid) when
-  /// it is older than `range_filter.stale_timeout_s`.
+  /// it is older than `range_filter.stale_timeout_s`. Brought forward, it carries its deck datum
+  /// (the deck under the rangefinder in the world) too.
   RangeEstimate rangeAt(double now_s) const;
 
   /// One control step at `now_s`. Nothing (no setpoint) when there is no state estimate no older

@@ -68,9 +68,15 @@ struct RangeEstimate {
   /// stamp for RangeFilter (its constant-velocity prediction carries that velocity unchanged), the
   /// estimate's own time when the vehicle's velocity now is in it (latency compensation,
   /// bringForward). NaN when not given: taken as stamp_s. The deck's velocity is the vehicle's
-  /// velocity *at this time* minus velocity_mps (docs/guidance.md "Latency and the measured
-  /// feed-forward").
+  /// velocity *at this time* minus velocity_mps (docs/guidance.md "Latency
+  /// compensation").
   double velocity_stamp_s = std::numeric_limits<double>::quiet_NaN();
+  /// The deck under the rangefinder in the world at stamp_s, m, and its vertical velocity, m/s:
+  /// with latency compensation the filter's own state (latency.h), carried forward by
+  /// bringForward(); NaN when not given (the paper's filter, or a relative height received
+  /// without it), and then derived once from the vehicle's state (GuidanceChain::rangeAt).
+  double deck_height_w_m = std::numeric_limits<double>::quiet_NaN();
+  double deck_velocity_w_mps = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The autopilot's own state estimate (PX4 local position), in the world frame.

@@ -155,7 +155,6 @@ DeckEstimatorConfig deckEstimatorConfig(const LandingConfig& config) {
   c.range_timeout_s = p.range_timeout_s;
   c.range_stale_timeout_s = config.range_filter.stale_timeout_s;
   c.lift_off_height_m = config.touchdown.range_agree_m;
-  c.history_s = 1.0;
   c.predictor = config.deck_predictor;
   c.pad_motion = config.pad_motion;
   return c;

@@ -76,13 +76,6 @@ std::optional<Eigen::Vector2d> DeckEstimator::searchCentre(double stamp_s,
   return *approx_pad_xy_w_ + g.velocity_w * std::max(0.0, stamp_s - approx_stamp_s_);
 }
 
-std::optional<double> DeckEstimator::measuredDeckVelocity(double stamp_s,
-                                                          double rel_velocity_mps) const {
-  const auto at = vehicle_history_.at(stamp_s);
-  if (!at) return std::nullopt;
-  return at->velocity_w.z() - rel_velocity_mps;
-}
-
 const DeckState& DeckEstimator::update(double stamp_s, const VehicleState& vehicle,
                                        const PadObservation& pad, const RangeEstimate& r) {
   const DeckEstimatorConfig& c = config_;
@@ -122,7 +115,6 @@ const DeckState& DeckEstimator::update(double stamp_s, const VehicleState& vehic
   }
   s.height_w_m = deck_z_w_;
   s.height_seen = deck_seen_;
-  vehicle_history_.add(vehicle);
   const double range_age = stamp_s - r.stamp_s;
   s.range_ok = r.valid && !r.stale && std::isfinite(r.height_m) && std::isfinite(r.velocity_mps) &&
                range_age >= -1e-3 && range_age <= c.range_stale_timeout_s;
@@ -130,6 +122,20 @@ const DeckState& DeckEstimator::update(double stamp_s, const VehicleState& vehic
   s.rel_height_at_reading_m = r.reading_height_m;
   s.rel_velocity_mps = r.velocity_mps;
   s.rel_velocity_stamp_s = std::isfinite(r.velocity_stamp_s) ? r.velocity_stamp_s : r.stamp_s;
+  vehicle_history_.add(vehicle);
+  s.range_deck_height_w_m = r.deck_height_w_m;
+  s.range_deck_velocity_w_mps = r.deck_velocity_w_mps;
+  if (!std::isfinite(s.range_deck_height_w_m) || !std::isfinite(s.range_deck_velocity_w_mps)) {
+    // The paper's filter tracks the relative height: its deck datum is eq. (2) with the vehicle's
+    // state at the estimate's time (the height) and at the time its velocity is of (the rate:
+    // otherwise the vehicle's own change of speed since a late reading reads as deck motion).
+    const auto at_height = vehicle_history_.at(r.stamp_s);
+    const auto at_velocity = vehicle_history_.at(s.rel_velocity_stamp_s);
+    s.range_deck_height_w_m = at_height ? at_height->position_w.z() - r.height_m
+                                        : std::numeric_limits<double>::quiet_NaN();
+    s.range_deck_velocity_w_mps = at_velocity ? at_velocity->velocity_w.z() - r.velocity_mps
+                                              : std::numeric_limits<double>::quiet_NaN();
+  }
   if (s.range_ok) last_range_ok_s_ = stamp_s;
   s.range_lost_s = std::max(0.0, stamp_s - last_range_ok_s_);
   if (s.range_ok) {
@@ -151,17 +157,17 @@ const DeckState& DeckEstimator::update(double stamp_s, const VehicleState& vehic
 void DeckEstimator::feedPredictor(const VehicleState& vehicle, const PadObservation& pad) {
   const DeckState& s = state_;
   if (s.new_pad) predictor_.addTilt(pad.stamp_s, pad.deck_roll_rad, pad.deck_pitch_rad);
-  // The range measures the deck only over the pad; there the deck height in the world is the
-  // vehicle's height minus the relative height (eq. (2)), up to the rangefinder's mounting offset,
-  // which is learned against the pad's height from vision. Elsewhere, or until the offset is
-  // learned, the pad's height from vision feeds the heave.
+  // The range measures the deck only over the pad; there its deck datum is the deck's height in
+  // the world, up to the rangefinder's mounting offset, which is learned against the pad's height
+  // from vision. Elsewhere, or until the offset is learned, the pad's height from vision feeds the
+  // heave.
   const Eigen::Vector2d error = s.pad_recent
                                     ? Eigen::Vector2d(s.pad_xy_w - vehicle.position_w.head<2>())
                                     : Eigen::Vector2d::Zero();
   const bool over_pad = s.pad_recent && error.norm() <= config_.over_pad_m;
-  const bool range_heave = s.range_ok && over_pad;
-  const double z_range = vehicle.position_w.z() - s.rel_height_m;
-  if (range_heave && s.new_pad && std::isfinite(z_range)) {
+  const double z_range = s.range_deck_height_w_m;
+  const bool range_heave = s.range_ok && over_pad && std::isfinite(z_range);
+  if (range_heave && s.new_pad) {
     ++heave_offset_n_;
     const double a = std::max(1.0 / heave_offset_n_, 0.05);
     heave_offset_m_ += a * (pad.position_w.z() - z_range - heave_offset_m_);
@@ -206,10 +212,11 @@ void DeckEstimator::hold(const VehicleState& vehicle, const PadObservation& pad)
     s.hold_why_not = "(not held: neither a heave model nor the pad seen)";
     return;
   }
-  // eq. (2) in reverse: the range would read the vehicle's height above that deck, plus the
-  // rangefinder's mounting offset learned against vision (feedPredictor).
+  // eq. (2): the range would read the vehicle's height above that deck, plus the rangefinder's
+  // mounting offset learned against vision (feedPredictor).
   s.held_height_m = vehicle.position_w.z() - (deck_z - heave_offset_m_);
   s.held_velocity_mps = vehicle.velocity_w.z() - deck_vz;
+  s.held_deck_velocity_w_mps = deck_vz;
   s.hold_ok = true;
 }
 

@@ -101,11 +101,19 @@ RangeEstimate bringForward(const RangeEstimate& at_capture, const VehicleState& 
       !vehicle_now.velocity_w.allFinite()) {
     return at_capture;
   }
-  const double deck_z_w = vehicle_at_capture.position_w.z() - at_capture.height_m;
-  const double deck_vz_w = vehicle_at_capture.velocity_w.z() - at_capture.velocity_mps;
+  // The deck datum at the capture: the compensated filter's own, else eq. (2) with the vehicle's
+  // state then.
+  const bool datum =
+      std::isfinite(at_capture.deck_height_w_m) && std::isfinite(at_capture.deck_velocity_w_mps);
+  const double deck_z_w =
+      datum ? at_capture.deck_height_w_m : vehicle_at_capture.position_w.z() - at_capture.height_m;
+  const double deck_vz_w = datum ? at_capture.deck_velocity_w_mps
+                                 : vehicle_at_capture.velocity_w.z() - at_capture.velocity_mps;
   RangeEstimate e = at_capture;
   e.stamp_s = now_s;
-  e.height_m = vehicle_now.position_w.z() - (deck_z_w + deck_vz_w * dt);
+  e.deck_height_w_m = deck_z_w + deck_vz_w * dt;
+  e.deck_velocity_w_mps = deck_vz_w;
+  e.height_m = vehicle_now.position_w.z() - e.deck_height_w_m;
   e.velocity_mps = vehicle_now.velocity_w.z() - deck_vz_w;
   e.velocity_stamp_s = now_s;  // the vehicle's velocity now is in it
   e.height_var_m2 = at_capture.height_var_m2 + dt * dt * at_capture.velocity_var_m2ps2;
@@ -192,8 +200,10 @@ RangeEstimate CompensatedRangeFilter::estimate(double t, const StateHistory& his
   const auto at_reading = history.at(e.velocity_stamp_s);
   e.reading_height_m = at_reading ? at_reading->position_w.z() + e.reading_height_m
                                   : std::numeric_limits<double>::quiet_NaN();
-  e.height_m = vehicle->position_w.z() + e.height_m;
-  e.velocity_mps = vehicle->velocity_w.z() + e.velocity_mps;
+  e.deck_height_w_m = -e.height_m;
+  e.deck_velocity_w_mps = -e.velocity_mps;
+  e.height_m = vehicle->position_w.z() - e.deck_height_w_m;  // eq. (2)
+  e.velocity_mps = vehicle->velocity_w.z() - e.deck_velocity_w_mps;
   e.velocity_stamp_s = t;  // the vehicle's velocity at t is in it
   e.valid = e.valid && std::isfinite(e.height_m) && std::isfinite(e.velocity_mps);
   return e;

@@ -205,6 +205,7 @@ void LandingStateMachine::situate(const GuidanceInput& in) {
   s.rel_height_at_reading_m = d.rel_height_at_reading_m;
   s.rel_velocity_mps = d.rel_velocity_mps;
   s.rel_velocity_stamp_s = d.rel_velocity_stamp_s;
+  s.deck_velocity_w_mps = d.range_deck_velocity_w_mps;
   s.range_lost_s = d.range_lost_s;
   s.time_in_state_s = in.stamp_s - state_since_s_;
   s.hold_altitude_m = hold_altitude_m_;
@@ -223,6 +224,7 @@ bool LandingStateMachine::holdRange(std::string* why_not) {
   sit_.rel_height_m = d.held_height_m;
   sit_.rel_velocity_mps = d.held_velocity_mps;
   sit_.rel_velocity_stamp_s = sit_.now_s;
+  sit_.deck_velocity_w_mps = d.held_deck_velocity_w_mps;
   sit_.rel_height_at_reading_m = std::numeric_limits<double>::quiet_NaN();
   sit_.range_held = true;
   return true;

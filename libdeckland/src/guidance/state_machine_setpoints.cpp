@@ -70,11 +70,10 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend, 
   // Calm window (not fallen back): the predicted deck vertical velocity fed forward, so that the
   // relative velocity follows its command (eq. (5) alone closes half of the deck's velocity).
   // Without a confident prediction (calm_window.measured_deck_velocity_ff) the deck velocity
-  // measured: the vehicle's vz minus the relative velocity of eq. (2), the vz taken at the time
-  // that relative velocity is of (otherwise the vehicle's own change of speed since a late
-  // reading is fed forward as deck motion), and only while that time is at most
-  // measured_ff_max_age_s old: fed forward across an uncompensated latency the loop oscillates
-  // (docs/guidance.md "Latency and the measured feed-forward"). A paper fall-back: none.
+  // measured: the range's deck datum (DeckState::range_deck_velocity_w_mps, or the hold's), and
+  // only while the time its relative velocity is of is at most measured_ff_max_age_s old: fed
+  // forward across an uncompensated latency the loop oscillates (docs/guidance.md "Latency
+  // compensation"). A paper fall-back: none.
   const CalmWindowParams& cw = config_.calm_window;
   // calm_window.wait_height_m's steadiness: in landing, the pad seen and the error small.
   if (state_ == LandingState::kLanding && sit_.pad_seen &&
@@ -91,12 +90,9 @@ void LandingStateMachine::compensate(const GuidanceInput& in, bool may_descend, 
     const DeckPrediction d = deck.predict(DeckAxis::kHeave, sit_.now_s + cw.ff_lead_s);
     if (d.valid && deck.confident(DeckAxis::kHeave, std::max(d.horizon_s, 0.5))) {
       ff = d.rate;
-    } else if (cw.measured_deck_velocity_ff && std::isfinite(sit_.rel_velocity_mps) &&
+    } else if (cw.measured_deck_velocity_ff && std::isfinite(sit_.deck_velocity_w_mps) &&
                sit_.now_s - sit_.rel_velocity_stamp_s <= cw.measured_ff_max_age_s) {
-      if (const auto measured =
-              deck_.measuredDeckVelocity(sit_.rel_velocity_stamp_s, sit_.rel_velocity_mps)) {
-        ff = *measured;
-      }
+      ff = sit_.deck_velocity_w_mps;
     }
   }
   double v = 0.0;

@@ -1,13 +1,20 @@
 #pragma once
 /// \file
 /// \brief What guidance knows of the deck at one control step: its height (low-passed from the
-/// pad observations), its motion (the DeckPredictor), the rangefinder's mounting offset learned
-/// against vision, the range's usability and lift-off, the range hold (eq. (2) in reverse), the
-/// pad's horizontal motion and the vehicle's recent states (the measured deck velocity).
+/// pad observations), its motion (the DeckPredictor), the range's datum (the deck under the
+/// rangefinder in the world and the relative height), the rangefinder's mounting offset learned
+/// against vision, the range's usability and lift-off, the range hold and the pad's horizontal
+/// motion.
 ///
 /// Updated once per control step with the step's vehicle state, pad observation and range
-/// estimate; publishes one DeckState. The range filter itself is not here: LandingPipeline and the
-/// ROS `range_filter` node run it (range_filter.h) and hand its RangeEstimate in.
+/// estimate; publishes one DeckState. The range filter itself is a stage before it, so that it can
+/// run in a process of its own: LandingPipeline and the ROS `range_filter` node run it
+/// (range_stage.h), and GuidanceChain::rangeAt hands its estimate in at the control time with both
+/// the relative height and, brought forward, the deck datum (the compensated filter's own state).
+/// An estimate without the datum (the paper's filter) gets it here, once. Nothing downstream
+/// converts one into the other: the heave is fed the deck datum, the feed-forward reads its rate,
+/// and guidance the relative height; only the hold, without a range, makes a relative height
+/// (eq. (2)) from the deck's predicted height.
 ///
 /// The estimation layer does not depend on guidance: DeckEstimatorConfig holds the few landing
 /// parameters it reads, and guidance builds it from its LandingConfig (deckEstimatorConfig(),
@@ -37,9 +44,10 @@ struct DeckEstimatorConfig {
   double range_stale_timeout_s =
       0.3;  ///< range_filter.stale_timeout_s: an older estimate is unusable, s
   double lift_off_height_m = 0.25;  ///< touchdown.range_agree_m: the range's lift-off height, m
-  double history_s = 1.0;           ///< span of the vehicle-state history, s
-  DeckPredictorConfig predictor;    ///< deck_predictor
-  PadMotionConfig pad_motion;       ///< pad_motion
+  /// The span of the vehicle states kept for an estimate without its deck datum, s.
+  double history_s = 1.0;
+  DeckPredictorConfig predictor;  ///< deck_predictor
+  PadMotionConfig pad_motion;     ///< pad_motion
 };
 
 /// The deck as estimated at one control step.
@@ -73,13 +81,21 @@ struct DeckState {
       std::numeric_limits<double>::quiet_NaN();  ///< at the last reading, m
   double rel_velocity_mps = 0.0;                 ///< relative vertical velocity, m/s
   double rel_velocity_stamp_s = 0.0;             ///< the time rel_velocity_mps is of, s
+  /// The range's deck datum, of the same estimate as rel_*: the deck under the rangefinder in the
+  /// world, m, and its vertical velocity, m/s. The compensated filter's own state brought to the
+  /// step; for an estimate without it (the paper's filter), eq. (2) once, with the vehicle's state
+  /// at the estimate's time and at the time its velocity is of; NaN when unknown.
+  double range_deck_height_w_m = std::numeric_limits<double>::quiet_NaN();
+  double range_deck_velocity_w_mps = std::numeric_limits<double>::quiet_NaN();
   double range_lost_s = 0.0;  ///< time since the range was last usable, s (0 while it is)
-  /// The range unusable: the hold's relative height and velocity from the deck's predicted
-  /// heave or the pad seen now, eq. (2) in reverse (hold_ok), or why there is none (hold_why_not;
-  /// empty with range_timeout_s 0). Not copied into rel_* : guidance decides where it holds.
+  /// The range unusable: the hold's deck datum (the deck's predicted heave, or the pad seen now)
+  /// and the relative height and velocity it gives by eq. (2) (hold_ok), or why there is none
+  /// (hold_why_not; empty with range_timeout_s 0). Not copied into rel_* : guidance decides where
+  /// it holds.
   bool hold_ok = false;
-  double held_height_m = 0.0;      ///< m
-  double held_velocity_mps = 0.0;  ///< m/s
+  double held_height_m = 0.0;             ///< m
+  double held_velocity_mps = 0.0;         ///< m/s
+  double held_deck_velocity_w_mps = 0.0;  ///< the held deck's vertical velocity, m/s
   std::string hold_why_not;
   /// The range's last lift-off: usable, from at most lift_off_height_m to above it, s.
   double lift_off_s = -1e300;
@@ -125,9 +141,6 @@ class DeckEstimator {
   /// nullopt when neither is known. `velocity_w`, when given, receives its velocity (m/s).
   std::optional<Eigen::Vector2d> searchCentre(double stamp_s,
                                               Eigen::Vector2d* velocity_w = nullptr) const;
-  /// The deck's vertical velocity measured: the vehicle's vz at stamp_s (from its history) minus
-  /// the relative velocity of eq. (2) of that time; nullopt with no history.
-  std::optional<double> measuredDeckVelocity(double stamp_s, double rel_velocity_mps) const;
 
  private:
   void feedPredictor(const VehicleState& vehicle, const PadObservation& pad);
@@ -137,7 +150,7 @@ class DeckEstimator {
   DeckState state_;
   DeckPredictor predictor_;
   PadMotionEstimator motion_;
-  StateHistory vehicle_history_;
+  StateHistory vehicle_history_;  ///< for an estimate without its deck datum
   std::optional<Eigen::Vector2d> approx_pad_xy_w_;
   double approx_stamp_s_ = 0.0;  ///< when the approximate pad was last set, s
   double deck_z_w_ = 0.0;

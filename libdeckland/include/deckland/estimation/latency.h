@@ -132,10 +132,11 @@ class StateHistory {
 };
 
 /// A relative-height estimate made at its stamp t_c moved to now_s: the deck's height and rate
-/// at t_c (z_v(t_c) - h, vz_v(t_c) - dh/dt) carried forward at that rate, and the vehicle's state
-/// at now_s (equations in the file comment); the height variance grows by dt^2 times the velocity
-/// variance. Returned unchanged (stamp included, so that its age still shows) when now_s is
-/// before t_c or more than max_forward_s after it, or an input is not finite.
+/// at t_c (its deck datum when given, else z_v(t_c) - h, vz_v(t_c) - dh/dt) carried forward at
+/// that rate into the estimate's deck datum, and the relative height and rate against the
+/// vehicle's state at now_s (equations in the file comment); the height variance grows by dt^2
+/// times the velocity variance. Returned unchanged (stamp included, so that its age still shows)
+/// when now_s is before t_c or more than max_forward_s after it, or an input is not finite.
 RangeEstimate bringForward(const RangeEstimate& at_capture, const VehicleState& vehicle_at_capture,
                            const VehicleState& vehicle_now, double now_s, double max_forward_s);
 
@@ -161,7 +162,8 @@ class CompensatedRangeFilter {
 
   /// The relative height and rate at t (the control time, or a capture time to be published):
   /// with compensation z_v(t) minus the deck height predicted to t, with the vehicle state at t
-  /// from `history` (not valid without one); without, the filter's own prediction to t.
+  /// from `history` (not valid without one), the deck height and rate themselves in the
+  /// estimate's deck datum; without, the filter's own prediction to t (no deck datum).
   RangeEstimate estimate(double t, const StateHistory& history) const;
 
   void reset();

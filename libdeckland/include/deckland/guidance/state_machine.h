@@ -140,8 +140,11 @@ struct Situation {
   double rel_height_at_reading_m = std::numeric_limits<double>::quiet_NaN();
   double rel_velocity_mps = 0.0;  ///< range filter velocity, m/s
   /// The time rel_velocity_mps is of (RangeEstimate::velocity_stamp_s; stamp_s when not given;
-  /// now when held), s. The measured deck velocity takes the vehicle's velocity at this time.
+  /// now when held), s.
   double rel_velocity_stamp_s = 0.0;
+  /// The deck's vertical velocity in the world as the range measures it (its deck datum), or as
+  /// the hold predicts it; NaN when unknown. The measured deck-velocity feed-forward. m/s
+  double deck_velocity_w_mps = std::numeric_limits<double>::quiet_NaN();
   /// Time since the range was last usable (range_ok), s; 0 while it is.
   double range_lost_s = 0.0;
   /// range_timeout_s: the relative height and velocity come from the deck's predicted heave or

@@ -117,6 +117,31 @@ TEST(ScenarioTest, OutOfRangeIsRefused) {
             "state_estimate.bias_model");
 }
 
+TEST(ScenarioTest, TheSonarsEffectsAreOffByDefaultAndReadWithTheirRanges) {
+  const Scenario d = test::scenarioFromText("seed: 1\n", cfg());
+  EXPECT_DOUBLE_EQ(d.rangefinder.max_incidence_deg, 90.0);
+  EXPECT_DOUBLE_EQ(d.rangefinder.ping_period_s, 0.0);
+  EXPECT_FALSE(d.rangefinder.time_of_flight);
+  EXPECT_DOUBLE_EQ(d.rangefinder.multipath_prob, 0.0);
+  EXPECT_DOUBLE_EQ(d.rangefinder.air_temperature_std_c, 0.0);
+  const Scenario s = test::scenarioFromText(
+      "rangefinder: {max_incidence_deg: 15, ping_period_s: 0.06, time_of_flight: true,"
+      " multipath_prob: 0.3, air_temperature_c: 28, air_temperature_std_c: 5}\n",
+      cfg());
+  EXPECT_DOUBLE_EQ(s.rangefinder.max_incidence_deg, 15.0);
+  EXPECT_DOUBLE_EQ(s.rangefinder.ping_period_s, 0.06);
+  EXPECT_TRUE(s.rangefinder.time_of_flight);
+  EXPECT_DOUBLE_EQ(s.rangefinder.multipath_prob, 0.3);
+  EXPECT_DOUBLE_EQ(s.rangefinder.air_temperature_c, 28.0);
+  EXPECT_DOUBLE_EQ(s.rangefinder.air_temperature_std_c, 5.0);
+  EXPECT_EQ(errorOf("rangefinder: {max_incidence_deg: 0}\n").field(),
+            "rangefinder.max_incidence_deg");
+  EXPECT_EQ(errorOf("rangefinder: {ping_period_s: 2}\n").field(), "rangefinder.ping_period_s");
+  EXPECT_EQ(errorOf("rangefinder: {time_of_flight: 3}\n").field(), "rangefinder.time_of_flight");
+  EXPECT_EQ(errorOf("rangefinder: {air_temperature_c: 80}\n").field(),
+            "rangefinder.air_temperature_c");
+}
+
 TEST(ScenarioTest, MissingFileIsRefused) {
   const InputError e = errorOf("seed: 1\npad: no_such_pad.yaml\n");
   EXPECT_EQ(e.field(), "pad");

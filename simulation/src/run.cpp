@@ -230,7 +230,7 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
   double cut_time = -1;
   std::string state = "initialization";
   auto cast = [&world](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    return world.rayDistance(a, b);
+    return world.rayHit(a, b);
   };
   const long steps = static_cast<long>(std::ceil(sc.time_limit_s / dt));
   std::string end = "time_limit";
@@ -245,8 +245,10 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
     if (gps_tick.due(i)) last_gps = gps.measure(t, truth.deck);
     if (imu_tick.due(i)) imu_pending.push_back(accelerometer.measure(t, truth.quad));
     if (thrust_tick.due(i)) thrust_pending.push_back({t, world.autopilot().thrustRatio()});
-    if (range_tick.due(i)) {
-      RangeReading r = rangefinder.measure(t, wMb, cast);
+    std::optional<RangeReading> pinged;
+    if (range_tick.due(i)) pinged = rangefinder.ping(t, wMb, cast);  // none within its cycle
+    if (pinged) {
+      RangeReading r = *pinged;
       for (const auto& w : sc.faults.range_dropouts_s)
         if (t >= w[0] && t < w[1]) r.range_m = rangefinder.noEchoValue();
       if (sc.faults.range_glitch_below_m > 0) {

@@ -146,6 +146,13 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& dir,
     if (c.no_echo != "max" && c.no_echo != "zero")
       m.fail("no_echo", "expected \"max\" or \"zero\"");
     c.position_b = vec3(m, "position_b", c.position_b, "[x, y, z] m in base_link");
+    c.max_incidence_deg = num(m, "max_incidence_deg", c.max_incidence_deg, 0, 90, "degrees", true);
+    c.ping_period_s = num(m, "ping_period_s", c.ping_period_s, 0, 1, "s");
+    c.time_of_flight = m.boolean("time_of_flight", c.time_of_flight, "true or false");
+    c.multipath_prob = num(m, "multipath_prob", c.multipath_prob, 0, 1, "a probability");
+    c.air_temperature_c = num(m, "air_temperature_c", c.air_temperature_c, -30, 50, "degrees C");
+    c.air_temperature_std_c =
+        num(m, "air_temperature_std_c", c.air_temperature_std_c, 0, 20, "degrees C");
     m.finish();
   }
   {

@@ -32,52 +32,6 @@ ImuSample Accelerometer::measure(double t_s, const QuadTruth& truth) {
   return s;
 }
 
-Rangefinder::Rangefinder(const RangefinderConfig& cfg, std::uint64_t seed)
-    : cfg_(cfg), rng_(seed) {}
-
-double Rangefinder::noEchoValue() const { return cfg_.no_echo == "zero" ? 0.0 : cfg_.max_m; }
-
-double Rangefinder::trueRange(const Eigen::Isometry3d& wMb, const RayCast& cast) const {
-  const Eigen::Vector3d origin = wMb * cfg_.position_b;
-  const Eigen::Matrix3d R = wMb.linear();
-  // The axis and two rings (half and full half-angle) of 8 rays each.
-  const double half = 0.5 * cfg_.cone_deg * M_PI / 180;
-  double best = -1;
-  auto ray = [&](double polar, double azimuth) {
-    const Eigen::Vector3d d_b(std::sin(polar) * std::cos(azimuth),
-                              std::sin(polar) * std::sin(azimuth), -std::cos(polar));
-    const Eigen::Vector3d to = origin + (R * d_b) * cfg_.max_m;
-    const double d = cast(origin, to);
-    if (d >= 0 && (best < 0 || d < best)) best = d;
-  };
-  ray(0, 0);
-  if (half > 0) {
-    for (int ring = 1; ring <= 2; ++ring)
-      for (int k = 0; k < 8; ++k) ray(half * ring / 2.0, (k + 0.5 * ring) * M_PI / 4);
-  }
-  return best;
-}
-
-RangeReading Rangefinder::measure(double t_s, const Eigen::Isometry3d& wMb, const RayCast& cast) {
-  RangeReading r;
-  r.stamp_s = t_s;
-  r.min_m = cfg_.min_m;
-  r.max_m = cfg_.max_m;
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
-  std::normal_distribution<double> n01(0.0, 1.0);
-  // Draw every variate every time, so that the streams do not depend on the geometry.
-  const double u_drop = u01(rng_), u_spike = u01(rng_), u_val = u01(rng_), noise = n01(rng_);
-  const double d = trueRange(wMb, cast);
-  if (d < 0 || u_drop < cfg_.dropout_prob) {
-    r.range_m = noEchoValue();
-  } else if (u_spike < cfg_.spike_prob) {
-    r.range_m = cfg_.min_m + u_val * (cfg_.max_m - cfg_.min_m);
-  } else {
-    r.range_m = std::clamp(d + cfg_.noise_m * noise, cfg_.min_m, cfg_.max_m);
-  }
-  return r;
-}
-
 StateEstimator::StateEstimator(const StateEstimateConfig& cfg, std::uint64_t seed)
     : cfg_(cfg), rng_(seed) {}
 

@@ -238,13 +238,17 @@ void World::placeQuad(const Eigen::Isometry3d& wMb, const Eigen::Vector3d& v) {
     lifted_off_ = true;
 }
 
-double World::rayDistance(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {
+RayHit World::rayHit(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {
   btCollisionWorld::ClosestRayResultCallback cb(bt(from), bt(to));
   cb.m_collisionFilterGroup = kGroupWorld;
   cb.m_collisionFilterMask = kGroupWorld;
   b_->world.rayTest(bt(from), bt(to), cb);
-  if (!cb.hasHit()) return -1.0;
-  return cb.m_closestHitFraction * (to - from).norm();
+  RayHit hit;
+  if (!cb.hasHit()) return hit;
+  hit.distance_m = cb.m_closestHitFraction * (to - from).norm();
+  const btVector3& n = cb.m_hitNormalWorld;
+  hit.normal_w = Eigen::Vector3d(n.x(), n.y(), n.z()).normalized();
+  return hit;
 }
 
 }  // namespace deckland::sim

@@ -59,6 +59,23 @@ struct RangefinderConfig {
   /// Sensor in base_link, m: under the body, 0.10 m above the bottom of the landing gear, so that
   /// it reads about the paper's 10 cm motor-cut threshold when the gear touches the deck.
   Eigen::Vector3d position_b{0.0, 0.0, -0.02};
+  /// A ray meeting a surface further than this from its normal gets no echo (the sound reflects
+  /// away off a tilted deck), deg, (0, 90]; 90: every surface echoes.
+  double max_incidence_deg = 90.0;
+  /// The shortest time from one ping to the next (the HC-SR04's cycle: 0.06), s, [0, 1]; a tick
+  /// of rate_hz sooner gives no reading. 0: every tick pings.
+  double ping_period_s = 0.0;
+  /// The reading is the range when the ping met the surface, d / c before its echo's return (the
+  /// reading's stamp), not the range at its stamp.
+  bool time_of_flight = false;
+  /// Where the beam straddles an edge (some rays echo and some do not, or they echo more than
+  /// 0.2 m apart), the probability that the reading is the farthest echo, [0, 1].
+  double multipath_prob = 0.0;
+  /// The air's temperature, degrees Celsius, [-30, 50], and its 1-sigma from run to run, [0, 20]:
+  /// the sensor converts the echo's time at 20 C, so a warmer air reads short (about 0.17 % per
+  /// degree).
+  double air_temperature_c = 20.0;
+  double air_temperature_std_c = 0.0;
 };
 
 /// The downward camera: intrinsics from the camera YAML, mounting and image effects here.

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// \brief Sensor models: the ultrasonic rangefinder, the autopilot's state estimate and the
-/// vessel's GPS (the announced pad position). Each has its own random stream derived from the run's
-/// seed.
+/// \brief Sensor models: the autopilot's state estimate, the accelerometer and the vessel's GPS
+/// (the announced pad position); the ultrasonic rangefinder is in rangefinder.h. Each has its own
+/// random stream derived from the run's seed.
 
 #include <Eigen/Geometry>
 
@@ -12,39 +12,11 @@
 
 #include "deckland/types.h"
 #include "deckland_sim/autopilot.h"
+#include "deckland_sim/rangefinder.h"
 #include "deckland_sim/scenario.h"
 #include "deckland_sim/sea.h"
 
 namespace deckland::sim {
-
-/// One rangefinder reading as the driver reports it (sensor_msgs/Range-like).
-struct RangeReading {
-  double stamp_s = 0;  ///< capture time
-  double range_m = 0;  ///< 0 or max_m when there was no echo (RangefinderConfig::no_echo)
-  double min_m = 0, max_m = 0;
-};
-
-/// HC-SR04-like sonar: rays in a cone, the nearest echo wins; Gaussian noise, spikes, dropouts.
-class Rangefinder {
- public:
-  /// Distance along a ray from a point to a point (m), negative when nothing is hit.
-  using RayCast = std::function<double(const Eigen::Vector3d& from_w, const Eigen::Vector3d& to_w)>;
-
-  Rangefinder(const RangefinderConfig& cfg, std::uint64_t seed);
-
-  /// A reading at time t.
-  /// \param wMb body pose; the sensor sits at cfg.position_b and looks along base_link's -z.
-  RangeReading measure(double t_s, const Eigen::Isometry3d& wMb, const RayCast& cast);
-
-  /// The noiseless distance of the nearest echo in the cone, or a negative value (no echo).
-  double trueRange(const Eigen::Isometry3d& wMb, const RayCast& cast) const;
-
-  double noEchoValue() const;
-
- private:
-  RangefinderConfig cfg_;
-  std::mt19937_64 rng_;
-};
 
 /// The autopilot's state estimate: ground truth plus white noise (mocap) or plus a slowly wandering
 /// bias (GPS-like, first-order Gauss-Markov with 1-sigma bias_m and correlation time bias_tau_s).

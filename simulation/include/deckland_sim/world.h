@@ -15,6 +15,7 @@
 
 #include "deckland/types.h"
 #include "deckland_sim/autopilot.h"
+#include "deckland_sim/rangefinder.h"
 #include "deckland_sim/scenario.h"
 #include "deckland_sim/sea.h"
 
@@ -77,9 +78,9 @@ class World {
   /// when above its start.
   void placeQuad(const Eigen::Isometry3d& wMb, const Eigen::Vector3d& velocity_w);
 
-  /// First hit of a ray from `from_w` to `to_w` against the deck and the sea (never the quad);
-  /// distance in m, or a negative value when nothing is hit.
-  double rayDistance(const Eigen::Vector3d& from_w, const Eigen::Vector3d& to_w) const;
+  /// First hit of a ray from `from_w` to `to_w` against the deck and the sea (never the quad):
+  /// its distance (negative when nothing is hit) and the surface's normal there.
+  RayHit rayHit(const Eigen::Vector3d& from_w, const Eigen::Vector3d& to_w) const;
 
  private:
   struct Bullet;

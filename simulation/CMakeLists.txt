@@ -18,6 +18,7 @@ add_library(deckland_sim_core STATIC
   src/world.cpp
   src/sensors.cpp
   src/rangefinder.cpp
+  src/airframe.cpp
   src/pad_scene.cpp
   src/distortion_map.cpp
   src/renderer.cpp

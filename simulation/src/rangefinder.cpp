@@ -24,8 +24,8 @@ Rangefinder::Rangefinder(const RangefinderConfig& cfg, std::uint64_t seed)
     // Its own stream, so that the readings' draws stay those of a run without it.
     std::mt19937_64 air(seed ^ 0xA5A5A5A5DEADBEEFULL);
     std::normal_distribution<double> n01(0.0, 1.0);
-    air_temperature_c_ = std::clamp(cfg_.air_temperature_c + cfg_.air_temperature_std_c * n01(air),
-                                    -40.0, 60.0);
+    air_temperature_c_ =
+        std::clamp(cfg_.air_temperature_c + cfg_.air_temperature_std_c * n01(air), -40.0, 60.0);
   }
   // The echo returns after 2 d / c(T); the driver converts it at c(20 C).
   scale_ = speedOfSoundMps(kDriverTemperature_c) / speedOfSoundMps(air_temperature_c_);

@@ -191,6 +191,12 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& dir,
     c.drag_coeff = num(m, "drag_coeff", c.drag_coeff, 0, 10, "N s/m");
     c.max_speed_mps = num(m, "max_speed_mps", c.max_speed_mps, 0, 20, "m/s", true);
     c.max_tilt_deg = num(m, "max_tilt_deg", c.max_tilt_deg, 5, 60, "degrees");
+    c.mass_std_frac = num(m, "mass_std_frac", c.mass_std_frac, 0, 0.3, "a fraction");
+    c.thrust_std_frac = num(m, "thrust_std_frac", c.thrust_std_frac, 0, 0.3, "a fraction");
+    c.drag_std_frac = num(m, "drag_std_frac", c.drag_std_frac, 0, 0.3, "a fraction");
+    c.battery_sag_frac = num(m, "battery_sag_frac", c.battery_sag_frac, 0, 0.5, "a fraction");
+    c.battery_full_s = num(m, "battery_full_s", c.battery_full_s, 0, 36000, "s", true);
+    c.rotor_radius_m = num(m, "rotor_radius_m", c.rotor_radius_m, 0, 0.5, "m");
     m.finish();
   }
   {

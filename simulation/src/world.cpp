@@ -50,6 +50,7 @@ World::World(const Scenario& scenario, const SeaMotion& sea, const Eigen::Vector
       dt_(1.0 / scenario.physics_rate_hz),
       b_(std::make_unique<Bullet>()),
       autopilot_(scenario.quad, QuadGeometry::inertia()),
+      airframe_(drawAirframe(scenario.quad, scenario.seed)),
       rng_(scenario.seed ^ 0xB0117E7ULL) {
   Bullet& b = *b_;
   b.world.setGravity(btVector3(0, 0, -9.81));
@@ -96,7 +97,7 @@ World::World(const Scenario& scenario, const SeaMotion& sea, const Eigen::Vector
                        .toRotationMatrix();
     wMb.translation() = sc_.quad.start + Eigen::Vector3d(0, 0, G::kGearDepth_m);
     b.quad_motion.setWorldTransform(bt(wMb));
-    btRigidBody::btRigidBodyConstructionInfo ci(sc_.quad.mass_kg, &b.quad_motion, &b.quad_shape,
+    btRigidBody::btRigidBodyConstructionInfo ci(airframe_.mass_kg, &b.quad_motion, &b.quad_shape,
                                                 bt(G::inertia()));
     ci.m_friction = 1.0;
     ci.m_restitution = 0.0;
@@ -145,8 +146,19 @@ void World::step(const Setpoint& sp) {
       gust_[i] += -gust_[i] * dt_ / tau + k * (i == 2 ? 0.3 : 1.0) * n01(rng_);
   }
   wind_ = Eigen::Vector3d(sc_.faults.wind_mps.x(), sc_.faults.wind_mps.y(), 0) + gust_;
-  const Eigen::Vector3d drag = -sc_.quad.drag_coeff * (x.quad.velocity_w - wind_);
-  const Eigen::Vector3d thrust_w = x.quad.q_wb * Eigen::Vector3d(0, 0, u.thrust_n);
+  const Eigen::Vector3d drag = -airframe_.drag_coeff * (x.quad.velocity_w - wind_);
+  // The commanded thrust as the real airframe gives it: its own propellers, its battery now, and
+  // ground effect over the surface under the rotors (the deck where it is under them, else the
+  // sea).
+  double thrust_n = u.thrust_n * airframe_.thrust_scale * batteryThrustFactor(sc_.quad, t_);
+  if (sc_.quad.rotor_radius_m > 0) {
+    const Eigen::Vector3d p_d = x.deck.wMd.inverse() * x.quad.position_w;
+    const bool over_deck = std::abs(p_d.x()) <= 0.5 * sc_.vessel.deck_size_m.x() &&
+                           std::abs(p_d.y()) <= 0.5 * sc_.vessel.deck_size_m.y() && p_d.z() > 0;
+    thrust_n *=
+        groundEffectFactor(over_deck ? p_d.z() : x.quad.position_w.z(), sc_.quad.rotor_radius_m);
+  }
+  const Eigen::Vector3d thrust_w = x.quad.q_wb * Eigen::Vector3d(0, 0, thrust_n);
   b.quad->applyCentralForce(bt(Eigen::Vector3d(thrust_w + drag)));
   b.quad->applyTorque(bt(Eigen::Vector3d(x.quad.q_wb * u.torque_b)));
   // The deck moves to its pose at the end of the step; Bullet derives its velocity from it.

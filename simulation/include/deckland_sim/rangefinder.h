@@ -59,7 +59,7 @@ class Rangefinder {
 
  private:
   struct Echoes {
-    double nearest_m = -1.0;  ///< nearest echo within the incidence limit; negative: none
+    double nearest_m = -1.0;   ///< nearest echo within the incidence limit; negative: none
     double farthest_m = -1.0;  ///< farthest echo within the incidence limit
     bool straddles = false;    ///< some rays hit and some did not, or hit far apart (an edge)
   };

@@ -121,6 +121,16 @@ struct QuadConfig {
   double drag_coeff = 0.25;    ///< linear drag, N per m/s of air speed, [0, 10]
   double max_speed_mps = 3.0;  ///< horizontal speed limit of the position controller, m/s
   double max_tilt_deg = 30.0;  ///< attitude limit of the position controller, deg
+  /// The airframe against the nominal values above, which the autopilot flies on (airframe.h):
+  /// 1-sigma of the run's mass, thrust and drag as fractions, [0, 0.3]; 0: the nominal airframe.
+  double mass_std_frac = 0.0;
+  double thrust_std_frac = 0.0;
+  double drag_std_frac = 0.0;
+  /// The thrust lost by a drained battery, fraction, [0, 0.5], over battery_full_s, s, (0, 36000].
+  double battery_sag_frac = 0.0;
+  double battery_full_s = 900.0;
+  /// Rotor radius for ground effect, m, [0, 0.5]; 0: no ground effect.
+  double rotor_radius_m = 0.0;
 };
 
 /// The accelerometer of the autopilot's IMU (touchdown confirmation, docs/simulation.md): the

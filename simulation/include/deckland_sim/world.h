@@ -14,6 +14,7 @@
 #include <random>
 
 #include "deckland/types.h"
+#include "deckland_sim/airframe.h"
 #include "deckland_sim/autopilot.h"
 #include "deckland_sim/rangefinder.h"
 #include "deckland_sim/scenario.h"
@@ -92,6 +93,7 @@ class World {
   double t_ = 0, dt_;
   std::unique_ptr<Bullet> b_;
   Autopilot autopilot_;
+  Airframe airframe_;  ///< the run's true airframe (the autopilot flies on sc_.quad)
   ContactReport report_;
   bool lifted_off_ = false;
   WorldTruth pre_step_;

@@ -17,6 +17,8 @@ add_library(deckland_sim_core STATIC
   src/flight_modes.cpp
   src/world.cpp
   src/sensors.cpp
+  src/navigation_errors.cpp
+  src/navigation.cpp
   src/pad_scene.cpp
   src/distortion_map.cpp
   src/renderer.cpp

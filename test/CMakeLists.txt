@@ -99,6 +99,9 @@ if(DECKLAND_WITH_SIM)
                      CampaignOutputsTest.cpp
                      LIBS deckland_sim_core nlohmann_json::nlohmann_json)
   add_dependencies(test_sim_run deckland_sim)
+  # The autopilot's navigation estimate: its error processes, and the autopilot flying on it.
+  deckland_add_gtest(test_navigation NavigationModelTest.cpp NavigationErrorsTest.cpp
+                     AutopilotOnEstimateTest.cpp LIBS deckland_sim_core)
   # Touchdown confirmation in the simulated world.
   deckland_add_gtest(test_sim_touchdown SimTouchdownTest.cpp LIBS deckland_sim_core)
   # The simulator's turning vessel and a landing on it.
@@ -132,7 +135,7 @@ if(DECKLAND_WITH_SIM)
   set_tests_properties(campaign_slurm PROPERTIES TIMEOUT 900)
 else()
   deckland_add_skipped(sim_tests_not_run
-    "simulator tests not run: the simulator is not built (DECKLAND_WITH_SIM=OFF): test_sim, test_sim_run, test_sim_touchdown, test_pad_motion_sim, test_sim_fault_tolerance, sim_paper_landing, campaigns_script, campaign_preemption, campaign_parallel, campaign_slurm, tool_bad_input, and the scenario inputs of test_robustness")
+    "simulator tests not run: the simulator is not built (DECKLAND_WITH_SIM=OFF): test_sim, test_sim_run, test_navigation, test_sim_touchdown, test_pad_motion_sim, test_sim_fault_tolerance, sim_paper_landing, campaigns_script, campaign_preemption, campaign_parallel, campaign_slurm, tool_bad_input, and the scenario inputs of test_robustness")
 endif()
 
 # --- tools ------------------------------------------------------------------------------------

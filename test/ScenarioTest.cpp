@@ -117,6 +117,41 @@ TEST(ScenarioTest, OutOfRangeIsRefused) {
             "state_estimate.bias_model");
 }
 
+TEST(ScenarioTest, TheNavigationKeysAreReadAndCheckedAndOffByDefault) {
+  const Scenario d = test::scenarioFromText("state_estimate: {model: gps}\n", cfg());
+  EXPECT_EQ(d.state_estimate.delay_s, 0.0);
+  EXPECT_EQ(d.state_estimate.glitch_rate_per_min, 0.0);
+  EXPECT_EQ(d.state_estimate.baro_drift_m, 0.0);
+  EXPECT_EQ(d.state_estimate.attitude_bias_deg, 0.0);
+  EXPECT_EQ(d.state_estimate.yaw_bias_deg, 0.0);
+  const Scenario s = test::scenarioFromText(
+      "state_estimate: {model: gps, delay_s: 0.05, glitch_rate_per_min: 0.5, glitch_m: 1.2,"
+      " glitch_absorb_s: 2, glitch_recover_s: 4, baro_drift_m: 0.3, baro_tau_s: 80,"
+      " attitude_bias_deg: 0.5, yaw_bias_deg: 2}\n",
+      cfg());
+  const StateEstimateConfig& c = s.state_estimate;
+  EXPECT_DOUBLE_EQ(c.delay_s, 0.05);
+  EXPECT_DOUBLE_EQ(c.glitch_rate_per_min, 0.5);
+  EXPECT_DOUBLE_EQ(c.glitch_m, 1.2);
+  EXPECT_DOUBLE_EQ(c.glitch_absorb_s, 2);
+  EXPECT_DOUBLE_EQ(c.glitch_recover_s, 4);
+  EXPECT_DOUBLE_EQ(c.baro_drift_m, 0.3);
+  EXPECT_DOUBLE_EQ(c.baro_tau_s, 80);
+  EXPECT_DOUBLE_EQ(c.attitude_bias_deg, 0.5);
+  EXPECT_DOUBLE_EQ(c.yaw_bias_deg, 2);
+  const InputError e = errorOf("seed: 1\nstate_estimate:\n  model: gps\n  delay_s: 2\n");
+  EXPECT_EQ(e.field(), "state_estimate.delay_s");
+  EXPECT_EQ(e.line(), 4);
+  EXPECT_EQ(errorOf("state_estimate: {glitch_rate_per_min: -1}\n").field(),
+            "state_estimate.glitch_rate_per_min");
+  EXPECT_EQ(errorOf("state_estimate: {glitch_absorb_s: 0}\n").field(),
+            "state_estimate.glitch_absorb_s");
+  EXPECT_EQ(errorOf("state_estimate: {baro_tau_s: 0}\n").field(), "state_estimate.baro_tau_s");
+  EXPECT_EQ(errorOf("state_estimate: {yaw_bias_deg: 45}\n").field(), "state_estimate.yaw_bias_deg");
+  EXPECT_EQ(errorOf("state_estimate: {glitch_step_m: 1}\n").field(),
+            "state_estimate.glitch_step_m");
+}
+
 TEST(ScenarioTest, MissingFileIsRefused) {
   const InputError e = errorOf("seed: 1\npad: no_such_pad.yaml\n");
   EXPECT_EQ(e.field(), "pad");

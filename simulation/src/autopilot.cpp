@@ -14,7 +14,7 @@ Autopilot::Autopilot(const QuadConfig& quad, const Eigen::Vector3d& inertia_kgm2
                      const AutopilotGains& gains)
     : quad_(quad), inertia_(inertia_kgm2), g_(gains) {}
 
-Wrench Autopilot::step(const Setpoint& sp, const QuadTruth& x, double dt) {
+Wrench Autopilot::step(const Setpoint& sp, const QuadState& x, double dt) {
   if (sp.motor_cut && armed_) cut_ = true;
   if (!armed() || !(dt > 0)) {
     out_ = cmd_ = Wrench{};

@@ -16,6 +16,7 @@
 #include "deckland/perception/camera_model.h"
 #include "deckland/landing_pipeline.h"
 #include "deckland/perception/pad_layout.h"
+#include "deckland_sim/navigation.h"
 #include "deckland_sim/renderer.h"
 #include "deckland_sim/sea.h"
 #include "deckland_sim/sensors.h"
@@ -165,7 +166,7 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
   SeaMotion sea(sc.sea, sc.vessel, sc.time_limit_s + 10, streamSeed(sc.seed, 1));
   World world(sc, sea, pad_half);
   Rangefinder rangefinder(sc.rangefinder, streamSeed(sc.seed, 2));
-  StateEstimator estimator(sc.state_estimate, streamSeed(sc.seed, 3));
+  NavigationModel navigation(sc.state_estimate, streamSeed(sc.seed, 3));
   VesselGps gps(sc.vessel, streamSeed(sc.seed, 4));
   std::mt19937_64 fault_rng(streamSeed(sc.seed, 5));
   std::uniform_real_distribution<double> u01(0.0, 1.0);
@@ -241,7 +242,11 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
     Eigen::Isometry3d wMb = Eigen::Isometry3d::Identity();
     wMb.linear() = truth.quad.q_wb.toRotationMatrix();
     wMb.translation() = truth.quad.position_w;
-    if (state_tick.due(i)) in.state = estimator.measure(t, truth.quad);
+    // The autopilot's navigation estimate, every physics step (the autopilot controls on it); the
+    // pilot receives it at its rate.
+    const bool state_due = state_tick.due(i);
+    navigation.step(t, truth.quad, state_due);
+    if (state_due) in.state = navigation.vehicleState();
     if (gps_tick.due(i)) last_gps = gps.measure(t, truth.deck);
     if (imu_tick.due(i)) imu_pending.push_back(accelerometer.measure(t, truth.quad));
     if (thrust_tick.due(i)) thrust_pending.push_back({t, world.autopilot().thrustRatio()});
@@ -367,11 +372,9 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
             << (world.autopilot().motorsCut() ? 1 : 0) << '\n';
       }
     }
-    // The autopilot (PX4's stand-in) tracks the setpoint against its own state estimate, as PX4
-    // does with its EKF's output: where that estimate is off by a bias, so is the vehicle.
-    Setpoint sp_autopilot = sp;
-    sp_autopilot.position_w -= estimator.bias();
-    world.step(sp_autopilot);
+    // The autopilot (PX4's stand-in) controls on its navigation estimate, as PX4 does on its EKF's
+    // output: where that estimate is off, so is the vehicle.
+    world.step(sp, navigation.estimate());
     out.states[state] += dt;  // time in the state the pilot reported last
     const ContactReport& c = world.contacts();
     if (c.first_problem_time_s >= 0 && world.time() > c.first_problem_time_s + 1.0) {

@@ -169,6 +169,16 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& dir,
       m.fail("bias_model", "expected \"second_order\" or \"first_order\"");
     }
     c.attitude_noise_deg = num(m, "attitude_noise_deg", c.attitude_noise_deg, 0, 10, "degrees");
+    c.delay_s = num(m, "delay_s", c.delay_s, 0, 1, "s");
+    c.glitch_rate_per_min =
+        num(m, "glitch_rate_per_min", c.glitch_rate_per_min, 0, 60, "onsets per minute");
+    c.glitch_m = num(m, "glitch_m", c.glitch_m, 0, 20, "m");
+    c.glitch_absorb_s = num(m, "glitch_absorb_s", c.glitch_absorb_s, 0, 60, "s", true);
+    c.glitch_recover_s = num(m, "glitch_recover_s", c.glitch_recover_s, 0, 120, "s", true);
+    c.baro_drift_m = num(m, "baro_drift_m", c.baro_drift_m, 0, 20, "m");
+    c.baro_tau_s = num(m, "baro_tau_s", c.baro_tau_s, 0, 1e5, "s", true);
+    c.attitude_bias_deg = num(m, "attitude_bias_deg", c.attitude_bias_deg, 0, 10, "degrees");
+    c.yaw_bias_deg = num(m, "yaw_bias_deg", c.yaw_bias_deg, 0, 30, "degrees");
     m.finish();
   }
   {

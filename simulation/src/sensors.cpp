@@ -78,47 +78,6 @@ RangeReading Rangefinder::measure(double t_s, const Eigen::Isometry3d& wMb, cons
   return r;
 }
 
-StateEstimator::StateEstimator(const StateEstimateConfig& cfg, std::uint64_t seed)
-    : cfg_(cfg), rng_(seed) {}
-
-VehicleState StateEstimator::measure(double t_s, const QuadTruth& x) {
-  std::normal_distribution<double> n01(0.0, 1.0);
-  auto vec = [&](double s) { return Eigen::Vector3d(s * n01(rng_), s * n01(rng_), s * n01(rng_)); };
-  if (cfg_.bias_m > 0 && cfg_.bias_model == "first_order") {
-    const double dt = last_t_ < 0 ? 0.0 : t_s - last_t_;
-    const double a = std::exp(-dt / cfg_.bias_tau_s);
-    if (last_t_ < 0)
-      bias_ = vec(cfg_.bias_m);
-    else
-      bias_ = a * bias_ + vec(cfg_.bias_m * std::sqrt(1 - a * a));
-  } else if (cfg_.bias_m > 0) {
-    // second_order: drive_ is Gauss-Markov of 1-sigma sqrt(2) bias_m; the bias follows it through
-    // one more first-order lag of the same time constant, which leaves it 1-sigma bias_m (the
-    // stationary variance of the cascade is half the driver's) and smooth.
-    const double sigma_drive = std::sqrt(2.0) * cfg_.bias_m;
-    if (last_t_ < 0) {
-      drive_ = vec(sigma_drive);
-      // stationary start: cov(drive, bias) = sigma_drive^2 / 2
-      bias_ = 0.5 * drive_ + vec(0.5 * sigma_drive);
-    } else {
-      const double dt = t_s - last_t_;
-      const double a = std::exp(-dt / cfg_.bias_tau_s);
-      drive_ = a * drive_ + vec(sigma_drive * std::sqrt(1 - a * a));
-      bias_ = a * bias_ + (1 - a) * drive_;
-    }
-  }
-  last_t_ = t_s;
-  VehicleState s;
-  s.stamp_s = t_s;
-  s.position_w = x.position_w + bias_ + vec(cfg_.position_noise_m);
-  s.velocity_w = x.velocity_w + vec(cfg_.velocity_noise_mps);
-  const Eigen::Vector3d rot = vec(cfg_.attitude_noise_deg * M_PI / 180);
-  s.q_wb = (x.q_wb * Eigen::Quaterniond(Eigen::AngleAxisd(
-                         rot.norm(), rot.norm() > 0 ? rot.normalized() : Eigen::Vector3d::UnitZ())))
-               .normalized();
-  return s;
-}
-
 VesselGps::VesselGps(const VesselConfig& cfg, std::uint64_t seed) : cfg_(cfg), rng_(seed) {}
 
 AnnouncedPad VesselGps::measure(double t_s, const DeckState& deck) {

@@ -132,11 +132,13 @@ WorldTruth World::truth() const {
   return w;
 }
 
-void World::step(const Setpoint& sp) {
+void World::step(const Setpoint& sp) { step(sp, truth().quad); }
+
+void World::step(const Setpoint& sp, const QuadState& estimate) {
   Bullet& b = *b_;
   const WorldTruth x = truth();
   pre_step_ = x;
-  const Wrench u = autopilot_.step(sp, x.quad, dt_);
+  const Wrench u = autopilot_.step(sp, estimate, dt_);
   // Wind gusts: Ornstein-Uhlenbeck around the steady wind, correlation time 2 s.
   if (sc_.faults.gust_mps > 0) {
     std::normal_distribution<double> n01(0.0, 1.0);

@@ -26,13 +26,16 @@ struct AutopilotGains {
   double max_torque_nm = 2.0;  ///< per axis
 };
 
-/// Ground truth the autopilot's own estimator would give it (the model flies on truth).
-struct QuadTruth {
+/// The quad's state: its ground truth (QuadTruth), or the navigation estimate the autopilot
+/// controls on (NavigationModel::estimate(), navigation.h).
+struct QuadState {
   Eigen::Vector3d position_w = Eigen::Vector3d::Zero();  ///< base_link, m
   Eigen::Vector3d velocity_w = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_wb = Eigen::Quaterniond::Identity();
   Eigen::Vector3d omega_b = Eigen::Vector3d::Zero();  ///< body rates, rad/s, base_link
 };
+/// The ground truth of the quad.
+using QuadTruth = QuadState;
 
 /// Collective thrust along body z (N) and body torques (N m, base_link), after the motor lag.
 struct Wrench {
@@ -45,9 +48,11 @@ class Autopilot {
   Autopilot(const QuadConfig& quad, const Eigen::Vector3d& inertia_kgm2,
             const AutopilotGains& gains = {});
 
-  /// One control step of dt seconds towards the setpoint. After a motor cut (or before arming)
-  /// the output is zero; a motor cut is final.
-  Wrench step(const Setpoint& sp, const QuadTruth& x, double dt_s);
+  /// One control step of dt seconds towards the setpoint, on the state `x` the autopilot knows:
+  /// its navigation estimate (position, velocity and attitude for the control errors; the body
+  /// rates are the gyro's). After a motor cut (or before arming) the output is zero; a motor cut
+  /// is final.
+  Wrench step(const Setpoint& sp, const QuadState& x, double dt_s);
 
   void arm() { armed_ = true; }
   bool armed() const { return armed_ && !cut_; }

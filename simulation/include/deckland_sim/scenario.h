@@ -73,10 +73,13 @@ struct CameraSimConfig {
   int save_frames = 4;         ///< camera frames saved as PNG per run (single runs), [0, 1000]
 };
 
-/// The autopilot's state estimate as the pilot receives it.
+/// The autopilot's navigation estimate (navigation.h): what the pilot receives and what the
+/// autopilot model controls on.
 struct StateEstimateConfig {
-  std::string model = "mocap";  ///< "mocap" (indoor) or "gps" (outdoor)
-  double rate_hz = 50.0;        ///< (0, 1000]
+  /// "mocap" (an indoor motion-capture / vision fix: sub-cm, no glitches, no baro) or "gps"
+  /// (outdoor: an EKF fed by GPS); it sets the defaults of the keys below.
+  std::string model = "mocap";
+  double rate_hz = 50.0;  ///< (0, 1000]
   /// mocap: white noise 1-sigma (m, m/s). gps: white noise plus a slowly wandering position bias
   /// of 1-sigma `bias_m` with correlation time `bias_tau_s`.
   double position_noise_m = 0.002;
@@ -92,6 +95,25 @@ struct StateEstimateConfig {
   /// campaigns made with the first-order model (before 2026-12-14).
   std::string bias_model = "second_order";
   double attitude_noise_deg = 0.1;
+  /// The estimate at t is of the truth at t - delay_s (the part of the EKF's delay its output
+  /// predictor leaves), s, [0, 1]. 0: off.
+  double delay_s = 0.0;
+  /// GPS glitches (navigation_errors.h): onsets per minute (Poisson), [0, 60], 0: off; each a
+  /// horizontal jump of the fix of glitch_m (m, [0, 20]) that the estimate follows over
+  /// glitch_absorb_s (s, (0, 60]) and, the fix rejected, leaves again over glitch_recover_s
+  /// (s, (0, 120]).
+  double glitch_rate_per_min = 0.0;
+  double glitch_m = 1.0;
+  double glitch_absorb_s = 3.0;
+  double glitch_recover_s = 5.0;
+  /// The barometer's height drift: a smooth Gauss-Markov error of the estimate's z of 1-sigma
+  /// baro_drift_m (m, [0, 20], 0: off) and correlation time baro_tau_s (s, (0, 1e5]).
+  double baro_drift_m = 0.0;
+  double baro_tau_s = 100.0;
+  /// A per-run attitude bias, 1-sigma: roll and pitch attitude_bias_deg (deg, [0, 10]) and yaw
+  /// yaw_bias_deg (deg, [0, 30]), about the world's axes. 0: off.
+  double attitude_bias_deg = 0.0;
+  double yaw_bias_deg = 0.0;
 };
 
 /// The quadrotor (3DR IRIS-class) and its autopilot model.

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// \brief Sensor models: the ultrasonic rangefinder, the autopilot's state estimate and the
-/// vessel's GPS (the announced pad position). Each has its own random stream derived from the run's
-/// seed.
+/// \brief Sensor models: the ultrasonic rangefinder, the accelerometer and the vessel's GPS (the
+/// announced pad position); the autopilot's state estimate is navigation.h's. Each has its own
+/// random stream derived from the run's seed.
 
 #include <Eigen/Geometry>
 
@@ -44,25 +44,6 @@ class Rangefinder {
  private:
   RangefinderConfig cfg_;
   std::mt19937_64 rng_;
-};
-
-/// The autopilot's state estimate: ground truth plus white noise (mocap) or plus a slowly wandering
-/// bias (GPS-like, first-order Gauss-Markov with 1-sigma bias_m and correlation time bias_tau_s).
-class StateEstimator {
- public:
-  StateEstimator(const StateEstimateConfig& cfg, std::uint64_t seed);
-  VehicleState measure(double t_s, const QuadTruth& truth);
-  /// The estimate's slowly wandering position error now (estimate minus truth, without the white
-  /// noise), m. The autopilot holds setpoints in the frame of its own estimate, so the vehicle
-  /// flies at setpoint minus this.
-  const Eigen::Vector3d& bias() const { return bias_; }
-
- private:
-  StateEstimateConfig cfg_;
-  std::mt19937_64 rng_;
-  Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d drive_ = Eigen::Vector3d::Zero();  ///< second_order: the process the bias follows
-  double last_t_ = -1;
 };
 
 /// One accelerometer sample: specific force in base_link (a - g, so +9.81 up at hover), m/s^2.

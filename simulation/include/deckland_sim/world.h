@@ -1,8 +1,8 @@
 #pragma once
 /// \file
 /// \brief The Bullet world: the sea (a static plane at z = 0), the deck (a kinematic body following
-/// SeaMotion) and the quad (a dynamic rigid body flown by the Autopilot model), with touchdown and
-/// crash detection from Bullet's contacts.
+/// SeaMotion) and the quad (a dynamic rigid body flown by the Autopilot model on the state it is
+/// given), with touchdown and crash detection from Bullet's contacts.
 ///
 /// Fixed physics step (Scenario::physics_rate_hz), independent of the camera, rangefinder and
 /// control rates: the caller steps the world and samples sensors at their own times. Bodies are
@@ -62,7 +62,10 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  /// Advance one physics step with this setpoint reaching the autopilot.
+  /// Advance one physics step with this setpoint reaching the autopilot, which controls on
+  /// `estimate` (its navigation estimate, navigation.h) while the physics moves the true body.
+  void step(const Setpoint& sp, const QuadState& estimate);
+  /// The same with the autopilot on the ground truth (tests, benches).
   void step(const Setpoint& sp);
 
   double time() const { return t_; }

@@ -19,6 +19,8 @@ add_library(deckland_sim_core STATIC
   src/sensors.cpp
   src/rangefinder.cpp
   src/airframe.cpp
+  src/navigation_errors.cpp
+  src/navigation.cpp
   src/pad_scene.cpp
   src/distortion_map.cpp
   src/renderer.cpp

@@ -54,7 +54,7 @@ TEST(Airframe, TheBatterySagsLinearlyToItsFloor) {
 
 TEST(Airframe, GroundEffectGrowsAsTheRotorsNearTheSurface) {
   const double R = 0.12;
-  EXPECT_DOUBLE_EQ(groundEffectFactor(0.3, 0.0), 1.0);       // off
+  EXPECT_DOUBLE_EQ(groundEffectFactor(0.3, 0.0), 1.0);                     // off
   EXPECT_NEAR(groundEffectFactor(R, R), 1.0 / (1.0 - 1.0 / 16.0), 1e-12);  // z = R: +6.7 %
   EXPECT_LT(groundEffectFactor(10 * R, R), 1.001);
   EXPECT_GT(groundEffectFactor(0.5 * R, R), groundEffectFactor(R, R));
@@ -68,7 +68,8 @@ double hoverHeight(const std::string& quad_keys, double seconds) {
   const std::string cfg = test::makeConfigDir("airframe");
   const Scenario s = test::scenarioFromText(
       "sea: {heave_peak_to_peak_m: 0.0, roll_amplitude_deg: 0.0, pitch_amplitude_deg: 0.0}\n"
-      "quad: {" + quad_keys + "}\n",
+      "quad: {" +
+          quad_keys + "}\n",
       cfg);
   SeaMotion sea(s.sea, s.vessel, s.time_limit_s, s.seed);
   World w(s, sea, {0.35, 0.35});

@@ -9,8 +9,8 @@ Airframe drawAirframe(const QuadConfig& nominal, std::uint64_t seed) {
   Airframe a;
   a.mass_kg = nominal.mass_kg;
   a.drag_coeff = nominal.drag_coeff;
-  const bool varies = nominal.mass_std_frac > 0 || nominal.thrust_std_frac > 0 ||
-                      nominal.drag_std_frac > 0;
+  const bool varies =
+      nominal.mass_std_frac > 0 || nominal.thrust_std_frac > 0 || nominal.drag_std_frac > 0;
   if (!varies) return a;
   std::mt19937_64 rng(seed ^ 0x5EED41F7A3E0ULL);
   std::normal_distribution<double> n01(0.0, 1.0);

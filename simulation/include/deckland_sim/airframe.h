@@ -12,8 +12,8 @@ namespace deckland::sim {
 
 /// The airframe of one run.
 struct Airframe {
-  double mass_kg = 1.5;     ///< the body's true mass, kg
-  double thrust_scale = 1;  ///< true thrust per commanded thrust (propellers, motors, ESCs)
+  double mass_kg = 1.5;      ///< the body's true mass, kg
+  double thrust_scale = 1;   ///< true thrust per commanded thrust (propellers, motors, ESCs)
   double drag_coeff = 0.25;  ///< true linear drag, N per m/s of air speed
 };
 

@@ -228,13 +228,14 @@ std::vector<TagDetection> TagDetector::detectInRegion(const GrayImageView& image
   const int y1 = std::clamp(region.y + std::max(region.height, 0), y0, image.height);
   if (x1 - x0 < 8 || y1 - y0 < 8) return {};
   m.detector.setAprilTagQuadDecimate(static_cast<float>(decimation));
-  // vpDetectorAprilTag reads rows of `width` bytes: wrap the caller's buffer when the region is the
-  // whole of a packed image (no copy, the vpImage does not own it), copy the region's rows
+  // vpDetectorAprilTag reads rows of `width` bytes: wrap the caller's buffer when the region is
+  // whole rows of a packed image (no copy, the vpImage does not own it), copy the region's rows
   // otherwise (into a buffer kept between frames).
-  const bool whole = x0 == 0 && y0 == 0 && x1 == image.width && y1 == image.height;
-  if (whole && image.stride == image.width) {
-    vpImage<unsigned char> I(const_cast<unsigned char*>(image.data), image.height, image.width,
-                             false);
+  const bool whole_rows = x0 == 0 && x1 == image.width && image.stride == image.width;
+  if (whole_rows) {
+    vpImage<unsigned char> I(
+        const_cast<unsigned char*>(image.data + static_cast<std::size_t>(y0) * image.stride),
+        static_cast<unsigned>(y1 - y0), static_cast<unsigned>(image.width), false);
     m.detector.detect(I);
   } else {
     const int w = x1 - x0, h = y1 - y0;

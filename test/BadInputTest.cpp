@@ -237,6 +237,16 @@ TEST(BadInput, TrackingKeysOfThePerceptionConfig) {
   EXPECT_NE(big.find("max_decimation"), std::string::npos) << big;
   const std::string never = perception("tracking:\n  full_search_every: 0\n");
   EXPECT_NE(never.find("full_search_every"), std::string::npos) << never;
+  EXPECT_EQ(deckland::parsePerceptionConfig(
+                "tracking:\n  untracked_search_every: 2\n  untracked_after_frames: 9\n")
+                .tracking.untracked_search_every,
+            2);
+  EXPECT_EQ(deckland::parsePerceptionConfig("tracking:\n  untracked_after_frames: 9\n")
+                .tracking.untracked_after_frames,
+            9);
+  const std::string rare = perception("tracking:\n  untracked_search_every: 31\n");
+  EXPECT_NE(rare.find("perception.yaml"), std::string::npos) << rare;
+  EXPECT_NE(rare.find("untracked_search_every"), std::string::npos) << rare;
   const std::string unknown = perception("tracking:\n  roi_margin: 3\n");
   EXPECT_NE(unknown.find("roi_margin"), std::string::npos) << unknown;
   EXPECT_NE(unknown, "accepted");

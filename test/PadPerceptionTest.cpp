@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "PerceptionTestUtil.h"
+#include "deckland/input_error.h"
 #include "deckland/perception/pad_estimator.h"
 
 using namespace deckland;
@@ -110,4 +111,47 @@ TEST(PadPerception, TrackRecoversWithinThreeFramesOfALoss) {
   EXPECT_TRUE(e.found);
   EXPECT_EQ(perception.lastSearches(), 2);
   EXPECT_EQ(perception.lastPlan().reason, SearchReason::kRegionGaveNone);
+}
+
+TEST(PadPerception, PadComingIntoViewAfterALongAbsenceIsFoundWithinThreeFrames) {
+  const PadLayout pad = shippedPad();
+  const CameraModel cam = shippedCamera();
+  TrackingConfig t = tracking(8.0);
+  t.untracked_search_every = 3;
+  t.untracked_after_frames = 5;
+  const GrayImage sea(640, 480, 70);
+  const GrayImage in_view = render(pad, cam, {"here", 2.0, 0.0, 0.0, 5, 0, 0, 1.0, 0.2});
+  // The pad comes into view at each frame of the every-third-frame cycle: found within three
+  // frames every time.
+  for (int offset = 0; offset < 3; ++offset) {
+    PadPerception perception(pad, cam, {}, {}, t);
+    double stamp = 0.0;
+    int not_searched = 0;
+    for (int i = 0; i < 20 + offset; ++i, stamp += 1.0 / 30) {
+      EXPECT_FALSE(perception.process(sea.view(), stamp).found);
+      if (perception.lastSearches() == 0) {
+        ++not_searched;
+        EXPECT_FALSE(perception.lastPlan().searched());
+        EXPECT_TRUE(perception.lastDetections().empty());
+      }
+    }
+    EXPECT_GE(not_searched, 10) << offset;
+    int frames_to_find = -1;
+    for (int i = 0; i < 3 && frames_to_find < 0; ++i, stamp += 1.0 / 30)
+      if (perception.process(in_view.view(), stamp).found) frames_to_find = i;
+    EXPECT_GE(frames_to_find, 0) << offset;
+    EXPECT_LE(frames_to_find, 2) << offset;
+    // Tracked from the next frame.
+    EXPECT_TRUE(perception.process(in_view.view(), stamp).found);
+    EXPECT_TRUE(perception.lastPlan().inRegion()) << offset;
+  }
+  // A wrongly sized image is refused on a frame that is not searched too.
+  PadPerception perception(pad, cam, {}, {}, t);
+  double stamp = 0.0;
+  while (perception.lastSearches() != 0 || stamp == 0.0) {
+    perception.process(sea.view(), stamp);
+    stamp += 1.0 / 30;
+  }
+  ASSERT_FALSE(perception.tracker().plan(stamp).searched());
+  EXPECT_THROW(perception.process(GrayImage(320, 240, 70).view(), stamp), InputError);
 }

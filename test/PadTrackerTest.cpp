@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <string>
 
 #include "PerceptionTestUtil.h"
 #include "deckland/input_error.h"
@@ -141,11 +142,68 @@ TEST(PadTracker, DecimationFollowsTheFoundTagsApparentSize) {
   };
   // From 4 m the 0.10 m centre tag is 13 px: full resolution when it was found; the 0.20 m tags
   // (26 px) alone allow 2. From 1.6 m the centre tag is 33 px: 3. From 1.2 m, 44 px: 4 (the
-  // largest allowed).
+  // largest allowed here); with max_decimation 8 (the default), from 0.5 m (106 px): 8.
   EXPECT_DOUBLE_EQ(decimationAt(4.0, true), 1.0);
   EXPECT_DOUBLE_EQ(decimationAt(4.0, false), 2.0);
   EXPECT_DOUBLE_EQ(decimationAt(1.6, true), 3.0);
   EXPECT_DOUBLE_EQ(decimationAt(1.2, true), 4.0);
+  c.max_decimation = 8.0;
+  EXPECT_DOUBLE_EQ(decimationAt(0.5, true), 8.0);
+}
+
+TEST(PadTracker, WithoutThePadOnlyEveryThirdFrameIsSearched) {
+  const PadLayout pad = shippedPad();
+  const CameraModel cam = shippedCamera();
+  TrackingConfig c = tracked();
+  c.untracked_after_frames = 5;
+  c.untracked_search_every = 3;
+  PadTracker tracker(pad, cam, c, 2.0);
+  const double dt = 1.0 / 30;
+  std::string searched;
+  int i = 0;
+  for (; i < 14; ++i) {
+    const SearchPlan p = tracker.plan(i * dt);
+    searched += p.searched() ? 'S' : '-';
+    if (p.searched()) {
+      EXPECT_TRUE(p.full_frame);
+      EXPECT_EQ(p.reason, SearchReason::kNoTrack);
+    } else {
+      EXPECT_FALSE(p.full_frame);
+      EXPECT_FALSE(p.inRegion());
+      EXPECT_EQ(p.reason, SearchReason::kNotSearched);
+      EXPECT_EQ(p.region.width * p.region.height, 0);
+    }
+    tracker.update(p, {}, PadEstimate{}, i * dt);
+  }
+  // Five frames in a row searched whole, then every third: the pad coming into view is found
+  // within three frames.
+  EXPECT_EQ(searched, "SSSSS--S--S--S");
+  EXPECT_EQ(tracker.framesWithoutPad(), 14);
+  // The pad found on a searched frame: tracked from the next frame on.
+  for (; !tracker.plan(i * dt).searched(); ++i)
+    tracker.update(tracker.plan(i * dt), {}, {}, i * dt);
+  const Frame f = frameAt(pad, cam, lookDownPose(2.5, 0, 0, 0, 0, 0), i * dt);
+  tracker.update(tracker.plan(i * dt), f.detections, f.estimate, i * dt);
+  EXPECT_EQ(tracker.framesWithoutPad(), 0);
+  EXPECT_TRUE(tracker.plan((i + 1) * dt).inRegion());
+  // A loss: every frame is searched again for untracked_after_frames frames.
+  for (int k = 1; k <= 5; ++k) {
+    const SearchPlan p = tracker.plan((i + k) * dt);
+    EXPECT_TRUE(p.searched()) << k;
+    tracker.update(p, {}, PadEstimate{}, (i + k) * dt);
+  }
+  EXPECT_FALSE(tracker.plan((i + 6) * dt).searched());
+  // reset() (unrelated images follow) searches the next frame.
+  tracker.reset();
+  EXPECT_TRUE(tracker.plan((i + 6) * dt).searched());
+  // untracked_search_every 1: every frame.
+  c.untracked_search_every = 1;
+  PadTracker every(pad, cam, c, 2.0);
+  for (int k = 0; k < 20; ++k) {
+    const SearchPlan p = every.plan(k * dt);
+    EXPECT_TRUE(p.searched()) << k;
+    every.update(p, {}, PadEstimate{}, k * dt);
+  }
 }
 
 TEST(PadTracker, OldPredictionPeriodicSearchAndLossFallBackToTheWholeFrame) {
@@ -236,6 +294,14 @@ TEST(PadTracker, ValidateNamesTheKey) {
   c = {};
   c.min_decimated_tag_px = 2;
   EXPECT_EQ(field(c), "min_decimated_tag_px");
+  c = {};
+  c.untracked_search_every = 0;
+  EXPECT_EQ(field(c), "untracked_search_every");
+  c.untracked_search_every = 31;
+  EXPECT_EQ(field(c), "untracked_search_every");
+  c = {};
+  c.untracked_after_frames = 0;
+  EXPECT_EQ(field(c), "untracked_after_frames");
   c = {};
   c.max_decimation = 0.5;
   EXPECT_EQ(field(c), "max_decimation");

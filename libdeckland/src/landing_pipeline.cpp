@@ -93,6 +93,12 @@ PerceptionConfig readPerception(const YAML::Node& root, const std::string& file)
                                       "smallest tag edge after decimation in a region, px");
     x.max_decimation =
         t.number("max_decimation", x.max_decimation, "largest decimation of a region, [1, 8]");
+    x.untracked_search_every =
+        t.integer("untracked_search_every", x.untracked_search_every,
+                  "without the pad for a while, the whole frame every this many frames, [1, 30]");
+    x.untracked_after_frames =
+        t.integer("untracked_after_frames", x.untracked_after_frames,
+                  "frames without the pad, each searched whole, before that, [1, 1000]");
     t.finish();
   }
   r.finish();

@@ -318,9 +318,11 @@ PadPerception::PadPerception(const PadLayout& layout, const CameraModel& camera,
 
 PadEstimate PadPerception::process(const GrayImageView& image, double stamp_s) {
   plan_ = tracker_.plan(stamp_s);
-  searches_ = 1;
+  // Not searched (no pad for a while, TrackingConfig::untracked_search_every): the empty region
+  // still checks the image and gives no detection.
+  searches_ = plan_.searched() ? 1 : 0;
   detections_ = detector_.detectInRegion(image, plan_.region, plan_.decimation);
-  if (!plan_.full_frame && detections_.empty()) {
+  if (plan_.inRegion() && detections_.empty()) {
     // The region gave nothing: the pad moved more than predicted, or is gone. Search it all now.
     plan_ = SearchPlan{};
     plan_.reason = SearchReason::kRegionGaveNone;

@@ -23,6 +23,10 @@ void TrackingConfig::validate() const {
   if (!(min_decimated_tag_px >= 4.0 && min_decimated_tag_px <= 1000.0))
     bad("min_decimated_tag_px", "expected 4 .. 1000 pixels");
   if (!(max_decimation >= 1.0 && max_decimation <= 8.0)) bad("max_decimation", "expected 1 .. 8");
+  if (untracked_search_every < 1 || untracked_search_every > 30)
+    bad("untracked_search_every", "expected 1 .. 30 frames");
+  if (untracked_after_frames < 1 || untracked_after_frames > 1000)
+    bad("untracked_after_frames", "expected 1 .. 1000 frames");
 }
 
 const char* toString(SearchReason r) {
@@ -43,6 +47,8 @@ const char* toString(SearchReason r) {
       return "out_of_view";
     case SearchReason::kRegionGaveNone:
       return "region_gave_none";
+    case SearchReason::kNotSearched:
+      return "not_searched";
   }
   return "?";
 }
@@ -56,12 +62,18 @@ PadTracker::PadTracker(PadLayout layout, CameraModel camera, TrackingConfig conf
   config_.validate();
 }
 
-void PadTracker::reset() {
+void PadTracker::dropTrack() {
   track_ = false;
   missed_ = false;
   frames_since_full_ = 0;
   centres_px_.clear();
   velocity_px_s_.setZero();
+}
+
+void PadTracker::reset() {
+  dropTrack();
+  frames_without_pad_ = 0;
+  frames_since_searched_ = 0;
 }
 
 SearchPlan PadTracker::plan(double stamp_s) const {
@@ -74,6 +86,13 @@ SearchPlan PadTracker::plan(double stamp_s) const {
     p.reason = SearchReason::kDisabled;
   } else if (!track_) {
     p.reason = SearchReason::kNoTrack;
+    // No pad for a while: only every untracked_search_every-th frame is searched.
+    if (frames_without_pad_ >= config_.untracked_after_frames &&
+        frames_since_searched_ + 1 < config_.untracked_search_every) {
+      p.full_frame = false;
+      p.reason = SearchReason::kNotSearched;
+      p.region = {0, 0, 0, 0};
+    }
   } else if (!(age_s >= 0.0 && age_s <= config_.max_prediction_age_s)) {
     p.reason = SearchReason::kPredictionOld;
   } else if (frames_since_full_ + 1 >= config_.full_search_every) {
@@ -154,6 +173,7 @@ SearchPlan PadTracker::plan(double stamp_s) const {
 void PadTracker::update(const SearchPlan& plan, const std::vector<TagDetection>& detections,
                         const PadEstimate& estimate, double stamp_s) {
   frames_since_full_ = plan.full_frame ? 0 : frames_since_full_ + 1;
+  frames_since_searched_ = plan.searched() ? 0 : frames_since_searched_ + 1;
   missed_ = false;
   if (!plan.full_frame) {
     for (int id : plan.expected) {
@@ -163,9 +183,11 @@ void PadTracker::update(const SearchPlan& plan, const std::vector<TagDetection>&
     }
   }
   if (!estimate.found || detections.empty()) {
-    reset();
+    dropTrack();
+    frames_without_pad_ = std::min(frames_without_pad_ + 1, 1000000);
     return;
   }
+  frames_without_pad_ = 0;
   std::map<int, Eigen::Vector2d> centres;
   for (const TagDetection& d : detections) {
     Eigen::Vector2d c = Eigen::Vector2d::Zero();

@@ -119,7 +119,8 @@ Eigen::Quaterniond weightedQuaternionMean(const std::vector<Eigen::Quaterniond>&
 ///
 /// With tracking enabled (TrackingConfig, pad_tracker.h), a frame is searched in the region where
 /// the pad is predicted and the whole frame when PadTracker says so; when the region gives no tag,
-/// the whole frame is searched again at once.
+/// the whole frame is searched again at once. After a while without the pad only every
+/// untracked_search_every-th frame is searched: the others give a not-found estimate.
 class PadPerception {
  public:
   PadPerception(const PadLayout& layout, const CameraModel& camera, DetectorConfig detector = {},
@@ -131,8 +132,8 @@ class PadPerception {
   const std::vector<TagDetection>& lastDetections() const { return detections_; }
   /// How the last frame was searched (after the whole-frame search again, if it was needed).
   const SearchPlan& lastPlan() const { return plan_; }
-  /// Detector runs of the last process() call: 1, or 2 when the region gave no tag and the whole
-  /// frame was searched again.
+  /// Detector runs of the last process() call: 1, 2 when the region gave no tag and the whole
+  /// frame was searched again, 0 when the frame was not searched (SearchReason::kNotSearched).
   int lastSearches() const { return searches_; }
   /// Forget the previous estimate and the track (e.g. for unrelated still images).
   void reset() {

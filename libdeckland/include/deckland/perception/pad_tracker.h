@@ -19,6 +19,12 @@
 /// searches the whole frame at once when the region gave no tag at all, so a lost track costs no
 /// frame when the full search finds the pad.
 ///
+/// Without a track: every frame is searched whole until untracked_after_frames frames in a row
+/// found no pad (a short loss is searched for on every frame); from then on only every
+/// untracked_search_every-th frame is, and the frames between are not searched (kNotSearched):
+/// the climb and the cruise towards the pad, and the vehicle standing on the deck, cost a third of
+/// a whole-frame search a frame with 3, and the pad coming into view is found within 3 frames.
+///
 /// Pure logic: no image is read here (TagDetector::detectInRegion() does the search).
 
 #include <Eigen/Geometry>
@@ -49,7 +55,12 @@ struct TrackingConfig {
   /// smallest predicted edge of the tags found in the last frame is at least
   /// min_decimated_tag_px x d, px [4, 1000] and [1, 8].
   double min_decimated_tag_px = 10.0;
-  double max_decimation = 4.0;
+  double max_decimation = 8.0;
+  /// Once the whole frame has found no pad in untracked_after_frames frames in a row, it is
+  /// searched only every untracked_search_every frames and the frames between are not searched
+  /// (the pad coming into view is found within that many frames), frames [1, 30] and [1, 1000].
+  int untracked_search_every = 3;
+  int untracked_after_frames = 3;
 
   /// Throws InputError naming the field.
   void validate() const;
@@ -65,16 +76,21 @@ enum class SearchReason {
   kTagMissed,       ///< the last frame missed a tag it should have seen
   kOutOfView,       ///< no tag is predicted in the image
   kRegionGaveNone,  ///< the region was searched and gave no tag (PadPerception searches again)
+  kNotSearched,     ///< no pad for a while: this frame is not searched (untracked_search_every)
 };
 const char* toString(SearchReason r);
 
 /// Where and how to search one frame.
 struct SearchPlan {
-  bool full_frame = true;
+  bool full_frame = true;  ///< the whole frame is searched (false: the region, or not searched)
   SearchReason reason = SearchReason::kNoTrack;
   ImageRegion region;         ///< the whole image when full_frame
   double decimation = 2.0;    ///< AprilTag quad_decimate for this frame
   std::vector<int> expected;  ///< ids that must be found in the region, or the track is doubtful
+  /// False when the frame is not searched at all (kNotSearched: no detection, no pad).
+  bool searched() const { return reason != SearchReason::kNotSearched; }
+  /// True when the frame is searched in the predicted region.
+  bool inRegion() const { return !full_frame && searched(); }
 };
 
 /// \brief Predicts the pad's image region from the last estimate and decides when to search the
@@ -89,10 +105,12 @@ class PadTracker {
   /// What the search of that frame (made as `plan` says) gave.
   void update(const SearchPlan& plan, const std::vector<TagDetection>& detections,
               const PadEstimate& estimate, double stamp_s);
-  /// Forget the track: the next frame is searched whole.
+  /// Forget the track and the frames without a pad: the next frame is searched whole.
   void reset();
 
   bool tracking() const { return track_; }
+  /// Frames in a row, searched or not, since the pad was last found (or since reset()).
+  int framesWithoutPad() const { return frames_without_pad_; }
   /// The predicted image velocity of the tags, px/s (zero without two consecutive estimates).
   const Eigen::Vector2d& imageVelocityPxPerS() const { return velocity_px_s_; }
   const TrackingConfig& config() const { return config_; }
@@ -105,10 +123,14 @@ class PadTracker {
   bool track_ = false;
   bool missed_ = false;
   int frames_since_full_ = 0;
+  int frames_without_pad_ = 0;     ///< frames since the pad was last found
+  int frames_since_searched_ = 0;  ///< frames not searched since the last whole-frame search
   double last_stamp_s_ = 0.0;
   Eigen::Isometry3d cMp_ = Eigen::Isometry3d::Identity();
   std::map<int, Eigen::Vector2d> centres_px_;  ///< of the tags detected in the last frame
   Eigen::Vector2d velocity_px_s_ = Eigen::Vector2d::Zero();
+
+  void dropTrack();
 };
 
 }  // namespace deckland

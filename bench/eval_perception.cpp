@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
       }
       seq[0] = seq_whole.process(image.view(), 0.0);
       seq[1] = seq_tracked.process(image.view(), 0.0);
-      seq_in_region += seq_tracked.lastPlan().full_frame ? 0 : 1;
+      seq_in_region += seq_tracked.lastPlan().inRegion() ? 1 : 0;
     }
     const double range = truth.translation().norm();
     for (int k = 0; k < columns; ++k) {

@@ -20,7 +20,9 @@
 // second as a ratio to the bare detector's. Then `perception/bare R`: the pipeline's perception
 // (addImage) against the bare full-frame detector on the same frames, with the found rate and the
 // poses of the pipeline's perception compared with a whole-frame search of every frame
-// (PerceptionCheck). --camera-noise and --camera-blur set the scenario's camera noise and blur;
+// (PerceptionCheck; a frame the pipeline did not search counts as not found, and the frames not
+// searched where the whole-frame search found the pad are counted). --camera-noise and
+// --camera-blur set the scenario's camera noise and blur;
 // --no-tracking searches every frame whole. Last, render/floor: the simulator's frame against a
 // bare OSMesa render of the same scene (renderFloor below).
 #include <CLI/CLI.hpp>
@@ -99,14 +101,16 @@ class PerceptionCheck {
   void frame(const GrayImageView& image, double stamp_s, const PadEstimate& pipeline,
              const PadPerception& tracked, double cpu_s, double bare_s) {
     const PadEstimate full = full_->process(image, stamp_s);
-    const int k = !tracked.lastPlan().full_frame ? 0 : (full.found ? 1 : 2);
+    const SearchPlan& plan = tracked.lastPlan();
+    const int k = !plan.searched() ? 3 : plan.inRegion() ? 0 : (full.found ? 1 : 2);
     kind_s_[k] += cpu_s;
     kind_bare_s_[k] += bare_s;
     ++kind_n_[k];
     ++frames_;
     found_full_ += full.found;
     found_pipeline_ += pipeline.found;
-    regions_ += tracked.lastPlan().full_frame ? 0 : 1;
+    regions_ += plan.inRegion() ? 1 : 0;
+    skipped_found_ += !plan.searched() && full.found;
     second_searches_ += tracked.lastSearches() == 2;
     if (full.found && !pipeline.found) {
       longest_miss_ = std::max(longest_miss_, ++run_);
@@ -130,16 +134,18 @@ class PerceptionCheck {
     };
     std::printf(
         "%ld frames (%s): found %.2f %% (whole-frame search %.2f %%), searched in the region %.1f "
-        "%%, searched again whole %.1f %%; against the whole-frame search: p95 position %.3f mm, "
-        "p95 rotation %.4f deg, flipped %d, longest run of frames it found and the pipeline did "
-        "not %d\n",
+        "%%, searched again whole %.1f %%, not searched %.1f %% (%ld of them with the pad found by "
+        "the whole-frame search); against the whole-frame search: p95 position %.3f mm, p95 "
+        "rotation %.4f deg, flipped %d, longest run of frames it found and the pipeline did not "
+        "%d\n",
         frames_, frames_kind, 100.0 * found_pipeline_ / std::max(1L, frames_),
         100.0 * found_full_ / std::max(1L, frames_), 100.0 * regions_ / std::max(1L, frames_),
-        100.0 * second_searches_ / std::max(1L, frames_), 1e3 * p95(dpos_m_),
+        100.0 * second_searches_ / std::max(1L, frames_),
+        100.0 * kind_n_[3] / std::max(1L, frames_), skipped_found_, 1e3 * p95(dpos_m_),
         p95(dang_rad_) * 180.0 / M_PI, flips_, longest_miss_);
-    const char* names[3] = {"searched in the region", "searched whole, pad found",
-                            "searched whole, no pad"};
-    for (int k = 0; k < 3; ++k)
+    const char* names[4] = {"searched in the region", "searched whole, pad found",
+                            "searched whole, no pad", "not searched"};
+    for (int k = 0; k < 4; ++k)
       std::printf("  %-28s %6ld frames, %8.1f us a frame, %.3f x the bare detector on them\n",
                   names[k], kind_n_[k], 1e6 * kind_s_[k] / std::max(1L, kind_n_[k]),
                   kind_s_[k] / std::max(1e-12, kind_bare_s_[k]));
@@ -148,10 +154,11 @@ class PerceptionCheck {
 
  private:
   std::unique_ptr<PadPerception> full_;
-  long frames_ = 0, found_full_ = 0, found_pipeline_ = 0, regions_ = 0, second_searches_ = 0;
+  long frames_ = 0, found_full_ = 0, found_pipeline_ = 0, regions_ = 0, second_searches_ = 0,
+       skipped_found_ = 0;
   int flips_ = 0, longest_miss_ = 0, run_ = 0;
-  double kind_s_[3] = {0, 0, 0}, kind_bare_s_[3] = {0, 0, 0};
-  long kind_n_[3] = {0, 0, 0};
+  double kind_s_[4] = {0, 0, 0, 0}, kind_bare_s_[4] = {0, 0, 0, 0};
+  long kind_n_[4] = {0, 0, 0, 0};
   std::vector<double> dpos_m_, dang_rad_;
 };
 

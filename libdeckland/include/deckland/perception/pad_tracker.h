@@ -60,7 +60,7 @@ struct TrackingConfig {
   /// searched only every untracked_search_every frames and the frames between are not searched
   /// (the pad coming into view is found within that many frames), frames [1, 30] and [1, 1000].
   int untracked_search_every = 3;
-  int untracked_after_frames = 3;
+  int untracked_after_frames = 30;
 
   /// Throws InputError naming the field.
   void validate() const;

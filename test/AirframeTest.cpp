@@ -65,12 +65,8 @@ TEST(Airframe, GroundEffectGrowsAsTheRotorsNearTheSurface) {
 namespace {
 // The quad's height after `seconds` hovering at a setpoint 2 m above its start, in a still world.
 double hoverHeight(const std::string& quad_keys, double seconds) {
-  const std::string cfg = test::makeConfigDir("airframe");
-  const Scenario s = test::scenarioFromText(
-      "sea: {heave_peak_to_peak_m: 0.0, roll_amplitude_deg: 0.0, pitch_amplitude_deg: 0.0}\n"
-      "quad: {" +
-          quad_keys + "}\n",
-      cfg);
+  const Scenario s =
+      test::calmScenario(test::makeConfigDir("airframe"), "quad: {" + quad_keys + "}\n");
   SeaMotion sea(s.sea, s.vessel, s.time_limit_s, s.seed);
   World w(s, sea, {0.35, 0.35});
   deckland::Setpoint sp;

@@ -18,12 +18,7 @@ const std::string& cfg() {
   static const std::string dir = test::makeConfigDir("on_estimate");
   return dir;
 }
-Scenario calmScenario(const std::string& extra = "") {
-  return test::scenarioFromText(
-      "sea: {heave_peak_to_peak_m: 0.0, roll_amplitude_deg: 0.0, pitch_amplitude_deg: 0.0}\n" +
-          extra,
-      cfg());
-}
+Scenario calmScenario(const std::string& extra = "") { return test::calmScenario(cfg(), extra); }
 const Eigen::Vector2d kPadHalf(0.35, 0.35);
 const Eigen::Vector3d kHover(-6, 4, 3);
 double tiltDeg(const Eigen::Quaterniond& q) {

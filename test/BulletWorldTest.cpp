@@ -13,12 +13,7 @@ const std::string& cfg() {
   static const std::string dir = test::makeConfigDir("bullet");
   return dir;
 }
-Scenario calmScenario(const std::string& extra = "") {
-  return test::scenarioFromText(
-      "sea: {heave_peak_to_peak_m: 0.0, roll_amplitude_deg: 0.0, pitch_amplitude_deg: 0.0}\n" +
-          extra,
-      cfg());
-}
+Scenario calmScenario(const std::string& extra = "") { return test::calmScenario(cfg(), extra); }
 Setpoint at(const Eigen::Vector3d& p) {
   Setpoint sp;
   sp.position_w = p;

@@ -46,4 +46,13 @@ inline Scenario scenarioFromText(const std::string& text, const std::string& con
   return parseScenario(text, config_dir, "<test>", config_dir);
 }
 
+/// A scenario on a still sea (no heave, roll or pitch) plus the YAML of `extra`, with the
+/// defaults taken from `config_dir`.
+inline Scenario calmScenario(const std::string& config_dir, const std::string& extra = "") {
+  return scenarioFromText(
+      "sea: {heave_peak_to_peak_m: 0.0, roll_amplitude_deg: 0.0, pitch_amplitude_deg: 0.0}\n" +
+          extra,
+      config_dir);
+}
+
 }  // namespace deckland::sim::test

@@ -74,7 +74,8 @@ struct RangeEstimate {
   /// The deck under the rangefinder in the world at stamp_s, m, and its vertical velocity, m/s:
   /// with latency compensation the filter's own state (latency.h), carried forward by
   /// bringForward(); NaN when not given (the paper's filter, or a relative height received
-  /// without it), and then derived once from the vehicle's state (GuidanceChain::rangeAt).
+  /// without it), and then derived once from the vehicle's state: by bringForward() at the
+  /// capture, or for the paper's filter by DeckEstimator::update.
   double deck_height_w_m = std::numeric_limits<double>::quiet_NaN();
   double deck_velocity_w_mps = std::numeric_limits<double>::quiet_NaN();
 };

@@ -7,7 +7,6 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
-#include <functional>
 #include <random>
 
 #include "deckland/types.h"

@@ -13,7 +13,7 @@ find_package(yaml-cpp REQUIRED)
 if(NOT TARGET apriltag::apriltag)
   find_package(apriltag REQUIRED)
 endif()
-find_package(VISP REQUIRED COMPONENTS visp_core visp_vision visp_detection visp_visual_features visp_vs)
+find_package(VISP REQUIRED COMPONENTS visp_core visp_vision visp_visual_features visp_vs)
 
 # -O1 and line tables only (after the build type's flags, so they win): the usual fuzzing build,
 # and half the compile time of -O2 -g on the Eigen-heavy sources.

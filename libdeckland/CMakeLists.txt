@@ -2,7 +2,7 @@
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(apriltag REQUIRED)
-find_package(VISP REQUIRED COMPONENTS visp_core visp_vision visp_detection visp_visual_features visp_vs)
+find_package(VISP REQUIRED COMPONENTS visp_core visp_vision visp_visual_features visp_vs)
 
 # One source list per component, so that parallel work touches separate lines.
 set(DECKLAND_CORE_SOURCES
@@ -24,6 +24,7 @@ set(DECKLAND_PERCEPTION_SOURCES
   src/perception/camera_model.cpp
   src/perception/planar_pose.cpp
   src/perception/tag_detector.cpp
+  src/perception/shared_tag_family.cpp
   src/perception/pad_estimator.cpp
   src/perception/pad_tracker.cpp
   src/perception/synthetic_view.cpp

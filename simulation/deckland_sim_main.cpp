@@ -141,6 +141,7 @@ int main(int argc, char** argv) {
       ro.plots = !no_plots;
       ro.save_frames = frames;
       ro.keep = keep_what;
+      prepareSharedTables(sc);
       const Outcome o = runLanding(sc, pilot, ro);
       std::printf(
           "seed %llu: %s  landed=%d unsafe=%d  sim %.1f s  wall %.2f s  (%.1fx real time)  -> "

@@ -20,9 +20,6 @@
 #include <stdexcept>
 #include <vector>
 
-#include "deckland/perception/camera_model.h"
-#include "deckland_sim/distortion_map.h"
-
 namespace deckland::sim {
 namespace fs = std::filesystem;
 
@@ -228,14 +225,9 @@ CampaignResult runCampaign(const Scenario& base, const PilotFactory& make_pilot,
     todo.push_back(s);
   }
   const int total = static_cast<int>(todo.size());
-  if (base.render && total > 0) {
-    // The camera's distortion map, made once here: every worker inherits it.
-    try {
-      distortionMap(loadCameraModel(base.camera));
-    } catch (const std::exception&) {
-      // A camera file that cannot be read fails each run, with its error.
-    }
-  }
+  // The camera's distortion map and the tag family's decoding table, made once here: every worker
+  // inherits them.
+  if (total > 0) prepareSharedTables(base);
   int landed = 0, unsafe = 0, done = 0;
   const auto t0 = std::chrono::steady_clock::now();
   auto last_refresh = t0;

@@ -16,6 +16,8 @@
 #include "deckland/perception/camera_model.h"
 #include "deckland/landing_pipeline.h"
 #include "deckland/perception/pad_layout.h"
+#include "deckland/perception/tag_detector.h"
+#include "deckland_sim/distortion_map.h"
 #include "deckland_sim/navigation.h"
 #include "deckland_sim/renderer.h"
 #include "deckland_sim/sea.h"
@@ -146,6 +148,15 @@ std::string outcomeJson(const Outcome& o) {
     j["autopilot"] = r;
   }
   return j.dump(2) + "\n";
+}
+
+void prepareSharedTables(const Scenario& sc) {
+  try {
+    if (sc.render) distortionMap(loadCameraModel(sc.camera));
+    TagDetector::prepareFamily(loadPadLayout(sc.pad).family);
+  } catch (const std::exception&) {
+    // Each run fails with the error.
+  }
 }
 
 Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const RunOptions& opt) {

@@ -1,7 +1,6 @@
 #include "deckland/perception/tag_detector.h"
 
-#include <visp3/core/vpImage.h>
-#include <visp3/detection/vpDetectorAprilTag.h>
+#include <apriltag/apriltag.h>
 
 #include <Eigen/Dense>
 
@@ -13,6 +12,7 @@
 #include "deckland/input_error.h"
 #include "deckland/perception/tag_family.h"
 #include "perception/planar_pose.h"
+#include "perception/shared_tag_family.h"
 
 namespace deckland {
 
@@ -34,18 +34,6 @@ void DetectorConfig::validate() const {
 }
 
 namespace {
-
-vpDetectorAprilTag::vpAprilTagFamily vispFamily(const std::string& name) {
-  if (name == "tag36h11") return vpDetectorAprilTag::TAG_36h11;
-  if (name == "tag25h9") return vpDetectorAprilTag::TAG_25h9;
-  if (name == "tag16h5") return vpDetectorAprilTag::TAG_16h5;
-  if (name == "tagCircle21h7") return vpDetectorAprilTag::TAG_CIRCLE21h7;
-  if (name == "tagCircle49h12") return vpDetectorAprilTag::TAG_CIRCLE49h12;
-  if (name == "tagCustom48h12") return vpDetectorAprilTag::TAG_CUSTOM48h12;
-  if (name == "tagStandard41h12") return vpDetectorAprilTag::TAG_STANDARD41h12;
-  if (name == "tagStandard52h13") return vpDetectorAprilTag::TAG_STANDARD52h13;
-  throw InputError("", 0, "family", "AprilTag family '" + name + "' is not supported by ViSP");
-}
 
 struct TagModel {
   const TagSpec* spec = nullptr;
@@ -153,15 +141,16 @@ struct TagDetector::Impl {
   CameraModel camera;
   DetectorConfig config;
   detail::Intrinsics k{};
-  vpDetectorAprilTag detector;
+  apriltag_detector_t* detector = nullptr;
   std::map<int, TagModel> models;
-  vpImage<unsigned char> region;  // the searched region's rows, when they are copied
 
   Impl(PadLayout l, CameraModel c, DetectorConfig cfg)
-      : layout(std::move(l)),
-        camera(std::move(c)),
-        config(cfg),
-        detector(vispFamily(layout.family)) {}
+      : layout(std::move(l)), camera(std::move(c)), config(cfg) {
+    detector = detail::createTagDetector(layout.family);
+  }
+  ~Impl() { detail::destroyTagDetector(detector); }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
 };
 
 TagDetector::TagDetector(PadLayout layout, CameraModel camera, DetectorConfig config) {
@@ -171,11 +160,11 @@ TagDetector::TagDetector(PadLayout layout, CameraModel camera, DetectorConfig co
   impl_ = std::make_unique<Impl>(std::move(layout), std::move(camera), config);
   Impl& m = *impl_;
   m.k = {m.camera.fx, m.camera.fy, m.camera.cx, m.camera.cy};
-  m.detector.setAprilTagQuadDecimate(static_cast<float>(config.decimation));
-  m.detector.setAprilTagNbThreads(config.threads);
-  m.detector.setAprilTagQuadSigma(static_cast<float>(config.quad_sigma));
-  m.detector.setAprilTagRefineEdges(config.refine_edges);
-  m.detector.setAprilTagDecodeSharpening(config.decode_sharpening);
+  m.detector->quad_decimate = static_cast<float>(config.decimation);
+  m.detector->nthreads = config.threads;
+  m.detector->quad_sigma = static_cast<float>(config.quad_sigma);
+  m.detector->refine_edges = config.refine_edges;
+  m.detector->decode_sharpening = config.decode_sharpening;
   const auto info = tagFamilyInfo(m.layout.family);
   for (const TagSpec& spec : m.layout.tags) {
     TagModel model;
@@ -227,32 +216,29 @@ std::vector<TagDetection> TagDetector::detectInRegion(const GrayImageView& image
   const int x1 = std::clamp(region.x + std::max(region.width, 0), x0, image.width);
   const int y1 = std::clamp(region.y + std::max(region.height, 0), y0, image.height);
   if (x1 - x0 < 8 || y1 - y0 < 8) return {};
-  m.detector.setAprilTagQuadDecimate(static_cast<float>(decimation));
-  // vpDetectorAprilTag reads rows of `width` bytes: wrap the caller's buffer when the region is
-  // whole rows of a packed image (no copy, the vpImage does not own it), copy the region's rows
-  // otherwise (into a buffer kept between frames).
-  const bool whole_rows = x0 == 0 && x1 == image.width && image.stride == image.width;
-  if (whole_rows) {
-    vpImage<unsigned char> I(
-        const_cast<unsigned char*>(image.data + static_cast<std::size_t>(y0) * image.stride),
-        static_cast<unsigned>(y1 - y0), static_cast<unsigned>(image.width), false);
-    m.detector.detect(I);
-  } else {
-    const int w = x1 - x0, h = y1 - y0;
-    if (static_cast<int>(m.region.getWidth()) != w || static_cast<int>(m.region.getHeight()) != h)
-      m.region.resize(static_cast<unsigned>(h), static_cast<unsigned>(w));
-    for (int y = 0; y < h; ++y)
-      std::copy_n(image.data + static_cast<std::size_t>(y + y0) * image.stride + x0, w,
-                  m.region[y]);
-    m.detector.detect(m.region);
+  m.detector->quad_decimate = static_cast<float>(decimation);
+  // The region in place: AprilTag reads rows of `width` bytes `stride` apart and does not write
+  // into the image.
+  image_u8_t im{
+      x1 - x0, y1 - y0, image.stride,
+      const_cast<std::uint8_t*>(image.data + static_cast<std::size_t>(y0) * image.stride + x0)};
+  zarray_t* found = apriltag_detector_detect(m.detector, &im);
+  std::vector<int> ids;
+  std::vector<std::array<Eigen::Vector2d, 4>> polys;
+  for (int i = 0; i < zarray_size(found); ++i) {
+    apriltag_detection_t* det = nullptr;
+    zarray_get(found, i, &det);
+    ids.push_back(det->id);
+    std::array<Eigen::Vector2d, 4> p;
+    for (int c = 0; c < 4; ++c) p[c] = Eigen::Vector2d(det->p[c][0], det->p[c][1]);
+    polys.push_back(p);
   }
-  const std::vector<int> ids = m.detector.getTagsId();
-  const std::vector<std::vector<vpImagePoint>> polys = m.detector.getTagsCorners();
+  apriltag_detections_destroy(found);
 
   std::map<int, TagDetection> best;
   for (std::size_t i = 0; i < ids.size() && i < polys.size(); ++i) {
     const auto it = m.models.find(ids[i]);
-    if (it == m.models.end() || polys[i].size() != 4) continue;  // not a tag of this pad
+    if (it == m.models.end()) continue;  // not a tag of this pad
     TagModel& model = it->second;
     TagDetection d;
     d.id = ids[i];
@@ -260,8 +246,7 @@ std::vector<TagDetection> TagDetector::detectInRegion(const GrayImageView& image
     for (int c = 0; c < 4; ++c) {
       // AprilTag puts pixel centres at +0.5 (the top-left pixel spans [0, 1]); deckland, ROS and
       // OpenCV put them at integer coordinates.
-      d.corners_px[c] =
-          Eigen::Vector2d(polys[i][c].get_u() - 0.5 + x0, polys[i][c].get_v() - 0.5 + y0);
+      d.corners_px[c] = polys[i][c] + Eigen::Vector2d(x0 - 0.5, y0 - 0.5);
       d.corners_ideal_px[c] = m.camera.undistortToIdealPixel(d.corners_px[c]);
       model.corners[c].ideal_px = d.corners_ideal_px[c];
     }

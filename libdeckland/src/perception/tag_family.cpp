@@ -1,5 +1,7 @@
 #include "deckland/perception/tag_family.h"
 
+#include "perception/shared_tag_family.h"
+
 #include <apriltag/apriltag.h>
 #include <apriltag/tag16h5.h>
 #include <apriltag/tag25h9.h>
@@ -23,7 +25,7 @@ struct FamilyFns {
   void (*destroy)(apriltag_family_t*);
 };
 
-// The families ViSP 3.5's vpDetectorAprilTag can detect, with the AprilTag library's constructors.
+// The families deckland detects, with the AprilTag library's constructors.
 const FamilyFns kFamilies[] = {
     {"tag36h11", tag36h11_create, tag36h11_destroy},
     {"tag25h9", tag25h9_create, tag25h9_destroy},
@@ -47,6 +49,11 @@ using FamilyPtr = std::unique_ptr<apriltag_family_t, void (*)(apriltag_family_t*
 FamilyPtr makeFamily(const FamilyFns& f) { return FamilyPtr(f.create(), f.destroy); }
 
 }  // namespace
+
+apriltag_family_t* detail::newAprilTagFamily(const std::string& name) {
+  const FamilyFns* fns = findFamily(name);
+  return fns ? fns->create() : nullptr;
+}
 
 std::vector<std::string> knownTagFamilies() {
   std::vector<std::string> out;

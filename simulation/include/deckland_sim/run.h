@@ -75,7 +75,15 @@ struct RunOptions {
   std::function<void(const WorldTruth&)> on_truth;
 };
 
-/// Fly one landing of `scenario` (its seed) with the pilot `make_pilot` builds.
+/// \brief Builds, once per process, the tables every run of `scenario`'s camera and pad shares:
+/// the camera's distortion map (when the scenario renders) and the pad family's AprilTag decoding
+/// table (~36 MB, 0.1-0.3 s for tag36h11). A campaign calls it before forking its workers, which
+/// inherit both; a single run before its clock starts, so that `wall_time_s` is the flight's. A
+/// file that cannot be read is left to the run, which fails with its error.
+void prepareSharedTables(const Scenario& scenario);
+
+/// Fly one landing of `scenario` (its seed) with the pilot `make_pilot` builds. Its wall time runs
+/// from here; what prepareSharedTables() has not made is made inside it.
 Outcome runLanding(const Scenario& scenario, const PilotFactory& make_pilot,
                    const RunOptions& options);
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief AprilTag detection of the pad's tags (ViSP's vpDetectorAprilTag) with per-tag poses.
+/// \brief AprilTag detection of the pad's tags (the AprilTag library) with per-tag poses.
 ///
 /// For each tag of the PadLayout found in an image: its id, its four corners, a decision margin,
 /// its area in the image and its pose `cMt` in the tag frame of docs/architecture.md (x towards the
@@ -9,28 +9,30 @@
 ///
 /// Corner order: the same as TagSpec::cornersInPad(), i.e. the printed image's bottom-left,
 /// bottom-right, top-right, top-left (tag frame (-s/2,-s/2), (+s/2,-s/2), (+s/2,+s/2),
-/// (-s/2,+s/2)). ViSP returns AprilTag's corners in this order; test/TagDetectorTest.cpp checks it
-/// on rendered views. Pixel coordinates follow ROS / OpenCV (the centre of the top-left pixel is
-/// (0, 0)); AprilTag's are 0.5 px larger (its top-left pixel spans [0, 1]), which is subtracted.
+/// (-s/2,+s/2)). AprilTag returns its corners `p[0..3]` in this order; test/TagDetectorTest.cpp
+/// checks it on rendered views. Pixel coordinates follow ROS / OpenCV (the centre of the top-left
+/// pixel is (0, 0)); AprilTag's are 0.5 px larger (its top-left pixel spans [0, 1]), which is
+/// subtracted.
 ///
-/// Lens distortion: vpCameraParameters cannot model plumb_bob, so the corners are undistorted with
+/// Lens distortion: the corners are undistorted (plumb_bob) with
 /// CameraModel::undistortToIdealPixel() and the poses are computed for the distortion-free camera
 /// of the same K: a planar homography (DLT) gives a first pose, which Gauss-Newton refines on the
 /// reprojection error (the cost of ViSP's vpPose::VIRTUAL_VS, written with fixed-size Eigen
 /// matrices because vpPose costs ~0.1 ms a call, a tenth of the whole detection budget).
 ///
-/// Decision margin: ViSP 3.5 does not pass AprilTag's `decision_margin` on, so deckland measures
-/// its own: every cell of the decoded tag's bitmap is sampled at its centre (bilinear, through the
-/// homography of the detected corners); with the threshold midway between the mean black and mean
-/// white cell, a cell's margin is its signed distance to the threshold (positive on the expected
-/// side), and the tag's decision margin is the mean of its worst quarter of cells, in grey levels.
-/// A crisp tag of contrast C scores about C/2; blur, noise, a partly hidden tag or a false
-/// detection in texture score lower.
+/// Decision margin: deckland measures its own rather than taking AprilTag's `decision_margin` (a
+/// mean over all cells, which a tag partly hidden or in texture lowers less): every cell of the
+/// decoded tag's bitmap is sampled at its centre (bilinear, through the homography of the detected
+/// corners); with the threshold midway between the mean black and mean white cell, a cell's margin
+/// is its signed distance to the threshold (positive on the expected side), and the tag's decision
+/// margin is the mean of its worst quarter of cells, in grey levels. A crisp tag of contrast C
+/// scores about C/2; blur, noise, a partly hidden tag or a false detection in texture score lower.
 
 #include <Eigen/Geometry>
 
 #include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "deckland/perception/camera_model.h"
@@ -117,6 +119,12 @@ class TagDetector {
   /// decimation.
   std::vector<TagDetection> detectInRegion(const GrayImageView& image, const ImageRegion& region,
                                            double decimation);
+
+  /// \brief Builds `family`'s decoding table now, once per process (tens of milliseconds and
+  /// ~19 MB for tag36h11), where the first detector of the family would build it; every detector
+  /// of the process shares it. A program that forks workers calls this first so that they inherit
+  /// the table. Throws InputError for an unknown family.
+  static void prepareFamily(const std::string& family);
 
   const PadLayout& layout() const;
   const CameraModel& camera() const;

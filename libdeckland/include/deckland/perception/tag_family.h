@@ -22,7 +22,7 @@ struct TagFamilyInfo {
   double printedOverBlack() const { return double(total_width) / double(width_at_border); }
 };
 
-/// The families deckland (and ViSP's vpDetectorAprilTag) can detect, by AprilTag name.
+/// The families deckland can detect, by AprilTag name.
 std::vector<std::string> knownTagFamilies();
 
 /// Facts of a family, or nothing for an unknown name.

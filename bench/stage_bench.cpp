@@ -111,7 +111,7 @@ class PerceptionCheck {
     found_pipeline_ += pipeline.found;
     regions_ += plan.inRegion() ? 1 : 0;
     skipped_found_ += !plan.searched() && full.found;
-    second_searches_ += tracked.lastSearches() == 2;
+    second_searches_ += tracked.lastPlan().reason == SearchReason::kRegionGaveNone;
     if (full.found && !pipeline.found) {
       longest_miss_ = std::max(longest_miss_, ++run_);
     } else {

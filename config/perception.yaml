@@ -26,4 +26,4 @@ tracking:                    # where each frame is searched (deckland::TrackingC
   min_decimated_tag_px: 10.0 # a region's decimation keeps the smallest found tag at least this wide, px, [4, 1000]
   max_decimation: 8.0        # largest decimation of a region, [1, 8]
   untracked_search_every: 3  # without the pad for a while, only every this many frames are searched (whole), [1, 30]
-  untracked_after_frames: 30 # ... once this many frames in a row, each searched whole, found no pad, [1, 1000]
+  untracked_after_frames: 30 # ... once this many frames in a row since the pad was lost (before it is first found: at once), each searched whole, found no pad, [1, 1000]

@@ -81,6 +81,38 @@ TEST(PadPerception, TrackedDescentStaysInTheRegionAndCloseToTheTruth) {
   EXPECT_GE(regions, 8);
 }
 
+TEST(PadPerception, SmallCentreTagFoundFarIsSearchedOnItsOwnAtFullResolution) {
+  const PadLayout pad = shippedPad();
+  const CameraModel cam = shippedCamera();
+  // From 3.6 m the centre tag is ~15 px: the whole frame at decimation 2 may miss it, a full
+  // resolution search finds it. The first frame, at full resolution, finds all five tags.
+  DetectorConfig full_res;
+  full_res.decimation = 1.0;
+  PadPerception tracked(pad, cam, full_res, {}, tracking(8.0));
+  const View v{"3.6 m", 3.6, 0.05, 0.02, 5, 30, 10, 1.0, 0.3};
+  const GrayImage im = render(pad, cam, v, 7);
+  ASSERT_TRUE(tracked.process(im.view(), 0.0).found);
+  ASSERT_EQ(tracked.lastDetections().size(), 5u);
+  // Tracked: the region at the decimation of the 0.20 m tags (~29 px: 2), the centre tag in its
+  // own box at 1; all five found, the pose as close to the truth as the full-resolution search's.
+  const PadEstimate e = tracked.process(im.view(), 1.0 / 30);
+  ASSERT_TRUE(e.found);
+  const SearchPlan& plan = tracked.lastPlan();
+  ASSERT_TRUE(plan.inRegion());
+  EXPECT_DOUBLE_EQ(plan.decimation, 2.0);
+  ASSERT_EQ(plan.tag_searches.size(), 1u);
+  EXPECT_EQ(plan.tag_searches[0].id, 4);
+  EXPECT_DOUBLE_EQ(plan.tag_searches[0].decimation, 1.0);
+  EXPECT_EQ(tracked.lastSearches(), 2);
+  ASSERT_EQ(tracked.lastDetections().size(), 5u);
+  EXPECT_EQ(tracked.lastDetections().back().id, 4);
+  PadPerception whole(pad, cam, full_res);
+  const PadEstimate w = whole.process(im.view(), 0.0);
+  ASSERT_TRUE(w.found);
+  EXPECT_LT(positionError(e.cMp, poseOf(v)), positionError(w.cMp, poseOf(v)) + 0.002);
+  EXPECT_LT(deg(angleError(e.cMp, poseOf(v))), deg(angleError(w.cMp, poseOf(v))) + 0.2);
+}
+
 TEST(PadPerception, TrackRecoversWithinThreeFramesOfALoss) {
   const PadLayout pad = shippedPad();
   const CameraModel cam = shippedCamera();

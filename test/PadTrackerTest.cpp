@@ -127,7 +127,7 @@ TEST(PadTracker, DecimationFollowsTheFoundTagsApparentSize) {
   TrackingConfig c = tracked();
   c.min_decimated_tag_px = 10.0;
   c.max_decimation = 4.0;
-  auto decimationAt = [&](double height_m, bool centre_found) {
+  auto planAt = [&](double height_m, bool centre_found) {
     PadTracker tracker(pad, cam, c, 2.0);
     Frame f = frameAt(pad, cam, lookDownPose(height_m, 0, 0, 0, 0, 0), 0.0);
     if (!centre_found) {
@@ -138,17 +138,32 @@ TEST(PadTracker, DecimationFollowsTheFoundTagsApparentSize) {
     tracker.update(tracker.plan(0.0), f.detections, f.estimate, 0.0);
     const SearchPlan p = tracker.plan(1.0 / 30);
     EXPECT_FALSE(p.full_frame) << height_m;
-    return p.decimation;
+    return p;
   };
-  // From 4 m the 0.10 m centre tag is 13 px: full resolution when it was found; the 0.20 m tags
-  // (26 px) alone allow 2. From 1.6 m the centre tag is 33 px: 3. From 1.2 m, 44 px: 4 (the
-  // largest allowed here); with max_decimation 8 (the default), from 0.5 m (106 px): 8.
-  EXPECT_DOUBLE_EQ(decimationAt(4.0, true), 1.0);
-  EXPECT_DOUBLE_EQ(decimationAt(4.0, false), 2.0);
-  EXPECT_DOUBLE_EQ(decimationAt(1.6, true), 3.0);
-  EXPECT_DOUBLE_EQ(decimationAt(1.2, true), 4.0);
+  // From 4 m the 0.10 m centre tag is 13 px and the 0.20 m tags 26 px: the region at 2, which
+  // the large tags allow, and the centre tag on its own at full resolution, in a box around it.
+  const SearchPlan far = planAt(4.0, true);
+  EXPECT_DOUBLE_EQ(far.decimation, 2.0);
+  ASSERT_EQ(far.tag_searches.size(), 1u);
+  EXPECT_EQ(far.tag_searches[0].id, 4);
+  EXPECT_DOUBLE_EQ(far.tag_searches[0].decimation, 1.0);
+  const ImageRegion& box = far.tag_searches[0].region;
+  const Eigen::Vector2d centre_px = cam.project(lookDownPose(4.0, 0, 0, 0, 0, 0).translation());
+  EXPECT_TRUE(centre_px.x() > box.x + 6.5 && centre_px.x() < box.x + box.width - 6.5 &&
+              centre_px.y() > box.y + 6.5 && centre_px.y() < box.y + box.height - 6.5);
+  EXPECT_LT(double(box.width) * box.height, 0.2 * far.region.width * far.region.height);
+  EXPECT_EQ(std::count(far.expected.begin(), far.expected.end(), 4), 1);
+  // Without the centre tag found, the region alone at 2.
+  const SearchPlan far_without = planAt(4.0, false);
+  EXPECT_DOUBLE_EQ(far_without.decimation, 2.0);
+  EXPECT_TRUE(far_without.tag_searches.empty());
+  // From 1.2 m the centre tag is 44 px: every tag allows 4 (the largest allowed here), one search;
+  // with max_decimation 8 (the default), from 0.5 m (106 px): 8.
+  const SearchPlan near = planAt(1.2, true);
+  EXPECT_DOUBLE_EQ(near.decimation, 4.0);
+  EXPECT_TRUE(near.tag_searches.empty());
   c.max_decimation = 8.0;
-  EXPECT_DOUBLE_EQ(decimationAt(0.5, true), 8.0);
+  EXPECT_DOUBLE_EQ(planAt(0.5, true).decimation, 8.0);
 }
 
 TEST(PadTracker, WithoutThePadOnlyEveryThirdFrameIsSearched) {
@@ -175,9 +190,9 @@ TEST(PadTracker, WithoutThePadOnlyEveryThirdFrameIsSearched) {
     }
     tracker.update(p, {}, PadEstimate{}, i * dt);
   }
-  // Five frames in a row searched whole, then every third: the pad coming into view is found
-  // within three frames.
-  EXPECT_EQ(searched, "SSSSS--S--S--S");
+  // Before the pad was ever found: the first frame, then every third (the pad coming into view
+  // is found within three frames).
+  EXPECT_EQ(searched, "S--S--S--S--S-");
   EXPECT_EQ(tracker.framesWithoutPad(), 14);
   // The pad found on a searched frame: tracked from the next frame on.
   for (; !tracker.plan(i * dt).searched(); ++i)
@@ -186,16 +201,18 @@ TEST(PadTracker, WithoutThePadOnlyEveryThirdFrameIsSearched) {
   tracker.update(tracker.plan(i * dt), f.detections, f.estimate, i * dt);
   EXPECT_EQ(tracker.framesWithoutPad(), 0);
   EXPECT_TRUE(tracker.plan((i + 1) * dt).inRegion());
-  // A loss: every frame is searched again for untracked_after_frames frames.
+  // A loss: every frame is searched again for untracked_after_frames frames, then every third.
   for (int k = 1; k <= 5; ++k) {
     const SearchPlan p = tracker.plan((i + k) * dt);
     EXPECT_TRUE(p.searched()) << k;
     tracker.update(p, {}, PadEstimate{}, (i + k) * dt);
   }
   EXPECT_FALSE(tracker.plan((i + 6) * dt).searched());
-  // reset() (unrelated images follow) searches the next frame.
+  // reset() (unrelated images follow) searches the next frame, then waits as before a first find.
   tracker.reset();
   EXPECT_TRUE(tracker.plan((i + 6) * dt).searched());
+  tracker.update(tracker.plan((i + 6) * dt), {}, PadEstimate{}, (i + 6) * dt);
+  EXPECT_FALSE(tracker.plan((i + 7) * dt).searched());
   // untracked_search_every 1: every frame.
   c.untracked_search_every = 1;
   PadTracker every(pad, cam, c, 2.0);

@@ -322,6 +322,20 @@ PadEstimate PadPerception::process(const GrayImageView& image, double stamp_s) {
   // still checks the image and gives no detection.
   searches_ = plan_.searched() ? 1 : 0;
   detections_ = detector_.detectInRegion(image, plan_.region, plan_.decimation);
+  for (const TagSearch& t : plan_.tag_searches) {
+    // A small tag in its own box: its detection there stands over one the coarser region gave.
+    for (TagDetection& d : detector_.detectInRegion(image, t.region, t.decimation)) {
+      auto same = std::find_if(detections_.begin(), detections_.end(),
+                               [&](const TagDetection& o) { return o.id == d.id; });
+      if (same == detections_.end())
+        detections_.push_back(std::move(d));
+      else if (d.id == t.id)
+        *same = std::move(d);
+    }
+    ++searches_;
+  }
+  std::sort(detections_.begin(), detections_.end(),
+            [](const TagDetection& a, const TagDetection& b) { return a.id < b.id; });
   if (plan_.inRegion() && detections_.empty()) {
     // The region gave nothing: the pad moved more than predicted, or is gone. Search it all now.
     plan_ = SearchPlan{};

@@ -74,6 +74,7 @@ void PadTracker::reset() {
   dropTrack();
   frames_without_pad_ = 0;
   frames_since_searched_ = 0;
+  found_since_reset_ = false;
 }
 
 SearchPlan PadTracker::plan(double stamp_s) const {
@@ -86,9 +87,11 @@ SearchPlan PadTracker::plan(double stamp_s) const {
     p.reason = SearchReason::kDisabled;
   } else if (!track_) {
     p.reason = SearchReason::kNoTrack;
-    // No pad for a while: only every untracked_search_every-th frame is searched.
-    if (frames_without_pad_ >= config_.untracked_after_frames &&
-        frames_since_searched_ + 1 < config_.untracked_search_every) {
+    // No pad for a while, or not yet since the first frame: only every
+    // untracked_search_every-th frame is searched.
+    const bool waiting = frames_without_pad_ >= config_.untracked_after_frames ||
+                         (!found_since_reset_ && frames_without_pad_ > 0);
+    if (waiting && frames_since_searched_ + 1 < config_.untracked_search_every) {
       p.full_frame = false;
       p.reason = SearchReason::kNotSearched;
       p.region = {0, 0, 0, 0};
@@ -107,10 +110,12 @@ SearchPlan PadTracker::plan(double stamp_s) const {
   // Every tag's corners as predicted: projected with the last pose, moved by the image velocity.
   const Eigen::Vector2d shift = velocity_px_s_ * age_s;
   const double w = camera_.width_px, h = camera_.height_px;
-  double x0 = w, y0 = h, x1 = -1, y1 = -1;
-  double smallest_edge_px = 0.0;
-  bool any_whole = false, any_seen = false;
-  std::vector<int> expected;
+  struct Predicted {
+    int id;
+    double x0, y0, x1, y1, edge_px;
+  };
+  std::vector<Predicted> seen;   // wholly or partly in the image
+  std::vector<Predicted> found;  // of those: wholly in the image and found in the last frame
   for (const TagSpec& t : layout_.tags) {
     Eigen::Vector2d px[4];
     bool in_front = true;
@@ -121,52 +126,86 @@ SearchPlan PadTracker::plan(double stamp_s) const {
       if (in_front) px[c] = camera_.project(pc) + shift;
     }
     if (!in_front) continue;
-    double tx0 = px[0].x(), tx1 = tx0, ty0 = px[0].y(), ty1 = ty0, edge = 1e300;
+    Predicted q{t.id, px[0].x(), px[0].y(), px[0].x(), px[0].y(), 1e300};
     for (int c = 0; c < 4; ++c) {
-      tx0 = std::min(tx0, px[c].x());
-      tx1 = std::max(tx1, px[c].x());
-      ty0 = std::min(ty0, px[c].y());
-      ty1 = std::max(ty1, px[c].y());
-      edge = std::min(edge, (px[c] - px[(c + 1) % 4]).norm());
+      q.x0 = std::min(q.x0, px[c].x());
+      q.x1 = std::max(q.x1, px[c].x());
+      q.y0 = std::min(q.y0, px[c].y());
+      q.y1 = std::max(q.y1, px[c].y());
+      q.edge_px = std::min(q.edge_px, (px[c] - px[(c + 1) % 4]).norm());
     }
-    if (tx1 < 0 || ty1 < 0 || tx0 > w - 1 || ty0 > h - 1) continue;  // wholly outside
-    any_seen = true;
-    x0 = std::min(x0, tx0);
-    y0 = std::min(y0, ty0);
-    x1 = std::max(x1, tx1);
-    y1 = std::max(y1, ty1);
-    const bool whole = tx0 >= 1 && ty0 >= 1 && tx1 <= w - 2 && ty1 <= h - 2;
+    if (q.x1 < 0 || q.y1 < 0 || q.x0 > w - 1 || q.y0 > h - 1) continue;  // wholly outside
+    seen.push_back(q);
+    const bool whole = q.x0 >= 1 && q.y0 >= 1 && q.x1 <= w - 2 && q.y1 <= h - 2;
     // The decimation is set by the tags that were found: a tag too small to be found (the centre
     // tag from far) does not bring the whole region down to full resolution.
-    if (!whole || !centres_px_.count(t.id)) continue;
-    smallest_edge_px = any_whole ? std::min(smallest_edge_px, edge) : edge;
-    any_whole = true;
-    expected.push_back(t.id);
+    if (whole && centres_px_.count(t.id)) found.push_back(q);
   }
-  if (!any_seen) return p;  // kOutOfView: search the whole frame
+  if (seen.empty()) return p;  // kOutOfView: search the whole frame
 
-  int d = static_cast<int>(std::floor(full_decimation_));
-  if (any_whole) {
-    d = static_cast<int>(std::floor(smallest_edge_px / config_.min_decimated_tag_px));
-    d = std::clamp(d, 1, static_cast<int>(std::floor(config_.max_decimation)));
+  const int max_d = static_cast<int>(std::floor(config_.max_decimation));
+  auto decimationFor = [&](double edge_px) {
+    return std::clamp(static_cast<int>(std::floor(edge_px / config_.min_decimated_tag_px)), 1,
+                      max_d);
+  };
+  auto box = [&](double x0, double y0, double x1, double y1, int d) {
+    const double margin =
+        config_.roi_margin_px + config_.roi_margin_fraction * std::max(x1 - x0, y1 - y0);
+    // The origin on a multiple of AprilTag's threshold tile (4 decimated pixels): inside the
+    // region the decimated image and its tiles are those of the whole frame.
+    const int align = 4 * d;
+    int rx0 = std::max(0, static_cast<int>(std::floor(x0 - margin)));
+    int ry0 = std::max(0, static_cast<int>(std::floor(y0 - margin)));
+    rx0 -= rx0 % align;
+    ry0 -= ry0 % align;
+    const int rx1 = std::min(camera_.width_px, static_cast<int>(std::ceil(x1 + margin)) + 1);
+    const int ry1 = std::min(camera_.height_px, static_cast<int>(std::ceil(y1 + margin)) + 1);
+    return ImageRegion{rx0, ry0, rx1 - rx0, ry1 - ry0};
+  };
+  auto area = [](const ImageRegion& r) { return double(r.width) * double(r.height); };
+  double x0 = w, y0 = h, x1 = -1, y1 = -1;
+  for (const Predicted& q : seen) {
+    x0 = std::min(x0, q.x0);
+    y0 = std::min(y0, q.y0);
+    x1 = std::max(x1, q.x1);
+    y1 = std::max(y1, q.y1);
   }
-  d = std::max(d, 1);
-  const double margin =
-      config_.roi_margin_px + config_.roi_margin_fraction * std::max(x1 - x0, y1 - y0);
-  // The origin on a multiple of AprilTag's threshold tile (4 decimated pixels): inside the region
-  // the decimated image and its tiles are those of the whole frame.
-  const int align = 4 * d;
-  int rx0 = std::max(0, static_cast<int>(std::floor(x0 - margin)));
-  int ry0 = std::max(0, static_cast<int>(std::floor(y0 - margin)));
-  rx0 -= rx0 % align;
-  ry0 -= ry0 % align;
-  const int rx1 = std::min(camera_.width_px, static_cast<int>(std::ceil(x1 + margin)) + 1);
-  const int ry1 = std::min(camera_.height_px, static_cast<int>(std::ceil(y1 + margin)) + 1);
+  // The smallest found tags may be searched on their own, each in its box at the decimation its
+  // size allows, so that the region is searched at the decimation of the larger ones: the split
+  // with the fewest pixels to search (each search counted at kSearchOverheadPx2 more) is taken.
+  std::sort(found.begin(), found.end(),
+            [](const Predicted& a, const Predicted& b) { return a.edge_px < b.edge_px; });
+  constexpr double kSearchOverheadPx2 = 64.0 * 64.0;
+  const int whole_d = std::max(1, static_cast<int>(std::floor(full_decimation_)));
+  std::size_t best_k = 0;
+  double best_cost = 1e300;
+  for (std::size_t k = 0; k < std::max<std::size_t>(found.size(), 1); ++k) {
+    const int d = found.empty() ? whole_d : decimationFor(found[k].edge_px);
+    const ImageRegion r = box(x0, y0, x1, y1, d);
+    double cost = area(r) / (double(d) * d) + kSearchOverheadPx2;
+    for (std::size_t i = 0; i < k; ++i) {
+      const int di = decimationFor(found[i].edge_px);
+      cost +=
+          area(box(found[i].x0, found[i].y0, found[i].x1, found[i].y1, di)) / (double(di) * di) +
+          kSearchOverheadPx2;
+    }
+    if (cost < best_cost) {
+      best_cost = cost;
+      best_k = k;
+    }
+  }
+  const int d = found.empty() ? whole_d : decimationFor(found[best_k].edge_px);
   p.full_frame = false;
   p.reason = SearchReason::kTracked;
-  p.region = {rx0, ry0, rx1 - rx0, ry1 - ry0};
+  p.region = box(x0, y0, x1, y1, d);
   p.decimation = d;
-  p.expected = std::move(expected);
+  for (std::size_t i = 0; i < best_k; ++i) {
+    const int di = decimationFor(found[i].edge_px);
+    p.tag_searches.push_back(
+        {found[i].id, box(found[i].x0, found[i].y0, found[i].x1, found[i].y1, di), double(di)});
+  }
+  for (const Predicted& q : found) p.expected.push_back(q.id);
+  std::sort(p.expected.begin(), p.expected.end());
   return p;
 }
 
@@ -188,6 +227,7 @@ void PadTracker::update(const SearchPlan& plan, const std::vector<TagDetection>&
     return;
   }
   frames_without_pad_ = 0;
+  found_since_reset_ = true;
   std::map<int, Eigen::Vector2d> centres;
   for (const TagDetection& d : detections) {
     Eigen::Vector2d c = Eigen::Vector2d::Zero();

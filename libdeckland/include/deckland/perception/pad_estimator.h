@@ -132,8 +132,10 @@ class PadPerception {
   const std::vector<TagDetection>& lastDetections() const { return detections_; }
   /// How the last frame was searched (after the whole-frame search again, if it was needed).
   const SearchPlan& lastPlan() const { return plan_; }
-  /// Detector runs of the last process() call: 1, 2 when the region gave no tag and the whole
-  /// frame was searched again, 0 when the frame was not searched (SearchReason::kNotSearched).
+  /// Detector runs of the last process() call: 0 when the frame was not searched
+  /// (SearchReason::kNotSearched); otherwise 1, plus one for each of the region's small tags
+  /// searched on their own (SearchPlan::tag_searches), plus one when the region gave no tag and
+  /// the whole frame was searched again (SearchReason::kRegionGaveNone).
   int lastSearches() const { return searches_; }
   /// Forget the previous estimate and the track (e.g. for unrelated still images).
   void reset() {

@@ -11,6 +11,13 @@
 /// quad decimation the tags' apparent size allows: the largest integer d <= max_decimation with the
 /// smallest predicted edge of the tags found in the last frame / d >= min_decimated_tag_px (full
 /// resolution for small, far tags; the detector's decimation when no found tag is wholly in view).
+/// A pad with tags of different sizes (a small centre tag for the last metre) would have the whole
+/// region searched at the small tag's decimation: instead the smallest found tags may each be
+/// searched on their own (SearchPlan::tag_searches), in their predicted box widened as the region
+/// is, at the decimation their own size allows, and the region at the decimation of the others.
+/// Of the splits (none, the smallest tag on its own, the two smallest, ...) the plan takes the one
+/// with the fewest decimated pixels to search, each search counted 64 x 64 px more for its fixed
+/// cost.
 ///
 /// The whole frame is searched (at the detector's own decimation) when there is no track, when the
 /// last estimate is older than max_prediction_age_s, at least every full_search_every frames (so a
@@ -19,11 +26,13 @@
 /// searches the whole frame at once when the region gave no tag at all, so a lost track costs no
 /// frame when the full search finds the pad.
 ///
-/// Without a track: every frame is searched whole until untracked_after_frames frames in a row
-/// found no pad (a short loss is searched for on every frame); from then on only every
-/// untracked_search_every-th frame is, and the frames between are not searched (kNotSearched):
-/// the climb and the cruise towards the pad, and the vehicle standing on the deck, cost a third of
-/// a whole-frame search a frame with 3, and the pad coming into view is found within 3 frames.
+/// Without a track: after the pad was lost, every frame is searched whole until
+/// untracked_after_frames frames in a row found no pad (a short loss is searched for on every
+/// frame); from then on only every untracked_search_every-th frame is, and the frames between are
+/// not searched (kNotSearched). Before the pad is first found (since construction or reset()) the
+/// wait is not kept: the first frame is searched, then every untracked_search_every-th. The climb
+/// and the cruise towards the pad, and the vehicle standing on the deck, cost a third of a
+/// whole-frame search a frame with 3, and the pad coming into view is found within 3 frames.
 ///
 /// Pure logic: no image is read here (TagDetector::detectInRegion() does the search).
 
@@ -56,7 +65,8 @@ struct TrackingConfig {
   /// min_decimated_tag_px x d, px [4, 1000] and [1, 8].
   double min_decimated_tag_px = 10.0;
   double max_decimation = 8.0;
-  /// Once the whole frame has found no pad in untracked_after_frames frames in a row, it is
+  /// Once the whole frame has found no pad in untracked_after_frames frames in a row since the
+  /// pad was lost (at once before it is first found), it is
   /// searched only every untracked_search_every frames and the frames between are not searched
   /// (the pad coming into view is found within that many frames), frames [1, 30] and [1, 1000].
   int untracked_search_every = 3;
@@ -80,6 +90,13 @@ enum class SearchReason {
 };
 const char* toString(SearchReason r);
 
+/// A small tag searched on its own, in its predicted box at the decimation its size allows.
+struct TagSearch {
+  int id = 0;
+  ImageRegion region;
+  double decimation = 1.0;
+};
+
 /// Where and how to search one frame.
 struct SearchPlan {
   bool full_frame = true;  ///< the whole frame is searched (false: the region, or not searched)
@@ -87,6 +104,9 @@ struct SearchPlan {
   ImageRegion region;         ///< the whole image when full_frame
   double decimation = 2.0;    ///< AprilTag quad_decimate for this frame
   std::vector<int> expected;  ///< ids that must be found in the region, or the track is doubtful
+  /// With the region: its smallest tags searched on their own at a finer decimation than the
+  /// region's (empty for a whole-frame search).
+  std::vector<TagSearch> tag_searches;
   /// False when the frame is not searched at all (kNotSearched: no detection, no pad).
   bool searched() const { return reason != SearchReason::kNotSearched; }
   /// True when the frame is searched in the predicted region.
@@ -123,8 +143,9 @@ class PadTracker {
   bool track_ = false;
   bool missed_ = false;
   int frames_since_full_ = 0;
-  int frames_without_pad_ = 0;     ///< frames since the pad was last found
-  int frames_since_searched_ = 0;  ///< frames not searched since the last whole-frame search
+  int frames_without_pad_ = 0;      ///< frames since the pad was last found
+  int frames_since_searched_ = 0;   ///< frames not searched since the last whole-frame search
+  bool found_since_reset_ = false;  ///< the pad was found since construction or reset()
   double last_stamp_s_ = 0.0;
   Eigen::Isometry3d cMp_ = Eigen::Isometry3d::Identity();
   std::map<int, Eigen::Vector2d> centres_px_;  ///< of the tags detected in the last frame

@@ -23,7 +23,7 @@ tracking:                    # where each frame is searched (deckland::TrackingC
   max_prediction_age_s: 0.2  # a last estimate older than this predicts nothing (whole frame), s, (0, 10]
   roi_margin_px: 16.0        # the region: the predicted tags' box widened by this on each side, px, [0, 10000]
   roi_margin_fraction: 0.15  # ... plus this fraction of the box's larger side, [0, 10]
-  min_decimated_tag_px: 10.0 # a region's decimation keeps the smallest found tag at least this wide, px, [4, 1000]
+  min_decimated_tag_px: 16.0 # a search's decimation keeps its smallest found tag at least this wide, px, [4, 1000]
   max_decimation: 8.0        # largest decimation of a region, [1, 8]
   untracked_search_every: 3  # without the pad for a while, only every this many frames are searched (whole), [1, 30]
   untracked_after_frames: 30 # ... once this many frames in a row since the pad was lost (before it is first found: at once), each searched whole, found no pad, [1, 1000]

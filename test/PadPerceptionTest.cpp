@@ -84,17 +84,17 @@ TEST(PadPerception, TrackedDescentStaysInTheRegionAndCloseToTheTruth) {
 TEST(PadPerception, SmallCentreTagFoundFarIsSearchedOnItsOwnAtFullResolution) {
   const PadLayout pad = shippedPad();
   const CameraModel cam = shippedCamera();
-  // From 3.6 m the centre tag is ~15 px: the whole frame at decimation 2 may miss it, a full
-  // resolution search finds it. The first frame, at full resolution, finds all five tags.
+  // From 3 m the centre tag is ~18 px and the 0.20 m tags ~35 px. The first frame, at full
+  // resolution, finds all five tags.
   DetectorConfig full_res;
   full_res.decimation = 1.0;
   PadPerception tracked(pad, cam, full_res, {}, tracking(8.0));
-  const View v{"3.6 m", 3.6, 0.05, 0.02, 5, 30, 10, 1.0, 0.3};
+  const View v{"3 m", 3.0, 0.05, 0.02, 5, 30, 10, 1.0, 0.3};
   const GrayImage im = render(pad, cam, v, 7);
   ASSERT_TRUE(tracked.process(im.view(), 0.0).found);
   ASSERT_EQ(tracked.lastDetections().size(), 5u);
-  // Tracked: the region at the decimation of the 0.20 m tags (~29 px: 2), the centre tag in its
-  // own box at 1; all five found, the pose as close to the truth as the full-resolution search's.
+  // Tracked: the region at the decimation of the 0.20 m tags (2, with min_decimated_tag_px 16),
+  // the centre tag in its own box at 1; all five found, the pose as close to the truth as the full-resolution search's.
   const PadEstimate e = tracked.process(im.view(), 1.0 / 30);
   ASSERT_TRUE(e.found);
   const SearchPlan& plan = tracked.lastPlan();

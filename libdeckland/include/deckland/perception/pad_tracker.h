@@ -62,8 +62,9 @@ struct TrackingConfig {
   double roi_margin_fraction = 0.15;
   /// A region is searched at the largest integer decimation d <= max_decimation for which the
   /// smallest predicted edge of the tags found in the last frame is at least
-  /// min_decimated_tag_px x d, px [4, 1000] and [1, 8].
-  double min_decimated_tag_px = 10.0;
+  /// min_decimated_tag_px x d, px [4, 1000] and [1, 8]. 16: coarser decimations of the 0.20 m
+  /// tags from 2-4 m made the poses less accurate than the whole-frame search's (docs/perf.md).
+  double min_decimated_tag_px = 16.0;
   double max_decimation = 8.0;
   /// Once the whole frame has found no pad in untracked_after_frames frames in a row since the
   /// pad was lost (at once before it is first found), it is

@@ -102,6 +102,32 @@ TEST_P(SeaMotionTest, VelocitiesAreTheDerivativesOfThePose) {
   EXPECT_NEAR(std::atan2(bow.y(), bow.x()), M_PI / 6, 0.06);
 }
 
+TEST_P(SeaMotionTest, SumsHoldToTheDirectFormula) {
+  // at() takes cos(w_i t + phi_i) by angle addition from cos and sin of w_i t, shared by heave,
+  // roll and pitch: the same sums as the direct formula to rounding.
+  SeaMotion s(sea(), VesselConfig{}, 240, GetParam().seed);
+  const auto& w = s.frequencies();
+  const auto& a = s.amplitudes();
+  const double scale[3] = {s.heaveScale(), s.rollScale(), s.pitchScale()};
+  for (double t = 0; t <= 240; t += 0.1237) {
+    double v[3] = {0, 0, 0}, dv[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k)
+      for (std::size_t i = 0; i < w.size(); ++i) {
+        v[k] += scale[k] * a[i] * std::cos(w[i] * t + s.phases(k)[i]);
+        dv[k] -= scale[k] * a[i] * w[i] * std::sin(w[i] * t + s.phases(k)[i]);
+      }
+    const DeckState d = s.at(t);
+    SCOPED_TRACE("t " + std::to_string(t));
+    EXPECT_NEAR(d.heave_m, v[0], 1e-12);
+    EXPECT_NEAR(d.roll_rad, v[1], 1e-12);
+    EXPECT_NEAR(d.pitch_rad, v[2], 1e-12);
+    EXPECT_NEAR(d.velocity_w.z(), dv[0], 1e-12);
+    // Heading 0, no turn: w = droll ex + Rx(roll) dpitch ey.
+    EXPECT_NEAR(d.angular_velocity_w.x(), dv[1], 1e-12);
+    EXPECT_NEAR(d.angular_velocity_w.y(), std::cos(v[1]) * dv[2], 1e-12);
+  }
+}
+
 TEST(SeaMotion, SameSeedSameSeaOtherSeedOtherSea) {
   SeaMotion a(SeaConfig{}, VesselConfig{}, 240, 3), b(SeaConfig{}, VesselConfig{}, 240, 3),
       c(SeaConfig{}, VesselConfig{}, 240, 4);

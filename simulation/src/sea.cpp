@@ -29,48 +29,61 @@ SeaMotion::SeaMotion(const SeaConfig& sea, const VesselConfig& vessel, double du
     const double w = lo + (i + u01(rng)) * dw;  // jittered inside its bin: no exact period
     omega_.push_back(w);
     amp_.push_back(std::sqrt(2.0 * piersonMoskowitz(w, sea.wind_speed_mps) * dw));
-    phase_heave_.push_back(2 * kPi * u01(rng));
-    phase_roll_.push_back(2 * kPi * u01(rng));
-    phase_pitch_.push_back(2 * kPi * u01(rng));
+    Component c;
+    c.omega_radps = w;
+    c.amp_m = amp_.back();
+    for (int k = 0; k < 3; ++k) {  // heave, roll, pitch: in this order from the random stream
+      const double phase = 2 * kPi * u01(rng);
+      phase_[k].push_back(phase);
+      c.cos_phase[k] = std::cos(phase);
+      c.sin_phase[k] = std::sin(phase);
+    }
+    components_.push_back(c);
   }
   // Scale on a 20 ms grid over the run.
   double hmin = 1e300, hmax = -1e300, rmax = 0, pmax = 0;
   const double T = std::max(duration_s, 1.0);
   for (double t = 0; t <= T; t += 0.02) {
-    const double h = sum(phase_heave_, 1.0, t, nullptr);
-    hmin = std::min(hmin, h);
-    hmax = std::max(hmax, h);
-    rmax = std::max(rmax, std::abs(sum(phase_roll_, 1.0, t, nullptr)));
-    pmax = std::max(pmax, std::abs(sum(phase_pitch_, 1.0, t, nullptr)));
+    double v[3];
+    sums(t, v, nullptr);
+    hmin = std::min(hmin, v[0]);
+    hmax = std::max(hmax, v[0]);
+    rmax = std::max(rmax, std::abs(v[1]));
+    pmax = std::max(pmax, std::abs(v[2]));
   }
   heave_scale_ = hmax > hmin ? sea.heave_peak_to_peak_m / (hmax - hmin) : 0.0;
   roll_scale_ = rmax > 0 ? sea.roll_amplitude_deg * kPi / 180 / rmax : 0.0;
   pitch_scale_ = pmax > 0 ? sea.pitch_amplitude_deg * kPi / 180 / pmax : 0.0;
 }
 
-double SeaMotion::sum(const std::vector<double>& phase, double scale, double t,
-                      double* rate) const {
-  double v = 0, dv = 0;
-  if (!rate) {  // the value alone (the scales over the run): no sine
-    for (std::size_t i = 0; i < omega_.size(); ++i)
-      v += amp_[i] * std::cos(omega_[i] * t + phase[i]);
-    return scale * v;
+void SeaMotion::sums(double t, double value[3], double rate[3]) const {
+  // cos(w t + phi) = cos(w t) cos(phi) - sin(w t) sin(phi), and
+  // sin(w t + phi) = sin(w t) cos(phi) + cos(w t) sin(phi): one sine and cosine per component for
+  // the three sums, which share the frequencies.
+  double v[3] = {0, 0, 0}, dv[3] = {0, 0, 0};
+  for (const Component& c : components_) {
+    const double arg = c.omega_radps * t;
+    const double cw = std::cos(arg), sw = std::sin(arg);
+    for (int k = 0; k < 3; ++k) {
+      v[k] += c.amp_m * (cw * c.cos_phase[k] - sw * c.sin_phase[k]);
+      if (rate) dv[k] -= c.amp_m * c.omega_radps * (sw * c.cos_phase[k] + cw * c.sin_phase[k]);
+    }
   }
-  for (std::size_t i = 0; i < omega_.size(); ++i) {
-    const double arg = omega_[i] * t + phase[i];
-    v += amp_[i] * std::cos(arg);
-    dv -= amp_[i] * omega_[i] * std::sin(arg);
+  for (int k = 0; k < 3; ++k) {
+    value[k] = v[k];
+    if (rate) rate[k] = dv[k];
   }
-  *rate = scale * dv;
-  return scale * v;
 }
 
 DeckState SeaMotion::at(double t) const {
   DeckState s;
-  double dh, droll, dpitch;
-  s.heave_m = sum(phase_heave_, heave_scale_, t, &dh);
-  s.roll_rad = sum(phase_roll_, roll_scale_, t, &droll);
-  s.pitch_rad = sum(phase_pitch_, pitch_scale_, t, &dpitch);
+  double v[3], dv[3];
+  sums(t, v, dv);
+  s.heave_m = heave_scale_ * v[0];
+  s.roll_rad = roll_scale_ * v[1];
+  s.pitch_rad = pitch_scale_ * v[2];
+  const double dh = heave_scale_ * dv[0], droll = roll_scale_ * dv[1],
+               dpitch = pitch_scale_ * dv[2];
   // Heading psi(t) = psi0 + r t (vessel.turn_rate_dps); the pad moves along the arc of radius
   // v / r (a straight line for r = 0), its velocity along the heading.
   const double psi0 = vessel_.heading_deg * kPi / 180;

@@ -46,13 +46,27 @@ class SeaMotion {
   /// The components (rad/s and unscaled amplitude, m), for tests and docs.
   const std::vector<double>& frequencies() const { return omega_; }
   const std::vector<double>& amplitudes() const { return amp_; }
+  /// The components' phases (rad) in heave (k = 0), roll (1) and pitch (2), for tests and docs.
+  const std::vector<double>& phases(int k) const { return phase_[k]; }
   double heaveScale() const { return heave_scale_; }
+  double rollScale() const { return roll_scale_; }
+  double pitchScale() const { return pitch_scale_; }
 
  private:
-  double sum(const std::vector<double>& phase, double scale, double t, double* rate) const;
+  /// One wave component: its frequency, unscaled amplitude, and the cosine and sine of its phase
+  /// in heave, roll and pitch (in this order).
+  struct Component {
+    double omega_radps = 0, amp_m = 0;
+    double cos_phase[3] = {1, 1, 1}, sin_phase[3] = {0, 0, 0};
+  };
+  /// The unscaled sums of heave, roll and pitch at t, sum_i a_i cos(w_i t + phi_k,i), and their
+  /// rates if `rate` is not null.
+  void sums(double t, double value[3], double rate[3]) const;
 
   VesselConfig vessel_;
-  std::vector<double> omega_, amp_, phase_heave_, phase_roll_, phase_pitch_;
+  std::vector<double> omega_, amp_;
+  std::vector<double> phase_[3];  // heave, roll, pitch
+  std::vector<Component> components_;
   double heave_scale_ = 0, roll_scale_ = 0, pitch_scale_ = 0;
 };
 

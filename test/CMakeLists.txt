@@ -91,7 +91,8 @@ if(DECKLAND_WITH_SIM)
   endif()
   # Scenario, sea, Bullet world, sensors, renderer.
   deckland_add_gtest(test_sim ScenarioTest.cpp SeaMotionTest.cpp BulletWorldTest.cpp
-                     RangefinderTest.cpp RenderTest.cpp DistortionMapTest.cpp AirframeTest.cpp
+                     RangefinderTest.cpp RenderTest.cpp DistortionMapTest.cpp PadSceneTest.cpp
+                     AirframeTest.cpp
                      LIBS deckland_sim_core apriltag::apriltag ${OSMESA_LIBRARY})
   # Runs and campaigns, their outputs held to the contracts.
   find_package(nlohmann_json REQUIRED)

@@ -38,6 +38,11 @@ float swell(long i, long j) {
 
 constexpr double kSeaCell_m = 1.5;
 constexpr int kSeaCells = 24;  // +-18 m: beyond the view at 5 m with 30 deg of tilt
+constexpr double kNear_m = 0.01, kFar_m = 1000.0;  // setProjection's clipping planes
+// The deck top as the hidden-sea test takes it: what lies this far in front of the camera, twice
+// the near plane at which OpenGL clips it.
+constexpr double kFront_m = 2 * kNear_m;
+constexpr double kDeckTopZ_m = -0.002;  // the deck top in the deck frame, under the pad
 
 }  // namespace
 
@@ -94,7 +99,7 @@ PadScene::~PadScene() {
 
 void PadScene::setProjection(const CameraModel& camera, int u0, int v0, int width, int height,
                              bool top_row_first) {
-  const double n = 0.01, f = 1000.0;
+  const double n = kNear_m, f = kFar_m;
   const double fx = camera.fx, fy = camera.fy, cx = camera.cx, cy = camera.cy;
   glViewport(0, 0, width, height);
   glMatrixMode(GL_PROJECTION);
@@ -106,6 +111,107 @@ void PadScene::setProjection(const CameraModel& camera, int u0, int v0, int widt
   glFrustum((u0 - 0.5 - cx) / fx * n, (u0 + width - 0.5 - cx) / fx * n,
             (cy - (v0 + height - 0.5)) / fy * n, (cy - (v0 - 0.5)) / fy * n, n, f);
   glMatrixMode(GL_MODELVIEW);
+}
+
+void PadScene::selectVisibleSea(const Eigen::Matrix4d& eMw, const Eigen::Matrix4d& eMd) {
+  hidden_sea_cells_ = out_of_view_sea_cells_ = 0;
+  GLdouble proj[16];
+  GLint vp[4];
+  glGetDoublev(GL_PROJECTION_MATRIX, proj);
+  glGetIntegerv(GL_VIEWPORT, vp);
+  const Eigen::Map<const Eigen::Matrix4d> P(proj);  // column-major, as OpenGL's
+  // The point at eye coordinates e in window coordinates (pixels), as OpenGL maps it.
+  auto window = [&](const Eigen::Vector3d& e) {
+    const Eigen::Vector4d c = P * e.homogeneous();
+    return Eigen::Vector2d((c.x() / c.w() + 1) / 2 * vp[2] + vp[0],
+                           (c.y() / c.w() + 1) / 2 * vp[3] + vp[1]);
+  };
+  // The deck top in eye coordinates (the camera looks along -z), clipped to its part at least
+  // kFront_m in front of the camera: OpenGL draws all of that part, and its image is convex.
+  const double dx = deck_size_m_.x() / 2, dy = deck_size_m_.y() / 2;
+  const double xs[4] = {-dx, dx, dx, -dx}, ys[4] = {-dy, -dy, dy, dy};
+  Eigen::Vector3d top[4], clipped[5];
+  for (int k = 0; k < 4; ++k)
+    top[k] = (eMd * Eigen::Vector4d(xs[k], ys[k], kDeckTopZ_m, 1)).head<3>();
+  int m = 0;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d &a = top[k], &b = top[(k + 1) % 4];
+    const double da = -a.z() - kFront_m, db = -b.z() - kFront_m;  // >= 0: in front
+    if (da >= 0) clipped[m++] = a;
+    if ((da >= 0) != (db >= 0)) clipped[m++] = a + (b - a) * (da / (da - db));
+  }
+  // Its image: the edges' inward unit normals n and offsets c, n.p - c the distance inside.
+  Eigen::Vector2d q[5], n[5];
+  double c[5], area2 = 0;
+  for (int k = 0; k < m; ++k) q[k] = window(clipped[k]);
+  for (int k = 0; k < m; ++k) {
+    const Eigen::Vector2d& a = q[k];
+    const Eigen::Vector2d& b = q[(k + 1) % m];
+    area2 += a.x() * b.y() - a.y() * b.x();
+  }
+  int edges = 0;
+  const bool top_seen = m >= 3 && std::abs(area2) >= 2.0;  // not behind, not seen edge on
+  for (int k = 0; top_seen && k < m; ++k) {
+    const Eigen::Vector2d e = q[(k + 1) % m] - q[k];
+    if (e.norm() < 1e-9) continue;  // a clipped corner repeated
+    n[edges] = (area2 > 0 ? 1.0 : -1.0) * Eigen::Vector2d(-e.y(), e.x()) / e.norm();
+    c[edges] = n[edges].dot(q[k]);
+    ++edges;
+  }
+  // Each node of the grid: hidden (kHidden) if its image lies inside the deck top's by
+  // kHiddenMargin_px; and on which side of the view it lies, beyond an edge of the viewport by
+  // kHiddenMargin_px or behind the camera (a plane of clip space each: its bits).
+  enum : unsigned char {
+    kLeft = 1,
+    kRight = 2,
+    kBelow = 4,
+    kAbove = 8,
+    kBehind = 16,
+    kHidden = 32
+  };
+  const double ex = 1 + 2 * kHiddenMargin_px / vp[2], ey = 1 + 2 * kHiddenMargin_px / vp[3];
+  constexpr int kNodes = kSeaCells + 1;
+  sea_node_.assign(static_cast<std::size_t>(kNodes) * kNodes, 0);
+  bool any = false;
+  for (int a = 0; a < kNodes; ++a)
+    for (int b = 0; b < kNodes; ++b) {
+      // The node where the vertex arrays put it (in float).
+      const double x = static_cast<float>((sea_i0_ + a) * kSeaCell_m);
+      const double y = static_cast<float>((sea_j0_ + b) * kSeaCell_m);
+      const Eigen::Vector3d e = (eMw * Eigen::Vector4d(x, y, 0, 1)).head<3>();
+      const Eigen::Vector4d cl = P * e.homogeneous();
+      unsigned char f = 0;
+      if (cl.x() < -ex * cl.w()) f |= kLeft;
+      if (cl.x() > ex * cl.w()) f |= kRight;
+      if (cl.y() < -ey * cl.w()) f |= kBelow;
+      if (cl.y() > ey * cl.w()) f |= kAbove;
+      if (-e.z() < kNear_m / 2) f |= kBehind;
+      if (edges > 0 && -e.z() >= kFront_m) {
+        const Eigen::Vector2d p = window(e);
+        bool inside = true;
+        for (int k = 0; k < edges && inside; ++k) inside = n[k].dot(p) - c[k] >= kHiddenMargin_px;
+        if (inside) f |= kHidden;
+      }
+      sea_node_[static_cast<std::size_t>(a) * kNodes + b] = f;
+      any = any || f != 0;
+    }
+  if (!any) return;
+  // A cell is hidden if its four corners are (the image of a cell in front of the camera is
+  // convex), out of view if they lie beyond the same plane.
+  sea_index_.clear();
+  for (int a = 0; a < kSeaCells; ++a)
+    for (int b = 0; b < kSeaCells; ++b) {
+      const unsigned char* f = &sea_node_[static_cast<std::size_t>(a) * kNodes + b];
+      const unsigned char all = f[0] & f[1] & f[kNodes] & f[kNodes + 1];
+      if (all & kHidden) {
+        ++hidden_sea_cells_;
+      } else if (all) {
+        ++out_of_view_sea_cells_;
+      } else {
+        const unsigned first = 4u * static_cast<unsigned>(a * kSeaCells + b);  // as draw() fills
+        sea_index_.insert(sea_index_.end(), {first, first + 1, first + 2, first + 3});
+      }
+    }
 }
 
 void PadScene::draw(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d& wMd) {
@@ -142,12 +248,22 @@ void PadScene::draw(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d& wMd) 
         }
       }
   }
+  // The cells the deck top hides, and those out of view, are left out (drawn by an index list of
+  // the others).
+  const Eigen::Matrix4d eMd = eMw * wMd.matrix();
+  hidden_sea_cells_ = out_of_view_sea_cells_ = 0;
+  if (cull_sea_) selectVisibleSea(eMw, eMd);
+  const bool whole_sea = hidden_sea_cells_ == 0 && out_of_view_sea_cells_ == 0;
   glNormal3d(0, 0, 1);
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_COLOR_ARRAY);
   glVertexPointer(3, GL_FLOAT, 0, sea_xyz_.data());
   glColorPointer(3, GL_FLOAT, 0, sea_rgb_.data());
-  glDrawArrays(GL_QUADS, 0, static_cast<GLsizei>(sea_xyz_.size() / 3));
+  if (whole_sea)
+    glDrawArrays(GL_QUADS, 0, static_cast<GLsizei>(sea_xyz_.size() / 3));
+  else if (!sea_index_.empty())
+    glDrawElements(GL_QUADS, static_cast<GLsizei>(sea_index_.size()), GL_UNSIGNED_INT,
+                   sea_index_.data());
   glDisableClientState(GL_COLOR_ARRAY);
   glDisableClientState(GL_VERTEX_ARRAY);
   {  // beyond the grid, out to the horizon: flat
@@ -160,7 +276,6 @@ void PadScene::draw(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d& wMd) 
     drawQuad(x1, y0, cw.x() + R, y1, -0.001);
   }
   // Deck: a grey box whose top face is the pad surface (deck frame z = 0).
-  const Eigen::Matrix4d eMd = eMw * wMd.matrix();
   loadMatrix(eMd);
   const double dx = deck_size_m_.x() / 2, dy = deck_size_m_.y() / 2, dz = 0.2;
   glBegin(GL_QUADS);
@@ -169,14 +284,14 @@ void PadScene::draw(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d& wMd) 
   for (int i = 0; i < 4; ++i) {
     const double nx = (ys[i + 1] - ys[i]), ny = -(xs[i + 1] - xs[i]);
     glNormal3d(nx, ny, 0);
-    glVertex3d(xs[i], ys[i], -0.002);
+    glVertex3d(xs[i], ys[i], kDeckTopZ_m);
     glVertex3d(xs[i], ys[i], -dz);
     glVertex3d(xs[i + 1], ys[i + 1], -dz);
-    glVertex3d(xs[i + 1], ys[i + 1], -0.002);
+    glVertex3d(xs[i + 1], ys[i + 1], kDeckTopZ_m);
   }
   glEnd();
   glColor3f(0.45f, 0.45f, 0.45f);
-  drawQuad(-dx, -dy, dx, dy, -0.002);
+  drawQuad(-dx, -dy, dx, dy, kDeckTopZ_m);
   // Pad: a white board, then each tag with its printed bitmap (quiet border included).
   glColor3f(0.95f, 0.95f, 0.95f);
   drawQuad(-pad_half_.x(), -pad_half_.y(), pad_half_.x(), pad_half_.y(), -0.001);

@@ -32,10 +32,33 @@ class PadScene {
                             bool top_row_first);
 
   /// Clears the colour buffer and draws the scene seen by a camera at wMc (camera_optical in the
-  /// world) with the deck at wMd, back to front (no depth buffer).
+  /// world) with the deck at wMd, back to front (no depth buffer). The cells of the sea no pixel
+  /// shows are not drawn: those the deck top hides from the camera (hiddenSeaCells(): in the image
+  /// each lies inside the deck top by more than kHiddenMargin_px, so the deck top, drawn after the
+  /// sea, overwrites every pixel the cell would have covered) and those out of view
+  /// (outOfViewSeaCells(): beyond an edge of the viewport by more than kHiddenMargin_px, or behind
+  /// the camera). The frame is the same pixel for pixel.
   void draw(const Eigen::Isometry3d& wMc, const Eigen::Isometry3d& wMd);
 
+  /// For tests and benchmarks: with false, every cell of the sea is drawn (the frames are the same
+  /// either way).
+  void setSeaCulling(bool on) { cull_sea_ = on; }
+  /// The sea cells the last draw() left out as hidden by the deck top.
+  int hiddenSeaCells() const { return hidden_sea_cells_; }
+  /// The sea cells the last draw() left out as out of view (not counting those hidden).
+  int outOfViewSeaCells() const { return out_of_view_sea_cells_; }
+
+  /// How far inside the deck top's image, or beyond the viewport, a sea cell's image must lie to
+  /// be left out, pixels.
+  static constexpr double kHiddenMargin_px = 2.0;
+
  private:
+  /// Fills sea_index_ with the vertices of the cells of the sea grid that are neither hidden by
+  /// the deck top from the camera (eMw: the world in GL eye coordinates, eMd: the deck) nor out of
+  /// view, by the projection and viewport current in the context, and counts the others; leaves
+  /// sea_index_ as it was if no cell is left out.
+  void selectVisibleSea(const Eigen::Matrix4d& eMw, const Eigen::Matrix4d& eMd);
+
   PadLayout pad_;
   Eigen::Vector2d deck_size_m_;
   Eigen::Vector2d pad_half_;
@@ -43,6 +66,10 @@ class PadScene {
   std::vector<unsigned> tag_tex_;
   long sea_i0_ = 0, sea_j0_ = 0;          // the sea grid's first cell, when sea_xyz_ is filled
   std::vector<float> sea_xyz_, sea_rgb_;  // the sea grid around the camera (vertex arrays)
+  std::vector<unsigned> sea_index_;       // the vertices of the cells drawn, when some are hidden
+  std::vector<unsigned char> sea_node_;   // per grid node, scratch of selectVisibleSea()
+  bool cull_sea_ = true;
+  int hidden_sea_cells_ = 0, out_of_view_sea_cells_ = 0;
 };
 
 }  // namespace deckland::sim

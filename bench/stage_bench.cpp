@@ -231,10 +231,13 @@ class TimingPilot : public Pilot {
 // OSMesa's own RGBA buffer at the camera's size, undistorted: what OSMesa alone costs for the
 // frame. On the recorded states of the landings (at most 1000), in blocks of 20 frames taking
 // turns, so that the machine's load falls on both alike; timed with the process' CPU clock, which
-// counts llvmpipe's worker threads when LP_NUM_THREADS asks for them.
+// counts llvmpipe's worker threads when LP_NUM_THREADS asks for them. Both draw the scene as
+// PadScene does, without the sea cells the deck top hides or out of view; the bare render is also
+// timed with all the sea drawn (PadScene::setSeaCulling(false)), frame by frame in turn with the
+// first, and the two bare frames are compared pixel for pixel.
 struct RenderFloor {
-  double frame_s = 0, bare_s = 0;
-  long frames = 0;
+  double frame_s = 0, bare_s = 0, bare_whole_sea_s = 0;
+  long frames = 0, hidden_cells = 0, out_of_view_cells = 0, frames_differing = 0;
 };
 
 RenderFloor renderFloor(const Scenario& sc, const std::vector<WorldTruth>& truths, Stage* frame) {
@@ -250,6 +253,9 @@ RenderFloor renderFloor(const Scenario& sc, const std::vector<WorldTruth>& truth
   if (!bare || !OSMesaMakeCurrent(bare, rgba.data(), GL_UNSIGNED_BYTE, cam.width_px, cam.height_px))
     throw std::runtime_error("OSMesa: cannot create a context");
   auto scene = std::make_unique<PadScene>(pad, sc.vessel.deck_size_m);
+  auto whole_sea = std::make_unique<PadScene>(pad, sc.vessel.deck_size_m);
+  whole_sea->setSeaCulling(false);
+  std::vector<std::uint8_t> culled(rgba.size());
   PadScene::setProjection(cam, 0, 0, cam.width_px, cam.height_px, false);
   const Eigen::Isometry3d bMc = downwardCameraMount(sc.camera_sim.position_b);
   std::vector<std::pair<Eigen::Isometry3d, Eigen::Isometry3d>> views;  // (wMc, wMd)
@@ -276,15 +282,24 @@ RenderFloor renderFloor(const Scenario& sc, const std::vector<WorldTruth>& truth
     }
     OSMesaMakeCurrent(bare, rgba.data(), GL_UNSIGNED_BYTE, cam.width_px, cam.height_px);
     for (std::size_t i = b; i < e; ++i) {
-      const double t0 = processCpuS();
+      double t0 = processCpuS();
       scene->draw(views[i].first, views[i].second);
       glFinish();
       r.bare_s += processCpuS() - t0;
       checksum += rgba[rgba.size() / 2];
+      r.hidden_cells += scene->hiddenSeaCells();
+      r.out_of_view_cells += scene->outOfViewSeaCells();
+      culled = rgba;
+      t0 = processCpuS();
+      whole_sea->draw(views[i].first, views[i].second);
+      glFinish();
+      r.bare_whole_sea_s += processCpuS() - t0;
+      r.frames_differing += culled != rgba;
     }
     r.frames += static_cast<long>(e - b);
   }
   scene.reset();
+  whole_sea.reset();
   OSMesaDestroyContext(bare);
   std::printf("(render checksum %ld)\n", checksum);
   return r;
@@ -383,5 +398,12 @@ int main(int argc, char** argv) {
       "frames each, interleaved)\n",
       floor.frame_s / floor.bare_s, 1e3 * floor.frame_s / floor.frames,
       1e3 * floor.bare_s / floor.frames, floor.frames);
+  std::printf(
+      "sea left out: %.1f cells a frame hidden by the deck, %.1f out of view (of 576); the bare "
+      "render %.3f ms with all the sea drawn, %.3f without (%.3f), %ld frames differing\n",
+      static_cast<double>(floor.hidden_cells) / floor.frames,
+      static_cast<double>(floor.out_of_view_cells) / floor.frames,
+      1e3 * floor.bare_whole_sea_s / floor.frames, 1e3 * floor.bare_s / floor.frames,
+      floor.bare_s / floor.bare_whole_sea_s, floor.frames_differing);
   return 0;
 }

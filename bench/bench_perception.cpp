@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
     images.push_back(deckland::renderPadView(pad, cam, v.cMp(), cfg));
   }
 
-  // Bare Debian libapriltag, set up as ViSP sets up its own (bundled) copy.
+  // Bare Debian libapriltag, set up as TagDetector (and ViSP, for its bundled copy) set it up.
   apriltag_family_t* family = tag36h11_create();
   apriltag_detector_t* td = apriltag_detector_create();
   apriltag_detector_add_family_bits(td, family, 2);

@@ -7,7 +7,7 @@
 //              "without rendering"
 //   render     camera frames rendered (OSMesa, 640x480 at the scenario's rate) and delivered to the
 //              ScriptedPilot placeholder, which ignores them: the cost of rendering alone
-//   deckland   rendered and flown by the library's pilot (LibraryPilot: ViSP AprilTag detection,
+//   deckland   rendered and flown by the library's pilot (LibraryPilot: AprilTag detection,
 //              pose, fusion, range filter, guidance on every frame): the closed loop as campaigns
 //              and the ROS demo run it
 // and prints the real-time factor of each (simulated time over wall time, and over this process's

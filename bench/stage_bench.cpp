@@ -6,14 +6,14 @@
 //
 // Flies N landings of the scenario with the library's pipeline (as LibraryPilot does) and times,
 // with the thread's CPU clock, each call the pilot makes:
-//   perception   LandingPipeline::addImage(): ViSP AprilTag detection, per-tag poses, pad fusion
+//   perception   LandingPipeline::addImage(): AprilTag detection, per-tag poses, pad fusion
 //   range        LandingPipeline::addRange(): the range filter of eq. (2)
 //   state        LandingPipeline::addVehicleState()
 //   guidance     LandingPipeline::step(): pad in the world, the state machine, the laws, the
 //   mission
 // and, on every frame the pilot receives, the bare libapriltag detector (tag36h11, the same
-// decimation, one thread, as ViSP configures it): the baseline. Then, from the ground truth the
-// runs recorded (RunOptions::on_truth, never given to the pilot), it times the simulator's own
+// decimation, one thread, as TagDetector configures it): the baseline. Then, from the ground truth
+// the runs recorded (RunOptions::on_truth, never given to the pilot), it times the simulator's own
 // stages on the same states: rendering a frame (OSMesa + distortion remap) and one physics step
 // (Bullet world, autopilot model, contacts) with a hover setpoint.
 // Prints microseconds per call, calls per simulated second, and each stage's cost per simulated

@@ -94,7 +94,8 @@ TEST(PadPerception, SmallCentreTagFoundFarIsSearchedOnItsOwnAtFullResolution) {
   ASSERT_TRUE(tracked.process(im.view(), 0.0).found);
   ASSERT_EQ(tracked.lastDetections().size(), 5u);
   // Tracked: the region at the decimation of the 0.20 m tags (2, with min_decimated_tag_px 16),
-  // the centre tag in its own box at 1; all five found, the pose as close to the truth as the full-resolution search's.
+  // the centre tag in its own box at 1; all five found, the pose as close to the truth as the
+  // full-resolution search's.
   const PadEstimate e = tracked.process(im.view(), 1.0 / 30);
   ASSERT_TRUE(e.found);
   const SearchPlan& plan = tracked.lastPlan();

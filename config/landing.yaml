@@ -169,9 +169,10 @@ latency:                         # latency compensation of the range
   reorder_window_s: 0.3          # out-of-order readings this much older than the newest are re-ordered; s; [0, 2]
   max_forward_s: 0.5             # longest interval a range estimate is brought forward over; s; (0, 2]
 
-state_estimate:                  # smoothing of the autopilot's position estimate
+state_estimate:                  # the autopilot's position estimate: its smoothing and the delay of its stamps
   position_tau_s: 0.5            # complementary filter's time constant on the position (0: off); s; [0, 5]
   max_gap_s: 0.5                 # a longer gap between estimates restarts the filter; s; (0, 10]
+  stamp_delay_s: 0.0             # each estimate describes the vehicle this long before its stamp (stamped on arrival, without time synchronisation): re-stamped this much earlier; s; [0, 0.1]
 
 pad_motion:                      # the pad's horizontal motion (constant-velocity Kalman filter): feed-forward, intercept, search centre
   enabled: true                  # guidance uses the estimate; false: the paper's law and search

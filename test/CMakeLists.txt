@@ -49,7 +49,7 @@ deckland_add_gtest(test_perception SyntheticViewTest.cpp TagDetectorTest.cpp Pad
 # Range filter (relative height and vertical velocity).
 deckland_add_gtest(test_range_filter RangeFilterTest.cpp)
 # Latency compensation.
-deckland_add_gtest(test_latency LatencyTest.cpp)
+deckland_add_gtest(test_latency LatencyTest.cpp VehicleTrackTest.cpp)
 # Deck-motion prediction, and the deck estimator that feeds it and publishes the deck state.
 deckland_add_gtest(test_deck_predictor DeckPredictorTest.cpp DeckEstimatorTest.cpp)
 # Pad motion: the filter, feed-forward, intercept and search.

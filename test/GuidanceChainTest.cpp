@@ -77,6 +77,38 @@ TEST(GuidanceChain, APadCapturedAfterTheNewestStateWaitsForItsState) {
             PadPlacement::kNoState);
 }
 
+// States that come later than one image interval (a link that is slow, or stamps re-dated by
+// state_estimate.stamp_delay_s): every image still waits for its own state and is placed with it.
+TEST(GuidanceChain, ImagesFasterThanTheirStatesAreEachPlacedInTurn) {
+  GuidanceChainConfig c = noSmoothing();
+  c.landing.state_estimate.stamp_delay_s = 0.05;
+  GuidanceChain chain = makeChain(c);
+  const Eigen::Vector3d v(1.0, 0.0, 0.0);
+  int placed = 0;
+  double last_placed_stamp = -1.0;
+  // States of the vehicle at t arrive, stamped, at t + 0.05 (50 Hz); images of t at t (30 Hz).
+  for (int k = 0; k <= 300; ++k) {
+    const double now = k * 0.001;
+    if (k % 20 == 0) {
+      deckland::VehicleState s = moving(now - 0.05, Eigen::Vector3d(0, 0, 5), v);
+      s.stamp_s = now;
+      chain.addVehicleState(s);
+      if (chain.lastObservation().valid && chain.lastObservation().stamp_s > last_placed_stamp) {
+        last_placed_stamp = chain.lastObservation().stamp_s;
+        // Placed with the vehicle at the capture: x = capture time (1 m/s from 0).
+        EXPECT_NEAR(chain.lastObservation().position_w.x(), last_placed_stamp, 1e-9);
+      }
+    }
+    if (k % 33 == 0 && k >= 100) {
+      if (chain.addPadEstimate(padBelow(now), kDown) == PadPlacement::kPending) ++placed;
+    }
+  }
+  // Images at 0.1 .. 0.264 s: each waits and, once its state has come, was placed.
+  EXPECT_EQ(placed, 6);
+  EXPECT_NEAR(last_placed_stamp, 0.231, 1e-9);  // the one at 0.264 s still waits for its state
+  EXPECT_EQ(chain.counters().pads_without_state, 0u);
+}
+
 TEST(GuidanceChain, RefusesAPadItCannotPlaceAndKeepsTheLastOne) {
   GuidanceChain chain = makeChain();
   EXPECT_EQ(chain.addPadEstimate(padBelow(0.0), kDown), PadPlacement::kNoState);  // no odometry

@@ -53,9 +53,9 @@ GuidanceChain::GuidanceChain(Mission mission, GuidanceChainConfig config)
 StateReject GuidanceChain::addVehicleState(const VehicleState& state) {
   const StateReject reject = track_.add(state);
   if (reject != StateReject::kNone) ++counters_.states_refused;
-  if (waiting_ && waiting_->first.stamp_s <= track_.newest().stamp_s) {
-    const auto [estimate, bMc] = *waiting_;
-    waiting_.reset();
+  while (!waiting_.empty() && waiting_.front().first.stamp_s <= track_.newest().stamp_s) {
+    const auto [estimate, bMc] = waiting_.front();
+    waiting_.pop_front();
     place(estimate, bMc);
   }
   return reject;
@@ -70,8 +70,18 @@ PadPlacement GuidanceChain::addPadEstimate(const PadEstimate& estimate,
   }
   if (!track_.empty() && estimate.stamp_s > track_.newest().stamp_s &&
       estimate.stamp_s <= track_.newest().stamp_s + config_.pad_wait_s) {
-    if (waiting_) ++counters_.pads_without_state;  // overtaken before its state came
-    waiting_ = std::make_pair(estimate, bMc);
+    // Older than pad_wait_s before this one (their state never came), or captured out of order:
+    // dropped.
+    while (!waiting_.empty() &&
+           (waiting_.front().first.stamp_s < estimate.stamp_s - config_.pad_wait_s ||
+            waiting_.back().first.stamp_s >= estimate.stamp_s)) {
+      if (waiting_.back().first.stamp_s >= estimate.stamp_s)
+        waiting_.pop_back();
+      else
+        waiting_.pop_front();
+      ++counters_.pads_without_state;
+    }
+    waiting_.emplace_back(estimate, bMc);
     return PadPlacement::kPending;
   }
   return place(estimate, bMc);

@@ -25,6 +25,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <string>
 
@@ -62,7 +63,7 @@ std::string toString(PadPlacement placement);
 /// Counters of what the chain refused, for diagnostics.
 struct GuidanceChainCounters {
   std::uint64_t states_refused = 0;       ///< not finite or out of order
-  std::uint64_t pads_without_state = 0;   ///< PadPlacement::kNoState (and waiting ones replaced)
+  std::uint64_t pads_without_state = 0;   ///< PadPlacement::kNoState (and waiting ones dropped)
   std::uint64_t pads_invalid = 0;         ///< PadPlacement::kInvalid
   std::uint64_t heights_refused = 0;      ///< stamp not finite or older than the one held
   std::uint64_t steps_without_state = 0;  ///< control steps without a fresh state estimate
@@ -83,7 +84,8 @@ class GuidanceChain {
   /// at the capture time. Guidance keeps the last placed one. One captured after the newest state
   /// (its odometry not yet arrived: the pose of another process can overtake it) waits, up to
   /// `pad_wait_s`, for the state that covers it (kPending), instead of being placed with an
-  /// extrapolated attitude; the newest waiting one replaces an older one.
+  /// extrapolated attitude. The waiting ones are placed in their order as the states come (so a
+  /// link whose states come later than one image interval still places every image).
   PadPlacement addPadEstimate(const PadEstimate& estimate, const Eigen::Isometry3d& bMc);
 
   /// A relative height at its capture time (RangeStage::estimateAt): kept until a newer one
@@ -137,9 +139,9 @@ class GuidanceChain {
   MissionSequencer sequencer_;
   PadPlacement place(const PadEstimate& estimate, const Eigen::Isometry3d& bMc);
 
-  std::optional<std::pair<PadEstimate, Eigen::Isometry3d>> waiting_;  ///< kPending
-  PadEstimate estimate_;                                              ///< last placed
-  PadObservation observation_;                                        ///< last placed
+  std::deque<std::pair<PadEstimate, Eigen::Isometry3d>> waiting_;  ///< kPending, oldest first
+  PadEstimate estimate_;                                           ///< last placed
+  PadObservation observation_;                                     ///< last placed
   Eigen::Isometry3d bMc_ = Eigen::Isometry3d::Identity();
   std::optional<RangeEstimate> height_;  ///< the last relative height, at its capture time
   GuidanceChainCounters counters_;

@@ -78,12 +78,15 @@ const Section<StateSmootherConfig>& stateEstimateTable() {
   using S = StateSmootherConfig;
   static const Section<S> t{
       "state_estimate",
-      "smoothing of the autopilot's position estimate",
+      "the autopilot's position estimate: its smoothing and the delay of its stamps",
       {
           number("position_tau_s", &S::position_tau_s, "s", "[0, 5]",
                  "complementary filter's time constant on the position (0: off)"),
           number("max_gap_s", &S::max_gap_s, "s", "(0, 10]",
                  "a longer gap between estimates restarts the filter"),
+          number("stamp_delay_s", &S::stamp_delay_s, "s", "[0, 0.1]",
+                 "each estimate describes the vehicle this long before its stamp (stamped on "
+                 "arrival, without time synchronisation): re-stamped this much earlier"),
       }};
   return t;
 }

@@ -17,9 +17,11 @@ std::string toString(StateReject reject) {
 }
 
 VehicleTrack::VehicleTrack(const StateSmootherConfig& smoothing, double span_s)
-    : smoother_(smoothing), history_(span_s) {}
+    : smoother_(smoothing), history_(span_s), stamp_delay_s_(smoothing.stamp_delay_s) {}
 
-StateReject VehicleTrack::add(const VehicleState& estimate) {
+StateReject VehicleTrack::add(const VehicleState& stamped) {
+  VehicleState estimate = stamped;
+  estimate.stamp_s -= stamp_delay_s_;  // the time it describes (StateSmootherConfig)
   // Refused before it reaches the smoother: a stamp going backwards (or NaN) would restart it.
   if (!std::isfinite(estimate.stamp_s)) return StateReject::kNotFinite;
   if (!history_.empty() && estimate.stamp_s < history_.newest().stamp_s) {

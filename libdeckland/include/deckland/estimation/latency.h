@@ -64,6 +64,13 @@ struct StateSmootherConfig {
   double position_tau_s =
       0.5;  ///< complementary filter's time constant on the position, s, 0 (off) or (0, 5]
   double max_gap_s = 0.5;  ///< a longer gap between estimates restarts the filter, s, (0, 10]
+  /// How long before its stamp each estimate describes the vehicle, s, [0, 0.1] (the longest a
+  /// track's newest state is extrapolated over, VehicleTrack::at): an autopilot
+  /// link without time synchronisation stamps the estimate when it arrives, its transport and
+  /// the estimator's own lag late. VehicleTrack re-stamps each estimate this much earlier, so
+  /// that a measurement is placed with the vehicle's state of its capture. 0: the stamps are the
+  /// estimate's own time (MAVROS with time synchronisation).
+  double stamp_delay_s = 0.0;
   /// Throws InputError naming the first field out of its range.
   void validate() const;
 };

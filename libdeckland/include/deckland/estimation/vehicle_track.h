@@ -29,8 +29,9 @@ class VehicleTrack {
   /// `span_s`: how long states are kept before the newest, s.
   VehicleTrack(const StateSmootherConfig& smoothing, double span_s);
 
-  /// One estimate, smoothed before it is kept. A refused one leaves the track unchanged (a stamp
-  /// going backwards would restart the smoother).
+  /// One estimate, re-stamped by StateSmootherConfig::stamp_delay_s and smoothed before it is
+  /// kept. A refused one leaves the track unchanged (a stamp going backwards would restart the
+  /// smoother).
   StateReject add(const VehicleState& estimate);
 
   /// The state at t (StateHistory::at: interpolated; the oldest before the track; the newest
@@ -49,6 +50,7 @@ class VehicleTrack {
  private:
   StateSmoother smoother_;
   StateHistory history_;
+  double stamp_delay_s_;  ///< StateSmootherConfig::stamp_delay_s
 };
 
 }  // namespace deckland

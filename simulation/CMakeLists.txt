@@ -16,6 +16,7 @@ add_library(deckland_sim_core STATIC
   src/autopilot.cpp
   src/flight_modes.cpp
   src/world.cpp
+  src/turbulence.cpp
   src/sensors.cpp
   src/rangefinder.cpp
   src/airframe.cpp

@@ -89,10 +89,10 @@ if(DECKLAND_WITH_SIM)
   if(NOT TARGET apriltag::apriltag)
     find_package(apriltag REQUIRED)
   endif()
-  # Scenario, sea, Bullet world, sensors, renderer.
+  # Scenario, sea, Bullet world, turbulence, sensors, renderer.
   deckland_add_gtest(test_sim ScenarioTest.cpp SeaMotionTest.cpp BulletWorldTest.cpp
                      RangefinderTest.cpp RenderTest.cpp DistortionMapTest.cpp PadSceneTest.cpp
-                     AirframeTest.cpp
+                     AirframeTest.cpp TurbulenceTest.cpp
                      LIBS deckland_sim_core apriltag::apriltag ${OSMESA_LIBRARY})
   # Runs and campaigns, their outputs held to the contracts.
   find_package(nlohmann_json REQUIRED)

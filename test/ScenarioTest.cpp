@@ -177,6 +177,50 @@ TEST(ScenarioTest, TheNavigationKeysAreReadAndCheckedAndOffByDefault) {
             "state_estimate.glitch_step_m");
 }
 
+TEST(ScenarioTest, TheTurbulenceIsOffByDefaultAndItsKeysAreChecked) {
+  for (const char* name : {"paper", "calm", "rough", "moving", "faults"}) {
+    SCOPED_TRACE(name);
+    EXPECT_EQ(loadScenario(cfg() + "/scenarios/" + name + ".yaml", cfg()).turbulence.model, "none");
+  }
+  const Scenario d = test::scenarioFromText("", cfg());
+  EXPECT_EQ(d.turbulence.model, "none");
+  EXPECT_EQ(d.turbulence.wind_20ft_mps, 0.0);
+  EXPECT_DOUBLE_EQ(d.turbulence.min_airspeed_mps, 1.0);
+  // W20 defaults to the steady wind's speed.
+  const Scenario w =
+      test::scenarioFromText("faults: {wind_mps: [3, 4]}\nturbulence: {model: dryden}\n", cfg());
+  EXPECT_EQ(w.turbulence.model, "dryden");
+  EXPECT_DOUBLE_EQ(w.turbulence.wind_20ft_mps, 5.0);
+  const Scenario s = test::scenarioFromText(
+      "turbulence: {model: dryden, wind_20ft_mps: 8, min_airspeed_mps: 2.5}\n", cfg());
+  EXPECT_DOUBLE_EQ(s.turbulence.wind_20ft_mps, 8.0);
+  EXPECT_DOUBLE_EQ(s.turbulence.min_airspeed_mps, 2.5);
+  const InputError e = errorOf("seed: 1\nturbulence:\n  model: von_karman\n");
+  EXPECT_EQ(e.field(), "turbulence.model");
+  EXPECT_EQ(e.line(), 3);
+  EXPECT_NE(std::string(e.what()).find("dryden"), std::string::npos);
+  EXPECT_EQ(errorOf("turbulence: {model: dryden, wind_20ft_mps: -1}\n").field(),
+            "turbulence.wind_20ft_mps");
+  EXPECT_EQ(errorOf("turbulence: {wind_20ft_mps: 41}\n").field(), "turbulence.wind_20ft_mps");
+  EXPECT_EQ(errorOf("turbulence: {wind_20ft_mps: fast}\n").field(), "turbulence.wind_20ft_mps");
+  EXPECT_EQ(errorOf("turbulence: {model: dryden, wind_20ft_mps: 0}\n").field(),
+            "turbulence.wind_20ft_mps");
+  // No W20 and no steady wind: nothing would set the intensities.
+  const InputError none = errorOf("turbulence: {model: dryden}\n");
+  EXPECT_EQ(none.field(), "turbulence.wind_20ft_mps");
+  EXPECT_NE(std::string(none.what()).find("faults.wind_mps"), std::string::npos);
+  EXPECT_EQ(errorOf("turbulence: {min_airspeed_mps: 0}\n").field(), "turbulence.min_airspeed_mps");
+  EXPECT_EQ(errorOf("turbulence: {model: dryden, wind_20ft_mps: 8, sigma_mps: 1}\n").field(),
+            "turbulence.sigma_mps");
+  EXPECT_EQ(errorOf("turbulence: dryden\n").field(), "turbulence");
+  // The bench's rough sea in Dryden air loads.
+  const Scenario b =
+      loadScenario(std::string(DECKLAND_SOURCE_DIR) + "/bench/turbulence_rough.yaml", cfg());
+  EXPECT_EQ(b.turbulence.model, "dryden");
+  EXPECT_DOUBLE_EQ(b.turbulence.wind_20ft_mps, 8.0);
+  EXPECT_EQ(b.faults.gust_mps, 0.0);
+}
+
 TEST(ScenarioTest, MissingFileIsRefused) {
   const InputError e = errorOf("seed: 1\npad: no_such_pad.yaml\n");
   EXPECT_EQ(e.field(), "pad");

@@ -269,6 +269,22 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& dir,
              "false_echo_below_m");
     m.finish();
   }
+  {
+    FieldReader m = r.map("turbulence");
+    TurbulenceConfig& c = s.turbulence;
+    c.model = m.string("model", c.model, "\"none\" or \"dryden\"");
+    if (c.model != "none" && c.model != "dryden")
+      m.fail("model", "expected \"none\" or \"dryden\", got '" + c.model + "'");
+    c.wind_20ft_mps = num(m, "wind_20ft_mps", s.faults.wind_mps.norm(), 0, 40, "m/s");
+    if (c.model == "dryden" && !(c.wind_20ft_mps > 0))
+      m.fail("wind_20ft_mps",
+             m.has("wind_20ft_mps")
+                 ? "expected > 0 m/s with model dryden"
+                 : "expected > 0 m/s with model dryden: set it (it defaults to |faults.wind_mps|, "
+                   "which is 0 here)");
+    c.min_airspeed_mps = num(m, "min_airspeed_mps", c.min_airspeed_mps, 0, 20, "m/s", true);
+    m.finish();
+  }
   if (const YAML::Node l = r.optional("landing_config"); l && !l.IsNull()) {
     if (!l.IsMap()) r.fail("landing_config", "expected a mapping of config/landing.yaml sections");
     s.landing_overrides = YAML::Dump(l);
@@ -308,6 +324,11 @@ void Scenario::validate() const {
   if (!(quad.max_thrust_n > 1.2 * quad.mass_kg * 9.81)) bad("quad.max_thrust_n", "too weak to fly");
   if (!(physics_rate_hz >= 100)) bad("physics_rate_hz", "expected >= 100 Hz");
   if (!(control_rate_hz > 0)) bad("control_rate_hz", "expected > 0 Hz");
+  if (turbulence.model != "none" && turbulence.model != "dryden")
+    bad("turbulence.model", "expected \"none\" or \"dryden\"");
+  if (turbulence.model == "dryden" && !(turbulence.wind_20ft_mps > 0))
+    bad("turbulence.wind_20ft_mps", "expected > 0 m/s with model dryden");
+  if (!(turbulence.min_airspeed_mps > 0)) bad("turbulence.min_airspeed_mps", "expected > 0 m/s");
 }
 
 }  // namespace deckland::sim

@@ -199,6 +199,18 @@ struct FaultsConfig {
   double false_echo_delay_s = 0.0;  ///< after the trigger, s, [0, 60]
 };
 
+/// Turbulence of the Dryden model (turbulence.h), added to the wind and gusts of `faults:`.
+struct TurbulenceConfig {
+  /// "none" (default: the wind is faults.wind_mps plus its gusts) or "dryden".
+  std::string model = "none";
+  /// W20, the wind speed at 20 ft (6.1 m) that sets the intensities (sigma_w = 0.1 W20), m/s,
+  /// [0, 40]; when the file leaves it out, |faults.wind_mps|. Must be > 0 with model dryden.
+  double wind_20ft_mps = 0.0;
+  /// The floor of the speed V at which the frozen turbulence passes the quad (its speed through
+  /// the mean air, faults.wind_mps), m/s, (0, 20].
+  double min_airspeed_mps = 1.0;
+};
+
 /// One scenario file, resolved: paths are absolute, every value validated.
 struct Scenario {
   std::uint64_t seed = 1;          ///< every random draw of the run derives from it
@@ -217,6 +229,7 @@ struct Scenario {
   QuadConfig quad;
   ImuConfig imu;
   FaultsConfig faults;
+  TurbulenceConfig turbulence;
   /// `landing_config:` (optional): keys of config/landing.yaml, by section, set over the landing
   /// config the in-process pilot is given (e.g. {landing: {touchdown_confirmation: range}}), as
   /// YAML text;

@@ -210,3 +210,38 @@ TEST(BulletWorldTest, FallingIntoTheSeaIsACrash) {
   EXPECT_TRUE(w.contacts().hit_sea);
   EXPECT_GE(w.contacts().first_problem_time_s, 0);
 }
+
+TEST(BulletWorldTest, DrydenTurbulenceIsInTheWindTheQuadFeels) {
+  // Off (the default): the wind is the steady one, exactly.
+  const Scenario off = calmScenario("faults: {wind_mps: [3, 0]}\n");
+  SeaMotion sea(off.sea, off.vessel, off.time_limit_s, off.seed);
+  World steady(off, sea, kPadHalf);
+  run(steady, at(Eigen::Vector3d(-6, 4, 3)), 2.0);
+  EXPECT_EQ(steady.wind(), Eigen::Vector3d(3, 0, 0));
+  // On: the wind of the same scenario plus the turbulence of W20 = 8 m/s at the quad's height
+  // (3 m, under 10 ft: sigma_w = 0.8 m/s), which pushes the hovering quad about.
+  const Scenario on =
+      calmScenario("faults: {wind_mps: [3, 0]}\nturbulence: {model: dryden, wind_20ft_mps: 8}\n");
+  World w(on, sea, kPadHalf);
+  const Eigen::Vector3d hover(-6, 4, 3);
+  run(w, at(hover), 8.0);
+  double sum_z = 0, sum_zz = 0, max_off = 0;
+  const int n = static_cast<int>(std::round(60.0 / w.dt()));  // about 60 T_w = L_w / V
+  for (int i = 0; i < n; ++i) {
+    w.step(at(hover));
+    const double z = w.wind().z();
+    sum_z += z;
+    sum_zz += z * z;
+    max_off = std::max(max_off, (w.truth().quad.position_w - hover).norm());
+  }
+  const double mean_z = sum_z / n, std_z = std::sqrt(sum_zz / n - mean_z * mean_z);
+  EXPECT_GT(std_z, 0.5);
+  EXPECT_LT(std_z, 1.2);
+  EXPECT_GT(max_off, 0.02);
+  // The same seed, the same wind.
+  World again(on, sea, kPadHalf);
+  run(again, at(hover), 8.0);
+  World first(on, sea, kPadHalf);
+  run(first, at(hover), 8.0);
+  EXPECT_EQ(again.wind(), first.wind());
+}

@@ -174,6 +174,7 @@ Outcome runLanding(const Scenario& sc, const PilotFactory& make_pilot, const Run
         pad_half = pad_half.cwiseMax(c.head<2>().cwiseAbs());
   }
   out.pad_half_size_m = pad_half;
+  // Each model draws from its own stream of the seed (the World's turbulence: kTurbulenceStream).
   SeaMotion sea(sc.sea, sc.vessel, sc.time_limit_s + 10, streamSeed(sc.seed, 1));
   World world(sc, sea, pad_half);
   Rangefinder rangefinder(sc.rangefinder, streamSeed(sc.seed, 2));

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "deckland_sim/sensors.h"
+
 namespace deckland::sim {
 
 namespace {
@@ -106,6 +108,11 @@ World::World(const Scenario& scenario, const SeaMotion& sea, const Eigen::Vector
     b.world.addRigidBody(b.quad.get(), kGroupQuad, kGroupWorld);
   }
   wind_ = Eigen::Vector3d(sc_.faults.wind_mps.x(), sc_.faults.wind_mps.y(), 0);
+  if (sc_.turbulence.model == "dryden") {
+    turbulence_ = std::make_unique<DrydenTurbulence>(
+        sc_.turbulence.wind_20ft_mps, sc_.faults.wind_mps, sc_.turbulence.min_airspeed_mps,
+        streamSeed(sc_.seed, kTurbulenceStream));
+  }
   deck_now_ = sea_.at(0);
   autopilot_.arm();
 }
@@ -148,6 +155,9 @@ void World::step(const Setpoint& sp, const QuadState& estimate) {
       gust_[i] += -gust_[i] * dt_ / tau + k * (i == 2 ? 0.3 : 1.0) * n01(rng_);
   }
   wind_ = Eigen::Vector3d(sc_.faults.wind_mps.x(), sc_.faults.wind_mps.y(), 0) + gust_;
+  // Dryden turbulence at the quad's height above the sea (z = 0), carried past it by the mean
+  // wind (turbulence.h).
+  if (turbulence_) wind_ += turbulence_->step(dt_, x.quad.position_w.z(), x.quad.velocity_w);
   const Eigen::Vector3d drag = -airframe_.drag_coeff * (x.quad.velocity_w - wind_);
   // The commanded thrust as the real airframe gives it: its own propellers, its battery now, and
   // ground effect over the surface under the rotors (the deck where it is under them, else the

@@ -19,6 +19,7 @@
 #include "deckland_sim/rangefinder.h"
 #include "deckland_sim/scenario.h"
 #include "deckland_sim/sea.h"
+#include "deckland_sim/turbulence.h"
 
 namespace deckland::sim {
 
@@ -75,7 +76,7 @@ class World {
   WorldTruth truth() const;
   const ContactReport& contacts() const { return report_; }
   Autopilot& autopilot() { return autopilot_; }
-  /// The wind the quad feels now (steady plus gust), m/s.
+  /// The wind the quad feels now (steady plus gust plus turbulence), m/s.
   Eigen::Vector3d wind() const { return wind_; }
 
   /// Put the quad at a pose with a velocity (tests and scripted starts); counts as lifted off
@@ -103,6 +104,7 @@ class World {
   DeckState deck_now_;  ///< sea_.at(t_), computed once a step
   std::mt19937_64 rng_;
   Eigen::Vector3d gust_ = Eigen::Vector3d::Zero(), wind_ = Eigen::Vector3d::Zero();
+  std::unique_ptr<DrydenTurbulence> turbulence_;  ///< turbulence.model dryden, else none
 };
 
 }  // namespace deckland::sim

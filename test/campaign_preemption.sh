@@ -19,13 +19,16 @@ stop_campaign() {
   local out="$1" sig="$2" grace="$3" pid rc=0 i
   "$sim" "${run[@]}" --seeds 1-8 --jobs 2 --grace "$grace" --out "$out" > "$out.log" 2>&1 &
   pid=$!
+  # A run in flight: an outcome kept, a claim, and a worker seen (a run without rendering lasts
+  # well under a second: between two runs there may be none for a moment).
+  : > "$out.workers"
   for i in $(seq 1 6000); do
-    [ "$(outcomes "$out")" -ge 1 ] && \
-      [ -n "$(find "$out" -name claim 2>/dev/null)" ] && break
+    [ "$(outcomes "$out")" -ge 1 ] && [ -n "$(find "$out" -name claim 2>/dev/null)" ] && \
+      pgrep -P "$pid" > "$out.workers" && break
     kill -0 "$pid" 2>/dev/null || fail "the campaign ended before it was signalled"
-    sleep 0.05
+    sleep 0.01
   done
-  pgrep -P "$pid" > "$out.workers" || fail "no worker process while a run is in flight"
+  [ -s "$out.workers" ] || fail "no worker process while a run is in flight"
   kill "-$sig" "$pid"
   wait "$pid" || rc=$?
   echo "$rc" > "$out.rc"

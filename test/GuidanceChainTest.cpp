@@ -107,6 +107,14 @@ TEST(GuidanceChain, ImagesFasterThanTheirStatesAreEachPlacedInTurn) {
   EXPECT_EQ(placed, 6);
   EXPECT_NEAR(last_placed_stamp, 0.231, 1e-9);  // the one at 0.264 s still waits for its state
   EXPECT_EQ(chain.counters().pads_without_state, 0u);
+  // Two waiting images that arrive out of order: both wait, and the later capture is placed last.
+  ASSERT_EQ(chain.addPadEstimate(padBelow(0.33), kDown), PadPlacement::kPending);
+  ASSERT_EQ(chain.addPadEstimate(padBelow(0.32), kDown), PadPlacement::kPending);
+  deckland::VehicleState s = moving(0.34, Eigen::Vector3d(0, 0, 5), v);
+  s.stamp_s = 0.39;
+  chain.addVehicleState(s);
+  EXPECT_DOUBLE_EQ(chain.lastObservation().stamp_s, 0.33);
+  EXPECT_EQ(chain.counters().pads_without_state, 0u);
 }
 
 TEST(GuidanceChain, RefusesAPadItCannotPlaceAndKeepsTheLastOne) {

@@ -1,5 +1,6 @@
 #include "deckland/guidance_chain.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "deckland/estimation/latency.h"
@@ -70,18 +71,17 @@ PadPlacement GuidanceChain::addPadEstimate(const PadEstimate& estimate,
   }
   if (!track_.empty() && estimate.stamp_s > track_.newest().stamp_s &&
       estimate.stamp_s <= track_.newest().stamp_s + config_.pad_wait_s) {
-    // Older than pad_wait_s before this one (their state never came), or captured out of order:
-    // dropped.
+    // Those waiting longer than pad_wait_s (their state never came) are dropped; the others wait
+    // in capture order, an image of another process that arrived out of order included.
     while (!waiting_.empty() &&
-           (waiting_.front().first.stamp_s < estimate.stamp_s - config_.pad_wait_s ||
-            waiting_.back().first.stamp_s >= estimate.stamp_s)) {
-      if (waiting_.back().first.stamp_s >= estimate.stamp_s)
-        waiting_.pop_back();
-      else
-        waiting_.pop_front();
+           waiting_.front().first.stamp_s < estimate.stamp_s - config_.pad_wait_s) {
+      waiting_.pop_front();
       ++counters_.pads_without_state;
     }
-    waiting_.emplace_back(estimate, bMc);
+    const auto later = std::find_if(waiting_.begin(), waiting_.end(), [&](const auto& w) {
+      return w.first.stamp_s > estimate.stamp_s;
+    });
+    waiting_.emplace(later, estimate, bMc);
     return PadPlacement::kPending;
   }
   return place(estimate, bMc);

@@ -9,7 +9,8 @@ source "$src/test/campaign_test_util.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 scen="$src/config/scenarios/paper.yaml"
-run=(--scenario "$scen" --no-render --pilot deckland)
+# Rendered: a run lasts over a second, long enough to be signalled while in flight.
+run=(--scenario "$scen" --pilot deckland)
 fail() { echo "FAIL: $*"; exit 1; }
 outcomes() { find "$1" -name outcome.json 2> /dev/null | wc -l; }
 
